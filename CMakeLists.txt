@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.16)
+# C as well as CXX: PCL's VTK dependency needs MPI::MPI_C once the PCL front end is built.
+project(fcgrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+option(FCGRASP_BUILD_TESTS "Build the GoogleTest suites and the install test" ON)
+option(FCGRASP_WERROR "Treat compiler warnings as errors (CI)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+include(GNUInstallDirs)
+# Before any find_package(CGAL): CGAL's config switches BUILD_TESTING off.
+include(CTest)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Warnings stay PRIVATE to our own targets.
+function(fcgrasp_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wnon-virtual-dtor)
+  if(FCGRASP_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(apps)
+
+if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
+
+# find_package(fcgrasp) support.
+include(CMakePackageConfigHelpers)
+set(FCGRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fcgrasp)
+install(EXPORT fcgraspTargets NAMESPACE fcgrasp:: DESTINATION ${FCGRASP_CMAKE_DIR})
+configure_package_config_file(cmake/fcgraspConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/fcgraspConfig.cmake INSTALL_DESTINATION ${FCGRASP_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fcgraspConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fcgraspConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/fcgraspConfigVersion.cmake DESTINATION ${FCGRASP_CMAKE_DIR})
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/fcgrasp)

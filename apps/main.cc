@@ -1,0 +1,31 @@
+// The fcgrasp command-line tool: `fcgrasp VERB [ARGS]`.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/plan_command.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: fcgrasp VERB [ARGS]\n"
+    "verbs:\n"
+    "  plan    compute n-finger force-closure grasps of an object (fcgrasp plan --help)\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string verb = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  if (verb == "--help" || verb == "-h" || verb == "help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (verb == "plan") return fcgrasp::apps::RunPlan(args, std::cout, std::cerr);
+  std::cerr << "fcgrasp: unknown verb '" << verb << "'\n" << kUsage;
+  return 2;
+}

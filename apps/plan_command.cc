@@ -1,0 +1,254 @@
+#include "apps/plan_command.h"
+
+#include <chrono>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "apps/json.h"
+#include "apps/point_file_reader.h"
+#include "fcgrasp/builtin_objects.h"
+
+namespace fcgrasp::apps {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// A usage error: exit code 2 with the message.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <typename T>
+T ParseNumber(const std::string& flag, const std::string& text) {
+  T value{};
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw UsageError(flag + ": '" + text + "' is not a valid " +
+                     (std::is_integral_v<T> ? "integer" : "number"));
+  }
+  return value;
+}
+
+std::string Vec3(const Eigen::Vector3d& v) {
+  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " + JsonNumber(v.z()) + "]";
+}
+
+std::string Fixed(double x, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+}  // namespace
+
+std::string PlanUsage() {
+  return "usage: fcgrasp plan [FILE | --object NAME] [options]\n"
+         "Computes n-finger force-closure grasps (El-Khoury & Sahbani's sufficient test).\n"
+         "input:\n"
+         "  FILE                 points with outward normals: .ply (x y z nx ny nz), .pcd\n"
+         "                       (x y z normal_x normal_y normal_z), .xyz (6 columns)\n"
+         "  --object NAME        built-in object: sphere (default; the paper's 762 points),\n"
+         "                       box, cylinder\n"
+         "planner:\n"
+         "  --fingers N          number of fingers n >= 4 (default 4)\n"
+         "  --mu X               Coulomb friction coefficient > 0 (default 0.5)\n"
+         "  --edges M            edges of the linearised friction cone >= 3 (default 3)\n"
+         "  --grasps K           number of distinct grasps to find (default 1)\n"
+         "  --threshold Q        minimum basis quality of the first n-1 fingers, [0,1) (default 0)\n"
+         "  --alpha A            probability of testing one nth finger instead of scanning,\n"
+         "                       [0,1] (default 0.5)\n"
+         "  --nbpoints N         nth-finger candidates scanned per first-finger set (default 100)\n"
+         "  --seed S             random seed (default 1): same seed, same grasps\n"
+         "  --min-distance D     minimum distance between contacts, input units (default 0)\n"
+         "  --max-iterations N   first-finger sets to draw at most (default 1000000)\n"
+         "  --time-limit S       seconds before giving up (default 10)\n"
+         "  --allow-closing-first  do not reject first n-1 fingers that already close\n"
+         "output:\n"
+         "  --json FILE          write the plan as JSON to FILE ('-' for standard output)\n"
+         "  --help               this text\n"
+         "exit status: 0 grasps found, 1 none found within the limits, 2 bad input or usage\n";
+}
+
+std::string PlanToJson(const PlanReport& r) {
+  const ObjectModel& object = *r.object;
+  std::ostringstream j;
+  j << "{\n  \"input\": " << JsonString(r.input) << ",\n"
+    << "  \"points\": " << object.size() << ",\n"
+    << "  \"mu\": " << JsonNumber(r.options.mu) << ",\n"
+    << "  \"cone_edges\": " << r.options.cone_edges << ",\n"
+    << "  \"fingers\": " << r.options.fingers << ",\n"
+    << "  \"torque_reference\": " << Vec3(object.torque_reference()) << ",\n"
+    << "  \"torque_scale\": " << JsonNumber(object.torque_scale()) << ",\n"
+    << "  \"seed\": " << r.options.seed << ",\n"
+    << "  \"grasps\": [";
+  const auto& grasps = r.result->grasps;
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    const Grasp& grasp = grasps[g];
+    j << (g ? ",\n" : "\n") << "    { \"contacts\": [";
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      const int i = grasp.contacts[c];
+      j << (c ? ",\n" : "\n") << "        { \"index\": " << i
+        << ", \"position\": " << Vec3(object.points().col(i))
+        << ", \"normal\": " << Vec3(object.normals().col(i)) << ",\n          \"edges\": [";
+      for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
+        j << (e ? ", " : "") << Vec3(grasp.edges[c].col(e));
+      }
+      j << "] }";
+    }
+    j << " ],\n      \"basis_quality\": " << JsonNumber(grasp.basis_quality)
+      << ", \"epsilon\": null, \"test\": " << JsonString(ToString(grasp.test)) << " }";
+  }
+  j << (grasps.empty() ? "],\n" : "\n  ],\n")
+    << "  \"timing_ms\": { \"load\": " << JsonNumber(r.load_ms)
+    << ", \"normals\": " << JsonNumber(r.normals_ms)
+    << ", \"plan\": " << JsonNumber(r.result->stats.elapsed_ms) << " }\n}\n";
+  return j.str();
+}
+
+int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::string file, object_name, json_path;
+  SynthesisOptions options;
+  try {
+    for (size_t a = 0; a < args.size(); ++a) {
+      const std::string& arg = args[a];
+      auto value = [&]() -> const std::string& {
+        if (a + 1 >= args.size()) throw UsageError(arg + " needs a value");
+        return args[++a];
+      };
+      if (arg == "--help" || arg == "-h") {
+        out << PlanUsage();
+        return 0;
+      } else if (arg == "--object") {
+        object_name = value();
+      } else if (arg == "--fingers") {
+        options.fingers = ParseNumber<int>(arg, value());
+      } else if (arg == "--mu") {
+        options.mu = ParseNumber<double>(arg, value());
+      } else if (arg == "--edges") {
+        options.cone_edges = ParseNumber<int>(arg, value());
+      } else if (arg == "--grasps") {
+        options.grasps = ParseNumber<int>(arg, value());
+      } else if (arg == "--threshold") {
+        options.quality_threshold = ParseNumber<double>(arg, value());
+      } else if (arg == "--alpha") {
+        options.alpha = ParseNumber<double>(arg, value());
+      } else if (arg == "--nbpoints") {
+        options.nbpoints = ParseNumber<int>(arg, value());
+      } else if (arg == "--seed") {
+        options.seed = ParseNumber<std::uint64_t>(arg, value());
+      } else if (arg == "--min-distance") {
+        options.min_contact_distance = ParseNumber<double>(arg, value());
+      } else if (arg == "--max-iterations") {
+        options.max_iterations = ParseNumber<long>(arg, value());
+      } else if (arg == "--time-limit") {
+        options.time_limit_s = ParseNumber<double>(arg, value());
+      } else if (arg == "--allow-closing-first") {
+        options.reject_closing_first_contacts = false;
+      } else if (arg == "--json") {
+        json_path = value();
+      } else if (!arg.empty() && arg[0] == '-') {
+        throw UsageError("unknown option '" + arg + "'");
+      } else if (file.empty()) {
+        file = arg;
+      } else {
+        throw UsageError("more than one input file: '" + file + "' and '" + arg + "'");
+      }
+    }
+    if (!file.empty() && !object_name.empty()) {
+      throw UsageError("give either a FILE or --object, not both");
+    }
+  } catch (const UsageError& e) {
+    err << "fcgrasp plan: " << e.what() << "\n(see fcgrasp plan --help)\n";
+    return 2;
+  }
+
+  const std::string input = file.empty() ? (object_name.empty() ? "sphere" : object_name) : file;
+  const auto t_load = Clock::now();
+  std::optional<ObjectModel> object;
+  try {
+    if (file.empty()) {
+      object.emplace(MakeBuiltinObject(input));
+    } else {
+      PointSet set = ReadPointFile(file);
+      try {
+        object.emplace(std::move(set.points), std::move(set.normals));
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(file + ": " + e.what());
+      }
+    }
+  } catch (const std::exception& e) {
+    err << "fcgrasp plan: " << e.what() << "\n";
+    return 2;
+  }
+  const double load_ms = MsSince(t_load);
+
+  SynthesisResult result;
+  try {
+    result = PlanGrasps(*object, options);
+  } catch (const std::invalid_argument& e) {
+    err << "fcgrasp plan: " << e.what() << "\n";
+    return 2;
+  }
+
+  PlanReport report;
+  report.input = input;
+  report.object = &*object;
+  report.options = options;
+  report.result = &result;
+  report.load_ms = load_ms;
+
+  if (!json_path.empty()) {
+    const std::string json = PlanToJson(report);
+    if (json_path == "-") {
+      out << json;
+    } else {
+      std::ofstream f(json_path, std::ios::binary);
+      f << json;
+      f.close();
+      if (!f) {
+        err << "fcgrasp plan: cannot write JSON to '" << json_path << "'\n";
+        return 2;
+      }
+    }
+  }
+
+  // With --json - the JSON owns standard output, so the summary goes to standard error.
+  std::ostream& summary = json_path == "-" ? err : out;
+  const SynthesisStats& s = result.stats;
+  summary << "fcgrasp plan: " << input << " (" << object->size() << " points), "
+          << options.fingers << " fingers, mu " << options.mu << ", " << options.cone_edges
+          << " cone edges, seed " << options.seed << "\n";
+  summary << "found " << result.grasps.size() << " of " << options.grasps << " grasps in "
+          << Fixed(s.elapsed_ms, 2) << " ms: " << s.iterations << " first-finger sets drawn, "
+          << s.candidates_tested << " nth-finger candidates tested (" << Describe(result.stop_reason, options)
+          << ")\n";
+  for (size_t g = 0; g < result.grasps.size(); ++g) {
+    const Grasp& grasp = result.grasps[g];
+    summary << "  grasp " << g + 1 << ": contacts";
+    for (int c : grasp.contacts) summary << ' ' << c;
+    summary << "  basis quality " << Fixed(grasp.basis_quality, 4) << "  test "
+            << ToString(grasp.test) << "\n";
+  }
+  if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
+  if (result.grasps.empty()) {
+    summary << "no force-closure grasp found: " << Describe(result.stop_reason, options)
+            << "; try a larger --time-limit or --max-iterations, a lower --threshold, or a "
+               "larger --mu\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace fcgrasp::apps

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fcgrasp/object_model.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::apps {
+
+/// Everything the JSON of a plan (DESIGN.md, "Output of a plan") reports.
+struct PlanReport {
+  std::string input;             ///< file path or built-in object name
+  const ObjectModel* object = nullptr;
+  SynthesisOptions options;
+  const SynthesisResult* result = nullptr;
+  double load_ms = 0.0;          ///< reading or building the object
+  double normals_ms = 0.0;       ///< normal estimation (0 when the input has normals)
+};
+
+/// The plan as the stable JSON document of DESIGN.md. `epsilon` is null: the plan verb does not
+/// compute the largest-ball quality.
+std::string PlanToJson(const PlanReport& report);
+
+/// `fcgrasp plan ARGS...`: human summary on `out`, errors on `err`. Returns the exit code:
+/// 0 grasps found, 1 none found within the limits, 2 bad input or usage.
+int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// The usage text of `fcgrasp plan`.
+std::string PlanUsage();
+
+}  // namespace fcgrasp::apps

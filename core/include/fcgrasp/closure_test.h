@@ -1,0 +1,45 @@
+#pragma once
+
+#include "fcgrasp/tolerances.h"
+#include "fcgrasp/wrench.h"
+#include "fcgrasp/wrench_basis.h"
+
+namespace fcgrasp {
+
+/// Verdict of the sufficient test on one candidate wrench.
+struct SufficientTestResult {
+  /// True when the candidate provably closes the grasp (prop. 7).
+  bool force_closure = false;
+  /// -max_i beta_i / max_i |beta_i| with beta = B^-1 gamma: in (0, 1] when all beta_i < 0, the
+  /// depth of the acceptance; <= 0 otherwise.
+  double margin = 0.0;
+};
+
+/// The sufficient force-closure test of prop. 7. Given a basis B of the wrenches of the first
+/// n-1 fingers, a wrench gamma of the nth finger closes the grasp when gamma = B beta with every
+/// beta_i < 0: then {b_1..b_6, gamma} positively span R^6 (prop. 2). The test is sound, not
+/// complete: it may miss closing candidates, and it accepts only when every beta_i is below
+/// -kSufficientTestMarginRelative * max|beta_i|, so round-off can only make it reject.
+/// B^-1 is computed once; each candidate then costs one 6x6 matrix-vector product.
+class SufficientClosureTest {
+ public:
+  /// Throws std::invalid_argument when the basis quality is below kMinBasisQuality (singular or
+  /// near-singular basis: prop. 6 requires non-aligned contacts).
+  explicit SufficientClosureTest(const WrenchBasis& basis);
+
+  /// Full verdict for candidate `gamma`.
+  SufficientTestResult Test(const Wrench& gamma) const;
+  /// The hot path: true when `gamma` closes the grasp.
+  bool Accepts(const Wrench& gamma) const {
+    const Wrench beta = inverse_ * gamma;
+    return beta.maxCoeff() < -kSufficientTestMarginRelative * beta.cwiseAbs().maxCoeff();
+  }
+
+  /// B^-1.
+  const Matrix6d& inverse() const { return inverse_; }
+
+ private:
+  Matrix6d inverse_;
+};
+
+}  // namespace fcgrasp

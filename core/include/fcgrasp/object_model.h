@@ -1,0 +1,51 @@
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "fcgrasp/wrench.h"
+
+namespace fcgrasp {
+
+/// Overrides of the torque reference and scale of an ObjectModel.
+struct ObjectModelOptions {
+  /// Torque reference c; default: the centroid of the points.
+  std::optional<Eigen::Vector3d> torque_reference;
+  /// Torque scale rho > 0; default: the largest distance of a point from c.
+  std::optional<double> torque_scale;
+};
+
+/// An object as the paper models it (section II): points with outward unit normals.
+/// The constructor validates the input and throws std::invalid_argument naming the offending
+/// point and value: non-finite coordinates, zero or non-finite normals, mismatched counts, no
+/// points, a non-positive torque scale. Normals are normalised.
+class ObjectModel {
+ public:
+  ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
+              const ObjectModelOptions& options = {});
+
+  /// Number of points.
+  int size() const { return static_cast<int>(points_.cols()); }
+  /// Positions, one per column, in the input's frame and units.
+  const Eigen::Matrix3Xd& points() const { return points_; }
+  /// Outward unit normals, one per column.
+  const Eigen::Matrix3Xd& normals() const { return normals_; }
+  /// Torque reference c of the primitive wrenches.
+  const Eigen::Vector3d& torque_reference() const { return torque_reference_; }
+  /// Torque scale rho of the primitive wrenches.
+  double torque_scale() const { return torque_scale_; }
+
+  /// Primitive wrench of force `f` applied at point `i` (DESIGN.md).
+  Wrench WrenchAt(int i, const Eigen::Vector3d& f) const {
+    return PrimitiveWrench(points_.col(i), f, torque_reference_, torque_scale_);
+  }
+
+ private:
+  Eigen::Matrix3Xd points_;
+  Eigen::Matrix3Xd normals_;
+  Eigen::Vector3d torque_reference_;
+  double torque_scale_ = 1.0;
+};
+
+}  // namespace fcgrasp

@@ -1,0 +1,119 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fcgrasp/friction_cone.h"
+#include "fcgrasp/object_model.h"
+
+namespace fcgrasp {
+
+/// Which force-closure test accepted a grasp.
+enum class ClosureTestKind {
+  kBasis,  ///< The paper's sufficient test (prop. 7) with the best basis of the first n-1 fingers.
+};
+
+/// Name used in the JSON output ("basis").
+const char* ToString(ClosureTestKind kind);
+
+/// Settings of the randomised synthesis loop of section VI.
+struct SynthesisOptions {
+  /// Number of fingers n (>= 4).
+  int fingers = 4;
+  /// Coulomb coefficient mu (> 0); the paper uses 0.5.
+  double mu = 0.5;
+  /// Edges m of the linearised friction cone (>= 3); the paper uses 3.
+  int cone_edges = 3;
+  /// Number K of distinct grasps (distinct sets of contact points) to return.
+  int grasps = 1;
+  /// Minimum eq. 4 quality of the best basis of the first n-1 fingers, in [0, 1); the paper's Th.
+  double quality_threshold = 0.0;
+  /// Probability in [0, 1] of trying one random nth finger instead of scanning up to `nbpoints`
+  /// (the paper's alpha: x ~ U(0,1), scan when x > alpha).
+  double alpha = 0.5;
+  /// Candidates scanned for the nth finger before new first fingers are drawn (>= 1).
+  int nbpoints = 100;
+  /// Seed of the random generator: the same seed and input give the same grasps.
+  std::uint64_t seed = 1;
+  /// Reject first n-1 contacts that are already force closure, as the paper does (prop. 7's
+  /// hypothesis), so that every returned grasp needs all n fingers. Checked with LpClosureTest.
+  bool reject_closing_first_contacts = true;
+  /// Indices of the points contacts may use; empty means all points.
+  std::vector<int> region;
+  /// Minimum distance between any two contacts of a grasp, in the input's units (>= 0).
+  double min_contact_distance = 0.0;
+  /// Maximum number of first-contact sets drawn (>= 1).
+  long max_iterations = 1000000;
+  /// Wall-clock limit in seconds (> 0). Reaching it ends the search early but never changes which
+  /// grasps a seed produces, only how many.
+  double time_limit_s = 10.0;
+};
+
+/// One n-finger force-closure grasp.
+struct Grasp {
+  /// Index of each contact's point in the ObjectModel; the last one is the nth finger.
+  std::vector<int> contacts;
+  /// Edge forces of each contact's linearised cone (3 x m): the forces whose wrenches were tested.
+  std::vector<Eigen::Matrix3Xd> edges;
+  /// Eq. 4 quality of the best basis of the first n-1 fingers.
+  double basis_quality = 0.0;
+  /// Columns (contact * m + edge, over the first n-1 contacts) of that basis.
+  std::array<int, 6> basis_columns{};
+  /// Depth of the sufficient test's acceptance (SufficientTestResult::margin).
+  double test_margin = 0.0;
+  /// The test that accepted the grasp.
+  ClosureTestKind test = ClosureTestKind::kBasis;
+};
+
+/// Why the synthesis loop stopped.
+enum class StopReason {
+  kFoundAll,        ///< All requested grasps were found.
+  kIterationLimit,  ///< max_iterations first-contact sets were drawn.
+  kTimeLimit,       ///< time_limit_s elapsed.
+};
+
+/// One line naming the reason ("found all requested grasps", "iteration limit (1000) reached").
+std::string Describe(StopReason reason, const SynthesisOptions& options);
+
+/// Counters of the synthesis loop.
+struct SynthesisStats {
+  /// First-contact sets drawn (iterations of step 2).
+  long iterations = 0;
+  /// Sets redrawn because two contacts were closer than min_contact_distance.
+  long rejected_spacing = 0;
+  /// Sets rejected because their points were aligned (prop. 6 needs non-aligned contacts).
+  long rejected_aligned = 0;
+  /// Sets rejected because their best basis scored below the threshold (or was singular).
+  long rejected_quality = 0;
+  /// Sets rejected because the first n-1 contacts were already force closure.
+  long rejected_closing = 0;
+  /// nth-finger candidates tested with the sufficient test.
+  long candidates_tested = 0;
+  /// Wall-clock time of the call in milliseconds.
+  double elapsed_ms = 0.0;
+};
+
+/// Outcome of PlanGrasps. Finding no grasp is a result, not an error.
+struct SynthesisResult {
+  /// The distinct grasps found, in the order found (at most `grasps`).
+  std::vector<Grasp> grasps;
+  /// Why the loop stopped.
+  StopReason stop_reason = StopReason::kFoundAll;
+  /// Counters.
+  SynthesisStats stats;
+};
+
+/// The randomised synthesis loop of section VI: draw n-1 non-aligned contacts, reject them when
+/// their best basis (eq. 4) is below the threshold or they already close, then look for an nth
+/// contact whose normal-force wrench passes the sufficient test (prop. 7) of that basis, either
+/// scanning up to `nbpoints` candidates (probability 1 - alpha) or trying one, and start over
+/// otherwise. Repeats until `grasps` distinct grasps are found or a limit is hit.
+/// Every returned grasp is force closure with its contacts' linearised cones. Throws
+/// std::invalid_argument on invalid options, naming the option and its value.
+SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options);
+
+}  // namespace fcgrasp

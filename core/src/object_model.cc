@@ -1,0 +1,60 @@
+#include "fcgrasp/object_model.h"
+
+#include <cmath>
+
+#include "fcgrasp/tolerances.h"
+#include "format.h"
+
+namespace fcgrasp {
+
+using internal::FormatVector;
+using internal::ThrowInvalid;
+
+ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
+                         const ObjectModelOptions& options)
+    : points_(std::move(points)), normals_(std::move(normals)) {
+  if (points_.cols() == 0) ThrowInvalid("object has no points");
+  if (normals_.cols() != points_.cols()) {
+    ThrowInvalid("object has ", points_.cols(), " points but ", normals_.cols(), " normals");
+  }
+  for (Eigen::Index i = 0; i < points_.cols(); ++i) {
+    if (!points_.col(i).allFinite()) {
+      ThrowInvalid("point ", i, " has a non-finite coordinate ", FormatVector(points_.col(i)));
+    }
+    if (!normals_.col(i).allFinite()) {
+      ThrowInvalid("normal ", i, " has a non-finite component ", FormatVector(normals_.col(i)));
+    }
+    const double norm = normals_.col(i).norm();
+    if (!(norm >= kMinNormalNorm)) {
+      ThrowInvalid("normal ", i, " has zero length ", FormatVector(normals_.col(i)),
+                   " (|n| = ", norm, ")");
+    }
+    normals_.col(i) /= norm;
+  }
+
+  if (options.torque_reference) {
+    if (!options.torque_reference->allFinite()) {
+      ThrowInvalid("torque reference ", FormatVector(*options.torque_reference),
+                   " is not finite");
+    }
+    torque_reference_ = *options.torque_reference;
+  } else {
+    torque_reference_ = points_.rowwise().mean();
+  }
+
+  if (options.torque_scale) {
+    const double rho = *options.torque_scale;
+    if (!(std::isfinite(rho) && rho > 0.0)) {
+      ThrowInvalid("torque scale must be finite and > 0, got ", rho);
+    }
+    torque_scale_ = rho;
+  } else {
+    torque_scale_ = (points_.colwise() - torque_reference_).colwise().norm().maxCoeff();
+    if (!(torque_scale_ > 0.0) || !std::isfinite(torque_scale_)) {
+      ThrowInvalid("all ", points_.cols(), " points coincide at ",
+                   FormatVector(points_.col(0)), ": the torque scale would be ", torque_scale_);
+    }
+  }
+}
+
+}  // namespace fcgrasp
