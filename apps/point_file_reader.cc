@@ -141,6 +141,21 @@ void Store(PointSet* out, int column, Eigen::Index point, double value) {
   (column < 3 ? out->points : out->normals)(column % 3, point) = value;
 }
 
+// Missing normals get their own message: it is the common case and needs a different fix.
+void RequireColumns(const std::string& path, const std::array<std::string_view, 6>& names,
+                    const std::array<bool, 6>& found, const std::string& kind,
+                    const std::string& hint) {
+  std::string missing[2];
+  for (int c = 0; c < 6; ++c) {
+    if (!found[c]) missing[c / 3] += " " + std::string(names[c]);
+  }
+  if (!missing[0].empty()) Fail(path, "no positions (" + kind + missing[0] + " missing)");
+  if (!found[3] && !found[4] && !found[5]) {
+    Fail(path, "no normals (" + kind + missing[1] + " missing); " + hint);
+  }
+  if (!missing[1].empty()) Fail(path, "incomplete normals (" + kind + missing[1] + " missing)");
+}
+
 struct Header {
   std::vector<std::string_view> lines;  // lines[i] is line i + 1 of the file
   size_t body = 0;                      // offset of the first byte after the header
@@ -181,10 +196,10 @@ struct PlyElement {
 
 bool ParsePlyType(std::string_view name, ScalarType* type) {
   static const std::pair<std::string_view, ScalarType> kTypes[] = {
-      {"char", {'i', 1}},    {"int8", {'i', 1}},    {"uchar", {'u', 1}},   {"uint8", {'u', 1}},
-      {"short", {'i', 2}},   {"int16", {'i', 2}},   {"ushort", {'u', 2}},  {"uint16", {'u', 2}},
-      {"int", {'i', 4}},     {"int32", {'i', 4}},   {"uint", {'u', 4}},    {"uint32", {'u', 4}},
-      {"float", {'f', 4}},   {"float32", {'f', 4}}, {"double", {'f', 8}},  {"float64", {'f', 8}}};
+      {"char", {'i', 1}},  {"int8", {'i', 1}},    {"uchar", {'u', 1}},  {"uint8", {'u', 1}},
+      {"short", {'i', 2}}, {"int16", {'i', 2}},   {"ushort", {'u', 2}}, {"uint16", {'u', 2}},
+      {"int", {'i', 4}},   {"int32", {'i', 4}},   {"uint", {'u', 4}},   {"uint32", {'u', 4}},
+      {"float", {'f', 4}}, {"float32", {'f', 4}}, {"double", {'f', 8}}, {"float64", {'f', 8}}};
   for (const auto& [type_name, scalar] : kTypes) {
     if (type_name == name) {
       *type = scalar;
@@ -198,6 +213,7 @@ class BinarySource {
  public:
   BinarySource(std::string_view data, bool swap) : data_(data), swap_(swap) {}
 
+  static constexpr bool kSizesAreExact = true;
   uint64_t Capacity() const { return data_.size() - pos_; }
   static uint64_t MinBytes(ScalarType type) { return type.size; }
 
@@ -225,7 +241,9 @@ class AsciiSource {
   AsciiSource(const std::string& path, std::string_view data, size_t first_line)
       : path_(path), data_(data), line_(first_line) {}
 
-  // Every value needs a character and a separator, except possibly the very last one.
+  // Every value needs a character and a separator, except possibly the very last one. That only
+  // bounds the entry count, so parsing is left to report exactly where the data goes wrong.
+  static constexpr bool kSizesAreExact = false;
   uint64_t Capacity() const { return data_.size() - pos_ + 1; }
   static uint64_t MinBytes(ScalarType) { return 2; }
 
@@ -276,16 +294,18 @@ PointSet ReadPlyBody(const std::string& path, const std::vector<PlyElement>& ele
     for (const PlyProperty& property : element.properties) {
       min_bytes += Source::MinBytes(property.is_list ? property.count_type : property.type);
     }
-    if (element.count > source->Capacity() / min_bytes) {
+    const uint64_t max_count = source->Capacity() / min_bytes;
+    if (Source::kSizesAreExact && element.count > max_count) {
       Fail(path, "truncated: element '" + element.name + "' declares " +
                      std::to_string(element.count) + " entries of at least " +
                      std::to_string(min_bytes) + " bytes, but only " +
                      std::to_string(source->Capacity()) + " bytes remain");
     }
     const bool is_vertex = e == vertex_index;
+    const auto allocated = static_cast<Eigen::Index>(std::min(element.count, max_count));
     if (is_vertex) {
-      out.points.resize(3, static_cast<Eigen::Index>(element.count));
-      out.normals.resize(3, static_cast<Eigen::Index>(element.count));
+      out.points.resize(3, allocated);
+      out.normals.resize(3, allocated);
     }
     const auto truncated = [&](uint64_t i) {
       Fail(path, "truncated: data ends in element '" + element.name + "' entry " +
@@ -306,6 +326,7 @@ PointSet ReadPlyBody(const std::string& path, const std::vector<PlyElement>& ele
           }
           if (!source->Skip(property.type, static_cast<uint64_t>(value))) truncated(i);
         } else if (is_vertex && columns[k] >= 0) {
+          if (static_cast<Eigen::Index>(i) >= allocated) truncated(i);
           Store(&out, columns[k], static_cast<Eigen::Index>(i), value);
         }
       }
@@ -380,30 +401,18 @@ PointSet ReadPly(const std::string& path, std::string_view data) {
                                    [](const PlyElement& e) { return e.name == "vertex"; });
   if (vertex == elements.end()) Fail(path, "no vertex element in header");
   std::vector<int> columns(vertex->properties.size(), -1);
-  std::string missing_positions, missing_normals;
+  std::array<bool, 6> found_columns{};
   for (int c = 0; c < 6; ++c) {
     const auto& props = vertex->properties;
-    const auto found = std::find_if(props.begin(), props.end(), [&](const PlyProperty& p) {
-      return p.name == kPlyNames[c];
-    });
-    if (found == props.end()) {
-      (c < 3 ? missing_positions : missing_normals) += " " + std::string(kPlyNames[c]);
-    } else if (found->is_list) {
-      Fail(path, "vertex property " + found->name + " is a list, expected a scalar");
-    } else {
-      columns[found - props.begin()] = c;
-    }
+    const auto found = std::find_if(props.begin(), props.end(),
+                                    [&](const PlyProperty& p) { return p.name == kPlyNames[c]; });
+    if (found == props.end()) continue;
+    if (found->is_list) Fail(path, "vertex property " + found->name + " is a list, not a scalar");
+    columns[found - props.begin()] = c;
+    found_columns[c] = true;
   }
-  if (!missing_positions.empty()) {
-    Fail(path, "no positions (vertex properties" + missing_positions + " missing)");
-  }
-  if (missing_normals == " nx ny nz") {
-    Fail(path, "no normals (vertex properties nx ny nz missing); export the file with per-vertex "
-               "normals or estimate them first");
-  }
-  if (!missing_normals.empty()) {
-    Fail(path, "incomplete normals (vertex properties" + missing_normals + " missing)");
-  }
+  RequireColumns(path, kPlyNames, found_columns, "vertex properties",
+                 "export the file with per-vertex normals or estimate them first");
   if (vertex->count == 0) Fail(path, "vertex element has zero points");
 
   const std::string_view body = data.substr(header.body);
@@ -509,7 +518,7 @@ PointSet ReadPcd(const std::string& path, std::string_view data) {
   // Byte offset within a binary row and value index within an ascii row of each wanted field.
   std::array<uint64_t, 6> offsets{}, indices{};
   std::array<ScalarType, 6> scalar_types{};
-  std::string missing_positions, missing_normals;
+  std::array<bool, 6> found_columns{};
   for (int c = 0; c < 6; ++c) {
     uint64_t offset = 0, index = 0;
     size_t f = 0;
@@ -517,10 +526,7 @@ PointSet ReadPcd(const std::string& path, std::string_view data) {
       offset += fields[f].type.size * fields[f].count;
       index += fields[f].count;
     }
-    if (f == fields.size()) {
-      (c < 3 ? missing_positions : missing_normals) += " " + std::string(kPcdNames[c]);
-      continue;
-    }
+    if (f == fields.size()) continue;
     if (fields[f].count != 1) {
       Fail(path, "field " + fields[f].name + " has COUNT " + std::to_string(fields[f].count) +
                      ", expected 1");
@@ -528,16 +534,9 @@ PointSet ReadPcd(const std::string& path, std::string_view data) {
     offsets[c] = offset;
     indices[c] = index;
     scalar_types[c] = fields[f].type;
+    found_columns[c] = true;
   }
-  if (!missing_positions.empty()) {
-    Fail(path, "no positions (fields" + missing_positions + " missing)");
-  }
-  if (missing_normals == " normal_x normal_y normal_z") {
-    Fail(path, "no normals (fields normal_x normal_y normal_z missing); estimate normals first");
-  }
-  if (!missing_normals.empty()) {
-    Fail(path, "incomplete normals (fields" + missing_normals + " missing)");
-  }
+  RequireColumns(path, kPcdNames, found_columns, "fields", "estimate normals first");
 
   uint64_t count = 0;
   if (width) {
@@ -569,8 +568,7 @@ PointSet ReadPcd(const std::string& path, std::string_view data) {
       const bool fits = count <= std::numeric_limits<uint64_t>::max() / row_bytes;
       Fail(path, "binary data has " + std::to_string(body.size()) + " bytes, expected " +
                      (fits ? std::to_string(count * row_bytes) : "more than 2^64") + " (" +
-                     std::to_string(count) + " points x " + std::to_string(row_bytes) +
-                     " bytes)");
+                     std::to_string(count) + " points x " + std::to_string(row_bytes) + " bytes)");
     }
     out.points.resize(3, static_cast<Eigen::Index>(count));
     out.normals.resize(3, static_cast<Eigen::Index>(count));
@@ -585,20 +583,19 @@ PointSet ReadPcd(const std::string& path, std::string_view data) {
     return out;
   }
   if (encoding == "binary_compressed") {
-    Fail(path, "DATA binary_compressed is not supported by this reader yet; convert the file "
-               "first, e.g. pcl_convert_pcd_ascii_binary in.pcd out.pcd 1");
+    Fail(path,
+         "DATA binary_compressed is not supported by this reader yet; convert the file "
+         "first, e.g. pcl_convert_pcd_ascii_binary in.pcd out.pcd 1");
   }
   if (encoding != "ascii") {
     Fail(path, "unknown DATA encoding " + Quote(encoding) +
                    " (expected ascii, binary or binary_compressed)");
   }
-  if (count > (body.size() + 1) / (2 * row_values)) {
-    Fail(path, "truncated: header declares " + std::to_string(count) +
-                   " points but the ascii data has only " + std::to_string(body.size()) +
-                   " bytes");
-  }
-  out.points.resize(3, static_cast<Eigen::Index>(count));
-  out.normals.resize(3, static_cast<Eigen::Index>(count));
+  // A row of n values takes at least 2n - 1 bytes, which caps what a lying POINTS can allocate.
+  const auto allocated =
+      static_cast<Eigen::Index>(std::min<uint64_t>(count, (body.size() + 1) / (2 * row_values)));
+  out.points.resize(3, allocated);
+  out.normals.resize(3, allocated);
   size_t pos = 0;
   size_t line_number = header.lines.size();
   uint64_t parsed = 0;
@@ -611,7 +608,7 @@ PointSet ReadPcd(const std::string& path, std::string_view data) {
       Fail(path, Line(line_number) + ": more data than the " + std::to_string(count) +
                      " points the header declares");
     }
-    if (tokens.size() != row_values) {
+    if (tokens.size() != row_values || static_cast<Eigen::Index>(parsed) >= allocated) {
       Fail(path, Line(line_number) + " has " + std::to_string(tokens.size()) +
                      " values, expected " + std::to_string(row_values));
     }

@@ -125,10 +125,15 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
             for (int j = i + 1; j < 6; ++j) h2 = std::max(h2, d2[chosen[i] * n + chosen[j]]);
           }
           const double scale = h2 * h2 * h2 * kRegularSimplexDet;
-          if (std::sqrt(hadamard) <= best.quality * scale) continue;  // cannot beat the best
+          // Cannot beat the runner-up, so cannot change either of the two best.
+          if (std::sqrt(hadamard) <= best.runner_up_quality * scale) continue;
           for (int i = 0; i < 6; ++i) m.col(i) = wrenches.col(column[chosen[i]]);
           const double q = std::abs(Determinant6(m)) / scale;
-          if (q > best.quality) {
+          if (q <= best.runner_up_quality) continue;
+          if (q <= best.quality) {
+            best.runner_up_quality = q;
+          } else {
+            best.runner_up_quality = best.quality;
             best.quality = q;
             best.vectors = m;
             for (int i = 0; i < 6; ++i) best.columns[i] = column[chosen[i]];

@@ -78,8 +78,7 @@ void ExpectExact(const PointSet& set, const Eigen::Matrix3Xd& points,
   ASSERT_EQ(set.points.cols(), points.cols());
   ASSERT_EQ(set.normals.cols(), normals.cols());
   EXPECT_TRUE((set.points.array() == points.array()).all()) << set.points << "\nvs\n" << points;
-  EXPECT_TRUE((set.normals.array() == normals.array()).all()) << set.normals << "\nvs\n"
-                                                              << normals;
+  EXPECT_TRUE((set.normals.array() == normals.array()).all()) << set.normals << "\nvs\n" << normals;
 }
 
 class PointFileReaderTest : public ::testing::Test {
@@ -149,8 +148,8 @@ TEST_F(PointFileReaderTest, AsciiPlyWithFacesBeforeAndAfterVertices) {
   const std::string face_rows = "3 0 1 2\n4 0 1 2 0\n";
   ExpectExact(ReadPointFile(Write("before.ply", AsciiPly(faces, "", face_rows))), SamplePoints(),
               SampleNormals());
-  ExpectExact(ReadPointFile(Write("after.ply", AsciiPly("", faces, "", face_rows))),
-              SamplePoints(), SampleNormals());
+  ExpectExact(ReadPointFile(Write("after.ply", AsciiPly("", faces, "", face_rows))), SamplePoints(),
+              SampleNormals());
 }
 
 TEST_F(PointFileReaderTest, AsciiPlyPassesNanAndInfThrough) {
@@ -178,8 +177,8 @@ std::string BinaryPly(bool big_endian, const std::string& type_name, bool face_b
   if (face_before) ply += face_header;
   ply += "element vertex 3\nproperty " + type_name + " nx\nproperty " + type_name +
          " x\nproperty uchar red\nproperty list uint8 float32 texcoords\nproperty " + type_name +
-         " y\nproperty " + type_name + " ny\nproperty " + type_name + " z\nproperty " +
-         type_name + " nz\nproperty short quality\n";
+         " y\nproperty " + type_name + " ny\nproperty " + type_name + " z\nproperty " + type_name +
+         " nz\nproperty short quality\n";
   if (face_after) ply += face_header;
   ply += "end_header\n";
   const auto faces = [&] {
@@ -209,13 +208,13 @@ std::string BinaryPly(bool big_endian, const std::string& type_name, bool face_b
 TEST_F(PointFileReaderTest, BinaryPlyBothEndiannessesDoubleAndFloat) {
   for (const bool big_endian : {false, true}) {
     for (const bool face_before : {false, true}) {
-      SCOPED_TRACE(::testing::Message() << "big_endian " << big_endian << " face_before "
-                                        << face_before);
-      ExpectExact(ReadPointFile(Write("d.ply", BinaryPly<double>(big_endian, "double",
-                                                                 face_before, !face_before))),
+      SCOPED_TRACE(::testing::Message()
+                   << "big_endian " << big_endian << " face_before " << face_before);
+      ExpectExact(ReadPointFile(Write(
+                      "d.ply", BinaryPly<double>(big_endian, "double", face_before, !face_before))),
                   SamplePoints(), SampleNormals());
-      ExpectExact(ReadPointFile(Write("f.ply", BinaryPly<float>(big_endian, "float32",
-                                                                face_before, !face_before))),
+      ExpectExact(ReadPointFile(Write(
+                      "f.ply", BinaryPly<float>(big_endian, "float32", face_before, !face_before))),
                   AsFloat(SamplePoints()), AsFloat(SampleNormals()));
     }
   }
@@ -255,19 +254,18 @@ TEST_F(PointFileReaderTest, AsciiPlyWithExtraAndListPropertiesInVertex) {
   ExpectExact(set, points, normals);
 }
 
-std::string PcdHeader(const std::string& fields, const std::string& sizes,
-                      const std::string& types, const std::string& counts, int points,
-                      const std::string& data) {
-  std::string header = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " +
-                       fields + "\nSIZE " + sizes + "\nTYPE " + types + "\n";
+std::string PcdHeader(const std::string& fields, const std::string& sizes, const std::string& types,
+                      const std::string& counts, int points, const std::string& data) {
+  std::string header = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields +
+                       "\nSIZE " + sizes + "\nTYPE " + types + "\n";
   if (!counts.empty()) header += "COUNT " + counts + "\n";
   return header + "WIDTH " + std::to_string(points) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n" +
          "POINTS " + std::to_string(points) + "\nDATA " + data + "\n";
 }
 
 TEST_F(PointFileReaderTest, AsciiPcd) {
-  std::string pcd = PcdHeader("x y z rgb normal_x normal_y normal_z curvature",
-                              "4 4 4 4 8 8 8 4", "F F F U F F F F", "1 1 1 1 1 1 1 1", 3, "ascii");
+  std::string pcd = PcdHeader("x y z rgb normal_x normal_y normal_z curvature", "4 4 4 4 8 8 8 4",
+                              "F F F U F F F F", "1 1 1 1 1 1 1 1", 3, "ascii");
   const Eigen::Matrix3Xd p = SamplePoints(), n = SampleNormals();
   for (int i = 0; i < 3; ++i) {
     pcd += Exact(p(0, i)) + " " + Exact(p(1, i)) + " " + Exact(p(2, i)) + " 4278190080 " +
@@ -332,10 +330,11 @@ TEST_F(PointFileReaderTest, PlyWithIncompleteNormalsOrPositions) {
                     "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                     "property float nx\nproperty float nz\nend_header\n1 2 3 4\n"),
               "vertex properties z missing");
-  ExpectError(Write("mesh2.ply",
-                    "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                    "property float z\nproperty float nx\nproperty float ny\nend_header\n1 2 3 4 5\n"),
-              "incomplete normals (vertex properties nz missing)");
+  ExpectError(
+      Write("mesh2.ply",
+            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+            "property float z\nproperty float nx\nproperty float ny\nend_header\n1 2 3 4 5\n"),
+      "incomplete normals (vertex properties nz missing)");
 }
 
 TEST_F(PointFileReaderTest, PcdWithoutNormals) {
@@ -355,8 +354,8 @@ TEST_F(PointFileReaderTest, EveryPrefixOfABinaryFileIsAnErrorNotACrash) {
   for (size_t size = 1; size < ply.size(); ++size) {
     ExpectError(Write("prefix.ply", ply.substr(0, size)), "");
   }
-  std::string pcd = PcdHeader("x y z normal_x normal_y normal_z", "4 4 4 4 4 4", "F F F F F F",
-                              "", 2, "binary");
+  std::string pcd =
+      PcdHeader("x y z normal_x normal_y normal_z", "4 4 4 4 4 4", "F F F F F F", "", 2, "binary");
   for (int i = 0; i < 12; ++i) Append<float>(&pcd, 1.0f);
   for (size_t size = 1; size < pcd.size(); ++size) {
     ExpectError(Write("prefix.pcd", pcd.substr(0, size)), "");
@@ -364,14 +363,28 @@ TEST_F(PointFileReaderTest, EveryPrefixOfABinaryFileIsAnErrorNotACrash) {
 }
 
 TEST_F(PointFileReaderTest, CorruptedBytesNeverCrash) {
-  const std::string ply = BinaryPly<float>(false, "float", true, true);
-  std::mt19937 random(12345);
-  for (int trial = 0; trial < 300; ++trial) {
-    std::string corrupted = ply;
-    for (int k = 0; k < 3; ++k) {
-      corrupted[random() % corrupted.size()] = static_cast<char>(random() % 256);
+  std::string pcd = PcdHeader("x y z _ normal_x normal_y normal_z", "4 4 4 1 4 4 8",
+                              "F F F U F F F", "1 1 1 3 1 1 1", 2, "binary");
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k < 5; ++k) Append<float>(&pcd, 1.0f);
+    pcd.append(3, '\0');
+    Append<double>(&pcd, 1.0);
+  }
+  const std::pair<std::string, std::string> files[] = {
+      {"corrupt.ply", BinaryPly<float>(false, "float", true, true)},
+      {"corrupt_ascii.ply",
+       AsciiPly("element face 1\nproperty list uchar int vertex_indices\n", "", "3 0 1 2\n")},
+      {"corrupt.pcd", pcd}};
+  std::mt19937 rng(12345);
+  for (const auto& [name, contents] : files) {
+    ASSERT_NO_THROW(ReadPointFile(Write(name, contents)));
+    for (int trial = 0; trial < 300; ++trial) {
+      std::string corrupted = contents;
+      for (int k = 0; k < 3; ++k) {
+        corrupted[rng() % corrupted.size()] = static_cast<char>(rng() % 256);
+      }
+      ExpectThrowsOrReads(Write(name, corrupted));
     }
-    ExpectThrowsOrReads(Write("corrupt.ply", corrupted));
   }
 }
 
@@ -380,7 +393,7 @@ TEST_F(PointFileReaderTest, PlyHeaderWithHugeCountsDoesNotAllocate) {
                     "ply\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\n"
                     "property float y\nproperty float z\nproperty float nx\nproperty float ny\n"
                     "property float nz\nend_header\n1 2 3 4 5 6\n"),
-              "truncated: element 'vertex' declares 1000000000000000 entries");
+              "truncated: data ends in element 'vertex' entry 1 of 1000000000000000");
   std::string ply =
       "ply\nformat binary_little_endian 1.0\nelement face 1\n"
       "property list uint int vertex_indices\nelement vertex 1\nproperty float x\n"
@@ -414,7 +427,7 @@ TEST_F(PointFileReaderTest, PlyWithoutEndHeader) {
 TEST_F(PointFileReaderTest, PlyWithUnknownPropertyType) {
   std::string ply = AsciiPly();
   ply.replace(ply.find("double ny"), 6, "float16");
-  ExpectError(Write("types.ply", ply), "line 9: unknown property type 'float16'");
+  ExpectError(Write("types.ply", ply), "line 10: unknown property type 'float16'");
   ply = AsciiPly("element face 0\nproperty list ufloat int vertex_indices\n");
   ExpectError(Write("list.ply", ply), "line 6: unknown property type 'ufloat'");
 }
@@ -433,14 +446,16 @@ TEST_F(PointFileReaderTest, PlyHeaderErrors) {
   ply = AsciiPly();
   ply.replace(ply.find("element vertex"), 14, "element point");
   ExpectError(Write("e.ply", ply), "no vertex element");
-  ExpectError(Write("f.ply", AsciiPly("", "bogus line\n")), "line 12: unknown header keyword 'bogus'");
+  ExpectError(Write("f.ply", AsciiPly("", "bogus line\n")),
+              "line 12: unknown header keyword 'bogus'");
 }
 
 TEST_F(PointFileReaderTest, BinaryPcdShorterThanDeclared) {
   std::string pcd = PcdHeader("x y z normal_x normal_y normal_z", "4 4 4 4 4 4", "F F F F F F",
                               "1 1 1 1 1 1", 2, "binary");
   for (int i = 0; i < 11; ++i) Append<float>(&pcd, 1.0f);
-  ExpectError(Write("cloud.pcd", pcd), "binary data has 44 bytes, expected 48 (2 points x 24 bytes)");
+  ExpectError(Write("cloud.pcd", pcd),
+              "binary data has 44 bytes, expected 48 (2 points x 24 bytes)");
 }
 
 TEST_F(PointFileReaderTest, BinaryCompressedPcd) {
@@ -459,10 +474,10 @@ TEST_F(PointFileReaderTest, PcdHeaderErrors) {
               "field normal_z has unknown TYPE 'Q'");
   ExpectError(Write("c.pcd", PcdHeader(fields, "4 4 4 4 4", "F F F F F F", "", 1, "ascii") + row),
               "SIZE has 5 entries for 6 FIELDS");
-  ExpectError(Write("d.pcd", PcdHeader(fields, "4 4 4 4 4 4", "F F F F F F", "1 1 3 1 1 1", 1,
-                                       "ascii") +
-                                 "1 2 3 3 3 0 0 1\n"),
-              "field z has COUNT 3, expected 1");
+  ExpectError(
+      Write("d.pcd", PcdHeader(fields, "4 4 4 4 4 4", "F F F F F F", "1 1 3 1 1 1", 1, "ascii") +
+                         "1 2 3 3 3 0 0 1\n"),
+      "field z has COUNT 3, expected 1");
   ExpectError(Write("e.pcd", PcdHeader(fields, "4 4 4 4 4 4", "F F F F F F", "", 1, "text") + row),
               "unknown DATA encoding 'text'");
   std::string pcd = PcdHeader(fields, "4 4 4 4 4 4", "F F F F F F", "", 2, "ascii") + row + row;
@@ -488,7 +503,7 @@ TEST_F(PointFileReaderTest, AsciiPcdDataErrors) {
   ExpectError(Write("e.pcd", PcdHeader("x y z normal_x normal_y normal_z", "4 4 4 4 4 4",
                                        "F F F F F F", "", 1000000, "ascii") +
                                  "1 2 3 0 0 1\n"),
-              "truncated: header declares 1000000 points");
+              "truncated: only 1 of 1000000 points present");
 }
 
 TEST_F(PointFileReaderTest, XyzWrongColumnCount) {

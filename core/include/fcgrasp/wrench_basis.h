@@ -35,6 +35,9 @@ struct WrenchBasis {
   std::array<int, 6> columns{{-1, -1, -1, -1, -1, -1}};
   /// Normalised hypertetrahedron quality (eq. 4) of `vectors`; 0 when no basis exists.
   double quality = 0.0;
+  /// Best quality among the other subsets considered (equal to `quality` when two bases tie, as
+  /// they do on symmetric objects: then which one is "best" depends on the order of contacts).
+  double runner_up_quality = 0.0;
   /// Number of 6-subsets whose quality was considered.
   int subsets_scored = 0;
 };

@@ -1,0 +1,50 @@
+find_package(GTest REQUIRED)
+
+add_library(fcgrasp_test_utilities STATIC test_utilities/closure_oracle.cc)
+target_include_directories(fcgrasp_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fcgrasp_test_utilities PUBLIC fcgrasp::core GTest::gtest GTest::gmock)
+fcgrasp_warnings(fcgrasp_test_utilities)
+
+# One executable and one CTest test per test file; LABELS "slow" for the long ones.
+function(fcgrasp_test file)
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
+  get_filename_component(name ${file} NAME_WE)
+  add_executable(${name} ${file})
+  target_link_libraries(${name} PRIVATE fcgrasp_test_utilities ${ARG_LIBS} GTest::gtest_main)
+  fcgrasp_warnings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  if(ARG_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+endfunction()
+
+fcgrasp_test(core/object_model_test.cc)
+fcgrasp_test(core/friction_cone_test.cc)
+fcgrasp_test(core/wrench_basis_test.cc)
+fcgrasp_test(core/closure_test_test.cc LABELS slow)
+fcgrasp_test(core/lp_closure_test_test.cc)
+fcgrasp_test(core/synthesis_test.cc)
+fcgrasp_test(core/builtin_objects_test.cc)
+fcgrasp_test(apps/json_test.cc LIBS fcgrasp_apps)
+fcgrasp_test(apps/point_file_reader_test.cc LIBS fcgrasp_apps)
+fcgrasp_test(apps/plan_command_test.cc LIBS fcgrasp_apps)
+
+# The real binary, as a user runs it.
+add_test(NAME cli_test
+  COMMAND ${CMAKE_COMMAND} -DFCGRASP=$<TARGET_FILE:fcgrasp> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.cmake)
+
+# A program outside the project links the installed library with find_package(fcgrasp).
+add_test(NAME install_test
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+          -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
+set_tests_properties(install_test PROPERTIES LABELS slow)
+
+# package.xml is a valid catkin package manifest.
+find_program(FCGRASP_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME package_xml_test
+  COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/package_xml_test.py
+          ${PROJECT_SOURCE_DIR}/package.xml ${PROJECT_VERSION})

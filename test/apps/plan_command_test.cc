@@ -1,0 +1,211 @@
+#include "apps/plan_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "apps/json.h"
+#include "fcgrasp/builtin_objects.h"
+#include "test_utilities/closure_oracle.h"
+
+namespace fcgrasp::apps {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct PlanRun {
+  int code;
+  std::string out, err;
+};
+
+PlanRun Plan(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int code = RunPlan(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+Eigen::Vector3d Vec(const JsonValue& v) {
+  const auto& a = v.AsArray();
+  EXPECT_EQ(a.size(), 3u);
+  return Eigen::Vector3d(a[0].AsNumber(), a[1].AsNumber(), a[2].AsNumber());
+}
+
+std::set<std::string> Keys(const JsonValue& v) {
+  std::set<std::string> keys;
+  for (const auto& [k, unused] : v.AsObject()) keys.insert(k);
+  return keys;
+}
+
+// Checks a plan's JSON from its own numbers only: DESIGN.md's keys, each edge in the Coulomb
+// cone of its normal, and the wrenches rebuilt from positions, edges, torque reference and
+// scale positively spanning R^6 (independent oracle). Returns the contact sets.
+std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers, double mu,
+                                            int edges) {
+  const JsonValue j = JsonValue::Parse(text);
+  EXPECT_EQ(Keys(j), (std::set<std::string>{"input", "points", "mu", "cone_edges", "fingers",
+                                            "torque_reference", "torque_scale", "seed", "grasps",
+                                            "timing_ms"}));
+  EXPECT_EQ(Keys(j.At("timing_ms")), (std::set<std::string>{"load", "normals", "plan"}));
+  EXPECT_EQ(j.At("fingers").AsNumber(), fingers);
+  EXPECT_EQ(j.At("mu").AsNumber(), mu);
+  EXPECT_EQ(j.At("cone_edges").AsNumber(), edges);
+  const Eigen::Vector3d c = Vec(j.At("torque_reference"));
+  const double rho = j.At("torque_scale").AsNumber();
+  std::vector<std::vector<int>> sets;
+  for (const JsonValue& g : j.At("grasps").AsArray()) {
+    EXPECT_EQ(Keys(g), (std::set<std::string>{"contacts", "basis_quality", "epsilon", "test"}));
+    EXPECT_EQ(g.At("test").AsString(), "basis");
+    EXPECT_GT(g.At("basis_quality").AsNumber(), 0.0);
+    const auto& contacts = g.At("contacts").AsArray();
+    EXPECT_EQ(static_cast<int>(contacts.size()), fingers);
+    WrenchMatrix w(6, fingers * edges);
+    std::vector<int> set;
+    int col = 0;
+    for (const JsonValue& contact : contacts) {
+      EXPECT_EQ(Keys(contact), (std::set<std::string>{"index", "position", "normal", "edges"}));
+      set.push_back(static_cast<int>(contact.At("index").AsNumber()));
+      const Eigen::Vector3d p = Vec(contact.At("position"));
+      const Eigen::Vector3d n = Vec(contact.At("normal"));
+      EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+      EXPECT_EQ(static_cast<int>(contact.At("edges").AsArray().size()), edges);
+      for (const JsonValue& e : contact.At("edges").AsArray()) {
+        const Eigen::Vector3d f = Vec(e);
+        const double normal = -f.dot(n);
+        EXPECT_GT(normal, 0.0);
+        EXPECT_LE((f + normal * n).norm(), mu * normal * (1 + 1e-12)) << "edge outside the cone";
+        w.col(col++) = PrimitiveWrench(p, f, c, rho);
+      }
+    }
+    EXPECT_TRUE(test::PositivelySpans(w));
+    sets.push_back(set);
+  }
+  return sets;
+}
+
+TEST(PlanCommandTest, SphereGraspsAreForceClosureByTheirOwnJson) {
+  const std::string json = TempPath("sphere.json");
+  const PlanRun r = Plan({"--object", "sphere", "--grasps", "5", "--json", json});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("sphere (762 points), 4 fingers"));
+  EXPECT_THAT(r.out, HasSubstr("found 5 of 5 grasps"));
+  const auto sets = CheckPlanJson(ReadFile(json), 4, 0.5, 3);
+  EXPECT_EQ(sets.size(), 5u);
+  const JsonValue j = JsonValue::Parse(ReadFile(json));
+  EXPECT_EQ(j.At("input").AsString(), "sphere");
+  EXPECT_EQ(j.At("points").AsNumber(), 762);
+  EXPECT_EQ(j.At("seed").AsNumber(), 1);
+  EXPECT_NEAR(j.At("torque_scale").AsNumber(), 0.05, 1e-15);
+}
+
+TEST(PlanCommandTest, OptionsReachThePlanner) {
+  const PlanRun r = Plan({"--object", "box", "--fingers", "5", "--mu", "0.7", "--edges", "6",
+                      "--grasps", "3", "--threshold", "0.01", "--alpha", "0.9", "--nbpoints",
+                      "50", "--seed", "99", "--json", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto sets = CheckPlanJson(r.out, 5, 0.7, 6);
+  EXPECT_EQ(sets.size(), 3u);
+  EXPECT_EQ(JsonValue::Parse(r.out).At("seed").AsNumber(), 99);
+  // With --json - the summary moves to standard error.
+  EXPECT_THAT(r.err, HasSubstr("box (992 points), 5 fingers, mu 0.7, 6 cone edges, seed 99"));
+}
+
+void WriteSphere(const std::string& path, const std::string& format) {
+  const ObjectModel s = MakeSphere();
+  std::ofstream f(path);
+  f.precision(17);
+  if (format == "ply") {
+    f << "ply\nformat ascii 1.0\nelement vertex " << s.size()
+      << "\nproperty double x\nproperty double y\nproperty double z\n"
+         "property double nx\nproperty double ny\nproperty double nz\nend_header\n";
+  } else if (format == "pcd") {
+    f << "VERSION .7\nFIELDS x y z normal_x normal_y normal_z\nSIZE 8 8 8 8 8 8\n"
+         "TYPE F F F F F F\nCOUNT 1 1 1 1 1 1\nWIDTH "
+      << s.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << s.size()
+      << "\nDATA ascii\n";
+  }
+  for (int i = 0; i < s.size(); ++i) {
+    f << s.points()(0, i) << ' ' << s.points()(1, i) << ' ' << s.points()(2, i) << ' '
+      << s.normals()(0, i) << ' ' << s.normals()(1, i) << ' ' << s.normals()(2, i) << '\n';
+  }
+}
+
+// The same points read from a file give the same grasps as the built-in object.
+TEST(PlanCommandTest, FilesWithNormalsPlanLikeTheBuiltInObject) {
+  const PlanRun builtin = Plan({"--object", "sphere", "--grasps", "3", "--json", "-"});
+  ASSERT_EQ(builtin.code, 0);
+  const auto expected = CheckPlanJson(builtin.out, 4, 0.5, 3);
+  for (const std::string format : {"xyz", "ply", "pcd"}) {
+    const std::string path = TempPath("sphere." + format);
+    WriteSphere(path, format);
+    const PlanRun r = Plan({path, "--grasps", "3", "--json", "-"});
+    ASSERT_EQ(r.code, 0) << format << ": " << r.err;
+    EXPECT_EQ(CheckPlanJson(r.out, 4, 0.5, 3), expected) << format;
+    EXPECT_EQ(JsonValue::Parse(r.out).At("input").AsString(), path);
+  }
+}
+
+TEST(PlanCommandTest, NoGraspExitsOneAndSaysWhichLimit) {
+  const PlanRun r = Plan({"--threshold", "0.999", "--max-iterations", "300"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("no force-closure grasp found: iteration limit reached (300"));
+}
+
+TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::string nan_file = TempPath("nan.xyz");
+  std::ofstream(nan_file) << "0 0 0 0 0 1\n1 0 0 0 0 1\nnan 1 0 0 0 1\n0 1 1 0 0 1\n";
+  const std::string three = TempPath("three.xyz");
+  std::ofstream(three) << "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n";
+  const std::string zero_normal = TempPath("zero.xyz");
+  std::ofstream(zero_normal) << "0 0 0 0 0 1\n1 0 0 0 0 0\n0 1 0 0 0 1\n0 0 1 1 0 0\n";
+  const std::vector<Case> cases = {
+      {{"--mu", "0"}, "mu must be finite and > 0, got 0"},
+      {{"--mu", "abc"}, "--mu: 'abc' is not a valid number"},
+      {{"--fingers", "3"}, "fingers must be >= 4, got 3"},
+      {{"--fingers", "4.5"}, "--fingers: '4.5' is not a valid integer"},
+      {{"--edges", "2"}, "at least 3 edges, got 2"},
+      {{"--alpha", "-0.1"}, "alpha must be in [0, 1], got -0.1"},
+      {{"--object", "teapot"}, "unknown built-in object 'teapot'"},
+      {{"--bogus"}, "unknown option '--bogus'"},
+      {{"--seed"}, "--seed needs a value"},
+      {{"a.xyz", "b.xyz"}, "more than one input file"},
+      {{"--object", "box", "x.xyz"}, "either a FILE or --object"},
+      {{TempPath("missing.xyz")}, "missing.xyz"},
+      {{nan_file}, "nan.xyz: point 2 has a non-finite coordinate (nan, 1, 0)"},
+      {{zero_normal}, "zero.xyz: normal 1 has zero length"},
+      {{three}, "object has 3 points, fewer than the 4 fingers"},
+      {{"--json", "/nonexistent-dir/x.json"}, "cannot write JSON to '/nonexistent-dir/x.json'"},
+  };
+  for (const Case& c : cases) {
+    const PlanRun r = Plan(c.args);
+    EXPECT_EQ(r.code, 2) << c.args[0];
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args[0];
+  }
+}
+
+TEST(PlanCommandTest, HelpListsEveryOption) {
+  const PlanRun r = Plan({"--help"});
+  EXPECT_EQ(r.code, 0);
+  for (const char* flag : {"--object", "--fingers", "--mu", "--edges", "--grasps", "--threshold",
+                           "--alpha", "--nbpoints", "--seed", "--json", "--help"}) {
+    EXPECT_THAT(r.out, HasSubstr(flag));
+  }
+}
+
+}  // namespace
+}  // namespace fcgrasp::apps

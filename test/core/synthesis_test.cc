@@ -1,0 +1,264 @@
+#include "fcgrasp/synthesis.h"
+
+#include <set>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/lp_closure_test.h"
+#include "test_utilities/closure_oracle.h"
+
+namespace fcgrasp {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Every reported grasp, as the planner reported it (its own edge forces), positively spans R^6
+// by the independent oracle and the LP, and every edge is inside the Coulomb cone.
+void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const SynthesisResult& r) {
+  for (const Grasp& g : r.grasps) {
+    ASSERT_EQ(static_cast<int>(g.contacts.size()), o.fingers);
+    ASSERT_EQ(g.edges.size(), g.contacts.size());
+    WrenchMatrix w(6, o.fingers * o.cone_edges);
+    for (int i = 0; i < o.fingers; ++i) {
+      const int c = g.contacts[i];
+      ASSERT_EQ(g.edges[i].cols(), o.cone_edges);
+      const Eigen::Vector3d n = object.normals().col(c);
+      for (int j = 0; j < o.cone_edges; ++j) {
+        const Eigen::Vector3d f = g.edges[i].col(j);
+        const double normal = -f.dot(n);
+        ASSERT_GT(normal, 0.0);
+        ASSERT_LE((f + normal * n).norm(), o.mu * normal * (1 + 1e-12));
+        w.col(i * o.cone_edges + j) = object.WrenchAt(c, f);
+      }
+    }
+    EXPECT_TRUE(test::PositivelySpans(w));
+    EXPECT_TRUE(LpClosureTest(w).force_closure);
+    EXPECT_GE(g.basis_quality, o.quality_threshold);
+    EXPECT_GT(g.test_margin, 0.0);
+    EXPECT_EQ(g.test, ClosureTestKind::kBasis);
+  }
+}
+
+class SynthesisObjectsTest
+    : public ::testing::TestWithParam<std::tuple<std::string, int, int>> {};
+
+TEST_P(SynthesisObjectsTest, FindsDistinctSoundGrasps) {
+  const auto [name, fingers, edges] = GetParam();
+  const ObjectModel object = MakeBuiltinObject(name);
+  SynthesisOptions o;
+  o.fingers = fingers;
+  o.cone_edges = edges;
+  o.grasps = 10;
+  o.seed = 42;
+  const SynthesisResult r = PlanGrasps(object, o);
+  ASSERT_EQ(r.grasps.size(), 10u) << Describe(r.stop_reason, o);
+  EXPECT_EQ(r.stop_reason, StopReason::kFoundAll);
+  std::set<std::vector<int>> sets;
+  for (const Grasp& g : r.grasps) {
+    std::vector<int> key = g.contacts;
+    std::sort(key.begin(), key.end());
+    EXPECT_EQ(std::adjacent_find(key.begin(), key.end()), key.end()) << "repeated contact";
+    sets.insert(key);
+  }
+  EXPECT_EQ(sets.size(), 10u);
+  ExpectSound(object, o, r);
+  EXPECT_GE(r.stats.candidates_tested, 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ObjectsFingersEdges, SynthesisObjectsTest,
+    ::testing::Combine(::testing::Values("sphere", "box", "cylinder"), ::testing::Values(4, 5, 6),
+                       ::testing::Values(3, 8)));
+
+TEST(SynthesisTest, SameSeedSameGraspsOtherSeedOtherGrasps) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 5;
+  o.seed = 7;
+  const SynthesisResult a = PlanGrasps(sphere, o);
+  const SynthesisResult b = PlanGrasps(sphere, o);
+  ASSERT_EQ(a.grasps.size(), 5u);
+  ASSERT_EQ(b.grasps.size(), 5u);
+  for (size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(a.grasps[i].contacts, b.grasps[i].contacts);
+    EXPECT_EQ(a.grasps[i].basis_quality, b.grasps[i].basis_quality);
+  }
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  EXPECT_EQ(a.stats.candidates_tested, b.stats.candidates_tested);
+  o.seed = 8;
+  const SynthesisResult c = PlanGrasps(sphere, o);
+  ASSERT_EQ(c.grasps.size(), 5u);
+  EXPECT_NE(a.grasps[0].contacts, c.grasps[0].contacts);
+}
+
+TEST(SynthesisTest, ThresholdRaisesTheBasisQuality) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 20;
+  o.quality_threshold = 0.2;
+  const SynthesisResult r = PlanGrasps(sphere, o);
+  ASSERT_EQ(r.grasps.size(), 20u);
+  for (const Grasp& g : r.grasps) EXPECT_GE(g.basis_quality, 0.2);
+  EXPECT_GT(r.stats.rejected_quality, 0);
+  ExpectSound(sphere, o, r);
+}
+
+TEST(SynthesisTest, AlphaExtremesBothWork) {
+  const ObjectModel sphere = MakeSphere();
+  for (double alpha : {0.0, 1.0}) {
+    SynthesisOptions o;
+    o.alpha = alpha;
+    o.grasps = 5;
+    const SynthesisResult r = PlanGrasps(sphere, o);
+    ASSERT_EQ(r.grasps.size(), 5u) << "alpha " << alpha;
+    if (alpha == 1.0) {
+      // One candidate per first-contact set.
+      EXPECT_LE(r.stats.candidates_tested, r.stats.iterations);
+    }
+    ExpectSound(sphere, o, r);
+  }
+}
+
+TEST(SynthesisTest, RespectsRegionAndMinimumDistance) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 10;
+  for (int i = 0; i < sphere.size(); i += 2) o.region.push_back(i);
+  o.min_contact_distance = 0.03;  // on a sphere of radius 0.05
+  const SynthesisResult r = PlanGrasps(sphere, o);
+  ASSERT_EQ(r.grasps.size(), 10u);
+  for (const Grasp& g : r.grasps) {
+    for (size_t a = 0; a < g.contacts.size(); ++a) {
+      EXPECT_EQ(g.contacts[a] % 2, 0) << "contact outside the region";
+      for (size_t b = a + 1; b < g.contacts.size(); ++b) {
+        EXPECT_GE((sphere.points().col(g.contacts[a]) - sphere.points().col(g.contacts[b])).norm(),
+                  0.03);
+      }
+    }
+  }
+  EXPECT_GT(r.stats.rejected_spacing, 0);
+  ExpectSound(sphere, o, r);
+}
+
+TEST(SynthesisTest, RejectsFirstContactsThatAlreadyClose) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.fingers = 5;  // four first contacts close often with mu = 1
+  o.mu = 1.0;
+  o.grasps = 20;
+  const SynthesisResult checked = PlanGrasps(sphere, o);
+  ASSERT_EQ(checked.grasps.size(), 20u);
+  EXPECT_GT(checked.stats.rejected_closing, 0);
+  const FrictionCone cone(o.mu, o.cone_edges);
+  for (const Grasp& g : checked.grasps) {
+    const std::vector<int> first(g.contacts.begin(), g.contacts.end() - 1);
+    EXPECT_FALSE(LpClosureTest(test::GraspWrenches(sphere, first, cone)).force_closure);
+  }
+  o.reject_closing_first_contacts = false;
+  const SynthesisResult unchecked = PlanGrasps(sphere, o);
+  EXPECT_EQ(unchecked.stats.rejected_closing, 0);
+  ASSERT_EQ(unchecked.grasps.size(), 20u);
+  ExpectSound(sphere, o, unchecked);
+}
+
+TEST(SynthesisTest, NoneFoundIsAResultNamingTheLimit) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.quality_threshold = 0.999;  // no three contacts of the sphere reach it
+  o.max_iterations = 500;
+  SynthesisResult r = PlanGrasps(sphere, o);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.stop_reason, StopReason::kIterationLimit);
+  EXPECT_EQ(r.stats.iterations, 500);
+  EXPECT_THAT(Describe(r.stop_reason, o), HasSubstr("iteration limit reached (500"));
+  o.max_iterations = 1L << 40;
+  o.time_limit_s = 0.05;
+  r = PlanGrasps(sphere, o);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.stop_reason, StopReason::kTimeLimit);
+  EXPECT_THAT(Describe(r.stop_reason, o), HasSubstr("time limit reached (0.05 s)"));
+}
+
+TEST(SynthesisTest, FourContactsOnOneFaceNeverClose) {
+  // Only the top face of the box is allowed: no grasp exists, and none may be reported.
+  const ObjectModel box = MakeBox();
+  SynthesisOptions o;
+  for (int i = 0; i < box.size(); ++i)
+    if (box.normals()(2, i) > 0.5) o.region.push_back(i);
+  o.max_iterations = 20000;
+  const SynthesisResult r = PlanGrasps(box, o);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_GT(r.stats.candidates_tested, 10000);
+}
+
+std::string ErrorOf(const ObjectModel& object, const SynthesisOptions& o) {
+  try {
+    PlanGrasps(object, o);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SynthesisTest, RejectsBadOptionsNamingTheValue) {
+  const ObjectModel sphere = MakeSphere();
+  auto with = [](auto change) {
+    SynthesisOptions o;
+    change(o);
+    return o;
+  };
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.fingers = 3; })),
+              HasSubstr("fingers must be >= 4, got 3"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.mu = 0.0; })), HasSubstr("mu must be"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.mu = -1.0; })), HasSubstr("got -1"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.cone_edges = 2; })), HasSubstr("got 2"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.alpha = 1.5; })),
+              HasSubstr("alpha must be in [0, 1], got 1.5"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.quality_threshold = 1.0; })),
+              HasSubstr("got 1"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.nbpoints = 0; })), HasSubstr("got 0"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.grasps = 0; })), HasSubstr("got 0"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.min_contact_distance = std::nan(""); })),
+              HasSubstr("got nan"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.time_limit_s = 0; })), HasSubstr("got 0"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.max_iterations = 0; })), HasSubstr("got 0"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.region = {1, 2, 9999}; })),
+              HasSubstr("region index 9999 is outside the object's 762 points"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.region = {1, 2, 2, 3}; })),
+              HasSubstr("region has 3 distinct points, fewer than the 4 fingers"));
+  const ObjectModel tiny = test::TetrahedronContactsOnSphere();
+  EXPECT_THAT(ErrorOf(tiny, with([](auto& o) { o.fingers = 5; })),
+              HasSubstr("object has 4 points, fewer than the 5 fingers"));
+}
+
+TEST(SynthesisTest, CollinearAndCoplanarObjectsGiveNoGraspAndNoCrash) {
+  // All points on one line: every first-contact set is aligned.
+  Eigen::Matrix3Xd p = Eigen::Matrix3Xd::Zero(3, 50), n = Eigen::Matrix3Xd::Zero(3, 50);
+  for (int i = 0; i < 50; ++i) {
+    p(0, i) = 0.01 * i;
+    n(1, i) = (i % 2) ? 1.0 : -1.0;
+  }
+  SynthesisOptions o;
+  o.max_iterations = 2000;
+  SynthesisResult r = PlanGrasps(ObjectModel(p, n), o);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.stats.rejected_aligned, 2000);
+  // Coplanar contacts (a flat ring with normals in its plane): whatever the planner reports
+  // must be sound.
+  Eigen::Matrix3Xd q(3, 60), m(3, 60);
+  for (int i = 0; i < 60; ++i) {
+    const double a = 2 * M_PI * i / 60;
+    q.col(i) << std::cos(a), std::sin(a), 0.0;
+    m.col(i) = q.col(i);
+  }
+  const ObjectModel ring(q, m);
+  o.max_iterations = 5000;
+  o.grasps = 3;
+  r = PlanGrasps(ring, o);
+  ExpectSound(ring, o, r);
+}
+
+}  // namespace
+}  // namespace fcgrasp
