@@ -27,6 +27,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(apps)
+add_subdirectory(bench)
 
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   add_subdirectory(test)

@@ -1,7 +1,7 @@
 #include "apps/plan_command.h"
 
-#include <chrono>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -66,7 +66,8 @@ std::string PlanUsage() {
          "  --mu X               Coulomb friction coefficient > 0 (default 0.5)\n"
          "  --edges M            edges of the linearised friction cone >= 3 (default 3)\n"
          "  --grasps K           number of distinct grasps to find (default 1)\n"
-         "  --threshold Q        minimum basis quality of the first n-1 fingers, [0,1) (default 0)\n"
+         "  --threshold Q        minimum basis quality of the first n-1 fingers, [0,1) (default "
+         "0)\n"
          "  --alpha A            probability of testing one nth finger instead of scanning,\n"
          "                       [0,1] (default 0.5)\n"
          "  --nbpoints N         nth-finger candidates scanned per first-finger set (default 100)\n"
@@ -227,13 +228,13 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   // With --json - the JSON owns standard output, so the summary goes to standard error.
   std::ostream& summary = json_path == "-" ? err : out;
   const SynthesisStats& s = result.stats;
-  summary << "fcgrasp plan: " << input << " (" << object->size() << " points), "
-          << options.fingers << " fingers, mu " << options.mu << ", " << options.cone_edges
-          << " cone edges, seed " << options.seed << "\n";
+  summary << "fcgrasp plan: " << input << " (" << object->size() << " points), " << options.fingers
+          << " fingers, mu " << options.mu << ", " << options.cone_edges << " cone edges, seed "
+          << options.seed << "\n";
   summary << "found " << result.grasps.size() << " of " << options.grasps << " grasps in "
           << Fixed(s.elapsed_ms, 2) << " ms: " << s.iterations << " first-finger sets drawn, "
-          << s.candidates_tested << " nth-finger candidates tested (" << Describe(result.stop_reason, options)
-          << ")\n";
+          << s.candidates_tested << " nth-finger candidates tested ("
+          << Describe(result.stop_reason, options) << ")\n";
   for (size_t g = 0; g < result.grasps.size(); ++g) {
     const Grasp& grasp = result.grasps[g];
     summary << "  grasp " << g + 1 << ": contacts";

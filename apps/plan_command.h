@@ -11,12 +11,12 @@ namespace fcgrasp::apps {
 
 /// Everything the JSON of a plan (DESIGN.md, "Output of a plan") reports.
 struct PlanReport {
-  std::string input;             ///< file path or built-in object name
+  std::string input;  ///< file path or built-in object name
   const ObjectModel* object = nullptr;
   SynthesisOptions options;
   const SynthesisResult* result = nullptr;
-  double load_ms = 0.0;          ///< reading or building the object
-  double normals_ms = 0.0;       ///< normal estimation (0 when the input has normals)
+  double load_ms = 0.0;     ///< reading or building the object
+  double normals_ms = 0.0;  ///< normal estimation (0 when the input has normals)
 };
 
 /// The plan as the stable JSON document of DESIGN.md. `epsilon` is null: the plan verb does not

@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace fcgrasp::internal {
 

@@ -1,8 +1,7 @@
 #include "fcgrasp/friction_cone.h"
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "format.h"
 

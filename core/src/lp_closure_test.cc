@@ -1,8 +1,7 @@
 #include "fcgrasp/lp_closure_test.h"
 
-#include <vector>
-
 #include <Eigen/QR>
+#include <vector>
 
 #include "fcgrasp/tolerances.h"
 

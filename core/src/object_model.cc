@@ -34,8 +34,7 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
 
   if (options.torque_reference) {
     if (!options.torque_reference->allFinite()) {
-      ThrowInvalid("torque reference ", FormatVector(*options.torque_reference),
-                   " is not finite");
+      ThrowInvalid("torque reference ", FormatVector(*options.torque_reference), " is not finite");
     }
     torque_reference_ = *options.torque_reference;
   } else {
@@ -51,8 +50,8 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
   } else {
     torque_scale_ = (points_.colwise() - torque_reference_).colwise().norm().maxCoeff();
     if (!(torque_scale_ > 0.0) || !std::isfinite(torque_scale_)) {
-      ThrowInvalid("all ", points_.cols(), " points coincide at ",
-                   FormatVector(points_.col(0)), ": the torque scale would be ", torque_scale_);
+      ThrowInvalid("all ", points_.cols(), " points coincide at ", FormatVector(points_.col(0)),
+                   ": the torque scale would be ", torque_scale_);
     }
   }
 }

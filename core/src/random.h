@@ -22,9 +22,7 @@ class Rng {
   }
 
   /// Uniform double in the open interval (0, 1).
-  double UniformOpen() {
-    return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53;
-  }
+  double UniformOpen() { return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53; }
 
  private:
   std::mt19937_64 engine_;

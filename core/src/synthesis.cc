@@ -52,8 +52,7 @@ void ValidateOptions(const SynthesisOptions& o, int points) {
   if (o.nbpoints < 1) ThrowInvalid("nbpoints must be >= 1, got ", o.nbpoints);
   if (o.grasps < 1) ThrowInvalid("number of grasps must be >= 1, got ", o.grasps);
   if (!(std::isfinite(o.min_contact_distance) && o.min_contact_distance >= 0.0)) {
-    ThrowInvalid("minimum contact distance must be finite and >= 0, got ",
-                 o.min_contact_distance);
+    ThrowInvalid("minimum contact distance must be finite and >= 0, got ", o.min_contact_distance);
   }
   if (o.max_iterations < 1) ThrowInvalid("max iterations must be >= 1, got ", o.max_iterations);
   if (!(o.time_limit_s > 0.0)) ThrowInvalid("time limit must be > 0 s, got ", o.time_limit_s);
@@ -127,9 +126,8 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   SynthesisResult result;
   SynthesisStats& stats = result.stats;
   result.stop_reason = StopReason::kIterationLimit;
-  const auto deadline =
-      start + std::chrono::duration_cast<Clock::duration>(
-                  std::chrono::duration<double>(options.time_limit_s));
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(options.time_limit_s));
 
   auto far_enough = [&](int a, int b) {
     return (object.points().col(a) - object.points().col(b)).squaredNorm() >= min_d2;

@@ -1,10 +1,10 @@
 #include "apps/json.h"
 
-#include <cmath>
-#include <limits>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
 
 namespace fcgrasp::apps {
 namespace {

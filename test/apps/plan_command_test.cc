@@ -1,13 +1,13 @@
 #include "apps/plan_command.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "apps/json.h"
 #include "fcgrasp/builtin_objects.h"
@@ -110,9 +110,10 @@ TEST(PlanCommandTest, SphereGraspsAreForceClosureByTheirOwnJson) {
 }
 
 TEST(PlanCommandTest, OptionsReachThePlanner) {
-  const PlanRun r = Plan({"--object", "box", "--fingers", "5", "--mu", "0.7", "--edges", "6",
-                      "--grasps", "3", "--threshold", "0.01", "--alpha", "0.9", "--nbpoints",
-                      "50", "--seed", "99", "--json", "-"});
+  const PlanRun r =
+      Plan({"--object",   "box",      "--fingers", "5",           "--mu",   "0.7",     "--edges",
+            "6",          "--grasps", "3",         "--threshold", "0.01",   "--alpha", "0.9",
+            "--nbpoints", "50",       "--seed",    "99",          "--json", "-"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto sets = CheckPlanJson(r.out, 5, 0.7, 6);
   EXPECT_EQ(sets.size(), 3u);
@@ -132,8 +133,7 @@ void WriteSphere(const std::string& path, const std::string& format) {
   } else if (format == "pcd") {
     f << "VERSION .7\nFIELDS x y z normal_x normal_y normal_z\nSIZE 8 8 8 8 8 8\n"
          "TYPE F F F F F F\nCOUNT 1 1 1 1 1 1\nWIDTH "
-      << s.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << s.size()
-      << "\nDATA ascii\n";
+      << s.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << s.size() << "\nDATA ascii\n";
   }
   for (int i = 0; i < s.size(); ++i) {
     f << s.points()(0, i) << ' ' << s.points()(1, i) << ' ' << s.points()(2, i) << ' '

@@ -43,7 +43,8 @@ TEST(BuiltinObjectsTest, BoxAndCylinderHaveOutwardNormalsOnTheirSurface) {
 }
 
 TEST(BuiltinObjectsTest, NamesAndUnknownName) {
-  for (const std::string& name : BuiltinObjectNames()) EXPECT_GT(MakeBuiltinObject(name).size(), 700);
+  for (const std::string& name : BuiltinObjectNames())
+    EXPECT_GT(MakeBuiltinObject(name).size(), 700);
   try {
     MakeBuiltinObject("teapot");
     FAIL() << "no error for an unknown object";

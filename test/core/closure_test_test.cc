@@ -1,10 +1,10 @@
 #include "fcgrasp/closure_test.h"
 
-#include <random>
+#include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <Eigen/QR>
-#include <gtest/gtest.h>
+#include <random>
 
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/lp_closure_test.h"
@@ -125,8 +125,8 @@ TEST(InvarianceTest, VerdictsAreInvariantUnderRigidMotion) {
       const Eigen::Matrix3Xd e = cone.Edges(object.normals().col(contacts[i]));
       w0.middleCols(3 * i, 3) =
           PrimitiveWrenches(p, e, object.torque_reference(), object.torque_scale());
-      w1.middleCols(3 * i, 3) = PrimitiveWrenches(r * p + t, r * e, r * object.torque_reference() + t,
-                                                  object.torque_scale());
+      w1.middleCols(3 * i, 3) = PrimitiveWrenches(
+          r * p + t, r * e, r * object.torque_reference() + t, object.torque_scale());
     }
     const bool fc0 = LpClosureTest(w0).force_closure;
     ASSERT_EQ(fc0, LpClosureTest(w1).force_closure) << "trial " << trial;

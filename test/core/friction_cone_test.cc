@@ -1,12 +1,11 @@
 #include "fcgrasp/friction_cone.h"
 
-#include <cmath>
-#include <random>
-
-#include <Eigen/Geometry>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
 
 namespace fcgrasp {
 namespace {

@@ -1,8 +1,8 @@
 #include "fcgrasp/lp_closure_test.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/friction_cone.h"

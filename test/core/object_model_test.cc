@@ -1,10 +1,10 @@
 #include "fcgrasp/object_model.h"
 
-#include <cmath>
-#include <limits>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
 
 namespace fcgrasp {
 namespace {
@@ -49,8 +49,8 @@ TEST(ObjectModelTest, OverridesTorqueReferenceAndScale) {
   EXPECT_EQ(model.torque_scale(), 7.0);
   // w = (f; (p - c) x f / rho)
   const Wrench w = model.WrenchAt(1, Eigen::Vector3d(0, 0, -1));
-  const Eigen::Vector3d torque = (Eigen::Vector3d(1, 0, 0) - Eigen::Vector3d(1, 2, 3))
-                                     .cross(Eigen::Vector3d(0, 0, -1)) / 7.0;
+  const Eigen::Vector3d torque =
+      (Eigen::Vector3d(1, 0, 0) - Eigen::Vector3d(1, 2, 3)).cross(Eigen::Vector3d(0, 0, -1)) / 7.0;
   EXPECT_TRUE(w.tail<3>().isApprox(torque));
 }
 

@@ -1,9 +1,9 @@
 #include "fcgrasp/synthesis.h"
 
-#include <set>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <set>
 
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/lp_closure_test.h"
@@ -41,8 +41,7 @@ void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const Syn
   }
 }
 
-class SynthesisObjectsTest
-    : public ::testing::TestWithParam<std::tuple<std::string, int, int>> {};
+class SynthesisObjectsTest : public ::testing::TestWithParam<std::tuple<std::string, int, int>> {};
 
 TEST_P(SynthesisObjectsTest, FindsDistinctSoundGrasps) {
   const auto [name, fingers, edges] = GetParam();
@@ -67,10 +66,9 @@ TEST_P(SynthesisObjectsTest, FindsDistinctSoundGrasps) {
   EXPECT_GE(r.stats.candidates_tested, 10);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ObjectsFingersEdges, SynthesisObjectsTest,
-    ::testing::Combine(::testing::Values("sphere", "box", "cylinder"), ::testing::Values(4, 5, 6),
-                       ::testing::Values(3, 8)));
+INSTANTIATE_TEST_SUITE_P(ObjectsFingersEdges, SynthesisObjectsTest,
+                         ::testing::Combine(::testing::Values("sphere", "box", "cylinder"),
+                                            ::testing::Values(4, 5, 6), ::testing::Values(3, 8)));
 
 TEST(SynthesisTest, SameSeedSameGraspsOtherSeedOtherGrasps) {
   const ObjectModel sphere = MakeSphere();
@@ -224,9 +222,13 @@ TEST(SynthesisTest, RejectsBadOptionsNamingTheValue) {
               HasSubstr("got nan"));
   EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.time_limit_s = 0; })), HasSubstr("got 0"));
   EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.max_iterations = 0; })), HasSubstr("got 0"));
-  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.region = {1, 2, 9999}; })),
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) {
+                        o.region = {1, 2, 9999};
+                      })),
               HasSubstr("region index 9999 is outside the object's 762 points"));
-  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.region = {1, 2, 2, 3}; })),
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) {
+                        o.region = {1, 2, 2, 3};
+                      })),
               HasSubstr("region has 3 distinct points, fewer than the 4 fingers"));
   const ObjectModel tiny = test::TetrahedronContactsOnSphere();
   EXPECT_THAT(ErrorOf(tiny, with([](auto& o) { o.fingers = 5; })),

@@ -1,12 +1,12 @@
 #include "fcgrasp/wrench_basis.h"
 
-#include <random>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include <random>
 
 #include "fcgrasp/builtin_objects.h"
 #include "test_utilities/closure_oracle.h"

@@ -1,7 +1,7 @@
-#include <iostream>
-
 #include <fcgrasp/builtin_objects.h>
 #include <fcgrasp/synthesis.h>
+
+#include <iostream>
 
 int main() {
   const fcgrasp::ObjectModel sphere = fcgrasp::MakeSphere();

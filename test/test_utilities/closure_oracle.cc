@@ -1,9 +1,8 @@
 #include "test_utilities/closure_oracle.h"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/QR>
 
 namespace fcgrasp::test {
 
@@ -72,9 +71,9 @@ bool OraclePositivelySpans(const WrenchMatrix& w, double tolerance) {
 ::testing::AssertionResult PositivelySpans(const WrenchMatrix& w, double tolerance) {
   const int k = FirstUnreached(w, tolerance);
   if (k < 0) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "direction " << ((k % 2) ? "-" : "+") << "e" << k / 2
-                                       << " is not a non-negative combination of the "
-                                       << w.cols() << " wrenches";
+  return ::testing::AssertionFailure()
+         << "direction " << ((k % 2) ? "-" : "+") << "e" << k / 2
+         << " is not a non-negative combination of the " << w.cols() << " wrenches";
 }
 
 WrenchMatrix GraspWrenches(const ObjectModel& object, const std::vector<int>& contacts,

@@ -2,10 +2,10 @@
 
 // An independent force-closure check for the tests: no code shared with the planner's tests.
 
+#include <gtest/gtest.h>
+
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/object_model.h"

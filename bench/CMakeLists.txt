@@ -1,0 +1,3 @@
+add_executable(fcgrasp_plan_median plan_median.cc)
+target_link_libraries(fcgrasp_plan_median PRIVATE fcgrasp::core)
+fcgrasp_warnings(fcgrasp_plan_median)

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# fcgrasp's one entry point for set-up: installs the Debian packages that are missing, configures
+# and builds, then runs what was asked.
+#   ./dev.sh demo   plan 4-finger grasps on the built-in sphere and show the result
+#   ./dev.sh test   run the whole test suite (CI runs this through .ci/run)
+#   ./dev.sh build  only set up and build
+set -euo pipefail
+cd "$(dirname "$0")"
+
+what=${1:-demo}
+case "$what" in demo | test | build) ;; *)
+  echo "usage: ./dev.sh demo|test|build" >&2
+  exit 2
+  ;;
+esac
+
+packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-catkin-pkg)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "dev.sh: installing Debian packages: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build=${FCGRASP_BUILD_DIR:-build}
+werror=OFF
+[ "${CI:-}" = "true" ] && werror=ON
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFCGRASP_WERROR="$werror" >/dev/null
+cmake --build "$build" -j2
+
+case "$what" in
+  demo)
+    "$build/bin/fcgrasp" plan --object sphere --grasps 5 --json "$build/sphere_plan.json"
+    echo "--- first grasp of $build/sphere_plan.json ---"
+    sed -n '/"grasps"/,/"test"/p' "$build/sphere_plan.json"
+    ;;
+  test)
+    ctest --test-dir "$build" --output-on-failure -j2
+    ;;
+esac
