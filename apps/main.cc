@@ -1,4 +1,5 @@
 // The fcgrasp command-line tool: `fcgrasp VERB [ARGS]`.
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -25,7 +26,13 @@ int main(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
-  if (verb == "plan") return fcgrasp::apps::RunPlan(args, std::cout, std::cerr);
+  try {
+    if (verb == "plan") return fcgrasp::apps::RunPlan(args, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    // Bad input is reported by the verbs themselves; this is for what no check foresaw.
+    std::cerr << "fcgrasp " << verb << ": error: " << e.what() << "\n";
+    return 2;
+  }
   std::cerr << "fcgrasp: unknown verb '" << verb << "'\n" << kUsage;
   return 2;
 }

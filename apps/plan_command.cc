@@ -244,9 +244,17 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
   if (result.grasps.empty()) {
-    summary << "no force-closure grasp found: " << Describe(result.stop_reason, options)
-            << "; try a larger --time-limit or --max-iterations, a lower --threshold, or a "
-               "larger --mu\n";
+    summary << "no force-closure grasp found: " << Describe(result.stop_reason, options) << "\n";
+    if (2 * s.rejected_closing > s.iterations) {
+      summary << "the first " << options.fingers - 1 << " fingers already closed in "
+              << s.rejected_closing << " of " << s.iterations
+              << " sets drawn: use fewer --fingers, a lower --mu, or --allow-closing-first\n";
+    } else if (2 * s.rejected_quality > s.iterations) {
+      summary << s.rejected_quality << " of " << s.iterations
+              << " first-finger sets were below the basis quality threshold: lower --threshold\n";
+    } else {
+      summary << "try a larger --time-limit or --max-iterations, or a larger --mu\n";
+    }
     return 1;
   }
   return 0;

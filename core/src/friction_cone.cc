@@ -23,6 +23,10 @@ FrictionCone::FrictionCone(double mu, int edges) : mu_(mu) {
   if (edges < 3) {
     internal::ThrowInvalid("friction cone needs at least 3 edges, got ", edges);
   }
+  if (edges > kMaxConeEdges) {
+    internal::ThrowInvalid("friction cone takes at most ", kMaxConeEdges,
+                           " edges (finer pyramids differ from the cone by < 5e-6), got ", edges);
+  }
   cos_.resize(edges);
   sin_.resize(edges);
   for (int j = 0; j < edges; ++j) {

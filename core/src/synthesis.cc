@@ -126,8 +126,11 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   SynthesisResult result;
   SynthesisStats& stats = result.stats;
   result.stop_reason = StopReason::kIterationLimit;
-  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                    std::chrono::duration<double>(options.time_limit_s));
+  // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
+  const auto deadline = options.time_limit_s > 86400.0
+                            ? Clock::time_point::max()
+                            : start + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(options.time_limit_s));
 
   auto far_enough = [&](int a, int b) {
     return (object.points().col(a) - object.points().col(b)).squaredNorm() >= min_d2;

@@ -1,5 +1,6 @@
 #include "fcgrasp/wrench_basis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -81,7 +82,7 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
     internal::ThrowInvalid("FindBestBasis needs the wrenches of at least 3 contacts with ",
                            cone_edges, " edges each, got ", cols, " columns");
   }
-  const int contacts = static_cast<int>(cols / cone_edges);
+  const int contacts = std::min(static_cast<int>(cols / cone_edges), kMaxBasisContacts);
   const int reps[3] = {0, cone_edges / 3, (2 * cone_edges) / 3};
 
   // Candidate columns (3 per contact) and their squared lengths and pairwise squared distances:

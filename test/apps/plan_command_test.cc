@@ -160,6 +160,12 @@ TEST(PlanCommandTest, NoGraspExitsOneAndSaysWhichLimit) {
   const PlanRun r = Plan({"--threshold", "0.999", "--max-iterations", "300"});
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("no force-closure grasp found: iteration limit reached (300"));
+  EXPECT_THAT(r.out, HasSubstr("300 of 300 first-finger sets were below the basis quality "
+                               "threshold: lower --threshold"));
+  const PlanRun closing = Plan({"--fingers", "12", "--mu", "1", "--max-iterations", "200"});
+  EXPECT_EQ(closing.code, 1);
+  EXPECT_THAT(closing.out, HasSubstr("the first 11 fingers already closed in"));
+  EXPECT_THAT(closing.out, HasSubstr("--allow-closing-first"));
 }
 
 TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {

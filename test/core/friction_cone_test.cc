@@ -72,6 +72,9 @@ TEST(FrictionConeTest, RejectsBadParametersNamingTheValue) {
   EXPECT_THAT(ErrorOf(std::nan(""), 3), HasSubstr("got nan"));
   EXPECT_THAT(ErrorOf(INFINITY, 3), HasSubstr("got inf"));
   EXPECT_THAT(ErrorOf(0.5, 2), HasSubstr("at least 3 edges, got 2"));
+  EXPECT_THAT(ErrorOf(0.5, 1001), HasSubstr("at most 1000 edges"));
+  EXPECT_THAT(ErrorOf(0.5, 1001), HasSubstr("got 1001"));
+  EXPECT_EQ(ErrorOf(0.5, 1000), "");
   EXPECT_EQ(ErrorOf(0.5, 3), "");
 }
 

@@ -91,6 +91,18 @@ TEST(SynthesisTest, SameSeedSameGraspsOtherSeedOtherGrasps) {
   EXPECT_NE(a.grasps[0].contacts, c.grasps[0].contacts);
 }
 
+TEST(SynthesisTest, ManyFingersAndNoTimeLimit) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.fingers = 12;
+  o.grasps = 2;
+  o.mu = 0.1;  // with more friction 11 first contacts nearly always close already
+  o.time_limit_s = INFINITY;
+  const SynthesisResult r = PlanGrasps(sphere, o);
+  ASSERT_EQ(r.grasps.size(), 2u) << Describe(r.stop_reason, o);
+  ExpectSound(sphere, o, r);
+}
+
 TEST(SynthesisTest, ThresholdRaisesTheBasisQuality) {
   const ObjectModel sphere = MakeSphere();
   SynthesisOptions o;

@@ -161,6 +161,17 @@ TEST(FindBestBasisTest, TakesAtMostThreeWrenchesPerContactForManyEdgesAndFingers
   }
 }
 
+TEST(FindBestBasisTest, ManyContactsStayCheap) {
+  const ObjectModel sphere = MakeSphere();
+  std::mt19937_64 rng(17);
+  const WrenchMatrix w =
+      test::GraspWrenches(sphere, test::RandomContacts(sphere, 40, rng), FrictionCone(0.5, 3));
+  const WrenchBasis best = FindBestBasis(w, 3);
+  EXPECT_EQ(best.subsets_scored, 84 * 120);  // C(kMaxBasisContacts, 3) triples
+  EXPECT_GT(best.quality, 0.0);
+  for (int c : best.columns) EXPECT_LT(c / 3, kMaxBasisContacts);
+}
+
 TEST(FindBestBasisTest, RejectsMalformedInput) {
   EXPECT_THROW(FindBestBasis(WrenchMatrix::Zero(6, 9), 2), std::invalid_argument);
   EXPECT_THROW(FindBestBasis(WrenchMatrix::Zero(6, 6), 3), std::invalid_argument);

@@ -18,7 +18,10 @@ void TangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d
 /// the contact point.
 class FrictionCone {
  public:
-  /// Throws std::invalid_argument unless mu is finite and > 0 and edges >= 3.
+  /// Most edges accepted: the inscribed 1000-gon's inradius is 1 - 4.9e-6 of the cone's radius.
+  static constexpr int kMaxConeEdges = 1000;
+
+  /// Throws std::invalid_argument unless mu is finite and > 0 and 3 <= edges <= kMaxConeEdges.
   explicit FrictionCone(double mu = 0.5, int edges = 3);
 
   /// Coulomb coefficient.

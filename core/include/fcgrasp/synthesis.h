@@ -47,8 +47,8 @@ struct SynthesisOptions {
   double min_contact_distance = 0.0;
   /// Maximum number of first-contact sets drawn (>= 1).
   long max_iterations = 1000000;
-  /// Wall-clock limit in seconds (> 0). Reaching it ends the search early but never changes which
-  /// grasps a seed produces, only how many.
+  /// Wall-clock limit in seconds (> 0; above 86400, or infinity, means none). Reaching it ends
+  /// the search early but never changes which grasps a seed produces, only how many.
   double time_limit_s = 10.0;
 };
 

@@ -16,16 +16,10 @@ double HypertetrahedronQuality(const Matrix6d& basis);
 /// routine about twice as fast as Eigen's generic one at this size).
 double Determinant6(const Matrix6d& m);
 
-/// Which bases FindBestBasis scores.
-struct BasisOptions {
-  /// Number of contacts of the first fingers taken together when forming a basis: always 3, since
-  /// by prop. 6 three non-aligned contacts already have wrenches of rank 6.
-  static constexpr int kContactsPerBasis = 3;
-  /// Edges of one contact that may enter a basis. By prop. 3 the lines of one contact have rank
-  /// 3, so a basis never holds more than 3 wrenches of one contact; for m > 3 the 3 edges
-  /// floor(k m / 3), k = 0, 1, 2 (the most evenly spread triple) represent the contact.
-  static constexpr int kEdgesPerContact = 3;
-};
+/// Only the first kMaxBasisContacts contacts take part in bases: C(10, 3) = 120 contact triples,
+/// 9,720 determinants at most, whatever n. The first contacts are drawn at random, so for
+/// n - 1 > 10 this scores the bases of a random subset of 10 of them.
+inline constexpr int kMaxBasisContacts = 10;
 
 /// The best-quality basis found among the wrenches of the first n-1 fingers.
 struct WrenchBasis {
@@ -45,13 +39,16 @@ struct WrenchBasis {
 /// Best basis (largest eq. 4 quality) of the wrenches of k >= 3 contacts with m edges each,
 /// stored contact after contact (column i*m + j is edge j of contact i).
 ///
-/// Selection, which stays cheap for any m and n: for every triple of contacts, and the 3
-/// representative edges of each (BasisOptions), all C(9,6) = 84 six-subsets are considered. The
+/// Selection, which stays cheap for any m and n: for every triple of contacts, and 3 edges of
+/// each, all C(9,6) = 84 six-subsets are considered. By prop. 3 the lines of one contact have
+/// rank 3, so a basis never holds more than 3 wrenches of one contact, and for m > 3 the edges
+/// floor(k m / 3), k = 0, 1, 2 (the most evenly spread triple) represent the contact. The
 /// 3 subsets that take all 3 edges of two contacts are singular by prop. 4 (all their lines meet
 /// the line through the two contacts) and score 0 without computation; the other 81 are
 /// computed. For m = 3 and n = 4 this is exactly all 84 six-subsets of the 9 wrenches; in general
-/// it costs 81 C(k,3) determinants, independent of m (m = 8 would otherwise need C(24,6) =
-/// 134,596 for n = 4). Bases that mix 4 or more contacts are not considered.
+/// it costs 81 C(min(k, kMaxBasisContacts), 3) determinants, independent of m (m = 8 would
+/// otherwise need C(24,6) = 134,596 for n = 4). Bases that mix 4 or more contacts are not
+/// considered, and a Hadamard bound skips determinants that cannot beat the two best so far.
 /// Throws std::invalid_argument when `cone_edges` < 3 or the columns are not k*m with k >= 3.
 WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges);
 
