@@ -20,12 +20,16 @@ FrictionCone::FrictionCone(double mu, int edges) : mu_(mu) {
   if (!(std::isfinite(mu) && mu > 0.0)) {
     internal::ThrowInvalid("friction coefficient mu must be finite and > 0, got ", mu);
   }
+  if (mu > kMaxMu) {
+    internal::ThrowInvalid("friction coefficient mu must be <= ", kMaxMu,
+                           " (wider cones are half-spaces to double precision), got ", mu);
+  }
   if (edges < 3) {
     internal::ThrowInvalid("friction cone needs at least 3 edges, got ", edges);
   }
   if (edges > kMaxConeEdges) {
     internal::ThrowInvalid("friction cone takes at most ", kMaxConeEdges,
-                           " edges (finer pyramids differ from the cone by < 5e-6), got ", edges);
+                           " edges (finer pyramids differ from the cone by < 3e-4), got ", edges);
   }
   cos_.resize(edges);
   sin_.resize(edges);

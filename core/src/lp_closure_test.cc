@@ -24,20 +24,21 @@ class Simplex {
     for (int i = 0; i < rows_; ++i) basis_[i] = vars_ + i;
   }
 
-  // Maximises c^T x over the structural variables; false when infeasible.
+  // Maximises c^T x over the structural variables; false when infeasible or when the iteration
+  // cap was hit (round-off), which the caller reports as "not force closure".
   bool Solve(const Eigen::VectorXd& c, double* optimum) {
     const int rhs = vars_ + rows_;
     // Phase 1: max -sum(artificials). With the artificials basic, z_j - c_j = -sum_i a_ij.
     t_.row(rows_).setZero();
     for (int i = 0; i < rows_; ++i) t_.row(rows_) -= t_.row(i);
     t_.block(rows_, vars_, 1, rows_).setZero();
-    Iterate(vars_ + rows_);
-    if (t_(rows_, rhs) < -1e-9) return false;
+    if (!Iterate(vars_ + rows_)) return false;
+    if (t_(rows_, rhs) < -kFeasibility) return false;
     // Drive artificials at level zero out of the basis (or leave a redundant row).
     for (int i = 0; i < rows_; ++i) {
       if (basis_[i] < vars_) continue;
       for (int j = 0; j < vars_; ++j) {
-        if (std::abs(t_(i, j)) > kSimplexPivot) {
+        if (std::abs(t_(i, j)) > kFeasibility) {
           Pivot(i, j);
           break;
         }
@@ -50,13 +51,17 @@ class Simplex {
       const int j = basis_[i];
       if (j < vars_ && t_(rows_, j) != 0.0) t_.row(rows_) -= t_(rows_, j) * t_.row(i);
     }
-    Iterate(vars_);
+    if (!Iterate(vars_)) return false;
     *optimum = t_(rows_, rhs);
     return true;
   }
 
  private:
-  void Iterate(int allowed) {
+  // Phase 1 residuals below this count as feasible (absolute, on O(1) scaled data).
+  static constexpr double kFeasibility = 1e-9;
+
+  // True when optimal; false when the step cap was hit.
+  bool Iterate(int allowed) {
     const int rhs = vars_ + rows_;
     // Bland's rule terminates; the cap only guards against round-off loops.
     for (int step = 0; step < 50 * (rows_ + vars_); ++step) {
@@ -67,7 +72,7 @@ class Simplex {
           break;
         }
       }
-      if (enter < 0) return;
+      if (enter < 0) return true;
       int leave = -1;
       double best_ratio = 0.0;
       for (int i = 0; i < rows_; ++i) {
@@ -80,9 +85,10 @@ class Simplex {
           best_ratio = ratio;
         }
       }
-      if (leave < 0) return;  // unbounded: cannot happen for the closure LP
+      if (leave < 0) return false;  // unbounded: cannot happen for the closure LP
       Pivot(leave, enter);
     }
+    return false;
   }
 
   void Pivot(int row, int col) {

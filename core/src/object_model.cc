@@ -1,5 +1,6 @@
 #include "fcgrasp/object_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fcgrasp/tolerances.h"
@@ -24,7 +25,7 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
     if (!normals_.col(i).allFinite()) {
       ThrowInvalid("normal ", i, " has a non-finite component ", FormatVector(normals_.col(i)));
     }
-    const double norm = normals_.col(i).norm();
+    const double norm = normals_.col(i).stableNorm();
     if (!(norm >= kMinNormalNorm)) {
       ThrowInvalid("normal ", i, " has zero length ", FormatVector(normals_.col(i)),
                    " (|n| = ", norm, ")");
@@ -48,10 +49,17 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
     }
     torque_scale_ = rho;
   } else {
-    torque_scale_ = (points_.colwise() - torque_reference_).colwise().norm().maxCoeff();
-    if (!(torque_scale_ > 0.0) || !std::isfinite(torque_scale_)) {
+    torque_scale_ = 0.0;
+    for (Eigen::Index i = 0; i < points_.cols(); ++i) {
+      torque_scale_ = std::max(torque_scale_, (points_.col(i) - torque_reference_).stableNorm());
+    }
+    if (torque_scale_ == 0.0) {
       ThrowInvalid("all ", points_.cols(), " points coincide at ", FormatVector(points_.col(0)),
-                   ": the torque scale would be ", torque_scale_);
+                   ": the torque scale would be 0");
+    }
+    if (!std::isfinite(torque_scale_) || !torque_reference_.allFinite()) {
+      ThrowInvalid("coordinates are too large for double precision: the torque reference is ",
+                   FormatVector(torque_reference_), " and the torque scale ", torque_scale_);
     }
   }
 }

@@ -45,6 +45,9 @@ namespace {
 
 void ValidateOptions(const SynthesisOptions& o, int points) {
   if (o.fingers < 4) ThrowInvalid("fingers must be >= 4, got ", o.fingers);
+  if (o.fingers > SynthesisOptions::kMaxFingers) {
+    ThrowInvalid("fingers must be <= ", SynthesisOptions::kMaxFingers, ", got ", o.fingers);
+  }
   if (!(o.quality_threshold >= 0.0 && o.quality_threshold < 1.0)) {
     ThrowInvalid("quality threshold must be in [0, 1), got ", o.quality_threshold);
   }
@@ -170,7 +173,7 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       for (int j = 0; j < m; ++j) wrenches.col(i * m + j) = object.WrenchAt(first[i], edges.col(j));
     }
     const WrenchBasis basis = FindBestBasis(wrenches, m);
-    if (basis.quality < options.quality_threshold || basis.quality < kMinBasisQuality) {
+    if (!(basis.quality >= std::max(options.quality_threshold, kMinBasisQuality))) {
       ++stats.rejected_quality;
       continue;
     }
@@ -204,7 +207,19 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
 
       Grasp grasp;
       grasp.contacts = std::move(contacts);
-      for (int c : grasp.contacts) grasp.edges.push_back(cone.Edges(object.normals().col(c)));
+      for (int i = 0; i < first_count; ++i) {
+        grasp.edges.push_back(cone.Edges(object.normals().col(grasp.contacts[i])));
+      }
+      grasp.edges.push_back(-object.normals().col(candidate));
+      // The hot path multiplies by an explicit B^-1, whose round-off grows with cond(B)^2; one
+      // complete test per accepted grasp makes a false acceptance need two independent errors.
+      WrenchMatrix reported(6, wrenches.cols() + 1);
+      reported << wrenches, normal_wrench.col(candidate_pos);
+      if (!LpClosureTest(reported).force_closure) {
+        ++stats.rejected_by_confirmation;
+        seen.erase(key);
+        continue;
+      }
       grasp.basis_quality = basis.quality;
       grasp.basis_columns = basis.columns;
       grasp.test_margin = test.Test(normal_wrench.col(candidate_pos)).margin;

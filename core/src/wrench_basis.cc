@@ -130,7 +130,8 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
           if (std::sqrt(hadamard) <= best.runner_up_quality * scale) continue;
           for (int i = 0; i < 6; ++i) m.col(i) = wrenches.col(column[chosen[i]]);
           const double q = std::abs(Determinant6(m)) / scale;
-          if (q <= best.runner_up_quality) continue;
+          // Overflow (inf / inf) on absurd input gives NaN: such a subset is no basis.
+          if (!std::isfinite(q) || q <= best.runner_up_quality) continue;
           if (q <= best.quality) {
             best.runner_up_quality = q;
           } else {

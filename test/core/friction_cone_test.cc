@@ -72,9 +72,12 @@ TEST(FrictionConeTest, RejectsBadParametersNamingTheValue) {
   EXPECT_THAT(ErrorOf(std::nan(""), 3), HasSubstr("got nan"));
   EXPECT_THAT(ErrorOf(INFINITY, 3), HasSubstr("got inf"));
   EXPECT_THAT(ErrorOf(0.5, 2), HasSubstr("at least 3 edges, got 2"));
-  EXPECT_THAT(ErrorOf(0.5, 1001), HasSubstr("at most 1000 edges"));
-  EXPECT_THAT(ErrorOf(0.5, 1001), HasSubstr("got 1001"));
-  EXPECT_EQ(ErrorOf(0.5, 1000), "");
+  EXPECT_THAT(ErrorOf(1e200, 3), HasSubstr("mu must be <= 1000"));
+  EXPECT_THAT(ErrorOf(1e200, 3), HasSubstr("got 1e+200"));
+  EXPECT_EQ(ErrorOf(1000.0, 3), "");
+  EXPECT_THAT(ErrorOf(0.5, 129), HasSubstr("at most 128 edges"));
+  EXPECT_THAT(ErrorOf(0.5, 129), HasSubstr("got 129"));
+  EXPECT_EQ(ErrorOf(0.5, 128), "");
   EXPECT_EQ(ErrorOf(0.5, 3), "");
 }
 

@@ -69,6 +69,11 @@ TEST(ObjectModelTest, RejectsBadInputNamingTheValue) {
   EXPECT_THAT(ErrorOf(Square(), Up(3)), HasSubstr("4 points but 3 normals"));
   EXPECT_THAT(ErrorOf(Eigen::Matrix3Xd(3, 0), Eigen::Matrix3Xd(3, 0)), HasSubstr("no points"));
   EXPECT_THAT(ErrorOf(Eigen::Matrix3Xd::Ones(3, 4), Up(4)), HasSubstr("all 4 points coincide"));
+  EXPECT_THAT(ErrorOf(1e308 * Square(), Up(4)),
+              HasSubstr("coordinates are too large for double precision"));
+  // Tiny but distinct coordinates are fine: the scale is computed without overflow or underflow.
+  EXPECT_EQ(ErrorOf(1e-300 * Square(), Up(4)), "");
+  EXPECT_EQ(ErrorOf(1e300 * Square(), Up(4)), "");
   EXPECT_THAT(ErrorOf(Square(), Up(4), {std::nullopt, -2.0}),
               HasSubstr("torque scale must be finite and > 0, got -2"));
   EXPECT_THAT(ErrorOf(Square(), Up(4), {Eigen::Vector3d(nan, 0, 0), std::nullopt}),

@@ -14,23 +14,25 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// Every reported grasp, as the planner reported it (its own edge forces), positively spans R^6
-// by the independent oracle and the LP, and every edge is inside the Coulomb cone.
+// Every reported grasp, as the planner reported it (its own forces: m cone edges for the first
+// n-1 contacts, the normal force for the nth), positively spans R^6 by the independent oracle
+// and the LP, and every force is inside the Coulomb cone.
 void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const SynthesisResult& r) {
   for (const Grasp& g : r.grasps) {
     ASSERT_EQ(static_cast<int>(g.contacts.size()), o.fingers);
     ASSERT_EQ(g.edges.size(), g.contacts.size());
-    WrenchMatrix w(6, o.fingers * o.cone_edges);
+    WrenchMatrix w(6, (o.fingers - 1) * o.cone_edges + 1);
+    int col = 0;
     for (int i = 0; i < o.fingers; ++i) {
       const int c = g.contacts[i];
-      ASSERT_EQ(g.edges[i].cols(), o.cone_edges);
+      ASSERT_EQ(g.edges[i].cols(), i + 1 < o.fingers ? o.cone_edges : 1);
       const Eigen::Vector3d n = object.normals().col(c);
-      for (int j = 0; j < o.cone_edges; ++j) {
+      for (int j = 0; j < g.edges[i].cols(); ++j) {
         const Eigen::Vector3d f = g.edges[i].col(j);
         const double normal = -f.dot(n);
         ASSERT_GT(normal, 0.0);
         ASSERT_LE((f + normal * n).norm(), o.mu * normal * (1 + 1e-12));
-        w.col(i * o.cone_edges + j) = object.WrenchAt(c, f);
+        w.col(col++) = object.WrenchAt(c, f);
       }
     }
     EXPECT_TRUE(test::PositivelySpans(w));
@@ -221,6 +223,8 @@ TEST(SynthesisTest, RejectsBadOptionsNamingTheValue) {
   };
   EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.fingers = 3; })),
               HasSubstr("fingers must be >= 4, got 3"));
+  EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.fingers = 33; })),
+              HasSubstr("fingers must be <= 32, got 33"));
   EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.mu = 0.0; })), HasSubstr("mu must be"));
   EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.mu = -1.0; })), HasSubstr("got -1"));
   EXPECT_THAT(ErrorOf(sphere, with([](auto& o) { o.cone_edges = 2; })), HasSubstr("got 2"));

@@ -172,6 +172,15 @@ TEST(FindBestBasisTest, ManyContactsStayCheap) {
   for (int c : best.columns) EXPECT_LT(c / 3, kMaxBasisContacts);
 }
 
+TEST(FindBestBasisTest, OverflowingWrenchesGiveNoBasisRatherThanNaN) {
+  const ObjectModel sphere = MakeSphere();
+  WrenchMatrix w = test::GraspWrenches(sphere, {1, 300, 600}, FrictionCone(0.5, 3));
+  w *= 1e200;
+  const WrenchBasis best = FindBestBasis(w, 3);
+  EXPECT_TRUE(std::isfinite(best.quality));
+  EXPECT_EQ(best.quality, 0.0);
+}
+
 TEST(FindBestBasisTest, RejectsMalformedInput) {
   EXPECT_THROW(FindBestBasis(WrenchMatrix::Zero(6, 9), 2), std::invalid_argument);
   EXPECT_THROW(FindBestBasis(WrenchMatrix::Zero(6, 6), 3), std::invalid_argument);

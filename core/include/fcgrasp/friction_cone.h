@@ -18,10 +18,13 @@ void TangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d
 /// the contact point.
 class FrictionCone {
  public:
-  /// Most edges accepted: the inscribed 1000-gon's inradius is 1 - 4.9e-6 of the cone's radius.
-  static constexpr int kMaxConeEdges = 1000;
+  /// Most edges accepted: the inscribed 128-gon's inradius is 1 - 3e-4 of the cone's radius,
+  /// and the complete LP over (n-1) m wrenches stays a few milliseconds per call.
+  static constexpr int kMaxConeEdges = 128;
+  /// Largest accepted mu: a cone of half-angle atan(1e3) is 0.06 degrees short of a half-space.
+  static constexpr double kMaxMu = 1e3;
 
-  /// Throws std::invalid_argument unless mu is finite and > 0 and 3 <= edges <= kMaxConeEdges.
+  /// Throws std::invalid_argument unless 0 < mu <= kMaxMu and 3 <= edges <= kMaxConeEdges.
   explicit FrictionCone(double mu = 0.5, int edges = 3);
 
   /// Coulomb coefficient.

@@ -21,7 +21,9 @@ const char* ToString(ClosureTestKind kind);
 
 /// Settings of the randomised synthesis loop of section VI.
 struct SynthesisOptions {
-  /// Number of fingers n (>= 4).
+  /// Largest accepted number of fingers.
+  static constexpr int kMaxFingers = 32;
+  /// Number of fingers n (4 <= n <= kMaxFingers).
   int fingers = 4;
   /// Coulomb coefficient mu (> 0); the paper uses 0.5.
   double mu = 0.5;
@@ -56,7 +58,10 @@ struct SynthesisOptions {
 struct Grasp {
   /// Index of each contact's point in the ObjectModel; the last one is the nth finger.
   std::vector<int> contacts;
-  /// Edge forces of each contact's linearised cone (3 x m): the forces whose wrenches were tested.
+  /// The forces whose wrenches were tested, per contact: the m edges of the linearised cone
+  /// (3 x m) for the first n-1 contacts, and the normal force -n (3 x 1) for the nth, as the
+  /// paper's test uses it. Every one lies in its contact's Coulomb cone, and together their
+  /// wrenches positively span R^6.
   std::vector<Eigen::Matrix3Xd> edges;
   /// Eq. 4 quality of the best basis of the first n-1 fingers.
   double basis_quality = 0.0;
@@ -92,6 +97,9 @@ struct SynthesisStats {
   long rejected_closing = 0;
   /// nth-finger candidates tested with the sufficient test.
   long candidates_tested = 0;
+  /// Candidates the sufficient test accepted but the confirming LP test did not (expected 0:
+  /// the confirmation guards against round-off in B^-1 on near-singular bases).
+  long rejected_by_confirmation = 0;
   /// Wall-clock time of the call in milliseconds.
   double elapsed_ms = 0.0;
 };
@@ -111,7 +119,8 @@ struct SynthesisResult {
 /// contact whose normal-force wrench passes the sufficient test (prop. 7) of that basis, either
 /// scanning up to `nbpoints` candidates (probability 1 - alpha) or trying one, and start over
 /// otherwise. Repeats until `grasps` distinct grasps are found or a limit is hit.
-/// Every returned grasp is force closure with its contacts' linearised cones. Throws
+/// Every returned grasp is force closure with its contacts' linearised cones: each acceptance of
+/// the sufficient test is confirmed by LpClosureTest on the reported forces. Throws
 /// std::invalid_argument on invalid options, naming the option and its value.
 SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options);
 
