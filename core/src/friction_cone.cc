@@ -22,7 +22,7 @@ FrictionCone::FrictionCone(double mu, int edges) : mu_(mu) {
   }
   if (mu > kMaxMu) {
     internal::ThrowInvalid("friction coefficient mu must be <= ", kMaxMu,
-                           " (wider cones are half-spaces to double precision), got ", mu);
+                           " (that cone is within 0.06 degrees of a half-space), got ", mu);
   }
   if (edges < 3) {
     internal::ThrowInvalid("friction cone needs at least 3 edges, got ", edges);

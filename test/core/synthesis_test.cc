@@ -18,6 +18,8 @@ using ::testing::HasSubstr;
 // n-1 contacts, the normal force for the nth), positively spans R^6 by the independent oracle
 // and the LP, and every force is inside the Coulomb cone.
 void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const SynthesisResult& r) {
+  // The fast test alone is sound: the confirming LP never had to overrule it.
+  EXPECT_EQ(r.stats.rejected_by_confirmation, 0);
   for (const Grasp& g : r.grasps) {
     ASSERT_EQ(static_cast<int>(g.contacts.size()), o.fingers);
     ASSERT_EQ(g.edges.size(), g.contacts.size());
