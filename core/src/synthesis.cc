@@ -203,7 +203,16 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       contacts.push_back(candidate);
       std::vector<int> key = contacts;
       std::sort(key.begin(), key.end());
-      if (!seen.insert(key).second) continue;  // same contact set as an earlier grasp
+      if (seen.count(key)) continue;  // same contact set as an earlier grasp
+      // The hot path multiplies by an explicit B^-1, whose round-off grows with cond(B)^2; one
+      // complete test per accepted grasp makes a false acceptance need two independent errors.
+      WrenchMatrix reported(6, wrenches.cols() + 1);
+      reported << wrenches, normal_wrench.col(candidate_pos);
+      if (!LpClosureTest(reported).force_closure) {
+        ++stats.rejected_by_confirmation;
+        continue;
+      }
+      seen.insert(std::move(key));
 
       Grasp grasp;
       grasp.contacts = std::move(contacts);
@@ -211,15 +220,6 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
         grasp.edges.push_back(cone.Edges(object.normals().col(grasp.contacts[i])));
       }
       grasp.edges.push_back(-object.normals().col(candidate));
-      // The hot path multiplies by an explicit B^-1, whose round-off grows with cond(B)^2; one
-      // complete test per accepted grasp makes a false acceptance need two independent errors.
-      WrenchMatrix reported(6, wrenches.cols() + 1);
-      reported << wrenches, normal_wrench.col(candidate_pos);
-      if (!LpClosureTest(reported).force_closure) {
-        ++stats.rejected_by_confirmation;
-        seen.erase(key);
-        continue;
-      }
       grasp.basis_quality = basis.quality;
       grasp.basis_columns = basis.columns;
       grasp.test_margin = test.Test(normal_wrench.col(candidate_pos)).margin;
