@@ -19,7 +19,7 @@ SufficientTestResult SufficientClosureTest::Test(const Wrench& gamma) const {
   const Wrench beta = inverse_ * gamma;
   const double largest = beta.cwiseAbs().maxCoeff();
   SufficientTestResult result;
-  result.force_closure = Accepts(gamma);
+  result.force_closure = AcceptsCoordinates(beta);
   result.margin = largest > 0.0 ? -beta.maxCoeff() / largest : 0.0;
   return result;
 }

@@ -19,7 +19,8 @@ struct SufficientTestResult {
 /// n-1 fingers, a wrench gamma of the nth finger closes the grasp when gamma = B beta with every
 /// beta_i < 0: then {b_1..b_6, gamma} positively span R^6 (prop. 2). The test is sound, not
 /// complete: it may miss closing candidates, and it accepts only when every beta_i is below
-/// -kSufficientTestMarginRelative * max|beta_i|, so round-off can only make it reject.
+/// -kSufficientTestMarginRelative * max|beta_i|, so small round-off can only make it reject
+/// (PlanGrasps also confirms every acceptance with LpClosureTest).
 /// B^-1 is computed once; each candidate then costs one 6x6 matrix-vector product.
 class SufficientClosureTest {
  public:
@@ -30,15 +31,17 @@ class SufficientClosureTest {
   /// Full verdict for candidate `gamma`.
   SufficientTestResult Test(const Wrench& gamma) const;
   /// The hot path: true when `gamma` closes the grasp.
-  bool Accepts(const Wrench& gamma) const {
-    const Wrench beta = inverse_ * gamma;
-    return beta.maxCoeff() < -kSufficientTestMarginRelative * beta.cwiseAbs().maxCoeff();
-  }
+  bool Accepts(const Wrench& gamma) const { return AcceptsCoordinates(inverse_ * gamma); }
 
   /// B^-1.
   const Matrix6d& inverse() const { return inverse_; }
 
  private:
+  /// The acceptance rule on beta = B^-1 gamma, shared by Accepts and Test.
+  static bool AcceptsCoordinates(const Wrench& beta) {
+    return beta.maxCoeff() < -kSufficientTestMarginRelative * beta.cwiseAbs().maxCoeff();
+  }
+
   Matrix6d inverse_;
 };
 
