@@ -216,10 +216,7 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
 
       Grasp grasp;
       grasp.contacts = std::move(contacts);
-      for (int i = 0; i < first_count; ++i) {
-        grasp.edges.push_back(cone.Edges(object.normals().col(grasp.contacts[i])));
-      }
-      grasp.edges.push_back(-object.normals().col(candidate));
+      for (int c : grasp.contacts) grasp.edges.push_back(cone.Edges(object.normals().col(c)));
       grasp.basis_quality = basis.quality;
       grasp.basis_columns = basis.columns;
       grasp.test_margin = test.Test(normal_wrench.col(candidate_pos)).margin;

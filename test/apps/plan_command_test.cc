@@ -70,7 +70,7 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
     EXPECT_GT(g.At("basis_quality").AsNumber(), 0.0);
     const auto& contacts = g.At("contacts").AsArray();
     EXPECT_EQ(static_cast<int>(contacts.size()), fingers);
-    WrenchMatrix w(6, (fingers - 1) * edges + 1);
+    WrenchMatrix w(6, fingers * edges);
     std::vector<int> set;
     int col = 0;
     for (const JsonValue& contact : contacts) {
@@ -79,9 +79,7 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
       const Eigen::Vector3d p = Vec(contact.At("position"));
       const Eigen::Vector3d n = Vec(contact.At("normal"));
       EXPECT_NEAR(n.norm(), 1.0, 1e-12);
-      // m cone edges for the first n-1 contacts, the tested normal force for the nth.
-      EXPECT_EQ(static_cast<int>(contact.At("edges").AsArray().size()),
-                set.size() < static_cast<size_t>(fingers) ? edges : 1);
+      EXPECT_EQ(static_cast<int>(contact.At("edges").AsArray().size()), edges);
       for (const JsonValue& e : contact.At("edges").AsArray()) {
         const Eigen::Vector3d f = Vec(e);
         const double normal = -f.dot(n);

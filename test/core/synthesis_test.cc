@@ -14,20 +14,19 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// Every reported grasp, as the planner reported it (its own forces: m cone edges for the first
-// n-1 contacts, the normal force for the nth), positively spans R^6 by the independent oracle
-// and the LP, and every force is inside the Coulomb cone.
+// Every reported grasp, as the planner reported it (its own edge forces), positively spans R^6
+// by the independent oracle and the LP, and every edge is inside the Coulomb cone.
 void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const SynthesisResult& r) {
   // The fast test alone is sound: the confirming LP never had to overrule it.
   EXPECT_EQ(r.stats.rejected_by_confirmation, 0);
   for (const Grasp& g : r.grasps) {
     ASSERT_EQ(static_cast<int>(g.contacts.size()), o.fingers);
     ASSERT_EQ(g.edges.size(), g.contacts.size());
-    WrenchMatrix w(6, (o.fingers - 1) * o.cone_edges + 1);
+    WrenchMatrix w(6, o.fingers * o.cone_edges);
     int col = 0;
     for (int i = 0; i < o.fingers; ++i) {
       const int c = g.contacts[i];
-      ASSERT_EQ(g.edges[i].cols(), i + 1 < o.fingers ? o.cone_edges : 1);
+      ASSERT_EQ(g.edges[i].cols(), o.cone_edges);
       const Eigen::Vector3d n = object.normals().col(c);
       for (int j = 0; j < g.edges[i].cols(); ++j) {
         const Eigen::Vector3d f = g.edges[i].col(j);

@@ -58,10 +58,9 @@ struct SynthesisOptions {
 struct Grasp {
   /// Index of each contact's point in the ObjectModel; the last one is the nth finger.
   std::vector<int> contacts;
-  /// The forces whose wrenches were tested, per contact: the m edges of the linearised cone
-  /// (3 x m) for the first n-1 contacts, and the normal force -n (3 x 1) for the nth, as the
-  /// paper's test uses it. Every one lies in its contact's Coulomb cone, and together their
-  /// wrenches positively span R^6.
+  /// The m edge forces of each contact's linearised cone (3 x m). The first n-1 contacts' edges
+  /// form the basis; the nth finger was tested with its normal force -n, the mean of its edges,
+  /// so these wrenches positively span R^6 too.
   std::vector<Eigen::Matrix3Xd> edges;
   /// Eq. 4 quality of the best basis of the first n-1 fingers.
   double basis_quality = 0.0;
