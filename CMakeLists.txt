@@ -16,6 +16,7 @@ include(GNUInstallDirs)
 include(CTest)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
 
 # Warnings stay PRIVATE to our own targets.
 function(fcgrasp_warnings target)

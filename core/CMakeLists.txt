@@ -1,6 +1,8 @@
 add_library(fcgrasp_core STATIC
   src/builtin_objects.cc
+  src/classic_closure_test.cc
   src/closure_test.cc
+  src/exact_checker.cc
   src/friction_cone.cc
   src/lp_closure_test.cc
   src/object_model.cc
@@ -15,6 +17,9 @@ target_include_directories(fcgrasp_core
   PRIVATE src)
 target_compile_features(fcgrasp_core PUBLIC cxx_std_17)
 target_link_libraries(fcgrasp_core PUBLIC Eigen3::Eigen)
+# CGAL (header-only; exact_checker.cc) and qhull (classic_closure_test.cc) stay private. Their
+# libraries are exported as plain link names, so a consumer needs no CGAL or Qhull CMake package.
+target_link_libraries(fcgrasp_core PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> qhull_r gmpxx gmp mpfr)
 fcgrasp_warnings(fcgrasp_core)
 
 install(TARGETS fcgrasp_core EXPORT fcgraspTargets
