@@ -14,7 +14,8 @@ case "$what" in demo | test | build) ;; *)
   ;;
 esac
 
-packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-catkin-pkg)
+packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-catkin-pkg
+  libcgal-dev libgmp-dev libmpfr-dev libqhull-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

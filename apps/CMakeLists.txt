@@ -1,5 +1,6 @@
 # The command-line tool's code, as a library so the tests can call it without a process.
 add_library(fcgrasp_apps STATIC
+  check_command.cc
   json.cc
   plan_command.cc
   point_file_reader.cc)

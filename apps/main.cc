@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/check_command.h"
 #include "apps/plan_command.h"
 
 namespace {
@@ -11,7 +12,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: fcgrasp VERB [ARGS]\n"
     "verbs:\n"
-    "  plan    compute n-finger force-closure grasps of an object (fcgrasp plan --help)\n";
+    "  plan    compute n-finger force-closure grasps of an object (fcgrasp plan --help)\n"
+    "  check   decide force closure exactly for the grasps of a JSON file (fcgrasp check --help)\n";
 
 }  // namespace
 
@@ -28,6 +30,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (verb == "plan") return fcgrasp::apps::RunPlan(args, std::cout, std::cerr);
+    if (verb == "check") return fcgrasp::apps::RunCheck(args, std::cout, std::cerr);
   } catch (const std::exception& e) {
     // Bad input is reported by the verbs themselves; this is for what no check foresaw.
     std::cerr << "fcgrasp " << verb << ": error: " << e.what() << "\n";

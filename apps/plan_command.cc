@@ -10,9 +10,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/cli_util.h"
 #include "apps/json.h"
 #include "apps/point_file_reader.h"
 #include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/exact_checker.h"
 
 namespace fcgrasp::apps {
 namespace {
@@ -21,28 +23,6 @@ using Clock = std::chrono::steady_clock;
 
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-/// A usage error: exit code 2 with the message.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-template <typename T>
-T ParseNumber(const std::string& flag, const std::string& text) {
-  T value{};
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (text.empty() || ec != std::errc() || ptr != end) {
-    throw UsageError(flag + ": '" + text + "' is not a valid " +
-                     (std::is_integral_v<T> ? "integer" : "number"));
-  }
-  return value;
-}
-
-std::string Vec3(const Eigen::Vector3d& v) {
-  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " + JsonNumber(v.z()) + "]";
 }
 
 std::string Fixed(double x, int digits) {
@@ -76,6 +56,10 @@ std::string PlanUsage() {
          "  --max-iterations N   first-finger sets to draw at most (default 1000000)\n"
          "  --time-limit S       seconds before giving up (default 10)\n"
          "  --allow-closing-first  do not reject first n-1 fingers that already close\n"
+         "  --test NAME          nth-finger test: basis (the paper's, default) or classic\n"
+         "                       (qhull hull of all wrenches, the paper's baseline)\n"
+         "  --verify             re-check every grasp with the exact checker and report its\n"
+         "                       epsilon (largest-ball quality)\n"
          "output:\n"
          "  --json FILE          write the plan as JSON to FILE ('-' for standard output)\n"
          "  --help               this text\n"
@@ -90,7 +74,7 @@ std::string PlanToJson(const PlanReport& r) {
     << "  \"mu\": " << JsonNumber(r.options.mu) << ",\n"
     << "  \"cone_edges\": " << r.options.cone_edges << ",\n"
     << "  \"fingers\": " << r.options.fingers << ",\n"
-    << "  \"torque_reference\": " << Vec3(object.torque_reference()) << ",\n"
+    << "  \"torque_reference\": " << JsonVector3(object.torque_reference()) << ",\n"
     << "  \"torque_scale\": " << JsonNumber(object.torque_scale()) << ",\n"
     << "  \"seed\": " << r.options.seed << ",\n"
     << "  \"grasps\": [";
@@ -101,15 +85,16 @@ std::string PlanToJson(const PlanReport& r) {
     for (size_t c = 0; c < grasp.contacts.size(); ++c) {
       const int i = grasp.contacts[c];
       j << (c ? ",\n" : "\n") << "        { \"index\": " << i
-        << ", \"position\": " << Vec3(object.points().col(i))
-        << ", \"normal\": " << Vec3(object.normals().col(i)) << ",\n          \"edges\": [";
+        << ", \"position\": " << JsonVector3(object.points().col(i))
+        << ", \"normal\": " << JsonVector3(object.normals().col(i)) << ",\n          \"edges\": [";
       for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
-        j << (e ? ", " : "") << Vec3(grasp.edges[c].col(e));
+        j << (e ? ", " : "") << JsonVector3(grasp.edges[c].col(e));
       }
       j << "] }";
     }
     j << " ],\n      \"basis_quality\": " << JsonNumber(grasp.basis_quality)
-      << ", \"epsilon\": null, \"test\": " << JsonString(ToString(grasp.test)) << " }";
+      << ", \"epsilon\": " << (g < r.epsilon.size() ? JsonNumber(r.epsilon[g]) : "null")
+      << ", \"test\": " << JsonString(ToString(grasp.test)) << " }";
   }
   j << (grasps.empty() ? "],\n" : "\n  ],\n")
     << "  \"timing_ms\": { \"load\": " << JsonNumber(r.load_ms)
@@ -120,6 +105,7 @@ std::string PlanToJson(const PlanReport& r) {
 
 int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::string file, object_name, json_path;
+  bool verify = false;
   SynthesisOptions options;
   try {
     for (size_t a = 0; a < args.size(); ++a) {
@@ -155,6 +141,17 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         options.max_iterations = ParseNumber<long>(arg, value());
       } else if (arg == "--time-limit") {
         options.time_limit_s = ParseNumber<double>(arg, value());
+      } else if (arg == "--test") {
+        const std::string& name = value();
+        if (name == "basis") {
+          options.test = ClosureTestKind::kBasis;
+        } else if (name == "classic") {
+          options.test = ClosureTestKind::kClassic;
+        } else {
+          throw UsageError("--test: unknown test '" + name + "' (known: basis, classic)");
+        }
+      } else if (arg == "--verify") {
+        verify = true;
       } else if (arg == "--allow-closing-first") {
         options.reject_closing_first_contacts = false;
       } else if (arg == "--json") {
@@ -209,6 +206,14 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   report.options = options;
   report.result = &result;
   report.load_ms = load_ms;
+  std::vector<ExactCheckResult> exact;
+  if (verify) {
+    const ExactClosureChecker checker;
+    for (const Grasp& g : result.grasps) {
+      exact.push_back(checker.Check(GraspWrenches(*object, g)));
+      report.epsilon.push_back(exact.back().epsilon);
+    }
+  }
 
   if (!json_path.empty()) {
     const std::string json = PlanToJson(report);
@@ -240,9 +245,21 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << "  grasp " << g + 1 << ": contacts";
     for (int c : grasp.contacts) summary << ' ' << c;
     summary << "  basis quality " << Fixed(grasp.basis_quality, 4) << "  test "
-            << ToString(grasp.test) << "\n";
+            << ToString(grasp.test);
+    if (verify) {
+      summary << "  exact: " << (exact[g].force_closure ? "force closure" : "NOT FORCE CLOSURE")
+              << ", epsilon " << Fixed(exact[g].epsilon, 5);
+    }
+    summary << "\n";
   }
   if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
+  for (size_t g = 0; g < exact.size(); ++g) {
+    if (!exact[g].force_closure) {
+      err << "fcgrasp plan: internal error: grasp " << g + 1
+          << " is not force closure by the exact checker; please report it with this command\n";
+      return 3;
+    }
+  }
   if (result.grasps.empty()) {
     summary << "no force-closure grasp found: " << Describe(result.stop_reason, options) << "\n";
     if (2 * s.rejected_closing > s.iterations) {

@@ -15,16 +15,18 @@ struct PlanReport {
   const ObjectModel* object = nullptr;
   SynthesisOptions options;
   const SynthesisResult* result = nullptr;
-  double load_ms = 0.0;     ///< reading or building the object
-  double normals_ms = 0.0;  ///< normal estimation (0 when the input has normals)
+  double load_ms = 0.0;         ///< reading or building the object
+  double normals_ms = 0.0;      ///< normal estimation (0 when the input has normals)
+  std::vector<double> epsilon;  ///< per grasp, from the exact checker (--verify); else empty
 };
 
-/// The plan as the stable JSON document of DESIGN.md. `epsilon` is null: the plan verb does not
-/// compute the largest-ball quality.
+/// The plan as the stable JSON document of DESIGN.md. `epsilon` is null for grasps that were
+/// not verified by the exact checker.
 std::string PlanToJson(const PlanReport& report);
 
 /// `fcgrasp plan ARGS...`: human summary on `out`, errors on `err`. Returns the exit code:
-/// 0 grasps found, 1 none found within the limits, 2 bad input or usage.
+/// 0 grasps found, 1 none found within the limits, 2 bad input or usage, 3 when --verify finds a
+/// planned grasp that the exact checker rejects (a bug, never expected).
 int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// The usage text of `fcgrasp plan`.

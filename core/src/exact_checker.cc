@@ -27,6 +27,10 @@ using Program = CGAL::Quadratic_program<double>;
 // about 1e-16 / 1e-4 = 1e-12 relative. Thinner (sliver) facets are computed exactly.
 constexpr double kConditioned = 1e-4;
 
+// Up to this many wrenches the verdict comes from the hull (m = 3, n = 4: 0.2 ms against 0.8 ms
+// by the LP); above it, when epsilon is not wanted, from the exact LP.
+constexpr int kHullVerdictMaxWrenches = 16;
+
 // Rank of a rows x cols rational matrix (row-major) by Gauss-Jordan elimination in place: `a` is
 // left in reduced row echelon form and `pivots` lists its pivot columns, so a caller can read
 // off the null space.
@@ -222,21 +226,38 @@ ExactCheckResult ExactClosureChecker::Check(const WrenchMatrix& wrenches) const 
     result.degeneracy = std::to_string(k) + " wrenches, fewer than 7";
     return result;
   }
+  // Without epsilon, large sets are decided faster by the exact LP than by the hull: the
+  // coplanar edges of fine cones make the triangulation's predicates fall back to exact
+  // arithmetic again and again (measured at m = 8, n = 4: 17 ms by the hull, 5 ms by the LP).
+  const bool by_lp = !options_.compute_epsilon && k > kHullVerdictMaxWrenches;
+  CGAL::Quotient<CGAL::Gmpzf> t;
+  bool feasible = false;
+  if (by_lp || options_.compute_lp_margin) {
+    feasible = ExactMargin(wrenches, &t);
+    if (feasible) result.lp_margin = CGAL::to_double(t);
+  }
+  if (by_lp) {
+    result.rank = ExactRank(wrenches);
+    if (result.rank < 6) {
+      result.degeneracy = "rank " + std::to_string(result.rank) + " < 6";
+      result.lp_margin = 0.0;
+      return result;
+    }
+    result.force_closure = feasible && CGAL::is_positive(t);
+    return result;
+  }
   const HullQuality hull = ExactHull(wrenches, options_.compute_epsilon);
   // A 6-dimensional hull has rank 6; only a flatter one needs the (costlier) exact rank.
   result.rank = hull.dimension == 6 ? 6 : ExactRank(wrenches);
   if (result.rank < 6) {
     result.degeneracy = "rank " + std::to_string(result.rank) + " < 6";
+    result.lp_margin = 0.0;
     return result;
   }
   result.force_closure = hull.origin_inside;
   if (options_.compute_epsilon) {
     result.facets = hull.facets;
     result.epsilon = hull.epsilon;
-  }
-  if (options_.compute_lp_margin) {
-    CGAL::Quotient<CGAL::Gmpzf> t;
-    if (ExactMargin(wrenches, &t)) result.lp_margin = CGAL::to_double(t);
   }
   return result;
 }

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/tolerances.h"
@@ -21,6 +22,8 @@ const char* ToString(ClosureTestKind kind) {
   switch (kind) {
     case ClosureTestKind::kBasis:
       return "basis";
+    case ClosureTestKind::kClassic:
+      return "classic";
   }
   return "unknown";
 }
@@ -125,6 +128,10 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   WrenchMatrix wrenches(6, first_count * m);
   Eigen::Matrix3Xd edges(3, m);
   std::set<std::vector<int>> seen;
+  const bool classic = options.test == ClosureTestKind::kClassic;
+  // The wrenches a candidate is accepted on: the first n-1 contacts' edges, then the nth
+  // finger's normal force (basis test) or its m edges (classic test).
+  WrenchMatrix tested(6, first_count * m + (classic ? m : 1));
 
   SynthesisResult result;
   SynthesisStats& stats = result.stats;
@@ -182,6 +189,7 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       continue;
     }
     const SufficientClosureTest test(basis);
+    tested.leftCols(first_count * m) = wrenches;
 
     // Steps 9-26: scan up to nbpoints candidates (x > alpha) or try a single one.
     const int remaining = region_size - first_count;
@@ -197,18 +205,31 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       }
       if (!spaced_candidate) continue;
       ++stats.candidates_tested;
-      if (!test.Accepts(normal_wrench.col(candidate_pos))) continue;
+      double margin = 0.0;
+      if (classic) {
+        // The classic method tests the whole linearised cone of the nth finger.
+        cone.Edges(object.normals().col(candidate), &edges);
+        for (int j = 0; j < m; ++j) {
+          tested.col(first_count * m + j) = object.WrenchAt(candidate, edges.col(j));
+        }
+        const ClassicTestResult hull = ClassicClosureTest(tested);
+        if (!hull.force_closure) continue;
+        margin = hull.epsilon;
+      } else {
+        if (!test.Accepts(normal_wrench.col(candidate_pos))) continue;
+        tested.col(first_count * m) = normal_wrench.col(candidate_pos);
+        margin = test.Test(normal_wrench.col(candidate_pos)).margin;
+      }
 
       std::vector<int> contacts = first;
       contacts.push_back(candidate);
       std::vector<int> key = contacts;
       std::sort(key.begin(), key.end());
       if (seen.count(key)) continue;  // same contact set as an earlier grasp
-      // The hot path multiplies by an explicit B^-1, whose round-off grows with cond(B)^2; one
-      // complete test per accepted grasp makes a false acceptance need two independent errors.
-      WrenchMatrix reported(6, wrenches.cols() + 1);
-      reported << wrenches, normal_wrench.col(candidate_pos);
-      if (!LpClosureTest(reported).force_closure) {
+      // The basis test multiplies by an explicit B^-1, whose round-off grows with cond(B)^2, and
+      // qhull works in double: one complete LP test per accepted grasp makes a false acceptance
+      // need two independent errors.
+      if (!LpClosureTest(tested).force_closure) {
         ++stats.rejected_by_confirmation;
         continue;
       }
@@ -219,8 +240,8 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       for (int c : grasp.contacts) grasp.edges.push_back(cone.Edges(object.normals().col(c)));
       grasp.basis_quality = basis.quality;
       grasp.basis_columns = basis.columns;
-      grasp.test_margin = test.Test(normal_wrench.col(candidate_pos)).margin;
-      grasp.test = ClosureTestKind::kBasis;
+      grasp.test_margin = margin;
+      grasp.test = options.test;
       result.grasps.push_back(std::move(grasp));
       break;
     }
@@ -230,6 +251,19 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   }
   stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return result;
+}
+
+WrenchMatrix GraspWrenches(const ObjectModel& object, const Grasp& grasp) {
+  Eigen::Index columns = 0;
+  for (const Eigen::Matrix3Xd& e : grasp.edges) columns += e.cols();
+  WrenchMatrix w(6, columns);
+  Eigen::Index col = 0;
+  for (size_t i = 0; i < grasp.contacts.size(); ++i) {
+    for (Eigen::Index j = 0; j < grasp.edges[i].cols(); ++j) {
+      w.col(col++) = object.WrenchAt(grasp.contacts[i], grasp.edges[i].col(j));
+    }
+  }
+  return w;
 }
 
 }  // namespace fcgrasp

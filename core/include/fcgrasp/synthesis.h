@@ -14,9 +14,10 @@ namespace fcgrasp {
 /// Which force-closure test accepted a grasp.
 enum class ClosureTestKind {
   kBasis,  ///< The paper's sufficient test (prop. 7) with the best basis of the first n-1 fingers.
+  kClassic,  ///< The classic complete method: a qhull 6D hull of all n m primitive wrenches.
 };
 
-/// Name used in the JSON output ("basis").
+/// Name used in the JSON output and on the command line ("basis", "classic").
 const char* ToString(ClosureTestKind kind);
 
 /// Settings of the randomised synthesis loop of section VI.
@@ -29,6 +30,9 @@ struct SynthesisOptions {
   double mu = 0.5;
   /// Edges m of the linearised friction cone (>= 3); the paper uses 3.
   int cone_edges = 3;
+  /// The test applied to each nth-finger candidate: the paper's (kBasis) or the classic
+  /// convex-hull method (kClassic), which the paper's tables compare.
+  ClosureTestKind test = ClosureTestKind::kBasis;
   /// Number K of distinct grasps (distinct sets of contact points) to return.
   int grasps = 1;
   /// Minimum eq. 4 quality of the best basis of the first n-1 fingers, in [0, 1); the paper's Th.
@@ -66,7 +70,8 @@ struct Grasp {
   double basis_quality = 0.0;
   /// Columns (contact * m + edge, over the first n-1 contacts) of that basis.
   std::array<int, 6> basis_columns{};
-  /// Depth of the sufficient test's acceptance (SufficientTestResult::margin).
+  /// Depth of the acceptance: SufficientTestResult::margin for kBasis, qhull's epsilon for
+  /// kClassic.
   double test_margin = 0.0;
   /// The test that accepted the grasp.
   ClosureTestKind test = ClosureTestKind::kBasis;
@@ -94,10 +99,10 @@ struct SynthesisStats {
   long rejected_quality = 0;
   /// Sets rejected because the first n-1 contacts were already force closure.
   long rejected_closing = 0;
-  /// nth-finger candidates tested with the sufficient test.
+  /// nth-finger candidates tested (sufficient test or qhull hull).
   long candidates_tested = 0;
-  /// Candidates the sufficient test accepted but the confirming LP test did not (expected 0:
-  /// the confirmation guards against round-off in B^-1 on near-singular bases).
+  /// Candidates the test accepted but the confirming LP test did not (expected 0: the
+  /// confirmation guards against round-off in B^-1 or in qhull).
   long rejected_by_confirmation = 0;
   /// Wall-clock time of the call in milliseconds.
   double elapsed_ms = 0.0;
@@ -122,5 +127,9 @@ struct SynthesisResult {
 /// the sufficient test is confirmed by LpClosureTest on the reported forces. Throws
 /// std::invalid_argument on invalid options, naming the option and its value.
 SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options);
+
+/// The primitive wrenches of every edge of every contact of `grasp` (contact after contact), as
+/// the exact checker or any other test should see the grasp.
+WrenchMatrix GraspWrenches(const ObjectModel& object, const Grasp& grasp);
 
 }  // namespace fcgrasp

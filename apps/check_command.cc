@@ -1,0 +1,270 @@
+#include "apps/check_command.h"
+
+#include <charconv>
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "apps/cli_util.h"
+#include "apps/json.h"
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
+#include "fcgrasp/wrench.h"
+
+namespace fcgrasp::apps {
+namespace {
+
+// Reads `key` of an object, naming the JSON path of any problem.
+const JsonValue& Member(const JsonValue& v, const std::string& key, const std::string& where) {
+  try {
+    return v.At(key);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+}
+
+double Number(const JsonValue& v, const std::string& where) {
+  try {
+    return v.AsNumber();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+}
+
+Eigen::Vector3d Vector3(const JsonValue& v, const std::string& where) {
+  std::vector<JsonValue> items;
+  try {
+    items = v.AsArray();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+  if (items.size() != 3) {
+    throw std::runtime_error(where + ": expected 3 numbers, found " + std::to_string(items.size()));
+  }
+  Eigen::Vector3d x;
+  for (int i = 0; i < 3; ++i) {
+    x(i) = Number(items[i], where + "[" + std::to_string(i) + "]");
+    if (!std::isfinite(x(i))) throw std::runtime_error(where + ": non-finite value");
+  }
+  return x;
+}
+
+struct Contact {
+  Eigen::Vector3d position;
+  Eigen::Vector3d normal;
+  Eigen::Matrix3Xd edges;  // empty: build from mu and cone_edges
+};
+
+}  // namespace
+
+std::string CheckUsage() {
+  return "usage: fcgrasp check FILE.json [options]\n"
+         "Decides force closure exactly for every grasp of a plan file (the JSON `fcgrasp plan\n"
+         "--json` writes) and reports epsilon (largest-ball quality) and the exact LP margin.\n"
+         "Contacts need position and normal; edges are used when present, else built from\n"
+         "mu and cone_edges. Without torque_reference/torque_scale in the file the centroid of\n"
+         "the contacts and their largest distance from it are used.\n"
+         "options:\n"
+         "  --mu X        friction coefficient for contacts without edges (default: the file's)\n"
+         "  --edges M     cone edges for contacts without edges (default: the file's)\n"
+         "  --json FILE   also write the verdicts as JSON ('-' for standard output)\n"
+         "  --help        this text\n"
+         "exit status: 0 all grasps force closure, 1 some are not, 2 bad input or usage\n";
+}
+
+int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::string file, json_path;
+  std::optional<double> mu_override;
+  std::optional<int> edges_override;
+  try {
+    for (size_t a = 0; a < args.size(); ++a) {
+      const std::string& arg = args[a];
+      auto value = [&]() -> const std::string& {
+        if (a + 1 >= args.size()) throw UsageError(arg + " needs a value");
+        return args[++a];
+      };
+      if (arg == "--help" || arg == "-h") {
+        out << CheckUsage();
+        return 0;
+      } else if (arg == "--mu") {
+        mu_override = ParseNumber<double>(arg, value());
+      } else if (arg == "--edges") {
+        edges_override = ParseNumber<int>(arg, value());
+      } else if (arg == "--json") {
+        json_path = value();
+      } else if (!arg.empty() && arg[0] == '-') {
+        throw UsageError("unknown option '" + arg + "'");
+      } else if (file.empty()) {
+        file = arg;
+      } else {
+        throw UsageError("more than one input file: '" + file + "' and '" + arg + "'");
+      }
+    }
+    if (file.empty()) throw UsageError("no input file");
+  } catch (const UsageError& e) {
+    err << "fcgrasp check: " << e.what() << "\n(see fcgrasp check --help)\n";
+    return 2;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::vector<Contact>> grasps;
+  Eigen::Vector3d reference;
+  double scale = 0.0;
+  std::string frame_note;
+  std::optional<FrictionCone> cone;
+  try {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot open the file");
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    const JsonValue doc = JsonValue::Parse(text);
+    const JsonValue& list = Member(doc, "grasps", "top level");
+    std::vector<JsonValue> grasp_values;
+    try {
+      grasp_values = list.AsArray();
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string("grasps: ") + e.what());
+    }
+    bool needs_cone = false;
+    std::vector<Eigen::Vector3d> all_positions;
+    for (size_t g = 0; g < grasp_values.size(); ++g) {
+      const std::string gw = "grasps[" + std::to_string(g) + "]";
+      const JsonValue& contacts = Member(grasp_values[g], "contacts", gw);
+      std::vector<Contact> grasp;
+      std::vector<JsonValue> contact_values;
+      try {
+        contact_values = contacts.AsArray();
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(gw + ".contacts: " + e.what());
+      }
+      for (size_t c = 0; c < contact_values.size(); ++c) {
+        const std::string cw = gw + ".contacts[" + std::to_string(c) + "]";
+        Contact contact;
+        contact.position = Vector3(Member(contact_values[c], "position", cw), cw + ".position");
+        contact.normal = Vector3(Member(contact_values[c], "normal", cw), cw + ".normal");
+        const double norm = contact.normal.norm();
+        if (!(norm > 1e-12)) throw std::runtime_error(cw + ".normal: zero length");
+        contact.normal /= norm;
+        if (contact_values[c].Has("edges")) {
+          std::vector<JsonValue> e;
+          try {
+            e = contact_values[c].At("edges").AsArray();
+          } catch (const std::runtime_error& ex) {
+            throw std::runtime_error(cw + ".edges: " + ex.what());
+          }
+          if (e.empty()) throw std::runtime_error(cw + ".edges: empty");
+          contact.edges.resize(3, e.size());
+          for (size_t j = 0; j < e.size(); ++j) {
+            contact.edges.col(j) = Vector3(e[j], cw + ".edges[" + std::to_string(j) + "]");
+          }
+        } else {
+          needs_cone = true;
+        }
+        all_positions.push_back(contact.position);
+        grasp.push_back(std::move(contact));
+      }
+      grasps.push_back(std::move(grasp));
+    }
+    if (needs_cone) {
+      double mu = 0.0;
+      int m = 3;
+      if (mu_override) {
+        mu = *mu_override;
+      } else if (doc.Has("mu")) {
+        mu = Number(doc.At("mu"), "mu");
+      } else {
+        throw std::runtime_error("contacts without edges need mu (in the file or --mu)");
+      }
+      if (edges_override) {
+        m = *edges_override;
+      } else if (doc.Has("cone_edges")) {
+        m = static_cast<int>(Number(doc.At("cone_edges"), "cone_edges"));
+      }
+      cone.emplace(mu, m);  // validates mu and m
+    }
+    if (doc.Has("torque_reference") && doc.Has("torque_scale")) {
+      reference = Vector3(doc.At("torque_reference"), "torque_reference");
+      scale = Number(doc.At("torque_scale"), "torque_scale");
+      if (!(scale > 0.0) || !std::isfinite(scale)) {
+        throw std::runtime_error("torque_scale must be finite and > 0, got " + JsonNumber(scale));
+      }
+    } else if (!all_positions.empty()) {
+      reference.setZero();
+      for (const auto& p : all_positions) reference += p;
+      reference /= static_cast<double>(all_positions.size());
+      for (const auto& p : all_positions) scale = std::max(scale, (p - reference).norm());
+      if (!(scale > 0.0)) scale = 1.0;
+      frame_note = " (no torque_reference/torque_scale in the file: centroid of the contacts)";
+    }
+  } catch (const std::exception& e) {
+    err << "fcgrasp check: " << file << ": " << e.what() << "\n";
+    return 2;
+  }
+
+  ExactCheckOptions options;
+  options.compute_lp_margin = true;
+  const ExactClosureChecker checker(options);
+  std::vector<ExactCheckResult> results;
+  for (const auto& grasp : grasps) {
+    std::vector<Wrench> columns;
+    for (const Contact& c : grasp) {
+      const Eigen::Matrix3Xd edges = c.edges.cols() ? c.edges : cone->Edges(c.normal);
+      for (Eigen::Index j = 0; j < edges.cols(); ++j) {
+        columns.push_back(PrimitiveWrench(c.position, edges.col(j), reference, scale));
+      }
+    }
+    WrenchMatrix w(6, columns.size());
+    for (size_t j = 0; j < columns.size(); ++j) w.col(j) = columns[j];
+    results.push_back(checker.Check(w));
+  }
+  const double check_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  int closing = 0;
+  for (const auto& r : results) closing += r.force_closure;
+  std::ostream& summary = json_path == "-" ? err : out;
+  summary << "fcgrasp check: " << file << ", " << results.size() << " grasps, torque reference "
+          << JsonVector3(reference) << ", torque scale " << scale << frame_note << "\n";
+  for (size_t g = 0; g < results.size(); ++g) {
+    const ExactCheckResult& r = results[g];
+    summary << "  grasp " << g + 1 << ": "
+            << (r.force_closure ? "force closure" : "NOT force closure") << " (exact), epsilon "
+            << std::setprecision(6) << r.epsilon << ", LP margin " << r.lp_margin << ", rank "
+            << r.rank;
+    if (!r.degeneracy.empty()) summary << " (" << r.degeneracy << ")";
+    summary << "\n";
+  }
+  summary << closing << " of " << results.size() << " grasps are force closure\n";
+
+  if (!json_path.empty()) {
+    std::ostringstream j;
+    j << "{\n  \"input\": " << JsonString(file)
+      << ",\n  \"torque_reference\": " << JsonVector3(reference)
+      << ",\n  \"torque_scale\": " << JsonNumber(scale) << ",\n  \"grasps\": [";
+    for (size_t g = 0; g < results.size(); ++g) {
+      const ExactCheckResult& r = results[g];
+      j << (g ? ",\n" : "\n") << "    { \"force_closure\": " << (r.force_closure ? "true" : "false")
+        << ", \"epsilon\": " << JsonNumber(r.epsilon)
+        << ", \"lp_margin\": " << JsonNumber(r.lp_margin) << ", \"rank\": " << r.rank
+        << ", \"degeneracy\": " << JsonString(r.degeneracy) << " }";
+    }
+    j << (results.empty() ? "],\n" : "\n  ],\n")
+      << "  \"timing_ms\": { \"check\": " << JsonNumber(check_ms) << " }\n}\n";
+    if (json_path == "-") {
+      out << j.str();
+    } else {
+      std::ofstream f(json_path, std::ios::binary);
+      f << j.str();
+      f.close();
+      if (!f) {
+        err << "fcgrasp check: cannot write JSON to '" << json_path << "'\n";
+        return 2;
+      }
+    }
+  }
+  return closing == static_cast<int>(results.size()) ? 0 : 1;
+}
+
+}  // namespace fcgrasp::apps

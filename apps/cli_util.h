@@ -1,0 +1,38 @@
+#pragma once
+
+// Small helpers the fcgrasp verbs share.
+
+#include <Eigen/Core>
+#include <charconv>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "apps/json.h"
+
+namespace fcgrasp::apps {
+
+/// A usage error: the verb prints it with a pointer to --help and exits 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The whole of `text` as a number, or a UsageError naming the flag and the text.
+template <typename T>
+T ParseNumber(const std::string& flag, const std::string& text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw UsageError(flag + ": '" + text + "' is not a valid " +
+                     (std::is_integral_v<T> ? "integer" : "number"));
+  }
+  return value;
+}
+
+/// "[x, y, z]" with shortest round-trip numbers.
+inline std::string JsonVector3(const Eigen::Vector3d& v) {
+  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " + JsonNumber(v.z()) + "]";
+}
+
+}  // namespace fcgrasp::apps
