@@ -25,9 +25,20 @@ fcgrasp_test(core/closure_test_test.cc LABELS slow)
 fcgrasp_test(core/lp_closure_test_test.cc)
 fcgrasp_test(core/synthesis_test.cc)
 fcgrasp_test(core/builtin_objects_test.cc)
+fcgrasp_test(core/exact_checker_test.cc)
+fcgrasp_test(core/classic_closure_test_test.cc)
+# The agreement runs (100,000 grasps at m = 3, 10,000 at m = 8) as two CTest tests, so that
+# `ctest -j2` uses both cores.
+add_executable(checker_agreement_test core/checker_agreement_test.cc)
+target_link_libraries(checker_agreement_test PRIVATE fcgrasp_test_utilities GTest::gtest_main)
+fcgrasp_warnings(checker_agreement_test)
+add_test(NAME checker_agreement_m3 COMMAND checker_agreement_test --gtest_filter=M3/*)
+add_test(NAME checker_agreement_m8 COMMAND checker_agreement_test --gtest_filter=M8/*)
+set_tests_properties(checker_agreement_m3 checker_agreement_m8 PROPERTIES LABELS slow)
 fcgrasp_test(apps/json_test.cc LIBS fcgrasp_apps)
 fcgrasp_test(apps/point_file_reader_test.cc LIBS fcgrasp_apps)
 fcgrasp_test(apps/plan_command_test.cc LIBS fcgrasp_apps)
+fcgrasp_test(apps/check_command_test.cc LIBS fcgrasp_apps)
 
 # The real binary, as a user runs it.
 add_test(NAME cli_test

@@ -80,14 +80,18 @@ ClassicTestResult ClassicClosureTest(const WrenchMatrix& wrenches) {
   if (exit_code == 0) {
     result.status = QhullStatus::kOk;
     double eps = std::numeric_limits<double>::infinity();
-    bool inside = true;
     facetT* facet;
-    FORALLfacets {
-      if (facet->offset >= 0.0) inside = false;
-      eps = std::min(eps, -facet->offset);
+    FORALLfacets { eps = std::min(eps, -facet->offset); }
+    if (std::abs(eps) <= qh->DISTround) {
+      // The origin is within qhull's own round-off bound of a facet: inside or outside cannot be
+      // told in double precision (the boundary cases of DESIGN.md), so no verdict.
+      result.status = QhullStatus::kPrecision;
+      result.message = "origin within qhull's round-off (" + std::to_string(qh->DISTround) +
+                       ") of a facet: distance " + std::to_string(eps);
+    } else {
+      result.force_closure = eps > 0.0;
+      result.epsilon = result.force_closure ? eps : 0.0;
     }
-    result.force_closure = inside;
-    result.epsilon = inside ? eps : 0.0;
   } else {
     Classify(errors.Text(), &result);
   }

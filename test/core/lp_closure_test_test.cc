@@ -5,6 +5,7 @@
 #include <random>
 
 #include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
 #include "test_utilities/closure_oracle.h"
 
@@ -101,6 +102,41 @@ TEST(LpClosureTest, AgreesWithTheNnlsOracle) {
   }
   EXPECT_GT(closing, total / 20);
   EXPECT_LT(closing, total);
+}
+
+// The planner's n-1 finger check is this LP: over first-contact sets of 3 and 4 fingers it gives
+// the exact checker's verdict, but for boundary cases (origin on the hull to double precision, LP
+// margin below 1e-9), and it never accepts what the exact checker rejects.
+TEST(LpClosureTest, AgreesWithTheExactChecker) {
+  ExactCheckOptions verdict_only;
+  verdict_only.compute_epsilon = false;
+  const ExactClosureChecker exact(verdict_only);
+  std::mt19937_64 rng(41);
+  int closing = 0, boundary = 0, total = 0;
+  for (const std::string& name : BuiltinObjectNames()) {
+    const ObjectModel object = MakeBuiltinObject(name);
+    const FrictionCone cone(0.5, 3);
+    for (int fingers : {3, 4}) {
+      for (int trial = 0; trial < 1500; ++trial, ++total) {
+        const WrenchMatrix w =
+            test::GraspWrenches(object, test::RandomContacts(object, fingers, rng), cone);
+        const ClosureVerdict lp = LpClosureTest(w);
+        const bool fc = exact.Check(w).force_closure;
+        closing += fc;
+        if (lp.force_closure != fc) {
+          ++boundary;
+          ASSERT_LT(lp.margin, 1e-9) << name << " fingers " << fingers << " trial " << trial;
+          ASSERT_FALSE(lp.force_closure) << "LP accepts what the exact checker rejects";
+        }
+      }
+    }
+  }
+  // Boundary cases are sets the exact checker calls closing by a margin the input's rounding
+  // decides (symmetric placements on the box and cylinder grids); the LP keeps them as "not
+  // closing", which only keeps a first-contact set the paper would have redrawn.
+  EXPECT_GT(closing, total / 10);
+  EXPECT_LE(boundary, total / 50);
+  RecordProperty("boundary", boundary);
 }
 
 }  // namespace

@@ -10,7 +10,8 @@ namespace fcgrasp {
 enum class QhullStatus {
   kOk,         ///< The hull was built.
   kFlat,       ///< The wrenches do not span R^6 (QH6154 flat simplex, QH6214 too few points).
-  kPrecision,  ///< qhull reported a precision problem (QH6297 and its kin): no verdict.
+  kPrecision,  ///< qhull reported a precision problem, or the origin lies within qhull's own
+               ///< round-off bound (qh DISTround) of a facet: no verdict.
   kError,      ///< Any other qhull error.
 };
 

@@ -1,0 +1,135 @@
+#include "apps/check_command.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "apps/json.h"
+#include "apps/plan_command.h"
+
+namespace fcgrasp::apps {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct VerbRun {
+  int code;
+  std::string out, err;
+};
+
+VerbRun Call(int (*verb)(const std::vector<std::string>&, std::ostream&, std::ostream&),
+             std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int code = verb(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string Temp(const std::string& name, const std::string& text = "") {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  if (!text.empty()) std::ofstream(path) << text;
+  return path;
+}
+
+// plan --verify fills epsilon; check on the same file gives the same verdicts and epsilon.
+TEST(CheckCommandTest, ChecksWhatPlanWroteAndAgreesWithVerify) {
+  const std::string plan = Temp("plan.json");
+  const VerbRun p = Call(RunPlan, {"--grasps", "4", "--verify", "--json", plan});
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_THAT(p.out, HasSubstr("exact: force closure, epsilon"));
+  const VerbRun c = Call(RunCheck, {plan, "--json", "-"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_THAT(c.err, HasSubstr("4 of 4 grasps are force closure"));
+  std::ifstream f(plan);
+  const JsonValue planned = JsonValue::Parse(std::string(std::istreambuf_iterator<char>(f), {}));
+  const JsonValue checked = JsonValue::Parse(c.out);
+  ASSERT_EQ(checked.At("grasps").AsArray().size(), 4u);
+  for (size_t g = 0; g < 4; ++g) {
+    const JsonValue& r = checked.At("grasps").AsArray()[g];
+    EXPECT_TRUE(r.At("force_closure").AsBool());
+    EXPECT_GT(r.At("lp_margin").AsNumber(), 0.0);
+    EXPECT_EQ(r.At("rank").AsNumber(), 6);
+    const double eps = planned.At("grasps").AsArray()[g].At("epsilon").AsNumber();
+    EXPECT_GT(eps, 0.0);
+    EXPECT_NEAR(r.At("epsilon").AsNumber(), eps, 1e-12);
+  }
+}
+
+TEST(CheckCommandTest, EdgesOptionalTorqueFrameOptionalAndNonClosingGraspsExitOne) {
+  // Four contacts at a regular tetrahedron's vertices (close), then four on one plane (never
+  // close). No edges: built from mu and cone_edges.
+  const std::string file = Temp("hand.json", R"({
+    "mu": 0.5, "cone_edges": 3,
+    "grasps": [
+      { "contacts": [ { "position": [1, 1, 1], "normal": [1, 1, 1] },
+                      { "position": [1, -1, -1], "normal": [1, -1, -1] },
+                      { "position": [-1, 1, -1], "normal": [-1, 1, -1] },
+                      { "position": [-1, -1, 1], "normal": [-1, -1, 1] } ] },
+      { "contacts": [ { "position": [0, 0, 1], "normal": [0, 0, 1] },
+                      { "position": [1, 0, 1], "normal": [0, 0, 1] },
+                      { "position": [0, 1, 1], "normal": [0, 0, 1] },
+                      { "position": [1, 1, 1], "normal": [0, 0, 1] } ] } ] })");
+  const VerbRun r = Call(RunCheck, {file});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("grasp 1: force closure (exact)"));
+  EXPECT_THAT(r.out, HasSubstr("grasp 2: NOT force closure (exact), epsilon 0"));
+  EXPECT_THAT(r.out, HasSubstr("centroid of the contacts"));
+  EXPECT_THAT(r.out, HasSubstr("1 of 2 grasps are force closure"));
+  // --mu overrides the file's: less friction, a smaller ball.
+  const auto epsilon_with = [&](const std::string& mu) {
+    const VerbRun j = Call(RunCheck, {file, "--mu", mu, "--json", "-"});
+    return JsonValue::Parse(j.out).At("grasps").AsArray()[0].At("epsilon").AsNumber();
+  };
+  EXPECT_LT(epsilon_with("0.05"), epsilon_with("0.5"));
+  EXPECT_GT(epsilon_with("0.05"), 0.0);
+}
+
+TEST(CheckCommandTest, BadFilesAndUsageExitTwoNamingTheProblem) {
+  struct Case {
+    std::string text, message;
+  };
+  const std::vector<Case> cases = {
+      {"{\"grasps\": [", "line 1, column 13: unexpected end of input"},
+      {"{}", "missing JSON member \"grasps\""},
+      {"{\"grasps\": 3}", "grasps: expected a JSON array, found number"},
+      {R"({"mu": 0.5, "grasps": [{"contacts": [{"position": [0, 0], "normal": [0, 0, 1]}]}]})",
+       "grasps[0].contacts[0].position: expected 3 numbers, found 2"},
+      {R"({"mu": 0.5, "grasps": [{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 0]}]}]})",
+       "grasps[0].contacts[0].normal: zero length"},
+      {R"({"grasps": [{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1]}]}]})",
+       "contacts without edges need mu"},
+      {R"({"mu": -1, "grasps": [{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1]}]}]})",
+       "mu must be finite and > 0, got -1"},
+      {R"({"mu": 0.5, "grasps": [{"contacts": [{"position": [0, 0, "x"], "normal": [0, 0, 1]}]}]})",
+       "position[2]: expected a JSON number, found string"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string file = Temp("bad" + std::to_string(i) + ".json", cases[i].text);
+    const VerbRun r = Call(RunCheck, {file});
+    EXPECT_EQ(r.code, 2) << cases[i].text;
+    EXPECT_THAT(r.err, HasSubstr(cases[i].message)) << cases[i].text;
+    EXPECT_THAT(r.err, HasSubstr("bad" + std::to_string(i) + ".json"));
+  }
+  EXPECT_EQ(Call(RunCheck, {}).code, 2);
+  EXPECT_THAT(Call(RunCheck, {Temp("missing.json")}).err, HasSubstr("cannot open the file"));
+  EXPECT_THAT(Call(RunCheck, {"x.json", "--bogus"}).err, HasSubstr("unknown option '--bogus'"));
+  EXPECT_EQ(Call(RunCheck, {"--help"}).code, 0);
+}
+
+TEST(CheckCommandTest, PlanWithTheClassicTestIsVerifiedToo) {
+  const VerbRun p =
+      Call(RunPlan, {"--test", "classic", "--grasps", "3", "--verify", "--json", "-"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  const JsonValue j = JsonValue::Parse(p.out);
+  for (const JsonValue& g : j.At("grasps").AsArray()) {
+    EXPECT_EQ(g.At("test").AsString(), "classic");
+    EXPECT_GT(g.At("epsilon").AsNumber(), 0.0);
+  }
+  const VerbRun bad = Call(RunPlan, {"--test", "cone"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--test: unknown test 'cone' (known: basis, classic)"));
+}
+
+}  // namespace
+}  // namespace fcgrasp::apps

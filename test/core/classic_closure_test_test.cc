@@ -1,0 +1,98 @@
+#include "fcgrasp/classic_closure_test.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/synthesis.h"
+#include "test_utilities/closure_oracle.h"
+
+namespace fcgrasp {
+namespace {
+
+WrenchMatrix CrossPolytope() {
+  WrenchMatrix w(6, 12);
+  for (int k = 0; k < 6; ++k) {
+    w.col(2 * k) = Wrench::Unit(k);
+    w.col(2 * k + 1) = -Wrench::Unit(k);
+  }
+  return w;
+}
+
+TEST(ClassicClosureTest, KnownAnswers) {
+  const ClassicTestResult r = ClassicClosureTest(CrossPolytope());
+  EXPECT_EQ(r.status, QhullStatus::kOk);
+  EXPECT_TRUE(r.force_closure);
+  EXPECT_NEAR(r.epsilon, 1.0 / std::sqrt(6.0), 1e-12);
+  const FrictionCone cone(0.5, 3);
+  EXPECT_TRUE(ClassicClosureTest(
+                  test::GraspWrenches(test::TetrahedronContactsOnSphere(), {0, 1, 2, 3}, cone))
+                  .force_closure);
+  WrenchMatrix half = CrossPolytope();
+  half.row(0) = half.row(0).cwiseAbs() + Eigen::RowVectorXd::Constant(12, 0.5);
+  const ClassicTestResult h = ClassicClosureTest(half);
+  EXPECT_EQ(h.status, QhullStatus::kOk);
+  EXPECT_FALSE(h.force_closure);
+  EXPECT_EQ(h.epsilon, 0.0);
+}
+
+TEST(ClassicClosureTest, QhullErrorsBecomeResults) {
+  const ClassicTestResult few = ClassicClosureTest(CrossPolytope().leftCols(6));
+  EXPECT_EQ(few.status, QhullStatus::kFlat);
+  EXPECT_FALSE(few.force_closure);
+  WrenchMatrix flat = CrossPolytope();
+  flat.row(3).setZero();
+  const ClassicTestResult f = ClassicClosureTest(flat);
+  EXPECT_EQ(f.status, QhullStatus::kFlat) << f.message;
+  EXPECT_EQ(f.qhull_code, 6154) << f.message;
+  EXPECT_FALSE(f.force_closure);
+  WrenchMatrix nan = CrossPolytope();
+  nan(0, 0) = std::nan("");
+  EXPECT_FALSE(ClassicClosureTest(nan).force_closure);
+  EXPECT_FALSE(ClassicClosureTest(WrenchMatrix(6, 0)).force_closure);
+}
+
+// libqhull_r keeps no global state: hulls on two threads at once give the single-thread answers.
+TEST(ClassicClosureTest, ThreadSafe) {
+  const ObjectModel sphere = MakeSphere();
+  const FrictionCone cone(0.5, 3);
+  std::mt19937_64 rng(8);
+  std::vector<WrenchMatrix> sets;
+  for (int i = 0; i < 200; ++i)
+    sets.push_back(test::GraspWrenches(sphere, test::RandomContacts(sphere, 4, rng), cone));
+  std::vector<double> serial;
+  for (const auto& w : sets) serial.push_back(ClassicClosureTest(w).epsilon);
+  std::vector<double> a(sets.size()), b(sets.size());
+  std::thread t1([&] {
+    for (size_t i = 0; i < sets.size(); ++i) a[i] = ClassicClosureTest(sets[i]).epsilon;
+  });
+  std::thread t2([&] {
+    for (size_t i = sets.size(); i-- > 0;) b[i] = ClassicClosureTest(sets[i]).epsilon;
+  });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(a, serial);
+  EXPECT_EQ(b, serial);
+}
+
+TEST(ClassicClosureTest, ClassicSynthesisFindsExactlyConfirmedGrasps) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.test = ClosureTestKind::kClassic;
+  o.grasps = 10;
+  const SynthesisResult r = PlanGrasps(sphere, o);
+  ASSERT_EQ(r.grasps.size(), 10u);
+  EXPECT_EQ(r.stats.rejected_by_confirmation, 0);
+  for (const Grasp& g : r.grasps) {
+    EXPECT_EQ(g.test, ClosureTestKind::kClassic);
+    EXPECT_STREQ(ToString(g.test), "classic");
+    EXPECT_GT(g.test_margin, 0.0);  // qhull's epsilon
+    EXPECT_TRUE(test::PositivelySpans(GraspWrenches(sphere, g)));
+  }
+}
+
+}  // namespace
+}  // namespace fcgrasp
