@@ -164,6 +164,12 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         throw UsageError("more than one input file: '" + file + "' and '" + arg + "'");
       }
     }
+    if (verify && options.fingers * options.cone_edges > kMaxHullWrenches) {
+      throw UsageError("--verify needs the hull of fingers x edges = " +
+                       std::to_string(options.fingers * options.cone_edges) +
+                       " wrenches, more than the " + std::to_string(kMaxHullWrenches) +
+                       " accepted");
+    }
     if (!file.empty() && !object_name.empty()) {
       throw UsageError("give either a FILE or --object, not both");
     }

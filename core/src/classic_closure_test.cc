@@ -69,6 +69,11 @@ ClassicTestResult ClassicClosureTest(const WrenchMatrix& wrenches) {
     result.message = std::to_string(k) + " wrenches, fewer than the 7 a 6D hull needs";
     return result;
   }
+  if (k > kMaxHullWrenches) {
+    result.message = std::to_string(k) + " wrenches, more than the " +
+                     std::to_string(kMaxHullWrenches) + " a hull is built from";
+    return result;
+  }
   std::vector<coordT> points(wrenches.data(), wrenches.data() + 6 * k);
   MemoryStream errors;
   qhT qh_storage;

@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -220,6 +221,11 @@ ExactCheckResult ExactClosureChecker::Check(const WrenchMatrix& wrenches) const 
   if (!wrenches.allFinite()) {
     result.degeneracy = "non-finite wrench entry";
     return result;
+  }
+  if (options_.compute_epsilon && k > kMaxHullWrenches) {
+    throw std::invalid_argument("epsilon needs the 6D hull of " + std::to_string(k) +
+                                " wrenches, more than the " + std::to_string(kMaxHullWrenches) +
+                                " accepted: use fewer fingers or cone edges");
   }
   if (k < 7) {
     result.rank = k > 0 ? ExactRank(wrenches) : 0;

@@ -62,6 +62,11 @@ void ValidateOptions(const SynthesisOptions& o, int points) {
   }
   if (o.max_iterations < 1) ThrowInvalid("max iterations must be >= 1, got ", o.max_iterations);
   if (!(o.time_limit_s > 0.0)) ThrowInvalid("time limit must be > 0 s, got ", o.time_limit_s);
+  if (o.test == ClosureTestKind::kClassic && o.fingers * o.cone_edges > kMaxHullWrenches) {
+    ThrowInvalid(
+        "the classic test builds a hull of fingers x cone edges = ", o.fingers * o.cone_edges,
+        " wrenches per candidate, more than the ", kMaxHullWrenches, " accepted");
+  }
   if (points < o.fingers) {
     ThrowInvalid("object has ", points, " points, fewer than the ", o.fingers, " fingers");
   }
@@ -195,6 +200,8 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
     const int remaining = region_size - first_count;
     const int tries = rng.UniformOpen() > options.alpha ? std::min(options.nbpoints, remaining) : 1;
     for (int s = 0; s < tries; ++s) {
+      // A hull per candidate (classic) can be slow enough to matter for the time limit.
+      if (classic && Clock::now() >= deadline) break;
       const int slot = first_count + s;
       std::swap(pool[slot], pool[slot + rng.UniformIndex(remaining - s)]);
       const int candidate_pos = pool[slot];

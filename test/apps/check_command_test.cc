@@ -126,6 +126,9 @@ TEST(CheckCommandTest, PlanWithTheClassicTestIsVerifiedToo) {
     EXPECT_EQ(g.At("test").AsString(), "classic");
     EXPECT_GT(g.At("epsilon").AsNumber(), 0.0);
   }
+  const VerbRun big = Call(RunPlan, {"--edges", "64", "--verify"});
+  EXPECT_EQ(big.code, 2);
+  EXPECT_THAT(big.err, HasSubstr("--verify needs the hull of fingers x edges = 256 wrenches"));
   const VerbRun bad = Call(RunPlan, {"--test", "cone"});
   EXPECT_EQ(bad.code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--test: unknown test 'cone' (known: basis, classic)"));

@@ -53,6 +53,27 @@ TEST(ClassicClosureTest, QhullErrorsBecomeResults) {
   nan(0, 0) = std::nan("");
   EXPECT_FALSE(ClassicClosureTest(nan).force_closure);
   EXPECT_FALSE(ClassicClosureTest(WrenchMatrix(6, 0)).force_closure);
+  WrenchMatrix many(6, kMaxHullWrenches + 1);
+  for (Eigen::Index j = 0; j < many.cols(); ++j) many.col(j) = CrossPolytope().col(j % 12);
+  const ClassicTestResult m = ClassicClosureTest(many);
+  EXPECT_EQ(m.status, QhullStatus::kError);
+  EXPECT_THAT(m.message, ::testing::HasSubstr("129 wrenches, more than the 128"));
+}
+
+TEST(ClassicClosureTest, SynthesisLimitsTheHullSizeAndHonoursTheTimeLimit) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.test = ClosureTestKind::kClassic;
+  o.cone_edges = 64;
+  EXPECT_THROW(PlanGrasps(sphere, o), std::invalid_argument);
+  // 4 x 32 = 128 wrenches per hull (about 0.2 s each): the time limit still stops the scan.
+  o.cone_edges = 32;
+  o.grasps = 1000;
+  o.alpha = 0.0;
+  o.time_limit_s = 0.3;
+  const SynthesisResult r = PlanGrasps(sphere, o);
+  EXPECT_EQ(r.stop_reason, StopReason::kTimeLimit);
+  EXPECT_LT(r.stats.elapsed_ms, 2000.0);
 }
 
 // libqhull_r keeps no global state: hulls on two threads at once give the single-thread answers.

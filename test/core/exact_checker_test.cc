@@ -109,6 +109,18 @@ TEST(ExactClosureCheckerTest, DegenerateInputIsAResultNotACrash) {
   EXPECT_FALSE(Check(test::GraspWrenches(sphere, {5, 5, 5, 5}, cone)).force_closure);
   w(2, 3) = std::nan("");
   EXPECT_THAT(Check(w).degeneracy, HasSubstr("non-finite"));
+  // Too many wrenches for a hull: a clear error for epsilon, an LP verdict without it.
+  WrenchMatrix many(6, kMaxHullWrenches + 4);
+  for (Eigen::Index j = 0; j < many.cols(); ++j) many.col(j) = CrossPolytope().col(j % 12);
+  try {
+    ExactClosureChecker().Check(many);
+    FAIL() << "no error for " << many.cols() << " wrenches";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("132 wrenches, more than the 128 accepted"));
+  }
+  ExactCheckOptions verdict_only;
+  verdict_only.compute_epsilon = false;
+  EXPECT_TRUE(ExactClosureChecker(verdict_only).Check(many).force_closure);
 }
 
 Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {

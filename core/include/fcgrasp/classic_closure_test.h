@@ -33,7 +33,8 @@ struct ClassicTestResult {
 /// The classic complete method of the paper's section VI (and of GraspIt!, Simox, OpenRAVE,
 /// Dex-Net): the 6D convex hull of the primitive wrenches with qhull ("qhull Qt"), force closure
 /// when the origin is strictly inside. Uses the reentrant libqhull_r: no global state, no files
-/// written, safe from several threads. qhull's errors become results.
+/// written, safe from several threads. qhull's errors become results; more than
+/// kMaxHullWrenches wrenches give kError without a hull.
 ClassicTestResult ClassicClosureTest(const WrenchMatrix& wrenches);
 
 }  // namespace fcgrasp

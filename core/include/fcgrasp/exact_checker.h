@@ -50,7 +50,8 @@ class ExactClosureChecker {
  public:
   explicit ExactClosureChecker(const ExactCheckOptions& options = {}) : options_(options) {}
 
-  /// Verdict, rank, LP margin and (by default) epsilon of `wrenches`.
+  /// Verdict, rank, LP margin and (by default) epsilon of `wrenches`. Throws
+  /// std::invalid_argument when epsilon is asked of more than kMaxHullWrenches wrenches.
   ExactCheckResult Check(const WrenchMatrix& wrenches) const;
 
  private:

@@ -12,6 +12,11 @@ using WrenchMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 /// Six wrenches as columns: a candidate basis of R^6.
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+/// Most wrenches a 6D convex hull (the classic test, epsilon) is built from: 128 wrenches take
+/// about 1 s for the exact epsilon and 0.2 s for qhull here, and the hull's size grows roughly
+/// with the cube of the count beyond that.
+inline constexpr int kMaxHullWrenches = 128;
+
 /// Primitive wrench of force `f` applied at `p` (DESIGN.md): w = (f ; (p - c) x f / rho), with c
 /// the torque reference and rho the torque scale. Dividing by rho makes force and torque
 /// commensurable, so the quality numbers do not depend on the object's units.
