@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
   std::printf("%-6s %-16s %-16s %-14s %-14s\n", "alpha", "median_us", "median_candidates",
               "median_sets", "mean_us");
   for (double alpha : {0.0, 0.3, 0.6, 0.9}) {
-    for (bool check : {true, false}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      const bool check = variant != 1;
+      const bool classic = variant == 2;
       std::vector<double> us, candidates, sets;
       double total = 0.0;
       for (int seed = 1; seed <= runs; ++seed) {
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
         o.alpha = alpha;
         o.seed = static_cast<std::uint64_t>(seed);
         o.reject_closing_first_contacts = check;
+        if (classic) o.test = fcgrasp::ClosureTestKind::kClassic;
         const fcgrasp::SynthesisResult r = fcgrasp::PlanGrasps(sphere, o);
         if (r.grasps.size() != 1) {
           std::fprintf(stderr, "seed %d found no grasp\n", seed);
@@ -47,7 +50,9 @@ int main(int argc, char** argv) {
       }
       std::printf("%-6.1f %-16.1f %-16.0f %-14.0f %-14.1f %s\n", alpha, Median(us),
                   Median(candidates), Median(sets), total / runs,
-                  check ? "(n-1 closure check on)" : "(n-1 closure check off)");
+                  classic ? "(classic qhull test, n-1 check on)"
+                  : check ? "(n-1 closure check on)"
+                          : "(n-1 closure check off)");
     }
   }
   return 0;
