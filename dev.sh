@@ -36,7 +36,7 @@ cmake --build "$build" -j2
 
 case "$what" in
   demo)
-    "$build/bin/fcgrasp" plan --object sphere --grasps 5 --json "$build/sphere_plan.json"
+    "$build/bin/fcgrasp" plan --object sphere --grasps 5 --verify --json "$build/sphere_plan.json"
     echo "--- first grasp of $build/sphere_plan.json ---"
     sed -n '/"grasps"/,/"test"/p' "$build/sphere_plan.json"
     ;;

@@ -244,8 +244,11 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           << options.seed << "\n";
   summary << "found " << result.grasps.size() << " of " << options.grasps << " grasps in "
           << Fixed(s.elapsed_ms, 2) << " ms: " << s.iterations << " first-finger sets drawn, "
-          << s.candidates_tested << " nth-finger candidates tested ("
-          << Describe(result.stop_reason, options) << ")\n";
+          << s.candidates_tested << " nth-finger candidates tested";
+  if (result.stop_reason != StopReason::kFoundAll) {
+    summary << " (" << Describe(result.stop_reason, options) << ")";
+  }
+  summary << "\n";
   for (size_t g = 0; g < result.grasps.size(); ++g) {
     const Grasp& grasp = result.grasps[g];
     summary << "  grasp " << g + 1 << ": contacts";
