@@ -271,10 +271,11 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (result.grasps.empty()) {
     summary << "no force-closure grasp found: " << Describe(result.stop_reason, options) << "\n";
-    if (2 * s.rejected_closing > s.iterations) {
-      summary << "the first " << options.fingers - 1 << " fingers already closed in "
-              << s.rejected_closing << " of " << s.iterations
-              << " sets drawn: use fewer --fingers, a lower --mu, or --allow-closing-first\n";
+    if (s.rejected_closing > 0) {
+      summary << "in " << s.rejected_closing << " of " << s.iterations
+              << " sets drawn an nth finger was found but the first " << options.fingers - 1
+              << " fingers already closed without it: use fewer --fingers, a lower --mu, or "
+                 "--allow-closing-first\n";
     } else if (2 * s.rejected_quality > s.iterations) {
       summary << s.rejected_quality << " of " << s.iterations
               << " first-finger sets were below the basis quality threshold: lower --threshold\n";

@@ -189,10 +189,9 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       ++stats.rejected_quality;
       continue;
     }
-    if (options.reject_closing_first_contacts && LpClosureTest(wrenches).force_closure) {
-      ++stats.rejected_closing;
-      continue;
-    }
+    // Whether the first n-1 contacts already close is decided lazily, at the first accepted
+    // candidate: most first-contact sets find no candidate and never need the LP.
+    int first_closing = -1;  // unknown
     const SufficientClosureTest test(basis);
     tested.leftCols(first_count * m) = wrenches;
 
@@ -233,6 +232,13 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       std::vector<int> key = contacts;
       std::sort(key.begin(), key.end());
       if (seen.count(key)) continue;  // same contact set as an earlier grasp
+      if (options.reject_closing_first_contacts) {
+        if (first_closing < 0) first_closing = LpClosureTest(wrenches).force_closure ? 1 : 0;
+        if (first_closing == 1) {
+          ++stats.rejected_closing;
+          break;
+        }
+      }
       // The basis test multiplies by an explicit B^-1, whose round-off grows with cond(B)^2, and
       // qhull works in double: one complete LP test per accepted grasp makes a false acceptance
       // need two independent errors.

@@ -13,26 +13,91 @@ namespace {
 // sqrt(7) / 8: |det| of a regular 6-simplex with unit edges, {0, w_1..w_6}.
 constexpr double kRegularSimplexDet = 0.33071891388307382;
 
-// The 84 six-subsets of 9 columns (3 contacts x 3 edges) as bit masks, and whether the subset
-// holds all 3 edges of two contacts (singular by prop. 4).
-struct SubsetTable {
-  std::vector<unsigned> masks;
-  std::vector<bool> singular;
-  SubsetTable() {
-    for (unsigned mask = 0; mask < (1u << 9); ++mask) {
-      if (__builtin_popcount(mask) != 6) continue;
-      int full_contacts = 0;
-      for (int c = 0; c < 3; ++c) full_contacts += ((mask >> (3 * c)) & 7u) == 7u;
-      masks.push_back(mask);
-      singular.push_back(full_contacts == 2);
+// Depth-first search over the six-subsets of the 9 candidate columns of one contact triple, with
+// the Cholesky factor of the subset's Gram matrix grown one column at a time: det(B)^2 is the
+// product of the squared pivots, so the 84 subsets share the elimination of their common
+// prefixes (465 nodes of at most 6 multiply-adds per entry, instead of 84 full 6x6 LUs).
+class TripleSearch {
+ public:
+  TripleSearch(const double* gram, const double* d2, int stride, const int* local,
+               WrenchBasis* best, int* best_local)
+      : gram_(gram), d2_(d2), stride_(stride), local_(local), best_(best), best_local_(best_local) {
+    max_len2_ = 0.0;
+    for (int i = 0; i < 9; ++i) max_len2_ = std::max(max_len2_, G(i, i));
+  }
+
+  void Run() { Visit(0, 0, 1.0, 0.0); }
+
+ private:
+  double G(int i, int j) const { return gram_[local_[i] * stride_ + local_[j]]; }
+  double D2(int i, int j) const { return d2_[local_[i] * stride_ + local_[j]]; }
+
+  // `depth` columns chosen (chosen_[0..depth)), next candidate index >= `from`, det2 and h2 of
+  // the prefix.
+  void Visit(int depth, int from, double det2, double h2) {
+    if (depth == 6) {
+      Leaf(det2, h2);
+      return;
+    }
+    // Upper bound for any completion: each further pivot is at most its column's squared length
+    // (a Schur complement never exceeds the diagonal), and h_max can only grow.
+    if (depth > 0) {
+      double bound2 = det2;
+      for (int k = depth; k < 6; ++k) bound2 *= max_len2_;
+      const double scale = h2 * h2 * h2 * kRegularSimplexDet;
+      if (std::sqrt(bound2) <= best_->runner_up_quality * scale) return;
+    }
+    for (int j = from; j <= 9 - (6 - depth); ++j) {
+      // Forward substitution: row `depth` of the Cholesky factor.
+      double pivot = G(j, j);
+      for (int t = 0; t < depth; ++t) {
+        double x = G(chosen_[t], j);
+        for (int u = 0; u < t; ++u) x -= l_[t][u] * l_[depth][u];
+        x /= l_[t][t];
+        l_[depth][t] = x;
+        pivot -= x * x;
+      }
+      // A non-positive pivot: the prefix plus j is singular to round-off, and so is every
+      // superset.
+      if (!(pivot > 1e-300)) continue;
+      l_[depth][depth] = std::sqrt(pivot);
+      double h = std::max(h2, G(j, j));
+      for (int t = 0; t < depth; ++t) h = std::max(h, D2(chosen_[t], j));
+      chosen_[depth] = j;
+      Visit(depth + 1, j + 1, det2 * pivot, h);
     }
   }
-};
 
-const SubsetTable& Subsets() {
-  static const SubsetTable table;
-  return table;
-}
+  void Leaf(double det2, double h2) {
+    // All 3 edges of two contacts: singular by prop. 4 (round-off can leave a tiny pivot).
+    int full = 0;
+    for (int c = 0; c < 3; ++c) {
+      int count = 0;
+      for (int t = 0; t < 6; ++t) count += chosen_[t] / 3 == c;
+      full += count == 3;
+    }
+    if (full == 2) return;
+    const double q = std::sqrt(det2) / (h2 * h2 * h2 * kRegularSimplexDet);
+    if (!std::isfinite(q) || q <= best_->runner_up_quality) return;
+    if (q <= best_->quality) {
+      best_->runner_up_quality = q;
+      return;
+    }
+    best_->runner_up_quality = best_->quality;
+    best_->quality = q;
+    for (int t = 0; t < 6; ++t) best_local_[t] = local_[chosen_[t]];
+  }
+
+  const double* gram_;
+  const double* d2_;
+  int stride_;
+  const int* local_;
+  WrenchBasis* best_;
+  int* best_local_;
+  double max_len2_;
+  int chosen_[6] = {};
+  double l_[6][6] = {};
+};
 
 }  // namespace
 
@@ -85,25 +150,27 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
   const int contacts = std::min(static_cast<int>(cols / cone_edges), kMaxBasisContacts);
   const int reps[3] = {0, cone_edges / 3, (2 * cone_edges) / 3};
 
-  // Candidate columns (3 per contact) and their squared lengths and pairwise squared distances:
-  // the simplex edges of every subset come from these, computed once.
+  // Candidate columns (3 per contact), their Gram matrix and pairwise squared distances: every
+  // subset's determinant and simplex edges come from these, computed once.
+  constexpr int kMaxColumns = 3 * kMaxBasisContacts;
   const int n = 3 * contacts;
-  std::vector<int> column(n);
+  int column[kMaxColumns];
   for (int i = 0; i < contacts; ++i)
     for (int r = 0; r < 3; ++r) column[3 * i + r] = i * cone_edges + reps[r];
-  std::vector<double> d2(static_cast<size_t>(n) * n);
-  std::vector<double> len2(n);
+  double gram[kMaxColumns * kMaxColumns];
+  double d2[kMaxColumns * kMaxColumns];
   for (int i = 0; i < n; ++i) {
-    len2[i] = wrenches.col(column[i]).squaredNorm();
-    for (int j = 0; j < n; ++j)
-      d2[i * n + j] = (wrenches.col(column[i]) - wrenches.col(column[j])).squaredNorm();
+    for (int j = 0; j <= i; ++j) {
+      gram[i * n + j] = gram[j * n + i] = wrenches.col(column[i]).dot(wrenches.col(column[j]));
+    }
   }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      d2[i * n + j] = gram[i * n + i] + gram[j * n + j] - 2 * gram[i * n + j];
 
   WrenchBasis best;
-  const SubsetTable& table = Subsets();
-  Matrix6d m;
+  int best_local[6] = {-1, -1, -1, -1, -1, -1};
   int local[9];
-  int chosen[6];
   for (int a = 0; a < contacts; ++a) {
     for (int b = a + 1; b < contacts; ++b) {
       for (int c = b + 1; c < contacts; ++c) {
@@ -112,38 +179,22 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
           local[3 + r] = 3 * b + r;
           local[6 + r] = 3 * c + r;
         }
-        for (size_t s = 0; s < table.masks.size(); ++s) {
-          ++best.subsets_scored;
-          if (table.singular[s]) continue;  // Q = 0 by prop. 4.
-          int k = 0;
-          for (int bit = 0; bit < 9; ++bit)
-            if (table.masks[s] >> bit & 1u) chosen[k++] = local[bit];
-          double h2 = 0.0;
-          double hadamard = 1.0;  // |det| <= product of column lengths.
-          for (int i = 0; i < 6; ++i) {
-            h2 = std::max(h2, len2[chosen[i]]);
-            hadamard *= len2[chosen[i]];
-            for (int j = i + 1; j < 6; ++j) h2 = std::max(h2, d2[chosen[i] * n + chosen[j]]);
-          }
-          const double scale = h2 * h2 * h2 * kRegularSimplexDet;
-          // Cannot beat the runner-up, so cannot change either of the two best.
-          if (std::sqrt(hadamard) <= best.runner_up_quality * scale) continue;
-          for (int i = 0; i < 6; ++i) m.col(i) = wrenches.col(column[chosen[i]]);
-          const double q = std::abs(Determinant6(m)) / scale;
-          // Overflow (inf / inf) on absurd input gives NaN: such a subset is no basis.
-          if (!std::isfinite(q) || q <= best.runner_up_quality) continue;
-          if (q <= best.quality) {
-            best.runner_up_quality = q;
-          } else {
-            best.runner_up_quality = best.quality;
-            best.quality = q;
-            best.vectors = m;
-            for (int i = 0; i < 6; ++i) best.columns[i] = column[chosen[i]];
-          }
-        }
+        best.subsets_scored += 84;
+        TripleSearch(gram, d2, n, local, &best, best_local).Run();
       }
     }
   }
+  if (best_local[0] < 0) {
+    best.quality = best.runner_up_quality = 0.0;
+    return best;
+  }
+  for (int i = 0; i < 6; ++i) {
+    best.columns[i] = column[best_local[i]];
+    best.vectors.col(i) = wrenches.col(best.columns[i]);
+  }
+  // Report the quality of eq. 4 as HypertetrahedronQuality computes it (by LU, not from the
+  // Gram matrix), so the number does not depend on how the search ranked the subsets.
+  best.quality = HypertetrahedronQuality(best.vectors);
   return best;
 }
 

@@ -164,7 +164,7 @@ TEST(PlanCommandTest, NoGraspExitsOneAndSaysWhichLimit) {
                                "threshold: lower --threshold"));
   const PlanRun closing = Plan({"--fingers", "12", "--mu", "1", "--max-iterations", "200"});
   EXPECT_EQ(closing.code, 1);
-  EXPECT_THAT(closing.out, HasSubstr("the first 11 fingers already closed in"));
+  EXPECT_THAT(closing.out, HasSubstr("the first 11 fingers already closed without it"));
   EXPECT_THAT(closing.out, HasSubstr("--allow-closing-first"));
 }
 

@@ -97,7 +97,8 @@ struct SynthesisStats {
   long rejected_aligned = 0;
   /// Sets rejected because their best basis scored below the threshold (or was singular).
   long rejected_quality = 0;
-  /// Sets rejected because the first n-1 contacts were already force closure.
+  /// Sets rejected because the first n-1 contacts were already force closure (checked when a
+  /// candidate is first accepted for the set).
   long rejected_closing = 0;
   /// nth-finger candidates tested (sufficient test or qhull hull).
   long candidates_tested = 0;
