@@ -1,10 +1,12 @@
 #include "fcgrasp/synthesis.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
@@ -62,6 +64,7 @@ void ValidateOptions(const SynthesisOptions& o, int points) {
   }
   if (o.max_iterations < 1) ThrowInvalid("max iterations must be >= 1, got ", o.max_iterations);
   if (!(o.time_limit_s > 0.0)) ThrowInvalid("time limit must be > 0 s, got ", o.time_limit_s);
+  if (o.threads < 0) ThrowInvalid("threads must be >= 0, got ", o.threads);
   if (o.test == ClosureTestKind::kClassic && o.fingers * o.cone_edges > kMaxHullWrenches) {
     ThrowInvalid(
         "the classic test builds a hull of fingers x cone edges = ", o.fingers * o.cone_edges,
@@ -108,56 +111,93 @@ bool Aligned(const ObjectModel& object, const int* idx, int count) {
 
 }  // namespace
 
-SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
-  const FrictionCone cone(options.mu, options.cone_edges);
-  ValidateOptions(options, object.size());
-  const std::vector<int> region = RegionOf(options, object.size());
-  const int region_size = static_cast<int>(region.size());
-  const int first_count = options.fingers - 1;
-  const int m = cone.edges();
-  const double min_d2 = options.min_contact_distance * options.min_contact_distance;
+namespace {
 
+using Clock = std::chrono::steady_clock;
+
+// What every search stream reads and none writes.
+struct SearchContext {
+  const ObjectModel& object;
+  const SynthesisOptions& options;
+  FrictionCone cone;
+  std::vector<int> region;
   // The nth finger is tested with its normal force -n (paper section VI), whose wrench is the
   // same for every first-contact set: computed once per point.
-  WrenchMatrix normal_wrench(6, region_size);
-  for (int r = 0; r < region_size; ++r) {
-    normal_wrench.col(r) = object.WrenchAt(region[r], -object.normals().col(region[r]));
+  WrenchMatrix normal_wrench;
+  Clock::time_point deadline;
+  int first_count;
+  int m;
+  double min_d2;
+  bool classic;
+
+  SearchContext(const ObjectModel& o, const SynthesisOptions& opt, Clock::time_point start)
+      : object(o), options(opt), cone(opt.mu, opt.cone_edges) {
+    ValidateOptions(opt, o.size());
+    region = RegionOf(opt, o.size());
+    const int r_size = static_cast<int>(region.size());
+    normal_wrench.resize(6, r_size);
+    for (int r = 0; r < r_size; ++r) {
+      normal_wrench.col(r) = o.WrenchAt(region[r], -o.normals().col(region[r]));
+    }
+    // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
+    deadline = opt.time_limit_s > 86400.0
+                   ? Clock::time_point::max()
+                   : start + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(opt.time_limit_s));
+    first_count = opt.fingers - 1;
+    m = cone.edges();
+    min_d2 = opt.min_contact_distance * opt.min_contact_distance;
+    classic = opt.test == ClosureTestKind::kClassic;
   }
 
-  internal::Rng rng(options.seed);
+  bool FarEnough(int a, int b) const {
+    return (object.points().col(a) - object.points().col(b)).squaredNorm() >= min_d2;
+  }
+};
+
+// One search stream: the loop of section VI until it finds one grasp or hits a limit.
+struct StreamResult {
+  bool found = false;
+  Grasp grasp;
+  SynthesisStats stats;
+  StopReason stop_reason = StopReason::kIterationLimit;
+};
+
+// Seed of stream k: SplitMix64 of (seed, k), so streams are independent of each other and of
+// how many threads run them.
+std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t k) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (k + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed) {
+  const auto start = Clock::now();
+  const SynthesisOptions& options = ctx.options;
+  const ObjectModel& object = ctx.object;
+  const int region_size = static_cast<int>(ctx.region.size());
+  const int first_count = ctx.first_count;
+  const int m = ctx.m;
+  internal::Rng rng(stream_seed);
   std::vector<int> pool(region_size);  // positions into `region`, shuffled in place
   for (int r = 0; r < region_size; ++r) pool[r] = r;
   std::vector<int> first(first_count);  // object indices of the first n-1 contacts
   WrenchMatrix wrenches(6, first_count * m);
   Eigen::Matrix3Xd edges(3, m);
-  std::set<std::vector<int>> seen;
-  const bool classic = options.test == ClosureTestKind::kClassic;
   // The wrenches a candidate is accepted on: the first n-1 contacts' edges, then the nth
   // finger's normal force (basis test) or its m edges (classic test).
-  WrenchMatrix tested(6, first_count * m + (classic ? m : 1));
+  WrenchMatrix tested(6, first_count * m + (ctx.classic ? m : 1));
 
-  SynthesisResult result;
-  SynthesisStats& stats = result.stats;
-  result.stop_reason = StopReason::kIterationLimit;
-  // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
-  const auto deadline = options.time_limit_s > 86400.0
-                            ? Clock::time_point::max()
-                            : start + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(options.time_limit_s));
-
-  auto far_enough = [&](int a, int b) {
-    return (object.points().col(a) - object.points().col(b)).squaredNorm() >= min_d2;
-  };
-
-  while (static_cast<int>(result.grasps.size()) < options.grasps) {
+  StreamResult out;
+  SynthesisStats& stats = out.stats;
+  while (!out.found) {
     if (stats.iterations >= options.max_iterations) {
-      result.stop_reason = StopReason::kIterationLimit;
+      out.stop_reason = StopReason::kIterationLimit;
       break;
     }
-    if (Clock::now() >= deadline) {
-      result.stop_reason = StopReason::kTimeLimit;
+    if (Clock::now() >= ctx.deadline) {
+      out.stop_reason = StopReason::kTimeLimit;
       break;
     }
     ++stats.iterations;
@@ -165,11 +205,12 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
     // Step 2: n-1 distinct random contacts (partial Fisher-Yates on the pool).
     for (int s = 0; s < first_count; ++s) {
       std::swap(pool[s], pool[s + rng.UniformIndex(region_size - s)]);
-      first[s] = region[pool[s]];
+      first[s] = ctx.region[pool[s]];
     }
     bool spaced = true;
     for (int a = 0; a < first_count && spaced; ++a)
-      for (int b = a + 1; b < first_count && spaced; ++b) spaced = far_enough(first[a], first[b]);
+      for (int b = a + 1; b < first_count && spaced; ++b)
+        spaced = ctx.FarEnough(first[a], first[b]);
     if (!spaced) {
       ++stats.rejected_spacing;
       continue;
@@ -181,7 +222,7 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
 
     // Steps 3-8: wrenches, best basis, threshold.
     for (int i = 0; i < first_count; ++i) {
-      cone.Edges(object.normals().col(first[i]), &edges);
+      ctx.cone.Edges(object.normals().col(first[i]), &edges);
       for (int j = 0; j < m; ++j) wrenches.col(i * m + j) = object.WrenchAt(first[i], edges.col(j));
     }
     const WrenchBasis basis = FindBestBasis(wrenches, m);
@@ -200,21 +241,21 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
     const int tries = rng.UniformOpen() > options.alpha ? std::min(options.nbpoints, remaining) : 1;
     for (int s = 0; s < tries; ++s) {
       // A hull per candidate (classic) can be slow enough to matter for the time limit.
-      if (classic && Clock::now() >= deadline) break;
+      if (ctx.classic && Clock::now() >= ctx.deadline) break;
       const int slot = first_count + s;
       std::swap(pool[slot], pool[slot + rng.UniformIndex(remaining - s)]);
       const int candidate_pos = pool[slot];
-      const int candidate = region[candidate_pos];
+      const int candidate = ctx.region[candidate_pos];
       bool spaced_candidate = true;
       for (int a = 0; a < first_count && spaced_candidate; ++a) {
-        spaced_candidate = far_enough(first[a], candidate);
+        spaced_candidate = ctx.FarEnough(first[a], candidate);
       }
       if (!spaced_candidate) continue;
       ++stats.candidates_tested;
       double margin = 0.0;
-      if (classic) {
+      if (ctx.classic) {
         // The classic method tests the whole linearised cone of the nth finger.
-        cone.Edges(object.normals().col(candidate), &edges);
+        ctx.cone.Edges(object.normals().col(candidate), &edges);
         for (int j = 0; j < m; ++j) {
           tested.col(first_count * m + j) = object.WrenchAt(candidate, edges.col(j));
         }
@@ -222,16 +263,10 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
         if (!hull.force_closure) continue;
         margin = hull.epsilon;
       } else {
-        if (!test.Accepts(normal_wrench.col(candidate_pos))) continue;
-        tested.col(first_count * m) = normal_wrench.col(candidate_pos);
-        margin = test.Test(normal_wrench.col(candidate_pos)).margin;
+        if (!test.Accepts(ctx.normal_wrench.col(candidate_pos))) continue;
+        tested.col(first_count * m) = ctx.normal_wrench.col(candidate_pos);
+        margin = test.Test(ctx.normal_wrench.col(candidate_pos)).margin;
       }
-
-      std::vector<int> contacts = first;
-      contacts.push_back(candidate);
-      std::vector<int> key = contacts;
-      std::sort(key.begin(), key.end());
-      if (seen.count(key)) continue;  // same contact set as an earlier grasp
       if (options.reject_closing_first_contacts) {
         if (first_closing < 0) first_closing = LpClosureTest(wrenches).force_closure ? 1 : 0;
         if (first_closing == 1) {
@@ -246,23 +281,95 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
         ++stats.rejected_by_confirmation;
         continue;
       }
-      seen.insert(std::move(key));
-
-      Grasp grasp;
-      grasp.contacts = std::move(contacts);
-      for (int c : grasp.contacts) grasp.edges.push_back(cone.Edges(object.normals().col(c)));
+      Grasp& grasp = out.grasp;
+      grasp.contacts = first;
+      grasp.contacts.push_back(candidate);
+      for (int c : grasp.contacts) grasp.edges.push_back(ctx.cone.Edges(object.normals().col(c)));
       grasp.basis_quality = basis.quality;
       grasp.basis_columns = basis.columns;
       grasp.test_margin = margin;
       grasp.test = options.test;
-      result.grasps.push_back(std::move(grasp));
+      out.found = true;
       break;
     }
   }
-  if (static_cast<int>(result.grasps.size()) == options.grasps) {
-    result.stop_reason = StopReason::kFoundAll;
-  }
   stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  out.grasp.search_ms = stats.elapsed_ms;
+  return out;
+}
+
+void Accumulate(const SynthesisStats& s, SynthesisStats* total) {
+  total->iterations += s.iterations;
+  total->rejected_spacing += s.rejected_spacing;
+  total->rejected_aligned += s.rejected_aligned;
+  total->rejected_quality += s.rejected_quality;
+  total->rejected_closing += s.rejected_closing;
+  total->candidates_tested += s.candidates_tested;
+  total->rejected_by_confirmation += s.rejected_by_confirmation;
+}
+
+// Runs streams [begin, end) on `threads` threads; results land at their stream index.
+void RunStreams(const SearchContext& ctx, int begin, int end, int threads,
+                std::vector<StreamResult>* results) {
+  results->resize(end);
+  std::atomic<int> next(begin);
+  auto work = [&] {
+    for (int k = next++; k < end; k = next++) {
+      (*results)[k] = SearchOne(ctx, StreamSeed(ctx.options.seed, k));
+    }
+  };
+  const int helpers = std::min(threads, end - begin) - 1;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < helpers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace
+
+SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options) {
+  const auto start = Clock::now();
+  const SearchContext ctx(object, options, start);
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+
+  // Grasp k is the first grasp of search stream k. Streams are independent and read in index
+  // order, so the grasps depend on the seed only, never on the thread count. A stream whose grasp
+  // repeats an earlier one is replaced by a further stream.
+  SynthesisResult result;
+  std::vector<StreamResult> streams;
+  std::set<std::vector<int>> seen;
+  const int max_streams = 4 * options.grasps + 64;
+  int launched = 0;
+  result.stop_reason = StopReason::kFoundAll;
+  bool stopped = false;
+  while (!stopped && static_cast<int>(result.grasps.size()) < options.grasps) {
+    const int missing = options.grasps - static_cast<int>(result.grasps.size());
+    const int end = std::min(launched + missing, max_streams);
+    if (end == launched) {
+      result.stop_reason = StopReason::kIterationLimit;  // only repeats were found
+      break;
+    }
+    RunStreams(ctx, launched, end, threads, &streams);
+    for (int k = launched; k < end && !stopped; ++k) {
+      StreamResult& s = streams[k];
+      Accumulate(s.stats, &result.stats);
+      if (!s.found) {
+        result.stop_reason = s.stop_reason;
+        stopped = true;
+        break;
+      }
+      std::vector<int> key = s.grasp.contacts;
+      std::sort(key.begin(), key.end());
+      if (!seen.insert(std::move(key)).second) continue;
+      if (static_cast<int>(result.grasps.size()) < options.grasps) {
+        result.grasps.push_back(std::move(s.grasp));
+      }
+    }
+    launched = end;
+  }
+  result.stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return result;
 }
 

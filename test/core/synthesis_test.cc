@@ -94,6 +94,28 @@ TEST(SynthesisTest, SameSeedSameGraspsOtherSeedOtherGrasps) {
   EXPECT_NE(a.grasps[0].contacts, c.grasps[0].contacts);
 }
 
+TEST(SynthesisTest, SameGraspsWhateverTheThreadCount) {
+  const ObjectModel box = MakeBox();
+  SynthesisOptions o;
+  o.grasps = 40;
+  o.seed = 11;
+  const SynthesisResult one = PlanGrasps(box, o);
+  ASSERT_EQ(one.grasps.size(), 40u);
+  for (int threads : {2, 3, 0}) {
+    o.threads = threads;
+    const SynthesisResult many = PlanGrasps(box, o);
+    ASSERT_EQ(many.grasps.size(), 40u);
+    for (size_t i = 0; i < 40; ++i) {
+      EXPECT_EQ(many.grasps[i].contacts, one.grasps[i].contacts) << threads << " threads";
+    }
+    EXPECT_EQ(many.stats.iterations, one.stats.iterations);
+    EXPECT_EQ(many.stats.candidates_tested, one.stats.candidates_tested);
+  }
+  for (const Grasp& g : one.grasps) EXPECT_GT(g.search_ms, 0.0);
+  o.threads = -1;
+  EXPECT_THROW(PlanGrasps(box, o), std::invalid_argument);
+}
+
 TEST(SynthesisTest, ManyFingersAndNoTimeLimit) {
   const ObjectModel sphere = MakeSphere();
   SynthesisOptions o;

@@ -42,8 +42,11 @@ struct SynthesisOptions {
   double alpha = 0.5;
   /// Candidates scanned for the nth finger before new first fingers are drawn (>= 1).
   int nbpoints = 100;
-  /// Seed of the random generator: the same seed and input give the same grasps.
+  /// Seed of the random generator: the same seed and input give the same grasps, whatever the
+  /// number of threads.
   std::uint64_t seed = 1;
+  /// Threads searching for grasps in parallel (>= 0; 0 means one per hardware thread).
+  int threads = 1;
   /// Reject first n-1 contacts that are already force closure, as the paper does (prop. 7's
   /// hypothesis), so that every returned grasp needs all n fingers. Checked with LpClosureTest.
   bool reject_closing_first_contacts = true;
@@ -51,7 +54,7 @@ struct SynthesisOptions {
   std::vector<int> region;
   /// Minimum distance between any two contacts of a grasp, in the input's units (>= 0).
   double min_contact_distance = 0.0;
-  /// Maximum number of first-contact sets drawn (>= 1).
+  /// Maximum number of first-contact sets drawn in the search for one grasp (>= 1).
   long max_iterations = 1000000;
   /// Wall-clock limit in seconds (> 0; above 86400, or infinity, means none). Reaching it ends
   /// the search early but never changes which grasps a seed produces, only how many.
@@ -75,6 +78,8 @@ struct Grasp {
   double test_margin = 0.0;
   /// The test that accepted the grasp.
   ClosureTestKind test = ClosureTestKind::kBasis;
+  /// Wall-clock time the search for this grasp took, in milliseconds.
+  double search_ms = 0.0;
 };
 
 /// Why the synthesis loop stopped.
@@ -105,7 +110,7 @@ struct SynthesisStats {
   /// Candidates the test accepted but the confirming LP test did not (expected 0: the
   /// confirmation guards against round-off in B^-1 or in qhull).
   long rejected_by_confirmation = 0;
-  /// Wall-clock time of the call in milliseconds.
+  /// Wall-clock time of the whole call in milliseconds.
   double elapsed_ms = 0.0;
 };
 
@@ -123,7 +128,10 @@ struct SynthesisResult {
 /// their best basis (eq. 4) is below the threshold or they already close, then look for an nth
 /// contact whose normal-force wrench passes the sufficient test (prop. 7) of that basis, either
 /// scanning up to `nbpoints` candidates (probability 1 - alpha) or trying one, and start over
-/// otherwise. Repeats until `grasps` distinct grasps are found or a limit is hit.
+/// otherwise. Grasp k comes from its own random stream (seeded from `seed` and k), so `threads`
+/// streams run in parallel and the result does not depend on the thread count; a stream whose
+/// grasp repeats an earlier one is replaced. The search stops at the first stream that hits a
+/// limit (max_iterations applies to each grasp's search, time_limit_s to the whole call).
 /// Every returned grasp is force closure with its contacts' linearised cones: each acceptance of
 /// the sufficient test is confirmed by LpClosureTest on the reported forces. Throws
 /// std::invalid_argument on invalid options, naming the option and its value.
