@@ -9,6 +9,6 @@ target_link_libraries(fcgrasp_apps PUBLIC fcgrasp::core)
 fcgrasp_warnings(fcgrasp_apps)
 
 add_executable(fcgrasp main.cc)
-target_link_libraries(fcgrasp PRIVATE fcgrasp_apps)
+target_link_libraries(fcgrasp PRIVATE fcgrasp_apps fcgrasp_bench)
 fcgrasp_warnings(fcgrasp)
 install(TARGETS fcgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

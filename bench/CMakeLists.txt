@@ -5,3 +5,16 @@ fcgrasp_warnings(fcgrasp_plan_median)
 add_executable(fcgrasp_checker_timing checker_timing.cc)
 target_link_libraries(fcgrasp_checker_timing PRIVATE fcgrasp::core)
 fcgrasp_warnings(fcgrasp_checker_timing)
+
+# `fcgrasp bench paper`: the paper's experiments, linked into the fcgrasp tool.
+add_library(fcgrasp_bench STATIC paper_bench.cc)
+target_include_directories(fcgrasp_bench PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fcgrasp_bench PUBLIC fcgrasp_apps fcgrasp::core)
+fcgrasp_warnings(fcgrasp_bench)
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(fcgrasp_micro_benchmarks micro_benchmarks.cc)
+  target_link_libraries(fcgrasp_micro_benchmarks PRIVATE fcgrasp::core benchmark::benchmark)
+  fcgrasp_warnings(fcgrasp_micro_benchmarks)
+endif()

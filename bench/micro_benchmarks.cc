@@ -1,0 +1,106 @@
+// Google Benchmark micro-benchmarks of the pieces the paper's timing is made of:
+//   build/bin/fcgrasp_micro_benchmarks [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/classic_closure_test.h"
+#include "fcgrasp/closure_test.h"
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/lp_closure_test.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp {
+namespace {
+
+const ObjectModel& Sphere() {
+  static const ObjectModel sphere = MakeSphere();
+  return sphere;
+}
+
+// Wrenches of `count` random contact sets of `fingers` contacts with m edges.
+std::vector<WrenchMatrix> Sets(int fingers, int m, int count = 64) {
+  const FrictionCone cone(0.5, m);
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> pick(0, Sphere().size() - 1);
+  std::vector<WrenchMatrix> sets;
+  while (static_cast<int>(sets.size()) < count) {
+    WrenchMatrix w(6, fingers * m);
+    for (int i = 0; i < fingers; ++i) {
+      const int p = pick(rng);
+      const Eigen::Matrix3Xd e = cone.Edges(Sphere().normals().col(p));
+      for (int j = 0; j < m; ++j) w.col(i * m + j) = Sphere().WrenchAt(p, e.col(j));
+    }
+    sets.push_back(w);
+  }
+  return sets;
+}
+
+void BM_SufficientTestPerCandidate(benchmark::State& state) {
+  const WrenchMatrix w = Sets(3, 3, 1)[0];
+  const SufficientClosureTest test(FindBestBasis(w, 3));
+  WrenchMatrix gammas(6, Sphere().size());
+  for (int c = 0; c < Sphere().size(); ++c)
+    gammas.col(c) = Sphere().WrenchAt(c, -Sphere().normals().col(c));
+  for (auto _ : state) {
+    int accepted = 0;
+    for (int c = 0; c < gammas.cols(); ++c) accepted += test.Accepts(gammas.col(c));
+    benchmark::DoNotOptimize(accepted);
+  }
+  state.SetItemsProcessed(state.iterations() * gammas.cols());
+}
+BENCHMARK(BM_SufficientTestPerCandidate);
+
+void BM_FindBestBasis(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0));
+  const std::vector<WrenchMatrix> sets = Sets(3, m);
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(FindBestBasis(sets[i++ % sets.size()], m));
+}
+BENCHMARK(BM_FindBestBasis)->Arg(3)->Arg(8);
+
+void BM_FirstFingersClosureCheck(benchmark::State& state) {
+  const std::vector<WrenchMatrix> sets = Sets(3, 3);
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(LpClosureTest(sets[i++ % sets.size()]));
+}
+BENCHMARK(BM_FirstFingersClosureCheck);
+
+void BM_ClassicHullPerCandidate(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0));
+  const std::vector<WrenchMatrix> sets = Sets(4, m);
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ClassicClosureTest(sets[i++ % sets.size()]));
+}
+BENCHMARK(BM_ClassicHullPerCandidate)->Arg(3)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+void BM_ExactEpsilon(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0));
+  const std::vector<WrenchMatrix> sets = Sets(4, m, 16);
+  const ExactClosureChecker checker;
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(checker.Check(sets[i++ % sets.size()]));
+}
+BENCHMARK(BM_ExactEpsilon)->Arg(3)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+// One 4-finger grasp: a call that plans 100 grasps, reported per grasp.
+void BM_OneGrasp(benchmark::State& state) {
+  SynthesisOptions o;
+  o.alpha = 0.0;
+  o.grasps = 100;
+  o.cone_edges = static_cast<int>(state.range(0));
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    o.seed = seed++;
+    benchmark::DoNotOptimize(PlanGrasps(Sphere(), o));
+  }
+  state.SetItemsProcessed(state.iterations() * o.grasps);
+}
+BENCHMARK(BM_OneGrasp)->Arg(3)->Arg(8)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace fcgrasp
+
+BENCHMARK_MAIN();

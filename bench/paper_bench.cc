@@ -1,0 +1,541 @@
+#include "bench/paper_bench.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "apps/cli_util.h"
+#include "apps/json.h"
+#include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/classic_closure_test.h"
+#include "fcgrasp/closure_test.h"
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/lp_closure_test.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::bench {
+namespace {
+
+using apps::JsonNumber;
+using apps::ParseNumber;
+using apps::UsageError;
+using Clock = std::chrono::steady_clock;
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
+
+struct Sizes {
+  int quantile_sets;   // random first-contact sets whose qualities define Th1..Th4
+  int table1_sets;     // first-contact sets per threshold, each against all 759 candidates
+  int t2_new;          // grasps per alpha, ours
+  int t2_classic;      // grasps per alpha, classic
+  int t3_grasps;       // grasps per threshold and method for the epsilon means
+  int fig4_new;        // grasps per threshold, ours
+  int fig4_classic;    // grasps per threshold, classic
+  int speedup_grasps;  // grasps for the thread speed-up
+  int m8_new;          // grasps at m = 8, ours
+  int m8_classic;      // grasps at m = 8, classic
+};
+
+constexpr Sizes kFull{4000, 300, 3000, 300, 300, 1000, 150, 20000, 1000, 40};
+constexpr Sizes kQuick{300, 4, 100, 10, 10, 50, 5, 400, 20, 2};
+
+// The paper's numbers (Tables I-III), printed next to ours.
+constexpr double kPaperClassicI[5] = {315, 349, 366, 392, 419};
+constexpr double kPaperNewI[5] = {59, 82, 96, 118, 149};
+constexpr double kPaperClassicII[4] = {4.07, 3.99, 4.07, 4.06};
+constexpr double kPaperNewII[4] = {1.23, 1.09, 0.99, 0.90};
+constexpr double kPaperClassicIII[5] = {0.0689, 0.0700, 0.0731, 0.0826, 0.0955};
+constexpr double kPaperNewIII[5] = {0.1431, 0.1445, 0.1458, 0.1545, 0.1627};
+constexpr double kAlphas[4] = {0.0, 0.3, 0.6, 0.9};
+
+struct FirstSet {
+  std::array<int, 3> contacts;
+  WrenchMatrix wrenches;
+  WrenchBasis best;
+};
+
+// A random first-contact set of the sphere that the paper's loop would keep: not already force
+// closure, best basis at least `threshold` (any three distinct sphere points are non-aligned).
+FirstSet DrawFirstSet(const ObjectModel& sphere, const FrictionCone& cone, double threshold,
+                      std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> pick(0, sphere.size() - 1);
+  for (;;) {
+    FirstSet f;
+    f.contacts = {pick(rng), pick(rng), pick(rng)};
+    if (f.contacts[0] == f.contacts[1] || f.contacts[0] == f.contacts[2] ||
+        f.contacts[1] == f.contacts[2])
+      continue;
+    f.wrenches.resize(6, 9);
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Matrix3Xd e = cone.Edges(sphere.normals().col(f.contacts[i]));
+      for (int j = 0; j < 3; ++j)
+        f.wrenches.col(3 * i + j) = sphere.WrenchAt(f.contacts[i], e.col(j));
+    }
+    f.best = FindBestBasis(f.wrenches, 3);
+    if (f.best.quality < std::max(threshold, kMinBasisQuality)) continue;
+    if (LpClosureTest(f.wrenches).force_closure) continue;
+    return f;
+  }
+}
+
+// Every usable basis of the 9 wrenches (the paper's completeness test uses all of them).
+std::vector<SufficientClosureTest> AllBases(const WrenchMatrix& w) {
+  std::vector<SufficientClosureTest> tests;
+  for (unsigned mask = 0; mask < 512; ++mask) {
+    if (__builtin_popcount(mask) != 6) continue;
+    WrenchBasis b;
+    int k = 0;
+    for (int bit = 0; bit < 9; ++bit)
+      if (mask >> bit & 1u) b.vectors.col(k++) = w.col(bit);
+    b.quality = HypertetrahedronQuality(b.vectors);
+    if (b.quality >= kMinBasisQuality) tests.emplace_back(b);
+  }
+  return tests;
+}
+
+struct Table1Row {
+  double threshold = 0, classic = 0, all_bases = 0, best_basis = 0;
+  long false_positives = 0;  // ours accepted, classic decided "not force closure"
+  long qhull_undecided = 0;
+};
+
+struct Figure3Point {
+  double quality;
+  double mean_epsilon;  // of the classic method's force-closure completions
+};
+
+Table1Row CompletenessRow(const ObjectModel& sphere, const FrictionCone& cone, double threshold,
+                          int sets, std::mt19937_64& rng, std::vector<Figure3Point>* fig3) {
+  Table1Row row;
+  row.threshold = threshold;
+  WrenchMatrix all(6, 12);
+  for (int s = 0; s < sets; ++s) {
+    const FirstSet f = DrawFirstSet(sphere, cone, threshold, rng);
+    const std::vector<SufficientClosureTest> bases = AllBases(f.wrenches);
+    const SufficientClosureTest best(f.best);
+    all.leftCols(9) = f.wrenches;
+    std::vector<double> epsilons;
+    for (int c = 0; c < sphere.size(); ++c) {
+      if (c == f.contacts[0] || c == f.contacts[1] || c == f.contacts[2]) continue;
+      const Eigen::Matrix3Xd e = cone.Edges(sphere.normals().col(c));
+      for (int j = 0; j < 3; ++j) all.col(9 + j) = sphere.WrenchAt(c, e.col(j));
+      const ClassicTestResult q = ClassicClosureTest(all);
+      const bool decided = q.status == QhullStatus::kOk || q.status == QhullStatus::kFlat;
+      row.qhull_undecided += !decided;
+      if (q.force_closure) {
+        row.classic += 1;
+        epsilons.push_back(q.epsilon);
+      }
+      const Wrench gamma = sphere.WrenchAt(c, -sphere.normals().col(c));
+      const bool by_best = best.Accepts(gamma);
+      bool by_any = by_best;
+      for (size_t b = 0; b < bases.size() && !by_any; ++b) by_any = bases[b].Accepts(gamma);
+      row.best_basis += by_best;
+      row.all_bases += by_any;
+      if (by_any && decided && !q.force_closure) ++row.false_positives;
+    }
+    if (fig3) fig3->push_back({f.best.quality, Mean(epsilons)});
+  }
+  row.classic /= sets;
+  row.all_bases /= sets;
+  row.best_basis /= sets;
+  return row;
+}
+
+struct Timing {
+  double median_us = 0;
+  double mean_epsilon = 0;
+  int grasps = 0;
+};
+
+// Median per-grasp search time (one core) and, optionally, mean exact epsilon.
+Timing TimeGrasps(const ObjectModel& object, SynthesisOptions o, int grasps, bool epsilon) {
+  o.grasps = grasps;
+  o.threads = 1;
+  o.time_limit_s = 300.0;
+  const SynthesisResult r = PlanGrasps(object, o);
+  Timing t;
+  t.grasps = static_cast<int>(r.grasps.size());
+  std::vector<double> us, eps;
+  const ExactClosureChecker checker;
+  for (const Grasp& g : r.grasps) {
+    us.push_back(1000.0 * g.search_ms);
+    if (epsilon) eps.push_back(checker.Check(GraspWrenches(object, g)).epsilon);
+  }
+  t.median_us = Median(us);
+  t.mean_epsilon = Mean(eps);
+  return t;
+}
+
+SynthesisOptions Options(double alpha, double threshold, ClosureTestKind test, std::uint64_t seed) {
+  SynthesisOptions o;
+  o.alpha = alpha;
+  o.quality_threshold = threshold;
+  o.test = test;
+  o.seed = seed;
+  return o;
+}
+
+// Nanoseconds per candidate of the sufficient test, over the sphere's normal wrenches.
+double PerCandidateNs(const ObjectModel& sphere, const FrictionCone& cone, std::mt19937_64& rng) {
+  const FirstSet f = DrawFirstSet(sphere, cone, 0.0, rng);
+  const SufficientClosureTest test(f.best);
+  WrenchMatrix gammas(6, sphere.size());
+  for (int c = 0; c < sphere.size(); ++c)
+    gammas.col(c) = sphere.WrenchAt(c, -sphere.normals().col(c));
+  std::vector<double> ns;
+  long accepted = 0;
+  for (int rep = 0; rep < 21; ++rep) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < 200; ++k) {
+      for (int c = 0; c < sphere.size(); ++c) accepted += test.Accepts(gammas.col(c));
+      // An empty asm that "changes" the count: the compiler may not hoist the scan out of k.
+      asm volatile("" : "+r"(accepted));
+    }
+    ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() /
+                 (200.0 * sphere.size()));
+  }
+  return Median(ns);
+}
+
+std::string Fixed(double x, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+bool Plot(const std::filesystem::path& dir, const std::string& name, const std::string& script,
+          std::ostream& err) {
+  const std::filesystem::path gp = dir / (name + ".gp");
+  std::ofstream(gp) << "set terminal pngcairo size 900,600\nset output '"
+                    << (dir / (name + ".png")).string()
+                    << "'\nset datafile separator ','\nset key top left\nset grid\n"
+                    << script;
+  const std::string command = "gnuplot '" + gp.string() + "' 2>/dev/null";
+  if (std::system(command.c_str()) != 0) {
+    err << "fcgrasp bench: gnuplot failed or is missing (" << name
+        << ".png not written; the CSV is there)\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string BenchUsage() {
+  return "usage: fcgrasp bench paper [--out DIR] [--json FILE] [--quick] [--seed S] [--threads N]\n"
+         "Reproduces the paper's Tables I-III and Figures 3-4 on the 762-point sphere (mu 0.5,\n"
+         "m 3), ours and the classic qhull method in the same run, and measures the speed\n"
+         "targets. Writes CSV, PNG plots and report.md to DIR (default bench_paper).\n"
+         "  --json FILE   headline figures as JSON\n"
+         "  --quick       small sample sizes (seconds, for tests); figures are then rough\n"
+         "  --seed S      seed of every random draw (default 1)\n"
+         "  --threads N   threads for the speed-up measurement (default: all cores)\n";
+}
+
+int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::filesystem::path dir = "bench_paper";
+  std::string json_path;
+  bool quick = false;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  try {
+    size_t a = 0;
+    if (a < args.size() && args[a] == "paper")
+      ++a;
+    else if (!args.empty() && args[0] != "--help" && args[0] != "-h")
+      throw UsageError("unknown benchmark '" + args[0] + "' (known: paper)");
+    for (; a < args.size(); ++a) {
+      const std::string& arg = args[a];
+      auto value = [&]() -> const std::string& {
+        if (a + 1 >= args.size()) throw UsageError(arg + " needs a value");
+        return args[++a];
+      };
+      if (arg == "--help" || arg == "-h") {
+        out << BenchUsage();
+        return 0;
+      } else if (arg == "--out") {
+        dir = value();
+      } else if (arg == "--json") {
+        json_path = value();
+      } else if (arg == "--quick") {
+        quick = true;
+      } else if (arg == "--seed") {
+        seed = ParseNumber<std::uint64_t>(arg, value());
+      } else if (arg == "--threads") {
+        threads = ParseNumber<int>(arg, value());
+        if (threads < 0) throw UsageError("--threads must be >= 0, got " + std::to_string(threads));
+      } else {
+        throw UsageError("unknown option '" + arg + "'");
+      }
+    }
+    if (args.empty()) throw UsageError("which benchmark? (known: paper)");
+    std::filesystem::create_directories(dir);
+  } catch (const UsageError& e) {
+    err << "fcgrasp bench: " << e.what() << "\n(see fcgrasp bench --help)\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    err << "fcgrasp bench: cannot create '" << dir.string() << "': " << e.code().message() << "\n";
+    return 2;
+  }
+
+  const auto start = Clock::now();
+  const Sizes sz = quick ? kQuick : kFull;
+  const ObjectModel sphere = MakeSphere();
+  const FrictionCone cone(0.5, 3);
+  std::mt19937_64 rng(seed);
+  auto progress = [&](const std::string& what) {
+    out << "[" << Fixed(std::chrono::duration<double>(Clock::now() - start).count(), 1) << " s] "
+        << what << std::endl;
+  };
+
+  // Thresholds: quantiles 0.2 .. 0.8 of the best-basis quality of random first-contact sets.
+  progress("thresholds from " + std::to_string(sz.quantile_sets) + " random first-contact sets");
+  std::vector<double> qualities;
+  for (int i = 0; i < sz.quantile_sets; ++i)
+    qualities.push_back(DrawFirstSet(sphere, cone, 0.0, rng).best.quality);
+  std::sort(qualities.begin(), qualities.end());
+  std::array<double, 5> th{};
+  for (int k = 1; k < 5; ++k) th[k] = qualities[qualities.size() * k / 5];
+
+  // Table I and Figure 3.
+  std::array<Table1Row, 5> t1;
+  std::vector<Figure3Point> fig3;
+  for (int k = 0; k < 5; ++k) {
+    progress("Table I, Th" + std::to_string(k) + ": " + std::to_string(sz.table1_sets) +
+             " first-contact sets x 759 candidates");
+    t1[k] = CompletenessRow(sphere, cone, th[k], sz.table1_sets, rng, k == 0 ? &fig3 : nullptr);
+  }
+
+  // Table II: time per grasp, Th0.
+  progress("Table II: time per grasp, ours and classic, alpha 0 .. 0.9");
+  std::array<Timing, 4> t2_new, t2_classic;
+  for (int a = 0; a < 4; ++a) {
+    t2_new[a] = TimeGrasps(sphere, Options(kAlphas[a], 0.0, ClosureTestKind::kBasis, seed),
+                           sz.t2_new, false);
+    t2_classic[a] = TimeGrasps(sphere, Options(kAlphas[a], 0.0, ClosureTestKind::kClassic, seed),
+                               sz.t2_classic, false);
+  }
+
+  // Table III and Figure 4.
+  progress("Table III: mean epsilon at alpha 1; Figure 4: time per grasp against threshold");
+  std::array<Timing, 5> t3_new, t3_classic, f4_new, f4_classic;
+  for (int k = 0; k < 5; ++k) {
+    t3_new[k] =
+        TimeGrasps(sphere, Options(1.0, th[k], ClosureTestKind::kBasis, seed), sz.t3_grasps, true);
+    t3_classic[k] = TimeGrasps(sphere, Options(1.0, th[k], ClosureTestKind::kClassic, seed),
+                               sz.t3_grasps, true);
+    f4_new[k] =
+        TimeGrasps(sphere, Options(0.0, th[k], ClosureTestKind::kBasis, seed), sz.fig4_new, false);
+    f4_classic[k] = TimeGrasps(sphere, Options(0.0, th[k], ClosureTestKind::kClassic, seed),
+                               sz.fig4_classic, false);
+  }
+
+  progress("per-candidate cost, m = 8, thread speed-up");
+  const double per_candidate_ns = PerCandidateNs(sphere, cone, rng);
+  SynthesisOptions m8 = Options(0.0, 0.0, ClosureTestKind::kBasis, seed);
+  m8.cone_edges = 8;
+  const Timing m8_new = TimeGrasps(sphere, m8, sz.m8_new, false);
+  m8.test = ClosureTestKind::kClassic;
+  const Timing m8_classic = TimeGrasps(sphere, m8, sz.m8_classic, false);
+
+  SynthesisOptions many = Options(0.0, 0.0, ClosureTestKind::kBasis, seed);
+  many.grasps = sz.speedup_grasps;
+  many.time_limit_s = 300.0;
+  many.threads = 1;
+  const SynthesisResult serial = PlanGrasps(sphere, many);
+  many.threads = threads;
+  const SynthesisResult parallel = PlanGrasps(sphere, many);
+  bool same = serial.grasps.size() == parallel.grasps.size();
+  for (size_t i = 0; same && i < serial.grasps.size(); ++i)
+    same = serial.grasps[i].contacts == parallel.grasps[i].contacts;
+  const double speedup = serial.stats.elapsed_ms / parallel.stats.elapsed_ms;
+  const int used_threads =
+      threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+
+  // Headline figures (Th0, alpha 0 for time; alpha 1 for epsilon, as Table III).
+  const double new_us = t2_new[0].median_us, classic_us = t2_classic[0].median_us;
+  const double ratio = new_us / classic_us;
+  const double eps_ratio = t3_new[0].mean_epsilon / t3_classic[0].mean_epsilon;
+  long false_positives = 0;
+  for (const auto& row : t1) false_positives += row.false_positives;
+
+  // CSV files.
+  {
+    std::ofstream f(dir / "table1.csv");
+    f << "threshold_index,threshold,classic,new_all_bases,new_best_basis,all_over_classic,"
+         "best_over_classic,paper_classic,paper_new\n";
+    for (int k = 0; k < 5; ++k)
+      f << k << ',' << th[k] << ',' << t1[k].classic << ',' << t1[k].all_bases << ','
+        << t1[k].best_basis << ',' << t1[k].all_bases / t1[k].classic << ','
+        << t1[k].best_basis / t1[k].classic << ',' << kPaperClassicI[k] << ',' << kPaperNewI[k]
+        << '\n';
+  }
+  {
+    std::ofstream f(dir / "table2.csv");
+    f << "alpha,new_us,classic_us,new_over_classic,paper_new_ms,paper_classic_ms\n";
+    for (int a = 0; a < 4; ++a)
+      f << kAlphas[a] << ',' << t2_new[a].median_us << ',' << t2_classic[a].median_us << ','
+        << t2_new[a].median_us / t2_classic[a].median_us << ',' << kPaperNewII[a] << ','
+        << kPaperClassicII[a] << '\n';
+  }
+  {
+    std::ofstream f(dir / "table3.csv");
+    f << "threshold_index,threshold,new_epsilon,classic_epsilon,new_over_classic,paper_new,"
+         "paper_classic\n";
+    for (int k = 0; k < 5; ++k)
+      f << k << ',' << th[k] << ',' << t3_new[k].mean_epsilon << ',' << t3_classic[k].mean_epsilon
+        << ',' << t3_new[k].mean_epsilon / t3_classic[k].mean_epsilon << ',' << kPaperNewIII[k]
+        << ',' << kPaperClassicIII[k] << '\n';
+  }
+  {
+    std::ofstream f(dir / "figure3.csv");
+    f << "first_contact_quality,mean_epsilon_of_completions\n";
+    for (const auto& p : fig3) f << p.quality << ',' << p.mean_epsilon << '\n';
+  }
+  {
+    std::ofstream f(dir / "figure4.csv");
+    f << "threshold,new_us,classic_us\n";
+    for (int k = 0; k < 5; ++k)
+      f << th[k] << ',' << f4_new[k].median_us << ',' << f4_classic[k].median_us << '\n';
+  }
+  const bool plotted =
+      Plot(dir, "figure3",
+           "set title 'Figure 3: mean epsilon of the force-closure completions'\n"
+           "set xlabel 'basis quality of the first three contacts (eq. 4)'\n"
+           "set ylabel 'mean epsilon (largest ball, qhull)'\n"
+           "plot '" +
+               (dir / "figure3.csv").string() +
+               "' every ::1 using 1:2 with points pt 7 ps 0.6 title 'first-contact sets'\n",
+           err) &
+      Plot(dir, "figure4",
+           "set title 'Figure 4: time per 4-finger grasp against the threshold'\n"
+           "set xlabel 'threshold (basis quality)'\nset ylabel 'median time per grasp (us)'\n"
+           "set logscale y\n"
+           "plot '" +
+               (dir / "figure4.csv").string() +
+               "' every ::1 using 1:2 with linespoints lw 2 title 'ours (sufficient test)', '' "
+               "every ::1 using 1:3 with linespoints lw 2 title 'classic (qhull)'\n",
+           err);
+
+  // Markdown report.
+  std::ostringstream md;
+  md << "# fcgrasp: the paper's experiments, reproduced\n\n"
+     << "762-point sphere, mu 0.5, m 3, seed " << seed << (quick ? ", QUICK sizes" : "")
+     << ", ours and the classic qhull method in the same run. Thresholds Th1..Th4 are the "
+        "20/40/60/80% "
+        "quantiles of the best-basis quality of "
+     << sz.quantile_sets << " random first-contact sets: ";
+  for (int k = 0; k < 5; ++k) md << (k ? ", " : "") << "Th" << k << " = " << Fixed(th[k], 4);
+  md << ".\n\n## Table I: solutions per first-contact set (" << sz.table1_sets
+     << " sets x 759 candidates per threshold)\n\n"
+     << "| | Th0 | Th1 | Th2 | Th3 | Th4 |\n|---|---|---|---|---|---|\n| classic |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t1[k].classic, 1) << " |";
+  md << "\n| ours, all bases |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t1[k].all_bases, 1) << " |";
+  md << "\n| ours, best basis |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t1[k].best_basis, 1) << " |";
+  md << "\n| all bases / classic |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(100 * t1[k].all_bases / t1[k].classic, 2) << "% |";
+  md << "\n| best basis / classic |";
+  for (int k = 0; k < 5; ++k)
+    md << ' ' << Fixed(100 * t1[k].best_basis / t1[k].classic, 2) << "% |";
+  md << "\n| paper: classic / new / ratio |";
+  for (int k = 0; k < 5; ++k)
+    md << ' ' << kPaperClassicI[k] << " / " << kPaperNewI[k] << " / "
+       << Fixed(100 * kPaperNewI[k] / kPaperClassicI[k], 2) << "% |";
+  md << "\n\nFalse positives (ours accepted, qhull decided not force closure): " << false_positives
+     << ".\n\n## Table II: median time per grasp, Th0 (one core)\n\n"
+     << "| alpha | 0 | 0.3 | 0.6 | 0.9 |\n|---|---|---|---|---|\n| classic (us) |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_classic[a].median_us, 1) << " |";
+  md << "\n| ours (us) |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_new[a].median_us, 1) << " |";
+  md << "\n| ours / classic |";
+  for (int a = 0; a < 4; ++a)
+    md << ' ' << Fixed(100 * t2_new[a].median_us / t2_classic[a].median_us, 2) << "% |";
+  md << "\n| paper: classic / new (ms) |";
+  for (int a = 0; a < 4; ++a) md << ' ' << kPaperClassicII[a] << " / " << kPaperNewII[a] << " |";
+  md << "\n\n## Table III: mean epsilon of the grasps found, alpha 1 (exact checker)\n\n"
+     << "| | Th0 | Th1 | Th2 | Th3 | Th4 |\n|---|---|---|---|---|---|\n| classic |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t3_classic[k].mean_epsilon, 4) << " |";
+  md << "\n| ours |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t3_new[k].mean_epsilon, 4) << " |";
+  md << "\n| ours / classic |";
+  for (int k = 0; k < 5; ++k)
+    md << ' ' << Fixed(t3_new[k].mean_epsilon / t3_classic[k].mean_epsilon, 3) << " |";
+  md << "\n| paper: classic / new |";
+  for (int k = 0; k < 5; ++k) md << ' ' << kPaperClassicIII[k] << " / " << kPaperNewIII[k] << " |";
+  md << "\n\n## Figures\n\n"
+     << (plotted ? "![Figure 3](figure3.png)\n\n![Figure 4](figure4.png)\n\n"
+                 : "(gnuplot was not available: see figure3.csv and figure4.csv)\n\n")
+     << "## Targets\n\n| target | measured | met |\n|---|---|---|\n"
+     << "| ours / classic per grasp <= 0.02 | " << Fixed(ratio, 4) << " | "
+     << (ratio <= 0.02 ? "yes" : "no") << " |\n"
+     << "| >= 100,000 grasps/s on one core (<= 10 us median) | " << Fixed(1e6 / new_us, 0)
+     << " grasps/s (" << Fixed(new_us, 2) << " us) | " << (new_us <= 10 ? "yes" : "no") << " |\n"
+     << "| per-candidate test <= 2 ns | " << Fixed(per_candidate_ns, 2) << " ns | "
+     << (per_candidate_ns <= 2 ? "yes" : "no") << " |\n"
+     << "| mean epsilon ours / classic >= 1.9 (Th0) | " << Fixed(eps_ratio, 3) << " | "
+     << (eps_ratio >= 1.9 ? "yes" : "no") << " |\n"
+     << "| >= 1.8x speed-up on " << used_threads << " threads, same grasps | " << Fixed(speedup, 2)
+     << "x, same grasps: " << (same ? "yes" : "NO") << " | "
+     << (speedup >= 1.8 && same ? "yes" : "no") << " |\n"
+     << "| m = 8: time per grasp | ours " << Fixed(m8_new.median_us, 1) << " us, classic "
+     << Fixed(m8_classic.median_us, 1) << " us | reported |\n";
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  md << "\nTotal run time: " << Fixed(seconds, 1) << " s.\n";
+  std::ofstream(dir / "report.md") << md.str();
+
+  if (!json_path.empty()) {
+    std::ostringstream j;
+    j << "{\n  \"per_grasp_us\": { \"new\": " << JsonNumber(new_us)
+      << ", \"classic\": " << JsonNumber(classic_us) << " },\n"
+      << "  \"ratio_new_classic\": " << JsonNumber(ratio) << ",\n"
+      << "  \"per_candidate_ns\": " << JsonNumber(per_candidate_ns) << ",\n"
+      << "  \"grasps_per_second\": " << JsonNumber(1e6 / new_us) << ",\n"
+      << "  \"epsilon_mean\": { \"new\": " << JsonNumber(t3_new[0].mean_epsilon)
+      << ", \"classic\": " << JsonNumber(t3_classic[0].mean_epsilon) << " },\n"
+      << "  \"completeness_th0\": { \"all_bases\": " << JsonNumber(t1[0].all_bases / t1[0].classic)
+      << ", \"best_basis\": " << JsonNumber(t1[0].best_basis / t1[0].classic) << " },\n"
+      << "  \"threads_speedup\": " << JsonNumber(speedup) << ",\n"
+      << "  \"threads\": " << used_threads << ",\n"
+      << "  \"same_grasps_across_threads\": " << (same ? "true" : "false") << ",\n"
+      << "  \"per_grasp_us_m8\": { \"new\": " << JsonNumber(m8_new.median_us)
+      << ", \"classic\": " << JsonNumber(m8_classic.median_us) << " },\n"
+      << "  \"false_positives\": " << false_positives << ",\n"
+      << "  \"thresholds\": [";
+    for (int k = 0; k < 5; ++k) j << (k ? ", " : "") << JsonNumber(th[k]);
+    j << "],\n  \"quick\": " << (quick ? "true" : "false")
+      << ",\n  \"seconds\": " << JsonNumber(seconds) << "\n}\n";
+    std::ofstream f(json_path, std::ios::binary);
+    f << j.str();
+    if (!f) {
+      err << "fcgrasp bench: cannot write JSON to '" << json_path << "'\n";
+      return 2;
+    }
+  }
+  out << md.str() << "\nwritten to " << dir.string() << "/ (report.md, table1-3.csv, figure3-4)\n";
+  return 0;
+}
+
+}  // namespace fcgrasp::bench
