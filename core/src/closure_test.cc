@@ -12,6 +12,7 @@ SufficientClosureTest::SufficientClosureTest(const WrenchBasis& basis) {
     internal::ThrowInvalid("basis quality ", basis.quality, " is below ", kMinBasisQuality,
                            ": the basis is singular (aligned contacts?)");
   }
+  basis_ = basis.vectors;
   inverse_ = basis.vectors.partialPivLu().inverse();
 }
 
@@ -22,6 +23,10 @@ SufficientTestResult SufficientClosureTest::Test(const Wrench& gamma) const {
   result.force_closure = AcceptsCoordinates(beta);
   result.margin = largest > 0.0 ? -beta.maxCoeff() / largest : 0.0;
   return result;
+}
+
+bool SufficientClosureTest::Confirms(const Wrench& gamma) const {
+  return AcceptsCoordinates(basis_.partialPivLu().solve(gamma));
 }
 
 }  // namespace fcgrasp

@@ -274,10 +274,11 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed) {
           break;
         }
       }
-      // The basis test multiplies by an explicit B^-1, whose round-off grows with cond(B)^2, and
-      // qhull works in double: one complete LP test per accepted grasp makes a false acceptance
-      // need two independent errors.
-      if (!LpClosureTest(tested).force_closure) {
+      // The basis test's explicit B^-1 is re-decided by a backward-stable solve; qhull works in
+      // double, so its acceptances are re-decided by the complete LP.
+      const bool confirmed = ctx.classic ? LpClosureTest(tested).force_closure
+                                         : test.Confirms(ctx.normal_wrench.col(candidate_pos));
+      if (!confirmed) {
         ++stats.rejected_by_confirmation;
         continue;
       }

@@ -1,6 +1,9 @@
 #include "fcgrasp/wrench_basis.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -13,91 +16,83 @@ namespace {
 // sqrt(7) / 8: |det| of a regular 6-simplex with unit edges, {0, w_1..w_6}.
 constexpr double kRegularSimplexDet = 0.33071891388307382;
 
-// Depth-first search over the six-subsets of the 9 candidate columns of one contact triple, with
-// the Cholesky factor of the subset's Gram matrix grown one column at a time: det(B)^2 is the
-// product of the squared pivots, so the 84 subsets share the elimination of their common
-// prefixes (465 nodes of at most 6 multiply-adds per entry, instead of 84 full 6x6 LUs).
-class TripleSearch {
- public:
-  TripleSearch(const double* gram, const double* d2, int stride, const int* local,
-               WrenchBasis* best, int* best_local)
-      : gram_(gram), d2_(d2), stride_(stride), local_(local), best_(best), best_local_(best_local) {
-    max_len2_ = 0.0;
-    for (int i = 0; i < 9; ++i) max_len2_ = std::max(max_len2_, G(i, i));
-  }
-
-  void Run() { Visit(0, 0, 1.0, 0.0); }
-
- private:
-  double G(int i, int j) const { return gram_[local_[i] * stride_ + local_[j]]; }
-  double D2(int i, int j) const { return d2_[local_[i] * stride_ + local_[j]]; }
-
-  // `depth` columns chosen (chosen_[0..depth)), next candidate index >= `from`, det2 and h2 of
-  // the prefix.
-  void Visit(int depth, int from, double det2, double h2) {
-    if (depth == 6) {
-      Leaf(det2, h2);
-      return;
-    }
-    // Upper bound for any completion: each further pivot is at most its column's squared length
-    // (a Schur complement never exceeds the diagonal), and h_max can only grow.
-    if (depth > 0) {
-      double bound2 = det2;
-      for (int k = depth; k < 6; ++k) bound2 *= max_len2_;
-      const double scale = h2 * h2 * h2 * kRegularSimplexDet;
-      if (std::sqrt(bound2) <= best_->runner_up_quality * scale) return;
-    }
-    for (int j = from; j <= 9 - (6 - depth); ++j) {
-      // Forward substitution: row `depth` of the Cholesky factor.
-      double pivot = G(j, j);
-      for (int t = 0; t < depth; ++t) {
-        double x = G(chosen_[t], j);
-        for (int u = 0; u < t; ++u) x -= l_[t][u] * l_[depth][u];
-        x /= l_[t][t];
-        l_[depth][t] = x;
-        pivot -= x * x;
-      }
-      // A non-positive pivot: the prefix plus j is singular to round-off, and so is every
-      // superset.
-      if (!(pivot > 1e-300)) continue;
-      l_[depth][depth] = std::sqrt(pivot);
-      double h = std::max(h2, G(j, j));
-      for (int t = 0; t < depth; ++t) h = std::max(h, D2(chosen_[t], j));
-      chosen_[depth] = j;
-      Visit(depth + 1, j + 1, det2 * pivot, h);
+// The 84 six-subsets of 9 columns (3 contacts x 3 edges), each with its complementary triple
+// and whether it holds all 3 edges of two contacts (singular by prop. 4).
+struct SubsetTable {
+  std::array<std::array<int, 6>, 84> chosen;
+  std::array<std::array<int, 3>, 84> complement;
+  std::array<bool, 84> singular;
+  SubsetTable() {
+    int s = 0;
+    for (unsigned mask = 0; mask < (1u << 9); ++mask) {
+      if (__builtin_popcount(mask) != 6) continue;
+      int c = 0, k = 0, full = 0;
+      for (int bit = 0; bit < 9; ++bit)
+        (mask >> bit & 1u ? chosen[s][c++] : complement[s][k++]) = bit;
+      for (int contact = 0; contact < 3; ++contact) full += ((mask >> (3 * contact)) & 7u) == 7u;
+      singular[s] = full == 2;
+      ++s;
     }
   }
-
-  void Leaf(double det2, double h2) {
-    // All 3 edges of two contacts: singular by prop. 4 (round-off can leave a tiny pivot).
-    int full = 0;
-    for (int c = 0; c < 3; ++c) {
-      int count = 0;
-      for (int t = 0; t < 6; ++t) count += chosen_[t] / 3 == c;
-      full += count == 3;
-    }
-    if (full == 2) return;
-    const double q = std::sqrt(det2) / (h2 * h2 * h2 * kRegularSimplexDet);
-    if (!std::isfinite(q) || q <= best_->runner_up_quality) return;
-    if (q <= best_->quality) {
-      best_->runner_up_quality = q;
-      return;
-    }
-    best_->runner_up_quality = best_->quality;
-    best_->quality = q;
-    for (int t = 0; t < 6; ++t) best_local_[t] = local_[chosen_[t]];
-  }
-
-  const double* gram_;
-  const double* d2_;
-  int stride_;
-  const int* local_;
-  WrenchBasis* best_;
-  int* best_local_;
-  double max_len2_;
-  int chosen_[6] = {};
-  double l_[6][6] = {};
 };
+
+const SubsetTable& Subsets() {
+  static const SubsetTable table;
+  return table;
+}
+
+// Scores the 84 subsets of one contact triple's 9 wrenches and merges the best two into `best`.
+// The six-by-six minors of a rank-6 matrix W (6 x 9) are, up to one common factor and signs, the
+// complementary three-by-three minors of a basis N (9 x 3) of its kernel (Grassmann-Pluecker
+// duality: a subspace and its orthogonal complement have the same Pluecker coordinates), so
+// each subset's |det| costs one 3x3 determinant; the common factor is fixed by one 6x6
+// determinant of the winner.
+void ScoreTriple(const WrenchMatrix& wrenches, const int* column, const int* local,
+                 const double* d2, int stride, WrenchBasis* best, int* best_local) {
+  Eigen::Matrix<double, 6, 9> w9;
+  for (int i = 0; i < 9; ++i) w9.col(i) = wrenches.col(column[local[i]]);
+  const Eigen::FullPivLU<Eigen::Matrix<double, 6, 9>> lu(w9);
+  if (lu.rank() < 6) return;  // aligned contacts: no basis in this triple
+  const Eigen::Matrix<double, 9, 3> n = lu.kernel();
+  const SubsetTable& table = Subsets();
+  double top = 0.0, second = 0.0;
+  int top_subset = -1;
+  for (int s = 0; s < 84; ++s) {
+    if (table.singular[s]) continue;
+    const auto& k = table.complement[s];
+    const double minor = std::abs(n.row(k[0]).dot(n.row(k[1]).cross(n.row(k[2]))));
+    const auto& c = table.chosen[s];
+    double h2 = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const int li = local[c[i]];
+      h2 = std::max(h2, d2[li * stride + li]);  // squared length (distance to the origin)
+      for (int j = i + 1; j < 6; ++j) h2 = std::max(h2, d2[li * stride + local[c[j]]]);
+    }
+    const double score = minor / (h2 * h2 * h2);
+    if (!(score > second)) continue;
+    if (score > top) {
+      second = top;
+      top = score;
+      top_subset = s;
+    } else {
+      second = score;
+    }
+  }
+  if (top_subset < 0) return;
+  Matrix6d b;
+  for (int i = 0; i < 6; ++i) b.col(i) = w9.col(table.chosen[top_subset][i]);
+  const double q1 = HypertetrahedronQuality(b);
+  if (!std::isfinite(q1) || q1 <= 0.0) return;
+  const double q2 = second * (q1 / top);
+  if (q1 > best->quality) {
+    best->runner_up_quality = std::max(best->quality, q2);
+    best->quality = q1;
+    best->vectors = b;
+    for (int i = 0; i < 6; ++i) best_local[i] = local[table.chosen[top_subset][i]];
+  } else {
+    best->runner_up_quality = std::max(best->runner_up_quality, q1);
+  }
+}
 
 }  // namespace
 
@@ -150,23 +145,21 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
   const int contacts = std::min(static_cast<int>(cols / cone_edges), kMaxBasisContacts);
   const int reps[3] = {0, cone_edges / 3, (2 * cone_edges) / 3};
 
-  // Candidate columns (3 per contact), their Gram matrix and pairwise squared distances: every
-  // subset's determinant and simplex edges come from these, computed once.
+  // Candidate columns (3 per contact) and their squared lengths (diagonal) and pairwise squared
+  // distances: the simplex edges of every subset, computed once.
   constexpr int kMaxColumns = 3 * kMaxBasisContacts;
   const int n = 3 * contacts;
   int column[kMaxColumns];
   for (int i = 0; i < contacts; ++i)
     for (int r = 0; r < 3; ++r) column[3 * i + r] = i * cone_edges + reps[r];
-  double gram[kMaxColumns * kMaxColumns];
   double d2[kMaxColumns * kMaxColumns];
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      gram[i * n + j] = gram[j * n + i] = wrenches.col(column[i]).dot(wrenches.col(column[j]));
+    d2[i * n + i] = wrenches.col(column[i]).squaredNorm();
+    for (int j = 0; j < i; ++j) {
+      d2[i * n + j] = d2[j * n + i] =
+          (wrenches.col(column[i]) - wrenches.col(column[j])).squaredNorm();
     }
   }
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      d2[i * n + j] = gram[i * n + i] + gram[j * n + j] - 2 * gram[i * n + j];
 
   WrenchBasis best;
   int best_local[6] = {-1, -1, -1, -1, -1, -1};
@@ -180,7 +173,7 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
           local[6 + r] = 3 * c + r;
         }
         best.subsets_scored += 84;
-        TripleSearch(gram, d2, n, local, &best, best_local).Run();
+        ScoreTriple(wrenches, column, local, d2, n, &best, best_local);
       }
     }
   }
@@ -188,13 +181,7 @@ WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges) {
     best.quality = best.runner_up_quality = 0.0;
     return best;
   }
-  for (int i = 0; i < 6; ++i) {
-    best.columns[i] = column[best_local[i]];
-    best.vectors.col(i) = wrenches.col(best.columns[i]);
-  }
-  // Report the quality of eq. 4 as HypertetrahedronQuality computes it (by LU, not from the
-  // Gram matrix), so the number does not depend on how the search ranked the subsets.
-  best.quality = HypertetrahedronQuality(best.vectors);
+  for (int i = 0; i < 6; ++i) best.columns[i] = column[best_local[i]];
   return best;
 }
 

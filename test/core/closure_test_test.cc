@@ -48,6 +48,27 @@ TEST(SufficientClosureTest, AcceptsExactlyStrictlyNegativeCoordinates) {
   EXPECT_FALSE(identity.Accepts(Wrench::Ones()));
 }
 
+TEST(SufficientClosureTest, ConfirmsAgreesWithAcceptsAwayFromTheMargin) {
+  const ObjectModel sphere = MakeSphere();
+  const FrictionCone cone(0.5, 3);
+  std::mt19937_64 rng(12);
+  int accepted = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::vector<int> c = test::RandomContacts(sphere, 3, rng);
+    const WrenchBasis basis = FindBestBasis(test::GraspWrenches(sphere, c, cone), 3);
+    if (basis.quality < kMinBasisQuality) continue;
+    const SufficientClosureTest t(basis);
+    for (int k = 0; k < sphere.size(); k += 7) {
+      const Wrench gamma = sphere.WrenchAt(k, -sphere.normals().col(k));
+      const SufficientTestResult r = t.Test(gamma);
+      if (std::abs(r.margin) < 1e-3) continue;  // near the margin either may decide
+      ASSERT_EQ(t.Confirms(gamma), r.force_closure);
+      accepted += r.force_closure;
+    }
+  }
+  EXPECT_GT(accepted, 100);
+}
+
 TEST(SufficientClosureTest, RefusesSingularBasis) {
   Matrix6d b = Matrix6d::Identity();
   b.col(5) = b.col(4);

@@ -19,9 +19,11 @@ struct SufficientTestResult {
 /// n-1 fingers, a wrench gamma of the nth finger closes the grasp when gamma = B beta with every
 /// beta_i < 0: then {b_1..b_6, gamma} positively span R^6 (prop. 2). The test is sound, not
 /// complete: it may miss closing candidates, and it accepts only when every beta_i is below
-/// -kSufficientTestMarginRelative * max|beta_i|, so small round-off can only make it reject
-/// (PlanGrasps also confirms every acceptance with LpClosureTest).
-/// B^-1 is computed once; each candidate then costs one 6x6 matrix-vector product.
+/// -kSufficientTestMarginRelative * max|beta_i|, so small round-off can only make it reject.
+/// B^-1 is computed once; each candidate then costs one 6x6 matrix-vector product. The explicit
+/// inverse can err by cond(B)^2 eps; Confirms re-solves one accepted candidate by a
+/// backward-stable LU (error about cond(B) eps, under 1e-9 relative for Q >= kMinBasisQuality,
+/// three orders below the margin), which is what makes an acceptance sound.
 class SufficientClosureTest {
  public:
   /// Throws std::invalid_argument when the basis quality is below kMinBasisQuality (singular or
@@ -33,6 +35,9 @@ class SufficientClosureTest {
   /// The hot path: true when `gamma` closes the grasp.
   bool Accepts(const Wrench& gamma) const { return AcceptsCoordinates(inverse_ * gamma); }
 
+  /// The acceptance of `gamma` re-decided with beta from a partial-pivoting LU solve of B.
+  bool Confirms(const Wrench& gamma) const;
+
   /// B^-1.
   const Matrix6d& inverse() const { return inverse_; }
 
@@ -42,6 +47,7 @@ class SufficientClosureTest {
     return beta.maxCoeff() < -kSufficientTestMarginRelative * beta.cwiseAbs().maxCoeff();
   }
 
+  Matrix6d basis_;
   Matrix6d inverse_;
 };
 

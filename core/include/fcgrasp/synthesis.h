@@ -107,8 +107,8 @@ struct SynthesisStats {
   long rejected_closing = 0;
   /// nth-finger candidates tested (sufficient test or qhull hull).
   long candidates_tested = 0;
-  /// Candidates the test accepted but the confirming LP test did not (expected 0: the
-  /// confirmation guards against round-off in B^-1 or in qhull).
+  /// Candidates the test accepted but its confirmation did not (expected 0: the confirmation
+  /// guards against round-off in B^-1 or in qhull).
   long rejected_by_confirmation = 0;
   /// Wall-clock time of the whole call in milliseconds.
   double elapsed_ms = 0.0;
@@ -132,8 +132,8 @@ struct SynthesisResult {
 /// streams run in parallel and the result does not depend on the thread count; a stream whose
 /// grasp repeats an earlier one is replaced. The search stops at the first stream that hits a
 /// limit (max_iterations applies to each grasp's search, time_limit_s to the whole call).
-/// Every returned grasp is force closure with its contacts' linearised cones: each acceptance of
-/// the sufficient test is confirmed by LpClosureTest on the reported forces. Throws
+/// Every returned grasp is force closure with its contacts' linearised cones: each acceptance is
+/// confirmed (the sufficient test by a backward-stable re-solve, qhull's by LpClosureTest). Throws
 /// std::invalid_argument on invalid options, naming the option and its value.
 SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options);
 

@@ -18,7 +18,7 @@ inline constexpr double kAlignedAreaRelative = 1e-8;
 /// is treated as singular and never used by the sufficient test. Q bounds cond(B) from above by
 /// roughly 1/Q, so with Q >= 1e-6 a backward-stable solve would err by about 1e-10 relative; the
 /// explicit B^-1 of the hot path can err by up to cond^2 * eps (about 1e-4) in the worst case,
-/// which is why PlanGrasps confirms each accepted grasp with the complete LP test.
+/// which is why every acceptance is re-decided by SufficientClosureTest::Confirms (LU solve).
 inline constexpr double kMinBasisQuality = 1e-6;
 
 /// The sufficient test (prop. 7) accepts only when every beta_i < -kSufficientTestMarginRelative
