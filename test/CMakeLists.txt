@@ -59,3 +59,9 @@ find_program(FCGRASP_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME package_xml_test
   COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/package_xml_test.py
           ${PROJECT_SOURCE_DIR}/package.xml ${PROJECT_VERSION})
+
+# `fcgrasp bench paper --quick`: every output is written and the JSON has the figures the
+# benchmark issue asks for.
+add_test(NAME bench_paper_quick
+  COMMAND ${CMAKE_COMMAND} -DFCGRASP=$<TARGET_FILE:fcgrasp> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_quick_test.cmake)

@@ -107,13 +107,17 @@ class Simplex {
 
 }  // namespace
 
-ClosureVerdict LpClosureTest(const WrenchMatrix& wrenches) {
+ClosureVerdict LpClosureTest(const WrenchMatrix& wrenches, bool known_full_rank) {
   ClosureVerdict verdict;
   const Eigen::Index k = wrenches.cols();
   if (k == 0 || !wrenches.allFinite()) return verdict;
-  Eigen::ColPivHouseholderQR<WrenchMatrix> qr(wrenches);
-  qr.setThreshold(kRankRelative);
-  verdict.rank = static_cast<int>(qr.rank());
+  if (known_full_rank) {
+    verdict.rank = 6;
+  } else {
+    Eigen::ColPivHouseholderQR<WrenchMatrix> qr(wrenches);
+    qr.setThreshold(kRankRelative);
+    verdict.rank = static_cast<int>(qr.rank());
+  }
   if (verdict.rank < 6 || k < 7) return verdict;
 
   // Substitute l_i = t + s_i (s_i >= 0, t >= 0): W s + t W 1 = 0 and 1^T s + k t = 1.

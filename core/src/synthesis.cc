@@ -268,7 +268,8 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed) {
         margin = test.Test(ctx.normal_wrench.col(candidate_pos)).margin;
       }
       if (options.reject_closing_first_contacts) {
-        if (first_closing < 0) first_closing = LpClosureTest(wrenches).force_closure ? 1 : 0;
+        // The first contacts hold a basis of quality >= kMinBasisQuality: rank 6 is known.
+        if (first_closing < 0) first_closing = LpClosureTest(wrenches, true).force_closure ? 1 : 0;
         if (first_closing == 1) {
           ++stats.rejected_closing;
           break;
@@ -276,7 +277,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed) {
       }
       // The basis test's explicit B^-1 is re-decided by a backward-stable solve; qhull works in
       // double, so its acceptances are re-decided by the complete LP.
-      const bool confirmed = ctx.classic ? LpClosureTest(tested).force_closure
+      const bool confirmed = ctx.classic ? LpClosureTest(tested, true).force_closure
                                          : test.Confirms(ctx.normal_wrench.col(candidate_pos));
       if (!confirmed) {
         ++stats.rejected_by_confirmation;

@@ -121,6 +121,10 @@ TEST(LpClosureTest, AgreesWithTheExactChecker) {
         const WrenchMatrix w =
             test::GraspWrenches(object, test::RandomContacts(object, fingers, rng), cone);
         const ClosureVerdict lp = LpClosureTest(w);
+        // Skipping the rank test never changes the verdict of a full-rank set.
+        if (lp.rank == 6) {
+          ASSERT_EQ(LpClosureTest(w, true).force_closure, lp.force_closure);
+        }
         const bool fc = exact.Check(w).force_closure;
         closing += fc;
         if (lp.force_closure != fc) {

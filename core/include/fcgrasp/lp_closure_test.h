@@ -24,6 +24,8 @@ struct ClosureVerdict {
 /// closure. Fewer than 7 wrenches, or any non-finite entry, give "not force closure".
 /// It is the complete test the synthesis loop uses to reject first n-1 contacts that already
 /// close; a few microseconds for 9 wrenches.
-ClosureVerdict LpClosureTest(const WrenchMatrix& wrenches);
+/// `known_full_rank`: the caller knows the wrenches have rank 6 (they hold a basis of quality
+/// >= kMinBasisQuality), so the rank-revealing QR is skipped and `rank` reports 6.
+ClosureVerdict LpClosureTest(const WrenchMatrix& wrenches, bool known_full_rank = false);
 
 }  // namespace fcgrasp
