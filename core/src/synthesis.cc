@@ -172,7 +172,25 @@ std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t k) {
   return z ^ (z >> 31);
 }
 
-StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed) {
+// Working memory of one thread, reused by every stream it runs (no allocation per grasp).
+struct Scratch {
+  std::vector<int> pool;   // positions into `region`, shuffled in place
+  std::vector<int> first;  // object indices of the first n-1 contacts
+  WrenchMatrix wrenches;
+  Eigen::Matrix3Xd edges;
+  // The wrenches a candidate is accepted on: the first n-1 contacts' edges, then the nth
+  // finger's normal force (basis test) or its m edges (classic test).
+  WrenchMatrix tested;
+
+  explicit Scratch(const SearchContext& ctx)
+      : pool(ctx.region.size()),
+        first(ctx.first_count),
+        wrenches(6, ctx.first_count * ctx.m),
+        edges(3, ctx.m),
+        tested(6, ctx.first_count * ctx.m + (ctx.classic ? ctx.m : 1)) {}
+};
+
+StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scratch* scratch) {
   const auto start = Clock::now();
   const SynthesisOptions& options = ctx.options;
   const ObjectModel& object = ctx.object;
@@ -180,14 +198,13 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed) {
   const int first_count = ctx.first_count;
   const int m = ctx.m;
   internal::Rng rng(stream_seed);
-  std::vector<int> pool(region_size);  // positions into `region`, shuffled in place
+  // Every stream starts from the same pool order, so its draws depend on its seed alone.
+  std::vector<int>& pool = scratch->pool;
   for (int r = 0; r < region_size; ++r) pool[r] = r;
-  std::vector<int> first(first_count);  // object indices of the first n-1 contacts
-  WrenchMatrix wrenches(6, first_count * m);
-  Eigen::Matrix3Xd edges(3, m);
-  // The wrenches a candidate is accepted on: the first n-1 contacts' edges, then the nth
-  // finger's normal force (basis test) or its m edges (classic test).
-  WrenchMatrix tested(6, first_count * m + (ctx.classic ? m : 1));
+  std::vector<int>& first = scratch->first;
+  WrenchMatrix& wrenches = scratch->wrenches;
+  Eigen::Matrix3Xd& edges = scratch->edges;
+  WrenchMatrix& tested = scratch->tested;
 
   StreamResult out;
   SynthesisStats& stats = out.stats;
@@ -316,8 +333,9 @@ void RunStreams(const SearchContext& ctx, int begin, int end, int threads,
   results->resize(end);
   std::atomic<int> next(begin);
   auto work = [&] {
+    Scratch scratch(ctx);
     for (int k = next++; k < end; k = next++) {
-      (*results)[k] = SearchOne(ctx, StreamSeed(ctx.options.seed, k));
+      (*results)[k] = SearchOne(ctx, StreamSeed(ctx.options.seed, k), &scratch);
     }
   };
   const int helpers = std::min(threads, end - begin) - 1;
