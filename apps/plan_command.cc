@@ -52,6 +52,8 @@ std::string PlanUsage() {
          "                       [0,1] (default 0.5)\n"
          "  --nbpoints N         nth-finger candidates scanned per first-finger set (default 100)\n"
          "  --seed S             random seed (default 1): same seed, same grasps\n"
+         "  --threads N          threads searching in parallel, 0 = all cores (default 1);\n"
+         "                       the grasps do not depend on it\n"
          "  --min-distance D     minimum distance between contacts, input units (default 0)\n"
          "  --max-iterations N   first-finger sets to draw at most (default 1000000)\n"
          "  --time-limit S       seconds before giving up (default 10)\n"
@@ -135,6 +137,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         options.nbpoints = ParseNumber<int>(arg, value());
       } else if (arg == "--seed") {
         options.seed = ParseNumber<std::uint64_t>(arg, value());
+      } else if (arg == "--threads") {
+        options.threads = ParseNumber<int>(arg, value());
       } else if (arg == "--min-distance") {
         options.min_contact_distance = ParseNumber<double>(arg, value());
       } else if (arg == "--max-iterations") {

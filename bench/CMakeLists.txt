@@ -1,6 +1,3 @@
-add_executable(fcgrasp_plan_median plan_median.cc)
-target_link_libraries(fcgrasp_plan_median PRIVATE fcgrasp::core)
-fcgrasp_warnings(fcgrasp_plan_median)
 
 add_executable(fcgrasp_checker_timing checker_timing.cc)
 target_link_libraries(fcgrasp_checker_timing PRIVATE fcgrasp::core)

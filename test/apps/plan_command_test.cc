@@ -111,9 +111,9 @@ TEST(PlanCommandTest, SphereGraspsAreForceClosureByTheirOwnJson) {
 
 TEST(PlanCommandTest, OptionsReachThePlanner) {
   const PlanRun r =
-      Plan({"--object",   "box",      "--fingers", "5",           "--mu",   "0.7",     "--edges",
-            "6",          "--grasps", "3",         "--threshold", "0.01",   "--alpha", "0.9",
-            "--nbpoints", "50",       "--seed",    "99",          "--json", "-"});
+      Plan({"--object", "box", "--fingers",   "5",    "--mu",    "0.7", "--edges",    "6",
+            "--grasps", "3",   "--threshold", "0.01", "--alpha", "0.9", "--nbpoints", "50",
+            "--seed",   "99",  "--threads",   "2",    "--json",  "-"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto sets = CheckPlanJson(r.out, 5, 0.7, 6);
   EXPECT_EQ(sets.size(), 3u);
@@ -186,6 +186,7 @@ TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
       {{"--fingers", "4.5"}, "--fingers: '4.5' is not a valid integer"},
       {{"--edges", "2"}, "at least 3 edges, got 2"},
       {{"--alpha", "-0.1"}, "alpha must be in [0, 1], got -0.1"},
+      {{"--threads", "-2"}, "threads must be >= 0, got -2"},
       {{"--object", "teapot"}, "unknown built-in object 'teapot'"},
       {{"--bogus"}, "unknown option '--bogus'"},
       {{"--seed"}, "--seed needs a value"},
