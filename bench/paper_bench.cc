@@ -359,17 +359,24 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   m8.test = ClosureTestKind::kClassic;
   const Timing m8_classic = TimeGrasps(sphere, m8, sz.m8_classic, false);
 
+  // Thread speed-up: the median ratio of three alternating serial / parallel runs (the machine
+  // is shared, one pair is noisy), each parallel run checked for the serial run's grasps.
   SynthesisOptions many = Options(0.0, 0.0, ClosureTestKind::kBasis, seed);
   many.grasps = sz.speedup_grasps;
   many.time_limit_s = 300.0;
-  many.threads = 1;
-  const SynthesisResult serial = PlanGrasps(sphere, many);
-  many.threads = threads;
-  const SynthesisResult parallel = PlanGrasps(sphere, many);
-  bool same = serial.grasps.size() == parallel.grasps.size();
-  for (size_t i = 0; same && i < serial.grasps.size(); ++i)
-    same = serial.grasps[i].contacts == parallel.grasps[i].contacts;
-  const double speedup = serial.stats.elapsed_ms / parallel.stats.elapsed_ms;
+  bool same = true;
+  std::vector<double> ratios;
+  for (int rep = 0; rep < 3; ++rep) {
+    many.threads = 1;
+    const SynthesisResult serial = PlanGrasps(sphere, many);
+    many.threads = threads;
+    const SynthesisResult parallel = PlanGrasps(sphere, many);
+    same = same && serial.grasps.size() == parallel.grasps.size();
+    for (size_t i = 0; same && i < serial.grasps.size(); ++i)
+      same = serial.grasps[i].contacts == parallel.grasps[i].contacts;
+    ratios.push_back(serial.stats.elapsed_ms / parallel.stats.elapsed_ms);
+  }
+  const double speedup = Median(ratios);
   const int used_threads =
       threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
 
