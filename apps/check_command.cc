@@ -80,21 +80,18 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
   std::optional<double> mu_override;
   std::optional<int> edges_override;
   try {
-    for (size_t a = 0; a < args.size(); ++a) {
-      const std::string& arg = args[a];
-      auto value = [&]() -> const std::string& {
-        if (a + 1 >= args.size()) throw UsageError(arg + " needs a value");
-        return args[++a];
-      };
-      if (arg == "--help" || arg == "-h") {
+    ArgCursor cursor(args);
+    while (cursor.Next()) {
+      const std::string& arg = cursor.arg();
+      if (cursor.IsHelp()) {
         out << CheckUsage();
         return 0;
       } else if (arg == "--mu") {
-        mu_override = ParseNumber<double>(arg, value());
+        mu_override = cursor.Number<double>();
       } else if (arg == "--edges") {
-        edges_override = ParseNumber<int>(arg, value());
+        edges_override = cursor.Number<int>();
       } else if (arg == "--json") {
-        json_path = value();
+        json_path = cursor.Value();
       } else if (!arg.empty() && arg[0] == '-') {
         throw UsageError("unknown option '" + arg + "'");
       } else if (file.empty()) {

@@ -110,43 +110,40 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   bool verify = false;
   SynthesisOptions options;
   try {
-    for (size_t a = 0; a < args.size(); ++a) {
-      const std::string& arg = args[a];
-      auto value = [&]() -> const std::string& {
-        if (a + 1 >= args.size()) throw UsageError(arg + " needs a value");
-        return args[++a];
-      };
-      if (arg == "--help" || arg == "-h") {
+    ArgCursor cursor(args);
+    while (cursor.Next()) {
+      const std::string& arg = cursor.arg();
+      if (cursor.IsHelp()) {
         out << PlanUsage();
         return 0;
       } else if (arg == "--object") {
-        object_name = value();
+        object_name = cursor.Value();
       } else if (arg == "--fingers") {
-        options.fingers = ParseNumber<int>(arg, value());
+        options.fingers = cursor.Number<int>();
       } else if (arg == "--mu") {
-        options.mu = ParseNumber<double>(arg, value());
+        options.mu = cursor.Number<double>();
       } else if (arg == "--edges") {
-        options.cone_edges = ParseNumber<int>(arg, value());
+        options.cone_edges = cursor.Number<int>();
       } else if (arg == "--grasps") {
-        options.grasps = ParseNumber<int>(arg, value());
+        options.grasps = cursor.Number<int>();
       } else if (arg == "--threshold") {
-        options.quality_threshold = ParseNumber<double>(arg, value());
+        options.quality_threshold = cursor.Number<double>();
       } else if (arg == "--alpha") {
-        options.alpha = ParseNumber<double>(arg, value());
+        options.alpha = cursor.Number<double>();
       } else if (arg == "--nbpoints") {
-        options.nbpoints = ParseNumber<int>(arg, value());
+        options.nbpoints = cursor.Number<int>();
       } else if (arg == "--seed") {
-        options.seed = ParseNumber<std::uint64_t>(arg, value());
+        options.seed = cursor.Number<std::uint64_t>();
       } else if (arg == "--threads") {
-        options.threads = ParseNumber<int>(arg, value());
+        options.threads = cursor.Number<int>();
       } else if (arg == "--min-distance") {
-        options.min_contact_distance = ParseNumber<double>(arg, value());
+        options.min_contact_distance = cursor.Number<double>();
       } else if (arg == "--max-iterations") {
-        options.max_iterations = ParseNumber<long>(arg, value());
+        options.max_iterations = cursor.Number<long>();
       } else if (arg == "--time-limit") {
-        options.time_limit_s = ParseNumber<double>(arg, value());
+        options.time_limit_s = cursor.Number<double>();
       } else if (arg == "--test") {
-        const std::string& name = value();
+        const std::string& name = cursor.Value();
         if (name == "basis") {
           options.test = ClosureTestKind::kBasis;
         } else if (name == "classic") {
@@ -159,7 +156,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       } else if (arg == "--allow-closing-first") {
         options.reject_closing_first_contacts = false;
       } else if (arg == "--json") {
-        json_path = value();
+        json_path = cursor.Value();
       } else if (!arg.empty() && arg[0] == '-') {
         throw UsageError("unknown option '" + arg + "'");
       } else if (file.empty()) {

@@ -25,8 +25,8 @@
 namespace fcgrasp::bench {
 namespace {
 
+using apps::ArgCursor;
 using apps::JsonNumber;
-using apps::ParseNumber;
 using apps::UsageError;
 using Clock = std::chrono::steady_clock;
 
@@ -265,25 +265,22 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
       ++a;
     else if (!args.empty() && args[0] != "--help" && args[0] != "-h")
       throw UsageError("unknown benchmark '" + args[0] + "' (known: paper)");
-    for (; a < args.size(); ++a) {
-      const std::string& arg = args[a];
-      auto value = [&]() -> const std::string& {
-        if (a + 1 >= args.size()) throw UsageError(arg + " needs a value");
-        return args[++a];
-      };
-      if (arg == "--help" || arg == "-h") {
+    ArgCursor cursor(args, a);
+    while (cursor.Next()) {
+      const std::string& arg = cursor.arg();
+      if (cursor.IsHelp()) {
         out << BenchUsage();
         return 0;
       } else if (arg == "--out") {
-        dir = value();
+        dir = cursor.Value();
       } else if (arg == "--json") {
-        json_path = value();
+        json_path = cursor.Value();
       } else if (arg == "--quick") {
         quick = true;
       } else if (arg == "--seed") {
-        seed = ParseNumber<std::uint64_t>(arg, value());
+        seed = cursor.Number<std::uint64_t>();
       } else if (arg == "--threads") {
-        threads = ParseNumber<int>(arg, value());
+        threads = cursor.Number<int>();
         if (threads < 0) throw UsageError("--threads must be >= 0, got " + std::to_string(threads));
       } else {
         throw UsageError("unknown option '" + arg + "'");

@@ -13,17 +13,8 @@
 namespace fcgrasp {
 namespace {
 
-WrenchMatrix CrossPolytope() {
-  WrenchMatrix w(6, 12);
-  for (int k = 0; k < 6; ++k) {
-    w.col(2 * k) = Wrench::Unit(k);
-    w.col(2 * k + 1) = -Wrench::Unit(k);
-  }
-  return w;
-}
-
 TEST(ClassicClosureTest, KnownAnswers) {
-  const ClassicTestResult r = ClassicClosureTest(CrossPolytope());
+  const ClassicTestResult r = ClassicClosureTest(test::CrossPolytope());
   EXPECT_EQ(r.status, QhullStatus::kOk);
   EXPECT_TRUE(r.force_closure);
   EXPECT_NEAR(r.epsilon, 1.0 / std::sqrt(6.0), 1e-12);
@@ -31,7 +22,7 @@ TEST(ClassicClosureTest, KnownAnswers) {
   EXPECT_TRUE(ClassicClosureTest(
                   test::GraspWrenches(test::TetrahedronContactsOnSphere(), {0, 1, 2, 3}, cone))
                   .force_closure);
-  WrenchMatrix half = CrossPolytope();
+  WrenchMatrix half = test::CrossPolytope();
   half.row(0) = half.row(0).cwiseAbs() + Eigen::RowVectorXd::Constant(12, 0.5);
   const ClassicTestResult h = ClassicClosureTest(half);
   EXPECT_EQ(h.status, QhullStatus::kOk);
@@ -40,21 +31,21 @@ TEST(ClassicClosureTest, KnownAnswers) {
 }
 
 TEST(ClassicClosureTest, QhullErrorsBecomeResults) {
-  const ClassicTestResult few = ClassicClosureTest(CrossPolytope().leftCols(6));
+  const ClassicTestResult few = ClassicClosureTest(test::CrossPolytope().leftCols(6));
   EXPECT_EQ(few.status, QhullStatus::kFlat);
   EXPECT_FALSE(few.force_closure);
-  WrenchMatrix flat = CrossPolytope();
+  WrenchMatrix flat = test::CrossPolytope();
   flat.row(3).setZero();
   const ClassicTestResult f = ClassicClosureTest(flat);
   EXPECT_EQ(f.status, QhullStatus::kFlat) << f.message;
   EXPECT_EQ(f.qhull_code, 6154) << f.message;
   EXPECT_FALSE(f.force_closure);
-  WrenchMatrix nan = CrossPolytope();
+  WrenchMatrix nan = test::CrossPolytope();
   nan(0, 0) = std::nan("");
   EXPECT_FALSE(ClassicClosureTest(nan).force_closure);
   EXPECT_FALSE(ClassicClosureTest(WrenchMatrix(6, 0)).force_closure);
   WrenchMatrix many(6, kMaxHullWrenches + 1);
-  for (Eigen::Index j = 0; j < many.cols(); ++j) many.col(j) = CrossPolytope().col(j % 12);
+  for (Eigen::Index j = 0; j < many.cols(); ++j) many.col(j) = test::CrossPolytope().col(j % 12);
   const ClassicTestResult m = ClassicClosureTest(many);
   EXPECT_EQ(m.status, QhullStatus::kError);
   EXPECT_THAT(m.message, ::testing::HasSubstr("129 wrenches, more than the 128"));

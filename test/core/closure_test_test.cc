@@ -125,11 +125,6 @@ TEST_P(SoundnessTest, SufficientNeverAcceptsWhatCompleteTestsReject) {
 
 INSTANTIATE_TEST_SUITE_P(Objects, SoundnessTest, ::testing::Values("sphere", "box", "cylinder"));
 
-Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g;
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-}
-
 // Rigid motion of the object, its normals and the very same edge forces: every verdict holds.
 TEST(InvarianceTest, VerdictsAreInvariantUnderRigidMotion) {
   const ObjectModel object = MakeSphere();
@@ -138,7 +133,7 @@ TEST(InvarianceTest, VerdictsAreInvariantUnderRigidMotion) {
   int accepted = 0, closing = 0;
   for (int trial = 0; trial < 500; ++trial) {
     const std::vector<int> contacts = test::RandomContacts(object, 4, rng);
-    const Eigen::Matrix3d r = RandomRotation(rng);
+    const Eigen::Matrix3d r = test::RandomRotation(rng);
     const Eigen::Vector3d t(0.3, -2.0, 5.0);
     WrenchMatrix w0(6, 12), w1(6, 12);
     for (int i = 0; i < 4; ++i) {

@@ -17,15 +17,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-WrenchMatrix CrossPolytope(double s = 1.0) {
-  WrenchMatrix w(6, 12);
-  for (int k = 0; k < 6; ++k) {
-    w.col(2 * k) = s * Wrench::Unit(k);
-    w.col(2 * k + 1) = -s * Wrench::Unit(k);
-  }
-  return w;
-}
-
 ExactCheckResult Check(const WrenchMatrix& w) {
   ExactCheckOptions o;
   o.compute_lp_margin = true;
@@ -36,7 +27,7 @@ ExactCheckResult Check(const WrenchMatrix& w) {
 // distance s / sqrt(6) from the origin; equal weights 1/12 solve the LP.
 TEST(ExactClosureCheckerTest, CrossPolytopeEpsilonIsSOverSqrt6) {
   for (double s : {1.0, 0.1, 3.0}) {
-    const ExactCheckResult r = Check(CrossPolytope(s));
+    const ExactCheckResult r = Check(test::CrossPolytope(s));
     EXPECT_TRUE(r.force_closure);
     EXPECT_EQ(r.rank, 6);
     EXPECT_NEAR(r.epsilon, s / std::sqrt(6.0), 1e-15 * s);
@@ -83,7 +74,7 @@ TEST(ExactClosureCheckerTest, KnownGrasps) {
 }
 
 TEST(ExactClosureCheckerTest, DegenerateInputIsAResultNotACrash) {
-  WrenchMatrix w = CrossPolytope();
+  WrenchMatrix w = test::CrossPolytope();
   // The origin on a facet: not force closure, epsilon 0, LP margin 0 exactly.
   const WrenchMatrix boundary = w.leftCols(11);
   const ExactCheckResult b = Check(boundary);
@@ -111,7 +102,7 @@ TEST(ExactClosureCheckerTest, DegenerateInputIsAResultNotACrash) {
   EXPECT_THAT(Check(w).degeneracy, HasSubstr("non-finite"));
   // Too many wrenches for a hull: a clear error for epsilon, an LP verdict without it.
   WrenchMatrix many(6, kMaxHullWrenches + 4);
-  for (Eigen::Index j = 0; j < many.cols(); ++j) many.col(j) = CrossPolytope().col(j % 12);
+  for (Eigen::Index j = 0; j < many.cols(); ++j) many.col(j) = test::CrossPolytope().col(j % 12);
   try {
     ExactClosureChecker().Check(many);
     FAIL() << "no error for " << many.cols() << " wrenches";
@@ -121,11 +112,6 @@ TEST(ExactClosureCheckerTest, DegenerateInputIsAResultNotACrash) {
   ExactCheckOptions verdict_only;
   verdict_only.compute_epsilon = false;
   EXPECT_TRUE(ExactClosureChecker(verdict_only).Check(many).force_closure);
-}
-
-Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g;
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
 }
 
 // Epsilon is invariant under a rigid motion of the object (points, normals, forces and the torque
@@ -138,7 +124,7 @@ TEST(ExactClosureCheckerTest, EpsilonInvariances) {
   int closing = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const std::vector<int> c = test::RandomContacts(sphere, 4, rng);
-    const Eigen::Matrix3d r = RandomRotation(rng);
+    const Eigen::Matrix3d r = test::RandomRotation(rng);
     const Eigen::Vector3d t(1.0, -2.0, 0.5);
     const double s = 7.5;
     WrenchMatrix w0(6, 12), moved(6, 12), scaled(6, 12), stronger(6, 12);

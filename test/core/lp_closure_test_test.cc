@@ -12,17 +12,8 @@
 namespace fcgrasp {
 namespace {
 
-WrenchMatrix PlusMinusAxes() {
-  WrenchMatrix w(6, 12);
-  for (int k = 0; k < 6; ++k) {
-    w.col(2 * k) = Wrench::Unit(k);
-    w.col(2 * k + 1) = -Wrench::Unit(k);
-  }
-  return w;
-}
-
 TEST(LpClosureTest, AxesAndTheirOppositesCloseWithTheLargestMargin) {
-  const ClosureVerdict v = LpClosureTest(PlusMinusAxes());
+  const ClosureVerdict v = LpClosureTest(test::CrossPolytope());
   EXPECT_TRUE(v.force_closure);
   EXPECT_EQ(v.rank, 6);
   // Equal weights 1/12 are optimal: t* = 1/k.
@@ -30,7 +21,7 @@ TEST(LpClosureTest, AxesAndTheirOppositesCloseWithTheLargestMargin) {
 }
 
 TEST(LpClosureTest, DegenerateSetsAreNotForceClosure) {
-  WrenchMatrix w = PlusMinusAxes();
+  WrenchMatrix w = test::CrossPolytope();
   // Remove -e_5: the origin is on the boundary.
   WrenchMatrix boundary(6, 11);
   boundary << w.leftCols(11);
@@ -47,7 +38,7 @@ TEST(LpClosureTest, DegenerateSetsAreNotForceClosure) {
   w(3, 3) = std::nan("");
   EXPECT_FALSE(LpClosureTest(w).force_closure);
   // All in one half-space: infeasible LP.
-  WrenchMatrix half = PlusMinusAxes();
+  WrenchMatrix half = test::CrossPolytope();
   half.row(0) = half.row(0).cwiseAbs();
   half(0, 0) += 1.0;
   EXPECT_FALSE(LpClosureTest(half).force_closure);

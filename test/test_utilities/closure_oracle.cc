@@ -1,5 +1,6 @@
 #include "test_utilities/closure_oracle.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -95,6 +96,20 @@ std::vector<int> RandomContacts(const ObjectModel& object, int count, std::mt199
     if (std::find(out.begin(), out.end(), i) == out.end()) out.push_back(i);
   }
   return out;
+}
+
+WrenchMatrix CrossPolytope(double s) {
+  WrenchMatrix w(6, 12);
+  for (int k = 0; k < 6; ++k) {
+    w.col(2 * k) = s * Wrench::Unit(k);
+    w.col(2 * k + 1) = -s * Wrench::Unit(k);
+  }
+  return w;
+}
+
+Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
 }
 
 ObjectModel TetrahedronContactsOnSphere(double radius) {

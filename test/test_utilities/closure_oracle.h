@@ -31,6 +31,13 @@ WrenchMatrix GraspWrenches(const ObjectModel& object, const std::vector<int>& co
 /// `count` distinct random point indices of `object`.
 std::vector<int> RandomContacts(const ObjectModel& object, int count, std::mt19937_64& rng);
 
+/// The 12 wrenches +-s e_k: they positively span R^6, their hull is the cross-polytope whose
+/// facets lie at distance s / sqrt(6) from the origin.
+WrenchMatrix CrossPolytope(double s = 1.0);
+
+/// A uniformly random rotation.
+Eigen::Matrix3d RandomRotation(std::mt19937_64& rng);
+
 /// Four points of a sphere of radius r at the vertices of a regular tetrahedron, as an object
 /// (points + outward normals), for known-answer tests.
 ObjectModel TetrahedronContactsOnSphere(double radius = 0.05);
