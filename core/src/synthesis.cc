@@ -327,18 +327,18 @@ void Accumulate(const SynthesisStats& s, SynthesisStats* total) {
   total->rejected_by_confirmation += s.rejected_by_confirmation;
 }
 
-// Runs streams [begin, end) on `threads` threads; results land at their stream index.
-void RunStreams(const SearchContext& ctx, int begin, int end, int threads,
+// Runs streams [begin, end) on `threads` threads; stream k's result lands at k - begin.
+void RunStreams(const SearchContext& ctx, long begin, long end, int threads,
                 std::vector<StreamResult>* results) {
-  results->resize(end);
-  std::atomic<int> next(begin);
+  results->assign(end - begin, StreamResult{});
+  std::atomic<long> next(begin);
   auto work = [&] {
     Scratch scratch(ctx);
-    for (int k = next++; k < end; k = next++) {
-      (*results)[k] = SearchOne(ctx, StreamSeed(ctx.options.seed, k), &scratch);
+    for (long k = next++; k < end; k = next++) {
+      (*results)[k - begin] = SearchOne(ctx, StreamSeed(ctx.options.seed, k), &scratch);
     }
   };
-  const int helpers = std::min(threads, end - begin) - 1;
+  const int helpers = static_cast<int>(std::min<long>(threads, end - begin)) - 1;
   std::vector<std::thread> pool;
   for (int t = 0; t < helpers; ++t) pool.emplace_back(work);
   work();
@@ -360,20 +360,22 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   SynthesisResult result;
   std::vector<StreamResult> streams;
   std::set<std::vector<int>> seen;
-  const int max_streams = 4 * options.grasps + 64;
-  int launched = 0;
+  // Streams run in chunks, so a large K never holds more than one chunk of results at once.
+  constexpr long kChunk = 4096;
+  const long max_streams = 4L * options.grasps + 64;
+  long launched = 0;
   result.stop_reason = StopReason::kFoundAll;
   bool stopped = false;
   while (!stopped && static_cast<int>(result.grasps.size()) < options.grasps) {
-    const int missing = options.grasps - static_cast<int>(result.grasps.size());
-    const int end = std::min(launched + missing, max_streams);
+    const long missing = options.grasps - static_cast<long>(result.grasps.size());
+    const long end = std::min({launched + missing, launched + kChunk, max_streams});
     if (end == launched) {
       result.stop_reason = StopReason::kIterationLimit;  // only repeats were found
       break;
     }
     RunStreams(ctx, launched, end, threads, &streams);
-    for (int k = launched; k < end && !stopped; ++k) {
-      StreamResult& s = streams[k];
+    for (long k = launched; k < end && !stopped; ++k) {
+      StreamResult& s = streams[k - launched];
       Accumulate(s.stats, &result.stats);
       if (!s.found) {
         result.stop_reason = s.stop_reason;
