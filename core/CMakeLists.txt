@@ -2,6 +2,7 @@ add_library(fcgrasp_core STATIC
   src/builtin_objects.cc
   src/classic_closure_test.cc
   src/closure_test.cc
+  src/cone_closure_test.cc
   src/exact_checker.cc
   src/friction_cone.cc
   src/lp_closure_test.cc

@@ -27,6 +27,7 @@ fcgrasp_test(core/synthesis_test.cc)
 fcgrasp_test(core/builtin_objects_test.cc)
 fcgrasp_test(core/exact_checker_test.cc)
 fcgrasp_test(core/classic_closure_test_test.cc)
+fcgrasp_test(core/cone_closure_test_test.cc)
 # The agreement runs (100,000 grasps at m = 3, 10,000 at m = 8) as two CTest tests, so that
 # `ctest -j2` uses both cores.
 add_executable(checker_agreement_test core/checker_agreement_test.cc)

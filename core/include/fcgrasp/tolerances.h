@@ -37,7 +37,19 @@ inline constexpr double kRankRelative = 1e-9;
 /// force closure.
 inline constexpr double kLpMarginAbsolute = 1e-10;
 
-/// Pivot tolerance of the dense simplex method (absolute, on O(1) scaled tableau entries).
-inline constexpr double kSimplexPivot = 1e-12;
+/// A hyperplane through 5 generators is taken as a facet of cone(W) when no generator lies more
+/// than this (relative to the largest generator length) on its wrong side. Exact facets have the
+/// other generators at >= 0 up to round-off of about 1e-15; accepting slight violations only
+/// adds constraints (a smaller cone), never removes a true facet.
+inline constexpr double kConeFacetTolerance = 1e-10;
+
+/// The cone test accepts -gamma only when every unit facet normal h has h.(-gamma) above this
+/// fraction of |gamma| (relative): far above the round-off of the facet normals.
+inline constexpr double kConeAcceptMargin = 1e-8;
+
+/// Pivot tolerance of the dense simplex method (absolute, on O(1) scaled tableau entries). At
+/// 1e-12 the degenerate LPs of grid objects (the box) pivoted on near-zero entries and ended on
+/// infeasible points (residual 7e-5); at 1e-9 every solve certified (A x = b, x >= 0 to 1e-9).
+inline constexpr double kSimplexPivot = 1e-9;
 
 }  // namespace fcgrasp

@@ -1,0 +1,126 @@
+#pragma once
+
+// A small dense simplex method shared by the LP-based tests (private to the core library).
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "fcgrasp/tolerances.h"
+
+namespace fcgrasp::internal {
+
+// Dense tableau simplex for  max c^T x  s.t.  A x = b, x >= 0  with b >= 0, two phases, Bland's
+// rule (no cycling on the heavily degenerate b = (0, .., 0, 1) of the closure LP). Returns false
+// when infeasible; the problems solved here are never unbounded.
+class Simplex {
+ public:
+  Simplex(const Eigen::MatrixXd& a, const Eigen::VectorXd& b)
+      : rows_(static_cast<int>(a.rows())), vars_(static_cast<int>(a.cols())), a_(a), b_(b) {
+    // Columns: structural, artificial, right-hand side. Last row: objective (z_j - c_j).
+    t_ = Eigen::MatrixXd::Zero(rows_ + 1, vars_ + rows_ + 1);
+    t_.topLeftCorner(rows_, vars_) = a;
+    t_.block(0, vars_, rows_, rows_).setIdentity();
+    t_.col(vars_ + rows_).head(rows_) = b;
+    basis_.resize(rows_);
+    for (int i = 0; i < rows_; ++i) basis_[i] = vars_ + i;
+  }
+
+  // Maximises c^T x over the structural variables; false when infeasible or when the iteration
+  // cap was hit (round-off), which the caller reports as "not force closure".
+  bool Solve(const Eigen::VectorXd& c, double* optimum) {
+    const int rhs = vars_ + rows_;
+    // Phase 1: max -sum(artificials). With the artificials basic, z_j - c_j = -sum_i a_ij.
+    t_.row(rows_).setZero();
+    for (int i = 0; i < rows_; ++i) t_.row(rows_) -= t_.row(i);
+    t_.block(rows_, vars_, 1, rows_).setZero();
+    if (!Iterate(vars_ + rows_)) return false;
+    if (t_(rows_, rhs) < -kFeasibility) return false;
+    // Drive artificials at level zero out of the basis (or leave a redundant row).
+    for (int i = 0; i < rows_; ++i) {
+      if (basis_[i] < vars_) continue;
+      for (int j = 0; j < vars_; ++j) {
+        if (std::abs(t_(i, j)) > kFeasibility) {
+          Pivot(i, j);
+          break;
+        }
+      }
+    }
+    // Phase 2 on the structural columns only.
+    t_.row(rows_).setZero();
+    t_.block(rows_, 0, 1, vars_) = -c.transpose();
+    for (int i = 0; i < rows_; ++i) {
+      const int j = basis_[i];
+      if (j < vars_ && t_(rows_, j) != 0.0) t_.row(rows_) -= t_(rows_, j) * t_.row(i);
+    }
+    if (!Iterate(vars_)) return false;
+    // Certify the answer: the primal point read off the final basis must satisfy A x = b and
+    // x >= 0 (to 1e-9, on O(1) data). Round-off on degenerate problems can otherwise leave an
+    // artificial variable basic and the point infeasible; such a run reports no solution.
+    x_ = Eigen::VectorXd::Zero(vars_);
+    for (int i = 0; i < rows_; ++i) {
+      if (basis_[i] < vars_) x_(basis_[i]) = t_(i, rhs);
+    }
+    if (x_.minCoeff() < -kFeasibility || (a_ * x_ - b_).cwiseAbs().maxCoeff() > kFeasibility) {
+      return false;
+    }
+    *optimum = c.dot(x_);
+    return true;
+  }
+
+  /// The certified solution of the last successful Solve.
+  const Eigen::VectorXd& solution() const { return x_; }
+
+ private:
+  // Phase 1 residuals below this count as feasible (absolute, on O(1) scaled data).
+  static constexpr double kFeasibility = 1e-9;
+
+  // True when optimal; false when the step cap was hit.
+  bool Iterate(int allowed) {
+    const int rhs = vars_ + rows_;
+    // Bland's rule terminates; the cap only guards against round-off loops.
+    for (int step = 0; step < 50 * (rows_ + vars_); ++step) {
+      int enter = -1;
+      for (int j = 0; j < allowed; ++j) {
+        if (t_(rows_, j) < -kSimplexPivot) {
+          enter = j;
+          break;
+        }
+      }
+      if (enter < 0) return true;
+      int leave = -1;
+      double best_ratio = 0.0;
+      for (int i = 0; i < rows_; ++i) {
+        const double p = t_(i, enter);
+        if (p <= kSimplexPivot) continue;
+        const double ratio = t_(i, rhs) / p;
+        if (leave < 0 || ratio < best_ratio - 1e-15 ||
+            (ratio <= best_ratio + 1e-15 && basis_[i] < basis_[leave])) {
+          leave = i;
+          best_ratio = ratio;
+        }
+      }
+      if (leave < 0) return false;  // unbounded: cannot happen for the closure LP
+      Pivot(leave, enter);
+    }
+    return false;
+  }
+
+  void Pivot(int row, int col) {
+    t_.row(row) /= t_(row, col);
+    for (int i = 0; i <= rows_; ++i) {
+      if (i != row && t_(i, col) != 0.0) t_.row(i) -= t_(i, col) * t_.row(row);
+    }
+    basis_[row] = col;
+  }
+
+  int rows_;
+  int vars_;
+  Eigen::MatrixXd a_;
+  Eigen::VectorXd b_;
+  Eigen::VectorXd x_;
+  Eigen::MatrixXd t_;
+  std::vector<int> basis_;
+};
+
+}  // namespace fcgrasp::internal
