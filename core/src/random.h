@@ -4,6 +4,13 @@
 
 namespace fcgrasp::internal {
 
+/// SplitMix64's output function (Steele, Lea & Flood): a bijective mix of 64 bits.
+inline std::uint64_t SplitMix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 /// Seeded generator: xoshiro256** (Blackman & Vigna) seeded through SplitMix64, with its
 /// distributions written out here. Both are fully specified, so a seed gives the same grasps with
 /// every compiler and standard library; and seeding costs four multiplications, where a
@@ -13,10 +20,7 @@ class Rng {
   explicit Rng(std::uint64_t seed) {
     for (std::uint64_t& word : s_) {
       seed += 0x9E3779B97F4A7C15ull;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      word = z ^ (z >> 31);
+      word = SplitMix64(seed);
     }
   }
 

@@ -109,10 +109,6 @@ bool Aligned(const ObjectModel& object, const int* idx, int count) {
   return true;
 }
 
-}  // namespace
-
-namespace {
-
 using Clock = std::chrono::steady_clock;
 
 // What every search stream reads and none writes.
@@ -166,10 +162,7 @@ struct StreamResult {
 // Seed of stream k: SplitMix64 of (seed, k), so streams are independent of each other and of
 // how many threads run them.
 std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t k) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (k + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return internal::SplitMix64(seed + 0x9E3779B97F4A7C15ull * (k + 1));
 }
 
 // Working memory of one thread, reused by every stream it runs (no allocation per grasp).
