@@ -55,7 +55,7 @@ std::string PlanUsage() {
          "  --threads N          threads searching in parallel, 0 = all cores (default 1);\n"
          "                       the grasps do not depend on it\n"
          "  --min-distance D     minimum distance between contacts, input units (default 0)\n"
-         "  --max-iterations N   first-finger sets to draw at most (default 1000000)\n"
+         "  --max-iterations N   first-finger sets to draw per grasp at most (default 1000000)\n"
          "  --time-limit S       seconds before giving up (default 10)\n"
          "  --allow-closing-first  do not reject first n-1 fingers that already close\n"
          "  --test NAME          nth-finger test: basis (the paper's, default) or classic\n"
