@@ -250,7 +250,14 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << " (" << Describe(result.stop_reason, options) << ")";
   }
   summary << "\n";
+  // A terminal gets the first grasps; all of them go to the JSON.
+  constexpr size_t kShown = 20;
   for (size_t g = 0; g < result.grasps.size(); ++g) {
+    if (g == kShown) {
+      summary << "  ... and " << result.grasps.size() - kShown << " more"
+              << (json_path.empty() ? " (--json FILE writes them all)" : " in the JSON") << "\n";
+      break;
+    }
     const Grasp& grasp = result.grasps[g];
     summary << "  grasp " << g + 1 << ": contacts";
     for (int c : grasp.contacts) summary << ' ' << c;

@@ -205,6 +205,15 @@ TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
   }
 }
 
+TEST(PlanCommandTest, ManyGraspsAreSummarisedAndAllWritten) {
+  const PlanRun r = Plan({"--grasps", "30", "--json", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("grasp 20:"));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("grasp 21:")));
+  EXPECT_THAT(r.err, HasSubstr("... and 10 more in the JSON"));
+  EXPECT_EQ(JsonValue::Parse(r.out).At("grasps").AsArray().size(), 30u);
+}
+
 TEST(PlanCommandTest, HelpListsEveryOption) {
   const PlanRun r = Plan({"--help"});
   EXPECT_EQ(r.code, 0);
