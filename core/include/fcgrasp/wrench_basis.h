@@ -44,11 +44,13 @@ struct WrenchBasis {
 /// rank 3, so a basis never holds more than 3 wrenches of one contact, and for m > 3 the edges
 /// floor(k m / 3), k = 0, 1, 2 (the most evenly spread triple) represent the contact. The
 /// 3 subsets that take all 3 edges of two contacts are singular by prop. 4 (all their lines meet
-/// the line through the two contacts) and score 0 without computation; the other 81 are
-/// computed. For m = 3 and n = 4 this is exactly all 84 six-subsets of the 9 wrenches; in general
-/// it costs 81 C(min(k, kMaxBasisContacts), 3) determinants, independent of m (m = 8 would
-/// otherwise need C(24,6) = 134,596 for n = 4). Bases that mix 4 or more contacts are not
-/// considered, and a Hadamard bound skips determinants that cannot beat the two best so far.
+/// the line through the two contacts) and score 0 without computation. The other 81 |det| are the
+/// complementary 3x3 minors of a kernel basis of the triple's 6 x 9 wrench matrix, up to one
+/// factor that a 6x6 determinant of the winner fixes (Grassmann-Pluecker duality). For m = 3
+/// and n = 4 this is exactly all 84 six-subsets of the 9 wrenches; in general it costs
+/// C(min(k, kMaxBasisContacts), 3) triples of one 6x9 LU and 81 3x3 minors, independent of m
+/// (m = 8 would otherwise need C(24,6) = 134,596 determinants for n = 4). Bases that mix 4 or
+/// more contacts are not considered.
 /// Throws std::invalid_argument when `cone_edges` < 3 or the columns are not k*m with k >= 3.
 WrenchBasis FindBestBasis(const WrenchMatrix& wrenches, int cone_edges);
 
