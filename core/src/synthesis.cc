@@ -42,6 +42,10 @@ std::string Describe(StopReason reason, const SynthesisOptions& options) {
     case StopReason::kTimeLimit:
       out << "time limit reached (" << options.time_limit_s << " s)";
       break;
+    case StopReason::kOneSidedForces:
+      out << "every friction cone lies in one open half-space, so no grasp of these points can "
+             "be force closure";
+      break;
   }
   return out.str();
 }
@@ -351,6 +355,15 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   // order, so the grasps depend on the seed only, never on the thread count. A stream whose grasp
   // repeats an earlier one is replaced by a further stream.
   SynthesisResult result;
+  if (options.check_one_sided) {
+    result.one_sided = OneSidedForces(object, options.mu, options.cone_edges, options.region);
+    if (result.one_sided.one_sided) {
+      result.stop_reason = StopReason::kOneSidedForces;
+      result.stats.elapsed_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      return result;
+    }
+  }
   std::vector<StreamResult> streams;
   std::set<std::vector<int>> seen;
   // Streams run in chunks, so a large K never holds more than one chunk of results at once.

@@ -217,15 +217,19 @@ TEST(SynthesisTest, NoneFoundIsAResultNamingTheLimit) {
 }
 
 TEST(SynthesisTest, FourContactsOnOneFaceNeverClose) {
-  // Only the top face of the box is allowed: no grasp exists, and none may be reported.
+  // Only the top face of the box is allowed: no grasp exists, and none may be reported. The
+  // necessary check would stop at once; switched off, the loop itself must stay sound.
   const ObjectModel box = MakeBox();
   SynthesisOptions o;
   for (int i = 0; i < box.size(); ++i)
     if (box.normals()(2, i) > 0.5) o.region.push_back(i);
   o.max_iterations = 20000;
+  o.check_one_sided = false;
   const SynthesisResult r = PlanGrasps(box, o);
   EXPECT_TRUE(r.grasps.empty());
   EXPECT_GT(r.stats.candidates_tested, 10000);
+  o.check_one_sided = true;
+  EXPECT_EQ(PlanGrasps(box, o).stop_reason, StopReason::kOneSidedForces);
 }
 
 std::string ErrorOf(const ObjectModel& object, const SynthesisOptions& o) {

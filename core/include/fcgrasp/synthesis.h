@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fcgrasp/friction_cone.h"
+#include "fcgrasp/force_half_space.h"
 #include "fcgrasp/object_model.h"
 
 namespace fcgrasp {
@@ -59,6 +60,10 @@ struct SynthesisOptions {
   /// Wall-clock limit in seconds (> 0; above 86400, or infinity, means none). Reaching it ends
   /// the search early but never changes which grasps a seed produces, only how many.
   double time_limit_s = 10.0;
+  /// Before searching, run the necessary check OneSidedForces (force_half_space.h) on the
+  /// region: when every friction cone lies in one open half-space no grasp exists, and the call
+  /// returns at once with StopReason::kOneSidedForces instead of searching until a limit.
+  bool check_one_sided = true;
 };
 
 /// One n-finger force-closure grasp.
@@ -87,6 +92,7 @@ enum class StopReason {
   kFoundAll,        ///< All requested grasps were found.
   kIterationLimit,  ///< max_iterations first-contact sets were drawn.
   kTimeLimit,       ///< time_limit_s elapsed.
+  kOneSidedForces,  ///< Every friction cone lies in one open half-space: no grasp exists.
 };
 
 /// One line naming the reason ("found all requested grasps", "iteration limit (1000) reached").
@@ -122,6 +128,9 @@ struct SynthesisResult {
   StopReason stop_reason = StopReason::kFoundAll;
   /// Counters.
   SynthesisStats stats;
+  /// The necessary check's answer (one_sided with its direction when the stop reason is
+  /// kOneSidedForces; not run, all zero, when check_one_sided is false).
+  OneSidedForcesResult one_sided;
 };
 
 /// The randomised synthesis loop of section VI: draw n-1 non-aligned contacts, reject them when
