@@ -27,6 +27,7 @@ function(fcgrasp_warnings target)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(pcl_frontend)
 add_subdirectory(apps)
 add_subdirectory(bench)
 

@@ -2,10 +2,9 @@
 add_library(fcgrasp_apps STATIC
   check_command.cc
   json.cc
-  plan_command.cc
-  point_file_reader.cc)
+  plan_command.cc)
 target_include_directories(fcgrasp_apps PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fcgrasp_apps PUBLIC fcgrasp::core)
+target_link_libraries(fcgrasp_apps PUBLIC fcgrasp::core fcgrasp::pcl)
 fcgrasp_warnings(fcgrasp_apps)
 
 add_executable(fcgrasp main.cc)

@@ -6,6 +6,7 @@
 
 #include "apps/check_command.h"
 #include "apps/plan_command.h"
+#include "bench/frontend_bench.h"
 #include "bench/paper_bench.h"
 
 namespace {
@@ -15,7 +16,8 @@ constexpr const char* kUsage =
     "verbs:\n"
     "  plan    compute n-finger force-closure grasps of an object (fcgrasp plan --help)\n"
     "  check   decide force closure exactly for the grasps of a JSON file (fcgrasp check --help)\n"
-    "  bench   reproduce the paper's tables next to the classic method (fcgrasp bench --help)\n";
+    "  bench   reproduce the paper's tables next to the classic method (fcgrasp bench --help),\n"
+    "          or measure the front end on ../shared/data (fcgrasp bench frontend --help)\n";
 
 }  // namespace
 
@@ -33,7 +35,12 @@ int main(int argc, char** argv) {
   try {
     if (verb == "plan") return fcgrasp::apps::RunPlan(args, std::cout, std::cerr);
     if (verb == "check") return fcgrasp::apps::RunCheck(args, std::cout, std::cerr);
-    if (verb == "bench") return fcgrasp::bench::RunBenchPaper(args, std::cout, std::cerr);
+    if (verb == "bench") {
+      if (!args.empty() && args[0] == "frontend") {
+        return fcgrasp::bench::RunBenchFrontend(args, std::cout, std::cerr);
+      }
+      return fcgrasp::bench::RunBenchPaper(args, std::cout, std::cerr);
+    }
   } catch (const std::exception& e) {
     // Bad input is reported by the verbs themselves; this is for what no check foresaw.
     std::cerr << "fcgrasp " << verb << ": error: " << e.what() << "\n";

@@ -12,9 +12,9 @@
 
 #include "apps/cli_util.h"
 #include "apps/json.h"
-#include "apps/point_file_reader.h"
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/frontend/surface.h"
 
 namespace fcgrasp::apps {
 namespace {
@@ -186,7 +186,12 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (file.empty()) {
       object.emplace(MakeBuiltinObject(input));
     } else {
-      PointSet set = ReadPointFile(file);
+      frontend::Surface set = frontend::LoadSurface(file);
+      if (set.normals.cols() == 0) {
+        throw std::runtime_error(file +
+                                 ": no normals (the file has positions only); export it with "
+                                 "per-vertex normals or estimate them first");
+      }
       try {
         object.emplace(std::move(set.points), std::move(set.normals));
       } catch (const std::invalid_argument& e) {

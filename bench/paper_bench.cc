@@ -264,7 +264,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     if (a < args.size() && args[a] == "paper")
       ++a;
     else if (!args.empty() && args[0] != "--help" && args[0] != "-h")
-      throw UsageError("unknown benchmark '" + args[0] + "' (known: paper)");
+      throw UsageError("unknown benchmark '" + args[0] + "' (known: paper, frontend)");
     ArgCursor cursor(args, a);
     while (cursor.Next()) {
       const std::string& arg = cursor.arg();
@@ -286,7 +286,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
         throw UsageError("unknown option '" + arg + "'");
       }
     }
-    if (args.empty()) throw UsageError("which benchmark? (known: paper)");
+    if (args.empty()) throw UsageError("which benchmark? (known: paper, frontend)");
     std::filesystem::create_directories(dir);
   } catch (const UsageError& e) {
     err << "fcgrasp bench: " << e.what() << "\n(see fcgrasp bench --help)\n";

@@ -1,5 +1,8 @@
 find_package(GTest REQUIRED)
 
+# Tests that read ../shared/data skip with a message when it is absent.
+add_compile_definitions(FCGRASP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
 add_library(fcgrasp_test_utilities STATIC test_utilities/closure_oracle.cc)
 target_include_directories(fcgrasp_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fcgrasp_test_utilities PUBLIC fcgrasp::core GTest::gtest GTest::gmock)
@@ -28,6 +31,7 @@ fcgrasp_test(core/builtin_objects_test.cc)
 fcgrasp_test(core/exact_checker_test.cc)
 fcgrasp_test(core/classic_closure_test_test.cc)
 fcgrasp_test(core/cone_closure_test_test.cc)
+fcgrasp_test(core/force_half_space_test.cc)
 # The agreement runs (100,000 grasps at m = 3, 10,000 at m = 8) as two CTest tests, so that
 # `ctest -j2` uses both cores.
 add_executable(checker_agreement_test core/checker_agreement_test.cc)
@@ -37,9 +41,12 @@ add_test(NAME checker_agreement_m3 COMMAND checker_agreement_test --gtest_filter
 add_test(NAME checker_agreement_m8 COMMAND checker_agreement_test --gtest_filter=M8/*)
 set_tests_properties(checker_agreement_m3 checker_agreement_m8 PROPERTIES LABELS slow)
 fcgrasp_test(apps/json_test.cc LIBS fcgrasp_apps)
-fcgrasp_test(apps/point_file_reader_test.cc LIBS fcgrasp_apps)
 fcgrasp_test(apps/plan_command_test.cc LIBS fcgrasp_apps)
 fcgrasp_test(apps/check_command_test.cc LIBS fcgrasp_apps)
+fcgrasp_test(frontend/mesh_test.cc LIBS fcgrasp::pcl)
+fcgrasp_test(frontend/export_test.cc LIBS fcgrasp::pcl)
+fcgrasp_test(frontend/surface_test.cc LIBS fcgrasp::pcl)
+fcgrasp_test(frontend/cloud_pipeline_test.cc LIBS fcgrasp::pcl)
 
 # The real binary, as a user runs it.
 add_test(NAME cli_test

@@ -1,0 +1,356 @@
+#include "bench/frontend_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "apps/cli_util.h"
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
+#include "fcgrasp/lp_closure_test.h"
+#include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/frontend/mesh.h"
+#include "fcgrasp/frontend/surface.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::bench {
+namespace {
+
+using apps::ArgCursor;
+using apps::UsageError;
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+std::string F(double x, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+// Noisy samples of a mesh and their true normals.
+struct NoisySamples {
+  frontend::Surface cloud;      // the noisy points, no normals
+  Eigen::Matrix3Xd true_normals;
+};
+
+NoisySamples Sample(const frontend::Surface& mesh, int count, double noise, std::uint64_t seed) {
+  const frontend::SurfaceSamples s =
+      frontend::SampleSurface(mesh.points, mesh.triangles, count, seed);
+  std::mt19937_64 gen(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::normal_distribution<double> normal(0.0, noise);
+  NoisySamples out;
+  out.cloud.points = s.points;
+  for (Eigen::Index i = 0; i < s.points.cols(); ++i) {
+    for (int r = 0; r < 3; ++r) out.cloud.points(r, i) += normal(gen);
+  }
+  out.true_normals = s.normals;
+  return out;
+}
+
+struct RobustnessSetting {
+  std::string name;
+  double normal_error_deg = 0.0;  // planning cone shrunk by this angle
+  double max_curvature = 0.0;
+};
+
+}  // namespace
+
+int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::filesystem::path data = "../shared/data";
+  std::string json_path;
+  bool quick = false;
+  std::uint64_t seed = 1;
+  try {
+    ArgCursor cursor(args, 1);
+    while (cursor.Next()) {
+      const std::string& arg = cursor.arg();
+      if (cursor.IsHelp()) {
+        out << "usage: fcgrasp bench frontend [--data DIR] [--json FILE] [--quick] [--seed S]\n"
+               "Normal accuracy, grasp robustness and end-to-end speed of the PCL front end\n"
+               "over the shared data set (default ../shared/data).\n";
+        return 0;
+      } else if (arg == "--data") {
+        data = cursor.Value();
+      } else if (arg == "--json") {
+        json_path = cursor.Value();
+      } else if (arg == "--quick") {
+        quick = true;
+      } else if (arg == "--seed") {
+        seed = cursor.Number<std::uint64_t>();
+      } else {
+        throw UsageError("unknown option '" + arg + "'");
+      }
+    }
+  } catch (const UsageError& e) {
+    err << "fcgrasp bench frontend: " << e.what() << "\n";
+    return 2;
+  }
+  const std::filesystem::path ycb = data / "ycb";
+  if (!std::filesystem::is_directory(ycb)) {
+    err << "fcgrasp bench frontend: no data set at '" << data.string()
+        << "' (expected ycb/, scans/, meshes/; pass --data DIR)\n";
+    return 1;
+  }
+  std::vector<std::filesystem::path> meshes;
+  for (const auto& e : std::filesystem::directory_iterator(ycb)) {
+    if (e.path().extension() == ".ply") meshes.push_back(e.path());
+  }
+  std::sort(meshes.begin(), meshes.end());
+  if (quick && meshes.size() > 3) meshes.resize(3);
+  const int samples = quick ? 8000 : 30000;
+  const double noise = 0.001;  // 1 mm, the YCB meshes are in metres
+  std::ostringstream json;
+  json << "{\n  \"noise_m\": " << noise << ",\n  \"samples_per_mesh\": " << samples
+       << ",\n  \"normals\": [";
+
+  // --- 1. Normal accuracy ---------------------------------------------------------------------
+  out << "== Normals estimated from " << samples << " surface samples with " << noise * 1000
+      << " mm noise (k = 20, outward orientation)\n"
+      << "object                    points  median angle  95th pct  oriented outward\n";
+  std::vector<double> all_angles;
+  long oriented = 0, total = 0;
+  const ExactClosureChecker checker;
+  std::vector<RobustnessSetting> settings = {{"plain", 0.0, 0.0},
+                                             {"normal-error 5 deg", 5.0, 0.0},
+                                             {"max-curvature 0.02", 0.0, 0.02},
+                                             {"both", 5.0, 0.02}};
+  std::map<std::string, std::pair<int, int>> robust;  // setting -> (closing, planned)
+  std::map<std::string, std::pair<int, int>> robust_fine;
+  const int grasps_per_mesh = quick ? 5 : 20;
+  bool first = true;
+  for (const auto& path : meshes) {
+    const frontend::Surface mesh = frontend::LoadSurface(path.string());
+    const NoisySamples ns = Sample(mesh, samples, noise, seed);
+    frontend::PipelineOptions po;
+    po.normals = frontend::NormalSource::kEstimate;
+    po.orientation = frontend::NormalOrientation::kOutward;
+    po.target_points = 0;
+    const frontend::PreparedObject full = frontend::PrepareObject(ns.cloud, po);
+    std::vector<double> angles;
+    long good = 0;
+    for (Eigen::Index k = 0; k < full.points.cols(); ++k) {
+      const double c = full.normals.col(k).dot(ns.true_normals.col(full.source_index[k]));
+      angles.push_back(std::acos(std::min(1.0, std::abs(c))) * 180 / kPi);
+      good += c > 0 ? 1 : 0;
+    }
+    all_angles.insert(all_angles.end(), angles.begin(), angles.end());
+    oriented += good;
+    total += static_cast<long>(angles.size());
+    std::vector<double> sorted = angles;
+    std::sort(sorted.begin(), sorted.end());
+    const double p95 = sorted[static_cast<size_t>(0.95 * (sorted.size() - 1))];
+    const double rate = static_cast<double>(good) / static_cast<double>(angles.size());
+    out << std::left << std::setw(24) << path.stem().string() << std::right << std::setw(8)
+        << angles.size() << std::setw(12) << F(Median(angles), 2) << " deg" << std::setw(8)
+        << F(p95, 1) << " deg" << std::setw(14) << F(100 * rate, 2) << " %\n";
+    json << (first ? "\n" : ",\n") << "    { \"object\": \"" << path.stem().string()
+         << "\", \"points\": " << angles.size() << ", \"median_deg\": " << Median(angles)
+         << ", \"p95_deg\": " << p95 << ", \"oriented\": " << rate << " }";
+    first = false;
+
+    // --- 2. Robustness: plan on estimated normals, rebuild with the true ones ----------------
+    for (const RobustnessSetting& s : settings) {
+      frontend::PipelineOptions ro = po;
+      ro.target_points = 3000;
+      ro.max_curvature = s.max_curvature;
+      const frontend::PreparedObject obj = frontend::PrepareObject(ns.cloud, ro);
+      ObjectModelOptions mo;
+      mo.torque_reference = obj.torque_reference;
+      mo.torque_scale = obj.torque_scale;
+      const ObjectModel planned(obj.points, obj.normals, mo);
+      Eigen::Matrix3Xd truth(3, obj.points.cols());
+      for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
+        truth.col(k) = ns.true_normals.col(obj.source_index[k]);
+      }
+      const ObjectModel real(obj.points, truth, mo);
+      SynthesisOptions so;
+      so.grasps = grasps_per_mesh;
+      so.seed = seed;
+      so.time_limit_s = 20;
+      const double mu = 0.5;
+      so.mu = std::tan(std::atan(mu) - s.normal_error_deg * kPi / 180);
+      const SynthesisResult r = PlanGrasps(planned, so);
+      const FrictionCone cone(mu, so.cone_edges);
+      const FrictionCone fine(mu, 32);
+      for (const Grasp& g : r.grasps) {
+        Grasp rebuilt = g;
+        Grasp rebuilt_fine = g;
+        for (size_t c = 0; c < g.contacts.size(); ++c) {
+          rebuilt.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
+          rebuilt_fine.edges[c] = fine.Edges(real.normals().col(g.contacts[c]));
+        }
+        robust[s.name].first += checker.Check(GraspWrenches(real, rebuilt)).force_closure;
+        robust_fine[s.name].first +=
+            LpClosureTest(GraspWrenches(real, rebuilt_fine)).force_closure;
+      }
+      robust[s.name].second += static_cast<int>(r.grasps.size());
+      robust_fine[s.name].second += static_cast<int>(r.grasps.size());
+    }
+  }
+  json << "\n  ],\n";
+  const double pooled_rate = static_cast<double>(oriented) / static_cast<double>(total);
+  out << "all objects: median angle " << F(Median(all_angles), 2) << " deg (target <= 5), "
+      << F(100 * pooled_rate, 2) << " % oriented outward (target >= 99)\n\n";
+  json << "  \"normals_median_deg\": " << Median(all_angles)
+       << ",\n  \"normals_oriented\": " << pooled_rate << ",\n  \"robustness\": {";
+
+  out << "== Robustness: " << grasps_per_mesh
+      << " grasps per object planned on estimated normals (4 fingers, mu 0.5, m 3), rebuilt with"
+         " the TRUE normals at the same contacts and checked exactly\n"
+      << "setting                 closing with m 3     with m 32 (near the true cone)\n";
+  first = true;
+  for (const RobustnessSetting& s : settings) {
+    const auto [ok, n] = robust[s.name];
+    const auto [ok_fine, n_fine] = robust_fine[s.name];
+    out << std::left << std::setw(22) << s.name << std::right << std::setw(6) << ok << " / "
+        << std::setw(4) << n << " = " << std::setw(6) << F(n ? 100.0 * ok / n : 0, 1) << " %"
+        << std::setw(8) << ok_fine << " / " << n_fine << " = "
+        << F(n_fine ? 100.0 * ok_fine / n_fine : 0, 1) << " %\n";
+    json << (first ? "\n" : ",\n") << "    \"" << s.name << "\": { \"planned\": " << n
+         << ", \"closing\": " << ok << ", \"rate\": " << (n ? 1.0 * ok / n : 0)
+         << ", \"rate_m32\": " << (n_fine ? 1.0 * ok_fine / n_fine : 0) << " }";
+    first = false;
+  }
+  json << "\n  },\n";
+  out << "(target >= 95 %)\n\n";
+
+  // --- 3. Speed ---------------------------------------------------------------------------------
+  const int runs = quick ? 2 : 5;
+  const std::filesystem::path scene = data / "scans" / "table_scene_mug_stereo_textured.pcd";
+  json << "  \"speed_ms\": {";
+  if (std::filesystem::exists(scene)) {
+    std::vector<double> times, plan_times, prep_times;
+    size_t found = 0, cluster_points = 0;
+    for (int run = 0; run < runs; ++run) {
+      const auto t0 = Clock::now();
+      const frontend::Surface s = frontend::LoadSurface(scene.string());
+      frontend::PipelineOptions po;
+      po.remove_plane = true;
+      po.cluster = frontend::ClusterChoice::kLargest;
+      po.threads = 2;
+      const frontend::PreparedObject obj = frontend::PrepareObject(s, po);
+      prep_times.push_back(MsSince(t0));
+      ObjectModelOptions mo;
+      mo.torque_reference = obj.torque_reference;
+      mo.torque_scale = obj.torque_scale;
+      const ObjectModel model(obj.points, obj.normals, mo);
+      SynthesisOptions so;
+      so.grasps = 10;
+      so.threads = 2;
+      so.seed = seed;
+      const auto tp = Clock::now();
+      const SynthesisResult r = PlanGrasps(model, so);
+      plan_times.push_back(MsSince(tp));
+      times.push_back(MsSince(t0));
+      found = r.grasps.size();
+      cluster_points = static_cast<size_t>(obj.report.object_points);
+    }
+    out << "== Speed, 2 threads, median of " << runs << " runs\n"
+        << "mug scan (307,200 points, organised): load + table removal + clustering ("
+        << cluster_points << " points kept) + normals: " << F(Median(prep_times), 1)
+        << " ms; planning " << found << " of 10 grasps: " << F(Median(plan_times), 1)
+        << " ms; total " << F(Median(times), 1) << " ms (target <= 1000)\n";
+    json << "\n    \"mug_scene_total\": " << Median(times) << ", \"mug_scene_prepare\": "
+         << Median(prep_times) << ", \"mug_scene_plan\": " << Median(plan_times)
+         << ", \"mug_scene_grasps\": " << found;
+  }
+  // A 100k-vertex mesh: a YCB mesh with each triangle split in four, twice (midpoint
+  // subdivision), written as binary PLY and read back as a user's file would be.
+  if (!meshes.empty()) {
+    frontend::Surface m = frontend::LoadSurface(meshes[0].string());
+    for (int level = 0; level < 2; ++level) {
+      std::map<std::pair<int, int>, int> mid;
+      std::vector<Eigen::Vector3d> pts;
+      for (Eigen::Index i = 0; i < m.points.cols(); ++i) pts.push_back(m.points.col(i));
+      auto midpoint = [&](int a, int b) {
+        const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+        auto it = mid.find(key);
+        if (it != mid.end()) return it->second;
+        pts.push_back(0.5 * (pts[a] + pts[b]));
+        return mid[key] = static_cast<int>(pts.size()) - 1;
+      };
+      std::vector<Eigen::Vector3i> tris;
+      for (const Eigen::Vector3i& t : m.triangles) {
+        const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+        tris.push_back({t[0], ab, ca});
+        tris.push_back({ab, t[1], bc});
+        tris.push_back({ca, bc, t[2]});
+        tris.push_back({ab, bc, ca});
+      }
+      m.points.resize(3, static_cast<Eigen::Index>(pts.size()));
+      for (size_t i = 0; i < pts.size(); ++i) m.points.col(i) = pts[i];
+      m.triangles = std::move(tris);
+    }
+    const std::filesystem::path big =
+        std::filesystem::temp_directory_path() / "fcgrasp_bench_100k.ply";
+    {
+      std::ofstream f(big, std::ios::binary);
+      f << "ply\nformat binary_little_endian 1.0\nelement vertex " << m.points.cols()
+        << "\nproperty float x\nproperty float y\nproperty float z\nelement face "
+        << m.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+      for (Eigen::Index i = 0; i < m.points.cols(); ++i) {
+        const Eigen::Vector3f p = m.points.col(i).cast<float>();
+        f.write(reinterpret_cast<const char*>(p.data()), 12);
+      }
+      for (const Eigen::Vector3i& t : m.triangles) {
+        const unsigned char three = 3;
+        f.write(reinterpret_cast<const char*>(&three), 1);
+        f.write(reinterpret_cast<const char*>(t.data()), 12);
+      }
+    }
+    std::vector<double> times;
+    size_t found = 0;
+    for (int run = 0; run < runs; ++run) {
+      const auto t0 = Clock::now();
+      const frontend::Surface s = frontend::LoadSurface(big.string());
+      frontend::PipelineOptions po;
+      const frontend::PreparedObject obj = frontend::PrepareObject(s, po);
+      ObjectModelOptions mo;
+      mo.torque_reference = obj.torque_reference;
+      mo.torque_scale = obj.torque_scale;
+      SynthesisOptions so;
+      so.grasps = 10;
+      so.threads = 2;
+      so.seed = seed;
+      found = PlanGrasps(ObjectModel(obj.points, obj.normals, mo), so).grasps.size();
+      times.push_back(MsSince(t0));
+    }
+    std::filesystem::remove(big);
+    out << meshes[0].stem().string() << " subdivided to " << m.points.cols() << " vertices, "
+        << m.triangles.size() << " faces (binary PLY): load + face normals + downsampling + "
+        << found << " of 10 grasps: " << F(Median(times), 1) << " ms (target <= 1000)\n";
+    json << (std::filesystem::exists(scene) ? ",\n" : "\n") << "    \"mesh_100k_total\": "
+         << Median(times) << ", \"mesh_100k_vertices\": " << m.points.cols()
+         << ", \"mesh_100k_grasps\": " << found;
+  }
+  json << "\n  }\n}\n";
+  if (!json_path.empty()) {
+    std::ofstream f(json_path);
+    f << json.str();
+    if (!f) {
+      err << "fcgrasp bench frontend: cannot write '" << json_path << "'\n";
+      return 2;
+    }
+  }
+  return 0;
+}
+
+}  // namespace fcgrasp::bench

@@ -1,0 +1,135 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fcgrasp/frontend/surface.h"
+
+namespace fcgrasp::frontend {
+
+/// Where estimated normals point (DESIGN.md conventions).
+enum class NormalOrientation {
+  kAuto,       ///< a single view when a sensor origin is known and outside the points' box,
+               ///< a complete object otherwise
+  kViewpoint,  ///< towards the sensor origin (a single view)
+  kOutward,    ///< out of a complete object: consistent propagation over the neighbour graph
+};
+
+/// Where the normals of the prepared points come from.
+enum class NormalSource {
+  kAuto,      ///< a mesh's face normals, else the file's normals, else estimated
+  kFile,      ///< the file's normals (an error when it has none)
+  kFaces,     ///< area-weighted face normals of a mesh (an error without faces)
+  kEstimate,  ///< estimated from the points (PCA of the neighbours), whatever the file has
+};
+
+/// Which cluster Euclidean clustering keeps.
+enum class ClusterChoice {
+  kNone,     ///< no clustering
+  kLargest,  ///< the cluster with the most points
+  kNearest,  ///< the cluster with the point nearest `cluster_near`
+};
+
+/// Settings of PrepareObject. Distances are in the input's units; a value <= 0 means "relative":
+/// the stated fraction of the diagonal of the finite points' bounding box.
+struct PipelineOptions {
+  /// Where the normals come from.
+  NormalSource normals = NormalSource::kAuto;
+  /// Orientation of estimated normals.
+  NormalOrientation orientation = NormalOrientation::kAuto;
+  /// Sensor origin overriding the file's (single-view orientation).
+  std::optional<Eigen::Vector3d> viewpoint;
+  /// Neighbours for normal estimation (k nearest); used when normal_radius <= 0.
+  int normal_neighbours = 20;
+  /// Radius for normal estimation (> 0 replaces k nearest), input units.
+  double normal_radius = 0.0;
+  /// Threads for normal estimation (0: all cores).
+  int threads = 0;
+  /// Statistical outlier removal before normal estimation (estimated normals only).
+  bool remove_outliers = true;
+  /// Neighbours and standard-deviation multiplier of the outlier removal (PCL's defaults 50, 1
+  /// are for dense scans; 20, 2 keep thin parts).
+  int outlier_neighbours = 20;
+  double outlier_stddev = 2.0;
+  /// Remove the largest plane (a table) found by RANSAC, keeping the points on the sensor's side.
+  bool remove_plane = false;
+  /// RANSAC inlier distance; <= 0: 0.4% of the diagonal.
+  double plane_distance = 0.0;
+  /// Euclidean clustering after plane removal.
+  ClusterChoice cluster = ClusterChoice::kNone;
+  /// The point kNearest picks its cluster by.
+  Eigen::Vector3d cluster_near = Eigen::Vector3d::Zero();
+  /// Cluster tolerance (largest gap inside a cluster); <= 0: 1% of the diagonal.
+  double cluster_tolerance = 0.0;
+  /// Clusters smaller than this are ignored.
+  int min_cluster_points = 50;
+  /// Points sampled uniformly on a mesh's surface instead of its vertices (0: the vertices).
+  int mesh_samples = 0;
+  /// Grasp region, applied after normal estimation: an axis-aligned box ...
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> crop_box;
+  /// ... a ball (centre, radius) ...
+  std::optional<std::pair<Eigen::Vector3d, double>> crop_sphere;
+  /// ... and indices of input points (as in the file, before any filtering); all that are given
+  /// must hold.
+  std::vector<int> crop_indices;
+  /// Drop region points whose surface variation (PCA curvature lambda0 / (l0 + l1 + l2), 0 on a
+  /// plane, 1/3 for isotropic noise) is above this: "prefer flat neighbourhoods", where
+  /// estimated normals are reliable. <= 0: keep all. Needs estimated normals.
+  double max_curvature = 0.0;
+  /// Downsample the region to about this many points (0: keep all): one real point per voxel of
+  /// a grid whose size is searched for, so every kept point has its full-resolution normal.
+  int target_points = 3000;
+  /// Seed of the mesh sampling.
+  std::uint64_t seed = 1;
+  /// Called at the start of each step with its name ("estimating normals"), for progress lines.
+  std::function<void(const std::string&)> on_step;
+};
+
+/// What each step did, for the user's summary and the JSON.
+struct PipelineReport {
+  int input_points = 0;       ///< points (or mesh vertices) read
+  int finite_points = 0;      ///< after removing NaN / Inf
+  int plane_inliers = 0;      ///< removed as the plane
+  int clusters = 0;           ///< clusters found
+  int outliers = 0;           ///< removed by the statistical filter
+  int object_points = 0;      ///< the object at full resolution, with normals
+  int region_points = 0;      ///< after cropping and the curvature filter
+  int output_points = 0;      ///< after downsampling: what the planner gets
+  std::string normals;        ///< "file", "faces", "samples" or "estimated (k = 20, viewpoint)"
+  bool single_view = false;   ///< normals were oriented towards a sensor
+  double downsample_leaf = 0; ///< voxel size of the downsampling, 0 when none
+  double normals_ms = 0;      ///< time spent estimating and orienting normals
+  double total_ms = 0;        ///< time of the whole pipeline
+};
+
+/// The points the planner gets.
+struct PreparedObject {
+  Eigen::Matrix3Xd points;       ///< the region, downsampled
+  Eigen::Matrix3Xd normals;      ///< unit, outward
+  Eigen::VectorXd curvature;     ///< surface variation per point (0 when not estimated)
+  std::vector<int> source_index; ///< index of each point in the input (file) order
+  /// Centroid and largest centroid distance of the whole object at full resolution, so that the
+  /// torque reference does not move when the region is cropped (DESIGN.md conventions).
+  Eigen::Vector3d torque_reference = Eigen::Vector3d::Zero();
+  double torque_scale = 1.0;
+  PipelineReport report;
+};
+
+/// Turns what a file holds into the planner's points: NaN removal; for meshes, face normals or
+/// surface samples; for clouds without normals, optional plane removal and clustering, outlier
+/// removal, normal estimation (PCL, on `threads` cores) and orientation; then the grasp region
+/// (crop, curvature) and downsampling. Throws std::invalid_argument with the offending value on
+/// bad options and on input that leaves nothing ("all 307200 points are NaN", "the region holds
+/// 0 of 13704 points").
+PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& options);
+
+/// Several registered views of one object (same frame): each view's normals are estimated and
+/// oriented towards its own sensor origin (each needs one: a PCD VIEWPOINT or the file's normals),
+/// then the views are merged into one complete object and prepared as above.
+PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOptions& options);
+
+}  // namespace fcgrasp::frontend

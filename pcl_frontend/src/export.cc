@@ -1,0 +1,338 @@
+#include "fcgrasp/frontend/export.h"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <locale>
+#include <sstream>
+#include <stdexcept>
+
+#include "format.h"
+
+namespace fcgrasp::frontend {
+namespace {
+
+using internal::ThrowInvalid;
+
+struct Rgb {
+  int r, g, b;
+};
+
+// Saturated, mutually distinct and far from the object's grey and the axes' white (after
+// Trubetskoy's "List of 20 simple, distinct colors").
+constexpr std::array<Rgb, 8> kPalette = {{{230, 25, 75},
+                                          {60, 180, 75},
+                                          {0, 130, 200},
+                                          {245, 130, 48},
+                                          {145, 30, 180},
+                                          {70, 200, 220},
+                                          {240, 50, 230},
+                                          {128, 128, 0}}};
+constexpr Rgb kObjectGrey{160, 160, 160};
+constexpr Rgb kAxisWhite{255, 255, 255};
+// Cone segments are this fraction of the object's bounding-box diagonal by default: long enough
+// to see, short enough not to hide the neighbouring contacts.
+constexpr double kDefaultEdgeLengthRelative = 0.05;
+// More object points than this make an SVG that browsers render slowly (3 circles per point).
+constexpr Eigen::Index kMaxSvgPoints = 20000;
+
+Rgb GraspColour(size_t g) { return kPalette[g % kPalette.size()]; }
+
+void CheckGrasps(const ObjectModel& object, const std::vector<Grasp>& grasps) {
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    const Grasp& grasp = grasps[g];
+    if (grasp.edges.size() != grasp.contacts.size()) {
+      ThrowInvalid("grasp ", g + 1, " has ", grasp.contacts.size(), " contacts but ",
+                   grasp.edges.size(), " edge sets");
+    }
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      const int i = grasp.contacts[c];
+      if (i < 0 || i >= object.size()) {
+        ThrowInvalid("grasp ", g + 1, " contact ", c, " has point index ", i, ", out of range [0, ",
+                     object.size(), ")");
+      }
+    }
+  }
+}
+
+double BoundingBoxDiagonal(const ObjectModel& object) {
+  const Eigen::Matrix3Xd& p = object.points();
+  return (p.rowwise().maxCoeff() - p.rowwise().minCoeff()).norm();
+}
+
+double DefaultEdgeLength(const ObjectModel& object) {
+  const double diag = BoundingBoxDiagonal(object);
+  // Points that all coincide (an explicit torque scale allows that) still get visible cones.
+  return kDefaultEdgeLengthRelative * (diag > 0.0 ? diag : object.torque_scale());
+}
+
+// The direction of segment j of a contact: -f/|f|, towards the finger; false when f has none.
+bool SegmentDirection(const Eigen::Vector3d& f, Eigen::Vector3d* d) {
+  const double norm = f.norm();
+  if (!(std::isfinite(norm) && norm > 0.0)) return false;
+  *d = -f / norm;
+  return true;
+}
+
+std::string FormatQuality(double q) {
+  if (!std::isfinite(q)) return "n/a";
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out.precision(6);
+  out << q;
+  return out.str();
+}
+
+void OpenForWriting(std::ofstream& out, const std::string& path) {
+  out.open(path, std::ios::out | std::ios::trunc);
+  if (!out) {
+    const int error = errno;
+    throw std::runtime_error(path + ": cannot write (" +
+                             (error ? std::strerror(error) : "cannot open the file") + ")");
+  }
+  out.imbue(std::locale::classic());
+}
+
+void FinishWriting(std::ofstream& out, const std::string& path) {
+  out.close();
+  if (out.fail()) throw std::runtime_error(path + ": cannot write: the write failed");
+}
+
+std::ostream& operator<<(std::ostream& out, const Rgb& c) {
+  return out << c.r << ' ' << c.g << ' ' << c.b;
+}
+
+std::string Hex(const Rgb& c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
+  return buf;
+}
+
+std::string EscapeXml(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        // Control characters are not allowed in XML 1.0 text.
+        if (static_cast<unsigned char>(ch) >= 0x20 || ch == '\t') out += ch;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void WriteGraspPly(const std::string& path, const ObjectModel& object,
+                   const std::vector<Grasp>& grasps, double edge_length) {
+  if (std::isinf(edge_length)) ThrowInvalid("edge length must be finite, got ", edge_length);
+  CheckGrasps(object, grasps);
+  const double length = edge_length > 0.0 ? edge_length : DefaultEdgeLength(object);
+
+  struct Vertex {
+    Eigen::Vector3d p, n;
+    Rgb colour;
+  };
+  struct Edge {
+    int a, b;
+    Rgb colour;
+  };
+  std::vector<Vertex> vertices;
+  std::vector<Edge> edges;
+  std::vector<std::string> layout;
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    const Grasp& grasp = grasps[g];
+    const Rgb colour = GraspColour(g);
+    const size_t first = object.size() + vertices.size();
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      const Eigen::Vector3d p = object.points().col(grasp.contacts[c]);
+      const Eigen::Vector3d n = object.normals().col(grasp.contacts[c]);
+      const int contact = object.size() + static_cast<int>(vertices.size());
+      vertices.push_back({p, n, colour});
+      for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
+        Eigen::Vector3d d;
+        if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
+        edges.push_back({contact, object.size() + static_cast<int>(vertices.size()), colour});
+        vertices.push_back({p + length * d, n, colour});
+      }
+      edges.push_back({contact, object.size() + static_cast<int>(vertices.size()), kAxisWhite});
+      vertices.push_back({p + length * n, n, kAxisWhite});
+    }
+    std::ostringstream line;
+    line.imbue(std::locale::classic());
+    line << "comment grasp " << g + 1 << ": ";
+    if (grasp.contacts.empty()) {
+      line << "no vertices";
+    } else {
+      line << "vertices " << first << " to " << object.size() + vertices.size() - 1;
+    }
+    line << ", " << grasp.contacts.size() << " contacts, colour " << colour << ", basis quality "
+         << FormatQuality(grasp.basis_quality) << ", test " << ToString(grasp.test);
+    layout.push_back(line.str());
+  }
+
+  std::ofstream out;
+  OpenForWriting(out, path);
+  out.precision(9);
+  out << "ply\nformat ascii 1.0\n"
+      << "comment fcgrasp grasps; normals point out of the object, forces into it\n"
+      << "comment vertices 0 to " << object.size() - 1 << ": the object's points, grey "
+      << kObjectGrey << "\n"
+      << "comment per contact: the contact point p (grasp colour); per cone edge force f the end "
+         "p - L f/|f|, outside the object (grasp colour); the cone axis end p + L n (white)\n"
+      << "comment edges: contact to cone-edge end (grasp colour), contact to axis end (white); "
+         "L = "
+      << length << "\n";
+  for (const std::string& line : layout) out << line << "\n";
+  out << "element vertex " << object.size() + vertices.size() << "\n"
+      << "property float x\nproperty float y\nproperty float z\n"
+      << "property float nx\nproperty float ny\nproperty float nz\n"
+      << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+      << "element edge " << edges.size() << "\n"
+      << "property int vertex1\nproperty int vertex2\n"
+      << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+      << "end_header\n";
+  auto write_vertex = [&out](const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Rgb& c) {
+    out << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << n.x() << ' ' << n.y() << ' ' << n.z()
+        << ' ' << c << '\n';
+  };
+  for (int i = 0; i < object.size(); ++i) {
+    write_vertex(object.points().col(i), object.normals().col(i), kObjectGrey);
+  }
+  for (const Vertex& v : vertices) write_vertex(v.p, v.n, v.colour);
+  for (const Edge& e : edges) out << e.a << ' ' << e.b << ' ' << e.colour << '\n';
+  FinishWriting(out, path);
+}
+
+void WriteGraspSvg(const std::string& path, const ObjectModel& object,
+                   const std::vector<Grasp>& grasps, const std::string& title) {
+  CheckGrasps(object, grasps);
+  const double length = DefaultEdgeLength(object);
+
+  // Pixel layout: three square drawing areas of kInner px in panels of kPanel px.
+  constexpr double kWidth = 1200, kPanel = 400, kInner = 360, kTop = 95, kLegendTop = 490,
+                   kLegendLine = 20;
+  const double height = kLegendTop + kLegendLine * static_cast<double>(grasps.size()) + 10;
+
+  // One scale for the three views, from the extent of everything drawn.
+  Eigen::Vector3d lo = object.points().rowwise().minCoeff();
+  Eigen::Vector3d hi = object.points().rowwise().maxCoeff();
+  for (const Grasp& grasp : grasps) {
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
+        Eigen::Vector3d d;
+        if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
+        const Eigen::Vector3d tip = object.points().col(grasp.contacts[c]) + length * d;
+        lo = lo.cwiseMin(tip);
+        hi = hi.cwiseMax(tip);
+      }
+    }
+  }
+  const Eigen::Vector3d mid = (lo + hi) / 2.0;
+  const double extent = (hi - lo).maxCoeff();
+  const double scale = extent > 0.0 ? kInner / extent : 1.0;  // px per object unit
+
+  struct View {
+    const char* name;
+    int u, v;  // object axes drawn right and up
+  };
+  constexpr std::array<View, 3> kViews = {{{"front (x right, z up)", 0, 2},
+                                           {"side (y right, z up)", 1, 2},
+                                           {"top (x right, y up)", 0, 1}}};
+  // Pixel position of p in view k; false when not finite.
+  auto project = [&](int k, const Eigen::Vector3d& p, double* x, double* y) {
+    const View& view = kViews[k];
+    *x = k * kPanel + kPanel / 2 + (p(view.u) - mid(view.u)) * scale;
+    *y = kTop + kInner / 2 - (p(view.v) - mid(view.v)) * scale;
+    return std::isfinite(*x) && std::isfinite(*y);
+  };
+
+  std::ofstream out;
+  OpenForWriting(out, path);
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << kWidth << ' ' << height << "\">\n"
+      << "<rect x=\"0\" y=\"0\" width=\"" << kWidth << "\" height=\"" << height
+      << "\" fill=\"white\"/>\n"
+      << "<text x=\"" << kWidth / 2 << "\" y=\"28\" text-anchor=\"middle\" "
+      << "font-family=\"sans-serif\" font-size=\"18\">" << EscapeXml(title) << "</text>\n";
+  {
+    std::ostringstream note;
+    note.imbue(std::locale::classic());
+    note.precision(4);
+    note << "same scale in all views: 100 px = " << 100.0 / scale << " object units";
+    out << "<text x=\"" << kWidth / 2 << "\" y=\"50\" text-anchor=\"middle\" "
+        << "font-family=\"sans-serif\" font-size=\"12\" fill=\"#555555\">" << note.str()
+        << "</text>\n";
+  }
+
+  const Eigen::Index n = object.size();
+  const Eigen::Index shown = std::min(n, kMaxSvgPoints);
+  for (int k = 0; k < 3; ++k) {
+    const double left = k * kPanel;
+    out << "<g>\n<rect x=\"" << left + (kPanel - kInner) / 2 - 10 << "\" y=\"" << kTop - 10
+        << "\" width=\"" << kInner + 20 << "\" height=\"" << kInner + 20
+        << "\" fill=\"none\" stroke=\"#cccccc\"/>\n"
+        << "<text x=\"" << left + kPanel / 2 << "\" y=\"" << kTop - 18
+        << "\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"14\">"
+        << kViews[k].name << "</text>\n";
+    double x, y;
+    for (Eigen::Index s = 0; s < shown; ++s) {
+      // Evenly spaced indices, the same every time.
+      const Eigen::Index i = shown == n ? s : static_cast<Eigen::Index>((s * n) / shown);
+      if (!project(k, object.points().col(i), &x, &y)) continue;
+      out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"1.2\" fill=\"" << Hex(kObjectGrey)
+          << "\"/>\n";
+    }
+    for (size_t g = 0; g < grasps.size(); ++g) {
+      const Grasp& grasp = grasps[g];
+      const std::string colour = Hex(GraspColour(g));
+      for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+        const Eigen::Vector3d p = object.points().col(grasp.contacts[c]);
+        if (!project(k, p, &x, &y)) continue;
+        for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
+          Eigen::Vector3d d;
+          double x2, y2;
+          if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
+          if (!project(k, p + length * d, &x2, &y2)) continue;
+          out << "<line x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << x2 << "\" y2=\"" << y2
+              << "\" stroke=\"" << colour << "\" stroke-width=\"1.5\"/>\n";
+        }
+        out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << colour
+            << "\" stroke=\"black\" stroke-width=\"0.8\"/>\n";
+      }
+    }
+    out << "</g>\n";
+  }
+
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    const double y = kLegendTop + kLegendLine * static_cast<double>(g);
+    out << "<rect x=\"20\" y=\"" << y - 11 << "\" width=\"12\" height=\"12\" fill=\""
+        << Hex(GraspColour(g)) << "\"/>\n"
+        << "<text x=\"40\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">grasp "
+        << g + 1 << ": basis quality " << FormatQuality(grasps[g].basis_quality) << ", test "
+        << ToString(grasps[g].test) << "</text>\n";
+  }
+  out << "</svg>\n";
+  FinishWriting(out, path);
+}
+
+}  // namespace fcgrasp::frontend

@@ -1,0 +1,336 @@
+#include "fcgrasp/frontend/cloud_pipeline.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace fcgrasp::frontend {
+namespace {
+
+using ::testing::HasSubstr;
+constexpr double kPi = 3.14159265358979323846;
+
+// n points spread evenly on a sphere (Fibonacci lattice), optionally with Gaussian noise.
+Eigen::Matrix3Xd SpherePoints(int n, double radius, const Eigen::Vector3d& centre,
+                              double noise = 0.0, std::uint64_t seed = 1) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> g(0.0, noise > 0 ? noise : 1.0);
+  Eigen::Matrix3Xd p(3, n);
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n;
+    const double r = std::sqrt(1.0 - z * z);
+    p.col(i) = centre + radius * Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    if (noise > 0) p.col(i) += Eigen::Vector3d(g(gen), g(gen), g(gen));
+  }
+  return p;
+}
+
+Surface Cloud(const Eigen::Matrix3Xd& p) {
+  Surface s;
+  s.points = p;
+  return s;
+}
+
+std::string ErrorOf(const Surface& s, const PipelineOptions& o) {
+  try {
+    PrepareObject(s, o);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PrepareObject, CompleteObjectNormalsPointOutward) {
+  const Eigen::Vector3d c(0.3, -0.2, 1.0);
+  const Surface s = Cloud(SpherePoints(4000, 0.05, c));
+  PipelineOptions o;
+  o.target_points = 0;
+  o.remove_outliers = false;  // an exact point count below
+  const PreparedObject r = PrepareObject(s, o);
+  EXPECT_FALSE(r.report.single_view);
+  ASSERT_EQ(r.points.cols(), 4000);
+  for (Eigen::Index i = 0; i < r.points.cols(); ++i) {
+    const Eigen::Vector3d radial = (r.points.col(i) - c).normalized();
+    ASSERT_GT(r.normals.col(i).dot(radial), 0.99) << "point " << i;
+  }
+  EXPECT_NEAR((r.torque_reference - c).norm(), 0.0, 1e-3);
+  EXPECT_NEAR(r.torque_scale, 0.05, 1e-3);
+}
+
+TEST(PrepareObject, SingleViewNormalsPointToTheSensor) {
+  // The half of a sphere a camera at the origin sees, 0.5 m in front of it.
+  const Eigen::Vector3d c(0, 0, 0.5);
+  const Eigen::Matrix3Xd all = SpherePoints(6000, 0.05, c);
+  std::vector<int> front;
+  for (int i = 0; i < all.cols(); ++i) {
+    if (all(2, i) < c.z()) front.push_back(i);
+  }
+  Surface s;
+  s.points.resize(3, front.size());
+  for (size_t k = 0; k < front.size(); ++k) s.points.col(k) = all.col(front[k]);
+  s.viewpoint = Eigen::Vector3d::Zero();  // PCL's default origin, outside the points' box
+  PipelineOptions o;
+  o.target_points = 0;
+  o.remove_outliers = false;
+  const PreparedObject r = PrepareObject(s, o);
+  EXPECT_TRUE(r.report.single_view);
+  for (Eigen::Index i = 0; i < r.points.cols(); ++i) {
+    ASSERT_GT(r.normals.col(i).dot(-r.points.col(i)), 0.0) << "point " << i;
+  }
+  // The same cloud declared complete is oriented outward, which here is the same side.
+  o.orientation = NormalOrientation::kOutward;
+  const PreparedObject outward = PrepareObject(s, o);
+  EXPECT_FALSE(outward.report.single_view);
+  int agree = 0;
+  for (Eigen::Index i = 0; i < outward.points.cols(); ++i) {
+    agree += outward.normals.col(i).dot((outward.points.col(i) - c)) > 0;
+  }
+  EXPECT_GT(agree, 0.99 * outward.points.cols());
+}
+
+TEST(PrepareObject, DefaultViewpointInsideTheBoxMeansCompleteObject) {
+  Surface s = Cloud(SpherePoints(2000, 0.05, Eigen::Vector3d::Zero()));
+  s.viewpoint = Eigen::Vector3d::Zero();
+  s.viewpoint_is_default = true;
+  PipelineOptions o;
+  o.target_points = 0;
+  const PreparedObject r = PrepareObject(s, o);
+  EXPECT_FALSE(r.report.single_view);
+  EXPECT_GT(r.normals.col(0).dot(r.points.col(0)), 0.0);
+  // A stated (non-default) viewpoint is a sensor even inside the box.
+  s.viewpoint_is_default = false;
+  EXPECT_TRUE(PrepareObject(s, o).report.single_view);
+}
+
+// A table (plane z = 0, 1 m square) with a ball of radius 5 cm resting on it and a smaller ball
+// further away; a sensor above.
+Surface TableScene() {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 200; ++i) {
+    for (int j = 0; j < 200; ++j) pts.emplace_back(-0.5 + i * 0.005, -0.5 + j * 0.005, 0.0);
+  }
+  const Eigen::Matrix3Xd big = SpherePoints(5000, 0.05, Eigen::Vector3d(0, 0, 0.06));
+  const Eigen::Matrix3Xd small = SpherePoints(1500, 0.03, Eigen::Vector3d(0.3, 0.3, 0.04));
+  for (int i = 0; i < big.cols(); ++i) pts.push_back(big.col(i));
+  for (int i = 0; i < small.cols(); ++i) pts.push_back(small.col(i));
+  Surface s;
+  s.points.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (size_t i = 0; i < pts.size(); ++i) s.points.col(i) = pts[i];
+  s.viewpoint = Eigen::Vector3d(0, 0, 1.0);
+  s.viewpoint_is_default = false;
+  return s;
+}
+
+TEST(PrepareObject, RemovesTheTableAndKeepsTheChosenCluster) {
+  const Surface s = TableScene();
+  PipelineOptions o;
+  o.remove_plane = true;
+  o.plane_distance = 0.004;
+  o.cluster = ClusterChoice::kLargest;
+  o.cluster_tolerance = 0.02;
+  o.target_points = 0;
+  o.orientation = NormalOrientation::kOutward;
+  const PreparedObject big = PrepareObject(s, o);
+  EXPECT_EQ(big.report.clusters, 2);
+  EXPECT_GE(big.report.plane_inliers, 40000);
+  ASSERT_GT(big.points.cols(), 4000);
+  for (Eigen::Index i = 0; i < big.points.cols(); ++i) {
+    ASSERT_LT((big.points.col(i) - Eigen::Vector3d(0, 0, 0.06)).norm(), 0.051);
+    ASSERT_GT(big.points(2, i), 0.004);
+  }
+  o.cluster = ClusterChoice::kNearest;
+  o.cluster_near = Eigen::Vector3d(0.3, 0.3, 0.1);
+  const PreparedObject small = PrepareObject(s, o);
+  for (Eigen::Index i = 0; i < small.points.cols(); ++i) {
+    ASSERT_LT((small.points.col(i) - Eigen::Vector3d(0.3, 0.3, 0.04)).norm(), 0.031);
+  }
+  // Too small a tolerance leaves no cluster of the minimum size: the message says what to do.
+  o.cluster_tolerance = 1e-5;
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("cluster"));
+}
+
+TEST(PrepareObject, DropsNaNAndRefusesAllNaN) {
+  Eigen::Matrix3Xd p = SpherePoints(500, 1.0, Eigen::Vector3d::Zero());
+  p(1, 7) = std::numeric_limits<double>::quiet_NaN();
+  p(0, 9) = std::numeric_limits<double>::infinity();
+  PipelineOptions o;
+  o.target_points = 0;
+  const PreparedObject r = PrepareObject(Cloud(p), o);
+  EXPECT_EQ(r.report.input_points, 500);
+  EXPECT_EQ(r.report.finite_points, 498);
+  EXPECT_TRUE(r.points.allFinite());
+  EXPECT_TRUE(r.normals.allFinite());
+  p.setConstant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THAT(ErrorOf(Cloud(p), o), HasSubstr("all 500 points are NaN"));
+  EXPECT_THAT(ErrorOf(Cloud(Eigen::Matrix3Xd(3, 0)), o), HasSubstr("no points"));
+}
+
+TEST(PrepareObject, DownsamplesToRealPointsWithFullResolutionNormals) {
+  const Surface s = Cloud(SpherePoints(20000, 0.1, Eigen::Vector3d::Zero()));
+  PipelineOptions full_o;
+  full_o.target_points = 0;
+  const PreparedObject full = PrepareObject(s, full_o);
+  PipelineOptions o;
+  o.target_points = 1000;
+  const PreparedObject r = PrepareObject(s, o);
+  EXPECT_LE(r.points.cols(), 1000);
+  EXPECT_GE(r.points.cols(), 900);
+  EXPECT_GT(r.report.downsample_leaf, 0.0);
+  // Every kept point is an input point and keeps the normal estimated at full resolution.
+  std::vector<int> row_of(20000, -1);
+  for (Eigen::Index k = 0; k < full.points.cols(); ++k) row_of[full.source_index[k]] = static_cast<int>(k);
+  for (Eigen::Index k = 0; k < r.points.cols(); ++k) {
+    const int src = r.source_index[k];
+    ASSERT_EQ(r.points.col(k), s.points.col(src));
+    ASSERT_GE(row_of[src], 0);
+    ASSERT_LT((r.normals.col(k) - full.normals.col(row_of[src])).norm(), 1e-12);
+  }
+  // The torque reference is the whole object's, not the region's.
+  EXPECT_LT(r.torque_reference.norm(), 1e-3);
+}
+
+TEST(PrepareObject, CropsTheRegion) {
+  const Surface s = Cloud(SpherePoints(3000, 1.0, Eigen::Vector3d::Zero()));
+  PipelineOptions o;
+  o.target_points = 0;
+  o.remove_outliers = false;
+  o.crop_box = std::make_pair(Eigen::Vector3d(-2, -2, 0.5), Eigen::Vector3d(2, 2, 2));
+  PreparedObject r = PrepareObject(s, o);
+  ASSERT_GT(r.points.cols(), 0);
+  EXPECT_GT(r.points.row(2).minCoeff(), 0.5);
+  EXPECT_LT(r.torque_reference.norm(), 1e-2);  // still the whole sphere's centroid
+  o.crop_box.reset();
+  o.crop_sphere = std::make_pair(Eigen::Vector3d(1, 0, 0), 0.3);
+  r = PrepareObject(s, o);
+  for (Eigen::Index i = 0; i < r.points.cols(); ++i) {
+    ASSERT_LE((r.points.col(i) - Eigen::Vector3d(1, 0, 0)).norm(), 0.3);
+  }
+  o.crop_sphere.reset();
+  o.crop_indices = {5, 17, 2999, 4000};
+  r = PrepareObject(s, o);
+  EXPECT_THAT(r.source_index, ::testing::ElementsAre(5, 17, 2999));
+  o.crop_indices.clear();
+  o.crop_sphere = std::make_pair(Eigen::Vector3d(5, 5, 5), 0.1);
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("the grasp region holds 0 of the object's 3000 points"));
+}
+
+TEST(PrepareObject, CurvatureFilterDropsEdgesOfABox) {
+  // The surface of a cube: points near its edges have curved PCA neighbourhoods.
+  std::vector<Eigen::Vector3d> pts;
+  for (int f = 0; f < 6; ++f) {
+    for (int i = 0; i < 40; ++i) {
+      for (int j = 0; j < 40; ++j) {
+        Eigen::Vector3d q;
+        const double u = -1 + (i + 0.5) / 20.0, v = -1 + (j + 0.5) / 20.0;
+        const double w = f % 2 ? 1.0 : -1.0;
+        if (f / 2 == 0) q = {w, u, v};
+        if (f / 2 == 1) q = {u, w, v};
+        if (f / 2 == 2) q = {u, v, w};
+        pts.push_back(q);
+      }
+    }
+  }
+  Surface s;
+  s.points.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (size_t i = 0; i < pts.size(); ++i) s.points.col(i) = pts[i];
+  PipelineOptions o;
+  o.target_points = 0;
+  o.max_curvature = 0.01;
+  const PreparedObject r = PrepareObject(s, o);
+  EXPECT_LT(r.points.cols(), static_cast<Eigen::Index>(pts.size()));
+  EXPECT_GT(r.points.cols(), static_cast<Eigen::Index>(pts.size() / 2));
+  // What is left are face points with normals along an axis.
+  for (Eigen::Index i = 0; i < r.points.cols(); ++i) {
+    ASSERT_GT(r.normals.col(i).cwiseAbs().maxCoeff(), 0.999);
+    ASSERT_LT(r.points.col(i).cwiseAbs().minCoeff(), 0.95);
+  }
+}
+
+TEST(PrepareObject, MeshFacesGiveOutwardNormals) {
+  // A tetrahedron with one face wound the wrong way.
+  Surface s;
+  s.points.resize(3, 4);
+  s.points << 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1;
+  s.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 3, 2}};
+  PipelineOptions o;
+  const PreparedObject r = PrepareObject(s, o);
+  EXPECT_EQ(r.report.normals, "faces");
+  const Eigen::Vector3d c(0.25, 0.25, 0.25);
+  for (Eigen::Index i = 0; i < r.points.cols(); ++i) {
+    EXPECT_GT(r.normals.col(i).dot(r.points.col(i) - c), 0.0) << "vertex " << i;
+  }
+  o.mesh_samples = 500;
+  const PreparedObject samples = PrepareObject(s, o);
+  EXPECT_EQ(samples.report.normals, "samples");
+  EXPECT_EQ(samples.points.cols(), 500);
+}
+
+TEST(PrepareObject, NamesBadOptionsAndMissingNormals) {
+  const Surface s = Cloud(SpherePoints(100, 1.0, Eigen::Vector3d::Zero()));
+  PipelineOptions o;
+  o.normals = NormalSource::kFile;
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("no normals"));
+  o = {};
+  o.normals = NormalSource::kFaces;
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("no faces"));
+  o = {};
+  o.normal_neighbours = 2;
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("got 2"));
+  o = {};
+  o.target_points = -5;
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("got -5"));
+  o = {};
+  o.crop_sphere = std::make_pair(Eigen::Vector3d::Zero(), -1.0);
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("got -1"));
+  o = {};
+  o.orientation = NormalOrientation::kViewpoint;
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("needs a viewpoint"));
+  Surface two = s;
+  two.normals = Eigen::Matrix3Xd::Ones(3, 50);
+  EXPECT_THAT(ErrorOf(two, PipelineOptions{}), HasSubstr("50 normals for 100 points"));
+}
+
+TEST(PrepareViews, TwoOppositeViewsMergeIntoACompleteObject) {
+  // Two cameras 0.5 m above and below a ball of radius 5 cm; each sees the points that face it
+  // (not grazing), so a band around the equator is in neither view.
+  const Eigen::Matrix3Xd all = SpherePoints(6000, 0.05, Eigen::Vector3d::Zero());
+  Surface front, back;
+  int seen = 0;
+  for (auto [view, z] : {std::pair{&front, -0.5}, std::pair{&back, 0.5}}) {
+    const Eigen::Vector3d sensor(0, 0, z);
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < all.cols(); ++i) {
+      const Eigen::Vector3d p = all.col(i);
+      if ((sensor - p).normalized().dot(p.normalized()) > 0.2) pts.push_back(p);
+    }
+    view->points.resize(3, static_cast<Eigen::Index>(pts.size()));
+    for (size_t i = 0; i < pts.size(); ++i) view->points.col(i) = pts[i];
+    view->viewpoint = sensor;
+    view->viewpoint_is_default = false;
+    seen += static_cast<int>(pts.size());
+  }
+  PipelineOptions o;
+  o.target_points = 0;
+  o.remove_outliers = false;
+  const PreparedObject r = PrepareViews({front, back}, o);
+  EXPECT_FALSE(r.report.single_view);
+  EXPECT_EQ(r.points.cols(), seen);
+  for (Eigen::Index i = 0; i < r.points.cols(); ++i) {
+    ASSERT_GT(r.normals.col(i).dot(r.points.col(i).normalized()), 0.95) << "point " << i;
+  }
+  // A view without a sensor origin cannot be oriented towards it.
+  back.viewpoint.reset();
+  try {
+    PrepareViews({front, back}, o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("view 2"));
+  }
+}
+
+}  // namespace
+}  // namespace fcgrasp::frontend
