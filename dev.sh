@@ -15,7 +15,7 @@ case "$what" in demo | test | build) ;; *)
 esac
 
 packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-catkin-pkg
-  libcgal-dev libgmp-dev libmpfr-dev libqhull-dev libbenchmark-dev gnuplot-nox)
+  libcgal-dev libgmp-dev libmpfr-dev libqhull-dev libbenchmark-dev gnuplot-nox libpcl-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,7 +2,8 @@
 add_library(fcgrasp_apps STATIC
   check_command.cc
   json.cc
-  plan_command.cc)
+  plan_command.cc
+  progress.cc)
 target_include_directories(fcgrasp_apps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fcgrasp_apps PUBLIC fcgrasp::core fcgrasp::pcl)
 fcgrasp_warnings(fcgrasp_apps)

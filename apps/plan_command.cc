@@ -1,5 +1,6 @@
 #include "apps/plan_command.h"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -12,8 +13,10 @@
 
 #include "apps/cli_util.h"
 #include "apps/json.h"
+#include "apps/progress.h"
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/frontend/export.h"
 #include "fcgrasp/frontend/surface.h"
 
 namespace fcgrasp::apps {
@@ -34,16 +37,43 @@ std::string Fixed(double x, int digits) {
 }  // namespace
 
 std::string PlanUsage() {
-  return "usage: fcgrasp plan [FILE | --object NAME] [options]\n"
+  return "usage: fcgrasp plan [FILE... | --object NAME] [options]\n"
          "Computes n-finger force-closure grasps (El-Khoury & Sahbani's sufficient test).\n"
          "input:\n"
-         "  FILE                 points with outward normals: .ply (x y z nx ny nz), .pcd\n"
-         "                       (x y z normal_x normal_y normal_z), .xyz (6 columns)\n"
+         "  FILE                 a mesh or a point cloud: .pcd (ascii, binary,\n"
+         "                       binary_compressed), .ply (ascii or binary, with or without\n"
+         "                       normals and faces), .obj, .stl, .off, .xyz/.txt/.pts;\n"
+         "                       several files are registered views of one object, merged\n"
          "  --object NAME        built-in object: sphere (default; the paper's 762 points),\n"
          "                       box, cylinder\n"
+         "front end (files):\n"
+         "  --normals SRC        auto (default: a mesh's faces, else the file's normals, else\n"
+         "                       estimated), file, faces, estimate\n"
+         "  --orientation O      of estimated normals: auto (default: towards the sensor when\n"
+         "                       the file gives one outside the points, else outward), viewpoint,\n"
+         "                       outward\n"
+         "  --viewpoint X,Y,Z    sensor origin (overrides the file's)\n"
+         "  --normal-k K         neighbours for normal estimation (default 50)\n"
+         "  --normal-radius R    neighbourhood radius instead of k, input units\n"
+         "  --keep-outliers      no statistical outlier removal before estimating normals\n"
+         "  --remove-plane       remove the largest plane (a table), keep the sensor's side\n"
+         "  --plane-distance D   its RANSAC inlier distance (default 0.4% of the diagonal)\n"
+         "  --cluster C          Euclidean clustering: largest, or nearest (to --cluster-near)\n"
+         "  --cluster-near X,Y,Z the point the nearest cluster is chosen by\n"
+         "  --cluster-tolerance D  largest gap inside a cluster (default 4x the point spacing)\n"
+         "  --mesh-samples N     sample N points uniformly on a mesh instead of its vertices\n"
+         "  --crop-box X0,Y0,Z0,X1,Y1,Z1  grasp region: an axis-aligned box\n"
+         "  --crop-sphere X,Y,Z,R         grasp region: a ball\n"
+         "  --crop-indices I,J,..         grasp region: point indices of the file\n"
+         "  --flat-fraction F    keep the fraction F of the region whose neighbourhoods are\n"
+         "                       flattest (estimated normals are reliable there)\n"
+         "  --points N           downsample the region to about N points (default 3000, 0 = all)\n"
          "planner:\n"
          "  --fingers N          number of fingers, 4 to 32 (default 4)\n"
          "  --mu X               Coulomb friction coefficient, (0, 1000] (default 0.5)\n"
+         "  --normal-error DEG   robustness to normal errors up to DEG degrees: plan with the\n"
+         "                       friction cone narrowed by DEG, so the planned forces stay inside\n"
+         "                       the true Coulomb cone (default 0)\n"
          "  --edges M            edges of the linearised friction cone, 3 to 128 (default 3)\n"
          "  --grasps K           number of distinct grasps to find (default 1)\n"
          "  --threshold Q        minimum basis quality of the first n-1 fingers, [0,1) (default "
@@ -52,8 +82,8 @@ std::string PlanUsage() {
          "                       [0,1] (default 0.5)\n"
          "  --nbpoints N         nth-finger candidates scanned per first-finger set (default 100)\n"
          "  --seed S             random seed (default 1): same seed, same grasps\n"
-         "  --threads N          threads searching in parallel, 0 = all cores (default 1);\n"
-         "                       the grasps do not depend on it\n"
+         "  --threads N          threads, 0 = all cores (default 1); the grasps do not depend\n"
+         "                       on it (normal estimation uses all cores unless N > 0)\n"
          "  --min-distance D     minimum distance between contacts, input units (default 0)\n"
          "  --max-iterations N   first-finger sets to draw per grasp at most (default 1000000)\n"
          "  --time-limit S       seconds before giving up (default 10)\n"
@@ -64,8 +94,11 @@ std::string PlanUsage() {
          "                       epsilon (largest-ball quality)\n"
          "output:\n"
          "  --json FILE          write the plan as JSON to FILE ('-' for standard output)\n"
+         "  --export-ply FILE    the object with the contacts and friction-cone edges as a PLY\n"
+         "                       (MeshLab, CloudCompare)\n"
+         "  --svg FILE           three orthographic views with the contacts and cones\n"
          "  --help               this text\n"
-         "exit status: 0 grasps found, 1 none found within the limits, 2 bad input or usage\n";
+         "exit status: 0 grasps found, 1 none found (or none can exist), 2 bad input or usage\n";
 }
 
 std::string PlanToJson(const PlanReport& r) {
@@ -73,7 +106,9 @@ std::string PlanToJson(const PlanReport& r) {
   std::ostringstream j;
   j << "{\n  \"input\": " << JsonString(r.input) << ",\n"
     << "  \"points\": " << object.size() << ",\n"
-    << "  \"mu\": " << JsonNumber(r.options.mu) << ",\n"
+    << "  \"mu\": " << JsonNumber(r.mu) << ",\n"
+    << "  \"planning_mu\": " << JsonNumber(r.options.mu) << ",\n"
+    << "  \"normal_error_deg\": " << JsonNumber(r.normal_error_deg) << ",\n"
     << "  \"cone_edges\": " << r.options.cone_edges << ",\n"
     << "  \"fingers\": " << r.options.fingers << ",\n"
     << "  \"torque_reference\": " << JsonVector3(object.torque_reference()) << ",\n"
@@ -86,7 +121,9 @@ std::string PlanToJson(const PlanReport& r) {
     j << (g ? ",\n" : "\n") << "    { \"contacts\": [";
     for (size_t c = 0; c < grasp.contacts.size(); ++c) {
       const int i = grasp.contacts[c];
-      j << (c ? ",\n" : "\n") << "        { \"index\": " << i
+      j << (c ? ",\n" : "\n") << "        { \"index\": " << i;
+      if (!r.source_index.empty()) j << ", \"source_index\": " << r.source_index[i];
+      j
         << ", \"position\": " << JsonVector3(object.points().col(i))
         << ", \"normal\": " << JsonVector3(object.normals().col(i)) << ",\n          \"edges\": [";
       for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
@@ -101,14 +138,54 @@ std::string PlanToJson(const PlanReport& r) {
   j << (grasps.empty() ? "],\n" : "\n  ],\n")
     << "  \"timing_ms\": { \"load\": " << JsonNumber(r.load_ms)
     << ", \"normals\": " << JsonNumber(r.normals_ms)
-    << ", \"plan\": " << JsonNumber(r.result->stats.elapsed_ms) << " }\n}\n";
+    << ", \"plan\": " << JsonNumber(r.result->stats.elapsed_ms) << " }";
+  if (r.pipeline) {
+    const frontend::PipelineReport& p = *r.pipeline;
+    j << ",\n  \"pipeline\": { \"input_points\": " << p.input_points
+      << ", \"finite_points\": " << p.finite_points << ", \"plane_removed\": " << p.plane_inliers
+      << ", \"clusters\": " << p.clusters << ", \"outliers\": " << p.outliers
+      << ", \"object_points\": " << p.object_points << ", \"region_points\": " << p.region_points
+      << ", \"output_points\": " << p.output_points << ", \"normals\": " << JsonString(p.normals)
+      << ", \"single_view\": " << (p.single_view ? "true" : "false")
+      << ", \"downsample_leaf\": " << JsonNumber(p.downsample_leaf) << " }";
+  }
+  j << ",\n  \"stop_reason\": " << JsonString(Describe(r.result->stop_reason, r.options)) << "\n}\n";
   return j.str();
 }
 
+namespace {
+
+// "1,2,3" as exactly `count` finite numbers, or a UsageError naming the flag.
+std::vector<double> ParseList(const std::string& flag, const std::string& text, size_t count) {
+  std::vector<double> values;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    values.push_back(ParseNumber<double>(flag, text.substr(start, comma - start)));
+    if (!std::isfinite(values.back())) throw UsageError(flag + ": '" + text + "' is not finite");
+    start = comma + 1;
+  }
+  if (count && values.size() != count) {
+    throw UsageError(flag + ": '" + text + "' has " + std::to_string(values.size()) +
+                     " numbers, expected " + std::to_string(count));
+  }
+  return values;
+}
+
+Eigen::Vector3d ParseVector3(const std::string& flag, const std::string& text) {
+  const std::vector<double> v = ParseList(flag, text, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+}  // namespace
+
 int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::string file, object_name, json_path;
+  std::vector<std::string> files;
+  std::string object_name, json_path, ply_path, svg_path;
   bool verify = false;
+  double normal_error_deg = 0.0;
   SynthesisOptions options;
+  frontend::PipelineOptions front;
   try {
     ArgCursor cursor(args);
     while (cursor.Next()) {
@@ -122,6 +199,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         options.fingers = cursor.Number<int>();
       } else if (arg == "--mu") {
         options.mu = cursor.Number<double>();
+      } else if (arg == "--normal-error") {
+        normal_error_deg = cursor.Number<double>();
       } else if (arg == "--edges") {
         options.cone_edges = cursor.Number<int>();
       } else if (arg == "--grasps") {
@@ -157,12 +236,95 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         options.reject_closing_first_contacts = false;
       } else if (arg == "--json") {
         json_path = cursor.Value();
+      } else if (arg == "--export-ply") {
+        ply_path = cursor.Value();
+      } else if (arg == "--svg") {
+        svg_path = cursor.Value();
+      } else if (arg == "--normals") {
+        const std::string& v = cursor.Value();
+        if (v == "auto") {
+          front.normals = frontend::NormalSource::kAuto;
+        } else if (v == "file") {
+          front.normals = frontend::NormalSource::kFile;
+        } else if (v == "faces") {
+          front.normals = frontend::NormalSource::kFaces;
+        } else if (v == "estimate") {
+          front.normals = frontend::NormalSource::kEstimate;
+        } else {
+          throw UsageError("--normals: unknown source '" + v +
+                           "' (known: auto, file, faces, estimate)");
+        }
+      } else if (arg == "--orientation") {
+        const std::string& v = cursor.Value();
+        if (v == "auto") {
+          front.orientation = frontend::NormalOrientation::kAuto;
+        } else if (v == "viewpoint") {
+          front.orientation = frontend::NormalOrientation::kViewpoint;
+        } else if (v == "outward") {
+          front.orientation = frontend::NormalOrientation::kOutward;
+        } else {
+          throw UsageError("--orientation: unknown orientation '" + v +
+                           "' (known: auto, viewpoint, outward)");
+        }
+      } else if (arg == "--viewpoint") {
+        front.viewpoint = ParseVector3(arg, cursor.Value());
+      } else if (arg == "--normal-k") {
+        front.normal_neighbours = cursor.Number<int>();
+      } else if (arg == "--normal-radius") {
+        front.normal_radius = cursor.Number<double>();
+      } else if (arg == "--keep-outliers") {
+        front.remove_outliers = false;
+      } else if (arg == "--remove-plane") {
+        front.remove_plane = true;
+      } else if (arg == "--plane-distance") {
+        front.plane_distance = cursor.Number<double>();
+        if (!(front.plane_distance > 0)) {
+          throw UsageError("--plane-distance must be > 0, got " + cursor.arg());
+        }
+      } else if (arg == "--cluster") {
+        const std::string& v = cursor.Value();
+        if (v == "largest") {
+          front.cluster = frontend::ClusterChoice::kLargest;
+        } else if (v == "nearest") {
+          front.cluster = frontend::ClusterChoice::kNearest;
+        } else {
+          throw UsageError("--cluster: unknown choice '" + v + "' (known: largest, nearest)");
+        }
+      } else if (arg == "--cluster-near") {
+        front.cluster_near = ParseVector3(arg, cursor.Value());
+        if (front.cluster == frontend::ClusterChoice::kNone) {
+          front.cluster = frontend::ClusterChoice::kNearest;
+        }
+      } else if (arg == "--cluster-tolerance") {
+        front.cluster_tolerance = cursor.Number<double>();
+        if (!(front.cluster_tolerance > 0)) {
+          throw UsageError("--cluster-tolerance must be > 0");
+        }
+      } else if (arg == "--mesh-samples") {
+        front.mesh_samples = cursor.Number<int>();
+      } else if (arg == "--crop-box") {
+        const std::vector<double> v = ParseList(arg, cursor.Value(), 6);
+        front.crop_box = std::make_pair(Eigen::Vector3d(v[0], v[1], v[2]),
+                                        Eigen::Vector3d(v[3], v[4], v[5]));
+      } else if (arg == "--crop-sphere") {
+        const std::vector<double> v = ParseList(arg, cursor.Value(), 4);
+        front.crop_sphere = std::make_pair(Eigen::Vector3d(v[0], v[1], v[2]), v[3]);
+      } else if (arg == "--crop-indices") {
+        const std::string& text = cursor.Value();
+        for (double v : ParseList(arg, text, 0)) {
+          if (v != std::floor(v) || v < 0 || v > 2147483647.0) {
+            throw UsageError("--crop-indices: " + JsonNumber(v) + " is not a point index");
+          }
+          front.crop_indices.push_back(static_cast<int>(v));
+        }
+      } else if (arg == "--flat-fraction") {
+        front.flat_fraction = cursor.Number<double>();
+      } else if (arg == "--points") {
+        front.target_points = cursor.Number<int>();
       } else if (!arg.empty() && arg[0] == '-') {
         throw UsageError("unknown option '" + arg + "'");
-      } else if (file.empty()) {
-        file = arg;
       } else {
-        throw UsageError("more than one input file: '" + file + "' and '" + arg + "'");
+        files.push_back(arg);
       }
     }
     if (verify && options.fingers * options.cone_edges > kMaxHullWrenches) {
@@ -171,48 +333,97 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                        " wrenches, more than the " + std::to_string(kMaxHullWrenches) +
                        " accepted");
     }
-    if (!file.empty() && !object_name.empty()) {
-      throw UsageError("give either a FILE or --object, not both");
+    if (!files.empty() && !object_name.empty()) {
+      throw UsageError("give either FILEs or --object, not both");
+    }
+    if (!(normal_error_deg >= 0 && normal_error_deg < 90)) {
+      throw UsageError("--normal-error must be in [0, 90) degrees, got " +
+                       JsonNumber(normal_error_deg));
     }
   } catch (const UsageError& e) {
     err << "fcgrasp plan: " << e.what() << "\n(see fcgrasp plan --help)\n";
     return 2;
   }
 
-  const std::string input = file.empty() ? (object_name.empty() ? "sphere" : object_name) : file;
+  PlanReport report;
+  report.mu = options.mu;
+  report.normal_error_deg = normal_error_deg;
+  if (normal_error_deg > 0) {
+    // Narrow the cone by the error bound: any force of the narrowed cone around a normal that is
+    // off by at most DEG lies in the true cone of half-angle atan(mu).
+    constexpr double kPi = 3.14159265358979323846;
+    const double half_angle = std::atan(options.mu) - normal_error_deg * kPi / 180;
+    if (!(options.mu > 0) || half_angle <= 0) {
+      err << "fcgrasp plan: --normal-error " << normal_error_deg
+          << " degrees leaves no friction cone: mu " << options.mu << " has a half-angle of "
+          << Fixed(std::atan(std::max(options.mu, 0.0)) * 180 / kPi, 2) << " degrees\n";
+      return 2;
+    }
+    options.mu = std::tan(half_angle);
+  }
+
+  const std::string input =
+      files.empty() ? (object_name.empty() ? "sphere" : object_name)
+                    : (files.size() == 1 ? files[0]
+                                         : files[0] + " + " + std::to_string(files.size() - 1) +
+                                               " more views");
+  ProgressLine progress(err, ProgressLine::StderrIsTerminal());
+  front.on_step = [&progress](const std::string& step) { progress.Step(step); };
+  if (options.threads > 0) front.threads = options.threads;
   const auto t_load = Clock::now();
   std::optional<ObjectModel> object;
+  frontend::PreparedObject prepared;
+  double load_ms = 0.0;
   try {
-    if (file.empty()) {
+    if (files.empty()) {
       object.emplace(MakeBuiltinObject(input));
+      load_ms = MsSince(t_load);
     } else {
-      frontend::Surface set = frontend::LoadSurface(file);
-      if (set.normals.cols() == 0) {
-        throw std::runtime_error(file +
-                                 ": no normals (the file has positions only); export it with "
-                                 "per-vertex normals or estimate them first");
+      std::vector<frontend::Surface> views;
+      for (const std::string& f : files) {
+        progress.Step("reading " + f);
+        views.push_back(frontend::LoadSurface(f));
       }
+      load_ms = MsSince(t_load);
       try {
-        object.emplace(std::move(set.points), std::move(set.normals));
+        prepared = frontend::PrepareViews(views, front);
       } catch (const std::invalid_argument& e) {
-        throw std::runtime_error(file + ": " + e.what());
+        throw std::runtime_error(input + ": " + e.what());
       }
+      ObjectModelOptions mo;
+      mo.torque_reference = prepared.torque_reference;
+      mo.torque_scale = prepared.torque_scale;
+      try {
+        object.emplace(prepared.points, prepared.normals, mo);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(input + ": " + e.what());
+      }
+      report.pipeline = &prepared.report;
+      report.source_index = prepared.source_index;
+      report.normals_ms = prepared.report.normals_ms;
     }
   } catch (const std::exception& e) {
+    progress.Step("");
     err << "fcgrasp plan: " << e.what() << "\n";
     return 2;
   }
-  const double load_ms = MsSince(t_load);
+  if (object->size() < options.fingers) {
+    progress.Step("");
+    err << "fcgrasp plan: " << input << ": " << object->size() << " points left for "
+        << options.fingers << " fingers: a grasp needs at least one point per finger\n";
+    return 2;
+  }
 
   SynthesisResult result;
   try {
+    progress.Step("planning grasps");
     result = PlanGrasps(*object, options);
   } catch (const std::invalid_argument& e) {
+    progress.Step("");
     err << "fcgrasp plan: " << e.what() << "\n";
     return 2;
   }
 
-  PlanReport report;
   report.input = input;
   report.object = &*object;
   report.options = options;
@@ -220,13 +431,22 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   report.load_ms = load_ms;
   std::vector<ExactCheckResult> exact;
   if (verify) {
+    progress.Step("verifying with the exact checker");
     const ExactClosureChecker checker;
     for (const Grasp& g : result.grasps) {
       exact.push_back(checker.Check(GraspWrenches(*object, g)));
       report.epsilon.push_back(exact.back().epsilon);
     }
   }
+  progress.Step("");
 
+  try {
+    if (!ply_path.empty()) frontend::WriteGraspPly(ply_path, *object, result.grasps);
+    if (!svg_path.empty()) frontend::WriteGraspSvg(svg_path, *object, result.grasps, input);
+  } catch (const std::exception& e) {
+    err << "fcgrasp plan: " << e.what() << "\n";
+    return 2;
+  }
   if (!json_path.empty()) {
     const std::string json = PlanToJson(report);
     if (json_path == "-") {
@@ -246,8 +466,41 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   std::ostream& summary = json_path == "-" ? err : out;
   const SynthesisStats& s = result.stats;
   summary << "fcgrasp plan: " << input << " (" << object->size() << " points), " << options.fingers
-          << " fingers, mu " << options.mu << ", " << options.cone_edges << " cone edges, seed "
-          << options.seed << "\n";
+          << " fingers, mu " << report.mu;
+  if (normal_error_deg > 0) {
+    summary << " (planned with " << Fixed(options.mu, 4) << " for normal errors up to "
+            << normal_error_deg << " deg)";
+  }
+  summary << ", " << options.cone_edges << " cone edges, seed " << options.seed << "\n";
+  if (report.pipeline) {
+    const frontend::PipelineReport& p = *report.pipeline;
+    summary << "front end: " << p.input_points << " points read";
+    if (p.finite_points != p.input_points) summary << ", " << p.finite_points << " finite";
+    if (p.plane_inliers) summary << ", " << p.plane_inliers << " removed with the plane";
+    if (p.clusters) summary << ", 1 of " << p.clusters << " clusters kept";
+    if (p.outliers) summary << ", " << p.outliers << " outliers removed";
+    summary << "; normals " << p.normals << "; " << p.object_points << " object points";
+    if (p.region_points != p.object_points) summary << ", " << p.region_points << " in the region";
+    if (p.output_points != p.region_points) summary << ", downsampled to " << p.output_points;
+    summary << " (" << Fixed(load_ms + p.total_ms, 1) << " ms)\n";
+  }
+  if (result.stop_reason == StopReason::kOneSidedForces) {
+    // Rounded to the printed digits first, so that no "-0.000" appears.
+    const Eigen::Vector3d d = (result.one_sided.direction * 1000).array().round() / 1000 + 0.0;
+    constexpr double kPi = 3.14159265358979323846;
+    summary << "no force-closure grasp exists: every friction cone of the " << object->size()
+            << " points lies in one open half-space (all contact forces push along d = ("
+            << Fixed(d.x(), 3) << ", " << Fixed(d.y(), 3) << ", " << Fixed(d.z(), 3)
+            << ") by at least " << Fixed(std::asin(std::min(1.0, result.one_sided.margin)) * 180 / kPi, 1)
+            << " deg), so nothing can hold the object against a push along -d.\n"
+            << (report.pipeline && report.pipeline->single_view
+                    ? "The cloud is a single view of the object: merge registered views from "
+                      "around it (fcgrasp plan view1.pcd view2.pcd ...) or plan on a mesh.\n"
+                    : "The points cover one side of the object only: add points from the other "
+                      "sides (merge views, or widen the crop).\n");
+    if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
+    return 1;
+  }
   summary << "found " << result.grasps.size() << " of " << options.grasps << " grasps in "
           << Fixed(s.elapsed_ms, 2) << " ms: " << s.iterations << " first-finger sets drawn, "
           << s.candidates_tested << " nth-finger candidates tested";
@@ -275,6 +528,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << "\n";
   }
   if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
+  if (!ply_path.empty()) summary << "PLY written to " << ply_path << "\n";
+  if (!svg_path.empty()) summary << "SVG written to " << svg_path << "\n";
   for (size_t g = 0; g < exact.size(); ++g) {
     if (!exact[g].force_closure) {
       err << "fcgrasp plan: internal error: grasp " << g + 1

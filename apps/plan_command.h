@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/object_model.h"
 #include "fcgrasp/synthesis.h"
 
@@ -18,6 +19,14 @@ struct PlanReport {
   double load_ms = 0.0;         ///< reading or building the object
   double normals_ms = 0.0;      ///< normal estimation (0 when the input has normals)
   std::vector<double> epsilon;  ///< per grasp, from the exact checker (--verify); else empty
+  /// The front end's report for file input; null for built-in objects.
+  const frontend::PipelineReport* pipeline = nullptr;
+  /// Index in the input file of each planner point (empty for built-in objects).
+  std::vector<int> source_index;
+  /// The user's mu; options.mu is smaller when --normal-error shrank the planning cone.
+  double mu = 0.5;
+  /// --normal-error in degrees (0: none).
+  double normal_error_deg = 0.0;
 };
 
 /// The plan as the stable JSON document of DESIGN.md. `epsilon` is null for grasps that were

@@ -68,7 +68,7 @@ NoisySamples Sample(const frontend::Surface& mesh, int count, double noise, std:
 struct RobustnessSetting {
   std::string name;
   double normal_error_deg = 0.0;  // planning cone shrunk by this angle
-  double max_curvature = 0.0;
+  double flat_fraction = 1.0;
 };
 
 }  // namespace
@@ -78,12 +78,14 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   std::string json_path;
   bool quick = false;
   std::uint64_t seed = 1;
+  int normal_k = frontend::PipelineOptions{}.normal_neighbours;
   try {
     ArgCursor cursor(args, 1);
     while (cursor.Next()) {
       const std::string& arg = cursor.arg();
       if (cursor.IsHelp()) {
         out << "usage: fcgrasp bench frontend [--data DIR] [--json FILE] [--quick] [--seed S]\n"
+               "                              [--normal-k K]\n"
                "Normal accuracy, grasp robustness and end-to-end speed of the PCL front end\n"
                "over the shared data set (default ../shared/data).\n";
         return 0;
@@ -95,6 +97,8 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         quick = true;
       } else if (arg == "--seed") {
         seed = cursor.Number<std::uint64_t>();
+      } else if (arg == "--normal-k") {
+        normal_k = cursor.Number<int>();
       } else {
         throw UsageError("unknown option '" + arg + "'");
       }
@@ -123,15 +127,15 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
 
   // --- 1. Normal accuracy ---------------------------------------------------------------------
   out << "== Normals estimated from " << samples << " surface samples with " << noise * 1000
-      << " mm noise (k = 20, outward orientation)\n"
+      << " mm noise (k = " << normal_k << ", outward orientation)\n"
       << "object                    points  median angle  95th pct  oriented outward\n";
   std::vector<double> all_angles;
   long oriented = 0, total = 0;
   const ExactClosureChecker checker;
-  std::vector<RobustnessSetting> settings = {{"plain", 0.0, 0.0},
-                                             {"normal-error 5 deg", 5.0, 0.0},
-                                             {"max-curvature 0.02", 0.0, 0.02},
-                                             {"both", 5.0, 0.02}};
+  std::vector<RobustnessSetting> settings = {{"plain", 0.0, 1.0},
+                                             {"normal-error 5 deg", 5.0, 1.0},
+                                             {"flat-fraction 0.5", 0.0, 0.5},
+                                             {"both", 5.0, 0.5}};
   std::map<std::string, std::pair<int, int>> robust;  // setting -> (closing, planned)
   std::map<std::string, std::pair<int, int>> robust_fine;
   const int grasps_per_mesh = quick ? 5 : 20;
@@ -142,6 +146,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     frontend::PipelineOptions po;
     po.normals = frontend::NormalSource::kEstimate;
     po.orientation = frontend::NormalOrientation::kOutward;
+    po.normal_neighbours = normal_k;
     po.target_points = 0;
     const frontend::PreparedObject full = frontend::PrepareObject(ns.cloud, po);
     std::vector<double> angles;
@@ -170,7 +175,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     for (const RobustnessSetting& s : settings) {
       frontend::PipelineOptions ro = po;
       ro.target_points = 3000;
-      ro.max_curvature = s.max_curvature;
+      ro.flat_fraction = s.flat_fraction;
       const frontend::PreparedObject obj = frontend::PrepareObject(ns.cloud, ro);
       ObjectModelOptions mo;
       mo.torque_reference = obj.torque_reference;
@@ -187,7 +192,14 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
       so.time_limit_s = 20;
       const double mu = 0.5;
       so.mu = std::tan(std::atan(mu) - s.normal_error_deg * kPi / 180);
-      const SynthesisResult r = PlanGrasps(planned, so);
+      SynthesisResult r;
+      try {
+        r = PlanGrasps(planned, so);
+      } catch (const std::invalid_argument& e) {
+        err << "fcgrasp bench frontend: " << path.stem().string() << ", " << s.name << ": "
+            << e.what() << "\n";
+        continue;
+      }
       const FrictionCone cone(mu, so.cone_edges);
       const FrictionCone fine(mu, 32);
       for (const Grasp& g : r.grasps) {

@@ -69,6 +69,24 @@ Cloud::Ptr ToCloud(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   return cloud;
 }
 
+// Median distance from a point to its nearest neighbour, over a regular subsample of at most
+// 2,000 points: the scan's resolution, which a cluster tolerance should be a few times of.
+double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
+  if (idx.size() < 2) return 0.0;
+  Cloud::Ptr cloud = ToCloud(p, idx);
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  const size_t stride = std::max<size_t>(1, idx.size() / 2000);
+  std::vector<double> d;
+  pcl::Indices nb;
+  std::vector<float> d2;
+  for (size_t k = 0; k < idx.size(); k += stride) {
+    if (tree.nearestKSearch((*cloud)[k], 2, nb, d2) == 2) d.push_back(std::sqrt(d2[1]));
+  }
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
 int Threads(int requested) {
   if (requested > 0) return requested;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -184,31 +202,144 @@ int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vec
   return removed;
 }
 
-// Consistent outward orientation of a complete object's normals (Hoppe et al. 1992): a maximum
-// spanning tree of the k-nearest-neighbour graph weighted by |n_i . n_j| propagates the sign from
-// a seed per connected component whose orientation is known: the point farthest from the
-// component's centroid, where the outward normal points away from the centroid.
+// Outward orientation of a complete object's normals, in two stages.
+// 1. Visibility votes: the points are looked at from kViews directions spread over the sphere
+//    (orthographic views). In each view a point is visible when it is within one cell of the
+//    front-most point of its image cell; a visible point's outward normal must face the viewer,
+//    so it collects the vote n . v. This orients thin walls and cavities (the inside of a mug is
+//    seen through its opening, the inner sheet of a bowl from above, the outer from below),
+//    where propagation over neighbours flips whole sheets.
+// 2. Points no view saw (or with tied votes) get their sign by propagation from the voted ones
+//    along a maximum spanning tree of the k-nearest-neighbour graph weighted by |n_i . n_j|
+//    (Hoppe et al. 1992).
 void OrientOutward(const Cloud::Ptr& cloud, pcl::search::KdTree<pcl::PointXYZ>& tree,
-                   Eigen::Matrix3Xd* normals) {
+                   int local_neighbours, Eigen::Matrix3Xd* normals) {
   const int n = static_cast<int>(cloud->size());
+  if (n == 0) return;
   constexpr int kGraph = 10;
   const int k = std::min(kGraph + 1, n);
   std::vector<std::vector<int>> adj(n);
   pcl::Indices nb;
   std::vector<float> d2;
+  std::vector<double> spacing;
   for (int i = 0; i < n; ++i) {
     tree.nearestKSearch((*cloud)[i], k, nb, d2);
-    for (auto j : nb) {
+    for (size_t m = 0; m < nb.size(); ++m) {
+      const int j = static_cast<int>(nb[m]);
       if (j == i) continue;
-      adj[i].push_back(static_cast<int>(j));
+      adj[i].push_back(j);
       adj[j].push_back(i);
     }
+    if (d2.size() > 1) spacing.push_back(std::sqrt(d2[1]));
   }
+  // Image cells of a few point spacings leave no holes in a projected surface (a hole would let
+  // the sheet behind vote); the depth tolerance of one spacing keeps a sheet behind a thin wall
+  // out of the vote.
+  double gap = 1.0;
+  if (!spacing.empty()) {
+    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+    gap = spacing[spacing.size() / 2];
+  }
+  double cell = 6.0 * gap;
+  Eigen::Matrix3Xd pts(3, n);
+  for (int i = 0; i < n; ++i) pts.col(i) = (*cloud)[i].getVector3fMap().cast<double>();
+  if (!(cell > 0)) {
+    gap = std::max(1e-12, (pts.rowwise().maxCoeff() - pts.rowwise().minCoeff()).norm() * 1e-3);
+    cell = 6.0 * gap;
+  }
+
+  // Stage 1: votes from kViews orthographic views (a Fibonacci lattice of directions).
+  constexpr int kViews = 64;
+  constexpr double kPiLocal = 3.14159265358979323846;
+  // Views that see a surface at a grazing angle say little about its side.
+  constexpr double kMinFacing = 0.2;
+  std::vector<double> vote(n, 0.0);
+  std::vector<double> against(n, 0.0);  // the smaller side's votes, for ambiguity
+  std::vector<std::pair<std::uint64_t, int>> keys(n);
+  std::vector<double> depth(n);
+  const Eigen::Vector3d lo = pts.rowwise().minCoeff();
+  for (int v = 0; v < kViews; ++v) {
+    const double z = 1.0 - 2.0 * (v + 0.5) / kViews;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = kPiLocal * (3.0 - std::sqrt(5.0)) * v;
+    const Eigen::Vector3d view(r * std::cos(phi), r * std::sin(phi), z);
+    Eigen::Vector3d a = view.unitOrthogonal();
+    Eigen::Vector3d b = view.cross(a);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d q = pts.col(i) - lo;
+      const auto u = static_cast<std::int64_t>(std::floor(q.dot(a) / cell)) + (1 << 30);
+      const auto w = static_cast<std::int64_t>(std::floor(q.dot(b) / cell)) + (1 << 30);
+      keys[i] = {(static_cast<std::uint64_t>(u) << 32) ^ static_cast<std::uint64_t>(w), i};
+      depth[i] = q.dot(view);
+    }
+    std::sort(keys.begin(), keys.end());
+    for (int s = 0; s < n;) {
+      int e = s;
+      double front = -std::numeric_limits<double>::infinity();
+      while (e < n && keys[e].first == keys[s].first) front = std::max(front, depth[keys[e++].second]);
+      for (int t = s; t < e; ++t) {
+        const int i = keys[t].second;
+        if (depth[i] < front - 3.0 * gap) continue;
+        const double facing = normals->col(i).dot(view);
+        if (facing >= kMinFacing) {
+          vote[i] += facing;
+        } else if (facing <= -kMinFacing) {
+          against[i] += facing;
+        }
+      }
+      s = e;
+    }
+  }
+  // Seen from both sides: a wall thinner than the depth tolerance. Its neighbourhood then holds
+  // both of the wall's sheets, and a point's own sheet is the side of the neighbourhood's
+  // centroid it lies on: its outward normal points away from that centroid.
   std::vector<char> done(n, 0);
+  const int kl = std::min(std::max(local_neighbours, 3), n);
+  for (int i = 0; i < n; ++i) {
+    const double pos = vote[i], neg = -against[i];
+    if (std::min(pos, neg) > 0.3 * std::max(pos, neg)) {
+      tree.nearestKSearch((*cloud)[i], kl, nb, d2);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (auto j : nb) c += pts.col(j);
+      c /= static_cast<double>(nb.size());
+      const double offset = normals->col(i).dot(pts.col(i) - c);
+      if (std::abs(offset) > 0.25 * gap) {
+        if (offset < 0) normals->col(i) *= -1.0;
+        done[i] = 1;
+      }
+      continue;
+    }
+    if (pos + against[i] < 0) normals->col(i) *= -1.0;
+    if (std::abs(pos + against[i]) >= 0.5) done[i] = 1;
+  }
+
+  // Stage 2: propagation from the voted points (Prim's algorithm, largest |n_i . n_j| first). A
+  // component nobody voted in is seeded at its point farthest from its centroid, whose outward
+  // normal points away from the centroid.
+  using Edge = std::pair<double, std::pair<int, int>>;
+  std::priority_queue<Edge> heap;
+  auto push = [&](int i) {
+    for (int j : adj[i]) {
+      if (!done[j]) heap.push({std::abs(normals->col(i).dot(normals->col(j))), {i, j}});
+    }
+  };
+  auto grow = [&] {
+    while (!heap.empty()) {
+      const auto [from, to] = heap.top().second;
+      heap.pop();
+      if (done[to]) continue;
+      if (normals->col(from).dot(normals->col(to)) < 0) normals->col(to) *= -1.0;
+      done[to] = 1;
+      push(to);
+    }
+  };
+  for (int i = 0; i < n; ++i) {
+    if (done[i]) push(i);
+  }
+  grow();
   std::vector<int> component;
   for (int start = 0; start < n; ++start) {
     if (done[start]) continue;
-    // The component: breadth-first over the graph.
     component.clear();
     component.push_back(start);
     done[start] = 2;
@@ -221,38 +352,22 @@ void OrientOutward(const Cloud::Ptr& cloud, pcl::search::KdTree<pcl::PointXYZ>& 
       }
     }
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (int i : component) centroid += (*cloud)[i].getVector3fMap().cast<double>();
+    for (int i : component) centroid += pts.col(i);
     centroid /= static_cast<double>(component.size());
     int seed = component[0];
     double far = -1.0;
     for (int i : component) {
-      const double r = ((*cloud)[i].getVector3fMap().cast<double>() - centroid).squaredNorm();
-      if (r > far) {
-        far = r;
+      const double d = (pts.col(i) - centroid).squaredNorm();
+      if (d > far) {
+        far = d;
         seed = i;
       }
     }
-    if (normals->col(seed).dot((*cloud)[seed].getVector3fMap().cast<double>() - centroid) < 0) {
-      normals->col(seed) *= -1.0;
-    }
-    // Prim's algorithm on weights |n_i . n_j|, largest first.
-    using Edge = std::pair<double, std::pair<int, int>>;
-    std::priority_queue<Edge> heap;
+    for (int i : component) done[i] = 0;
+    if (normals->col(seed).dot(pts.col(seed) - centroid) < 0) normals->col(seed) *= -1.0;
     done[seed] = 1;
-    auto push = [&](int i) {
-      for (int j : adj[i]) {
-        if (done[j] != 1) heap.push({std::abs(normals->col(i).dot(normals->col(j))), {i, j}});
-      }
-    };
     push(seed);
-    while (!heap.empty()) {
-      const auto [from, to] = heap.top().second;
-      heap.pop();
-      if (done[to] == 1) continue;
-      if (normals->col(from).dot(normals->col(to)) < 0) normals->col(to) *= -1.0;
-      done[to] = 1;
-      push(to);
-    }
+    grow();
   }
 }
 
@@ -285,7 +400,7 @@ void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
     nrm.col(i) = out[i].getNormalVector3fMap().cast<double>();
     curv(i) = out[i].curvature;
   }
-  if (!sensor) OrientOutward(cloud, *tree, &nrm);
+  if (!sensor) OrientOutward(cloud, *tree, o.normal_neighbours, &nrm);
   std::vector<int> kept;
   std::vector<int> rows;
   for (int i = 0; i < n; ++i) {
@@ -403,14 +518,19 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     }
     if (o.crop_sphere && (q - o.crop_sphere->first).norm() > o.crop_sphere->second) continue;
     if (!wanted.empty() && (source[i] < 0 || !wanted[source[i]])) continue;
-    if (o.max_curvature > 0 && curv(i) > o.max_curvature) continue;
     region.push_back(i);
   }
-  report.region_points = static_cast<int>(region.size());
-  if (region.empty()) {
-    Fail("the grasp region holds 0 of the object's ", n,
-         " points: check the crop (or --max-curvature)");
+  if (region.empty()) Fail("the grasp region holds 0 of the object's ", n, " points: check the crop");
+  if (o.flat_fraction < 1.0) {
+    // Keep the flattest fraction: the smallest surface variations, ties by index.
+    const size_t keep = std::max<size_t>(
+        1, static_cast<size_t>(std::ceil(o.flat_fraction * static_cast<double>(region.size()))));
+    std::stable_sort(region.begin(), region.end(),
+                     [&](int a, int b) { return curv(a) < curv(b); });
+    region.resize(keep);
+    std::sort(region.begin(), region.end());
   }
+  report.region_points = static_cast<int>(region.size());
   Eigen::Matrix3Xd rp(3, region.size());
   for (size_t k = 0; k < region.size(); ++k) rp.col(k) = pts.col(region[k]);
 
@@ -445,7 +565,9 @@ void Validate(const PipelineOptions& o) {
   if (o.min_cluster_points < 1) Fail("min cluster points must be >= 1, got ", o.min_cluster_points);
   if (o.mesh_samples < 0) Fail("mesh samples must be >= 0, got ", o.mesh_samples);
   if (o.target_points < 0) Fail("target points must be >= 0, got ", o.target_points);
-  if (!std::isfinite(o.max_curvature)) Fail("max curvature must be finite");
+  if (!(o.flat_fraction > 0 && o.flat_fraction <= 1)) {
+    Fail("flat fraction must be in (0, 1], got ", o.flat_fraction);
+  }
   if (o.crop_sphere && !(o.crop_sphere->second > 0 && o.crop_sphere->first.allFinite())) {
     Fail("crop sphere radius must be > 0, got ", o.crop_sphere->second);
   }
@@ -558,7 +680,8 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
     if (o.cluster != ClusterChoice::kNone) {
       Step(o, "clustering");
-      const double tolerance = o.cluster_tolerance > 0 ? o.cluster_tolerance : 0.01 * diag;
+      const double tolerance =
+          o.cluster_tolerance > 0 ? o.cluster_tolerance : 4.0 * MedianSpacing(p, idx);
       report.clusters = KeepCluster(p, o, tolerance, &idx);
     }
     const auto tn = Clock::now();
@@ -598,7 +721,7 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
   per_view.crop_box.reset();
   per_view.crop_sphere.reset();
   per_view.crop_indices.clear();
-  per_view.max_curvature = 0;
+  per_view.flat_fraction = 1.0;
   per_view.target_points = 0;
   std::vector<PreparedObject> parts;
   PipelineReport report;

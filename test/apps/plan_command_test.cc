@@ -54,12 +54,16 @@ std::set<std::string> Keys(const JsonValue& v) {
 std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers, double mu,
                                             int edges) {
   const JsonValue j = JsonValue::Parse(text);
-  EXPECT_EQ(Keys(j), (std::set<std::string>{"input", "points", "mu", "cone_edges", "fingers",
-                                            "torque_reference", "torque_scale", "seed", "grasps",
-                                            "timing_ms"}));
+  // DESIGN.md's keys, plus the robustness and stop fields, and the front end's report for files.
+  std::set<std::string> keys = {"input",        "points", "mu",    "cone_edges", "fingers",
+                                "torque_reference", "torque_scale", "seed", "grasps",
+                                "timing_ms",    "planning_mu", "normal_error_deg", "stop_reason"};
+  const bool from_file = j.AsObject().count("pipeline") > 0;
+  if (from_file) keys.insert("pipeline");
+  EXPECT_EQ(Keys(j), keys);
   EXPECT_EQ(Keys(j.At("timing_ms")), (std::set<std::string>{"load", "normals", "plan"}));
   EXPECT_EQ(j.At("fingers").AsNumber(), fingers);
-  EXPECT_EQ(j.At("mu").AsNumber(), mu);
+  EXPECT_EQ(j.At("planning_mu").AsNumber(), mu);  // the cone the edges come from
   EXPECT_EQ(j.At("cone_edges").AsNumber(), edges);
   const Eigen::Vector3d c = Vec(j.At("torque_reference"));
   const double rho = j.At("torque_scale").AsNumber();
@@ -74,7 +78,9 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
     std::vector<int> set;
     int col = 0;
     for (const JsonValue& contact : contacts) {
-      EXPECT_EQ(Keys(contact), (std::set<std::string>{"index", "position", "normal", "edges"}));
+      std::set<std::string> contact_keys = {"index", "position", "normal", "edges"};
+      if (from_file) contact_keys.insert("source_index");
+      EXPECT_EQ(Keys(contact), contact_keys);
       set.push_back(static_cast<int>(contact.At("index").AsNumber()));
       const Eigen::Vector3d p = Vec(contact.At("position"));
       const Eigen::Vector3d n = Vec(contact.At("normal"));
@@ -190,12 +196,20 @@ TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
       {{"--object", "teapot"}, "unknown built-in object 'teapot'"},
       {{"--bogus"}, "unknown option '--bogus'"},
       {{"--seed"}, "--seed needs a value"},
-      {{"a.xyz", "b.xyz"}, "more than one input file"},
-      {{"--object", "box", "x.xyz"}, "either a FILE or --object"},
+      {{TempPath("a.xyz"), TempPath("b.xyz")}, "a.xyz: cannot open"},
+      {{"--object", "box", "x.xyz"}, "either FILEs or --object"},
       {{TempPath("missing.xyz")}, "missing.xyz"},
-      {{nan_file}, "nan.xyz: point 2 has a non-finite coordinate (nan, 1, 0)"},
-      {{zero_normal}, "zero.xyz: normal 1 has zero length"},
-      {{three}, "object has 3 points, fewer than the 4 fingers"},
+      // Sensor clouds carry NaN and zero normals: such points are dropped, and what is left
+      // must still have a point per finger.
+      {{nan_file}, "nan.xyz: 3 points left for 4 fingers"},
+      {{zero_normal}, "zero.xyz: 3 points left for 4 fingers"},
+      {{three}, "three.xyz: 3 points left for 4 fingers"},
+      {{"--normal-error", "30"}, "--normal-error 30 degrees leaves no friction cone"},
+      {{"--normal-error", "-1"}, "--normal-error must be in [0, 90) degrees, got -1"},
+      {{"--crop-box", "0,0,0,1"}, "--crop-box: '0,0,0,1' has 4 numbers, expected 6"},
+      {{"--cluster", "smallest"}, "--cluster: unknown choice 'smallest'"},
+      {{"--normals", "guess"}, "--normals: unknown source 'guess'"},
+      {{"--export-ply", "/nonexistent-dir/x.ply"}, "/nonexistent-dir/x.ply"},
       {{"--json", "/nonexistent-dir/x.json"}, "cannot write JSON to '/nonexistent-dir/x.json'"},
   };
   for (const Case& c : cases) {
@@ -203,6 +217,67 @@ TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
     EXPECT_EQ(r.code, 2) << c.args[0];
     EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args[0];
   }
+}
+
+// Positions only: the front end estimates outward normals, and the grasps hold by their JSON.
+TEST(PlanCommandTest, PointsWithoutNormalsGetEstimatedNormals) {
+  const ObjectModel s = MakeSphere(0.05, 40, 60);
+  const std::string path = TempPath("bare_sphere.xyz");
+  {
+    std::ofstream f(path);
+    f.precision(17);
+    for (int i = 0; i < s.size(); ++i) {
+      f << s.points()(0, i) << ' ' << s.points()(1, i) << ' ' << s.points()(2, i) << '\n';
+    }
+  }
+  const PlanRun r = Plan({path, "--grasps", "3", "--verify", "--json", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  CheckPlanJson(r.out, 4, 0.5, 3);
+  const JsonValue j = JsonValue::Parse(r.out);
+  EXPECT_THAT(j.At("pipeline").At("normals").AsString(), HasSubstr("estimated"));
+  EXPECT_THAT(r.err, HasSubstr("front end: " + std::to_string(s.size()) + " points read"));
+  for (const JsonValue& g : j.At("grasps").AsArray()) {
+    for (const JsonValue& c : g.At("contacts").AsArray()) {
+      // Outward: the estimated normal points away from the centre.
+      EXPECT_GT(Vec(c.At("normal")).dot(Vec(c.At("position"))), 0.0);
+    }
+  }
+}
+
+// One face of a box: every friction cone in one half-space, so the tool says at once that no
+// grasp exists and what to do, instead of searching until its limit.
+TEST(PlanCommandTest, OneSidedCloudSaysNoGraspCanExist) {
+  const std::string path = TempPath("face.xyz");
+  {
+    std::ofstream f(path);
+    for (int i = 0; i < 20; ++i) {
+      for (int j = 0; j < 20; ++j) f << i * 0.01 << ' ' << j * 0.01 << " 0 0 0 1\n";
+    }
+  }
+  const PlanRun r = Plan({path, "--time-limit", "60"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("no force-closure grasp exists: every friction cone of the 400 "
+                               "points lies in one open half-space"));
+  EXPECT_THAT(r.out, HasSubstr("d = (0.000, 0.000, -1.000)"));
+  EXPECT_THAT(r.out, HasSubstr("merge views"));
+}
+
+TEST(PlanCommandTest, WritesPicturesAndNarrowsTheConeForNormalErrors) {
+  const std::string ply = TempPath("plan.ply"), svg = TempPath("plan.svg");
+  std::remove(ply.c_str());
+  std::remove(svg.c_str());
+  const PlanRun r = Plan({"--grasps", "2", "--normal-error", "5", "--export-ply", ply, "--svg",
+                          svg, "--json", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const JsonValue j = JsonValue::Parse(r.out);
+  EXPECT_EQ(j.At("mu").AsNumber(), 0.5);
+  const double planning = j.At("planning_mu").AsNumber();
+  // atan(planning mu) = atan(0.5) - 5 degrees.
+  EXPECT_NEAR(std::atan(planning), std::atan(0.5) - 5 * 3.14159265358979323846 / 180, 1e-12);
+  CheckPlanJson(r.out, 4, planning, 3);
+  EXPECT_THAT(ReadFile(ply), HasSubstr("element edge"));
+  EXPECT_THAT(ReadFile(svg), HasSubstr("</svg>"));
+  EXPECT_THAT(r.err, HasSubstr("PLY written to " + ply));
 }
 
 TEST(PlanCommandTest, ManyGraspsAreSummarisedAndAllWritten) {
@@ -217,8 +292,13 @@ TEST(PlanCommandTest, ManyGraspsAreSummarisedAndAllWritten) {
 TEST(PlanCommandTest, HelpListsEveryOption) {
   const PlanRun r = Plan({"--help"});
   EXPECT_EQ(r.code, 0);
-  for (const char* flag : {"--object", "--fingers", "--mu", "--edges", "--grasps", "--threshold",
-                           "--alpha", "--nbpoints", "--seed", "--json", "--help"}) {
+  for (const char* flag :
+       {"--object", "--fingers", "--mu", "--edges", "--grasps", "--threshold", "--alpha",
+        "--nbpoints", "--seed", "--json", "--help", "--normals", "--orientation", "--viewpoint",
+        "--normal-k", "--normal-radius", "--keep-outliers", "--remove-plane", "--plane-distance",
+        "--cluster", "--cluster-near", "--cluster-tolerance", "--mesh-samples", "--crop-box",
+        "--crop-sphere", "--crop-indices", "--flat-fraction", "--points", "--normal-error",
+        "--export-ply", "--svg"}) {
     EXPECT_THAT(r.out, HasSubstr(flag));
   }
 }

@@ -218,7 +218,7 @@ TEST(PrepareObject, CropsTheRegion) {
   EXPECT_THAT(ErrorOf(s, o), HasSubstr("the grasp region holds 0 of the object's 3000 points"));
 }
 
-TEST(PrepareObject, CurvatureFilterDropsEdgesOfABox) {
+TEST(PrepareObject, FlatFractionDropsTheEdgesOfACube) {
   // The surface of a cube: points near its edges have curved PCA neighbourhoods.
   std::vector<Eigen::Vector3d> pts;
   for (int f = 0; f < 6; ++f) {
@@ -239,10 +239,9 @@ TEST(PrepareObject, CurvatureFilterDropsEdgesOfABox) {
   for (size_t i = 0; i < pts.size(); ++i) s.points.col(i) = pts[i];
   PipelineOptions o;
   o.target_points = 0;
-  o.max_curvature = 0.01;
+  o.flat_fraction = 0.6;
   const PreparedObject r = PrepareObject(s, o);
-  EXPECT_LT(r.points.cols(), static_cast<Eigen::Index>(pts.size()));
-  EXPECT_GT(r.points.cols(), static_cast<Eigen::Index>(pts.size() / 2));
+  EXPECT_EQ(r.points.cols(), static_cast<Eigen::Index>(std::ceil(0.6 * pts.size())));
   // What is left are face points with normals along an axis.
   for (Eigen::Index i = 0; i < r.points.cols(); ++i) {
     ASSERT_GT(r.normals.col(i).cwiseAbs().maxCoeff(), 0.999);
@@ -286,6 +285,9 @@ TEST(PrepareObject, NamesBadOptionsAndMissingNormals) {
   o = {};
   o.crop_sphere = std::make_pair(Eigen::Vector3d::Zero(), -1.0);
   EXPECT_THAT(ErrorOf(s, o), HasSubstr("got -1"));
+  o = {};
+  o.flat_fraction = 0;
+  EXPECT_THAT(ErrorOf(s, o), HasSubstr("flat fraction must be in (0, 1], got 0"));
   o = {};
   o.orientation = NormalOrientation::kViewpoint;
   EXPECT_THAT(ErrorOf(s, o), HasSubstr("needs a viewpoint"));

@@ -44,7 +44,7 @@ struct PipelineOptions {
   /// Sensor origin overriding the file's (single-view orientation).
   std::optional<Eigen::Vector3d> viewpoint;
   /// Neighbours for normal estimation (k nearest); used when normal_radius <= 0.
-  int normal_neighbours = 20;
+  int normal_neighbours = 50;
   /// Radius for normal estimation (> 0 replaces k nearest), input units.
   double normal_radius = 0.0;
   /// Threads for normal estimation (0: all cores).
@@ -63,7 +63,8 @@ struct PipelineOptions {
   ClusterChoice cluster = ClusterChoice::kNone;
   /// The point kNearest picks its cluster by.
   Eigen::Vector3d cluster_near = Eigen::Vector3d::Zero();
-  /// Cluster tolerance (largest gap inside a cluster); <= 0: 1% of the diagonal.
+  /// Cluster tolerance (largest gap inside a cluster); <= 0: 4 times the median distance
+  /// between neighbouring points (the scan's resolution).
   double cluster_tolerance = 0.0;
   /// Clusters smaller than this are ignored.
   int min_cluster_points = 50;
@@ -76,10 +77,11 @@ struct PipelineOptions {
   /// ... and indices of input points (as in the file, before any filtering); all that are given
   /// must hold.
   std::vector<int> crop_indices;
-  /// Drop region points whose surface variation (PCA curvature lambda0 / (l0 + l1 + l2), 0 on a
-  /// plane, 1/3 for isotropic noise) is above this: "prefer flat neighbourhoods", where
-  /// estimated normals are reliable. <= 0: keep all. Needs estimated normals.
-  double max_curvature = 0.0;
+  /// Keep only this fraction of the region, the points whose neighbourhoods are flattest (the
+  /// smallest surface variation lambda0 / (l0 + l1 + l2) of the normal estimation's PCA): "prefer
+  /// flat neighbourhoods", where estimated normals are reliable. 1 keeps all; needs estimated
+  /// normals to mean anything (other sources have zero variation everywhere).
+  double flat_fraction = 1.0;
   /// Downsample the region to about this many points (0: keep all): one real point per voxel of
   /// a grid whose size is searched for, so every kept point has its full-resolution normal.
   int target_points = 3000;
