@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # fcgrasp's one entry point for set-up: installs the Debian packages that are missing, configures
 # and builds, then runs what was asked.
-#   ./dev.sh demo   plan 4-finger grasps on the built-in sphere and show the result
+#   ./dev.sh demo   plan 4-finger grasps on a real object (the YCB mug in data/) and show them
 #   ./dev.sh test   run the whole test suite (CI runs this through .ci/run)
 #   ./dev.sh build  only set up and build
 set -euo pipefail
@@ -36,9 +36,11 @@ cmake --build "$build" -j2
 
 case "$what" in
   demo)
-    "$build/bin/fcgrasp" plan --object sphere --grasps 5 --verify --json "$build/sphere_plan.json"
-    echo "--- first grasp of $build/sphere_plan.json ---"
-    sed -n '/"grasps"/,/"test"/p' "$build/sphere_plan.json"
+    # A real object: the YCB mug (data/025_mug.ply, CC BY 4.0, see data/PROVENANCE.txt).
+    "$build/bin/fcgrasp" plan data/025_mug.ply --grasps 5 --verify --json "$build/mug_plan.json" \
+      --svg "$build/mug_grasps.svg" --export-ply "$build/mug_grasps.ply"
+    echo "--- first grasp of $build/mug_plan.json ---"
+    sed -n '/"grasps"/,/"test"/p' "$build/mug_plan.json"
     ;;
   test)
     ctest --test-dir "$build" --output-on-failure -j2
