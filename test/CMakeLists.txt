@@ -47,6 +47,7 @@ fcgrasp_test(frontend/mesh_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/export_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/surface_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/cloud_pipeline_test.cc LIBS fcgrasp::pcl)
+fcgrasp_test(frontend/shared_data_test.cc LIBS fcgrasp::pcl LABELS slow)
 
 # The real binary, as a user runs it.
 add_test(NAME cli_test
