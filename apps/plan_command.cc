@@ -53,7 +53,7 @@ std::string PlanUsage() {
          "                       the file gives one outside the points, else outward), viewpoint,\n"
          "                       outward\n"
          "  --viewpoint X,Y,Z    sensor origin (overrides the file's)\n"
-         "  --normal-k K         neighbours for normal estimation (default 50)\n"
+         "  --normal-k K         neighbours for normal estimation (default 100)\n"
          "  --normal-radius R    neighbourhood radius instead of k, input units\n"
          "  --keep-outliers      no statistical outlier removal before estimating normals\n"
          "  --remove-plane       remove the largest plane (a table), keep the sensor's side\n"

@@ -239,6 +239,7 @@ TEST(PrepareObject, FlatFractionDropsTheEdgesOfACube) {
   for (size_t i = 0; i < pts.size(); ++i) s.points.col(i) = pts[i];
   PipelineOptions o;
   o.target_points = 0;
+  o.normal_neighbours = 20;  // neighbourhoods of about 2.5 grid steps
   o.flat_fraction = 0.6;
   const PreparedObject r = PrepareObject(s, o);
   EXPECT_EQ(r.points.cols(), static_cast<Eigen::Index>(std::ceil(0.6 * pts.size())));

@@ -37,8 +37,8 @@ ObjectModel Model(const PreparedObject& p) {
 }
 
 // Each file gives grasps that the exact checker confirms, or, for a single view that cannot be
-// grasped, the one-sided verdict with its certificate. The tabletop scene is the exception the
-// README names: its mug is a single view whose grasps the planner does not find at mu 0.5.
+// grasped, the one-sided verdict with its certificate (milk.pcd, and the mug of the tabletop
+// scene once its table is removed).
 TEST(SharedData, EveryFileGivesGraspsOrTheOneSidedVerdict) {
   const std::vector<std::string> files = SharedFiles();
   if (files.empty()) GTEST_SKIP() << "shared data set " FCGRASP_SHARED_DATA_DIR " is absent";
@@ -59,7 +59,6 @@ TEST(SharedData, EveryFileGivesGraspsOrTheOneSidedVerdict) {
       const Eigen::Vector3d extent = p.points.rowwise().maxCoeff() - p.points.rowwise().minCoeff();
       EXPECT_LT(extent.maxCoeff(), 0.2);
       EXPECT_TRUE(p.report.single_view);
-      continue;
     }
     SynthesisOptions so;
     so.grasps = 3;

@@ -44,7 +44,7 @@ struct PipelineOptions {
   /// Sensor origin overriding the file's (single-view orientation).
   std::optional<Eigen::Vector3d> viewpoint;
   /// Neighbours for normal estimation (k nearest); used when normal_radius <= 0.
-  int normal_neighbours = 50;
+  int normal_neighbours = 100;
   /// Radius for normal estimation (> 0 replaces k nearest), input units.
   double normal_radius = 0.0;
   /// Threads for normal estimation (0: all cores).
