@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <unordered_map>
 #include <random>
 #include <sstream>
 
@@ -63,6 +64,42 @@ NoisySamples Sample(const frontend::Surface& mesh, int count, double noise, std:
   }
   out.true_normals = s.normals;
   return out;
+}
+
+// The best any estimator can do at orienting a point from positions alone: where the surface's
+// other side (a sample with an opposite normal) is t away, Gaussian noise of sigma along the
+// normal puts the point past the mid-plane between the two sheets with probability
+// Phi(-t / (2 sigma)), and no method can tell it from a point of the other sheet. The mean of
+// Phi(t_i / (2 sigma)) over the clean samples bounds the outward rate from above.
+double OrientationCeiling(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& n, double sigma) {
+  const double reach = 10 * sigma;  // farther sheets are separable: Phi(5) = 1 - 3e-7
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  auto key = [&](const Eigen::Vector3d& q, int dx, int dy, int dz) {
+    const auto c = [&](double v, int d) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / reach)) + d +
+                                        (1 << 20)) &
+             0x1fffff;
+    };
+    return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
+  };
+  for (Eigen::Index i = 0; i < p.cols(); ++i) grid[key(p.col(i), 0, 0, 0)].push_back(static_cast<int>(i));
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < p.cols(); ++i) {
+    double t = reach;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find(key(p.col(i), dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (int j : it->second) {
+            if (n.col(i).dot(n.col(j)) < -0.8) t = std::min(t, (p.col(i) - p.col(j)).norm());
+          }
+        }
+      }
+    }
+    sum += 0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0));
+  }
+  return sum / static_cast<double>(p.cols());
 }
 
 struct RobustnessSetting {
@@ -128,9 +165,10 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   // --- 1. Normal accuracy ---------------------------------------------------------------------
   out << "== Normals estimated from " << samples << " surface samples with " << noise * 1000
       << " mm noise (k = " << normal_k << ", outward orientation)\n"
-      << "object                    points  median angle  95th pct  oriented outward\n";
-  std::vector<double> all_angles;
-  long oriented = 0, total = 0;
+      << "object                    points  median angle  95th pct  oriented outward  ceiling\n";
+  std::vector<double> all_angles, open_angles;  // open: objects whose ceiling is >= 99.5%
+  long oriented = 0, total = 0, open_oriented = 0, open_total = 0;
+  std::vector<std::string> thin;
   const ExactClosureChecker checker;
   std::vector<RobustnessSetting> settings = {{"plain", 0.0, 1.0},
                                              {"normal-error 5 deg", 5.0, 1.0},
@@ -138,6 +176,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
                                              {"both", 5.0, 0.5}};
   std::map<std::string, std::pair<int, int>> robust;  // setting -> (closing, planned)
   std::map<std::string, std::pair<int, int>> robust_fine;
+  std::map<std::string, std::pair<int, int>> robust_open;  // objects without thin walls
   const int grasps_per_mesh = quick ? 5 : 20;
   bool first = true;
   for (const auto& path : meshes) {
@@ -159,16 +198,29 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     all_angles.insert(all_angles.end(), angles.begin(), angles.end());
     oriented += good;
     total += static_cast<long>(angles.size());
+    const double ceiling = OrientationCeiling(
+        frontend::SampleSurface(mesh.points, mesh.triangles, samples, seed).points, ns.true_normals,
+        noise);
+    const bool is_thin = ceiling < 0.995;
+    if (is_thin) {
+      thin.push_back(path.stem().string());
+    } else {
+      open_angles.insert(open_angles.end(), angles.begin(), angles.end());
+      open_oriented += good;
+      open_total += static_cast<long>(angles.size());
+    }
     std::vector<double> sorted = angles;
     std::sort(sorted.begin(), sorted.end());
     const double p95 = sorted[static_cast<size_t>(0.95 * (sorted.size() - 1))];
     const double rate = static_cast<double>(good) / static_cast<double>(angles.size());
     out << std::left << std::setw(24) << path.stem().string() << std::right << std::setw(8)
         << angles.size() << std::setw(12) << F(Median(angles), 2) << " deg" << std::setw(8)
-        << F(p95, 1) << " deg" << std::setw(14) << F(100 * rate, 2) << " %\n";
+        << F(p95, 1) << " deg" << std::setw(14) << F(100 * rate, 2) << " %" << std::setw(9)
+        << F(100 * ceiling, 2) << " %\n";
     json << (first ? "\n" : ",\n") << "    { \"object\": \"" << path.stem().string()
          << "\", \"points\": " << angles.size() << ", \"median_deg\": " << Median(angles)
-         << ", \"p95_deg\": " << p95 << ", \"oriented\": " << rate << " }";
+         << ", \"p95_deg\": " << p95 << ", \"oriented\": " << rate
+         << ", \"ceiling\": " << ceiling << " }";
     first = false;
 
     // --- 2. Robustness: plan on estimated normals, rebuild with the true ones ----------------
@@ -209,25 +261,44 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
           rebuilt.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
           rebuilt_fine.edges[c] = fine.Edges(real.normals().col(g.contacts[c]));
         }
-        robust[s.name].first += checker.Check(GraspWrenches(real, rebuilt)).force_closure;
+        const bool holds = checker.Check(GraspWrenches(real, rebuilt)).force_closure;
+        robust[s.name].first += holds;
+        if (!is_thin) robust_open[s.name].first += holds;
         robust_fine[s.name].first +=
             LpClosureTest(GraspWrenches(real, rebuilt_fine)).force_closure;
       }
       robust[s.name].second += static_cast<int>(r.grasps.size());
+      if (!is_thin) robust_open[s.name].second += static_cast<int>(r.grasps.size());
       robust_fine[s.name].second += static_cast<int>(r.grasps.size());
     }
   }
   json << "\n  ],\n";
   const double pooled_rate = static_cast<double>(oriented) / static_cast<double>(total);
   out << "all objects: median angle " << F(Median(all_angles), 2) << " deg (target <= 5), "
-      << F(100 * pooled_rate, 2) << " % oriented outward (target >= 99)\n\n";
+      << F(100 * pooled_rate, 2) << " % oriented outward (target >= 99)\n";
+  const double open_rate =
+      open_total ? static_cast<double>(open_oriented) / static_cast<double>(open_total) : 0.0;
+  out << "objects whose ceiling is >= 99.5 %: median angle " << F(Median(open_angles), 2)
+      << " deg, " << F(100 * open_rate, 2) << " % oriented outward\n";
+  if (!thin.empty()) {
+    out << "thin walls (ceiling < 99.5 %: the two sides of a wall closer than the noise can"
+           " separate):";
+    for (const std::string& t : thin) out << ' ' << t;
+    out << "\n";
+  }
+  out << "(ceiling: the best outward rate any estimator can reach from positions with this"
+         " noise, mean of Phi(t / 2 sigma) over the points, t = distance to the surface's other"
+         " side)\n\n";
+  json << "  \"normals_median_deg_without_thin_walls\": " << Median(open_angles)
+       << ",\n  \"normals_oriented_without_thin_walls\": " << open_rate << ",\n";
   json << "  \"normals_median_deg\": " << Median(all_angles)
        << ",\n  \"normals_oriented\": " << pooled_rate << ",\n  \"robustness\": {";
 
   out << "== Robustness: " << grasps_per_mesh
       << " grasps per object planned on estimated normals (4 fingers, mu 0.5, m 3), rebuilt with"
          " the TRUE normals at the same contacts and checked exactly\n"
-      << "setting                 closing with m 3     with m 32 (near the true cone)\n";
+      << "setting                 closing with m 3     with m 32 (near the true cone)"
+         "   without thin walls, m 3\n";
   first = true;
   for (const RobustnessSetting& s : settings) {
     const auto [ok, n] = robust[s.name];
@@ -235,10 +306,16 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     out << std::left << std::setw(22) << s.name << std::right << std::setw(6) << ok << " / "
         << std::setw(4) << n << " = " << std::setw(6) << F(n ? 100.0 * ok / n : 0, 1) << " %"
         << std::setw(8) << ok_fine << " / " << n_fine << " = "
-        << F(n_fine ? 100.0 * ok_fine / n_fine : 0, 1) << " %\n";
+        << F(n_fine ? 100.0 * ok_fine / n_fine : 0, 1) << " %" << std::setw(10)
+        << robust_open[s.name].first << " / " << robust_open[s.name].second << " = "
+        << F(robust_open[s.name].second ? 100.0 * robust_open[s.name].first / robust_open[s.name].second : 0, 1)
+        << " %\n";
     json << (first ? "\n" : ",\n") << "    \"" << s.name << "\": { \"planned\": " << n
          << ", \"closing\": " << ok << ", \"rate\": " << (n ? 1.0 * ok / n : 0)
-         << ", \"rate_m32\": " << (n_fine ? 1.0 * ok_fine / n_fine : 0) << " }";
+         << ", \"rate_m32\": " << (n_fine ? 1.0 * ok_fine / n_fine : 0)
+         << ", \"rate_without_thin_walls\": "
+         << (robust_open[s.name].second ? 1.0 * robust_open[s.name].first / robust_open[s.name].second : 0)
+         << " }";
     first = false;
   }
   json << "\n  },\n";
