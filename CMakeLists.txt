@@ -35,6 +35,29 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 
+# The ROS 1 nodelet (ros/): built when catkin and Debian's ROS packages are there (AUTO), always
+# (ON) or never (OFF). It comes after the other targets because catkin_package() sends the
+# targets defined after it to the devel space (build/devel/lib/fcgrasp).
+set(FCGRASP_BUILD_ROS AUTO CACHE STRING "Build the ROS 1 nodelet: AUTO, ON or OFF")
+set(FCGRASP_ROS_COMPONENTS roscpp nodelet pluginlib sensor_msgs geometry_msgs std_msgs
+  visualization_msgs message_generation)
+if(FCGRASP_BUILD_ROS STREQUAL "ON")
+  find_package(catkin REQUIRED COMPONENTS ${FCGRASP_ROS_COMPONENTS})
+elseif(FCGRASP_BUILD_ROS STREQUAL "AUTO")
+  find_package(catkin QUIET COMPONENTS ${FCGRASP_ROS_COMPONENTS})
+endif()
+if(catkin_FOUND)
+  add_message_files(DIRECTORY ros/msg FILES GraspContact.msg ForceClosureGrasp.msg
+    ForceClosureGraspArray.msg)
+  add_service_files(DIRECTORY ros/srv FILES PlanForceClosureGrasps.srv)
+  generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
+  catkin_package(CATKIN_DEPENDS message_runtime roscpp nodelet pluginlib sensor_msgs
+    geometry_msgs std_msgs visualization_msgs)
+  add_subdirectory(ros)
+else()
+  message(STATUS "fcgrasp: ROS 1 nodelet not built (FCGRASP_BUILD_ROS=${FCGRASP_BUILD_ROS}, catkin found: ${catkin_FOUND})")
+endif()
+
 # find_package(fcgrasp) support.
 include(CMakePackageConfigHelpers)
 set(FCGRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fcgrasp)

@@ -15,7 +15,12 @@ case "$what" in demo | test | build) ;; *)
 esac
 
 packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-catkin-pkg
-  libcgal-dev libgmp-dev libmpfr-dev libqhull-dev libbenchmark-dev gnuplot-nox libpcl-dev)
+  libcgal-dev libgmp-dev libmpfr-dev libqhull-dev libbenchmark-dev gnuplot-nox libpcl-dev
+  # ROS 1 from Debian (ROS1_ON_DEBIAN.md): the nodelet, its messages and rostests.
+  ros-core-dev libroscpp-dev libnodeletlib-dev libnodelet-dev libnodeletlib-tools pluginlib-dev
+  libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libstd-msgs-dev catkin
+  ros-message-generation python3-genmsg python3-gencpp librostest-dev python3-rostest
+  python3-rosmaster python3-roslaunch python3-rostopic python3-rosnode rosbash)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -31,7 +36,11 @@ fi
 build=${FCGRASP_BUILD_DIR:-build}
 werror=OFF
 [ "${CI:-}" = "true" ] && werror=ON
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFCGRASP_WERROR="$werror" >/dev/null
+# Debian's ROS Python is /usr/bin/python3 (a pyenv python3 on PATH lacks its modules); ROS logs
+# and caches go into the build tree.
+export ROS_HOME="$PWD/$build/ros_home"
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFCGRASP_WERROR="$werror" \
+  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 cmake --build "$build" -j2
 
 case "$what" in

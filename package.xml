@@ -4,7 +4,8 @@
   <version>0.1.0</version>
   <description>
     Robust n-finger (n &gt;= 4) force-closure grasps of 3D objects: the sufficient test, basis
-    quality and synthesis loop of El-Khoury and Sahbani, with a command-line tool.
+    quality and synthesis loop of El-Khoury and Sahbani, a PCL front end, a command-line tool and
+    a ROS 1 nodelet that plans grasps for sensor_msgs/PointCloud2.
   </description>
   <maintainer email="maintainers@fcgrasp.org">fcgrasp maintainers</maintainer>
   <license>BSD-3-Clause</license>
@@ -13,11 +14,27 @@
   <buildtool_depend>cmake</buildtool_depend>
 
   <depend>eigen</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>cgal</depend>
+  <depend>gmp</depend>
+  <depend>mpfr</depend>
+  <depend>qhull</depend>
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <exec_depend>rviz</exec_depend>
 
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>
 
   <export>
-    <build_type>cmake</build_type>
+    <nodelet plugin="${prefix}/ros/nodelet_plugins.xml"/>
   </export>
 </package>

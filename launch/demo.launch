@@ -1,0 +1,16 @@
+<launch>
+  <!-- Plays the bundled sample (data/025_mug.ply, the YCB mug, as a cloud without normals) at
+       1 Hz, plans grasps for each cloud, and opens RViz when rviz:=true and a display is there. -->
+  <arg name="rviz" default="true"/>
+  <arg name="file" default="$(find fcgrasp)/data/025_mug.ply"/>
+  <node pkg="fcgrasp" type="cloud_file_publisher" name="sample_cloud" output="screen">
+    <param name="file" value="$(arg file)"/>
+    <param name="frame_id" value="object"/>
+    <param name="rate" value="1.0"/>
+  </node>
+  <include file="$(find fcgrasp)/launch/planner.launch">
+    <arg name="input" value="/sample_cloud/output"/>
+  </include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find fcgrasp)/launch/demo.rviz"/>
+</launch>

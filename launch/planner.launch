@@ -1,0 +1,26 @@
+<launch>
+  <!-- The grasp planner as a nodelet. manager: the name of a running nodelet manager to load it
+       into; empty (the default) starts a manager of its own. input: the PointCloud2 topic. -->
+  <arg name="manager" default=""/>
+  <arg name="input" default="/camera/depth/points"/>
+  <arg name="name" default="planner"/>
+  <arg name="fingers" default="4"/>
+  <arg name="mu" default="0.5"/>
+  <arg name="grasps" default="5"/>
+  <arg name="remove_plane" default="false"/>
+  <arg name="cluster" default="none"/>
+
+  <arg name="own_manager" value="$(eval manager == '')"/>
+  <arg name="manager_name" value="$(eval (name + '_manager') if manager == '' else manager)"/>
+  <node if="$(arg own_manager)" pkg="nodelet" type="nodelet" name="$(arg manager_name)"
+        args="manager" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg name)"
+        args="load fcgrasp/GraspPlannerNodelet $(arg manager_name)" output="screen">
+    <remap from="~input" to="$(arg input)"/>
+    <param name="fingers" value="$(arg fingers)"/>
+    <param name="mu" value="$(arg mu)"/>
+    <param name="grasps" value="$(arg grasps)"/>
+    <param name="remove_plane" value="$(arg remove_plane)"/>
+    <param name="cluster" value="$(arg cluster)"/>
+  </node>
+</launch>

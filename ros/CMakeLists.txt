@@ -1,0 +1,57 @@
+# The ROS 1 adapter: message conversion, the nodelet, a standalone node, a cloud-file publisher,
+# and their rostests. roscpp and PCL headers stay in these few translation units.
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+
+# PointCloud2 <-> Surface, and the planning call the nodelet and the service share.
+add_library(fcgrasp_ros STATIC src/cloud_conversion.cc)
+target_include_directories(fcgrasp_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+target_link_libraries(fcgrasp_ros PUBLIC fcgrasp::pcl fcgrasp::core ${catkin_LIBRARIES})
+add_dependencies(fcgrasp_ros ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(fcgrasp_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
+fcgrasp_warnings(fcgrasp_ros)
+target_sources(fcgrasp_ros PRIVATE src/grasp_planning.cc)
+
+# The nodelet plugin (fcgrasp/GraspPlannerNodelet, nodelet_plugins.xml).
+add_library(fcgrasp_nodelet SHARED src/grasp_planner_nodelet.cc)
+target_link_libraries(fcgrasp_nodelet PRIVATE fcgrasp_ros)
+fcgrasp_warnings(fcgrasp_nodelet)
+
+add_executable(grasp_planner_node src/grasp_planner_node.cc)
+target_link_libraries(grasp_planner_node PRIVATE ${catkin_LIBRARIES})
+add_executable(cloud_file_publisher src/cloud_file_publisher.cc)
+target_link_libraries(cloud_file_publisher PRIVATE fcgrasp_ros)
+fcgrasp_warnings(cloud_file_publisher)
+
+install(TARGETS fcgrasp_nodelet
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS grasp_planner_node cloud_file_publisher
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/ros)
+
+if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(rostest REQUIRED)
+  # The conversion of messages, without a master.
+  add_executable(cloud_conversion_test test/cloud_conversion_test.cc)
+  target_link_libraries(cloud_conversion_test PRIVATE fcgrasp_ros GTest::gtest_main)
+  add_test(NAME cloud_conversion_test COMMAND cloud_conversion_test)
+  # pluginlib finds the plugin through rospack, with no master.
+  add_executable(plugin_test test/plugin_test.cc)
+  target_link_libraries(plugin_test PRIVATE ${catkin_LIBRARIES} GTest::gtest_main)
+  add_dependencies(plugin_test fcgrasp_nodelet)
+  add_test(NAME plugin_test COMMAND plugin_test)
+  set_tests_properties(plugin_test PROPERTIES ENVIRONMENT
+    "ROS_PACKAGE_PATH=${PROJECT_SOURCE_DIR};CMAKE_PREFIX_PATH=${CATKIN_DEVEL_PREFIX};ROS_HOME=${PROJECT_BINARY_DIR}/ros_home")
+  # End to end through a nodelet manager (rostest starts its own master).
+  add_executable(planner_rostest test/planner_rostest.cc)
+  target_link_libraries(planner_rostest PRIVATE fcgrasp_ros ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(planner_rostest fcgrasp_nodelet)
+  add_rostest(test/planner.test DEPENDENCIES planner_rostest fcgrasp_nodelet)
+  add_rostest(test/planner_node.test DEPENDENCIES planner_rostest grasp_planner_node
+    fcgrasp_nodelet)
+  add_executable(demo_rostest test/demo_rostest.cc)
+  target_link_libraries(demo_rostest PRIVATE ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest(test/demo.test DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
+endif()

@@ -1,0 +1,14 @@
+# The grasps planned for one cloud.
+uint8 OK = 0               # grasps found
+uint8 NO_GRASP = 1         # none found within the planner's limits (message says which)
+uint8 NO_GRASP_EXISTS = 2  # every friction cone lies in one open half-space (a single view)
+uint8 BAD_INPUT = 3        # the cloud or the request is invalid (message names the problem)
+
+std_msgs/Header header              # frame_id and stamp of the input cloud
+fcgrasp/ForceClosureGrasp[] grasps
+geometry_msgs/Point torque_reference  # c of the wrenches (w = (f; (p - c) x f / rho))
+float64 torque_scale                  # rho
+uint32 points                       # points the planner used
+float64 planning_time               # seconds from the cloud's arrival to this result
+uint8 status
+string message                      # one line: what happened

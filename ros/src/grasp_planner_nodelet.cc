@@ -1,0 +1,116 @@
+// fcgrasp/GraspPlannerNodelet: a thin adapter. It reads its parameters once, keeps the newest
+// cloud (a queue of one, so a slow plan drops stale clouds), plans on its own thread so the
+// manager's threads never block, and publishes the grasps and their RViz markers.
+#include <fcgrasp/ForceClosureGraspArray.h>
+#include <fcgrasp/PlanForceClosureGrasps.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "grasp_planning.h"
+
+namespace fcgrasp::ros1 {
+
+class GraspPlannerNodelet : public nodelet::Nodelet {
+ public:
+  ~GraspPlannerNodelet() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (worker_.joinable()) worker_.join();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try {
+      params_ = ReadParams(pnh);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("fcgrasp planner: bad parameter: %s", e.what());
+      throw;
+    }
+    grasps_pub_ = pnh.advertise<fcgrasp::ForceClosureGraspArray>("grasps", 1);
+    markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1);
+    service_ = pnh.advertiseService("plan", &GraspPlannerNodelet::OnPlan, this);
+    worker_ = std::thread([this] { Work(); });
+    sub_ = pnh.subscribe("input", 1, &GraspPlannerNodelet::OnCloud, this);
+    NODELET_INFO("fcgrasp planner: %d fingers, mu %g, %d grasps per cloud, on %s",
+                 params_.synthesis.fingers, params_.synthesis.mu, params_.synthesis.grasps,
+                 sub_.getTopic().c_str());
+  }
+
+  void OnCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pending_) ++dropped_;
+      pending_ = cloud;
+      arrival_ = ros::WallTime::now();
+    }
+    wake_.notify_one();
+  }
+
+  void Work() {
+    for (;;) {
+      sensor_msgs::PointCloud2ConstPtr cloud;
+      ros::WallTime arrival;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return stop_ || pending_; });
+        if (stop_) return;
+        cloud = pending_;
+        arrival = arrival_;
+        pending_.reset();
+      }
+      const fcgrasp::ForceClosureGraspArray result = PlanForCloud(*cloud, params_, arrival);
+      Report(result);
+      grasps_pub_.publish(result);
+      markers_pub_.publish(GraspMarkers(result, params_.marker_scale));
+    }
+  }
+
+  bool OnPlan(fcgrasp::PlanForceClosureGrasps::Request& req, fcgrasp::PlanForceClosureGrasps::Response& res) {
+    PlannerParams p = params_;
+    if (req.fingers != 0) p.synthesis.fingers = req.fingers;
+    if (req.mu != 0) p.synthesis.mu = req.mu;
+    if (req.grasps != 0) p.synthesis.grasps = req.grasps;
+    if (req.seed >= 0) p.synthesis.seed = static_cast<std::uint64_t>(req.seed);
+    if (req.time_limit != 0) p.synthesis.time_limit_s = req.time_limit;
+    res.result = PlanForCloud(req.cloud, p, ros::WallTime::now());
+    Report(res.result);
+    return true;
+  }
+
+  void Report(const fcgrasp::ForceClosureGraspArray& r) {
+    if (r.status == fcgrasp::ForceClosureGraspArray::BAD_INPUT) {
+      NODELET_WARN("fcgrasp planner: bad cloud (frame '%s'): %s", r.header.frame_id.c_str(),
+                   r.message.c_str());
+    } else {
+      NODELET_DEBUG("fcgrasp planner: %s in %.1f ms", r.message.c_str(), 1e3 * r.planning_time);
+    }
+  }
+
+  PlannerParams params_;
+  ros::Subscriber sub_;
+  ros::Publisher grasps_pub_;
+  ros::Publisher markers_pub_;
+  ros::ServiceServer service_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  sensor_msgs::PointCloud2ConstPtr pending_;
+  ros::WallTime arrival_;
+  long dropped_ = 0;
+  bool stop_ = false;
+  std::thread worker_;
+};
+
+}  // namespace fcgrasp::ros1
+
+PLUGINLIB_EXPORT_CLASS(fcgrasp::ros1::GraspPlannerNodelet, nodelet::Nodelet)

@@ -1,0 +1,269 @@
+#include "grasp_planning.h"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "cloud_conversion.h"
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
+
+namespace fcgrasp::ros1 {
+namespace {
+
+template <typename T>
+T Param(const ros::NodeHandle& nh, const std::string& name, T fallback) {
+  T value = fallback;
+  nh.param(name, value, fallback);
+  return value;
+}
+
+template <typename... Args>
+[[noreturn]] void Bad(const Args&... args) {
+  std::ostringstream s;
+  (s << ... << args);
+  throw std::invalid_argument(s.str());
+}
+
+geometry_msgs::Point Point(const Eigen::Vector3d& v) {
+  geometry_msgs::Point p;
+  p.x = v.x();
+  p.y = v.y();
+  p.z = v.z();
+  return p;
+}
+
+geometry_msgs::Vector3 Vector(const Eigen::Vector3d& v) {
+  geometry_msgs::Vector3 p;
+  p.x = v.x();
+  p.y = v.y();
+  p.z = v.z();
+  return p;
+}
+
+}  // namespace
+
+PlannerParams ReadParams(const ros::NodeHandle& nh) {
+  PlannerParams p;
+  SynthesisOptions& s = p.synthesis;
+  frontend::PipelineOptions& f = p.pipeline;
+  s.fingers = Param(nh, "fingers", s.fingers);
+  if (s.fingers < 4 || s.fingers > SynthesisOptions::kMaxFingers) {
+    Bad("~fingers must be in [4, ", SynthesisOptions::kMaxFingers, "], got ", s.fingers);
+  }
+  s.mu = Param(nh, "mu", s.mu);
+  if (!(s.mu > 0 && s.mu <= FrictionCone::kMaxMu)) Bad("~mu must be in (0, 1000], got ", s.mu);
+  s.cone_edges = Param(nh, "cone_edges", s.cone_edges);
+  if (s.cone_edges < 3 || s.cone_edges > FrictionCone::kMaxConeEdges) {
+    Bad("~cone_edges must be in [3, 128], got ", s.cone_edges);
+  }
+  s.grasps = Param(nh, "grasps", 5);
+  if (s.grasps < 1) Bad("~grasps must be >= 1, got ", s.grasps);
+  s.quality_threshold = Param(nh, "threshold", s.quality_threshold);
+  if (!(s.quality_threshold >= 0 && s.quality_threshold < 1)) {
+    Bad("~threshold must be in [0, 1), got ", s.quality_threshold);
+  }
+  s.alpha = Param(nh, "alpha", s.alpha);
+  if (!(s.alpha >= 0 && s.alpha <= 1)) Bad("~alpha must be in [0, 1], got ", s.alpha);
+  s.nbpoints = Param(nh, "nbpoints", s.nbpoints);
+  if (s.nbpoints < 1) Bad("~nbpoints must be >= 1, got ", s.nbpoints);
+  const int seed = Param(nh, "seed", 1);
+  if (seed < 0) Bad("~seed must be >= 0, got ", seed);
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.threads = Param(nh, "threads", 0);
+  if (s.threads < 0) Bad("~threads must be >= 0, got ", s.threads);
+  f.threads = s.threads;
+  s.time_limit_s = Param(nh, "time_limit", 2.0);
+  if (!(s.time_limit_s > 0)) Bad("~time_limit must be > 0 seconds, got ", s.time_limit_s);
+  s.min_contact_distance = Param(nh, "min_distance", 0.0);
+  if (!(s.min_contact_distance >= 0)) Bad("~min_distance must be >= 0, got ", s.min_contact_distance);
+  const std::string test = Param<std::string>(nh, "test", "basis");
+  if (test == "basis") {
+    s.test = ClosureTestKind::kBasis;
+  } else if (test == "classic") {
+    s.test = ClosureTestKind::kClassic;
+  } else {
+    Bad("~test must be basis or classic, got '", test, "'");
+  }
+  const std::string normals = Param<std::string>(nh, "normals", "auto");
+  if (normals == "auto") {
+    f.normals = frontend::NormalSource::kAuto;
+  } else if (normals == "file") {
+    f.normals = frontend::NormalSource::kFile;
+  } else if (normals == "estimate") {
+    f.normals = frontend::NormalSource::kEstimate;
+  } else {
+    Bad("~normals must be auto, file or estimate, got '", normals, "'");
+  }
+  const std::string orientation = Param<std::string>(nh, "orientation", "auto");
+  if (orientation == "auto") {
+    f.orientation = frontend::NormalOrientation::kAuto;
+  } else if (orientation == "viewpoint") {
+    f.orientation = frontend::NormalOrientation::kViewpoint;
+  } else if (orientation == "outward") {
+    f.orientation = frontend::NormalOrientation::kOutward;
+  } else {
+    Bad("~orientation must be auto, viewpoint or outward, got '", orientation, "'");
+  }
+  f.normal_neighbours = Param(nh, "normal_k", f.normal_neighbours);
+  if (f.normal_neighbours < 3) Bad("~normal_k must be >= 3, got ", f.normal_neighbours);
+  f.remove_plane = Param(nh, "remove_plane", false);
+  const std::string cluster = Param<std::string>(nh, "cluster", "none");
+  if (cluster == "none") {
+    f.cluster = frontend::ClusterChoice::kNone;
+  } else if (cluster == "largest") {
+    f.cluster = frontend::ClusterChoice::kLargest;
+  } else {
+    Bad("~cluster must be none or largest, got '", cluster, "'");
+  }
+  f.target_points = Param(nh, "points", f.target_points);
+  if (f.target_points < 0) Bad("~points must be >= 0, got ", f.target_points);
+  f.flat_fraction = Param(nh, "flat_fraction", 1.0);
+  if (!(f.flat_fraction > 0 && f.flat_fraction <= 1)) {
+    Bad("~flat_fraction must be in (0, 1], got ", f.flat_fraction);
+  }
+  p.compute_epsilon = Param(nh, "compute_epsilon", true);
+  p.marker_scale = Param(nh, "marker_scale", 0.0);
+  if (!(p.marker_scale >= 0)) Bad("~marker_scale must be >= 0, got ", p.marker_scale);
+  if (p.compute_epsilon && s.fingers * s.cone_edges > kMaxHullWrenches) {
+    Bad("~compute_epsilon needs fingers x cone_edges <= ", kMaxHullWrenches, ", got ",
+        s.fingers * s.cone_edges);
+  }
+  return p;
+}
+
+fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& cloud, const PlannerParams& params,
+                                 ros::WallTime arrival) {
+  fcgrasp::ForceClosureGraspArray out;
+  out.header = cloud.header;
+  auto finish = [&](std::uint8_t status, const std::string& message) {
+    out.status = status;
+    out.message = message;
+    out.planning_time = (ros::WallTime::now() - arrival).toSec();
+    return out;
+  };
+  std::optional<ObjectModel> model;
+  try {
+    frontend::Surface surface = SurfaceFromCloud(cloud);
+    // A cloud in a camera frame has its sensor at the origin (DESIGN.md's rule for PCL's
+    // default viewpoint then decides single view or complete object).
+    surface.viewpoint = Eigen::Vector3d::Zero();
+    surface.viewpoint_is_default = true;
+    const frontend::PreparedObject prepared = frontend::PrepareObject(surface, params.pipeline);
+    if (prepared.points.cols() < params.synthesis.fingers) {
+      return finish(fcgrasp::ForceClosureGraspArray::BAD_INPUT,
+                    std::to_string(prepared.points.cols()) + " valid points for " +
+                        std::to_string(params.synthesis.fingers) +
+                        " fingers: a grasp needs at least one point per finger");
+    }
+    ObjectModelOptions mo;
+    mo.torque_reference = prepared.torque_reference;
+    mo.torque_scale = prepared.torque_scale;
+    model.emplace(prepared.points, prepared.normals, mo);
+    out.points = static_cast<std::uint32_t>(prepared.points.cols());
+    out.torque_reference = Point(model->torque_reference());
+    out.torque_scale = model->torque_scale();
+    const SynthesisResult r = PlanGrasps(*model, params.synthesis);
+    const ExactClosureChecker checker;
+    for (const Grasp& g : r.grasps) {
+      fcgrasp::ForceClosureGrasp msg;
+      for (size_t c = 0; c < g.contacts.size(); ++c) {
+        fcgrasp::GraspContact contact;
+        const int i = g.contacts[c];
+        contact.index = i;
+        contact.source_index = prepared.source_index[i];
+        contact.position = Point(model->points().col(i));
+        contact.normal = Vector(model->normals().col(i));
+        for (Eigen::Index e = 0; e < g.edges[c].cols(); ++e) {
+          contact.force_edges.push_back(Vector(g.edges[c].col(e)));
+        }
+        msg.contacts.push_back(contact);
+      }
+      msg.basis_quality = g.basis_quality;
+      msg.epsilon = params.compute_epsilon ? checker.Check(GraspWrenches(*model, g)).epsilon
+                                           : std::numeric_limits<double>::quiet_NaN();
+      msg.test = ToString(g.test);
+      out.grasps.push_back(msg);
+    }
+    if (r.stop_reason == StopReason::kOneSidedForces) {
+      return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS,
+                    Describe(r.stop_reason, params.synthesis) +
+                        " (a single view: merge views from around the object)");
+    }
+    if (r.grasps.empty()) {
+      return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP,
+                    "no force-closure grasp found: " + Describe(r.stop_reason, params.synthesis));
+    }
+    return finish(fcgrasp::ForceClosureGraspArray::OK,
+                  "found " + std::to_string(r.grasps.size()) + " of " +
+                      std::to_string(params.synthesis.grasps) + " grasps");
+  } catch (const std::exception& e) {
+    out.grasps.clear();
+    return finish(fcgrasp::ForceClosureGraspArray::BAD_INPUT, e.what());
+  }
+}
+
+visualization_msgs::MarkerArray GraspMarkers(const fcgrasp::ForceClosureGraspArray& grasps, double scale) {
+  visualization_msgs::MarkerArray out;
+  visualization_msgs::Marker clear;
+  clear.header = grasps.header;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  out.markers.push_back(clear);
+  static const float kPalette[][3] = {{0.9f, 0.1f, 0.2f}, {0.2f, 0.7f, 0.2f}, {0.1f, 0.4f, 0.9f},
+                                      {1.0f, 0.6f, 0.1f}, {0.6f, 0.2f, 0.8f}, {0.1f, 0.8f, 0.8f}};
+  const double length = scale > 0 ? scale : 0.05 * std::max(grasps.torque_scale, 1e-9) * 2;
+  int id = 0;
+  for (size_t g = 0; g < grasps.grasps.size(); ++g) {
+    const float* rgb = kPalette[g % 6];
+    std_msgs::ColorRGBA colour;
+    colour.r = rgb[0];
+    colour.g = rgb[1];
+    colour.b = rgb[2];
+    colour.a = 1.0f;
+    visualization_msgs::Marker contacts, edges, text;
+    for (visualization_msgs::Marker* m : {&contacts, &edges, &text}) {
+      m->header = grasps.header;
+      m->ns = "grasp_" + std::to_string(g + 1);
+      m->id = id++;
+      m->action = visualization_msgs::Marker::ADD;
+      m->pose.orientation.w = 1.0;
+      m->color = colour;
+    }
+    contacts.type = visualization_msgs::Marker::SPHERE_LIST;
+    contacts.scale.x = contacts.scale.y = contacts.scale.z = 0.3 * length;
+    edges.type = visualization_msgs::Marker::LINE_LIST;
+    edges.scale.x = 0.03 * length;
+    text.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+    text.scale.z = 0.4 * length;
+    for (const fcgrasp::GraspContact& c : grasps.grasps[g].contacts) {
+      contacts.points.push_back(c.position);
+      for (const geometry_msgs::Vector3& f : c.force_edges) {
+        const double n = std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+        if (!(n > 0)) continue;
+        geometry_msgs::Point tip = c.position;
+        // The cone on the finger's side: forces point into the object.
+        tip.x -= length * f.x / n;
+        tip.y -= length * f.y / n;
+        tip.z -= length * f.z / n;
+        edges.points.push_back(c.position);
+        edges.points.push_back(tip);
+      }
+    }
+    if (!grasps.grasps[g].contacts.empty()) {
+      text.pose.position = grasps.grasps[g].contacts.front().position;
+      text.pose.position.z += length;
+    }
+    std::ostringstream label;
+    label << "grasp " << g + 1 << ": Q " << grasps.grasps[g].basis_quality;
+    if (std::isfinite(grasps.grasps[g].epsilon)) label << ", eps " << grasps.grasps[g].epsilon;
+    text.text = label.str();
+    out.markers.push_back(contacts);
+    out.markers.push_back(edges);
+    out.markers.push_back(text);
+  }
+  return out;
+}
+
+}  // namespace fcgrasp::ros1

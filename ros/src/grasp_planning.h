@@ -1,0 +1,40 @@
+#pragma once
+
+// What the nodelet and its service do with one cloud, without the node plumbing, so that tests
+// call it directly. roscpp types only; the maths stays in fcgrasp::core and fcgrasp::pcl.
+
+#include <fcgrasp/ForceClosureGraspArray.h>
+#include <ros/node_handle.h>
+#include <ros/time.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::ros1 {
+
+/// The planner's settings, read once from the private namespace.
+struct PlannerParams {
+  SynthesisOptions synthesis;          ///< ~fingers ~mu ~cone_edges ~grasps ~seed ~threads ...
+  frontend::PipelineOptions pipeline;  ///< ~normals ~orientation ~remove_plane ~cluster ~points ...
+  bool compute_epsilon = true;         ///< ~compute_epsilon: exact checker's epsilon per grasp
+  double marker_scale = 0.0;           ///< ~marker_scale: force-edge length (0: 5% of the object)
+};
+
+/// Reads every parameter with its default (the tool's); throws std::invalid_argument naming the
+/// parameter and the offending value ("~mu must be in (0, 1000], got -1").
+PlannerParams ReadParams(const ros::NodeHandle& private_nh);
+
+/// Plans grasps for one cloud. Never throws: a bad cloud or request gives status BAD_INPUT and a
+/// one-line message. The result keeps the cloud's frame_id and stamp; planning_time counts from
+/// `arrival`.
+fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& cloud, const PlannerParams& params,
+                                 ros::WallTime arrival);
+
+/// RViz markers: a sphere per contact (a colour per grasp), the force edges as line segments
+/// outside the object, and a text with each grasp's quality. The first marker is DELETEALL, so
+/// stale grasps disappear.
+visualization_msgs::MarkerArray GraspMarkers(const fcgrasp::ForceClosureGraspArray& grasps, double scale);
+
+}  // namespace fcgrasp::ros1
