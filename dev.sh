@@ -20,7 +20,8 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   ros-core-dev libroscpp-dev libnodeletlib-dev libnodelet-dev libnodeletlib-tools pluginlib-dev
   libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libstd-msgs-dev catkin
   ros-message-generation python3-genmsg python3-gencpp librostest-dev python3-rostest
-  python3-rosmaster python3-roslaunch python3-rostopic python3-rosnode rosbash)
+  python3-rosmaster python3-roslaunch python3-rostopic python3-rosnode rosbash
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

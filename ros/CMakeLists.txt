@@ -15,6 +15,7 @@ target_sources(fcgrasp_ros PRIVATE src/grasp_planning.cc)
 # The nodelet plugin (fcgrasp/GraspPlannerNodelet, nodelet_plugins.xml).
 add_library(fcgrasp_nodelet SHARED src/grasp_planner_nodelet.cc)
 target_link_libraries(fcgrasp_nodelet PRIVATE fcgrasp_ros)
+add_dependencies(fcgrasp_nodelet ${PROJECT_NAME}_gencfg)
 fcgrasp_warnings(fcgrasp_nodelet)
 
 add_executable(grasp_planner_node src/grasp_planner_node.cc)
@@ -55,3 +56,9 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/demo.test DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
 endif()
+
+# Latency and memory of the nodelet (ros/bench/run_latency_bench.sh runs it with a master).
+add_executable(fcgrasp_latency_bench bench/latency_bench.cc)
+target_link_libraries(fcgrasp_latency_bench PRIVATE fcgrasp_ros ${catkin_LIBRARIES})
+add_dependencies(fcgrasp_latency_bench fcgrasp_nodelet)
+fcgrasp_warnings(fcgrasp_latency_bench)

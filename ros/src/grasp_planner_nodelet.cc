@@ -1,8 +1,11 @@
-// fcgrasp/GraspPlannerNodelet: a thin adapter. It reads its parameters once, keeps the newest
-// cloud (a queue of one, so a slow plan drops stale clouds), plans on its own thread so the
-// manager's threads never block, and publishes the grasps and their RViz markers.
+// fcgrasp/GraspPlannerNodelet: a thin adapter. It reads its parameters once (dynamic_reconfigure
+// changes the run-time ones: mu, grasps, threshold, alpha, nbpoints, time limit, epsilon), keeps
+// the newest cloud (a queue of one, so a slow plan drops stale clouds), plans on its own thread
+// so the manager's threads never block, and publishes the grasps and their RViz markers.
+#include <dynamic_reconfigure/server.h>
 #include <fcgrasp/ForceClosureGraspArray.h>
 #include <fcgrasp/PlanForceClosureGrasps.h>
+#include <fcgrasp/PlannerConfig.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -10,6 +13,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -37,6 +41,10 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("fcgrasp planner: bad parameter: %s", e.what());
       throw;
     }
+    reconfigure_ =
+        std::make_unique<dynamic_reconfigure::Server<fcgrasp::PlannerConfig>>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback(
+        [this](fcgrasp::PlannerConfig& c, std::uint32_t) { Reconfigure(c); });
     grasps_pub_ = pnh.advertise<fcgrasp::ForceClosureGraspArray>("grasps", 1);
     markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1);
     service_ = pnh.advertiseService("plan", &GraspPlannerNodelet::OnPlan, this);
@@ -69,15 +77,16 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
         arrival = arrival_;
         pending_.reset();
       }
-      const fcgrasp::ForceClosureGraspArray result = PlanForCloud(*cloud, params_, arrival);
+      const PlannerParams p = Params();
+      const fcgrasp::ForceClosureGraspArray result = PlanForCloud(*cloud, p, arrival);
       Report(result);
       grasps_pub_.publish(result);
-      markers_pub_.publish(GraspMarkers(result, params_.marker_scale));
+      markers_pub_.publish(GraspMarkers(result, p.marker_scale));
     }
   }
 
   bool OnPlan(fcgrasp::PlanForceClosureGrasps::Request& req, fcgrasp::PlanForceClosureGrasps::Response& res) {
-    PlannerParams p = params_;
+    PlannerParams p = Params();
     if (req.fingers != 0) p.synthesis.fingers = req.fingers;
     if (req.mu != 0) p.synthesis.mu = req.mu;
     if (req.grasps != 0) p.synthesis.grasps = req.grasps;
@@ -86,6 +95,25 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
     res.result = PlanForCloud(req.cloud, p, ros::WallTime::now());
     Report(res.result);
     return true;
+  }
+
+  PlannerParams Params() {
+    std::lock_guard<std::mutex> lock(params_mutex_);
+    return params_;
+  }
+
+  // The run-time settings; the server clamps each to its range in Planner.cfg.
+  void Reconfigure(const fcgrasp::PlannerConfig& c) {
+    std::lock_guard<std::mutex> lock(params_mutex_);
+    params_.synthesis.mu = c.mu;
+    params_.synthesis.grasps = c.grasps;
+    params_.synthesis.quality_threshold = c.threshold;
+    params_.synthesis.alpha = c.alpha;
+    params_.synthesis.nbpoints = c.nbpoints;
+    params_.synthesis.time_limit_s = c.time_limit;
+    params_.compute_epsilon =
+        c.compute_epsilon &&
+        params_.synthesis.fingers * params_.synthesis.cone_edges <= kMaxHullWrenches;
   }
 
   void Report(const fcgrasp::ForceClosureGraspArray& r) {
@@ -97,7 +125,10 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
     }
   }
 
+  std::mutex params_mutex_;
   PlannerParams params_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<fcgrasp::PlannerConfig>> reconfigure_;
   ros::Subscriber sub_;
   ros::Publisher grasps_pub_;
   ros::Publisher markers_pub_;

@@ -1,5 +1,6 @@
 // End-to-end tests of the planner nodelet, run by rostest (planner.test starts a nodelet manager
 // with fcgrasp/GraspPlannerNodelet as /planner): clouds in, grasp arrays out.
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <fcgrasp/ForceClosureGraspArray.h>
 #include <fcgrasp/PlanForceClosureGrasps.h>
 #include <gtest/gtest.h>
@@ -176,6 +177,25 @@ TEST_F(PlannerTest, BadCloudsGiveAClearStatusAndTheNextGoodOneIsServed) {
     const Array good = Send(SphereCloud(true));
     EXPECT_EQ(good.status, Array::OK) << good.message;
   }
+}
+
+// dynamic_reconfigure changes the run-time settings of the running nodelet.
+TEST_F(PlannerTest, ReconfigureChangesTheNumberOfGrasps) {
+  auto set_grasps = [](int n) {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::IntParameter p;
+    p.name = "grasps";
+    p.value = n;
+    srv.request.config.ints.push_back(p);
+    EXPECT_TRUE(ros::service::call("/planner/set_parameters", srv));
+  };
+  ASSERT_TRUE(ros::service::waitForService("/planner/set_parameters", ros::Duration(20)));
+  set_grasps(2);
+  const Array two = Send(SphereCloud(true));
+  EXPECT_EQ(two.status, Array::OK) << two.message;
+  EXPECT_EQ(two.grasps.size(), 2u);
+  set_grasps(5);
+  EXPECT_EQ(Send(SphereCloud(true)).grasps.size(), 5u);
 }
 
 TEST(PlannerService, SameSeedSameGrasps) {

@@ -1,0 +1,140 @@
+// Latency of the planner nodelet, from a cloud published to its grasp array received, and memory
+// under a 30 Hz stream. The nodelet runs in this process (nodelet::Loader), as in a manager.
+// Needs a ROS master: ros/bench/run_latency_bench.sh starts one.
+//   latency_bench [SCAN.pcd]   (default: ../shared/data/scans/table_scene_mug_stereo_textured.pcd)
+#include <fcgrasp/ForceClosureGraspArray.h>
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <string>
+
+#include "cloud_conversion.h"
+#include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/frontend/surface.h"
+
+namespace {
+
+long RssKb() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+struct Latency {
+  std::mutex mutex;
+  std::map<std::uint64_t, ros::WallTime> sent;  // stamp (ns) -> wall time published
+  std::vector<double> ms;
+  std::atomic<int> received{0};
+  void OnGrasps(const fcgrasp::ForceClosureGraspArray::ConstPtr& a) {
+    const ros::WallTime now = ros::WallTime::now();
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = sent.find(a->header.stamp.toNSec());
+    if (it != sent.end()) {
+      ms.push_back((now - it->second).toSec() * 1e3);
+      sent.erase(it);
+    }
+    ++received;
+  }
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * (v.size() - 1))];
+}
+
+// Sends `count` clouds one after the other (each waits for its answer, so none is dropped).
+void Measure(const std::string& name, sensor_msgs::PointCloud2 cloud, int count,
+             ros::Publisher& pub, Latency& lat) {
+  lat.ms.clear();
+  for (int i = 0; i < count && ros::ok(); ++i) {
+    const int before = lat.received;
+    cloud.header.stamp = ros::Time(1000 + i, 0);
+    {
+      std::lock_guard<std::mutex> lock(lat.mutex);
+      lat.sent[cloud.header.stamp.toNSec()] = ros::WallTime::now();
+    }
+    pub.publish(cloud);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(30);
+    while (lat.received == before && ros::WallTime::now() < deadline) {
+      ros::WallDuration(0.0005).sleep();
+    }
+  }
+  std::printf("%-48s %3zu clouds: median %8.1f ms, 95th percentile %8.1f ms\n", name.c_str(),
+              lat.ms.size(), Quantile(lat.ms, 0.5), Quantile(lat.ms, 0.95));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "fcgrasp_latency_bench");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  nh.setParam("/bench_planner/grasps", 5);
+  nh.setParam("/bench_planner/time_limit", 2.0);
+  nodelet::Loader loader(false);
+  if (!loader.load("/bench_planner", "fcgrasp/GraspPlannerNodelet", {}, {})) {
+    std::fprintf(stderr, "latency_bench: cannot load fcgrasp/GraspPlannerNodelet\n");
+    return 1;
+  }
+  Latency lat;
+  ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/bench_planner/input", 2);
+  ros::Subscriber sub = nh.subscribe("/bench_planner/grasps", 10, &Latency::OnGrasps, &lat);
+  while (pub.getNumSubscribers() == 0 && ros::ok()) ros::WallDuration(0.01).sleep();
+
+  // A 10k-point cloud with normals: the sphere sampled densely.
+  const fcgrasp::ObjectModel sphere = fcgrasp::MakeSphere(0.05, 100, 100);
+  fcgrasp::frontend::Surface s;
+  s.points = sphere.points();
+  s.normals = sphere.normals();
+  Measure("10k-point cloud with normals (" + std::to_string(sphere.size()) + " points)",
+          fcgrasp::ros1::CloudFromSurface(s, "camera"), 100, pub, lat);
+
+  // A 300k-point organised scan without normals.
+  const std::string scan =
+      argc > 1 ? argv[1] : "../shared/data/scans/table_scene_mug_stereo_textured.pcd";
+  sensor_msgs::PointCloud2 big;
+  try {
+    big = fcgrasp::ros1::CloudFromSurface(fcgrasp::frontend::LoadSurface(scan), "camera");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "latency_bench: %s (skipping the scan)\n", e.what());
+    return 0;
+  }
+  Measure("300k organised scan, normals estimated (" + std::to_string(big.width * big.height) +
+              " points)",
+          big, 100, pub, lat);
+
+  // Memory while 300k-point clouds arrive at 30 Hz for a minute (the queue of one drops the
+  // clouds that arrive while a plan runs).
+  const long rss0 = RssKb();
+  long rss10 = 0;
+  ros::Rate rate(30);
+  const ros::WallTime start = ros::WallTime::now();
+  int sent = 0;
+  const int answered0 = lat.received;
+  while (ros::ok() && (ros::WallTime::now() - start).toSec() < 60) {
+    big.header.stamp = ros::Time(5000 + sent, 0);
+    pub.publish(big);
+    ++sent;
+    if (rss10 == 0 && (ros::WallTime::now() - start).toSec() >= 10) rss10 = RssKb();
+    rate.sleep();
+  }
+  ros::WallDuration(3).sleep();
+  std::printf("30 Hz stream of 300k-point clouds for 60 s: %d sent, %d answered; RSS %ld MB at "
+              "start, %ld MB after 10 s, %ld MB after 60 s\n",
+              sent, lat.received - answered0, rss0 / 1024, rss10 / 1024, RssKb() / 1024);
+  spinner.stop();
+  return 0;
+}
