@@ -41,6 +41,16 @@ endif()
 set(FCGRASP_BUILD_ROS AUTO CACHE STRING "Build the ROS 1 nodelet: AUTO, ON or OFF")
 set(FCGRASP_ROS_COMPONENTS roscpp nodelet pluginlib sensor_msgs geometry_msgs std_msgs
   visualization_msgs message_generation dynamic_reconfigure)
+# Debian's ROS Python modules are those of /usr/bin/python3; a pyenv python3 first on PATH
+# lacks them (catkin_pkg, ament_package: ROS1_ON_DEBIAN.md), so that one is the default.
+if(NOT FCGRASP_BUILD_ROS STREQUAL "OFF" AND EXISTS /usr/bin/python3)
+  if(NOT Python3_EXECUTABLE)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for ROS tools")
+  endif()
+  if(NOT PYTHON_EXECUTABLE)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for ROS tools")
+  endif()
+endif()
 if(FCGRASP_BUILD_ROS STREQUAL "ON")
   find_package(catkin REQUIRED COMPONENTS ${FCGRASP_ROS_COMPONENTS})
 elseif(FCGRASP_BUILD_ROS STREQUAL "AUTO")

@@ -1,7 +1,8 @@
 <launch>
   <!-- Plays the bundled sample (data/025_mug.ply, the YCB mug, as a cloud without normals) at
-       1 Hz, plans grasps for each cloud, and opens RViz when rviz:=true and a display is there. -->
-  <arg name="rviz" default="true"/>
+       1 Hz, plans grasps for each cloud, and opens RViz (Debian's rviz package) with demo.rviz
+       when a display is there; rviz:=false turns it off. -->
+  <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')"/>
   <arg name="file" default="$(find fcgrasp)/data/025_mug.ply"/>
   <node pkg="fcgrasp" type="cloud_file_publisher" name="sample_cloud" output="screen">
     <param name="file" value="$(arg file)"/>

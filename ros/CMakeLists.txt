@@ -62,3 +62,14 @@ add_executable(fcgrasp_latency_bench bench/latency_bench.cc)
 target_link_libraries(fcgrasp_latency_bench PRIVATE fcgrasp_ros ${catkin_LIBRARIES})
 add_dependencies(fcgrasp_latency_bench fcgrasp_nodelet)
 fcgrasp_warnings(fcgrasp_latency_bench)
+
+if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
+  # The legacy route: catkin_make in a workspace (a full build of its own, a few minutes).
+  find_program(FCGRASP_CATKIN_MAKE catkin_make)
+  if(FCGRASP_CATKIN_MAKE)
+    add_test(NAME catkin_make_test
+      COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+              -DWORK_DIR=${PROJECT_BINARY_DIR}/catkin_ws -P ${CMAKE_CURRENT_SOURCE_DIR}/test/catkin_make_test.cmake)
+    set_tests_properties(catkin_make_test PROPERTIES LABELS slow)
+  endif()
+endif()

@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
   spinner.start();
   nh.setParam("/bench_planner/grasps", 5);
   nh.setParam("/bench_planner/time_limit", 2.0);
+  // A tabletop configuration: the table removed and the object clustered (clouds that carry
+  // normals, such as the first one, skip both).
+  nh.setParam("/bench_planner/remove_plane", true);
+  nh.setParam("/bench_planner/cluster", std::string("largest"));
   nodelet::Loader loader(false);
   if (!loader.load("/bench_planner", "fcgrasp/GraspPlannerNodelet", {}, {})) {
     std::fprintf(stderr, "latency_bench: cannot load fcgrasp/GraspPlannerNodelet\n");
@@ -112,8 +116,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "latency_bench: %s (skipping the scan)\n", e.what());
     return 0;
   }
-  Measure("300k organised scan, normals estimated (" + std::to_string(big.width * big.height) +
-              " points)",
+  Measure("300k organised scan: table removed, object clustered, normals estimated (" +
+              std::to_string(big.width * big.height) + " points)",
           big, 100, pub, lat);
 
   // Memory while 300k-point clouds arrive at 30 Hz for a minute (the queue of one drops the
