@@ -1,10 +1,11 @@
 # Builds the package as a legacy stack does: a catkin workspace whose src/fcgrasp links to this
 # tree, built with catkin_make, then checks that the nodelet, the node and the messages are there.
+# -C names the workspace: catkin_make takes $PWD, not the working directory, as its base path.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR}/src)
 file(CREATE_LINK ${SOURCE_DIR} ${WORK_DIR}/src/fcgrasp SYMBOLIC)
 execute_process(
-  COMMAND catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DFCGRASP_BUILD_TESTS=OFF
+  COMMAND catkin_make -C ${WORK_DIR} -DPYTHON_EXECUTABLE=/usr/bin/python3 -DFCGRASP_BUILD_TESTS=OFF
           -DCMAKE_BUILD_TYPE=Release -j2
   WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
