@@ -417,7 +417,19 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   SynthesisResult result;
   try {
     progress.Step("planning grasps");
-    result = PlanGrasps(*object, options);
+    if (normal_error_deg > 0) {
+      // The necessary check with the user's cones: the narrowed planning cones being one-sided
+      // would not prove that no grasp exists.
+      options.check_one_sided = false;
+      result.one_sided = OneSidedForces(*object, report.mu, options.cone_edges, options.region);
+    }
+    if (result.one_sided.one_sided) {
+      result.stop_reason = StopReason::kOneSidedForces;
+    } else {
+      const OneSidedForcesResult checked = result.one_sided;
+      result = PlanGrasps(*object, options);
+      if (normal_error_deg > 0) result.one_sided = checked;
+    }
   } catch (const std::invalid_argument& e) {
     progress.Step("");
     err << "fcgrasp plan: " << e.what() << "\n";
@@ -488,11 +500,17 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     // Rounded to the printed digits first, so that no "-0.000" appears.
     const Eigen::Vector3d d = (result.one_sided.direction * 1000).array().round() / 1000 + 0.0;
     constexpr double kPi = 3.14159265358979323846;
-    summary << "no force-closure grasp exists: every friction cone of the " << object->size()
+    summary << "no force-closure grasp exists: every "
+            << (result.one_sided.coulomb_one_sided ? "friction cone" : "linearised friction cone")
+            << " of the " << object->size()
             << " points lies in one open half-space (all contact forces push along d = ("
             << Fixed(d.x(), 3) << ", " << Fixed(d.y(), 3) << ", " << Fixed(d.z(), 3)
             << ") by at least " << Fixed(std::asin(std::min(1.0, result.one_sided.margin)) * 180 / kPi, 1)
-            << " deg), so nothing can hold the object against a push along -d.\n"
+            << " deg), so nothing can hold the object against a push along -d"
+            << (result.one_sided.coulomb_one_sided
+                    ? ", even with the true Coulomb cones.\n"
+                    : "; the true Coulomb cones reach past that plane, so more --edges may find "
+                      "a grasp.\n")
             << (report.pipeline && report.pipeline->single_view
                     ? "The cloud is a single view of the object: merge registered views from "
                       "around it (fcgrasp plan view1.pcd view2.pcd ...) or plan on a mesh.\n"

@@ -68,6 +68,8 @@ OneSidedForcesResult OneSidedForces(const ObjectModel& object, double mu, int co
   }
   const int n = static_cast<int>(points.size());
   const int m = cone.edges();
+  OneSidedForcesResult result;
+  if (n == 0) return result;
   // All unit edge forces, once: 3 N m doubles.
   Eigen::Matrix3Xd edges(3, static_cast<Eigen::Index>(n) * m);
   Eigen::Matrix3Xd normals(3, n);
@@ -78,7 +80,6 @@ OneSidedForcesResult OneSidedForces(const ObjectModel& object, double mu, int co
     edges.middleCols(static_cast<Eigen::Index>(i) * m, m) = e.colwise().normalized();
   }
 
-  OneSidedForcesResult result;
   // Start from the edges of the points whose inward normals are extreme along each axis.
   std::vector<Eigen::Vector3d> active;
   for (int axis = 0; axis < 3; ++axis) {
@@ -102,6 +103,17 @@ OneSidedForcesResult OneSidedForces(const ObjectModel& object, double mu, int co
       result.one_sided = true;
       result.direction = d;
       result.margin = worst;
+      // The true circular cone of half-angle atan(mu) around -n lies in the half-space too when
+      // d . (-n) > sin(atan(mu)) for every point.
+      // Tried with the LP's d and with the mean inward normal (the best direction for a
+      // symmetric cap); either certifies.
+      const double sin_half_angle = mu / std::sqrt(1.0 + mu * mu);
+      const Eigen::Vector3d mean = -normals.rowwise().sum();
+      for (const Eigen::Vector3d& c : {d, mean.norm() > 0 ? Eigen::Vector3d(mean.normalized()) : d}) {
+        if ((-(c.transpose() * normals)).minCoeff() > sin_half_angle + kCertificate) {
+          result.coulomb_one_sided = true;
+        }
+      }
       return result;
     }
     // Add the most violated edges (smallest u . d), a few per pass.

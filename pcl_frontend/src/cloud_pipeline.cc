@@ -83,6 +83,7 @@ double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   for (size_t k = 0; k < idx.size(); k += stride) {
     if (tree.nearestKSearch((*cloud)[k], 2, nb, d2) == 2) d.push_back(std::sqrt(d2[1]));
   }
+  if (d.empty()) return 0.0;
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d[d.size() / 2];
 }
@@ -296,6 +297,12 @@ void OrientOutward(const Cloud::Ptr& cloud, pcl::search::KdTree<pcl::PointXYZ>& 
   std::vector<char> done(n, 0);
   const int kl = std::min(std::max(local_neighbours, 3), n);
   for (int i = 0; i < n; ++i) {
+    // No normal (too few neighbours for PCA): dropped later, kept out of the propagation.
+    if (!normals->col(i).allFinite()) {
+      normals->col(i).setZero();
+      done[i] = 1;
+      continue;
+    }
     const double pos = vote[i], neg = -against[i];
     if (std::min(pos, neg) > 0.3 * std::max(pos, neg)) {
       tree.nearestKSearch((*cloud)[i], kl, nb, d2);
@@ -428,6 +435,7 @@ std::vector<int> Downsample(const Eigen::Matrix3Xd& pts, int target, double* lea
   if (target <= 0 || n <= target) return all;
   const Eigen::Vector3d lo = pts.rowwise().minCoeff();
   const double diag = (pts.rowwise().maxCoeff() - lo).norm();
+  if (!(diag > 0)) return {0};  // all region points coincide: one is as good as all
   std::vector<std::pair<std::uint64_t, int>> keys(n);
   auto key_of = [&](int i, double leaf) {
     const Eigen::Vector3d q = (pts.col(i) - lo) / leaf;
@@ -682,6 +690,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
       Step(o, "clustering");
       const double tolerance =
           o.cluster_tolerance > 0 ? o.cluster_tolerance : 4.0 * MedianSpacing(p, idx);
+      if (!(tolerance > 0)) Fail("cannot cluster ", idx.size(), " coincident points");
       report.clusters = KeepCluster(p, o, tolerance, &idx);
     }
     const auto tn = Clock::now();

@@ -50,9 +50,9 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
     service_ = pnh.advertiseService("plan", &GraspPlannerNodelet::OnPlan, this);
     worker_ = std::thread([this] { Work(); });
     sub_ = pnh.subscribe("input", 1, &GraspPlannerNodelet::OnCloud, this);
+    const PlannerParams p = Params();
     NODELET_INFO("fcgrasp planner: %d fingers, mu %g, %d grasps per cloud, on %s",
-                 params_.synthesis.fingers, params_.synthesis.mu, params_.synthesis.grasps,
-                 sub_.getTopic().c_str());
+                 p.synthesis.fingers, p.synthesis.mu, p.synthesis.grasps, sub_.getTopic().c_str());
   }
 
   void OnCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
@@ -92,6 +92,9 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
     if (req.grasps != 0) p.synthesis.grasps = req.grasps;
     if (req.seed >= 0) p.synthesis.seed = static_cast<std::uint64_t>(req.seed);
     if (req.time_limit != 0) p.synthesis.time_limit_s = req.time_limit;
+    // Epsilon needs a hull of at most kMaxHullWrenches wrenches.
+    p.compute_epsilon =
+        p.compute_epsilon && p.synthesis.fingers * p.synthesis.cone_edges <= kMaxHullWrenches;
     res.result = PlanForCloud(req.cloud, p, ros::WallTime::now());
     Report(res.result);
     return true;

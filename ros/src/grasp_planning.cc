@@ -188,9 +188,13 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
       out.grasps.push_back(msg);
     }
     if (r.stop_reason == StopReason::kOneSidedForces) {
-      return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS,
-                    Describe(r.stop_reason, params.synthesis) +
-                        " (a single view: merge views from around the object)");
+      std::string why = Describe(r.stop_reason, params.synthesis);
+      if (!r.one_sided.coulomb_one_sided) {
+        why += " (linearised cones; the true Coulomb cones reach past the plane: more cone_edges "
+               "may find a grasp)";
+      }
+      if (prepared.report.single_view) why += "; a single view: merge views from around the object";
+      return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS, why);
     }
     if (r.grasps.empty()) {
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP,

@@ -259,7 +259,12 @@ TEST(PlanCommandTest, OneSidedCloudSaysNoGraspCanExist) {
   EXPECT_THAT(r.out, HasSubstr("no force-closure grasp exists: every friction cone of the 400 "
                                "points lies in one open half-space"));
   EXPECT_THAT(r.out, HasSubstr("d = (0.000, 0.000, -1.000)"));
+  EXPECT_THAT(r.out, HasSubstr("even with the true Coulomb cones"));
   EXPECT_THAT(r.out, HasSubstr("merge views"));
+  // With --normal-error the check still uses the user's cones, not the narrowed ones.
+  const PlanRun narrowed = Plan({path, "--normal-error", "5"});
+  EXPECT_EQ(narrowed.code, 1);
+  EXPECT_THAT(narrowed.out, HasSubstr("no force-closure grasp exists"));
 }
 
 TEST(PlanCommandTest, WritesPicturesAndNarrowsTheConeForNormalErrors) {

@@ -58,6 +58,8 @@ TEST(OneSidedForces, OneBoxFaceIsOneSidedAlongTheInwardNormal) {
   // The best direction is straight into the face; every edge makes atan(mu) with it.
   EXPECT_NEAR(r.direction.dot(-Eigen::Vector3d::UnitZ()), 1.0, 1e-9);
   EXPECT_NEAR(r.margin, 1.0 / std::sqrt(1.0 + mu * mu), 1e-9);
+  // A flat face: the true circular cones are in the half-space as well.
+  EXPECT_TRUE(r.coulomb_one_sided);
 }
 
 TEST(OneSidedForces, TwoOppositeFacesAreNot) {
@@ -88,6 +90,18 @@ TEST_P(CapTest, AgreesWithTheAnalyticBoundary) {
                                         << region.size() << " points");
       if (r.one_sided) {
         EXPECT_TRUE(Certifies(sphere, mu, 3, region, r.direction));
+        // The true cones of a cap are one-sided (about its axis) exactly when its widest
+        // normal plus atan(mu) stays under 90 degrees: never claimed beyond.
+        double widest = 0.0;
+        for (int i : region) {
+          widest = std::max(widest, std::acos(std::min(1.0, sphere.normals().col(i).dot(axis))));
+        }
+        if (widest + cone > kPi / 2 + 1e-6) {
+          EXPECT_FALSE(r.coulomb_one_sided) << "widest normal " << widest * 180 / kPi << " deg";
+        }
+        if (theta + cone < kPi / 2 - 3 * kPi / 180) {
+          EXPECT_TRUE(r.coulomb_one_sided);
+        }
       }
       if (theta + cone < kPi / 2 - 3 * kPi / 180) {
         EXPECT_TRUE(r.one_sided);

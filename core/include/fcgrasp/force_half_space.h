@@ -19,6 +19,11 @@ struct OneSidedForcesResult {
   /// min over edge forces f of d . f / |f|: the cosine of the smallest angle between d's
   /// half-space boundary and a force, i.e. sin(angular margin). Positive when one_sided.
   double margin = 0.0;
+  /// With one_sided: the TRUE Coulomb cones (circular, half-angle atan(mu)) were certified to lie
+  /// in one open half-space too (tried along `direction` and along the mean inward normal), so
+  /// that no grasp exists whatever the linearisation. When false only the linearised cones (the
+  /// planner's) are certified: more edges may reach past the plane.
+  bool coulomb_one_sided = false;
   /// Passes over all edge forces the constraint-generation loop made.
   int passes = 0;
 };
