@@ -506,11 +506,12 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
             << " points lies in one open half-space (all contact forces push along d = ("
             << Fixed(d.x(), 3) << ", " << Fixed(d.y(), 3) << ", " << Fixed(d.z(), 3)
             << ") by at least " << Fixed(std::asin(std::min(1.0, result.one_sided.margin)) * 180 / kPi, 1)
-            << " deg), so nothing can hold the object against a push along -d"
+            << " deg), so "
             << (result.one_sided.coulomb_one_sided
-                    ? ", even with the true Coulomb cones.\n"
-                    : "; the true Coulomb cones reach past that plane, so more --edges may find "
-                      "a grasp.\n")
+                    ? "nothing can hold the object against a push along -d, even with the true "
+                      "Coulomb cones.\n"
+                    : "with these cones nothing can hold the object against a push along -d (the "
+                      "true Coulomb cones reach past that plane: more --edges may find a grasp).\n")
             << (report.pipeline && report.pipeline->single_view
                     ? "The cloud is a single view of the object: merge registered views from "
                       "around it (fcgrasp plan view1.pcd view2.pcd ...) or plan on a mesh.\n"
