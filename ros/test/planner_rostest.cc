@@ -66,7 +66,8 @@ class PlannerTest : public ::testing::Test {
     sub_ = nh_.subscribe("/planner/grasps", 10, &PlannerTest::OnGrasps, this);
     markers_ = nh_.subscribe("/planner/markers", 10, &PlannerTest::OnMarkers, this);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20);
-    while ((pub_.getNumSubscribers() == 0 || sub_.getNumPublishers() == 0) &&
+    while ((pub_.getNumSubscribers() == 0 || sub_.getNumPublishers() == 0 ||
+            markers_.getNumPublishers() == 0) &&
            ros::WallTime::now() < deadline) {
       ros::WallDuration(0.05).sleep();
     }
@@ -125,7 +126,15 @@ TEST_F(PlannerTest, CloudInGraspsOutAllForceClosure) {
       EXPECT_GT(g.epsilon, 0.0);
     }
   }
-  ros::WallDuration(0.3).sleep();
+  // The markers follow each grasp array; wait for those of the last cloud.
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10);
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (last_markers_.markers.size() == 16u || ros::WallTime::now() > deadline) break;
+    }
+    ros::WallDuration(0.01).sleep();
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   // DELETEALL, then contacts, edges and a text per grasp.
   ASSERT_EQ(last_markers_.markers.size(), 1u + 3u * 5u);
