@@ -88,8 +88,12 @@ std::string PlanUsage() {
          "  --max-iterations N   first-finger sets to draw per grasp at most (default 1000000)\n"
          "  --time-limit S       seconds before giving up (default 10)\n"
          "  --allow-closing-first  do not reject first n-1 fingers that already close\n"
-         "  --test NAME          nth-finger test: basis (the paper's, default) or classic\n"
-         "                       (qhull hull of all wrenches, the paper's baseline)\n"
+         "  --test NAME          nth-finger test: basis (the paper's sufficient test, default),\n"
+         "                       cone (complete for the normal force), cone-full (complete\n"
+         "                       for the whole friction cone) or classic (a qhull hull of all\n"
+         "                       wrenches, the paper's baseline)\n"
+         "  --deepest            keep the scanned candidate with the largest test margin, not\n"
+         "                       the first accepted (slower, deeper completions)\n"
          "  --verify             re-check every grasp with the exact checker and report its\n"
          "                       epsilon (largest-ball quality)\n"
          "output:\n"
@@ -223,13 +227,12 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         options.time_limit_s = cursor.Number<double>();
       } else if (arg == "--test") {
         const std::string& name = cursor.Value();
-        if (name == "basis") {
-          options.test = ClosureTestKind::kBasis;
-        } else if (name == "classic") {
-          options.test = ClosureTestKind::kClassic;
-        } else {
-          throw UsageError("--test: unknown test '" + name + "' (known: basis, classic)");
+        if (!ParseClosureTestKind(name, &options.test)) {
+          throw UsageError("--test: unknown test '" + name + "' (known: " + ClosureTestNames() +
+                           ")");
         }
+      } else if (arg == "--deepest") {
+        options.deepest_completion = true;
       } else if (arg == "--verify") {
         verify = true;
       } else if (arg == "--allow-closing-first") {

@@ -1,65 +1,209 @@
 #include "fcgrasp/cone_closure_test.h"
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/tolerances.h"
+#include "simplex.h"
 
 namespace fcgrasp {
+namespace {
+
+// h . g for two 6-vectors stored contiguously (the hot loop; Eigen's dot of two maps is the
+// same code, this keeps the data pointers plain).
+inline double Dot6(const double* h, const double* g) {
+  return h[0] * g[0] + h[1] * g[1] + h[2] * g[2] + h[3] * g[3] + h[4] * g[4] + h[5] * g[5];
+}
+
+// The rays of the double description: unit vectors h' (B^-1 coordinates) and, per ray, the set
+// of processed generators it is orthogonal to (bit j for generator j; at most 64 generators).
+struct Rays {
+  std::vector<Wrench> h;
+  std::vector<std::uint64_t> zero;
+
+  int size() const { return static_cast<int>(h.size()); }
+  void Add(const Wrench& ray, std::uint64_t zero_set) {
+    h.push_back(ray);
+    zero.push_back(zero_set);
+  }
+  void Clear() {
+    h.clear();
+    zero.clear();
+  }
+  void Reserve(int rays) {
+    h.reserve(rays);
+    zero.reserve(rays);
+  }
+};
+
+}  // namespace
+
+ConeClosureTest::ConeClosureTest(const WrenchMatrix& w, const std::array<int, 6>& basis_columns) {
+  Build(w, basis_columns);
+}
 
 ConeClosureTest::ConeClosureTest(const WrenchMatrix& w) {
+  std::array<int, 6> columns{{0, 1, 2, 3, 4, 5}};
+  if (w.cols() >= 6 && w.allFinite()) {
+    Eigen::ColPivHouseholderQR<WrenchMatrix> qr(w);
+    qr.setThreshold(kRankRelative);
+    if (qr.rank() < 6) return;
+    for (int i = 0; i < 6; ++i) columns[i] = static_cast<int>(qr.colsPermutation().indices()(i));
+  }
+  Build(w, columns);
+}
+
+void ConeClosureTest::Build(const WrenchMatrix& w, const std::array<int, 6>& basis_columns) {
   const int k = static_cast<int>(w.cols());
   if (k < 6 || !w.allFinite()) return;
-  Eigen::FullPivLU<WrenchMatrix> rank_lu(w);
-  if (rank_lu.rank() < 6) return;
+  std::array<int, 6> cols = basis_columns;
+  Matrix6d b;
+  bool usable = true;
+  for (int i = 0; i < 6; ++i) {
+    usable = usable && cols[i] >= 0 && cols[i] < k;
+    if (usable) b.col(i) = w.col(cols[i]);
+  }
+  Eigen::FullPivLU<Matrix6d> lu;
+  if (usable) {
+    lu.compute(b);
+    lu.setThreshold(kRankRelative);
+    usable = lu.rank() == 6;
+  }
+  if (!usable) {
+    // The given columns are no basis: W may still have rank 6 elsewhere.
+    Eigen::ColPivHouseholderQR<WrenchMatrix> qr(w);
+    qr.setThreshold(kRankRelative);
+    if (qr.rank() < 6) return;
+    for (int i = 0; i < 6; ++i) {
+      cols[i] = static_cast<int>(qr.colsPermutation().indices()(i));
+      b.col(i) = w.col(cols[i]);
+    }
+    lu.compute(b);
+  }
   full_rank_ = true;
   first_ = w;
-  const double scale = w.colwise().norm().maxCoeff();
-  const double tolerance = kConeFacetTolerance * scale;
 
-  // Every 5-subset of the generators: if its hyperplane through the origin leaves all
-  // generators on one side, it is a facet of cone(W).
-  int idx[5] = {0, 1, 2, 3, 4};
-  Eigen::Matrix<double, 5, 6> a;
-  for (;;) {
-    for (int r = 0; r < 5; ++r) a.row(r) = w.col(idx[r]).transpose();
-    const Eigen::FullPivLU<Eigen::Matrix<double, 5, 6>> lu(a);
-    if (lu.rank() == 5) {
-      Wrench h = lu.kernel().col(0).normalized();
-      const Eigen::RowVectorXd side = h.transpose() * w;
-      const bool below = side.minCoeff() >= -tolerance;
-      const bool above = side.maxCoeff() <= tolerance;
-      if (below != above) {  // both would mean every generator on the hyperplane: rank < 6
-        if (above) h = -h;
-        bool repeated = false;
-        for (const Wrench& f : facets_) repeated = repeated || f.dot(h) > 1.0 - 1e-12;
-        if (!repeated) facets_.push_back(h);
+  // Generators in basis coordinates, normalised: the basis ones are the unit vectors. B is
+  // well conditioned (the planner's has eq. 4 quality >= kMinBasisQuality), so its explicit
+  // inverse serves both ways; round-off in it moves facets by far less than kConeAcceptMargin.
+  const Matrix6d inverse = lu.inverse();
+  WrenchMatrix g = inverse * w;
+  std::vector<char> pending(k, 1);
+  for (int i = 0; i < 6; ++i) pending[cols[i]] = 0;
+  for (int j = 0; j < k; ++j) {
+    const double norm = g.col(j).norm();
+    if (norm > 0.0) {
+      g.col(j) /= norm;
+    } else {
+      pending[j] = 0;  // a zero wrench adds nothing to the cone
+    }
+  }
+
+  if (k > kMaxGenerators) {  // beyond one 64-bit zero set: decide by the LP
+    overflow_ = true;
+    return;
+  }
+  // Polar cone of cone(B): its extreme rays are the unit vectors, e_i orthogonal to every basis
+  // generator but the ith.
+  Rays rays, next;
+  rays.Reserve(64);
+  next.Reserve(64);
+  for (int i = 0; i < 6; ++i) {
+    std::uint64_t z = 0;
+    for (int other = 0; other < 6; ++other) {
+      if (other != i) z |= std::uint64_t{1} << cols[other];
+    }
+    rays.Add(Wrench::Unit(i), z);
+  }
+
+  std::vector<double> side;
+  std::vector<int> positive, negative;
+  side.reserve(64);
+  positive.reserve(64);
+  negative.reserve(64);
+  for (int j = 0; j < k; ++j) {
+    if (!pending[j]) continue;
+    const int count = rays.size();
+    side.resize(count);
+    positive.clear();
+    negative.clear();
+    const std::uint64_t bit = std::uint64_t{1} << j;
+    for (int r = 0; r < count; ++r) {
+      side[r] = g.col(j).dot(rays.h[r]);
+      if (side[r] > kConeFacetTolerance) {
+        positive.push_back(r);
+      } else if (side[r] < -kConeFacetTolerance) {
+        negative.push_back(r);
+      } else {
+        rays.zero[r] |= bit;  // on the new hyperplane: kept
       }
     }
-    // Next 5-subset in lexicographic order.
-    int i = 4;
-    while (i >= 0 && idx[i] == k - 5 + i) --i;
-    if (i < 0) break;
-    ++idx[i];
-    for (int j = i + 1; j < 5; ++j) idx[j] = idx[j - 1] + 1;
+    if (negative.empty()) continue;
+
+    // New rays: one per adjacent pair (positive, negative), on the hyperplane g_j . h = 0. Two
+    // rays are adjacent when no third ray is orthogonal to every generator both are.
+    next.Clear();
+    for (int r = 0; r < count; ++r) {
+      if (side[r] >= -kConeFacetTolerance) next.Add(rays.h[r], rays.zero[r]);
+    }
+    for (int p : positive) {
+      for (int q : negative) {
+        const std::uint64_t common = rays.zero[p] & rays.zero[q];
+        // A ridge of the polar cone in R^6 lies on at least 4 generators.
+        if (__builtin_popcountll(common) < 4) continue;
+        bool adjacent = true;
+        for (int r = 0; r < count && adjacent; ++r) {
+          adjacent = r == p || r == q || (rays.zero[r] & common) != common;
+        }
+        if (!adjacent) continue;
+        next.Add((side[p] * rays.h[q] - side[q] * rays.h[p]).normalized(), common | bit);
+        if (next.size() > kMaxFacets) {
+          overflow_ = true;
+          return;
+        }
+      }
+    }
+    std::swap(rays, next);
   }
-  normals_.resize(6, facets_.size());
-  for (size_t f = 0; f < facets_.size(); ++f) normals_.col(f) = facets_[f];
+
+  // Back to wrench coordinates: g' = B^-1 w and h' . g' >= 0 give h = B^-T h'.
+  normals_.resize(6, rays.size());
+  for (int r = 0; r < rays.size(); ++r) normals_.col(r) = (inverse.transpose() * rays.h[r]).normalized();
+}
+
+bool ConeClosureTest::Accepts(const Wrench& unit_gamma) const {
+  if (!full_rank_) return false;
+  if (overflow_) return LpFallback(unit_gamma).force_closure;
+  const int count = static_cast<int>(normals_.cols());
+  const double* h = normals_.data();
+  const double* g = unit_gamma.data();
+  // -gamma strictly inside facet f: h_f . (-gamma) > kConeAcceptMargin.
+  const int start = first_facet_ < count ? first_facet_ : 0;
+  if (count > 0 && Dot6(h + 6 * start, g) >= -kConeAcceptMargin) return false;
+  for (int f = 0; f < count; ++f) {
+    if (f != start && Dot6(h + 6 * f, g) >= -kConeAcceptMargin) {
+      first_facet_ = f;
+      return false;
+    }
+  }
+  return true;
 }
 
 ConeTestResult ConeClosureTest::TestForce(const Wrench& gamma) const {
   ConeTestResult r;
   if (!full_rank_) return r;
   const double norm = gamma.norm();
-  if (!(norm > 0.0)) return r;
-  if (facets_.empty()) {  // cone(W) = R^6: any wrench completes (the first contacts close)
+  if (!(norm > 0.0) || !std::isfinite(norm)) return r;
+  if (overflow_) return LpFallback(gamma);
+  if (normals_.cols() == 0) {  // cone(W) = R^6: any wrench completes (the first contacts close)
     r.force_closure = true;
     r.margin = 1.0;
     return r;
   }
-  // -gamma strictly inside every facet: h . (-gamma) > margin.
   r.margin = (-(normals_.transpose() * gamma)).minCoeff() / norm;
   r.force_closure = r.margin > kConeAcceptMargin;
   return r;
@@ -68,25 +212,78 @@ ConeTestResult ConeClosureTest::TestForce(const Wrench& gamma) const {
 ConeTestResult ConeClosureTest::TestCone(const WrenchMatrix& edges) const {
   ConeTestResult r;
   const int m = static_cast<int>(edges.cols());
-  if (!full_rank_ || m == 0) return r;
-  // Cheap sufficient checks first: an edge, or the cone's axis (the mean of the edges), whose
-  // -wrench is inside cone(W). Most accepted cones are accepted here.
-  Wrench mean = Wrench::Zero();
-  for (int j = 0; j < m; ++j) {
-    const ConeTestResult e = TestForce(edges.col(j));
-    if (e.force_closure && e.margin > r.margin) r = e;
-    mean += edges.col(j) / m;
+  if (!full_rank_ || m == 0 || !edges.allFinite()) return r;
+  if (overflow_) return LpFallback(edges);
+  const int count = static_cast<int>(normals_.cols());
+  if (count == 0) {
+    r.force_closure = true;
+    r.margin = 1.0;
+    return r;
   }
-  const ConeTestResult axis = TestForce(mean);
-  if (axis.force_closure && axis.margin > r.margin) r = axis;
-  if (r.force_closure) return r;
-  // Otherwise the complete answer: W and the edges together positively span R^6 (cone(W) is not
-  // all of R^6 here, so this holds exactly when some force of the cone completes W).
-  WrenchMatrix all(6, first_.cols() + m);
-  all << first_, edges;
+  // Unit edges; m_fj = h_f . (-e_j).
+  WrenchMatrix unit(6, m);
+  for (int j = 0; j < m; ++j) {
+    const double norm = edges.col(j).norm();
+    if (!(norm > 0.0)) return r;
+    unit.col(j) = edges.col(j) / norm;
+  }
+  const Eigen::MatrixXd depth = -(normals_.transpose() * unit);  // count x m
+  // A facet that every edge is on the wrong side of (or on) rejects every force of the cone.
+  if ((depth.rowwise().maxCoeff().array() <= 0.0).any()) {
+    r.margin = depth.rowwise().maxCoeff().minCoeff();
+    return r;
+  }
+  // An edge or the axis inside: accept with the best of their margins.
+  auto margin_of = [&](const Wrench& g) {
+    return (-(normals_.transpose() * g)).minCoeff() / g.norm();
+  };
+  double best = -1.0;
+  for (int j = 0; j < m; ++j) best = std::max(best, depth.col(j).minCoeff());
+  const Wrench axis = unit.rowwise().mean();
+  if (axis.norm() > 0.0) best = std::max(best, margin_of(axis));
+  if (best > kConeAcceptMargin) {
+    r.force_closure = true;
+    r.margin = best;
+    return r;
+  }
+  // The tiny LP, max over the simplex of l of min_f (depth l)_f, solved as its dual, the matrix
+  // game min over the simplex of y of max_j (y^T depth)_j: m + 1 rows whatever the number of
+  // facets. With v = w - 1 (every entry of depth is in [-1, 1], so w >= 0) and slacks s:
+  //   (depth + 1)^T y - w + s = 0,  1^T y = 1,  y, w, s >= 0,  maximise -w.
+  // Its multipliers on the first m rows are the edge weights l of the primal.
+  const int vars = count + 1 + m;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m + 1, vars);
+  a.topLeftCorner(m, count) = depth.transpose().array() + 1.0;
+  a.col(count).head(m).setConstant(-1.0);
+  a.block(0, count + 1, m, m).setIdentity();
+  a.row(m).head(count).setOnes();
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m + 1);
+  rhs(m) = 1.0;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(vars);
+  c(count) = -1.0;
+  internal::Simplex simplex(a, rhs);
+  double minus_w = 0.0;
+  r.margin = best;
+  // The dual's feasible y bounds the game's value from above: at or below 0, no force of the
+  // cone completes W (a convex combination of facets that every edge violates).
+  if (!simplex.Solve(c, &minus_w) || -minus_w - 1.0 <= kConeAcceptMargin) return r;
+  // Otherwise certify an acceptance directly, on the force the multipliers give.
+  Eigen::VectorXd weights = simplex.Multipliers().head(m).cwiseMax(0.0);
+  if (!(weights.sum() > 0.0)) return r;
+  const Wrench g = unit * weights;
+  if (!(g.norm() > 0.0)) return r;
+  r.margin = std::max(best, margin_of(g));
+  r.force_closure = r.margin > kConeAcceptMargin;
+  return r;
+}
+
+ConeTestResult ConeClosureTest::LpFallback(const WrenchMatrix& extra) const {
+  WrenchMatrix all(6, first_.cols() + extra.cols());
+  all << first_, extra;
   const ClosureVerdict lp = LpClosureTest(all, true);
+  ConeTestResult r;
   r.force_closure = lp.force_closure;
-  r.margin = lp.force_closure ? lp.margin : 0.0;
+  r.margin = lp.margin;
   return r;
 }
 

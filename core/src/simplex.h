@@ -71,6 +71,11 @@ class Simplex {
   /// The certified solution of the last successful Solve.
   const Eigen::VectorXd& solution() const { return x_; }
 
+  /// The simplex multipliers pi of the last successful Solve, one per row: the reduced costs of
+  /// the artificial columns. They solve the dual, min pi^T b s.t. pi^T A >= c^T, up to round-off
+  /// (uncertified: a caller that uses them checks what it derives from them).
+  Eigen::VectorXd Multipliers() const { return t_.block(rows_, vars_, 1, rows_).transpose(); }
+
  private:
   // Phase 1 residuals below this count as feasible (absolute, on O(1) scaled data).
   static constexpr double kFeasibility = 1e-9;

@@ -4,12 +4,15 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
+#include "fcgrasp/cone_closure_test.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/tolerances.h"
 #include "fcgrasp/wrench_basis.h"
@@ -24,11 +27,28 @@ const char* ToString(ClosureTestKind kind) {
   switch (kind) {
     case ClosureTestKind::kBasis:
       return "basis";
+    case ClosureTestKind::kCone:
+      return "cone";
+    case ClosureTestKind::kConeFull:
+      return "cone-full";
     case ClosureTestKind::kClassic:
       return "classic";
   }
   return "unknown";
 }
+
+bool ParseClosureTestKind(const std::string& name, ClosureTestKind* kind) {
+  for (ClosureTestKind k : {ClosureTestKind::kBasis, ClosureTestKind::kCone,
+                            ClosureTestKind::kConeFull, ClosureTestKind::kClassic}) {
+    if (name == ToString(k)) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* ClosureTestNames() { return "basis, cone, cone-full, classic"; }
 
 std::string Describe(StopReason reason, const SynthesisOptions& options) {
   std::ostringstream out;
@@ -122,13 +142,17 @@ struct SearchContext {
   FrictionCone cone;
   std::vector<int> region;
   // The nth finger is tested with its normal force -n (paper section VI), whose wrench is the
-  // same for every first-contact set: computed once per point.
+  // same for every first-contact set: computed once per point (of unit length for the cone
+  // test, whose verdict does not depend on the length).
   WrenchMatrix normal_wrench;
   Clock::time_point deadline;
   int first_count;
   int m;
   double min_d2;
   bool classic;
+  // The nth finger's whole cone is tested (cone-full, classic): m wrenches per candidate.
+  bool whole_cone;
+  bool cone_test;  // cone or cone-full
 
   SearchContext(const ObjectModel& o, const SynthesisOptions& opt, Clock::time_point start)
       : object(o), options(opt), cone(opt.mu, opt.cone_edges) {
@@ -138,6 +162,7 @@ struct SearchContext {
     normal_wrench.resize(6, r_size);
     for (int r = 0; r < r_size; ++r) {
       normal_wrench.col(r) = o.WrenchAt(region[r], -o.normals().col(region[r]));
+      if (opt.test == ClosureTestKind::kCone) normal_wrench.col(r).normalize();
     }
     // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
     deadline = opt.time_limit_s > 86400.0
@@ -148,6 +173,8 @@ struct SearchContext {
     m = cone.edges();
     min_d2 = opt.min_contact_distance * opt.min_contact_distance;
     classic = opt.test == ClosureTestKind::kClassic;
+    whole_cone = classic || opt.test == ClosureTestKind::kConeFull;
+    cone_test = opt.test == ClosureTestKind::kCone || opt.test == ClosureTestKind::kConeFull;
   }
 
   bool FarEnough(int a, int b) const {
@@ -176,7 +203,7 @@ struct Scratch {
   WrenchMatrix wrenches;
   Eigen::Matrix3Xd edges;
   // The wrenches a candidate is accepted on: the first n-1 contacts' edges, then the nth
-  // finger's normal force (basis test) or its m edges (classic test).
+  // finger's normal force (basis, cone) or its m edges (cone-full, classic).
   WrenchMatrix tested;
 
   explicit Scratch(const SearchContext& ctx)
@@ -184,7 +211,7 @@ struct Scratch {
         first(ctx.first_count),
         wrenches(6, ctx.first_count * ctx.m),
         edges(3, ctx.m),
-        tested(6, ctx.first_count * ctx.m + (ctx.classic ? ctx.m : 1)) {}
+        tested(6, ctx.first_count * ctx.m + (ctx.whole_cone ? ctx.m : 1)) {}
 };
 
 StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scratch* scratch) {
@@ -244,15 +271,88 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       ++stats.rejected_quality;
       continue;
     }
-    // Whether the first n-1 contacts already close is decided lazily, at the first accepted
-    // candidate: most first-contact sets find no candidate and never need the LP.
-    int first_closing = -1;  // unknown
-    const SufficientClosureTest test(basis);
     tested.leftCols(first_count * m) = wrenches;
+    // Whether the first n-1 contacts already close is decided lazily, at the first accepted
+    // candidate: most first-contact sets find no candidate and never need the LP. The cone tests
+    // know it from their facets (none: cone(W) is all of R^6).
+    int first_closing = -1;  // unknown
+    std::optional<SufficientClosureTest> basis_test;
+    std::optional<ConeClosureTest> cone_test;
+    if (ctx.cone_test) {
+      cone_test.emplace(wrenches, basis.columns);
+      first_closing = cone_test->already_closes() ? 1 : 0;
+      if (first_closing == 1 && options.reject_closing_first_contacts) {
+        ++stats.rejected_closing;
+        continue;
+      }
+    } else if (!ctx.classic) {
+      basis_test.emplace(basis);
+    }
+
+    // The nth finger's wrenches as the test sees them, into `tested`.
+    auto load_candidate = [&](int candidate, int candidate_pos) {
+      if (ctx.whole_cone) {
+        ctx.cone.Edges(object.normals().col(candidate), &edges);
+        for (int j = 0; j < m; ++j) {
+          tested.col(first_count * m + j) = object.WrenchAt(candidate, edges.col(j));
+        }
+      } else {
+        tested.col(first_count * m) = ctx.normal_wrench.col(candidate_pos);
+      }
+    };
+    // The test's verdict on the loaded candidate, with its margin.
+    auto accepts = [&](int candidate_pos, double* margin) {
+      switch (options.test) {
+        case ClosureTestKind::kBasis: {
+          const Wrench& gamma = ctx.normal_wrench.col(candidate_pos);
+          if (!basis_test->Accepts(gamma)) return false;
+          *margin = basis_test->Test(gamma).margin;
+          return true;
+        }
+        case ClosureTestKind::kCone: {
+          const Wrench& gamma = ctx.normal_wrench.col(candidate_pos);
+          if (!cone_test->Accepts(gamma)) return false;
+          *margin = cone_test->TestForce(gamma).margin;
+          return true;
+        }
+        case ClosureTestKind::kConeFull: {
+          const ConeTestResult r = cone_test->TestCone(tested.rightCols(m));
+          *margin = r.margin;
+          return r.force_closure;
+        }
+        case ClosureTestKind::kClassic: {
+          const ClassicTestResult hull = ClassicClosureTest(tested);
+          *margin = hull.epsilon;
+          return hull.force_closure;
+        }
+      }
+      return false;
+    };
+    // The acceptance re-decided: the basis test's explicit B^-1 by a backward-stable solve; the
+    // cone tests' facets and qhull's double arithmetic by the complete LP.
+    auto confirms = [&](int candidate_pos) {
+      if (options.test == ClosureTestKind::kBasis) {
+        return basis_test->Confirms(ctx.normal_wrench.col(candidate_pos));
+      }
+      return LpClosureTest(tested, true).force_closure;
+    };
+    auto record = [&](int candidate, double margin) {
+      Grasp& grasp = out.grasp;
+      grasp.contacts = first;
+      grasp.contacts.push_back(candidate);
+      for (int c : grasp.contacts) grasp.edges.push_back(ctx.cone.Edges(object.normals().col(c)));
+      grasp.basis_quality = basis.quality;
+      grasp.basis_columns = basis.columns;
+      grasp.test_margin = margin;
+      grasp.test = options.test;
+      out.found = true;
+    };
 
     // Steps 9-26: scan up to nbpoints candidates (x > alpha) or try a single one.
     const int remaining = region_size - first_count;
     const int tries = rng.UniformOpen() > options.alpha ? std::min(options.nbpoints, remaining) : 1;
+    int deepest = -1, deepest_pos = -1;
+    double deepest_margin = -std::numeric_limits<double>::infinity();
     for (int s = 0; s < tries; ++s) {
       // A hull per candidate (classic) can be slow enough to matter for the time limit.
       if (ctx.classic && Clock::now() >= ctx.deadline) break;
@@ -266,21 +366,9 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       }
       if (!spaced_candidate) continue;
       ++stats.candidates_tested;
+      if (ctx.whole_cone) load_candidate(candidate, candidate_pos);
       double margin = 0.0;
-      if (ctx.classic) {
-        // The classic method tests the whole linearised cone of the nth finger.
-        ctx.cone.Edges(object.normals().col(candidate), &edges);
-        for (int j = 0; j < m; ++j) {
-          tested.col(first_count * m + j) = object.WrenchAt(candidate, edges.col(j));
-        }
-        const ClassicTestResult hull = ClassicClosureTest(tested);
-        if (!hull.force_closure) continue;
-        margin = hull.epsilon;
-      } else {
-        if (!test.Accepts(ctx.normal_wrench.col(candidate_pos))) continue;
-        tested.col(first_count * m) = ctx.normal_wrench.col(candidate_pos);
-        margin = test.Test(ctx.normal_wrench.col(candidate_pos)).margin;
-      }
+      if (!accepts(candidate_pos, &margin)) continue;
       if (options.reject_closing_first_contacts) {
         // The first contacts hold a basis of quality >= kMinBasisQuality: rank 6 is known.
         if (first_closing < 0) first_closing = LpClosureTest(wrenches, true).force_closure ? 1 : 0;
@@ -289,24 +377,30 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
           break;
         }
       }
-      // The basis test's explicit B^-1 is re-decided by a backward-stable solve; qhull works in
-      // double, so its acceptances are re-decided by the complete LP.
-      const bool confirmed = ctx.classic ? LpClosureTest(tested, true).force_closure
-                                         : test.Confirms(ctx.normal_wrench.col(candidate_pos));
-      if (!confirmed) {
+      if (options.deepest_completion) {
+        // Keep the deepest; only that one is confirmed, after the scan.
+        if (margin > deepest_margin) {
+          deepest = candidate;
+          deepest_pos = candidate_pos;
+          deepest_margin = margin;
+        }
+        continue;
+      }
+      if (!ctx.whole_cone) load_candidate(candidate, candidate_pos);
+      if (!confirms(candidate_pos)) {
         ++stats.rejected_by_confirmation;
         continue;
       }
-      Grasp& grasp = out.grasp;
-      grasp.contacts = first;
-      grasp.contacts.push_back(candidate);
-      for (int c : grasp.contacts) grasp.edges.push_back(ctx.cone.Edges(object.normals().col(c)));
-      grasp.basis_quality = basis.quality;
-      grasp.basis_columns = basis.columns;
-      grasp.test_margin = margin;
-      grasp.test = options.test;
-      out.found = true;
+      record(candidate, margin);
       break;
+    }
+    if (deepest >= 0) {
+      load_candidate(deepest, deepest_pos);
+      if (confirms(deepest_pos)) {
+        record(deepest, deepest_margin);
+      } else {
+        ++stats.rejected_by_confirmation;
+      }
     }
   }
   stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();

@@ -80,13 +80,10 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
   s.min_contact_distance = Param(nh, "min_distance", 0.0);
   if (!(s.min_contact_distance >= 0)) Bad("~min_distance must be >= 0, got ", s.min_contact_distance);
   const std::string test = Param<std::string>(nh, "test", "basis");
-  if (test == "basis") {
-    s.test = ClosureTestKind::kBasis;
-  } else if (test == "classic") {
-    s.test = ClosureTestKind::kClassic;
-  } else {
-    Bad("~test must be basis or classic, got '", test, "'");
+  if (!ParseClosureTestKind(test, &s.test)) {
+    Bad("~test must be one of ", ClosureTestNames(), ", got '", test, "'");
   }
+  s.deepest_completion = Param(nh, "deepest", false);
   const std::string normals = Param<std::string>(nh, "normals", "auto");
   if (normals == "auto") {
     f.normals = frontend::NormalSource::kAuto;

@@ -129,9 +129,27 @@ TEST(CheckCommandTest, PlanWithTheClassicTestIsVerifiedToo) {
   const VerbRun big = Call(RunPlan, {"--edges", "64", "--verify"});
   EXPECT_EQ(big.code, 2);
   EXPECT_THAT(big.err, HasSubstr("--verify needs the hull of fingers x edges = 256 wrenches"));
-  const VerbRun bad = Call(RunPlan, {"--test", "cone"});
+  const VerbRun bad = Call(RunPlan, {"--test", "hull"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--test: unknown test 'cone' (known: basis, classic)"));
+  EXPECT_THAT(bad.err,
+              HasSubstr("--test: unknown test 'hull' (known: basis, cone, cone-full, classic)"));
+}
+
+TEST(CheckCommandTest, PlanWithTheConeTestsNamesThemAndIsVerified) {
+  for (const std::string test : {"cone", "cone-full"}) {
+    for (const bool deepest : {false, true}) {
+      std::vector<std::string> args = {"--test", test, "--grasps", "4", "--verify", "--json", "-"};
+      if (deepest) args.push_back("--deepest");
+      const VerbRun p = Call(RunPlan, args);
+      ASSERT_EQ(p.code, 0) << p.err;
+      const JsonValue j = JsonValue::Parse(p.out);
+      ASSERT_EQ(j.At("grasps").AsArray().size(), 4u) << test;
+      for (const JsonValue& g : j.At("grasps").AsArray()) {
+        EXPECT_EQ(g.At("test").AsString(), test);
+        EXPECT_GT(g.At("epsilon").AsNumber(), 0.0) << test;
+      }
+    }
+  }
 }
 
 }  // namespace

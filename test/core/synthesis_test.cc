@@ -3,9 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
 #include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/exact_checker.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "test_utilities/closure_oracle.h"
 
@@ -40,7 +42,19 @@ void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const Syn
     EXPECT_TRUE(LpClosureTest(w).force_closure);
     EXPECT_GE(g.basis_quality, o.quality_threshold);
     EXPECT_GT(g.test_margin, 0.0);
-    EXPECT_EQ(g.test, ClosureTestKind::kBasis);
+    EXPECT_EQ(g.test, o.test);
+  }
+}
+
+// The same grasps as the exact checker sees them (rational arithmetic where double cannot
+// decide): force closure, with a positive epsilon.
+void ExpectExactlyForceClosure(const ObjectModel& object, const SynthesisResult& r) {
+  const ExactClosureChecker exact;
+  for (const Grasp& g : r.grasps) {
+    const ExactCheckResult e = exact.Check(GraspWrenches(object, g));
+    EXPECT_TRUE(e.force_closure) << ToString(g.test) << " grasp " << g.contacts[0] << " "
+                                 << g.contacts[1] << " " << g.contacts[2] << " " << g.contacts[3];
+    EXPECT_GT(e.epsilon, 0.0);
   }
 }
 
@@ -67,6 +81,101 @@ TEST_P(SynthesisObjectsTest, FindsDistinctSoundGrasps) {
   EXPECT_EQ(sets.size(), 10u);
   ExpectSound(object, o, r);
   EXPECT_GE(r.stats.candidates_tested, 10);
+}
+
+// The complete cone tests in the planner, on every built-in object: sound by the exact checker,
+// named in the grasps, reproducible from the seed.
+class ConeModesTest
+    : public ::testing::TestWithParam<std::tuple<std::string, ClosureTestKind, int, int>> {};
+
+TEST_P(ConeModesTest, FindsExactlySoundGrasps) {
+  const auto [name, test, fingers, edges] = GetParam();
+  const ObjectModel object = MakeBuiltinObject(name);
+  SynthesisOptions o;
+  o.test = test;
+  o.fingers = fingers;
+  o.cone_edges = edges;
+  o.grasps = 8;
+  o.seed = 5;
+  const SynthesisResult r = PlanGrasps(object, o);
+  ASSERT_EQ(r.grasps.size(), 8u) << Describe(r.stop_reason, o);
+  ExpectSound(object, o, r);
+  if (fingers * edges <= 32) ExpectExactlyForceClosure(object, r);
+  const SynthesisResult again = PlanGrasps(object, o);
+  ASSERT_EQ(again.grasps.size(), r.grasps.size());
+  for (size_t i = 0; i < r.grasps.size(); ++i) {
+    EXPECT_EQ(again.grasps[i].contacts, r.grasps[i].contacts);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ObjectsTests, ConeModesTest,
+    ::testing::Combine(::testing::Values("sphere", "box", "cylinder"),
+                       ::testing::Values(ClosureTestKind::kCone, ClosureTestKind::kConeFull),
+                       ::testing::Values(4, 6), ::testing::Values(3, 8)));
+
+// A complete test finds completions the paper's test misses, so it needs fewer candidates per
+// grasp: the normal-force cone test fewer than the basis test, the whole cone fewer still.
+TEST(SynthesisTest, ConeTestsNeedFewerCandidatesPerGrasp) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 200;
+  o.alpha = 0.0;
+  std::map<ClosureTestKind, double> per_grasp;
+  for (ClosureTestKind test :
+       {ClosureTestKind::kBasis, ClosureTestKind::kCone, ClosureTestKind::kConeFull}) {
+    o.test = test;
+    const SynthesisResult r = PlanGrasps(sphere, o);
+    ASSERT_EQ(r.grasps.size(), 200u);
+    ExpectSound(sphere, o, r);
+    per_grasp[test] = static_cast<double>(r.stats.candidates_tested) / r.grasps.size();
+  }
+  EXPECT_LT(per_grasp[ClosureTestKind::kCone], 0.5 * per_grasp[ClosureTestKind::kBasis]);
+  EXPECT_LT(per_grasp[ClosureTestKind::kConeFull], per_grasp[ClosureTestKind::kCone]);
+  RecordProperty("basis", std::to_string(per_grasp[ClosureTestKind::kBasis]));
+  RecordProperty("cone", std::to_string(per_grasp[ClosureTestKind::kCone]));
+  RecordProperty("cone_full", std::to_string(per_grasp[ClosureTestKind::kConeFull]));
+}
+
+// deepest_completion keeps, for the same first contacts, the accepted candidate of largest
+// margin: grasp k comes from the same stream in both modes and shares its first n-1 contacts.
+TEST(SynthesisTest, DeepestCompletionKeepsTheLargestMargin) {
+  const ObjectModel sphere = MakeSphere();
+  for (ClosureTestKind test : {ClosureTestKind::kBasis, ClosureTestKind::kCone,
+                               ClosureTestKind::kConeFull, ClosureTestKind::kClassic}) {
+    SynthesisOptions o;
+    o.test = test;
+    o.alpha = 0.0;  // always scan
+    o.grasps = test == ClosureTestKind::kClassic ? 4 : 30;
+    const SynthesisResult first = PlanGrasps(sphere, o);
+    o.deepest_completion = true;
+    const SynthesisResult deep = PlanGrasps(sphere, o);
+    ASSERT_EQ(first.grasps.size(), deep.grasps.size()) << ToString(test);
+    ExpectSound(sphere, o, deep);
+    int deeper = 0;
+    for (size_t i = 0; i < first.grasps.size(); ++i) {
+      const Grasp& a = first.grasps[i];
+      const Grasp& b = deep.grasps[i];
+      ASSERT_TRUE(std::equal(a.contacts.begin(), a.contacts.end() - 1, b.contacts.begin()))
+          << ToString(test) << " grasp " << i;
+      EXPECT_GE(b.test_margin, a.test_margin) << ToString(test) << " grasp " << i;
+      deeper += b.test_margin > a.test_margin;
+    }
+    EXPECT_GT(deeper, 0) << ToString(test);
+  }
+}
+
+TEST(SynthesisTest, TestNamesRoundTrip) {
+  for (ClosureTestKind k : {ClosureTestKind::kBasis, ClosureTestKind::kCone,
+                            ClosureTestKind::kConeFull, ClosureTestKind::kClassic}) {
+    ClosureTestKind parsed = ClosureTestKind::kBasis;
+    ASSERT_TRUE(ParseClosureTestKind(ToString(k), &parsed));
+    EXPECT_EQ(parsed, k);
+  }
+  ClosureTestKind unchanged = ClosureTestKind::kCone;
+  EXPECT_FALSE(ParseClosureTestKind("cone_full", &unchanged));
+  EXPECT_EQ(unchanged, ClosureTestKind::kCone);
+  EXPECT_STREQ(ClosureTestNames(), "basis, cone, cone-full, classic");
 }
 
 INSTANTIATE_TEST_SUITE_P(ObjectsFingersEdges, SynthesisObjectsTest,

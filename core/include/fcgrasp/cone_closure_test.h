@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "fcgrasp/wrench.h"
@@ -10,49 +11,83 @@ namespace fcgrasp {
 struct ConeTestResult {
   /// The candidate closes the grasp.
   bool force_closure = false;
-  /// Smallest normalised facet distance of -gamma inside cone(W), positive when accepted; for
-  /// the whole-cone test, that of its best edge or axis, or the LP margin when the LP decided.
+  /// Smallest normalised facet distance min_f h_f . (-g) / |g| of the tested force's wrench g
+  /// (for the whole cone, of the best force of the cone) inside cone(W): in (0, 1] when
+  /// accepted, the depth of the completion; <= 0 when rejected. When the facets could not be
+  /// enumerated (overflowed()), the complete LP's weight margin instead.
   double margin = 0.0;
 };
 
 /// The complete test of DESIGN.md "Beyond the paper": for first contacts with wrench set W, one
 /// more wrench gamma closes the grasp exactly when -gamma lies in the interior of cone(W).
-/// The constructor computes the H-representation {x : H x >= 0} of cone(W) once, from the
-/// hyperplanes spanned by 5 of its generators that leave every generator on one side (a facet
-/// of a full-dimensional cone of k vectors in R^6 is among these C(k, 5)); a cone containing a
-/// line is handled the same way (its facets contain the line). Each candidate force then costs
-/// one |H| x 6 product (TestForce). The candidate's whole linearised cone (TestCone) is accepted
-/// when one of its edges or its axis passes TestForce, and otherwise decided completely by
-/// LpClosureTest on W and the edges together (an LP of (n-1) m + m weights; a tiny LP over the
-/// m edge weights alone is left for later).
-/// Tolerance policy: a hyperplane counts as a facet when no generator lies more than
-/// kConeFacetTolerance (relative) on its wrong side, which can only shrink the described cone;
-/// and a candidate is accepted only when every facet margin exceeds kConeAcceptMargin, so
-/// round-off can turn acceptances into rejections, never the reverse.
+///
+/// The constructor computes the H-representation {x : H x >= 0} of cone(W) once: the facet
+/// normals are the extreme rays of the polar cone {h : W^T h >= 0}, found by the double
+/// description method (Motzkin; Fukuda & Prodon 1996) started from the simplicial cone of a
+/// basis B of W and adding the other generators one at a time, with the combinatorial adjacency
+/// test. It works in B^-1 coordinates, where the basis generators are the unit vectors, so the
+/// arithmetic is as well conditioned as B. A cone(W) that contains a line is handled the same
+/// way (the polar cone is then lower-dimensional, still pointed since rank W = 6).
+///
+/// Each candidate force then costs at most |H| dot products of length 6, stopping at the first
+/// facet it violates (Accepts). For the nth finger's whole linearised cone (TestCone, edge
+/// wrenches e_1..e_m) the candidate closes the grasp exactly when some convex combination of
+/// the edges has -g in int cone(W): with M = -H E, when max over the simplex of min_f (M l)_f is
+/// positive, a tiny LP over the m edge weights; a row of M with no positive entry rejects at
+/// once and an edge or the axis that passes accepts at once, so the LP runs only in between.
+///
+/// Tolerance policy (tolerances.h): a generator counts as on a hyperplane when its normalised
+/// distance is below kConeFacetTolerance; a candidate is accepted only when every facet margin
+/// exceeds kConeAcceptMargin (relative to |g|), so round-off turns borderline acceptances into
+/// rejections. The planner re-decides every acceptance it reports by the complete LP.
+///
+/// Not thread-safe: Accepts reorders its facet visit (the last facet that rejected a candidate
+/// is tried first), which changes the cost, never the verdict. One instance per thread.
 class ConeClosureTest {
  public:
+  /// Most generators (first-contact wrenches) and facets the enumeration takes; beyond them
+  /// (only for large (n-1) m) the test decides every candidate with the complete LP instead
+  /// (overflowed()), which is slower, not less exact.
+  static constexpr int kMaxGenerators = 64;
+  static constexpr int kMaxFacets = 4096;
+
+  /// `basis_columns`: six columns of `first_wrenches` that form a well-conditioned basis (the
+  /// planner passes FindBestBasis's). When they are singular the test reports closes_nothing()
+  /// if rank W < 6, and otherwise picks its own basis.
+  ConeClosureTest(const WrenchMatrix& first_wrenches, const std::array<int, 6>& basis_columns);
+  /// Picks a basis by column-pivoted QR.
   explicit ConeClosureTest(const WrenchMatrix& first_wrenches);
 
   /// cone(W) is all of R^6: the first contacts already close.
-  bool already_closes() const { return full_rank_ && facets_.empty(); }
-  /// rank(W) < 6: no single wrench can complete the grasp.
+  bool already_closes() const { return full_rank_ && !overflow_ && normals_.cols() == 0; }
+  /// rank(W) < 6 (or W holds a NaN or an infinity): no single wrench can complete the grasp.
   bool closes_nothing() const { return !full_rank_; }
+  /// More than kMaxFacets facets: candidates are decided by the complete LP.
+  bool overflowed() const { return overflow_; }
   /// Number of facets found.
-  int facets() const { return static_cast<int>(facets_.size()); }
+  int facets() const { return static_cast<int>(normals_.cols()); }
   /// Unit facet normals (rows of H), one per column.
   const WrenchMatrix& facet_normals() const { return normals_; }
 
+  /// The hot path for a force wrench of unit length (the planner normalises its candidates
+  /// once): true when -unit_gamma lies in cone(W) with every facet margin above
+  /// kConeAcceptMargin. Same verdict as TestForce(unit_gamma).force_closure.
+  bool Accepts(const Wrench& unit_gamma) const;
   /// Does the single force wrench `gamma` (the nth finger's normal force) close the grasp?
   ConeTestResult TestForce(const Wrench& gamma) const;
   /// Does some force of the nth finger's linearised cone (its edge wrenches, one per column)
-  /// close the grasp? Exactly when some convex combination g of the edges has H g < 0.
+  /// close the grasp?
   ConeTestResult TestCone(const WrenchMatrix& edge_wrenches) const;
 
  private:
+  void Build(const WrenchMatrix& w, const std::array<int, 6>& basis_columns);
+  ConeTestResult LpFallback(const WrenchMatrix& extra) const;
+
   bool full_rank_ = false;
+  bool overflow_ = false;
   WrenchMatrix first_;
-  std::vector<Wrench> facets_;
   WrenchMatrix normals_;
+  mutable int first_facet_ = 0;
 };
 
 }  // namespace fcgrasp

@@ -15,11 +15,22 @@ namespace fcgrasp {
 /// Which force-closure test accepted a grasp.
 enum class ClosureTestKind {
   kBasis,  ///< The paper's sufficient test (prop. 7) with the best basis of the first n-1 fingers.
+  /// The complete cone test (cone_closure_test.h) with the nth finger's normal force: accepts
+  /// exactly the candidates whose normal-force wrench completes the first contacts.
+  kCone,
+  /// The complete cone test with the nth finger's whole linearised cone: accepts exactly the
+  /// candidates that close the grasp, like the classic method, at a fraction of its cost.
+  kConeFull,
   kClassic,  ///< The classic complete method: a qhull 6D hull of all n m primitive wrenches.
 };
 
-/// Name used in the JSON output and on the command line ("basis", "classic").
+/// Name used in the JSON output and on the command line ("basis", "cone", "cone-full",
+/// "classic").
 const char* ToString(ClosureTestKind kind);
+/// The test named `name` (as ToString writes it); false when no test has that name.
+bool ParseClosureTestKind(const std::string& name, ClosureTestKind* kind);
+/// The names ParseClosureTestKind knows, for messages: "basis, cone, cone-full, classic".
+const char* ClosureTestNames();
 
 /// Settings of the randomised synthesis loop of section VI.
 struct SynthesisOptions {
@@ -31,9 +42,14 @@ struct SynthesisOptions {
   double mu = 0.5;
   /// Edges m of the linearised friction cone (>= 3); the paper uses 3.
   int cone_edges = 3;
-  /// The test applied to each nth-finger candidate: the paper's (kBasis) or the classic
+  /// The test applied to each nth-finger candidate: the paper's (kBasis), the complete cone
+  /// test with the normal force (kCone) or the whole cone (kConeFull), or the classic
   /// convex-hull method (kClassic), which the paper's tables compare.
   ClosureTestKind test = ClosureTestKind::kBasis;
+  /// Scan every candidate of a scan (the `nbpoints` branch) and keep the accepted one with the
+  /// largest test margin (Grasp::test_margin), instead of the first accepted: deeper
+  /// completions, more robust grasps, at the cost of the whole scan.
+  bool deepest_completion = false;
   /// Number K of distinct grasps (distinct sets of contact points) to return.
   int grasps = 1;
   /// Minimum eq. 4 quality of the best basis of the first n-1 fingers, in [0, 1); the paper's Th.
@@ -71,14 +87,16 @@ struct Grasp {
   /// Index of each contact's point in the ObjectModel; the last one is the nth finger.
   std::vector<int> contacts;
   /// The m edge forces of each contact's linearised cone (3 x m). The first n-1 contacts' edges
-  /// form the basis; the nth finger was tested with its normal force -n, the mean of its edges,
-  /// so these wrenches positively span R^6 too.
+  /// form the basis; the nth finger was tested with its normal force -n, the mean of its edges
+  /// (basis and cone tests), or with all its edges (cone-full and classic), so these wrenches
+  /// positively span R^6 in every case.
   std::vector<Eigen::Matrix3Xd> edges;
   /// Eq. 4 quality of the best basis of the first n-1 fingers.
   double basis_quality = 0.0;
   /// Columns (contact * m + edge, over the first n-1 contacts) of that basis.
   std::array<int, 6> basis_columns{};
-  /// Depth of the acceptance: SufficientTestResult::margin for kBasis, qhull's epsilon for
+  /// Depth of the acceptance: SufficientTestResult::margin for kBasis, ConeTestResult::margin
+  /// (the smallest normalised facet distance) for kCone and kConeFull, qhull's epsilon for
   /// kClassic.
   double test_margin = 0.0;
   /// The test that accepted the grasp.
@@ -109,12 +127,12 @@ struct SynthesisStats {
   /// Sets rejected because their best basis scored below the threshold (or was singular).
   long rejected_quality = 0;
   /// Sets rejected because the first n-1 contacts were already force closure (checked when a
-  /// candidate is first accepted for the set).
+  /// candidate is first accepted for the set; by the cone tests, when their facets are built).
   long rejected_closing = 0;
-  /// nth-finger candidates tested (sufficient test or qhull hull).
+  /// nth-finger candidates tested (by whichever test).
   long candidates_tested = 0;
   /// Candidates the test accepted but its confirmation did not (expected 0: the confirmation
-  /// guards against round-off in B^-1 or in qhull).
+  /// guards against round-off in B^-1, in the cone's facets or in qhull).
   long rejected_by_confirmation = 0;
   /// Wall-clock time of the whole call in milliseconds.
   double elapsed_ms = 0.0;
@@ -141,8 +159,10 @@ struct SynthesisResult {
 /// streams run in parallel and the result does not depend on the thread count; a stream whose
 /// grasp repeats an earlier one is replaced. The search stops at the first stream that hits a
 /// limit (max_iterations applies to each grasp's search, time_limit_s to the whole call).
+/// The other tests replace prop. 7 in the same loop (SynthesisOptions::test).
 /// Every returned grasp is force closure with its contacts' linearised cones: each acceptance is
-/// confirmed (the sufficient test by a backward-stable re-solve, qhull's by LpClosureTest). Throws
+/// confirmed (the sufficient test by a backward-stable re-solve, the cone tests' and qhull's by
+/// LpClosureTest). Throws
 /// std::invalid_argument on invalid options, naming the option and its value.
 SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options);
 
