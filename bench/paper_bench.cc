@@ -18,6 +18,7 @@
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
+#include "fcgrasp/cone_closure_test.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/synthesis.h"
@@ -27,6 +28,7 @@ namespace {
 
 using apps::ArgCursor;
 using apps::JsonNumber;
+using apps::JsonString;
 using apps::UsageError;
 using Clock = std::chrono::steady_clock;
 
@@ -115,8 +117,17 @@ std::vector<SufficientClosureTest> AllBases(const WrenchMatrix& w) {
 
 struct Table1Row {
   double threshold = 0, classic = 0, all_bases = 0, best_basis = 0;
-  long false_positives = 0;  // ours accepted, classic decided "not force closure"
+  double cone = 0, cone_full = 0;  // the complete cone tests: normal force, whole cone
+  long false_positives = 0;  // a test of ours accepted, classic decided "not force closure"
   long qhull_undecided = 0;
+  long candidates = 0;
+  // Classic completions the whole-cone test rejected, and the largest qhull epsilon among them
+  // (boundary cases have epsilon near 0).
+  long cone_full_missed = 0;
+  double cone_full_missed_max_epsilon = 0;
+  // Acceptances of the cone tests re-decided by the exact checker (when asked), and how many
+  // of them it rejected.
+  long exact_checked = 0, exact_false_positives = 0;
 };
 
 struct Figure3Point {
@@ -124,16 +135,23 @@ struct Figure3Point {
   double mean_epsilon;  // of the classic method's force-closure completions
 };
 
+// `exact`: re-decide every acceptance of the cone tests with the exact checker.
 Table1Row CompletenessRow(const ObjectModel& sphere, const FrictionCone& cone, double threshold,
-                          int sets, std::mt19937_64& rng, std::vector<Figure3Point>* fig3) {
+                          int sets, std::mt19937_64& rng, std::vector<Figure3Point>* fig3,
+                          bool exact) {
   Table1Row row;
   row.threshold = threshold;
-  WrenchMatrix all(6, 12);
+  WrenchMatrix all(6, 12), with_force(6, 10);
+  ExactCheckOptions verdict_only;
+  verdict_only.compute_epsilon = false;
+  const ExactClosureChecker checker(verdict_only);
   for (int s = 0; s < sets; ++s) {
     const FirstSet f = DrawFirstSet(sphere, cone, threshold, rng);
     const std::vector<SufficientClosureTest> bases = AllBases(f.wrenches);
     const SufficientClosureTest best(f.best);
+    const ConeClosureTest facets(f.wrenches, f.best.columns);
     all.leftCols(9) = f.wrenches;
+    with_force.leftCols(9) = f.wrenches;
     std::vector<double> epsilons;
     for (int c = 0; c < sphere.size(); ++c) {
       if (c == f.contacts[0] || c == f.contacts[1] || c == f.contacts[2]) continue;
@@ -152,13 +170,33 @@ Table1Row CompletenessRow(const ObjectModel& sphere, const FrictionCone& cone, d
       for (size_t b = 0; b < bases.size() && !by_any; ++b) by_any = bases[b].Accepts(gamma);
       row.best_basis += by_best;
       row.all_bases += by_any;
-      if (by_any && decided && !q.force_closure) ++row.false_positives;
+      const bool by_cone = facets.TestForce(gamma).force_closure;
+      const bool by_cone_full = facets.TestCone(all.rightCols(3)).force_closure;
+      row.cone += by_cone;
+      row.cone_full += by_cone_full;
+      ++row.candidates;
+      if ((by_any || by_cone || by_cone_full) && decided && !q.force_closure) ++row.false_positives;
+      if (q.force_closure && !by_cone_full) {
+        ++row.cone_full_missed;
+        row.cone_full_missed_max_epsilon = std::max(row.cone_full_missed_max_epsilon, q.epsilon);
+      }
+      if (exact && by_cone_full) {
+        ++row.exact_checked;
+        row.exact_false_positives += !checker.Check(all).force_closure;
+      }
+      if (exact && by_cone) {
+        with_force.col(9) = gamma;
+        ++row.exact_checked;
+        row.exact_false_positives += !checker.Check(with_force).force_closure;
+      }
     }
     if (fig3) fig3->push_back({f.best.quality, Mean(epsilons)});
   }
   row.classic /= sets;
   row.all_bases /= sets;
   row.best_basis /= sets;
+  row.cone /= sets;
+  row.cone_full /= sets;
   return row;
 }
 
@@ -187,35 +225,61 @@ Timing TimeGrasps(const ObjectModel& object, SynthesisOptions o, int grasps, boo
   return t;
 }
 
-SynthesisOptions Options(double alpha, double threshold, ClosureTestKind test, std::uint64_t seed) {
+SynthesisOptions Options(double alpha, double threshold, ClosureTestKind test, std::uint64_t seed,
+                         bool deepest = false) {
   SynthesisOptions o;
   o.alpha = alpha;
   o.quality_threshold = threshold;
   o.test = test;
   o.seed = seed;
+  o.deepest_completion = deepest;
   return o;
 }
 
-// Nanoseconds per candidate of the sufficient test, over the sphere's normal wrenches.
-double PerCandidateNs(const ObjectModel& sphere, const FrictionCone& cone, std::mt19937_64& rng) {
-  const FirstSet f = DrawFirstSet(sphere, cone, 0.0, rng);
-  const SufficientClosureTest test(f.best);
-  WrenchMatrix gammas(6, sphere.size());
-  for (int c = 0; c < sphere.size(); ++c)
+struct PerCandidate {
+  double basis_ns = 0;  // the sufficient test (prop. 7), best basis
+  double cone_ns = 0;   // the cone test with the normal force (ConeClosureTest::Accepts)
+  double facets = 0;    // median facets of cone(W)
+  double build_us = 0;  // median time to enumerate them, per first-contact set
+};
+
+// Nanoseconds per candidate of the sufficient test and of the cone test over the sphere's
+// normal wrenches (unit length for the cone test, as the planner stores them), both on the same
+// `sets` first-contact sets; medians over the sets.
+PerCandidate PerCandidateNs(const ObjectModel& sphere, const FrictionCone& cone, int sets,
+                            std::mt19937_64& rng) {
+  WrenchMatrix gammas(6, sphere.size()), units(6, sphere.size());
+  for (int c = 0; c < sphere.size(); ++c) {
     gammas.col(c) = sphere.WrenchAt(c, -sphere.normals().col(c));
-  std::vector<double> ns;
-  long accepted = 0;
-  for (int rep = 0; rep < 21; ++rep) {
-    const auto t0 = Clock::now();
-    for (int k = 0; k < 200; ++k) {
-      for (int c = 0; c < sphere.size(); ++c) accepted += test.Accepts(gammas.col(c));
-      // An empty asm that "changes" the count: the compiler may not hoist the scan out of k.
-      asm volatile("" : "+r"(accepted));
-    }
-    ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() /
-                 (200.0 * sphere.size()));
+    units.col(c) = gammas.col(c).normalized();
   }
-  return Median(ns);
+  auto scan_ns = [&](auto&& accepts, const WrenchMatrix& g) {
+    std::vector<double> ns;
+    long accepted = 0;
+    for (int rep = 0; rep < 5; ++rep) {
+      const auto t0 = Clock::now();
+      for (int k = 0; k < 40; ++k) {
+        for (int c = 0; c < sphere.size(); ++c) accepted += accepts(g.col(c));
+        // An empty asm that "changes" the count: the compiler may not hoist the scan out of k.
+        asm volatile("" : "+r"(accepted));
+      }
+      ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() /
+                   (40.0 * sphere.size()));
+    }
+    return Median(ns);
+  };
+  std::vector<double> basis_ns, cone_ns, facets, build_us;
+  for (int s = 0; s < sets; ++s) {
+    const FirstSet f = DrawFirstSet(sphere, cone, 0.0, rng);
+    const SufficientClosureTest test(f.best);
+    const auto t0 = Clock::now();
+    const ConeClosureTest facet_test(f.wrenches, f.best.columns);
+    build_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    facets.push_back(facet_test.facets());
+    basis_ns.push_back(scan_ns([&](const auto& g) { return test.Accepts(g); }, gammas));
+    cone_ns.push_back(scan_ns([&](const auto& g) { return facet_test.Accepts(g); }, units));
+  }
+  return {Median(basis_ns), Median(cone_ns), Median(facets), Median(build_us)};
 }
 
 std::string Fixed(double x, int digits) {
@@ -321,13 +385,18 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   for (int k = 0; k < 5; ++k) {
     progress("Table I, Th" + std::to_string(k) + ": " + std::to_string(sz.table1_sets) +
              " first-contact sets x 759 candidates");
-    t1[k] = CompletenessRow(sphere, cone, th[k], sz.table1_sets, rng, k == 0 ? &fig3 : nullptr);
+    t1[k] = CompletenessRow(sphere, cone, th[k], sz.table1_sets, rng, k == 0 ? &fig3 : nullptr,
+                            /*exact=*/k == 0);
   }
 
   // Table II: time per grasp, Th0.
   progress("Table II: time per grasp, ours and classic, alpha 0 .. 0.9");
-  std::array<Timing, 4> t2_new, t2_classic;
+  std::array<Timing, 4> t2_new, t2_classic, t2_cone, t2_cone_full;
   for (int a = 0; a < 4; ++a) {
+    t2_cone[a] = TimeGrasps(sphere, Options(kAlphas[a], 0.0, ClosureTestKind::kCone, seed),
+                            sz.t2_new, false);
+    t2_cone_full[a] = TimeGrasps(
+        sphere, Options(kAlphas[a], 0.0, ClosureTestKind::kConeFull, seed), sz.t2_new, false);
     t2_new[a] = TimeGrasps(sphere, Options(kAlphas[a], 0.0, ClosureTestKind::kBasis, seed),
                            sz.t2_new, false);
     t2_classic[a] = TimeGrasps(sphere, Options(kAlphas[a], 0.0, ClosureTestKind::kClassic, seed),
@@ -336,8 +405,15 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
 
   // Table III and Figure 4.
   progress("Table III: mean epsilon at alpha 1; Figure 4: time per grasp against threshold");
-  std::array<Timing, 5> t3_new, t3_classic, f4_new, f4_classic;
+  std::array<Timing, 5> t3_new, t3_classic, t3_cone, t3_cone_full, f4_new, f4_classic,
+      f4_cone_full;
   for (int k = 0; k < 5; ++k) {
+    t3_cone[k] =
+        TimeGrasps(sphere, Options(1.0, th[k], ClosureTestKind::kCone, seed), sz.t3_grasps, true);
+    t3_cone_full[k] = TimeGrasps(sphere, Options(1.0, th[k], ClosureTestKind::kConeFull, seed),
+                                 sz.t3_grasps, true);
+    f4_cone_full[k] = TimeGrasps(sphere, Options(0.0, th[k], ClosureTestKind::kConeFull, seed),
+                                 sz.fig4_new, false);
     t3_new[k] =
         TimeGrasps(sphere, Options(1.0, th[k], ClosureTestKind::kBasis, seed), sz.t3_grasps, true);
     t3_classic[k] = TimeGrasps(sphere, Options(1.0, th[k], ClosureTestKind::kClassic, seed),
@@ -348,11 +424,28 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
                                sz.fig4_classic, false);
   }
 
+  // Which completion to keep: the first accepted (the paper) or the deepest by the test's margin,
+  // scanning nbpoints candidates (alpha 0), Th0.
+  progress("selection: first accepted or deepest margin, alpha 0");
+  constexpr ClosureTestKind kKinds[4] = {ClosureTestKind::kBasis, ClosureTestKind::kCone,
+                                         ClosureTestKind::kConeFull, ClosureTestKind::kClassic};
+  std::array<Timing, 4> sel_first, sel_deep;
+  for (int t = 0; t < 4; ++t) {
+    const int grasps = kKinds[t] == ClosureTestKind::kClassic ? sz.t2_classic : sz.t3_grasps;
+    sel_first[t] = TimeGrasps(sphere, Options(0.0, 0.0, kKinds[t], seed), grasps, true);
+    sel_deep[t] = TimeGrasps(sphere, Options(0.0, 0.0, kKinds[t], seed, true), grasps, true);
+  }
+
   progress("per-candidate cost, m = 8, thread speed-up");
-  const double per_candidate_ns = PerCandidateNs(sphere, cone, rng);
+  const PerCandidate pc = PerCandidateNs(sphere, cone, quick ? 3 : 30, rng);
+  const double per_candidate_ns = pc.basis_ns;
   SynthesisOptions m8 = Options(0.0, 0.0, ClosureTestKind::kBasis, seed);
   m8.cone_edges = 8;
   const Timing m8_new = TimeGrasps(sphere, m8, sz.m8_new, false);
+  m8.test = ClosureTestKind::kCone;
+  const Timing m8_cone = TimeGrasps(sphere, m8, sz.m8_new, false);
+  m8.test = ClosureTestKind::kConeFull;
+  const Timing m8_cone_full = TimeGrasps(sphere, m8, sz.m8_new, false);
   m8.test = ClosureTestKind::kClassic;
   const Timing m8_classic = TimeGrasps(sphere, m8, sz.m8_classic, false);
 
@@ -383,34 +476,54 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   const double eps_ratio = t3_new[0].mean_epsilon / t3_classic[0].mean_epsilon;
   long false_positives = 0;
   for (const auto& row : t1) false_positives += row.false_positives;
+  const double cone_us = t2_cone[0].median_us, cone_full_us = t2_cone_full[0].median_us;
+  const double cone_completeness = t1[0].cone / t1[0].classic;
+  const double cone_full_completeness = t1[0].cone_full / t1[0].classic;
+  double cone_full_completeness_min = 1.0;
+  for (const auto& row : t1)
+    cone_full_completeness_min = std::min(cone_full_completeness_min, row.cone_full / row.classic);
+  const double cone_candidate_ratio = pc.cone_ns / pc.basis_ns;
 
   // CSV files.
   {
     std::ofstream f(dir / "table1.csv");
     f << "threshold_index,threshold,classic,new_all_bases,new_best_basis,all_over_classic,"
-         "best_over_classic,paper_classic,paper_new\n";
+         "best_over_classic,paper_classic,paper_new,cone,cone_full,cone_over_classic,"
+         "cone_full_over_classic\n";
     for (int k = 0; k < 5; ++k)
       f << k << ',' << th[k] << ',' << t1[k].classic << ',' << t1[k].all_bases << ','
         << t1[k].best_basis << ',' << t1[k].all_bases / t1[k].classic << ','
         << t1[k].best_basis / t1[k].classic << ',' << kPaperClassicI[k] << ',' << kPaperNewI[k]
-        << '\n';
+        << ',' << t1[k].cone << ',' << t1[k].cone_full << ',' << t1[k].cone / t1[k].classic << ','
+        << t1[k].cone_full / t1[k].classic << '\n';
   }
   {
     std::ofstream f(dir / "table2.csv");
-    f << "alpha,new_us,classic_us,new_over_classic,paper_new_ms,paper_classic_ms\n";
+    f << "alpha,new_us,classic_us,new_over_classic,paper_new_ms,paper_classic_ms,cone_us,"
+         "cone_full_us\n";
     for (int a = 0; a < 4; ++a)
       f << kAlphas[a] << ',' << t2_new[a].median_us << ',' << t2_classic[a].median_us << ','
         << t2_new[a].median_us / t2_classic[a].median_us << ',' << kPaperNewII[a] << ','
-        << kPaperClassicII[a] << '\n';
+        << kPaperClassicII[a] << ',' << t2_cone[a].median_us << ',' << t2_cone_full[a].median_us
+        << '\n';
   }
   {
     std::ofstream f(dir / "table3.csv");
     f << "threshold_index,threshold,new_epsilon,classic_epsilon,new_over_classic,paper_new,"
-         "paper_classic\n";
+         "paper_classic,cone_epsilon,cone_full_epsilon\n";
     for (int k = 0; k < 5; ++k)
       f << k << ',' << th[k] << ',' << t3_new[k].mean_epsilon << ',' << t3_classic[k].mean_epsilon
         << ',' << t3_new[k].mean_epsilon / t3_classic[k].mean_epsilon << ',' << kPaperNewIII[k]
-        << ',' << kPaperClassicIII[k] << '\n';
+        << ',' << kPaperClassicIII[k] << ',' << t3_cone[k].mean_epsilon << ','
+        << t3_cone_full[k].mean_epsilon << '\n';
+  }
+  {
+    std::ofstream f(dir / "selection.csv");
+    f << "test,first_epsilon,deepest_epsilon,first_us,deepest_us\n";
+    for (int t = 0; t < 4; ++t)
+      f << ToString(kKinds[t]) << ',' << sel_first[t].mean_epsilon << ','
+        << sel_deep[t].mean_epsilon << ',' << sel_first[t].median_us << ','
+        << sel_deep[t].median_us << '\n';
   }
   {
     std::ofstream f(dir / "figure3.csv");
@@ -419,9 +532,10 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   }
   {
     std::ofstream f(dir / "figure4.csv");
-    f << "threshold,new_us,classic_us\n";
+    f << "threshold,new_us,classic_us,cone_full_us\n";
     for (int k = 0; k < 5; ++k)
-      f << th[k] << ',' << f4_new[k].median_us << ',' << f4_classic[k].median_us << '\n';
+      f << th[k] << ',' << f4_new[k].median_us << ',' << f4_classic[k].median_us << ','
+        << f4_cone_full[k].median_us << '\n';
   }
   const bool plotted =
       Plot(dir, "figure3",
@@ -439,7 +553,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
            "plot '" +
                (dir / "figure4.csv").string() +
                "' every ::1 using 1:2 with linespoints lw 2 title 'ours (sufficient test)', '' "
-               "every ::1 using 1:3 with linespoints lw 2 title 'classic (qhull)'\n",
+               "every ::1 using 1:3 with linespoints lw 2 title 'classic (qhull)', '' every ::1 "
+               "using 1:4 with linespoints lw 2 title 'cone-full (complete cone test)'\n",
            err);
 
   // Markdown report.
@@ -464,12 +579,33 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   md << "\n| best basis / classic |";
   for (int k = 0; k < 5; ++k)
     md << ' ' << Fixed(100 * t1[k].best_basis / t1[k].classic, 2) << "% |";
+  md << "\n| cone test, normal force |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t1[k].cone, 1) << " |";
+  md << "\n| cone test, whole cone (cone-full) |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t1[k].cone_full, 1) << " |";
+  md << "\n| cone / classic |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(100 * t1[k].cone / t1[k].classic, 2) << "% |";
+  md << "\n| cone-full / classic |";
+  for (int k = 0; k < 5; ++k)
+    md << ' ' << Fixed(100 * t1[k].cone_full / t1[k].classic, 2) << "% |";
   md << "\n| paper: classic / new / ratio |";
   for (int k = 0; k < 5; ++k)
     md << ' ' << kPaperClassicI[k] << " / " << kPaperNewI[k] << " / "
        << Fixed(100 * kPaperNewI[k] / kPaperClassicI[k], 2) << "% |";
-  md << "\n\nFalse positives (ours accepted, qhull decided not force closure): " << false_positives
-     << ".\n\n## Table II: median time per grasp, Th0 (one core)\n\n"
+  long missed = 0, candidates = 0;
+  double missed_eps = 0;
+  for (const auto& row : t1) {
+    missed += row.cone_full_missed;
+    candidates += row.candidates;
+    missed_eps = std::max(missed_eps, row.cone_full_missed_max_epsilon);
+  }
+  md << "\n\nFalse positives (a test of ours accepted, qhull decided not force closure): "
+     << false_positives << " over " << candidates << " candidates. Classic completions that "
+     << "cone-full rejected: " << missed << " (largest qhull epsilon among them " << missed_eps
+     << "). At Th0 every acceptance of the cone tests (" << t1[0].exact_checked << ", over "
+     << t1[0].candidates << " candidates) was re-decided by the exact checker: "
+     << t1[0].exact_false_positives << " not force closure."
+     << "\n\n## Table II: median time per grasp, Th0 (one core)\n\n"
      << "| alpha | 0 | 0.3 | 0.6 | 0.9 |\n|---|---|---|---|---|\n| classic (us) |";
   for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_classic[a].median_us, 1) << " |";
   md << "\n| ours (us) |";
@@ -477,6 +613,10 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   md << "\n| ours / classic |";
   for (int a = 0; a < 4; ++a)
     md << ' ' << Fixed(100 * t2_new[a].median_us / t2_classic[a].median_us, 2) << "% |";
+  md << "\n| cone (us) |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_cone[a].median_us, 1) << " |";
+  md << "\n| cone-full (us) |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_cone_full[a].median_us, 1) << " |";
   md << "\n| paper: classic / new (ms) |";
   for (int a = 0; a < 4; ++a) md << ' ' << kPaperClassicII[a] << " / " << kPaperNewII[a] << " |";
   md << "\n\n## Table III: mean epsilon of the grasps found, alpha 1 (exact checker)\n\n"
@@ -487,9 +627,22 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   md << "\n| ours / classic |";
   for (int k = 0; k < 5; ++k)
     md << ' ' << Fixed(t3_new[k].mean_epsilon / t3_classic[k].mean_epsilon, 3) << " |";
+  md << "\n| cone |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t3_cone[k].mean_epsilon, 4) << " |";
+  md << "\n| cone-full |";
+  for (int k = 0; k < 5; ++k) md << ' ' << Fixed(t3_cone_full[k].mean_epsilon, 4) << " |";
   md << "\n| paper: classic / new |";
   for (int k = 0; k < 5; ++k) md << ' ' << kPaperClassicIII[k] << " / " << kPaperNewIII[k] << " |";
-  md << "\n\n## Figures\n\n"
+  md << "\n\n## Selection: first accepted completion or deepest margin (alpha 0, Th0)\n\n"
+     << "Each test's margin: beta's relative depth (basis), the smallest normalised facet "
+        "distance (cone, cone-full), qhull's epsilon (classic). Mean exact epsilon, median time "
+        "per grasp.\n\n| test | first: epsilon | deepest: epsilon | first: us | deepest: us "
+        "|\n|---|---|---|---|---|\n";
+  for (int t = 0; t < 4; ++t)
+    md << "| " << ToString(kKinds[t]) << " | " << Fixed(sel_first[t].mean_epsilon, 4) << " | "
+       << Fixed(sel_deep[t].mean_epsilon, 4) << " | " << Fixed(sel_first[t].median_us, 1)
+       << " | " << Fixed(sel_deep[t].median_us, 1) << " |\n";
+  md << "\n## Figures\n\n"
      << (plotted ? "![Figure 3](figure3.png)\n\n![Figure 4](figure4.png)\n\n"
                  : "(gnuplot was not available: see figure3.csv and figure4.csv)\n\n")
      << "## Targets\n\n| target | measured | met |\n|---|---|---|\n"
@@ -504,8 +657,25 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
      << "| >= 1.8x speed-up on " << used_threads << " threads, same grasps | " << Fixed(speedup, 2)
      << "x, same grasps: " << (same ? "yes" : "NO") << " | "
      << (speedup >= 1.8 && same ? "yes" : "no") << " |\n"
-     << "| m = 8: time per grasp | ours " << Fixed(m8_new.median_us, 1) << " us, classic "
-     << Fixed(m8_classic.median_us, 1) << " us | reported |\n";
+     << "| m = 8: time per grasp | ours " << Fixed(m8_new.median_us, 1) << " us, cone "
+     << Fixed(m8_cone.median_us, 1) << " us, cone-full " << Fixed(m8_cone_full.median_us, 1)
+     << " us, classic " << Fixed(m8_classic.median_us, 1) << " us | reported |\n"
+     << "| cone-full finds >= 99% of classic's completions (Th0; lowest threshold) | "
+     << Fixed(100 * cone_full_completeness, 2) << "% (" << Fixed(100 * cone_full_completeness_min, 2)
+     << "%) | " << (cone_full_completeness >= 0.99 ? "yes" : "no") << " |\n"
+     << "| 0 false positives (exact checker, >= 100,000 candidates) | "
+     << t1[0].exact_false_positives << " of " << t1[0].exact_checked << " acceptances over "
+     << t1[0].candidates << " candidates | "
+     << (t1[0].exact_false_positives == 0 && t1[0].candidates >= 100000 ? "yes" : "no") << " |\n"
+     << "| cone per candidate <= 3x basis | " << Fixed(pc.cone_ns, 2) << " ns vs "
+     << Fixed(pc.basis_ns, 2) << " ns: " << Fixed(cone_candidate_ratio, 2) << "x (median of "
+     << (quick ? 3 : 30) << " sets; " << Fixed(pc.facets, 0) << " facets, built in "
+     << Fixed(pc.build_us, 2) << " us) | " << (cone_candidate_ratio <= 3 ? "yes" : "no") << " |\n"
+     << "| cone per grasp <= 1.5x basis | " << Fixed(cone_us, 2) << " us: "
+     << Fixed(cone_us / new_us, 2) << "x | " << (cone_us <= 1.5 * new_us ? "yes" : "no") << " |\n"
+     << "| cone-full per grasp <= 1.5x basis | " << Fixed(cone_full_us, 2) << " us: "
+     << Fixed(cone_full_us / new_us, 2) << "x | " << (cone_full_us <= 1.5 * new_us ? "yes" : "no")
+     << " |\n";
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   md << "\nTotal run time: " << Fixed(seconds, 1) << " s.\n";
   std::ofstream(dir / "report.md") << md.str();
@@ -513,19 +683,39 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   if (!json_path.empty()) {
     std::ostringstream j;
     j << "{\n  \"per_grasp_us\": { \"new\": " << JsonNumber(new_us)
-      << ", \"classic\": " << JsonNumber(classic_us) << " },\n"
+      << ", \"classic\": " << JsonNumber(classic_us) << ", \"cone\": " << JsonNumber(cone_us)
+      << ", \"cone_full\": " << JsonNumber(cone_full_us) << " },\n"
       << "  \"ratio_new_classic\": " << JsonNumber(ratio) << ",\n"
       << "  \"per_candidate_ns\": " << JsonNumber(per_candidate_ns) << ",\n"
+      << "  \"per_candidate_ns_cone\": " << JsonNumber(pc.cone_ns) << ",\n"
+      << "  \"cone_facets_median\": " << JsonNumber(pc.facets) << ",\n"
+      << "  \"cone_build_us_median\": " << JsonNumber(pc.build_us) << ",\n"
       << "  \"grasps_per_second\": " << JsonNumber(1e6 / new_us) << ",\n"
       << "  \"epsilon_mean\": { \"new\": " << JsonNumber(t3_new[0].mean_epsilon)
-      << ", \"classic\": " << JsonNumber(t3_classic[0].mean_epsilon) << " },\n"
+      << ", \"classic\": " << JsonNumber(t3_classic[0].mean_epsilon)
+      << ", \"cone\": " << JsonNumber(t3_cone[0].mean_epsilon)
+      << ", \"cone_full\": " << JsonNumber(t3_cone_full[0].mean_epsilon) << " },\n"
+      << "  \"epsilon_selection\": {";
+    for (int t = 0; t < 4; ++t)
+      j << (t ? ", " : " ") << JsonString(ToString(kKinds[t])) << ": { \"first\": "
+        << JsonNumber(sel_first[t].mean_epsilon)
+        << ", \"deepest\": " << JsonNumber(sel_deep[t].mean_epsilon) << " }";
+    j << " },\n"
       << "  \"completeness_th0\": { \"all_bases\": " << JsonNumber(t1[0].all_bases / t1[0].classic)
-      << ", \"best_basis\": " << JsonNumber(t1[0].best_basis / t1[0].classic) << " },\n"
+      << ", \"best_basis\": " << JsonNumber(t1[0].best_basis / t1[0].classic)
+      << ", \"cone\": " << JsonNumber(cone_completeness)
+      << ", \"cone_full\": " << JsonNumber(cone_full_completeness) << " },\n"
+      << "  \"cone_exact_check\": { \"candidates\": " << t1[0].candidates
+      << ", \"acceptances_checked\": " << t1[0].exact_checked
+      << ", \"false_positives\": " << t1[0].exact_false_positives << " },\n"
+      << "  \"cone_full_missed\": " << missed << ",\n"
       << "  \"threads_speedup\": " << JsonNumber(speedup) << ",\n"
       << "  \"threads\": " << used_threads << ",\n"
       << "  \"same_grasps_across_threads\": " << (same ? "true" : "false") << ",\n"
       << "  \"per_grasp_us_m8\": { \"new\": " << JsonNumber(m8_new.median_us)
-      << ", \"classic\": " << JsonNumber(m8_classic.median_us) << " },\n"
+      << ", \"classic\": " << JsonNumber(m8_classic.median_us)
+      << ", \"cone\": " << JsonNumber(m8_cone.median_us)
+      << ", \"cone_full\": " << JsonNumber(m8_cone_full.median_us) << " },\n"
       << "  \"false_positives\": " << false_positives << ",\n"
       << "  \"thresholds\": [";
     for (int k = 0; k < 5; ++k) j << (k ? ", " : "") << JsonNumber(th[k]);

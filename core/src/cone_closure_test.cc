@@ -8,7 +8,6 @@
 
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/tolerances.h"
-#include "simplex.h"
 
 namespace fcgrasp {
 namespace {
@@ -39,6 +38,81 @@ struct Rays {
     zero.reserve(rays);
   }
 };
+
+// The matrix game v = max over the simplex of l of min_f (d l)_f for a count x m matrix d with
+// entries in [-1, 1], solved as its dual  min w  s.t. (d + 1)^T y + s = w 1, 1^T y = 1,
+// y, s, w >= 0  (then v = w - 1) by a dense tableau simplex with Bland's rule, m + 1 rows
+// whatever the count. It starts from a feasible basis, so it needs no phase 1 (a phase 1 on this
+// degenerate system wandered for thousands of steps): y = e_f0 for the facet whose largest entry
+// is smallest, w that entry, every slack but the one of that entry's column.
+// Returns false when the step cap was hit. Otherwise `upper` = max_j (d^T y)_j for the final,
+// feasible y: a certified upper bound on v; `weights` = the simplex multipliers of the first m
+// rows, the primal's l (uncertified: the caller checks what they give).
+bool SolveGame(const Eigen::MatrixXd& d, Eigen::VectorXd* weights, double* upper) {
+  const int count = static_cast<int>(d.rows());
+  const int m = static_cast<int>(d.cols());
+  // Columns: y (count), w, slacks (m), right-hand side. Rows: the m game rows, 1^T y = 1, then
+  // the objective (reduced costs of "maximise -w").
+  const int w_col = count, slack = count + 1, rhs = count + 1 + m;
+  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(m + 2, rhs + 1);
+  t.topLeftCorner(m, count) = d.transpose().array() + 1.0;
+  t.block(0, w_col, m, 1).setConstant(-1.0);
+  t.block(0, slack, m, m).setIdentity();
+  t.block(m, 0, 1, count).setOnes();
+  t(m, rhs) = 1.0;
+  t(m + 1, w_col) = 1.0;  // z_j - c_j with c_w = -1
+  std::vector<int> basis(m + 1);
+  for (int j = 0; j < m; ++j) basis[j] = slack + j;
+  auto pivot = [&](int row, int col) {
+    t.row(row) /= t(row, col);
+    for (int i = 0; i < m + 2; ++i) {
+      if (i != row && t(i, col) != 0.0) t.row(i) -= t(i, col) * t.row(row);
+    }
+    basis[row] = col;
+  };
+  Eigen::Index f0 = 0, j_star = 0;
+  d.rowwise().maxCoeff().minCoeff(&f0);
+  d.row(f0).maxCoeff(&j_star);
+  pivot(m, static_cast<int>(f0));
+  pivot(static_cast<int>(j_star), w_col);
+  bool optimal = false;
+  for (int step = 0; step < 50 * (m + 1 + rhs) && !optimal; ++step) {
+    int enter = -1;
+    for (int j = 0; j < rhs && enter < 0; ++j) {
+      if (t(m + 1, j) < -kSimplexPivot) enter = j;
+    }
+    if (enter < 0) {
+      optimal = true;
+      break;
+    }
+    int leave = -1;
+    double best_ratio = 0.0;
+    for (int i = 0; i <= m; ++i) {
+      const double p = t(i, enter);
+      if (p <= kSimplexPivot) continue;
+      const double ratio = t(i, rhs) / p;
+      if (leave < 0 || ratio < best_ratio - 1e-15 ||
+          (ratio <= best_ratio + 1e-15 && basis[i] < basis[leave])) {
+        leave = i;
+        best_ratio = ratio;
+      }
+    }
+    if (leave < 0) return false;  // unbounded: impossible, w >= 0 bounds it
+    pivot(leave, enter);
+  }
+  if (!optimal) return false;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(count);
+  for (int i = 0; i <= m; ++i) {
+    if (basis[i] < count) y(basis[i]) = std::max(0.0, t(i, rhs));
+  }
+  if (!(y.sum() > 0.0)) return false;
+  y /= y.sum();
+  *upper = (d.transpose() * y).maxCoeff();
+  *weights = t.block(m + 1, slack, 1, m).transpose().cwiseMax(0.0);
+  const double total = weights->sum();
+  if (total > 0.0) *weights /= total;
+  return true;
+}
 
 }  // namespace
 
@@ -220,14 +294,17 @@ ConeTestResult ConeClosureTest::TestCone(const WrenchMatrix& edges) const {
     r.margin = 1.0;
     return r;
   }
-  // Unit edges; m_fj = h_f . (-e_j).
-  WrenchMatrix unit(6, m);
+  // Unit edges; depth_fj = h_f . (-e_j). Scratch members: no allocation per candidate.
+  WrenchMatrix& unit = unit_;
+  unit.resize(6, m);
   for (int j = 0; j < m; ++j) {
     const double norm = edges.col(j).norm();
     if (!(norm > 0.0)) return r;
     unit.col(j) = edges.col(j) / norm;
   }
-  const Eigen::MatrixXd depth = -(normals_.transpose() * unit);  // count x m
+  Eigen::MatrixXd& depth = depth_;
+  depth.resize(count, m);
+  depth.noalias() = -(normals_.transpose() * unit);
   // A facet that every edge is on the wrong side of (or on) rejects every force of the cone.
   if ((depth.rowwise().maxCoeff().array() <= 0.0).any()) {
     r.margin = depth.rowwise().maxCoeff().minCoeff();
@@ -241,40 +318,52 @@ ConeTestResult ConeClosureTest::TestCone(const WrenchMatrix& edges) const {
   for (int j = 0; j < m; ++j) best = std::max(best, depth.col(j).minCoeff());
   const Wrench axis = unit.rowwise().mean();
   if (axis.norm() > 0.0) best = std::max(best, margin_of(axis));
+  // A few more convex weights before the LP: for m = 3 the points of the simplex with
+  // denominator 4, otherwise the midpoints of edge pairs. min_f (depth l)_f bounds the
+  // normalised margin of the force unit * l from below (|unit * l| <= 1), so a positive value
+  // is an acceptance as good as the LP's. This halves the LPs on the sphere.
+  if (best <= kConeAcceptMargin) {
+    Eigen::VectorXd l = Eigen::VectorXd::Zero(m);
+    if (m == 3) {
+      for (int i = 0; i <= 4 && best <= kConeAcceptMargin; ++i) {
+        for (int j = 0; i + j <= 4; ++j) {
+          l << 0.25 * i, 0.25 * j, 0.25 * (4 - i - j);
+          best = std::max(best, (depth * l).minCoeff());
+        }
+      }
+    } else {
+      for (int i = 0; i < m && best <= kConeAcceptMargin; ++i) {
+        for (int j = i + 1; j < m; ++j) {
+          best = std::max(best, (0.5 * (depth.col(i) + depth.col(j))).minCoeff());
+        }
+      }
+    }
+  }
   if (best > kConeAcceptMargin) {
     r.force_closure = true;
     r.margin = best;
     return r;
   }
-  // The tiny LP, max over the simplex of l of min_f (depth l)_f, solved as its dual, the matrix
-  // game min over the simplex of y of max_j (y^T depth)_j: m + 1 rows whatever the number of
-  // facets. With v = w - 1 (every entry of depth is in [-1, 1], so w >= 0) and slacks s:
-  //   (depth + 1)^T y - w + s = 0,  1^T y = 1,  y, w, s >= 0,  maximise -w.
-  // Its multipliers on the first m rows are the edge weights l of the primal.
-  const int vars = count + 1 + m;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m + 1, vars);
-  a.topLeftCorner(m, count) = depth.transpose().array() + 1.0;
-  a.col(count).head(m).setConstant(-1.0);
-  a.block(0, count + 1, m, m).setIdentity();
-  a.row(m).head(count).setOnes();
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m + 1);
-  rhs(m) = 1.0;
-  Eigen::VectorXd c = Eigen::VectorXd::Zero(vars);
-  c(count) = -1.0;
-  internal::Simplex simplex(a, rhs);
-  double minus_w = 0.0;
+  // The tiny LP: the value of the matrix game max over the simplex of l of min_f (depth l)_f.
   r.margin = best;
-  // The dual's feasible y bounds the game's value from above: at or below 0, no force of the
-  // cone completes W (a convex combination of facets that every edge violates).
-  if (!simplex.Solve(c, &minus_w) || -minus_w - 1.0 <= kConeAcceptMargin) return r;
-  // Otherwise certify an acceptance directly, on the force the multipliers give.
-  Eigen::VectorXd weights = simplex.Multipliers().head(m).cwiseMax(0.0);
-  if (!(weights.sum() > 0.0)) return r;
-  const Wrench g = unit * weights;
-  if (!(g.norm() > 0.0)) return r;
-  r.margin = std::max(best, margin_of(g));
-  r.force_closure = r.margin > kConeAcceptMargin;
-  return r;
+  Eigen::VectorXd weights;
+  double upper = 0.0;
+  if (SolveGame(depth, &weights, &upper)) {
+    // A convex combination of facets that no edge is strictly inside: no force of the cone
+    // completes W (with these facets).
+    if (upper <= kConeAcceptMargin) return r;
+    // Otherwise certify an acceptance directly, on the force the weights give.
+    const Wrench g = unit * weights;
+    if (g.norm() > 0.0) {
+      r.margin = std::max(best, margin_of(g));
+      if (r.margin > kConeAcceptMargin) {
+        r.force_closure = true;
+        return r;
+      }
+    }
+  }
+  // Round-off left the game undecided (never seen on the test objects): the complete LP.
+  return LpFallback(edges);
 }
 
 ConeTestResult ConeClosureTest::LpFallback(const WrenchMatrix& extra) const {

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <random>
 
 #include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/lp_closure_test.h"
@@ -44,6 +46,133 @@ TEST(ConeClosureTest, DegenerateSets) {
   EXPECT_FALSE(rank5.TestForce(-Wrench::Unit(2)).force_closure);
   EXPECT_TRUE(ConeClosureTest(WrenchMatrix(6, 3)).closes_nothing());
 }
+
+// The facets of cone(W) by brute force: every hyperplane through 5 generators that leaves all
+// generators on one side (a facet of a full-dimensional cone is spanned by 5 of them).
+std::vector<Wrench> BruteForceFacets(const WrenchMatrix& w) {
+  std::vector<Wrench> facets;
+  const int k = static_cast<int>(w.cols());
+  const double scale = w.colwise().norm().maxCoeff();
+  for (unsigned mask = 0; mask < (1u << k); ++mask) {
+    if (__builtin_popcount(mask) != 5) continue;
+    Eigen::Matrix<double, 5, 6> a;
+    int row = 0;
+    for (int j = 0; j < k; ++j)
+      if (mask >> j & 1u) a.row(row++) = w.col(j).transpose();
+    const Eigen::FullPivLU<Eigen::Matrix<double, 5, 6>> lu(a);
+    if (lu.rank() < 5) continue;
+    Wrench h = lu.kernel().col(0).normalized();
+    const Eigen::RowVectorXd side = h.transpose() * w;
+    if (side.minCoeff() < -1e-9 * scale) h = -h;
+    if ((h.transpose() * w).minCoeff() < -1e-9 * scale) continue;
+    bool repeated = false;
+    // The same facet from two 5-subsets agrees to round-off; distinct facets of the box's
+    // nearly flat ridges can be 3e-10 apart.
+    for (const Wrench& f : facets) repeated = repeated || f.dot(h) > 1.0 - 1e-13;
+    if (!repeated) facets.push_back(h);
+  }
+  return facets;
+}
+
+// The double description finds exactly the brute-force facets: on contact wrenches of the
+// sphere and the box (degenerate: many generators on one hyperplane) and on random generators,
+// some of whose cones contain lines.
+TEST(ConeClosureTest, FacetsMatchBruteForce) {
+  std::mt19937_64 rng(8);
+  const FrictionCone cone(0.5, 3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int compared = 0, with_lines = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    WrenchMatrix w;
+    if (trial < 400) {
+      const ObjectModel object = MakeBuiltinObject(trial % 2 ? "box" : "sphere");
+      w = test::GraspWrenches(object, test::RandomContacts(object, 3, rng), cone);
+    } else {
+      w.resize(6, 7 + trial % 6);
+      for (int j = 0; j < w.cols(); ++j)
+        for (int i = 0; i < 6; ++i) w(i, j) = normal(rng) + (i == 0 ? 0.5 : 0.0);
+    }
+    const ConeClosureTest test(w);
+    if (test.closes_nothing()) continue;
+    ASSERT_FALSE(test.overflowed());
+    const std::vector<Wrench> expected = BruteForceFacets(w);
+    ASSERT_EQ(test.facets(), static_cast<int>(expected.size()))
+        << "trial " << trial << " min side " << (test.facet_normals().transpose() * w).minCoeff();
+    for (const Wrench& h : expected) {
+      double best = -1.0;
+      for (int f = 0; f < test.facets(); ++f) best = std::max(best, h.dot(test.facet_normals().col(f)));
+      EXPECT_GT(best, 1.0 - 1e-12) << "trial " << trial << ": a facet is missing";
+    }
+    with_lines += !expected.empty() && static_cast<int>(expected.size()) < 6;
+    ++compared;
+  }
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(with_lines, 0);  // cones with fewer than 6 facets contain a line
+}
+
+// Accepts (the planner's hot path, with its facet reordering) gives TestForce's verdict.
+TEST(ConeClosureTest, AcceptsAgreesWithTestForce) {
+  const ObjectModel sphere = MakeSphere();
+  const FrictionCone cone(0.5, 3);
+  std::mt19937_64 rng(4);
+  long accepted = 0;
+  for (int set = 0; set < 50; ++set) {
+    const WrenchMatrix w = test::GraspWrenches(sphere, test::RandomContacts(sphere, 3, rng), cone);
+    const ConeClosureTest test(w);
+    for (int c = 0; c < sphere.size(); ++c) {
+      const Wrench gamma = sphere.WrenchAt(c, -sphere.normals().col(c)).normalized();
+      ASSERT_EQ(test.Accepts(gamma), test.TestForce(gamma).force_closure) << set << " " << c;
+      accepted += test.Accepts(gamma);
+    }
+  }
+  EXPECT_GT(accepted, 1000);
+}
+
+// Whole-cone completions against the classic method (qhull) on random first-contact sets:
+// cone-full accepts every completion qhull finds with a clear epsilon, and nothing qhull rejects.
+class ConeVersusQhullTest : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(ConeVersusQhullTest, CompleteAgainstQhull) {
+  const auto [name, edges] = GetParam();
+  const ObjectModel object = MakeBuiltinObject(name);
+  const FrictionCone cone(0.5, edges);
+  std::mt19937_64 rng(17);
+  long classic = 0, both = 0, clear_missed = 0, false_positives = 0, candidates = 0;
+  const int set_count = edges == 3 ? 60 : 20;  // qhull on 20 wrenches is slow
+  for (int sets = 0; sets < set_count;) {
+    const std::vector<int> first = test::RandomContacts(object, 3, rng);
+    const WrenchMatrix w = test::GraspWrenches(object, first, cone);
+    if (LpClosureTest(w).force_closure) continue;
+    const ConeClosureTest test(w);
+    if (test.closes_nothing()) continue;
+    ++sets;
+    WrenchMatrix all(6, 4 * edges);
+    all.leftCols(3 * edges) = w;
+    for (int trial = 0; trial < 60; ++trial) {
+      const int c = std::uniform_int_distribution<int>(0, object.size() - 1)(rng);
+      all.rightCols(edges) = test::GraspWrenches(object, {c}, cone);
+      const ClassicTestResult q = ClassicClosureTest(all);
+      if (q.status != QhullStatus::kOk && q.status != QhullStatus::kFlat) continue;
+      ++candidates;
+      const bool ours = test.TestCone(all.rightCols(edges)).force_closure;
+      classic += q.force_closure;
+      both += q.force_closure && ours;
+      clear_missed += q.force_closure && q.epsilon > 1e-6 && !ours;
+      false_positives += ours && !q.force_closure;
+    }
+  }
+  EXPECT_EQ(false_positives, 0);
+  EXPECT_EQ(clear_missed, 0);
+  ASSERT_GT(classic, 100);
+  EXPECT_GE(static_cast<double>(both), 0.99 * classic);
+  RecordProperty("candidates", static_cast<int>(candidates));
+  RecordProperty("classic", static_cast<int>(classic));
+  RecordProperty("cone_full", static_cast<int>(both));
+}
+
+INSTANTIATE_TEST_SUITE_P(ObjectsEdges, ConeVersusQhullTest,
+                         ::testing::Combine(::testing::Values("sphere", "box", "cylinder"),
+                                            ::testing::Values(3, 5)));
 
 // Against the exact checker: the cone test is sound (never accepts a non-closing completion)
 // and complete for its force set (rejects only boundary cases); it accepts whatever the paper's

@@ -42,7 +42,8 @@ struct ConeTestResult {
 /// rejections. The planner re-decides every acceptance it reports by the complete LP.
 ///
 /// Not thread-safe: Accepts reorders its facet visit (the last facet that rejected a candidate
-/// is tried first), which changes the cost, never the verdict. One instance per thread.
+/// is tried first), which changes the cost, never the verdict, and TestCone keeps scratch
+/// matrices. One instance per thread.
 class ConeClosureTest {
  public:
   /// Most generators (first-contact wrenches) and facets the enumeration takes; beyond them
@@ -88,6 +89,8 @@ class ConeClosureTest {
   WrenchMatrix first_;
   WrenchMatrix normals_;
   mutable int first_facet_ = 0;
+  mutable WrenchMatrix unit_;    // TestCone's unit edges
+  mutable Eigen::MatrixXd depth_;  // and their facet depths
 };
 
 }  // namespace fcgrasp
