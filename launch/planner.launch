@@ -9,6 +9,8 @@
   <arg name="grasps" default="5"/>
   <arg name="remove_plane" default="false"/>
   <arg name="cluster" default="none"/>
+  <!-- nth-finger test: basis (the paper's), cone, cone-full (complete) or classic (qhull). -->
+  <arg name="test" default="basis"/>
 
   <arg name="own_manager" value="$(eval manager == '')"/>
   <arg name="manager_name" value="$(eval (name + '_manager') if manager == '' else manager)"/>
@@ -22,5 +24,6 @@
     <param name="grasps" value="$(arg grasps)"/>
     <param name="remove_plane" value="$(arg remove_plane)"/>
     <param name="cluster" value="$(arg cluster)"/>
+    <param name="test" value="$(arg test)"/>
   </node>
 </launch>

@@ -249,6 +249,62 @@ TEST(PlannerParameters, BadValueFailsLoading) {
   EXPECT_FALSE(loaded);
 }
 
+// ~test and ~deepest choose the planner's test: a nodelet loaded with the complete whole-cone test
+// names it in every grasp, and its grasps are force closure; an unknown test fails loading.
+TEST(PlannerParameters, ConeFullTestIsUsedAndNamed) {
+  ros::NodeHandle nh;
+  nh.setParam("/cone_planner/test", "cone-full");
+  nh.setParam("/cone_planner/deepest", true);
+  nh.setParam("/cone_planner/grasps", 3);
+  nodelet::Loader loader(false);
+  nodelet::M_string remappings;
+  nodelet::V_string args;
+  ASSERT_TRUE(loader.load("/cone_planner", "fcgrasp/GraspPlannerNodelet", remappings, args));
+  std::mutex mutex;
+  std::vector<Array> received;
+  ros::Subscriber sub = nh.subscribe<Array>("/cone_planner/grasps", 1, [&](const auto& a) {
+    std::lock_guard<std::mutex> lock(mutex);
+    received.push_back(*a);
+  });
+  ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/cone_planner/input", 1);
+  ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20);
+  while ((pub.getNumSubscribers() == 0 || sub.getNumPublishers() == 0) &&
+         ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.05).sleep();
+  }
+  pub.publish(SphereCloud(true));
+  deadline = ros::WallTime::now() + ros::WallDuration(30);
+  Array a;
+  bool got = false;
+  while (!got && ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.01).sleep();
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!received.empty()) {
+      a = received.back();
+      got = true;
+    }
+  }
+  ASSERT_TRUE(got) << "no grasp array from /cone_planner within 30 s";
+  EXPECT_EQ(a.status, Array::OK) << a.message;
+  ASSERT_EQ(a.grasps.size(), 3u);
+  for (const auto& g : a.grasps) EXPECT_EQ(g.test, "cone-full");
+  EXPECT_TRUE(AllForceClosure(a));
+  loader.unload("/cone_planner");
+
+  nh.setParam("/bad_test_planner/test", "hull");
+  bool loaded = true;
+  try {
+    loaded = loader.load("/bad_test_planner", "fcgrasp/GraspPlannerNodelet", remappings, args);
+  } catch (const std::exception& e) {
+    loaded = false;
+    EXPECT_NE(std::string(e.what()).find(
+                  "~test must be one of basis, cone, cone-full, classic, got 'hull'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(loaded);
+}
+
 }  // namespace
 }  // namespace fcgrasp::ros1
 
