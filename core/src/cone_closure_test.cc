@@ -8,6 +8,7 @@
 
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/tolerances.h"
+#include "simplex.h"
 
 namespace fcgrasp {
 namespace {
@@ -63,13 +64,7 @@ bool SolveGame(const Eigen::MatrixXd& d, Eigen::VectorXd* weights, double* upper
   t(m + 1, w_col) = 1.0;  // z_j - c_j with c_w = -1
   std::vector<int> basis(m + 1);
   for (int j = 0; j < m; ++j) basis[j] = slack + j;
-  auto pivot = [&](int row, int col) {
-    t.row(row) /= t(row, col);
-    for (int i = 0; i < m + 2; ++i) {
-      if (i != row && t(i, col) != 0.0) t.row(i) -= t(i, col) * t.row(row);
-    }
-    basis[row] = col;
-  };
+  auto pivot = [&](int row, int col) { internal::PivotTableau(&t, row, col, &basis); };
   Eigen::Index f0 = 0, j_star = 0;
   d.rowwise().maxCoeff().minCoeff(&f0);
   d.row(f0).maxCoeff(&j_star);
@@ -85,18 +80,7 @@ bool SolveGame(const Eigen::MatrixXd& d, Eigen::VectorXd* weights, double* upper
       optimal = true;
       break;
     }
-    int leave = -1;
-    double best_ratio = 0.0;
-    for (int i = 0; i <= m; ++i) {
-      const double p = t(i, enter);
-      if (p <= kSimplexPivot) continue;
-      const double ratio = t(i, rhs) / p;
-      if (leave < 0 || ratio < best_ratio - 1e-15 ||
-          (ratio <= best_ratio + 1e-15 && basis[i] < basis[leave])) {
-        leave = i;
-        best_ratio = ratio;
-      }
-    }
+    const int leave = internal::BlandLeavingRow(t, m + 1, enter, rhs, basis);
     if (leave < 0) return false;  // unbounded: impossible, w >= 0 bounds it
     pivot(leave, enter);
   }

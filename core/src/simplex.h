@@ -10,6 +10,35 @@
 
 namespace fcgrasp::internal {
 
+// Bland's rule for the leaving row of a dense tableau t (constraint rows 0..rows-1, right-hand
+// side in column rhs): the smallest ratio rhs / pivot over pivots above kSimplexPivot, ties
+// (within 1e-15) to the smallest basic variable. -1 when no row qualifies (unbounded).
+inline int BlandLeavingRow(const Eigen::MatrixXd& t, int rows, int enter, int rhs,
+                           const std::vector<int>& basis) {
+  int leave = -1;
+  double best_ratio = 0.0;
+  for (int i = 0; i < rows; ++i) {
+    const double p = t(i, enter);
+    if (p <= kSimplexPivot) continue;
+    const double ratio = t(i, rhs) / p;
+    if (leave < 0 || ratio < best_ratio - 1e-15 ||
+        (ratio <= best_ratio + 1e-15 && basis[i] < basis[leave])) {
+      leave = i;
+      best_ratio = ratio;
+    }
+  }
+  return leave;
+}
+
+// Pivots tableau t (all its rows, the objective included) on (row, col); col becomes basic.
+inline void PivotTableau(Eigen::MatrixXd* t, int row, int col, std::vector<int>* basis) {
+  t->row(row) /= (*t)(row, col);
+  for (int i = 0; i < t->rows(); ++i) {
+    if (i != row && (*t)(i, col) != 0.0) t->row(i) -= (*t)(i, col) * t->row(row);
+  }
+  (*basis)[row] = col;
+}
+
 // Dense tableau simplex for  max c^T x  s.t.  A x = b, x >= 0  with b >= 0, two phases, Bland's
 // rule (no cycling on the heavily degenerate b = (0, .., 0, 1) of the closure LP). Returns false
 // when infeasible; the problems solved here are never unbounded.
@@ -71,10 +100,6 @@ class Simplex {
   /// The certified solution of the last successful Solve.
   const Eigen::VectorXd& solution() const { return x_; }
 
-  /// The simplex multipliers pi of the last successful Solve, one per row: the reduced costs of
-  /// the artificial columns. They solve the dual, min pi^T b s.t. pi^T A >= c^T, up to round-off
-  /// (uncertified: a caller that uses them checks what it derives from them).
-  Eigen::VectorXd Multipliers() const { return t_.block(rows_, vars_, 1, rows_).transpose(); }
 
  private:
   // Phase 1 residuals below this count as feasible (absolute, on O(1) scaled data).
@@ -93,31 +118,14 @@ class Simplex {
         }
       }
       if (enter < 0) return true;
-      int leave = -1;
-      double best_ratio = 0.0;
-      for (int i = 0; i < rows_; ++i) {
-        const double p = t_(i, enter);
-        if (p <= kSimplexPivot) continue;
-        const double ratio = t_(i, rhs) / p;
-        if (leave < 0 || ratio < best_ratio - 1e-15 ||
-            (ratio <= best_ratio + 1e-15 && basis_[i] < basis_[leave])) {
-          leave = i;
-          best_ratio = ratio;
-        }
-      }
+      const int leave = BlandLeavingRow(t_, rows_, enter, rhs, basis_);
       if (leave < 0) return false;  // unbounded: cannot happen for the closure LP
       Pivot(leave, enter);
     }
     return false;
   }
 
-  void Pivot(int row, int col) {
-    t_.row(row) /= t_(row, col);
-    for (int i = 0; i <= rows_; ++i) {
-      if (i != row && t_(i, col) != 0.0) t_.row(i) -= t_(i, col) * t_.row(row);
-    }
-    basis_[row] = col;
-  }
+  void Pivot(int row, int col) { PivotTableau(&t_, row, col, &basis_); }
 
   int rows_;
   int vars_;
