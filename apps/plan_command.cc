@@ -137,7 +137,8 @@ std::string PlanToJson(const PlanReport& r) {
     }
     j << " ],\n      \"basis_quality\": " << JsonNumber(grasp.basis_quality)
       << ", \"epsilon\": " << (g < r.epsilon.size() ? JsonNumber(r.epsilon[g]) : "null")
-      << ", \"test\": " << JsonString(ToString(grasp.test)) << " }";
+      << ", \"test\": " << JsonString(ToString(grasp.test))
+      << ", \"test_margin\": " << JsonNumber(grasp.test_margin) << " }";
   }
   j << (grasps.empty() ? "],\n" : "\n  ],\n")
     << "  \"timing_ms\": { \"load\": " << JsonNumber(r.load_ms)

@@ -137,6 +137,7 @@ TEST(CheckCommandTest, PlanWithTheClassicTestIsVerifiedToo) {
 
 TEST(CheckCommandTest, PlanWithTheConeTestsNamesThemAndIsVerified) {
   for (const std::string test : {"cone", "cone-full"}) {
+    double first_margins = 0.0;
     for (const bool deepest : {false, true}) {
       std::vector<std::string> args = {"--test", test, "--grasps", "4", "--verify", "--json", "-"};
       if (deepest) args.push_back("--deepest");
@@ -144,9 +145,18 @@ TEST(CheckCommandTest, PlanWithTheConeTestsNamesThemAndIsVerified) {
       ASSERT_EQ(p.code, 0) << p.err;
       const JsonValue j = JsonValue::Parse(p.out);
       ASSERT_EQ(j.At("grasps").AsArray().size(), 4u) << test;
+      double margins = 0.0;
       for (const JsonValue& g : j.At("grasps").AsArray()) {
         EXPECT_EQ(g.At("test").AsString(), test);
         EXPECT_GT(g.At("epsilon").AsNumber(), 0.0) << test;
+        EXPECT_GT(g.At("test_margin").AsNumber(), 0.0) << test;
+        EXPECT_LE(g.At("test_margin").AsNumber(), 1.0) << test;
+        margins += g.At("test_margin").AsNumber();
+      }
+      if (deepest) {
+        EXPECT_GT(margins, first_margins) << test << ": --deepest kept shallower completions";
+      } else {
+        first_margins = margins;
       }
     }
   }

@@ -69,8 +69,11 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
   const double rho = j.At("torque_scale").AsNumber();
   std::vector<std::vector<int>> sets;
   for (const JsonValue& g : j.At("grasps").AsArray()) {
-    EXPECT_EQ(Keys(g), (std::set<std::string>{"contacts", "basis_quality", "epsilon", "test"}));
+    // The design card's keys, and test_margin (added with the cone tests).
+    EXPECT_EQ(Keys(g), (std::set<std::string>{"contacts", "basis_quality", "epsilon", "test",
+                                              "test_margin"}));
     EXPECT_EQ(g.At("test").AsString(), "basis");
+    EXPECT_GT(g.At("test_margin").AsNumber(), 0.0);
     EXPECT_GT(g.At("basis_quality").AsNumber(), 0.0);
     const auto& contacts = g.At("contacts").AsArray();
     EXPECT_EQ(static_cast<int>(contacts.size()), fingers);
