@@ -123,7 +123,7 @@ struct Table1Row {
   long candidates = 0;
   // Classic completions the whole-cone test rejected, and the largest qhull epsilon among them
   // (boundary cases have epsilon near 0).
-  long cone_full_missed = 0;
+  long cone_full_missed = 0, cone_full_missed_clear = 0;  // clear: qhull epsilon > 1e-9
   double cone_full_missed_max_epsilon = 0;
   // Acceptances of the cone tests re-decided by the exact checker (when asked), and how many
   // of them it rejected.
@@ -178,6 +178,7 @@ Table1Row CompletenessRow(const ObjectModel& sphere, const FrictionCone& cone, d
       if ((by_any || by_cone || by_cone_full) && decided && !q.force_closure) ++row.false_positives;
       if (q.force_closure && !by_cone_full) {
         ++row.cone_full_missed;
+        row.cone_full_missed_clear += q.epsilon > 1e-9;
         row.cone_full_missed_max_epsilon = std::max(row.cone_full_missed_max_epsilon, q.epsilon);
       }
       if (exact && by_cone_full) {
@@ -592,10 +593,11 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   for (int k = 0; k < 5; ++k)
     md << ' ' << kPaperClassicI[k] << " / " << kPaperNewI[k] << " / "
        << Fixed(100 * kPaperNewI[k] / kPaperClassicI[k], 2) << "% |";
-  long missed = 0, candidates = 0;
+  long missed = 0, missed_clear = 0, candidates = 0;
   double missed_eps = 0;
   for (const auto& row : t1) {
     missed += row.cone_full_missed;
+    missed_clear += row.cone_full_missed_clear;
     candidates += row.candidates;
     missed_eps = std::max(missed_eps, row.cone_full_missed_max_epsilon);
   }
@@ -709,6 +711,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
       << ", \"acceptances_checked\": " << t1[0].exact_checked
       << ", \"false_positives\": " << t1[0].exact_false_positives << " },\n"
       << "  \"cone_full_missed\": " << missed << ",\n"
+      << "  \"cone_full_missed_clear\": " << missed_clear << ",\n"
       << "  \"threads_speedup\": " << JsonNumber(speedup) << ",\n"
       << "  \"threads\": " << used_threads << ",\n"
       << "  \"same_grasps_across_threads\": " << (same ? "true" : "false") << ",\n"

@@ -11,6 +11,8 @@
   <arg name="cluster" default="none"/>
   <!-- nth-finger test: basis (the paper's), cone, cone-full (complete) or classic (qhull). -->
   <arg name="test" default="basis"/>
+  <!-- Keep the deepest completion of a scan instead of the first (with test cone or cone-full). -->
+  <arg name="deepest" default="false"/>
 
   <arg name="own_manager" value="$(eval manager == '')"/>
   <arg name="manager_name" value="$(eval (name + '_manager') if manager == '' else manager)"/>
@@ -25,5 +27,6 @@
     <param name="remove_plane" value="$(arg remove_plane)"/>
     <param name="cluster" value="$(arg cluster)"/>
     <param name="test" value="$(arg test)"/>
+    <param name="deepest" value="$(arg deepest)"/>
   </node>
 </launch>

@@ -45,8 +45,8 @@ struct Rays {
 // y, s, w >= 0  (then v = w - 1) by a dense tableau simplex with Bland's rule, m + 1 rows
 // whatever the count. It starts from a feasible basis, so it needs no phase 1 (a phase 1 on this
 // degenerate system wandered for thousands of steps): y = e_f0 for the facet whose largest entry
-// is smallest, w that entry, every slack but the one of that entry's column.
-// Returns false when the step cap was hit. Otherwise `upper` = max_j (d^T y)_j for the final,
+// is smallest, w that entry + 1, every slack but the one of that entry's column.
+// Returns false when the step cap was hit or round-off left no usable y. Otherwise `upper` = max_j (d^T y)_j for the final,
 // feasible y: a certified upper bound on v; `weights` = the simplex multipliers of the first m
 // rows, the primal's l (uncertified: the caller checks what they give).
 bool SolveGame(const Eigen::MatrixXd& d, Eigen::VectorXd* weights, double* upper) {
@@ -239,16 +239,18 @@ bool ConeClosureTest::Accepts(const Wrench& unit_gamma) const {
   const int count = static_cast<int>(normals_.cols());
   const double* h = normals_.data();
   const double* g = unit_gamma.data();
-  // -gamma strictly inside facet f: h_f . (-gamma) > kConeAcceptMargin.
+  if (count == 0) return unit_gamma.allFinite() && unit_gamma.squaredNorm() > 0.0;
+  // -gamma strictly inside facet f: h_f . (-gamma) > kConeAcceptMargin (written so that a NaN
+  // rejects).
   const int start = first_facet_ < count ? first_facet_ : 0;
-  if (count > 0 && Dot6(h + 6 * start, g) >= -kConeAcceptMargin) return false;
+  if (!(Dot6(h + 6 * start, g) < -kConeAcceptMargin)) return false;
   for (int f = 0; f < count; ++f) {
-    if (f != start && Dot6(h + 6 * f, g) >= -kConeAcceptMargin) {
+    if (f != start && !(Dot6(h + 6 * f, g) < -kConeAcceptMargin)) {
       first_facet_ = f;
       return false;
     }
   }
-  return true;
+  return unit_gamma.allFinite();  // an infinity can pass every facet; checked on acceptance only
 }
 
 ConeTestResult ConeClosureTest::TestForce(const Wrench& gamma) const {
@@ -307,21 +309,28 @@ ConeTestResult ConeClosureTest::TestCone(const WrenchMatrix& edges) const {
   // normalised margin of the force unit * l from below (|unit * l| <= 1), so a positive value
   // is an acceptance as good as the LP's. This halves the LPs on the sphere.
   if (best <= kConeAcceptMargin) {
-    Eigen::VectorXd l = Eigen::VectorXd::Zero(m);
+    Eigen::VectorXd l = Eigen::VectorXd::Zero(m), winner;
+    auto try_weights = [&](const Eigen::VectorXd& weights) {
+      if ((depth * weights).minCoeff() > kConeAcceptMargin) winner = weights;
+    };
     if (m == 3) {
-      for (int i = 0; i <= 4 && best <= kConeAcceptMargin; ++i) {
-        for (int j = 0; i + j <= 4; ++j) {
+      for (int i = 0; i <= 4 && winner.size() == 0; ++i) {
+        for (int j = 0; i + j <= 4 && winner.size() == 0; ++j) {
           l << 0.25 * i, 0.25 * j, 0.25 * (4 - i - j);
-          best = std::max(best, (depth * l).minCoeff());
+          try_weights(l);
         }
       }
     } else {
-      for (int i = 0; i < m && best <= kConeAcceptMargin; ++i) {
-        for (int j = i + 1; j < m; ++j) {
-          best = std::max(best, (0.5 * (depth.col(i) + depth.col(j))).minCoeff());
+      for (int i = 0; i < m && winner.size() == 0; ++i) {
+        for (int j = i + 1; j < m && winner.size() == 0; ++j) {
+          l.setZero();
+          l(i) = l(j) = 0.5;
+          try_weights(l);
         }
       }
     }
+    // The margin reported is that of the winning force, normalised like the others.
+    if (winner.size() > 0) best = std::max(best, margin_of(unit * winner));
   }
   if (best > kConeAcceptMargin) {
     r.force_closure = true;
@@ -329,6 +338,7 @@ ConeTestResult ConeClosureTest::TestCone(const WrenchMatrix& edges) const {
     return r;
   }
   // The tiny LP: the value of the matrix game max over the simplex of l of min_f (depth l)_f.
+  ++games_;
   r.margin = best;
   Eigen::VectorXd weights;
   double upper = 0.0;
@@ -347,6 +357,7 @@ ConeTestResult ConeClosureTest::TestCone(const WrenchMatrix& edges) const {
     }
   }
   // Round-off left the game undecided (never seen on the test objects): the complete LP.
+  ++lp_fallbacks_;
   return LpFallback(edges);
 }
 

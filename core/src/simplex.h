@@ -100,7 +100,6 @@ class Simplex {
   /// The certified solution of the last successful Solve.
   const Eigen::VectorXd& solution() const { return x_; }
 
-
  private:
   // Phase 1 residuals below this count as feasible (absolute, on O(1) scaled data).
   static constexpr double kFeasibility = 1e-9;

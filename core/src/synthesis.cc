@@ -280,7 +280,9 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     std::optional<ConeClosureTest> cone_test;
     if (ctx.cone_test) {
       cone_test.emplace(wrenches, basis.columns);
-      first_closing = cone_test->already_closes() ? 1 : 0;
+      // No facets: the first contacts close. Facets left (or overflowed ones) do not prove the
+      // contrary within the DD's tolerance: the lazy LP below decides, as for the other tests.
+      if (cone_test->already_closes()) first_closing = 1;
       if (first_closing == 1 && options.reject_closing_first_contacts) {
         ++stats.rejected_closing;
         continue;

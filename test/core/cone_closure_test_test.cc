@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <cmath>
 #include <random>
 
 #include "fcgrasp/builtin_objects.h"
@@ -126,6 +127,19 @@ TEST(ConeClosureTest, AcceptsAgreesWithTestForce) {
     }
   }
   EXPECT_GT(accepted, 1000);
+  // NaN, infinite and zero wrenches complete nothing, also when the first contacts close.
+  const WrenchMatrix w = test::GraspWrenches(sphere, test::RandomContacts(sphere, 3, rng), cone);
+  for (const ConeClosureTest& t : {ConeClosureTest(w), ConeClosureTest(test::CrossPolytope())}) {
+    Wrench bad = Wrench::Constant(std::nan(""));
+    EXPECT_FALSE(t.Accepts(bad));
+    EXPECT_FALSE(t.TestForce(bad).force_closure);
+    bad = Wrench::Zero();
+    bad(2) = INFINITY;
+    EXPECT_FALSE(t.Accepts(bad));
+    EXPECT_FALSE(t.Accepts(Wrench::Zero()));
+    EXPECT_FALSE(t.TestForce(Wrench::Zero()).force_closure);
+    EXPECT_FALSE(t.TestCone(WrenchMatrix::Constant(6, 3, std::nan(""))).force_closure);
+  }
 }
 
 // Whole-cone completions against the classic method (qhull) on random first-contact sets:
@@ -137,13 +151,15 @@ TEST_P(ConeVersusQhullTest, CompleteAgainstQhull) {
   const ObjectModel object = MakeBuiltinObject(name);
   const FrictionCone cone(0.5, edges);
   std::mt19937_64 rng(17);
-  long classic = 0, both = 0, clear_missed = 0, false_positives = 0, candidates = 0;
+  long classic = 0, both = 0, clear_missed = 0, false_positives = 0, candidates = 0, games = 0,
+       fallbacks = 0;
   const int set_count = edges == 3 ? 60 : 20;  // qhull on 20 wrenches is slow
   for (int sets = 0; sets < set_count;) {
     const std::vector<int> first = test::RandomContacts(object, 3, rng);
     const WrenchMatrix w = test::GraspWrenches(object, first, cone);
     if (LpClosureTest(w).force_closure) continue;
-    const ConeClosureTest test(w);
+    // The planner's constructor: facets from its best basis.
+    const ConeClosureTest test(w, FindBestBasis(w, edges).columns);
     if (test.closes_nothing()) continue;
     ++sets;
     WrenchMatrix all(6, 4 * edges);
@@ -160,9 +176,14 @@ TEST_P(ConeVersusQhullTest, CompleteAgainstQhull) {
       clear_missed += q.force_closure && q.epsilon > 1e-6 && !ours;
       false_positives += ours && !q.force_closure;
     }
+    games += test.games();
+    fallbacks += test.lp_fallbacks();
   }
   EXPECT_EQ(false_positives, 0);
   EXPECT_EQ(clear_missed, 0);
+  // The game LP decided the undecided candidates itself, with no fallback to the complete LP.
+  EXPECT_GT(games, 0);
+  EXPECT_EQ(fallbacks, 0);
   ASSERT_GT(classic, 100);
   EXPECT_GE(static_cast<double>(both), 0.99 * classic);
   RecordProperty("candidates", static_cast<int>(candidates));
@@ -184,7 +205,7 @@ TEST_P(ConeAgreementTest, SoundCompleteAndAboveTheBasisTest) {
   const FrictionCone cone(0.5, 3);
   ExactCheckOptions verdict_only;
   verdict_only.compute_epsilon = false;
-  const ExactClosureChecker exact(verdict_only);
+  const ExactClosureChecker exact(verdict_only), with_epsilon;
   std::mt19937_64 rng(21);
   int sets = 0, force_accepted = 0, cone_accepted = 0, basis_accepted = 0, boundary = 0;
   while (sets < 150) {
@@ -206,8 +227,10 @@ TEST_P(ConeAgreementTest, SoundCompleteAndAboveTheBasisTest) {
         ++force_accepted;
         ASSERT_TRUE(exact_force) << GetParam() << " set " << sets << " candidate " << c;
       } else if (exact_force) {
+        // Rejected but force closure: only boundary cases, whose exact epsilon is ~0 (the box
+        // has completions by 5e-18).
         ++boundary;
-        ASSERT_LT(force.margin, 1e-6) << "a clear completion was missed";
+        ASSERT_LT(with_epsilon.Check(with_force).epsilon, 1e-9) << "a clear completion was missed";
       }
       const WrenchMatrix edges = test::GraspWrenches(object, {c}, cone);
       WrenchMatrix with_cone(6, 12);
@@ -222,7 +245,9 @@ TEST_P(ConeAgreementTest, SoundCompleteAndAboveTheBasisTest) {
                                 << " W closes (exact) " << exact.Check(w).force_closure;
       } else if (exact_cone) {
         ++boundary;
-        ASSERT_LT(full.margin, 1e-6) << "a clear cone completion was missed";
+        ASSERT_LT(with_epsilon.Check(with_cone).epsilon, 1e-9)
+            << "a clear cone completion was missed (" << GetParam() << " first " << first[0]
+            << " " << first[1] << " " << first[2] << " candidate " << c << ")";
       }
       if (force.force_closure) {
         ASSERT_TRUE(full.force_closure) << "force margin " << force.margin << " cone margin "

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <array>
-#include <vector>
 
 #include "fcgrasp/wrench.h"
 
@@ -12,9 +11,10 @@ struct ConeTestResult {
   /// The candidate closes the grasp.
   bool force_closure = false;
   /// Smallest normalised facet distance min_f h_f . (-g) / |g| of the tested force's wrench g
-  /// (for the whole cone, of the best force of the cone) inside cone(W): in (0, 1] when
-  /// accepted, the depth of the completion; <= 0 when rejected. When the facets could not be
-  /// enumerated (overflowed()), the complete LP's weight margin instead.
+  /// inside cone(W) (for the whole cone, of the best of the forces tried: edges, axis, a few
+  /// fixed weights, the LP's): in (0, 1] when accepted, the depth of the completion; <= 0 when
+  /// rejected. When the complete LP decided (overflowed(), or round-off in the game), that LP's
+  /// weight margin instead.
   double margin = 0.0;
 };
 
@@ -39,7 +39,9 @@ struct ConeTestResult {
 /// Tolerance policy (tolerances.h): a generator counts as on a hyperplane when its normalised
 /// distance is below kConeFacetTolerance; a candidate is accepted only when every facet margin
 /// exceeds kConeAcceptMargin (relative to |g|), so round-off turns borderline acceptances into
-/// rejections. The planner re-decides every acceptance it reports by the complete LP.
+/// rejections. Generators misclassified near a hyperplane could drop a facet (see
+/// kConeFacetTolerance), so an acceptance is not a proof by itself: the planner re-decides every
+/// acceptance it reports by the complete LP, and callers of this class should do the same.
 ///
 /// Not thread-safe: Accepts reorders its facet visit (the last facet that rejected a candidate
 /// is tried first), which changes the cost, never the verdict, and TestCone keeps scratch
@@ -69,6 +71,10 @@ class ConeClosureTest {
   int facets() const { return static_cast<int>(normals_.cols()); }
   /// Unit facet normals (rows of H), one per column.
   const WrenchMatrix& facet_normals() const { return normals_; }
+  /// TestCone calls that needed the game LP, and those of them that round-off sent on to the
+  /// complete LP (expected 0): what the tests watch.
+  long games() const { return games_; }
+  long lp_fallbacks() const { return lp_fallbacks_; }
 
   /// The hot path for a force wrench of unit length (the planner normalises its candidates
   /// once): true when -unit_gamma lies in cone(W) with every facet margin above
@@ -89,6 +95,8 @@ class ConeClosureTest {
   WrenchMatrix first_;
   WrenchMatrix normals_;
   mutable int first_facet_ = 0;
+  mutable long games_ = 0;
+  mutable long lp_fallbacks_ = 0;
   mutable WrenchMatrix unit_;    // TestCone's unit edges
   mutable Eigen::MatrixXd depth_;  // and their facet depths
 };

@@ -46,9 +46,10 @@ struct SynthesisOptions {
   /// test with the normal force (kCone) or the whole cone (kConeFull), or the classic
   /// convex-hull method (kClassic), which the paper's tables compare.
   ClosureTestKind test = ClosureTestKind::kBasis;
-  /// Scan every candidate of a scan (the `nbpoints` branch) and keep the accepted one with the
-  /// largest test margin (Grasp::test_margin), instead of the first accepted: deeper
-  /// completions, more robust grasps, at the cost of the whole scan.
+  /// Test every candidate of a scan (all `nbpoints` of them, or the single one of the alpha
+  /// branch) and keep the accepted one with the largest test margin (Grasp::test_margin),
+  /// instead of the first accepted: deeper completions, at the cost of the whole scan. Only the
+  /// deepest is confirmed; should it fail, the set yields no grasp.
   bool deepest_completion = false;
   /// Number K of distinct grasps (distinct sets of contact points) to return.
   int grasps = 1;
@@ -127,7 +128,8 @@ struct SynthesisStats {
   /// Sets rejected because their best basis scored below the threshold (or was singular).
   long rejected_quality = 0;
   /// Sets rejected because the first n-1 contacts were already force closure (checked when a
-  /// candidate is first accepted for the set; by the cone tests, when their facets are built).
+  /// candidate is first accepted for the set; by the cone tests also when their facets are
+  /// built, before any candidate, so this count is not comparable across tests).
   long rejected_closing = 0;
   /// nth-finger candidates tested (by whichever test).
   long candidates_tested = 0;

@@ -37,10 +37,12 @@ inline constexpr double kRankRelative = 1e-9;
 /// force closure.
 inline constexpr double kLpMarginAbsolute = 1e-10;
 
-/// A hyperplane through 5 generators is taken as a facet of cone(W) when no generator lies more
-/// than this (relative to the largest generator length) on its wrong side. Exact facets have the
-/// other generators at >= 0 up to round-off of about 1e-15; accepting slight violations only
-/// adds constraints (a smaller cone), never removes a true facet.
+/// The double description of cone(W) (cone_closure_test.h) counts a generator as on a ray's
+/// hyperplane when their unit vectors' dot product, in the coordinates of the basis B, is within
+/// this (absolute). Round-off there is about 1e-15. A generator truly that close to a hyperplane
+/// (a degenerate, nearly flat ridge) can be misclassified, which may drop a facet and enlarge
+/// the described cone; that is why the planner re-decides every cone-test acceptance by the
+/// complete LP. On the test objects the facets equal a brute-force enumeration.
 inline constexpr double kConeFacetTolerance = 1e-10;
 
 /// The cone test accepts -gamma only when every unit facet normal h has h.(-gamma) above this
