@@ -4,12 +4,35 @@ project(fcgrasp VERSION 0.1.0 LANGUAGES C CXX)
 
 option(FCGRASP_BUILD_TESTS "Build the GoogleTest suites and the install test" ON)
 option(FCGRASP_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(FCGRASP_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FCGRASP_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; implies the sanitizers)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Sanitizers on every target of the project (not on the Debian libraries: PCL, CGAL's GMP, ROS
+# stay uninstrumented). UBSan stops at the first report (-fno-sanitize-recover), so a test that
+# triggers undefined behaviour fails instead of printing and passing. gcc and clang both work;
+# the fuzzers need clang. Running instrumented code inside an uninstrumented program (a nodelet
+# in Debian's nodelet manager, rostests started by Python) needs the ASan runtime preloaded:
+# ros/CMakeLists.txt does that for the rostests.
+if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FCGRASP_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FCGRASP_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+      "configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (fuzz/run.sh does)")
+  endif()
+  # Coverage feedback for libFuzzer in every library the fuzzers link; the fuzzers themselves
+  # link -fsanitize=fuzzer (libFuzzer's main).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 # Before any find_package(CGAL): CGAL's config switches BUILD_TESTING off.
@@ -33,6 +56,9 @@ add_subdirectory(bench)
 
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   add_subdirectory(test)
+endif()
+if(FCGRASP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # The ROS 1 nodelet (ros/): built when catkin and Debian's ROS packages are there (AUTO), always
