@@ -1,7 +1,11 @@
 #include "apps/check_command.h"
 
+#include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <optional>
@@ -101,8 +105,17 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
       }
     }
     if (file.empty()) throw UsageError("no input file");
+    if (mu_override) {
+      Require(*mu_override > 0 && *mu_override <= FrictionCone::kMaxMu, "--mu", "in (0, 1000]",
+              *mu_override);
+    }
+    if (edges_override) {
+      Require(*edges_override >= 3 && *edges_override <= FrictionCone::kMaxConeEdges, "--edges",
+              "in [3, " + std::to_string(FrictionCone::kMaxConeEdges) + "]", *edges_override);
+    }
+    if (!json_path.empty()) RequireWritable("--json", json_path, true);
   } catch (const UsageError& e) {
-    err << "fcgrasp check: " << e.what() << "\n(see fcgrasp check --help)\n";
+    err << "fcgrasp check: " << e.what() << " (see fcgrasp check --help)\n";
     return 2;
   }
 
@@ -113,9 +126,16 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
   std::string frame_note;
   std::optional<FrictionCone> cone;
   try {
+    std::error_code fs_error;
+    if (std::filesystem::is_directory(file, fs_error)) {
+      throw std::runtime_error("is a directory, not a file");
+    }
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open the file");
-    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    if (!in) throw std::runtime_error(std::string("cannot open (") + std::strerror(errno) + ")");
+    std::ostringstream contents;
+    if (in.peek() != std::ifstream::traits_type::eof()) contents << in.rdbuf();
+    if (in.bad()) throw std::runtime_error("read error");
+    const std::string text = contents.str();
     const JsonValue doc = JsonValue::Parse(text);
     const JsonValue& list = Member(doc, "grasps", "top level");
     std::vector<JsonValue> grasp_values;
@@ -177,9 +197,16 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
       if (edges_override) {
         m = *edges_override;
       } else if (doc.Has("cone_edges")) {
-        m = static_cast<int>(Number(doc.At("cone_edges"), "cone_edges"));
+        // Checked before the conversion: a double outside int's range does not convert.
+        const double edges = Number(doc.At("cone_edges"), "cone_edges");
+        if (!(edges >= 3 && edges <= FrictionCone::kMaxConeEdges) || edges != std::floor(edges)) {
+          throw std::runtime_error("cone_edges: expected an integer in [3, " +
+                                   std::to_string(FrictionCone::kMaxConeEdges) + "], got " +
+                                   JsonNumber(edges));
+        }
+        m = static_cast<int>(edges);
       }
-      cone.emplace(mu, m);  // validates mu and m
+      cone.emplace(mu, m);  // validates mu
     }
     if (doc.Has("torque_reference") && doc.Has("torque_scale")) {
       reference = Vector3(doc.At("torque_reference"), "torque_reference");
@@ -194,6 +221,16 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
       for (const auto& p : all_positions) scale = std::max(scale, (p - reference).norm());
       if (!(scale > 0.0)) scale = 1.0;
       frame_note = " (no torque_reference/torque_scale in the file: centroid of the contacts)";
+    }
+    // The exact hull takes at most kMaxHullWrenches wrenches.
+    for (size_t g = 0; g < grasps.size(); ++g) {
+      size_t wrenches = 0;
+      for (const Contact& c : grasps[g]) wrenches += c.edges.cols() ? c.edges.cols() : cone->edges();
+      if (wrenches > static_cast<size_t>(kMaxHullWrenches)) {
+        throw std::runtime_error("grasps[" + std::to_string(g) + "]: " + std::to_string(wrenches) +
+                                 " wrenches (contacts x edges), more than the " +
+                                 std::to_string(kMaxHullWrenches) + " the exact checker takes");
+      }
     }
   } catch (const std::exception& e) {
     err << "fcgrasp check: " << file << ": " << e.what() << "\n";
@@ -251,14 +288,9 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
       << "  \"timing_ms\": { \"check\": " << JsonNumber(check_ms) << " }\n}\n";
     if (json_path == "-") {
       out << j.str();
-    } else {
-      std::ofstream f(json_path, std::ios::binary);
-      f << j.str();
-      f.close();
-      if (!f) {
-        err << "fcgrasp check: cannot write JSON to '" << json_path << "'\n";
-        return 2;
-      }
+    } else if (const std::string problem = WriteFile(json_path, j.str()); !problem.empty()) {
+      err << "fcgrasp check: --json: " << problem << "\n";
+      return 2;
     }
   }
   return closing == static_cast<int>(results.size()) ? 0 : 1;

@@ -22,8 +22,9 @@ constexpr const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Usage errors are one line, like every other error; --help prints the usage.
   if (argc < 2) {
-    std::cerr << kUsage;
+    std::cerr << "fcgrasp: no verb given (known: plan, check, bench; see fcgrasp --help)\n";
     return 2;
   }
   const std::string verb = argv[1];
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     std::cerr << "fcgrasp " << verb << ": error: " << e.what() << "\n";
     return 2;
   }
-  std::cerr << "fcgrasp: unknown verb '" << verb << "'\n" << kUsage;
+  std::cerr << "fcgrasp: unknown verb '" << verb
+            << "' (known: plan, check, bench; see fcgrasp --help)\n";
   return 2;
 }

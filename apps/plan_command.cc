@@ -18,6 +18,7 @@
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/frontend/export.h"
 #include "fcgrasp/frontend/surface.h"
+#include "fcgrasp/friction_cone.h"
 
 namespace fcgrasp::apps {
 namespace {
@@ -177,6 +178,43 @@ Eigen::Vector3d ParseVector3(const std::string& flag, const std::string& text) {
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
+// Every option's range, named by its flag, before any file is read: a bad value must not cost a
+// scan's loading and normal estimation first. The library checks the same again (synthesis.h,
+// cloud_pipeline.h); these messages name the flag.
+void ValidatePlanOptions(const SynthesisOptions& o, const frontend::PipelineOptions& f) {
+  Require(o.fingers >= 4 && o.fingers <= SynthesisOptions::kMaxFingers, "--fingers",
+          "in [4, " + std::to_string(SynthesisOptions::kMaxFingers) + "]", o.fingers);
+  Require(o.mu > 0 && o.mu <= FrictionCone::kMaxMu, "--mu", "in (0, 1000]", o.mu);
+  Require(o.cone_edges >= 3 && o.cone_edges <= FrictionCone::kMaxConeEdges, "--edges",
+          "in [3, " + std::to_string(FrictionCone::kMaxConeEdges) + "]", o.cone_edges);
+  Require(o.grasps >= 1, "--grasps", ">= 1", o.grasps);
+  Require(o.quality_threshold >= 0 && o.quality_threshold < 1, "--threshold", "in [0, 1)",
+          o.quality_threshold);
+  Require(o.alpha >= 0 && o.alpha <= 1, "--alpha", "in [0, 1]", o.alpha);
+  Require(o.nbpoints >= 1, "--nbpoints", ">= 1", o.nbpoints);
+  Require(o.threads >= 0, "--threads", ">= 0", o.threads);
+  Require(o.min_contact_distance >= 0 && std::isfinite(o.min_contact_distance),
+          "--min-distance", "finite and >= 0", o.min_contact_distance);
+  Require(o.max_iterations >= 1, "--max-iterations", ">= 1", o.max_iterations);
+  Require(o.time_limit_s > 0, "--time-limit", "> 0 seconds", o.time_limit_s);
+  Require(f.normal_neighbours >= 3, "--normal-k", ">= 3", f.normal_neighbours);
+  Require(f.normal_radius >= 0 && std::isfinite(f.normal_radius), "--normal-radius",
+          "finite and >= 0", f.normal_radius);
+  // 10 million samples are 480 MB of points and normals before any step; more is a typo.
+  Require(f.mesh_samples >= 0 && f.mesh_samples <= 10000000, "--mesh-samples",
+          "in [0, 10000000]", f.mesh_samples);
+  Require(f.flat_fraction > 0 && f.flat_fraction <= 1, "--flat-fraction", "in (0, 1]",
+          f.flat_fraction);
+  Require(f.target_points >= 0, "--points", ">= 0", f.target_points);
+  if (f.crop_sphere) {
+    Require(f.crop_sphere->second > 0, "--crop-sphere", "a radius > 0", f.crop_sphere->second);
+  }
+  if (f.crop_box && !(f.crop_box->first.array() <= f.crop_box->second.array()).all()) {
+    throw UsageError("--crop-box: the minimum corner " + JsonVector3(f.crop_box->first) +
+                     " exceeds the maximum " + JsonVector3(f.crop_box->second));
+  }
+}
+
 }  // namespace
 
 int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -278,9 +316,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         front.remove_plane = true;
       } else if (arg == "--plane-distance") {
         front.plane_distance = cursor.Number<double>();
-        if (!(front.plane_distance > 0)) {
-          throw UsageError("--plane-distance must be > 0, got " + cursor.arg());
-        }
+        Require(front.plane_distance > 0 && std::isfinite(front.plane_distance), arg,
+                "finite and > 0", front.plane_distance);
       } else if (arg == "--cluster") {
         const std::string& v = cursor.Value();
         if (v == "largest") {
@@ -297,9 +334,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         }
       } else if (arg == "--cluster-tolerance") {
         front.cluster_tolerance = cursor.Number<double>();
-        if (!(front.cluster_tolerance > 0)) {
-          throw UsageError("--cluster-tolerance must be > 0");
-        }
+        Require(front.cluster_tolerance > 0 && std::isfinite(front.cluster_tolerance), arg,
+                "finite and > 0", front.cluster_tolerance);
       } else if (arg == "--mesh-samples") {
         front.mesh_samples = cursor.Number<int>();
       } else if (arg == "--crop-box") {
@@ -340,8 +376,12 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       throw UsageError("--normal-error must be in [0, 90) degrees, got " +
                        JsonNumber(normal_error_deg));
     }
+    ValidatePlanOptions(options, front);
+    if (!json_path.empty()) RequireWritable("--json", json_path, true);
+    if (!ply_path.empty()) RequireWritable("--export-ply", ply_path);
+    if (!svg_path.empty()) RequireWritable("--svg", svg_path);
   } catch (const UsageError& e) {
-    err << "fcgrasp plan: " << e.what() << "\n(see fcgrasp plan --help)\n";
+    err << "fcgrasp plan: " << e.what() << " (see fcgrasp plan --help)\n";
     return 2;
   }
 
@@ -463,14 +503,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     const std::string json = PlanToJson(report);
     if (json_path == "-") {
       out << json;
-    } else {
-      std::ofstream f(json_path, std::ios::binary);
-      f << json;
-      f.close();
-      if (!f) {
-        err << "fcgrasp plan: cannot write JSON to '" << json_path << "'\n";
-        return 2;
-      }
+    } else if (const std::string problem = WriteFile(json_path, json); !problem.empty()) {
+      err << "fcgrasp plan: --json: " << problem << "\n";
+      return 2;
     }
   }
 

@@ -136,19 +136,21 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         seed = cursor.Number<std::uint64_t>();
       } else if (arg == "--normal-k") {
         normal_k = cursor.Number<int>();
+        apps::Require(normal_k >= 3, arg, ">= 3", normal_k);
       } else {
         throw UsageError("unknown option '" + arg + "'");
       }
     }
+    if (!json_path.empty()) apps::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {
-    err << "fcgrasp bench frontend: " << e.what() << "\n";
+    err << "fcgrasp bench frontend: " << e.what() << " (see fcgrasp bench frontend --help)\n";
     return 2;
   }
   const std::filesystem::path ycb = data / "ycb";
   if (!std::filesystem::is_directory(ycb)) {
     err << "fcgrasp bench frontend: no data set at '" << data.string()
         << "' (expected ycb/, scans/, meshes/; pass --data DIR)\n";
-    return 1;
+    return 2;
   }
   std::vector<std::filesystem::path> meshes;
   for (const auto& e : std::filesystem::directory_iterator(ycb)) {

@@ -287,9 +287,10 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
       }
     }
     if (args.empty()) throw UsageError("which benchmark? (known: paper, frontend)");
+    if (!json_path.empty()) apps::RequireWritable("--json", json_path);
     std::filesystem::create_directories(dir);
   } catch (const UsageError& e) {
-    err << "fcgrasp bench: " << e.what() << "\n(see fcgrasp bench --help)\n";
+    err << "fcgrasp bench: " << e.what() << " (see fcgrasp bench --help)\n";
     return 2;
   } catch (const std::filesystem::filesystem_error& e) {
     err << "fcgrasp bench: cannot create '" << dir.string() << "': " << e.code().message() << "\n";

@@ -23,6 +23,7 @@
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/object_model.h"
 #include "fcgrasp/synthesis.h"
+#include "frontend_checks.h"
 #include "fuzz_util.h"
 
 namespace {

@@ -17,6 +17,7 @@
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/frontend/surface.h"
 #include "fcgrasp/object_model.h"
+#include "frontend_checks.h"
 #include "fuzz_util.h"
 #include "readers.h"
 

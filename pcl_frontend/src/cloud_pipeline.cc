@@ -514,6 +514,9 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     wanted.assign(static_cast<size_t>(largest) + 1, 0);
     for (int i : o.crop_indices) {
       if (i < 0) Fail("crop index ", i, " is negative");
+      if (i >= report.input_points) {
+        Fail("crop index ", i, " is outside the input's ", report.input_points, " points");
+      }
       if (i <= largest) wanted[i] = 1;
     }
   }

@@ -112,7 +112,7 @@ TEST(CheckCommandTest, BadFilesAndUsageExitTwoNamingTheProblem) {
     EXPECT_THAT(r.err, HasSubstr("bad" + std::to_string(i) + ".json"));
   }
   EXPECT_EQ(Call(RunCheck, {}).code, 2);
-  EXPECT_THAT(Call(RunCheck, {Temp("missing.json")}).err, HasSubstr("cannot open the file"));
+  EXPECT_THAT(Call(RunCheck, {Temp("missing.json")}).err, HasSubstr("missing.json: cannot open (No such file or directory)"));
   EXPECT_THAT(Call(RunCheck, {"x.json", "--bogus"}).err, HasSubstr("unknown option '--bogus'"));
   EXPECT_EQ(Call(RunCheck, {"--help"}).code, 0);
 }

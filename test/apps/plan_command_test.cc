@@ -186,11 +186,11 @@ TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
   const std::string zero_normal = TempPath("zero.xyz");
   std::ofstream(zero_normal) << "0 0 0 0 0 1\n1 0 0 0 0 0\n0 1 0 0 0 1\n0 0 1 1 0 0\n";
   const std::vector<Case> cases = {
-      {{"--mu", "0"}, "mu must be finite and > 0, got 0"},
+      {{"--mu", "0"}, "--mu must be in (0, 1000], got 0"},
       {{"--mu", "abc"}, "--mu: 'abc' is not a valid number"},
-      {{"--fingers", "3"}, "fingers must be >= 4, got 3"},
+      {{"--fingers", "3"}, "--fingers must be in [4, 32], got 3"},
       {{"--fingers", "4.5"}, "--fingers: '4.5' is not a valid integer"},
-      {{"--edges", "2"}, "at least 3 edges, got 2"},
+      {{"--edges", "2"}, "--edges must be in [3, 128], got 2"},
       {{"--alpha", "-0.1"}, "alpha must be in [0, 1], got -0.1"},
       {{"--threads", "-2"}, "threads must be >= 0, got -2"},
       {{"--object", "teapot"}, "unknown built-in object 'teapot'"},
@@ -210,7 +210,7 @@ TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
       {{"--cluster", "smallest"}, "--cluster: unknown choice 'smallest'"},
       {{"--normals", "guess"}, "--normals: unknown source 'guess'"},
       {{"--export-ply", "/nonexistent-dir/x.ply"}, "/nonexistent-dir/x.ply"},
-      {{"--json", "/nonexistent-dir/x.json"}, "cannot write JSON to '/nonexistent-dir/x.json'"},
+      {{"--json", "/nonexistent-dir/x.json"}, "--json: cannot write '/nonexistent-dir/x.json'"},
   };
   for (const Case& c : cases) {
     const PlanRun r = Plan(c.args);
