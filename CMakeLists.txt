@@ -54,11 +54,11 @@ add_subdirectory(pcl_frontend)
 add_subdirectory(apps)
 add_subdirectory(bench)
 
+if(FCGRASP_BUILD_FUZZERS OR (BUILD_TESTING AND FCGRASP_BUILD_TESTS))
+  add_subdirectory(fuzz)
+endif()
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   add_subdirectory(test)
-endif()
-if(FCGRASP_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
 endif()
 
 # The ROS 1 nodelet (ros/): built when catkin and Debian's ROS packages are there (AUTO), always

@@ -287,8 +287,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
       }
     }
     if (args.empty()) throw UsageError("which benchmark? (known: paper, frontend)");
-    if (!json_path.empty()) apps::RequireWritable("--json", json_path);
     std::filesystem::create_directories(dir);
+    if (!json_path.empty()) apps::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {
     err << "fcgrasp bench: " << e.what() << " (see fcgrasp bench --help)\n";
     return 2;

@@ -5,8 +5,9 @@
 #
 #   fuzz/run.sh [SECONDS] [TARGET...]     SECONDS per target (default 60); all targets by default
 #
-# Each run starts from the committed seeds (fuzz/corpus/TARGET) plus what earlier runs in the same
-# build directory found (build-fuzz/fuzz-corpus/TARGET, where new inputs go). A crash, leak,
+# Each run starts from the committed seeds (fuzz/corpus/TARGET), the crashes found before
+# (fuzz/regressions/TARGET) and what earlier runs in the same build directory found
+# (build-fuzz/fuzz-corpus/TARGET, where new inputs go). A crash, leak,
 # timeout or out-of-memory input is saved as build-fuzz/fuzz-artifacts/TARGET/crash-* (etc.);
 # reproduce it with `build-fuzz/bin/TARGET FILE`. Environment: FCGRASP_FUZZ_BUILD_DIR (build-fuzz),
 # FCGRASP_JOBS (build jobs, 2), FCGRASP_FUZZ_TIMEOUT (seconds one input may take, 20).
@@ -51,10 +52,12 @@ for t in "${targets[@]}"; do
     fuzz_load_*) dict=(-dict=fuzz/dict/${t#fuzz_load_}.dict) ;;
     fuzz_cloud) dict=(-dict=fuzz/dict/cloud.dict) ;;
   esac
+  seeds=("fuzz/corpus/$t")
+  [ -d "fuzz/regressions/$t" ] && seeds+=("fuzz/regressions/$t")
   echo "fuzz/run.sh: $t for $seconds s (log $log)"
   rc=0
   "$build/bin/$t" -max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=2560 \
-    -print_final_stats=1 -artifact_prefix="$artifacts/" "${dict[@]}" "$corpus" "fuzz/corpus/$t" \
+    -print_final_stats=1 -artifact_prefix="$artifacts/" "${dict[@]}" "$corpus" "${seeds[@]}" \
     >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)

@@ -52,7 +52,7 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   add_rostest(test/planner_node.test DEPENDENCIES planner_rostest grasp_planner_node
     fcgrasp_nodelet)
   add_executable(demo_rostest test/demo_rostest.cc)
-  target_link_libraries(demo_rostest PRIVATE ${catkin_LIBRARIES} GTest::gtest)
+  target_link_libraries(demo_rostest PRIVATE fcgrasp::core ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/demo.test DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
 endif()

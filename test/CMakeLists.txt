@@ -48,6 +48,9 @@ fcgrasp_test(frontend/export_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/surface_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/cloud_pipeline_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/shared_data_test.cc LIBS fcgrasp::pcl LABELS slow)
+# Every committed fuzz input (seeds and the crashes found) through its fuzz target.
+fcgrasp_test(fuzz/fuzz_regression_test.cc LIBS fcgrasp_fuzz_targets)
+target_compile_definitions(fuzz_regression_test PRIVATE FCGRASP_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
 
 # The real binary, as a user runs it.
 add_test(NAME cli_test

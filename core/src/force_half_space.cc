@@ -80,14 +80,19 @@ OneSidedForcesResult OneSidedForces(const ObjectModel& object, double mu, int co
     edges.middleCols(static_cast<Eigen::Index>(i) * m, m) = e.colwise().normalized();
   }
 
-  // Start from the edges of the points whose inward normals are extreme along each axis.
+  // Start from a few evenly spread edges of the points whose inward normals are extreme along
+  // each axis; the passes add whatever else is violated. All m edges of them made the first LP
+  // 6 m rows by as many columns, a dense tableau: 5 s on 762 points at m = 128 (fuzz_planner's
+  // timeout, fuzz/regressions/fuzz_planner/one_sided_lp_slow.bin).
+  constexpr int kStartEdges = 4;
   std::vector<Eigen::Vector3d> active;
   for (int axis = 0; axis < 3; ++axis) {
     Eigen::Index lo = 0, hi = 0;
     normals.row(axis).minCoeff(&lo);
     normals.row(axis).maxCoeff(&hi);
     for (Eigen::Index i : {lo, hi}) {
-      for (int j = 0; j < m; ++j) active.push_back(edges.col(i * m + j));
+      const int take = std::min(m, kStartEdges);
+      for (int j = 0; j < take; ++j) active.push_back(edges.col(i * m + j * m / take));
     }
   }
   for (int pass = 0; pass < kMaxPasses; ++pass) {

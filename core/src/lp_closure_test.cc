@@ -24,7 +24,10 @@ ClosureVerdict LpClosureTest(const WrenchMatrix& wrenches, bool known_full_rank)
   // Substitute l_i = t + s_i (s_i >= 0, t >= 0): W s + t W 1 = 0 and 1^T s + k t = 1.
   Eigen::MatrixXd a(7, k + 1);
   a.topLeftCorner(6, k) = wrenches;
-  a.block(0, k, 6, 1) = wrenches.rowwise().sum();
+  // Through an aligned temporary: Eigen 3.4's packet path asserts ("data is not aligned") when a
+  // row-wise sum is written straight into a column at an odd offset (builds without NDEBUG).
+  const Wrench total = wrenches.rowwise().sum();
+  a.block(0, k, 6, 1) = total;
   a.row(6).head(k).setOnes();
   a(6, k) = static_cast<double>(k);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(7);

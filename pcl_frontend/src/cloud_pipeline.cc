@@ -58,6 +58,20 @@ double Diagonal(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   return (hi - lo).norm();
 }
 
+// A normal that normalises to a unit vector: longer than `min_norm` and finite in length. norm()
+// overflows for components above 1e154 (its normalisation is then 0) and underflows below 1e-154.
+bool UsableNormal(const Eigen::Vector3d& v, double min_norm) {
+  const double norm = v.stableNorm();
+  return std::isfinite(norm) && norm > min_norm;
+}
+
+// A grid cell index, clamped to the 31 bits the keys hold: a far outlier over a tiny spacing
+// would otherwise overflow the conversion (undefined behaviour), and shares the edge cell instead.
+std::int64_t Cell(double x) {
+  constexpr double kLimit = (1 << 30) - 1;
+  return static_cast<std::int64_t>(std::clamp(std::floor(x), -kLimit, kLimit));
+}
+
 Cloud::Ptr ToCloud(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   Cloud::Ptr cloud(new Cloud);
   cloud->resize(idx.size());
@@ -268,8 +282,8 @@ void OrientOutward(const Cloud::Ptr& cloud, pcl::search::KdTree<pcl::PointXYZ>& 
     Eigen::Vector3d b = view.cross(a);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d q = pts.col(i) - lo;
-      const auto u = static_cast<std::int64_t>(std::floor(q.dot(a) / cell)) + (1 << 30);
-      const auto w = static_cast<std::int64_t>(std::floor(q.dot(b) / cell)) + (1 << 30);
+      const auto u = Cell(q.dot(a) / cell) + (1 << 30);
+      const auto w = Cell(q.dot(b) / cell) + (1 << 30);
       keys[i] = {(static_cast<std::uint64_t>(u) << 32) ^ static_cast<std::uint64_t>(w), i};
       depth[i] = q.dot(view);
     }
@@ -514,9 +528,6 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     wanted.assign(static_cast<size_t>(largest) + 1, 0);
     for (int i : o.crop_indices) {
       if (i < 0) Fail("crop index ", i, " is negative");
-      if (i >= report.input_points) {
-        Fail("crop index ", i, " is outside the input's ", report.input_points, " points");
-      }
       if (i <= largest) wanted[i] = 1;
     }
   }
@@ -531,7 +542,17 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     if (!wanted.empty() && (source[i] < 0 || !wanted[source[i]])) continue;
     region.push_back(i);
   }
-  if (region.empty()) Fail("the grasp region holds 0 of the object's ", n, " points: check the crop");
+  if (region.empty()) {
+    // Indices past the input are ignored (a list may outlive a cropped file); name one when they
+    // emptied the region.
+    for (int i : o.crop_indices) {
+      if (i >= report.input_points) {
+        Fail("the grasp region holds 0 of the object's ", n, " points: crop index ", i,
+             " is outside the input's ", report.input_points, " points");
+      }
+    }
+    Fail("the grasp region holds 0 of the object's ", n, " points: check the crop");
+  }
   if (o.flat_fraction < 1.0) {
     // Keep the flattest fraction: the smallest surface variations, ties by index.
     const size_t keep = std::max<size_t>(
@@ -643,6 +664,16 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   }
   report.finite_points = static_cast<int>(idx.size());
   if (idx.empty()) Fail("all ", n, " points are NaN or infinite");
+  // PCL works in single precision: a larger coordinate would become Inf (PCL's k-d tree then
+  // aborts), and squared distances, summed in float for the normals' covariances, must stay
+  // finite.
+  for (int i : idx) {
+    const double largest = p.col(i).cwiseAbs().maxCoeff();
+    if (largest > kMaxCoordinate) {
+      Fail("point ", i, " has a coordinate of magnitude ", largest, ", more than the ",
+           kMaxCoordinate, " the front end takes (PCL works in single precision)");
+    }
+  }
   const double diag = Diagonal(p, idx);
 
   Eigen::Matrix3Xd nrm;
@@ -662,11 +693,11 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     const Eigen::Matrix3Xd vn = MeshVertexNormals(p, surface.triangles);
     std::vector<int> kept;
     for (int i : idx) {
-      if (vn.col(i).allFinite() && vn.col(i).norm() > 0) kept.push_back(i);
+      if (vn.col(i).allFinite() && UsableNormal(vn.col(i), 0.0)) kept.push_back(i);
     }
     idx = std::move(kept);
     nrm.resize(3, idx.size());
-    for (size_t k = 0; k < idx.size(); ++k) nrm.col(k) = vn.col(idx[k]).normalized();
+    for (size_t k = 0; k < idx.size(); ++k) nrm.col(k) = vn.col(idx[k]).stableNormalized();
     curv = Eigen::VectorXd::Zero(idx.size());
     report.normals = "faces";
     report.normals_ms = MsSince(tn);
@@ -674,11 +705,13 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     std::vector<int> kept;
     for (int i : idx) {
       const Eigen::Vector3d v = surface.normals.col(i);
-      if (v.allFinite() && v.norm() > 1e-12) kept.push_back(i);
+      if (v.allFinite() && UsableNormal(v, 1e-12)) kept.push_back(i);
     }
     idx = std::move(kept);
     nrm.resize(3, idx.size());
-    for (size_t k = 0; k < idx.size(); ++k) nrm.col(k) = surface.normals.col(idx[k]).normalized();
+    for (size_t k = 0; k < idx.size(); ++k) {
+      nrm.col(k) = surface.normals.col(idx[k]).stableNormalized();
+    }
     curv = Eigen::VectorXd::Zero(idx.size());
     report.normals = "file";
   } else {

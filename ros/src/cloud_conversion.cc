@@ -16,9 +16,10 @@ namespace {
 using sensor_msgs::PointField;
 
 constexpr std::array<const char*, 6> kNames = {"x", "y", "z", "normal_x", "normal_y", "normal_z"};
-// Bounds the length of what() whatever the message holds.
+// Bound the length of what() whatever the message holds (characters shown, escapes included).
 constexpr size_t kMaxNameChars = 64;
 constexpr size_t kMaxListedFields = 16;
+constexpr size_t kMaxListChars = 160;
 
 [[noreturn]] void Fail(const std::string& message) { throw CloudError(message); }
 
@@ -34,7 +35,7 @@ std::string Printable(const std::string& name) {
   static const char kHex[] = "0123456789abcdef";
   std::string out;
   for (size_t i = 0; i < name.size(); ++i) {
-    if (i == kMaxNameChars) {
+    if (out.size() >= kMaxNameChars) {
       out += "...";
       break;
     }
@@ -77,7 +78,8 @@ std::string FieldList(const sensor_msgs::PointCloud2& cloud) {
   if (cloud.fields.empty()) return "none";
   std::string list;
   for (size_t i = 0; i < cloud.fields.size(); ++i) {
-    if (i == kMaxListedFields) {
+    // Found by fuzz_cloud: 16 names of unprintable bytes made a message of 4 KB.
+    if (i == kMaxListedFields || list.size() > kMaxListChars) {
       list += " ... (" + std::to_string(cloud.fields.size()) + " in all)";
       break;
     }

@@ -361,6 +361,22 @@ TEST(SurfaceFromCloud, RejectsMissingCoordinate) {
                            "no field 'y' (fields: x y\\x0a z)"));
 }
 
+// Found by fuzz_cloud (fuzz/regressions/fuzz_cloud/): 16 names of unprintable bytes, each
+// escaped to four characters, made a 4 KB message.
+TEST(SurfaceFromCloud, MessageStaysShortWhateverTheFieldNames) {
+  std::vector<PointField> fields = {Field("x", 0)};
+  for (int i = 0; i < 15; ++i) fields.push_back(Field(std::string(31, '\xff'), 4));
+  try {
+    SurfaceFromCloud(Layout(1, 1, 12, 12, fields));
+    FAIL() << "accepted a cloud without y";
+  } catch (const CloudError& e) {
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 300u) << what;
+    EXPECT_EQ(what.rfind("no field 'y' (fields: x \\xff\\xff", 0), 0u) << what;
+    EXPECT_NE(what.find("(16 in all)"), std::string::npos) << what;
+  }
+}
+
 TEST(SurfaceFromCloud, RejectsDuplicateField) {
   EXPECT_TRUE(RejectedWith(
       Layout(1, 1, 16, 16, {Field("x", 0), Field("y", 4), Field("z", 8), Field("x", 12)}),

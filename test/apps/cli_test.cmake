@@ -131,7 +131,8 @@ expect_error("fcgrasp plan: trunc.off: truncated: only 1 of 4 vertices present" 
 expect_error("fcgrasp plan: cols.xyz: line 1 has 4 columns, expected 3 or 6" plan cols.xyz)
 expect_error("fcgrasp plan: nan.xyz: all 2 points are NaN or infinite" plan nan.xyz)
 expect_error("fcgrasp plan: three.xyz: 3 points left for 4 fingers: .*" plan three.xyz)
-expect_error("fcgrasp plan: four.xyz: crop index 7 is outside the input's 4 points" plan four.xyz --crop-indices 1,7)
+expect_error("fcgrasp plan: four.xyz: the grasp region holds 0 of the object's 4 points: crop index 7 is outside the input's 4 points"
+             plan four.xyz --crop-indices 7)
 expect_error("fcgrasp plan: four.xyz: the input has no faces to take normals from" plan four.xyz --normals faces)
 
 # check: its file, its JSON, its options.

@@ -95,6 +95,7 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
       }
     }
     EXPECT_TRUE(test::PositivelySpans(w));
+    EXPECT_TRUE(test::ExactlyForceClosure(w));
     sets.push_back(set);
   }
   return sets;

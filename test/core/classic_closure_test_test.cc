@@ -103,6 +103,7 @@ TEST(ClassicClosureTest, ClassicSynthesisFindsExactlyConfirmedGrasps) {
     EXPECT_STREQ(ToString(g.test), "classic");
     EXPECT_GT(g.test_margin, 0.0);  // qhull's epsilon
     EXPECT_TRUE(test::PositivelySpans(GraspWrenches(sphere, g)));
+    EXPECT_TRUE(test::ExactlyForceClosure(GraspWrenches(sphere, g)));
   }
 }
 

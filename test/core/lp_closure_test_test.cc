@@ -20,6 +20,21 @@ TEST(LpClosureTest, AxesAndTheirOppositesCloseWithTheLargestMargin) {
   EXPECT_NEAR(v.margin, 1.0 / 12.0, 1e-12);
 }
 
+// Any number of wrenches, odd ones too: the fuzzers' build (assertions on) found Eigen aborting
+// ("data is not aligned") when the column sum went into the LP's tableau at an odd offset.
+TEST(LpClosureTest, EveryWrenchCountFromSevenToFifteen) {
+  const WrenchMatrix cross = test::CrossPolytope();
+  for (int k = 7; k <= 15; ++k) {
+    WrenchMatrix w(6, k);
+    for (int j = 0; j < k; ++j) w.col(j) = cross.col(j % 12) * (1.0 + 0.1 * j);
+    const ClosureVerdict v = LpClosureTest(w);
+    EXPECT_EQ(v.force_closure, k >= 12) << k << " wrenches";
+    if (k >= 12) {
+      EXPECT_TRUE(LpClosureTest(w, true).force_closure) << k << " wrenches";
+    }
+  }
+}
+
 TEST(LpClosureTest, DegenerateSetsAreNotForceClosure) {
   WrenchMatrix w = test::CrossPolytope();
   // Remove -e_5: the origin is on the boundary.

@@ -15,7 +15,8 @@ namespace {
 using ::testing::HasSubstr;
 
 // Every reported grasp, as the planner reported it (its own edge forces), positively spans R^6
-// by the independent oracle and the LP, and every edge is inside the Coulomb cone.
+// by the independent oracle, the LP and the exact checker, and every edge is inside the Coulomb
+// cone.
 void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const SynthesisResult& r) {
   // The fast test alone is sound: the confirming LP never had to overrule it.
   EXPECT_EQ(r.stats.rejected_by_confirmation, 0);
@@ -38,6 +39,7 @@ void ExpectSound(const ObjectModel& object, const SynthesisOptions& o, const Syn
     }
     EXPECT_TRUE(test::PositivelySpans(w));
     EXPECT_TRUE(LpClosureTest(w).force_closure);
+    EXPECT_TRUE(test::ExactlyForceClosure(w));
     EXPECT_GE(g.basis_quality, o.quality_threshold);
     EXPECT_GT(g.test_margin, 0.0);
     EXPECT_EQ(g.test, ClosureTestKind::kBasis);
@@ -88,9 +90,11 @@ TEST(SynthesisTest, SameSeedSameGraspsOtherSeedOtherGrasps) {
   }
   EXPECT_EQ(a.stats.iterations, b.stats.iterations);
   EXPECT_EQ(a.stats.candidates_tested, b.stats.candidates_tested);
+  ExpectSound(sphere, o, a);
   o.seed = 8;
   const SynthesisResult c = PlanGrasps(sphere, o);
   ASSERT_EQ(c.grasps.size(), 5u);
+  ExpectSound(sphere, o, c);
   EXPECT_NE(a.grasps[0].contacts, c.grasps[0].contacts);
 }
 
@@ -101,6 +105,7 @@ TEST(SynthesisTest, SameGraspsWhateverTheThreadCount) {
   o.seed = 11;
   const SynthesisResult one = PlanGrasps(box, o);
   ASSERT_EQ(one.grasps.size(), 40u);
+  ExpectSound(box, o, one);
   for (int threads : {2, 3, 0}) {
     o.threads = threads;
     const SynthesisResult many = PlanGrasps(box, o);
@@ -185,6 +190,7 @@ TEST(SynthesisTest, RejectsFirstContactsThatAlreadyClose) {
   o.grasps = 20;
   const SynthesisResult checked = PlanGrasps(sphere, o);
   ASSERT_EQ(checked.grasps.size(), 20u);
+  ExpectSound(sphere, o, checked);
   EXPECT_GT(checked.stats.rejected_closing, 0);
   const FrictionCone cone(o.mu, o.cone_edges);
   for (const Grasp& g : checked.grasps) {

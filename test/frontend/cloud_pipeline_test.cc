@@ -169,6 +169,34 @@ TEST(PrepareObject, DropsNaNAndRefusesAllNaN) {
   EXPECT_THAT(ErrorOf(Cloud(Eigen::Matrix3Xd(3, 0)), o), HasSubstr("no points"));
 }
 
+// Found by fuzz_load_xyz/pcd/obj (fuzz/regressions/): a finite double beyond float's range
+// became Inf in PCL's cloud, and PCL's k-d tree aborted the process.
+TEST(PrepareObject, RefusesCoordinatesBeyondSinglePrecisionNamingThePoint) {
+  Eigen::Matrix3Xd p = SpherePoints(200, 0.05, Eigen::Vector3d::Zero());
+  p(1, 17) = -4.1e306;
+  EXPECT_THAT(ErrorOf(Cloud(p), PipelineOptions()),
+              HasSubstr("point 17 has a coordinate of magnitude 4.1e+306, more than the 1e+15"));
+  // Large but representable coordinates with their normals (PCL not involved) still work.
+  Surface far = Cloud(SpherePoints(500, 5.0, Eigen::Vector3d(1e9, -1e9, 1e9)));
+  far.normals = far.points.colwise() - Eigen::Vector3d(1e9, -1e9, 1e9);
+  PipelineOptions o;
+  o.target_points = 0;
+  EXPECT_EQ(PrepareObject(far, o).points.cols(), 500);
+}
+
+// Found by fuzz_load_ply: a normal whose squared length overflows normalised to zero.
+TEST(PrepareObject, FileNormalsOfAnyFiniteLengthBecomeUnit) {
+  Surface s = Cloud(SpherePoints(50, 0.05, Eigen::Vector3d::Zero()));
+  s.normals = s.points;
+  s.normals.col(3) *= 1e300;
+  s.normals.col(4) *= 1e-9;
+  PipelineOptions o;
+  o.target_points = 0;
+  const PreparedObject r = PrepareObject(s, o);
+  ASSERT_EQ(r.points.cols(), 50);
+  for (Eigen::Index i = 0; i < 50; ++i) EXPECT_NEAR(r.normals.col(i).norm(), 1.0, 1e-12) << i;
+}
+
 TEST(PrepareObject, DownsamplesToRealPointsWithFullResolutionNormals) {
   const Surface s = Cloud(SpherePoints(20000, 0.1, Eigen::Vector3d::Zero()));
   PipelineOptions full_o;

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "fcgrasp/builtin_objects.h"
+#include "test_utilities/closure_oracle.h"
 
 namespace fcgrasp::frontend {
 namespace {
@@ -116,6 +117,9 @@ class ExportTest : public ::testing::Test {
     o.grasps = 2;
     result_ = PlanGrasps(object_, o);
     ASSERT_EQ(result_.grasps.size(), 2u);
+    for (const Grasp& g : result_.grasps) {
+      EXPECT_TRUE(test::ExactlyForceClosure(GraspWrenches(object_, g)));
+    }
   }
   const ObjectModel object_ = MakeBuiltinObject("sphere");
   SynthesisResult result_;

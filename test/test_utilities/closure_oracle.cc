@@ -1,5 +1,7 @@
 #include "test_utilities/closure_oracle.h"
 
+#include "fcgrasp/exact_checker.h"
+
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <algorithm>
@@ -119,6 +121,15 @@ ObjectModel TetrahedronContactsOnSphere(double radius) {
       1, -1, -1, 1;
   n /= std::sqrt(3.0);
   return ObjectModel(radius * n, n, {Eigen::Vector3d::Zero(), radius});
+}
+
+::testing::AssertionResult ExactlyForceClosure(const WrenchMatrix& w) {
+  ExactCheckOptions options;
+  options.compute_epsilon = false;  // the verdict; epsilon would cost a full hull
+  const ExactCheckResult r = ExactClosureChecker(options).Check(w);
+  if (r.force_closure) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "the exact checker says not force closure (rank " << r.rank
+                                       << (r.degeneracy.empty() ? "" : ", " + r.degeneracy) << ")";
 }
 
 }  // namespace fcgrasp::test

@@ -24,6 +24,10 @@ bool OraclePositivelySpans(const WrenchMatrix& w, double tolerance = 1e-9);
 /// Assertion form of OraclePositivelySpans, naming the first direction that is not reached.
 ::testing::AssertionResult PositivelySpans(const WrenchMatrix& w, double tolerance = 1e-9);
 
+/// The exact checker's verdict (exact_checker.h) as an assertion: the invariant every grasp a
+/// planner reports must pass, whatever test accepted it.
+::testing::AssertionResult ExactlyForceClosure(const WrenchMatrix& w);
+
 /// Wrenches of the linearised cones of `contacts` of `object`, contact after contact.
 WrenchMatrix GraspWrenches(const ObjectModel& object, const std::vector<int>& contacts,
                            const FrictionCone& cone);

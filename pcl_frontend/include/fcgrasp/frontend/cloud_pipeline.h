@@ -11,6 +11,10 @@
 
 namespace fcgrasp::frontend {
 
+/// Largest coordinate magnitude PrepareObject takes, in the input's units (absolute): PCL works in
+/// single precision, whose squared distances must stay finite (3.4e38); larger is an error.
+inline constexpr double kMaxCoordinate = 1e15;
+
 /// Where estimated normals point (DESIGN.md conventions).
 enum class NormalOrientation {
   kAuto,       ///< a single view when a sensor origin is known and outside the points' box,
@@ -125,8 +129,8 @@ struct PreparedObject {
 /// surface samples; for clouds without normals, optional plane removal and clustering, outlier
 /// removal, normal estimation (PCL, on `threads` cores) and orientation; then the grasp region
 /// (crop, curvature) and downsampling. Throws std::invalid_argument with the offending value on
-/// bad options and on input that leaves nothing ("all 307200 points are NaN", "the region holds
-/// 0 of 13704 points").
+/// bad options, on a finite coordinate beyond kMaxCoordinate and on input that leaves nothing
+/// ("all 307200 points are NaN", "the region holds 0 of 13704 points").
 PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& options);
 
 /// Several registered views of one object (same frame): each view's normals are estimated and

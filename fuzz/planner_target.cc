@@ -1,4 +1,4 @@
-// libFuzzer target: fcgrasp::PlanGrasps on adversarial geometry and options. The bytes are decoded
+// Fuzz target: PlanGrasps on adversarial geometry and options. The bytes are decoded
 // (layout below, fuzz/make_seeds.py writes seeds in it) into points and normals that may be
 // duplicated, collinear, coplanar, tiny or huge (1e-9 to 1e9, offsets up to 1e9), NaN or Inf, with
 // zero or non-finite normals, and into options at and past their limits (mu from 5e-324 to beyond
@@ -39,7 +39,9 @@
 #include "fcgrasp/object_model.h"
 #include "fcgrasp/synthesis.h"
 #include "fuzz_util.h"
+#include "targets.h"
 
+namespace fcgrasp::fuzz {
 namespace {
 
 class Bytes {
@@ -63,34 +65,32 @@ class Bytes {
 };
 
 double Mu(uint8_t b) {
-  constexpr double kTable[] = {0.5,
-                               1e-300,
-                               std::numeric_limits<double>::denorm_min(),
-                               1e-12,
-                               1e-6,
-                               1e-3,
-                               0.1,
-                               1.0,
-                               10.0,
-                               999.999,
-                               1000.0,
-                               std::nextafter(1000.0, 2000.0),
-                               1e300,
-                               0.0,
-                               -0.5,
-                               std::numeric_limits<double>::quiet_NaN(),
-                               std::numeric_limits<double>::infinity(),
-                               2.0};
-  constexpr size_t kSize = sizeof(kTable) / sizeof(kTable[0]);
+  static const double kTable[] = {0.5,
+                                  1e-300,
+                                  std::numeric_limits<double>::denorm_min(),
+                                  1e-12,
+                                  1e-6,
+                                  1e-3,
+                                  0.1,
+                                  1.0,
+                                  10.0,
+                                  999.999,
+                                  1000.0,
+                                  std::nextafter(1000.0, 2000.0),
+                                  1e300,
+                                  0.0,
+                                  -0.5,
+                                  std::numeric_limits<double>::quiet_NaN(),
+                                  std::numeric_limits<double>::infinity(),
+                                  2.0};
+  const size_t kSize = sizeof(kTable) / sizeof(kTable[0]);
   if (b < kSize) return kTable[b];
   return std::pow(10.0, (static_cast<int>(b) - 146) / 16.0);
 }
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using fcgrasp::ObjectModel;
-  using fcgrasp::SynthesisOptions;
+int PlannerTarget(const uint8_t* data, size_t size) {
   Bytes in(data, size);
   SynthesisOptions o;
   o.fingers = 3 + in.Byte() % 31;
@@ -99,7 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (o.fingers * o.cone_edges > 1024) o.cone_edges = 1024 / o.fingers;
   o.mu = Mu(in.Byte());
   const uint8_t flags = in.Byte();
-  if (flags & 1) o.test = fcgrasp::ClosureTestKind::kClassic;
+  if (flags & 1) o.test = ClosureTestKind::kClassic;
   if (flags & 2) o.reject_closing_first_contacts = false;
   if (flags & 4) o.check_one_sided = false;
   o.grasps = 1 + in.Byte() % 4;
@@ -169,12 +169,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   try {
     const ObjectModel object(p, n);
-    const fcgrasp::SynthesisResult result = fcgrasp::PlanGrasps(object, o);
-    fcgrasp::fuzz::CheckGrasps(object, o, result);
+    const SynthesisResult result = PlanGrasps(object, o);
+    CheckGrasps(object, o, result);
   } catch (const std::invalid_argument&) {
     // Bad input, named: the documented answer.
   } catch (const std::exception& e) {
-    fcgrasp::fuzz::Unexpected("ObjectModel or PlanGrasps", e);
+    Unexpected("ObjectModel or PlanGrasps", e);
   }
   return 0;
 }
+
+}  // namespace fcgrasp::fuzz

@@ -1,5 +1,5 @@
-// libFuzzer target: the bytes of one file of a format (FCGRASP_FUZZ_FORMAT: pcd, ply, obj, stl,
-// off or xyz; one binary per format) through the reader LoadSurface picks for its extension, then
+// Fuzz target: the bytes of one file of a format (pcd, ply, obj, stl, off or xyz; one fuzzer per
+// format) through the reader LoadSurface picks for its extension, then
 // what `fcgrasp plan FILE` does next: PrepareViews and the ObjectModel, once with the tool's
 // defaults and once with the cloud steps switched on (estimated normals, plane removal,
 // clustering, flat fraction, downsampling; mesh sampling for meshes).
@@ -20,23 +20,20 @@
 #include "frontend_checks.h"
 #include "fuzz_util.h"
 #include "readers.h"
+#include "targets.h"
 
+namespace fcgrasp::fuzz {
 namespace {
 
-namespace frontend = fcgrasp::frontend;
-
-#define FCGRASP_STRINGIFY2(x) #x
-#define FCGRASP_STRINGIFY(x) FCGRASP_STRINGIFY2(x)
-constexpr std::string_view kFormat = FCGRASP_STRINGIFY(FCGRASP_FUZZ_FORMAT);
-
-frontend::Surface Read(const std::string& path, std::string_view data) {
+frontend::Surface Read(std::string_view format, const std::string& path, std::string_view data) {
   namespace in = frontend::internal;
-  if (kFormat == "pcd") return in::ReadPcd(path, data);
-  if (kFormat == "ply") return in::ReadPly(path, data);
-  if (kFormat == "obj") return in::ReadObj(path, data);
-  if (kFormat == "stl") return in::ReadStl(path, data);
-  if (kFormat == "off") return in::ReadOff(path, data);
-  return in::ReadXyz(path, data);
+  if (format == "pcd") return in::ReadPcd(path, data);
+  if (format == "ply") return in::ReadPly(path, data);
+  if (format == "obj") return in::ReadObj(path, data);
+  if (format == "stl") return in::ReadStl(path, data);
+  if (format == "off") return in::ReadOff(path, data);
+  if (format == "xyz") return in::ReadXyz(path, data);
+  Violated("unknown format " + std::string(format));
 }
 
 // PrepareViews of one view and the ObjectModel, as plan_command.cc builds them.
@@ -47,55 +44,55 @@ void Prepare(const frontend::Surface& surface, const frontend::PipelineOptions& 
   } catch (const std::invalid_argument&) {
     return;
   } catch (const std::exception& e) {
-    fcgrasp::fuzz::Unexpected("PrepareViews", e);
+    Unexpected("PrepareViews", e);
   }
-  fcgrasp::fuzz::CheckPrepared(prepared);
+  CheckPrepared(prepared);
   // A point of the file, or -1 for a point sampled on a mesh's faces.
   for (int i : prepared.source_index) {
     if (i < -1 || i >= surface.points.cols()) {
-      fcgrasp::fuzz::Violated("source index " + std::to_string(i) + " outside the file's " +
-                              std::to_string(surface.points.cols()) + " points");
+      Violated("source index " + std::to_string(i) + " outside the file's " +
+               std::to_string(surface.points.cols()) + " points");
     }
   }
-  fcgrasp::ObjectModelOptions mo;
+  ObjectModelOptions mo;
   mo.torque_reference = prepared.torque_reference;
   mo.torque_scale = prepared.torque_scale;
   try {
-    const fcgrasp::ObjectModel object(prepared.points, prepared.normals, mo);
+    const ObjectModel object(prepared.points, prepared.normals, mo);
     (void)object;
   } catch (const std::invalid_argument&) {
   } catch (const std::exception& e) {
-    fcgrasp::fuzz::Unexpected("ObjectModel", e);
+    Unexpected("ObjectModel", e);
   }
 }
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+int LoadSurfaceTarget(std::string_view format, const uint8_t* data, size_t size) {
   // LoadSurface refuses an empty file before any reader sees it.
   if (size == 0) return 0;
-  const std::string path = "fuzz." + std::string(kFormat);
+  const std::string path = "fuzz." + std::string(format);
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   frontend::Surface surface;
   try {
-    surface = Read(path, bytes);
+    surface = Read(format, path, bytes);
   } catch (const frontend::LoadError& e) {
     // One line naming the file.
     const std::string what = e.what();
     if (what.rfind(path + ": ", 0) != 0 || what.find('\n') != std::string::npos) {
-      fcgrasp::fuzz::Violated("LoadError is not one line naming the file: " + what);
+      Violated("LoadError is not one line naming the file: " + what);
     }
     return 0;
   } catch (const std::exception& e) {
-    fcgrasp::fuzz::Unexpected("the reader", e);
+    Unexpected("the reader", e);
   }
   if (surface.normals.cols() != 0 && surface.normals.cols() != surface.points.cols()) {
-    fcgrasp::fuzz::Violated("surface with " + std::to_string(surface.points.cols()) +
-                            " points and " + std::to_string(surface.normals.cols()) + " normals");
+    Violated("surface with " + std::to_string(surface.points.cols()) + " points and " +
+             std::to_string(surface.normals.cols()) + " normals");
   }
   for (const Eigen::Vector3i& t : surface.triangles) {
     if ((t.array() < 0).any() || (t.array() >= surface.points.cols()).any()) {
-      fcgrasp::fuzz::Violated("triangle index out of range");
+      Violated("triangle index out of range");
     }
   }
 
@@ -121,3 +118,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Prepare(surface, steps);
   return 0;
 }
+
+}  // namespace fcgrasp::fuzz

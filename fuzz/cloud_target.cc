@@ -1,4 +1,4 @@
-// libFuzzer target: sensor_msgs/PointCloud2 messages through what the nodelet does with one
+// Fuzz target: sensor_msgs/PointCloud2 messages through what the nodelet does with one
 // (grasp_planning.cc, PlanForCloud): SurfaceFromCloud, the sensor at the frame's origin,
 // PrepareObject with the nodelet's default parameters, the ObjectModel, and a short PlanGrasps
 // whose grasps must pass the exact checker.
@@ -25,7 +25,9 @@
 #include "fcgrasp/synthesis.h"
 #include "frontend_checks.h"
 #include "fuzz_util.h"
+#include "targets.h"
 
+namespace fcgrasp::fuzz {
 namespace {
 
 class Bytes {
@@ -47,8 +49,7 @@ class Bytes {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  namespace frontend = fcgrasp::frontend;
+int CloudTarget(const uint8_t* data, size_t size) {
   Bytes in(data, size);
   sensor_msgs::PointCloud2 cloud;
   const uint8_t flags = in.U8();
@@ -73,20 +74,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   frontend::Surface surface;
   try {
-    surface = fcgrasp::ros1::SurfaceFromCloud(cloud);
-  } catch (const fcgrasp::ros1::CloudError& e) {
+    surface = ros1::SurfaceFromCloud(cloud);
+  } catch (const ros1::CloudError& e) {
     const std::string what = e.what();
     if (what.empty() || what.find('\n') != std::string::npos || what.size() > 400) {
-      fcgrasp::fuzz::Violated("CloudError is not one short line: " + what);
+      Violated("CloudError is not one short line: " + what);
     }
     return 0;
   } catch (const std::exception& e) {
-    fcgrasp::fuzz::Unexpected("SurfaceFromCloud", e);
+    Unexpected("SurfaceFromCloud", e);
   }
   const uint64_t count = uint64_t{cloud.width} * cloud.height;
   if (static_cast<uint64_t>(surface.points.cols()) != count ||
       (surface.normals.cols() != 0 && surface.normals.cols() != surface.points.cols())) {
-    fcgrasp::fuzz::Violated("surface size does not match width x height");
+    Violated("surface size does not match width x height");
   }
 
   // PlanForCloud, with the nodelet's default parameters (ReadParams) on one thread.
@@ -94,24 +95,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   surface.viewpoint_is_default = true;
   frontend::PipelineOptions pipeline;
   pipeline.threads = 1;
-  fcgrasp::SynthesisOptions synthesis;
+  SynthesisOptions synthesis;
   synthesis.grasps = 2;
   synthesis.threads = 1;
   synthesis.max_iterations = 50;
   synthesis.time_limit_s = 0.1;
   try {
     const frontend::PreparedObject prepared = frontend::PrepareObject(surface, pipeline);
-    fcgrasp::fuzz::CheckPrepared(prepared);
+    CheckPrepared(prepared);
     if (prepared.points.cols() < synthesis.fingers) return 0;  // BAD_INPUT, named
-    fcgrasp::ObjectModelOptions mo;
+    ObjectModelOptions mo;
     mo.torque_reference = prepared.torque_reference;
     mo.torque_scale = prepared.torque_scale;
-    const fcgrasp::ObjectModel object(prepared.points, prepared.normals, mo);
-    const fcgrasp::SynthesisResult result = fcgrasp::PlanGrasps(object, synthesis);
-    fcgrasp::fuzz::CheckGrasps(object, synthesis, result);
+    const ObjectModel object(prepared.points, prepared.normals, mo);
+    const SynthesisResult result = PlanGrasps(object, synthesis);
+    CheckGrasps(object, synthesis, result);
   } catch (const std::invalid_argument&) {
   } catch (const std::exception& e) {
-    fcgrasp::fuzz::Unexpected("the planning of a cloud", e);
+    Unexpected("the planning of a cloud", e);
   }
   return 0;
 }
+
+}  // namespace fcgrasp::fuzz
