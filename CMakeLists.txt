@@ -44,12 +44,22 @@ find_package(CGAL REQUIRED)
 # Warnings stay PRIVATE to our own targets.
 function(fcgrasp_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wnon-virtual-dtor)
+  if((FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # gcc's sanitizer instrumentation makes -Wmaybe-uninitialized report libstdc++'s own code
+    # (std::function inside <regex>): false positives, fatal under -Werror.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   if(FCGRASP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
 endfunction()
 
 add_subdirectory(core)
+if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
+  # An instrumented static library needs the sanitizer runtimes in whatever links it (the
+  # install test's consumer, a catkin package): exported with the target.
+  target_link_options(fcgrasp_core INTERFACE -fsanitize=address,undefined)
+endif()
 add_subdirectory(pcl_frontend)
 add_subdirectory(apps)
 add_subdirectory(bench)

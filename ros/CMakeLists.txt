@@ -55,6 +55,20 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   target_link_libraries(demo_rostest PRIVATE fcgrasp::core ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/demo.test DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
+  if(FCGRASP_SANITIZE)
+    # Debian's nodelet manager and rostest's Python processes are not instrumented, yet they load
+    # our instrumented nodelet: the ASan runtime has to come first in the process, so it is
+    # preloaded into everything rostest starts (ASan refuses to start otherwise: "ASan runtime
+    # does not come first in initial library list"). Leak detection is off there: it would
+    # report the Python interpreter's and roscpp's deliberate at-exit leaks, and fail the
+    # launch. Our own executables (gtests, the node, the publisher) keep it everywhere else.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+      OUTPUT_VARIABLE FCGRASP_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    foreach(test planner planner_node demo)
+      set_tests_properties(_ctest_${PROJECT_NAME}_rostest_ros_test_${test}.test PROPERTIES
+        ENVIRONMENT "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0")
+    endforeach()
+  endif()
 endif()
 
 # Latency and memory of the nodelet (ros/bench/run_latency_bench.sh runs it with a master).
@@ -66,7 +80,9 @@ fcgrasp_warnings(fcgrasp_latency_bench)
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   # The legacy route: catkin_make in a workspace (a full build of its own, a few minutes).
   find_program(FCGRASP_CATKIN_MAKE catkin_make)
-  if(FCGRASP_CATKIN_MAKE)
+  # Not in the sanitizer build: it builds its own uninstrumented copy of the package in a
+  # scratch workspace (nothing of this build is tested), and the normal build runs it already.
+  if(FCGRASP_CATKIN_MAKE AND NOT FCGRASP_SANITIZE)
     add_test(NAME catkin_make_test
       COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
               -DWORK_DIR=${PROJECT_BINARY_DIR}/catkin_ws -P ${CMAKE_CURRENT_SOURCE_DIR}/test/catkin_make_test.cmake)

@@ -9,9 +9,13 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <mutex>
+#include <random>
+#include <set>
 
 #include "cloud_conversion.h"
 #include "fcgrasp/builtin_objects.h"
@@ -186,6 +190,185 @@ TEST_F(PlannerTest, BadCloudsGiveAClearStatusAndTheNextGoodOneIsServed) {
     const Array good = Send(SphereCloud(true));
     EXPECT_EQ(good.status, Array::OK) << good.message;
   }
+}
+
+// A good cloud in one of the layouts a driver may send: little- or big-endian, with padding at the
+// end of each point and row, with or without normals (then estimated).
+sensor_msgs::PointCloud2 GoodCloud(int variant) {
+  const bool normals = variant % 10 != 9;  // every tenth has its normals estimated
+  sensor_msgs::PointCloud2 c = SphereCloud(normals);
+  if (variant % 3 == 1) {
+    // Big-endian: the same values with their bytes reversed.
+    c.is_bigendian = true;
+    for (size_t i = 0; i + 4 <= c.data.size(); i += 4) std::reverse(&c.data[i], &c.data[i] + 4);
+  } else if (variant % 3 == 2) {
+    // 4 bytes of padding after each point and 8 after the row.
+    const uint32_t step = c.point_step + 4;
+    std::vector<uint8_t> data(static_cast<size_t>(c.width) * step + 8, 0xab);
+    for (uint32_t p = 0; p < c.width; ++p) {
+      std::memcpy(&data[p * step], &c.data[p * c.point_step], c.point_step);
+    }
+    c.point_step = step;
+    c.row_step = c.width * step + 8;
+    c.data = data;
+  }
+  return c;
+}
+
+// A malformed cloud mutated from a good one: each kind is bad on its own whatever its random
+// details, and `expected` is what the answer's message must say.
+sensor_msgs::PointCloud2 BadCloud(std::mt19937* gen, std::string* kind, std::string* expected) {
+  std::mt19937& g = *gen;
+  const auto uniform = [&g](uint64_t lo, uint64_t hi) {
+    return std::uniform_int_distribution<uint64_t>(lo, hi)(g);
+  };
+  sensor_msgs::PointCloud2 c = GoodCloud(static_cast<int>(uniform(0, 8)));
+  const size_t coordinate = uniform(0, 2);  // x, y or z
+  switch (uniform(0, 14)) {
+    case 0:
+      *kind = "empty";
+      (uniform(0, 1) ? c.width : c.height) = 0;
+      *expected = "the cloud is empty";
+      break;
+    case 1:
+      *kind = "missing coordinate";
+      c.fields.erase(c.fields.begin() + static_cast<long>(coordinate));
+      *expected = "no field";
+      break;
+    case 2:
+      *kind = "point_step too small";
+      c.point_step = static_cast<uint32_t>(uniform(0, 11));
+      *expected = "point_step";
+      break;
+    case 3:
+      *kind = "row_step too small";
+      c.row_step = static_cast<uint32_t>(uniform(0, c.width * c.point_step - 1));
+      *expected = "row_step";
+      break;
+    case 4:
+      *kind = "truncated data";
+      c.data.resize(uniform(0, uint64_t{c.height} * c.row_step - 1));
+      *expected = "data has";
+      break;
+    case 5:
+      *kind = "sizes that overflow";
+      c.width = 0xffffffffu - static_cast<uint32_t>(uniform(0, 16));
+      c.height = static_cast<uint32_t>(uniform(1, 0xffffffffu));
+      c.row_step = 0xffffffffu;
+      *expected = c.width * uint64_t{c.point_step} > 0xffffffffu ? "row_step" : "data has";
+      break;
+    case 6: {
+      *kind = "wrong datatype";
+      const uint8_t types[] = {1, 2, 3, 4, 5, 6, 9, 200};
+      c.fields[uniform(0, c.fields.size() - 1)].datatype = types[uniform(0, 7)];
+      *expected = "datatype";
+      break;
+    }
+    case 7:
+      *kind = "count > 1";
+      c.fields[uniform(0, c.fields.size() - 1)].count = static_cast<uint32_t>(uniform(2, 1000));
+      *expected = "count";
+      break;
+    case 8:
+      *kind = "duplicated field";
+      c.fields.push_back(c.fields[uniform(0, c.fields.size() - 1)]);
+      *expected = "appears twice";
+      break;
+    case 9:
+      *kind = "field past point_step";
+      c.fields[uniform(0, c.fields.size() - 1)].offset =
+          c.point_step - static_cast<uint32_t>(uniform(0, 3));
+      *expected = "is too small for field";
+      break;
+    case 10:
+      if (c.fields.size() == 6) {
+        *kind = "incomplete normals";
+        c.fields.erase(c.fields.begin() + static_cast<long>(uniform(3, 5)));
+        *expected = "normals need all of";
+        break;
+      }
+      [[fallthrough]];
+    case 11: {
+      *kind = "all NaN";
+      c = SphereCloud(uniform(0, 1) == 1);
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      for (size_t i = 0; i + 4 <= c.data.size(); i += 4) std::memcpy(&c.data[i], &nan, 4);
+      *expected = "NaN";
+      break;
+    }
+    case 12:
+      *kind = "fewer points than fingers";
+      c = SphereCloud(true);
+      c.width = static_cast<uint32_t>(uniform(2, 3));  // one point would "coincide"
+      c.row_step = c.width * c.point_step;
+      c.data.resize(c.row_step);
+      *expected = "fingers";
+      break;
+    case 13: {
+      *kind = "coordinate beyond single precision's use";
+      c = SphereCloud(true);
+      const float huge = static_cast<float>(std::pow(10.0, uniform(16, 38)));
+      std::memcpy(&c.data[uniform(0, c.width - 1) * c.point_step + 4 * coordinate], &huge, 4);
+      *expected = "more than the 1e+15";
+      break;
+    }
+    default: {
+      *kind = "zero normals";
+      c = SphereCloud(true);
+      const float zero = 0.0f;
+      for (uint32_t p = 0; p < c.width; ++p) {
+        for (int k = 3; k < 6; ++k) std::memcpy(&c.data[p * c.point_step + 4 * k], &zero, 4);
+      }
+      *expected = "no points with a valid normal";
+    }
+  }
+  return c;
+}
+
+// A stream of malformed clouds interleaved with good ones: every bad cloud gets BAD_INPUT with
+// a one-line message saying what is wrong, every good one its force-closure grasps, and the
+// nodelet is alive and serving at the end. Each cloud is stamped, so an answer is matched to the
+// cloud it answers (a stale answer would show).
+TEST_F(PlannerTest, SurvivesAStreamOfBadCloudsAndServesEveryGoodOne) {
+  std::mt19937 gen(20240701);
+  int good = 0, bad = 0;
+  std::set<std::string> kinds;
+  for (int i = 1; i <= 300; ++i) {
+    const bool send_good = i % 4 == 0;  // bad clouds come in runs of three
+    std::string kind = "good", expected;
+    sensor_msgs::PointCloud2 cloud = send_good ? GoodCloud(i / 4) : BadCloud(&gen, &kind, &expected);
+    SCOPED_TRACE("message " + std::to_string(i) + ": " + kind);
+    cloud.header.stamp = ros::Time(i, 0);
+    const Array a = Send(cloud);
+    ASSERT_EQ(a.header.stamp, ros::Time(i, 0)) << "not the answer to this cloud: " << a.message;
+    if (send_good) {
+      ++good;
+      ASSERT_EQ(a.status, Array::OK) << a.message;
+      ASSERT_EQ(a.grasps.size(), 5u);
+      ASSERT_TRUE(AllForceClosure(a));
+    } else {
+      ++bad;
+      kinds.insert(kind);
+      ASSERT_EQ(a.status, Array::BAD_INPUT) << a.message;
+      ASSERT_TRUE(a.grasps.empty());
+      ASSERT_NE(a.message.find(expected), std::string::npos) << a.message;
+      ASSERT_EQ(a.message.find('\n'), std::string::npos) << a.message;
+    }
+  }
+  EXPECT_EQ(good, 75);
+  EXPECT_EQ(bad, 225);
+  EXPECT_EQ(kinds.size(), 15u);  // every kind of malformation came
+  // Alive: the service answers too, a bad request with BAD_INPUT and a good one with grasps.
+  ASSERT_TRUE(ros::service::waitForService("/planner/plan", ros::Duration(20)));
+  fcgrasp::PlanForceClosureGrasps srv;
+  std::string kind, expected;
+  srv.request.cloud = BadCloud(&gen, &kind, &expected);
+  srv.request.seed = -1;
+  ASSERT_TRUE(ros::service::call("/planner/plan", srv));
+  EXPECT_EQ(srv.response.result.status, Array::BAD_INPUT) << kind;
+  srv.request.cloud = GoodCloud(0);
+  ASSERT_TRUE(ros::service::call("/planner/plan", srv));
+  EXPECT_EQ(srv.response.result.status, Array::OK) << srv.response.result.message;
 }
 
 // dynamic_reconfigure changes the run-time settings of the running nodelet.
