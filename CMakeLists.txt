@@ -23,6 +23,9 @@ if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # These builds keep assertions (no NDEBUG: Eigen checks every index), but not CGAL's: its QP
+  # solver re-checks its invariants at every pivot, which made the exact checker 5x slower.
+  add_compile_definitions(CGAL_NDEBUG)
 endif()
 if(FCGRASP_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

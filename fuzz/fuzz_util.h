@@ -26,8 +26,16 @@ namespace fcgrasp::fuzz {
   Violated(std::string(where) + " threw an undocumented exception: " + e.what());
 }
 
+/// Wrenches up to which a grasp is checked whole; the exact LP takes seconds under the sanitizers
+/// beyond (264 wrenches: 5 s).
+constexpr int kFullCheckWrenches = 64;
+
 /// Every grasp has `fingers` distinct contacts inside the object with m edges each, and is force
-/// closure by the exact checker (the planner's soundness claim, synthesis.h).
+/// closure by the exact checker (the planner's soundness claim, synthesis.h). A larger grasp of
+/// the basis test is checked on a subset of its own wrenches, the 6 edges of its basis and the m
+/// edges of its nth finger: the sufficient test accepted the basis with the nth finger's normal
+/// force, the mean of those m edges, and a subset that positively spans R^6 proves the whole set
+/// does, exactly (the same doubles).
 inline void CheckGrasps(const ObjectModel& object, const SynthesisOptions& options,
                         const SynthesisResult& result) {
   if (static_cast<int>(result.grasps.size()) > options.grasps) Violated("more grasps than asked");
@@ -56,7 +64,21 @@ inline void CheckGrasps(const ObjectModel& object, const SynthesisOptions& optio
         if (grasp.contacts[d] == i) Violated(name + ": repeated contact");
       }
     }
-    const ExactCheckResult verdict = checker.Check(GraspWrenches(object, grasp));
+    WrenchMatrix wrenches = GraspWrenches(object, grasp);
+    const int m = options.cone_edges;
+    if (wrenches.cols() > kFullCheckWrenches && grasp.test == ClosureTestKind::kBasis) {
+      WrenchMatrix subset(6, 6 + m);
+      for (int k = 0; k < 6; ++k) {
+        const int column = grasp.basis_columns[k];
+        if (column < 0 || column >= (options.fingers - 1) * m) {
+          Violated(name + ": basis column " + std::to_string(column) + " out of range");
+        }
+        subset.col(k) = wrenches.col(column);
+      }
+      subset.rightCols(m) = wrenches.rightCols(m);
+      wrenches = subset;
+    }
+    const ExactCheckResult verdict = checker.Check(wrenches);
     if (!verdict.force_closure) {
       Violated(name + " is not force closure by the exact checker (" + verdict.degeneracy +
                "), basis quality " + std::to_string(grasp.basis_quality) + ", margin " +

@@ -308,7 +308,8 @@ def cloud_seeds():
 # ---------------------------------------------------------------- planner
 def planner(fingers=4, edges=3, mu=0, flags=0, grasps=1, iterations=64, alpha=128, threshold=0,
             nbpoints=100, seed=1, scale=9, offset=0, distance=0, points=b""):
-    header = bytes([fingers - 3, edges - 2, mu, flags, grasps - 1, iterations - 1, alpha,
+    edge_byte = edges - 3 if 3 <= edges <= 8 else 128 + edges - 2
+    header = bytes([fingers - 3, edge_byte, mu, flags, grasps - 1, iterations - 1, alpha,
                     threshold, nbpoints - 1, seed, scale, offset, distance])
     return header + points
 

@@ -9,7 +9,9 @@
 // grasp of a result must be force closure by the exact checker; anything else traps.
 //
 // Layout (missing bytes read as 0):
-//   0 fingers = 3 + b % 31          1 cone edges = 2 + b % 128 (fingers x edges capped at 1024)
+//   0 fingers = 3 + b % 31          1 cone edges: b < 128: 3 + b % 6, else 2 + (b - 128) (2 to
+//     129; fingers x edges capped at 1024, at 64 for the classic test; above 64 one grasp is
+//     asked: the exact check costs seconds there, fuzz_util.h)
 //   2 mu: b < 18 a table entry (limits, 0, NaN, Inf, denormal), else 10^((b - 146) / 16)
 //   3 flags: 1 classic test, 2 allow closing first, 4 no one-sided check, 8 region of the even
 //     points, 16 plus an index out of range, 32 min distance, 64 bad time limit, 128 NaN alpha
@@ -28,6 +30,7 @@
 //     bit 5: NaN normal, bit 6: flipped normal, bit 7: position x = +Inf
 //   at most 96 points.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -94,15 +97,22 @@ int PlannerTarget(const uint8_t* data, size_t size) {
   Bytes in(data, size);
   SynthesisOptions o;
   o.fingers = 3 + in.Byte() % 31;
-  o.cone_edges = 2 + in.Byte() % 128;
-  // A grasp of 32 x 128 wrenches takes seconds in the exact checker; 1024 still is "large m".
+  const uint8_t edges = in.Byte();
+  o.cone_edges = edges < 128 ? 3 + edges % 6 : 2 + (edges - 128);
+  // 1024 wrenches still is "large m" (128 edges at 8 fingers); a classic hull is checked whole.
   if (o.fingers * o.cone_edges > 1024) o.cone_edges = 1024 / o.fingers;
   o.mu = Mu(in.Byte());
   const uint8_t flags = in.Byte();
-  if (flags & 1) o.test = ClosureTestKind::kClassic;
+  if (flags & 1) {
+    o.test = ClosureTestKind::kClassic;
+    if (o.fingers * o.cone_edges > kFullCheckWrenches) {
+      o.cone_edges = std::max(3, kFullCheckWrenches / o.fingers);
+    }
+  }
   if (flags & 2) o.reject_closing_first_contacts = false;
   if (flags & 4) o.check_one_sided = false;
   o.grasps = 1 + in.Byte() % 4;
+  if (o.fingers * o.cone_edges > kFullCheckWrenches) o.grasps = 1;
   o.max_iterations = 1 + in.Byte() % 64;
   o.alpha = in.Byte() / 255.0;
   if (flags & 128) o.alpha = std::numeric_limits<double>::quiet_NaN();

@@ -336,7 +336,8 @@ TEST_F(PlannerTest, SurvivesAStreamOfBadCloudsAndServesEveryGoodOne) {
   for (int i = 1; i <= 300; ++i) {
     const bool send_good = i % 4 == 0;  // bad clouds come in runs of three
     std::string kind = "good", expected;
-    sensor_msgs::PointCloud2 cloud = send_good ? GoodCloud(i / 4) : BadCloud(&gen, &kind, &expected);
+    sensor_msgs::PointCloud2 cloud =
+        send_good ? GoodCloud(i / 4) : BadCloud(&gen, &kind, &expected);
     SCOPED_TRACE("message " + std::to_string(i) + ": " + kind);
     cloud.header.stamp = ros::Time(i, 0);
     const Array a = Send(cloud);
