@@ -4,12 +4,38 @@ project(fcgrasp VERSION 0.1.0 LANGUAGES C CXX)
 
 option(FCGRASP_BUILD_TESTS "Build the GoogleTest suites and the install test" ON)
 option(FCGRASP_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(FCGRASP_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FCGRASP_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; implies the sanitizers)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Sanitizers on every target of the project (not on the Debian libraries: PCL, CGAL's GMP, ROS
+# stay uninstrumented). UBSan stops at the first report (-fno-sanitize-recover), so a test that
+# triggers undefined behaviour fails instead of printing and passing. gcc and clang both work;
+# the fuzzers need clang. Running instrumented code inside an uninstrumented program (a nodelet
+# in Debian's nodelet manager, rostests started by Python) needs the ASan runtime preloaded:
+# ros/CMakeLists.txt does that for the rostests.
+if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # These builds keep assertions (no NDEBUG: Eigen checks every index), but not CGAL's: its QP
+  # solver re-checks its invariants at every pivot, which made the exact checker 5x slower.
+  add_compile_definitions(CGAL_NDEBUG)
+endif()
+if(FCGRASP_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FCGRASP_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+      "configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (fuzz/run.sh does)")
+  endif()
+  # Coverage feedback for libFuzzer in every library the fuzzers link; the fuzzers themselves
+  # link -fsanitize=fuzzer (libFuzzer's main).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 # Before any find_package(CGAL): CGAL's config switches BUILD_TESTING off.
@@ -21,16 +47,29 @@ find_package(CGAL REQUIRED)
 # Warnings stay PRIVATE to our own targets.
 function(fcgrasp_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wnon-virtual-dtor)
+  if((FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # gcc's sanitizer instrumentation makes -Wmaybe-uninitialized report libstdc++'s own code
+    # (std::function inside <regex>): false positives, fatal under -Werror.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   if(FCGRASP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
 endfunction()
 
 add_subdirectory(core)
+if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
+  # An instrumented static library needs the sanitizer runtimes in whatever links it (the
+  # install test's consumer, a catkin package): exported with the target.
+  target_link_options(fcgrasp_core INTERFACE -fsanitize=address,undefined)
+endif()
 add_subdirectory(pcl_frontend)
 add_subdirectory(apps)
 add_subdirectory(bench)
 
+if(FCGRASP_BUILD_FUZZERS OR (BUILD_TESTING AND FCGRASP_BUILD_TESTS))
+  add_subdirectory(fuzz)
+endif()
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   add_subdirectory(test)
 endif()
