@@ -103,12 +103,7 @@ int PlannerTarget(const uint8_t* data, size_t size) {
   if (o.fingers * o.cone_edges > 1024) o.cone_edges = 1024 / o.fingers;
   o.mu = Mu(in.Byte());
   const uint8_t flags = in.Byte();
-  if (flags & 1) {
-    o.test = ClosureTestKind::kClassic;
-    if (o.fingers * o.cone_edges > kFullCheckWrenches) {
-      o.cone_edges = std::max(3, kFullCheckWrenches / o.fingers);
-    }
-  }
+  if (flags & 1) o.test = ClosureTestKind::kClassic;
   if (flags & 2) o.reject_closing_first_contacts = false;
   if (flags & 4) o.check_one_sided = false;
   o.grasps = 1 + in.Byte() % 4;
@@ -118,7 +113,16 @@ int PlannerTarget(const uint8_t* data, size_t size) {
   if (flags & 128) o.alpha = std::numeric_limits<double>::quiet_NaN();
   const uint8_t threshold = in.Byte();
   o.quality_threshold = threshold < 192 ? 0.0 : (threshold - 192) / 64.0;
-  o.nbpoints = 1 + in.Byte() % 128;
+  // Below 192 the threshold byte's low bits pick a complete cone test instead of basis.
+  if (!(flags & 1) && threshold < 192 && threshold % 4 == 1) o.test = ClosureTestKind::kCone;
+  if (!(flags & 1) && threshold < 192 && threshold % 4 == 2) o.test = ClosureTestKind::kConeFull;
+  // The complete tests' grasps are checked on all their wrenches: keep to kFullCheckWrenches.
+  if (o.test != ClosureTestKind::kBasis && o.fingers * o.cone_edges > kFullCheckWrenches) {
+    o.cone_edges = std::max(3, kFullCheckWrenches / o.fingers);
+  }
+  const uint8_t scan = in.Byte();
+  o.nbpoints = 1 + scan % 128;
+  o.deepest_completion = scan & 128;
   o.seed = in.Byte();
   o.threads = 1;
   o.time_limit_s = (flags & 64) ? -1.0 : 0.1;

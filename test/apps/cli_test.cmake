@@ -85,7 +85,7 @@ expect_error("fcgrasp plan: --viewpoint: '1,2' has 2 numbers, expected 3 .*" pla
 expect_error("fcgrasp plan: --viewpoint: '1,2,nan' is not finite .*" plan --viewpoint 1,2,nan)
 expect_error("fcgrasp plan: --plane-distance must be finite and > 0, got 0 .*" plan --plane-distance 0)
 expect_error("fcgrasp plan: --cluster-tolerance must be finite and > 0, got -1 .*" plan --cluster-tolerance -1)
-expect_error("fcgrasp plan: --test: unknown test 'foo' \\(known: basis, classic\\) .*" plan --test foo)
+expect_error("fcgrasp plan: --test: unknown test 'foo' \\(known: basis, cone, cone-full, classic\\) .*" plan --test foo)
 expect_error("fcgrasp plan: --normals: unknown source 'x' .*" plan --normals x)
 expect_error("fcgrasp plan: --cluster: unknown choice 'x' .*" plan --cluster x)
 expect_error("fcgrasp plan: --orientation: unknown orientation 'x' .*" plan --orientation x)
