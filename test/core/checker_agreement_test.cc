@@ -26,10 +26,19 @@ void PrintTo(const Case& c, std::ostream* os) {
 
 std::string Name(const ::testing::TestParamInfo<Case>& info) { return info.param.object; }
 
+// The sanitizer build (FCGRASP_SANITIZE) runs a tenth of the grasps: the same code paths for
+// ASan and UBSan, in a tenth of the 10 minutes; the normal build keeps the full statistics.
+#ifdef FCGRASP_SANITIZED
+constexpr int kShare = 10;
+#else
+constexpr int kShare = 1;
+#endif
+
 class AgreementTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(AgreementTest, SufficientImpliesExactAndExactEqualsQhull) {
-  const Case c = GetParam();
+  Case c = GetParam();
+  c.grasps /= kShare;
   const ObjectModel object = MakeBuiltinObject(c.object);
   const FrictionCone cone(0.5, c.edges);
   ExactCheckOptions verdict_only;
