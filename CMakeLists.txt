@@ -59,8 +59,11 @@ endfunction()
 
 add_subdirectory(core)
 if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
-  # An instrumented static library needs the sanitizer runtimes in whatever links it (the
-  # install test's consumer, a catkin package): exported with the target.
+  # Whatever links an instrumented library (the install test's consumer) needs the sanitizer
+  # runtimes, and must be compiled with them as well: under __SANITIZE_ADDRESS__ Eigen stops
+  # trusting malloc's alignment and offsets its heap blocks, so a matrix allocated in our code and
+  # freed in uninstrumented code is a bad free (ASan found it in the install test). Exported.
+  target_compile_options(fcgrasp_core INTERFACE -fsanitize=address,undefined)
   target_link_options(fcgrasp_core INTERFACE -fsanitize=address,undefined)
 endif()
 add_subdirectory(pcl_frontend)

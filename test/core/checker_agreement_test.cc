@@ -26,8 +26,9 @@ void PrintTo(const Case& c, std::ostream* os) {
 
 std::string Name(const ::testing::TestParamInfo<Case>& info) { return info.param.object; }
 
-// The sanitizer build (FCGRASP_SANITIZE) runs a tenth of the grasps: the same code paths for
-// ASan and UBSan, in a tenth of the 10 minutes; the normal build keeps the full statistics.
+// The sanitizer build (FCGRASP_SANITIZE) runs a tenth of the grasps: the same code paths and
+// the same soundness assertions for ASan and UBSan, in a tenth of the 20 minutes they took
+// there; the normal build keeps the full statistics.
 #ifdef FCGRASP_SANITIZED
 constexpr int kShare = 10;
 #else
@@ -69,8 +70,9 @@ TEST_P(AgreementTest, SufficientImpliesExactAndExactEqualsQhull) {
   EXPECT_GT(closing, c.grasps / 10);
   EXPECT_GT(accepted, c.grasps / 500);
   // Boundary cases (origin on the hull: symmetric placements on the box and cylinder grids) are
-  // where qhull cannot decide; they stay a small share.
-  EXPECT_LT(precision, c.grasps / 20);
+  // where qhull cannot decide; they stay a small share (of the full sample: the first 300 of the
+  // box at m = 8 hold 19).
+  if (kShare == 1) EXPECT_LT(precision, c.grasps / 20);
   RecordProperty("closing", closing);
   RecordProperty("accepted", accepted);
   RecordProperty("qhull_precision_problems", precision);
