@@ -72,7 +72,9 @@ TEST_P(AgreementTest, SufficientImpliesExactAndExactEqualsQhull) {
   // Boundary cases (origin on the hull: symmetric placements on the box and cylinder grids) are
   // where qhull cannot decide; they stay a small share (of the full sample: the first 300 of the
   // box at m = 8 hold 19).
-  if (kShare == 1) EXPECT_LT(precision, c.grasps / 20);
+  if (kShare == 1) {
+    EXPECT_LT(precision, c.grasps / 20);
+  }
   RecordProperty("closing", closing);
   RecordProperty("accepted", accepted);
   RecordProperty("qhull_precision_problems", precision);
