@@ -43,6 +43,7 @@ include(CTest)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
+find_package(nlohmann_json 3.9 REQUIRED)  # 3.9: ordered_json
 
 # Warnings stay PRIVATE to our own targets.
 function(fcgrasp_warnings target)
@@ -67,6 +68,7 @@ if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
   target_link_options(fcgrasp_core INTERFACE -fsanitize=address,undefined)
 endif()
 add_subdirectory(pcl_frontend)
+add_subdirectory(cli)
 add_subdirectory(apps)
 add_subdirectory(bench)
 

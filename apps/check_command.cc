@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 
-#include "apps/cli_util.h"
-#include "apps/json.h"
+#include "cli/arguments.h"
+#include "cli/json.h"
+#include "cli/output_file.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/wrench.h"
@@ -21,30 +23,41 @@
 namespace fcgrasp::apps {
 namespace {
 
-// Reads `key` of an object, naming the JSON path of any problem.
-const JsonValue& Member(const JsonValue& v, const std::string& key, const std::string& where) {
-  try {
-    return v.At(key);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(where + ": " + e.what());
-  }
+using cli::ArgCursor;
+using cli::NumberText;
+using cli::Require;
+using cli::RequireWritable;
+using cli::UsageError;
+using cli::WriteFile;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+[[noreturn]] void WrongType(const json& v, const char* expected, const std::string& where) {
+  throw std::runtime_error(where + ": expected a JSON " + expected + ", found " + v.type_name());
 }
 
-double Number(const JsonValue& v, const std::string& where) {
-  try {
-    return v.AsNumber();
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(where + ": " + e.what());
-  }
+// Member `key` of an object, naming the JSON path of any problem.
+const json& Member(const json& v, const std::string& key, const std::string& where) {
+  if (!v.is_object()) WrongType(v, "object", where);
+  const auto it = v.find(key);
+  if (it == v.end()) throw std::runtime_error(where + ": missing JSON member \"" + key + "\"");
+  return *it;
 }
 
-Eigen::Vector3d Vector3(const JsonValue& v, const std::string& where) {
-  std::vector<JsonValue> items;
-  try {
-    items = v.AsArray();
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(where + ": " + e.what());
-  }
+bool Has(const json& v, const std::string& key) { return v.is_object() && v.contains(key); }
+
+double Number(const json& v, const std::string& where) {
+  if (!v.is_number()) WrongType(v, "number", where);
+  return v.get<double>();
+}
+
+const json& Array(const json& v, const std::string& where) {
+  if (!v.is_array()) WrongType(v, "array", where);
+  return v;
+}
+
+Eigen::Vector3d Vector3(const json& v, const std::string& where) {
+  const json& items = Array(v, where);
   if (items.size() != 3) {
     throw std::runtime_error(where + ": expected 3 numbers, found " + std::to_string(items.size()));
   }
@@ -54,6 +67,15 @@ Eigen::Vector3d Vector3(const JsonValue& v, const std::string& where) {
     if (!std::isfinite(x(i))) throw std::runtime_error(where + ": non-finite value");
   }
   return x;
+}
+
+ordered_json Vector3Json(const Eigen::Vector3d& v) {
+  return ordered_json::array({v.x(), v.y(), v.z()});
+}
+
+// "[x, y, z]" for messages.
+std::string Vector3Text(const Eigen::Vector3d& v) {
+  return "[" + NumberText(v.x()) + ", " + NumberText(v.y()) + ", " + NumberText(v.z()) + "]";
 }
 
 struct Contact {
@@ -136,26 +158,14 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
     if (in.peek() != std::ifstream::traits_type::eof()) contents << in.rdbuf();
     if (in.bad()) throw std::runtime_error("read error");
     const std::string text = contents.str();
-    const JsonValue doc = JsonValue::Parse(text);
-    const JsonValue& list = Member(doc, "grasps", "top level");
-    std::vector<JsonValue> grasp_values;
-    try {
-      grasp_values = list.AsArray();
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(std::string("grasps: ") + e.what());
-    }
+    const json doc = cli::ParseJson(text);
+    const json& grasp_values = Array(Member(doc, "grasps", "top level"), "grasps");
     bool needs_cone = false;
     std::vector<Eigen::Vector3d> all_positions;
     for (size_t g = 0; g < grasp_values.size(); ++g) {
       const std::string gw = "grasps[" + std::to_string(g) + "]";
-      const JsonValue& contacts = Member(grasp_values[g], "contacts", gw);
+      const json& contact_values = Array(Member(grasp_values[g], "contacts", gw), gw + ".contacts");
       std::vector<Contact> grasp;
-      std::vector<JsonValue> contact_values;
-      try {
-        contact_values = contacts.AsArray();
-      } catch (const std::runtime_error& e) {
-        throw std::runtime_error(gw + ".contacts: " + e.what());
-      }
       for (size_t c = 0; c < contact_values.size(); ++c) {
         const std::string cw = gw + ".contacts[" + std::to_string(c) + "]";
         Contact contact;
@@ -164,13 +174,8 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
         const double norm = contact.normal.norm();
         if (!(norm > 1e-12)) throw std::runtime_error(cw + ".normal: zero length");
         contact.normal /= norm;
-        if (contact_values[c].Has("edges")) {
-          std::vector<JsonValue> e;
-          try {
-            e = contact_values[c].At("edges").AsArray();
-          } catch (const std::runtime_error& ex) {
-            throw std::runtime_error(cw + ".edges: " + ex.what());
-          }
+        if (Has(contact_values[c], "edges")) {
+          const json& e = Array(contact_values[c].at("edges"), cw + ".edges");
           if (e.empty()) throw std::runtime_error(cw + ".edges: empty");
           contact.edges.resize(3, e.size());
           for (size_t j = 0; j < e.size(); ++j) {
@@ -189,30 +194,30 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
       int m = 3;
       if (mu_override) {
         mu = *mu_override;
-      } else if (doc.Has("mu")) {
-        mu = Number(doc.At("mu"), "mu");
+      } else if (Has(doc, "mu")) {
+        mu = Number(doc.at("mu"), "mu");
       } else {
         throw std::runtime_error("contacts without edges need mu (in the file or --mu)");
       }
       if (edges_override) {
         m = *edges_override;
-      } else if (doc.Has("cone_edges")) {
+      } else if (Has(doc, "cone_edges")) {
         // Checked before the conversion: a double outside int's range does not convert.
-        const double edges = Number(doc.At("cone_edges"), "cone_edges");
+        const double edges = Number(doc.at("cone_edges"), "cone_edges");
         if (!(edges >= 3 && edges <= FrictionCone::kMaxConeEdges) || edges != std::floor(edges)) {
           throw std::runtime_error("cone_edges: expected an integer in [3, " +
                                    std::to_string(FrictionCone::kMaxConeEdges) + "], got " +
-                                   JsonNumber(edges));
+                                   NumberText(edges));
         }
         m = static_cast<int>(edges);
       }
       cone.emplace(mu, m);  // validates mu
     }
-    if (doc.Has("torque_reference") && doc.Has("torque_scale")) {
-      reference = Vector3(doc.At("torque_reference"), "torque_reference");
-      scale = Number(doc.At("torque_scale"), "torque_scale");
+    if (Has(doc, "torque_reference") && Has(doc, "torque_scale")) {
+      reference = Vector3(doc.at("torque_reference"), "torque_reference");
+      scale = Number(doc.at("torque_scale"), "torque_scale");
       if (!(scale > 0.0) || !std::isfinite(scale)) {
-        throw std::runtime_error("torque_scale must be finite and > 0, got " + JsonNumber(scale));
+        throw std::runtime_error("torque_scale must be finite and > 0, got " + NumberText(scale));
       }
     } else if (!all_positions.empty()) {
       reference.setZero();
@@ -260,7 +265,7 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
   for (const auto& r : results) closing += r.force_closure;
   std::ostream& summary = json_path == "-" ? err : out;
   summary << "fcgrasp check: " << file << ", " << results.size() << " grasps, torque reference "
-          << JsonVector3(reference) << ", torque scale " << scale << frame_note << "\n";
+          << Vector3Text(reference) << ", torque scale " << scale << frame_note << "\n";
   for (size_t g = 0; g < results.size(); ++g) {
     const ExactCheckResult& r = results[g];
     summary << "  grasp " << g + 1 << ": "
@@ -273,22 +278,25 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
   summary << closing << " of " << results.size() << " grasps are force closure\n";
 
   if (!json_path.empty()) {
-    std::ostringstream j;
-    j << "{\n  \"input\": " << JsonString(file)
-      << ",\n  \"torque_reference\": " << JsonVector3(reference)
-      << ",\n  \"torque_scale\": " << JsonNumber(scale) << ",\n  \"grasps\": [";
-    for (size_t g = 0; g < results.size(); ++g) {
-      const ExactCheckResult& r = results[g];
-      j << (g ? ",\n" : "\n") << "    { \"force_closure\": " << (r.force_closure ? "true" : "false")
-        << ", \"epsilon\": " << JsonNumber(r.epsilon)
-        << ", \"lp_margin\": " << JsonNumber(r.lp_margin) << ", \"rank\": " << r.rank
-        << ", \"degeneracy\": " << JsonString(r.degeneracy) << " }";
+    ordered_json j;
+    j["input"] = file;
+    j["torque_reference"] = Vector3Json(reference);
+    j["torque_scale"] = scale;
+    ordered_json verdicts = ordered_json::array();
+    for (const ExactCheckResult& r : results) {
+      verdicts.push_back({{"force_closure", r.force_closure},
+                          {"epsilon", r.epsilon},
+                          {"lp_margin", r.lp_margin},
+                          {"rank", r.rank},
+                          {"degeneracy", r.degeneracy}});
     }
-    j << (results.empty() ? "],\n" : "\n  ],\n")
-      << "  \"timing_ms\": { \"check\": " << JsonNumber(check_ms) << " }\n}\n";
+    j["grasps"] = std::move(verdicts);
+    j["timing_ms"] = {{"check", check_ms}};
+    // The document and "grasps" one member per line; each grasp on one line.
+    const std::string text = cli::DumpJson(j, 2);
     if (json_path == "-") {
-      out << j.str();
-    } else if (const std::string problem = WriteFile(json_path, j.str()); !problem.empty()) {
+      out << text;
+    } else if (const std::string problem = WriteFile(json_path, text); !problem.empty()) {
       err << "fcgrasp check: --json: " << problem << "\n";
       return 2;
     }

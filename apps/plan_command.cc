@@ -7,22 +7,32 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 
-#include "apps/cli_util.h"
-#include "apps/json.h"
 #include "apps/progress.h"
+#include "cli/arguments.h"
+#include "cli/json.h"
+#include "cli/output_file.h"
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
 #include "fcgrasp/frontend/export.h"
 #include "fcgrasp/frontend/surface.h"
-#include "fcgrasp/friction_cone.h"
 
 namespace fcgrasp::apps {
 namespace {
 
+using cli::ArgCursor;
+using cli::NumberText;
+using cli::ParseNumber;
+using cli::Require;
+using cli::RequireWritable;
+using cli::UsageError;
+using cli::WriteFile;
+using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 double MsSince(Clock::time_point t0) {
@@ -33,6 +43,15 @@ std::string Fixed(double x, int digits) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << x;
   return s.str();
+}
+
+ordered_json Vector3Json(const Eigen::Vector3d& v) {
+  return ordered_json::array({v.x(), v.y(), v.z()});
+}
+
+// "[x, y, z]" for messages.
+std::string Vector3Text(const Eigen::Vector3d& v) {
+  return "[" + NumberText(v.x()) + ", " + NumberText(v.y()) + ", " + NumberText(v.z()) + "]";
 }
 
 }  // namespace
@@ -106,57 +125,66 @@ std::string PlanUsage() {
          "exit status: 0 grasps found, 1 none found (or none can exist), 2 bad input or usage\n";
 }
 
-std::string PlanToJson(const PlanReport& r) {
+void WritePlanJson(std::ostream& out, const PlanReport& r) {
   const ObjectModel& object = *r.object;
-  std::ostringstream j;
-  j << "{\n  \"input\": " << JsonString(r.input) << ",\n"
-    << "  \"points\": " << object.size() << ",\n"
-    << "  \"mu\": " << JsonNumber(r.mu) << ",\n"
-    << "  \"planning_mu\": " << JsonNumber(r.options.mu) << ",\n"
-    << "  \"normal_error_deg\": " << JsonNumber(r.normal_error_deg) << ",\n"
-    << "  \"cone_edges\": " << r.options.cone_edges << ",\n"
-    << "  \"fingers\": " << r.options.fingers << ",\n"
-    << "  \"torque_reference\": " << JsonVector3(object.torque_reference()) << ",\n"
-    << "  \"torque_scale\": " << JsonNumber(object.torque_scale()) << ",\n"
-    << "  \"seed\": " << r.options.seed << ",\n"
-    << "  \"grasps\": [";
-  const auto& grasps = r.result->grasps;
-  for (size_t g = 0; g < grasps.size(); ++g) {
-    const Grasp& grasp = grasps[g];
-    j << (g ? ",\n" : "\n") << "    { \"contacts\": [";
+  // Depth 4: the document, "grasps", each grasp and its "contacts" one member per line; each
+  // contact on one line. The grasps are built and written one at a time.
+  cli::JsonObjectWriter j(out, 4);
+  j.Member("input", r.input);
+  j.Member("points", object.size());
+  j.Member("mu", r.mu);
+  j.Member("planning_mu", r.options.mu);
+  j.Member("normal_error_deg", r.normal_error_deg);
+  j.Member("cone_edges", r.options.cone_edges);
+  j.Member("fingers", r.options.fingers);
+  j.Member("torque_reference", Vector3Json(object.torque_reference()));
+  j.Member("torque_scale", object.torque_scale());
+  j.Member("seed", r.options.seed);
+  j.BeginArray("grasps");
+  for (size_t g = 0; g < r.result->grasps.size(); ++g) {
+    const Grasp& grasp = r.result->grasps[g];
+    ordered_json contacts = ordered_json::array();
     for (size_t c = 0; c < grasp.contacts.size(); ++c) {
       const int i = grasp.contacts[c];
-      j << (c ? ",\n" : "\n") << "        { \"index\": " << i;
-      if (!r.source_index.empty()) j << ", \"source_index\": " << r.source_index[i];
-      j
-        << ", \"position\": " << JsonVector3(object.points().col(i))
-        << ", \"normal\": " << JsonVector3(object.normals().col(i)) << ",\n          \"edges\": [";
+      ordered_json contact;
+      contact["index"] = i;
+      if (!r.source_index.empty()) contact["source_index"] = r.source_index[i];
+      contact["position"] = Vector3Json(object.points().col(i));
+      contact["normal"] = Vector3Json(object.normals().col(i));
+      ordered_json edges = ordered_json::array();
       for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
-        j << (e ? ", " : "") << JsonVector3(grasp.edges[c].col(e));
+        edges.push_back(Vector3Json(grasp.edges[c].col(e)));
       }
-      j << "] }";
+      contact["edges"] = std::move(edges);
+      contacts.push_back(std::move(contact));
     }
-    j << " ],\n      \"basis_quality\": " << JsonNumber(grasp.basis_quality)
-      << ", \"epsilon\": " << (g < r.epsilon.size() ? JsonNumber(r.epsilon[g]) : "null")
-      << ", \"test\": " << JsonString(ToString(grasp.test))
-      << ", \"test_margin\": " << JsonNumber(grasp.test_margin) << " }";
+    ordered_json entry;
+    entry["contacts"] = std::move(contacts);
+    entry["basis_quality"] = grasp.basis_quality;
+    entry["epsilon"] = g < r.epsilon.size() ? ordered_json(r.epsilon[g]) : ordered_json(nullptr);
+    entry["test"] = ToString(grasp.test);
+    entry["test_margin"] = grasp.test_margin;
+    j.Element(entry);
   }
-  j << (grasps.empty() ? "],\n" : "\n  ],\n")
-    << "  \"timing_ms\": { \"load\": " << JsonNumber(r.load_ms)
-    << ", \"normals\": " << JsonNumber(r.normals_ms)
-    << ", \"plan\": " << JsonNumber(r.result->stats.elapsed_ms) << " }";
+  j.EndArray();
+  j.Member("timing_ms",
+           {{"load", r.load_ms}, {"normals", r.normals_ms}, {"plan", r.result->stats.elapsed_ms}});
   if (r.pipeline) {
     const frontend::PipelineReport& p = *r.pipeline;
-    j << ",\n  \"pipeline\": { \"input_points\": " << p.input_points
-      << ", \"finite_points\": " << p.finite_points << ", \"plane_removed\": " << p.plane_inliers
-      << ", \"clusters\": " << p.clusters << ", \"outliers\": " << p.outliers
-      << ", \"object_points\": " << p.object_points << ", \"region_points\": " << p.region_points
-      << ", \"output_points\": " << p.output_points << ", \"normals\": " << JsonString(p.normals)
-      << ", \"single_view\": " << (p.single_view ? "true" : "false")
-      << ", \"downsample_leaf\": " << JsonNumber(p.downsample_leaf) << " }";
+    j.Member("pipeline", {{"input_points", p.input_points},
+                          {"finite_points", p.finite_points},
+                          {"plane_removed", p.plane_inliers},
+                          {"clusters", p.clusters},
+                          {"outliers", p.outliers},
+                          {"object_points", p.object_points},
+                          {"region_points", p.region_points},
+                          {"output_points", p.output_points},
+                          {"normals", p.normals},
+                          {"single_view", p.single_view},
+                          {"downsample_leaf", p.downsample_leaf}});
   }
-  j << ",\n  \"stop_reason\": " << JsonString(Describe(r.result->stop_reason, r.options)) << "\n}\n";
-  return j.str();
+  j.Member("stop_reason", Describe(r.result->stop_reason, r.options));
+  j.Finish();
 }
 
 namespace {
@@ -215,8 +243,8 @@ void ValidatePlanOptions(const SynthesisOptions& o, const frontend::PipelineOpti
     Require(f.crop_sphere->second > 0, "--crop-sphere", "a radius > 0", f.crop_sphere->second);
   }
   if (f.crop_box && !(f.crop_box->first.array() <= f.crop_box->second.array()).all()) {
-    throw UsageError("--crop-box: the minimum corner " + JsonVector3(f.crop_box->first) +
-                     " exceeds the maximum " + JsonVector3(f.crop_box->second));
+    throw UsageError("--crop-box: the minimum corner " + Vector3Text(f.crop_box->first) +
+                     " exceeds the maximum " + Vector3Text(f.crop_box->second));
   }
 }
 
@@ -353,7 +381,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         const std::string& text = cursor.Value();
         for (double v : ParseList(arg, text, 0)) {
           if (v != std::floor(v) || v < 0 || v > 2147483647.0) {
-            throw UsageError("--crop-indices: " + JsonNumber(v) + " is not a point index");
+            throw UsageError("--crop-indices: " + NumberText(v) + " is not a point index");
           }
           front.crop_indices.push_back(static_cast<int>(v));
         }
@@ -378,7 +406,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     }
     if (!(normal_error_deg >= 0 && normal_error_deg < 90)) {
       throw UsageError("--normal-error must be in [0, 90) degrees, got " +
-                       JsonNumber(normal_error_deg));
+                       NumberText(normal_error_deg));
     }
     ValidatePlanOptions(options, front);
     if (!json_path.empty()) RequireWritable("--json", json_path, true);
@@ -504,10 +532,11 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return 2;
   }
   if (!json_path.empty()) {
-    const std::string json = PlanToJson(report);
     if (json_path == "-") {
-      out << json;
-    } else if (const std::string problem = WriteFile(json_path, json); !problem.empty()) {
+      WritePlanJson(out, report);
+    } else if (const std::string problem =
+                   WriteFile(json_path, [&report](std::ostream& f) { WritePlanJson(f, report); });
+               !problem.empty()) {
       err << "fcgrasp plan: --json: " << problem << "\n";
       return 2;
     }

@@ -29,9 +29,9 @@ struct PlanReport {
   double normal_error_deg = 0.0;
 };
 
-/// The plan as the stable JSON document of DESIGN.md. `epsilon` is null for grasps that were
-/// not verified by the exact checker.
-std::string PlanToJson(const PlanReport& report);
+/// Writes the plan to `out` as the stable JSON document of DESIGN.md. `epsilon` is null for
+/// grasps that were not verified by the exact checker.
+void WritePlanJson(std::ostream& out, const PlanReport& report);
 
 /// `fcgrasp plan ARGS...`: human summary on `out`, errors on `err`. Returns the exit code:
 /// 0 grasps found, 1 none found within the limits, 2 bad input or usage, 3 when --verify finds a

@@ -6,7 +6,7 @@ fcgrasp_warnings(fcgrasp_checker_timing)
 # `fcgrasp bench paper`: the paper's experiments, linked into the fcgrasp tool.
 add_library(fcgrasp_bench STATIC frontend_bench.cc paper_bench.cc)
 target_include_directories(fcgrasp_bench PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fcgrasp_bench PUBLIC fcgrasp_apps fcgrasp::pcl fcgrasp::core)
+target_link_libraries(fcgrasp_bench PUBLIC fcgrasp_cli fcgrasp::pcl fcgrasp::core)
 fcgrasp_warnings(fcgrasp_bench)
 
 find_package(benchmark QUIET)

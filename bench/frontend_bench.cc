@@ -8,24 +8,28 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <unordered_map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <unordered_map>
 
-#include "apps/cli_util.h"
+#include "cli/arguments.h"
+#include "cli/json.h"
+#include "cli/output_file.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
-#include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/frontend/mesh.h"
 #include "fcgrasp/frontend/surface.h"
+#include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/synthesis.h"
 
 namespace fcgrasp::bench {
 namespace {
 
-using apps::ArgCursor;
-using apps::UsageError;
+using cli::ArgCursor;
+using cli::UsageError;
+using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -136,12 +140,12 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         seed = cursor.Number<std::uint64_t>();
       } else if (arg == "--normal-k") {
         normal_k = cursor.Number<int>();
-        apps::Require(normal_k >= 3, arg, ">= 3", normal_k);
+        cli::Require(normal_k >= 3, arg, ">= 3", normal_k);
       } else {
         throw UsageError("unknown option '" + arg + "'");
       }
     }
-    if (!json_path.empty()) apps::RequireWritable("--json", json_path);
+    if (!json_path.empty()) cli::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {
     err << "fcgrasp bench frontend: " << e.what() << " (see fcgrasp bench frontend --help)\n";
     return 2;
@@ -160,9 +164,10 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   if (quick && meshes.size() > 3) meshes.resize(3);
   const int samples = quick ? 8000 : 30000;
   const double noise = 0.001;  // 1 mm, the YCB meshes are in metres
-  std::ostringstream json;
-  json << "{\n  \"noise_m\": " << noise << ",\n  \"samples_per_mesh\": " << samples
-       << ",\n  \"normals\": [";
+  ordered_json json;
+  json["noise_m"] = noise;
+  json["samples_per_mesh"] = samples;
+  json["normals"] = ordered_json::array();
 
   // --- 1. Normal accuracy ---------------------------------------------------------------------
   out << "== Normals estimated from " << samples << " surface samples with " << noise * 1000
@@ -180,7 +185,6 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   std::map<std::string, std::pair<int, int>> robust_fine;
   std::map<std::string, std::pair<int, int>> robust_open;  // objects without thin walls
   const int grasps_per_mesh = quick ? 5 : 20;
-  bool first = true;
   for (const auto& path : meshes) {
     const frontend::Surface mesh = frontend::LoadSurface(path.string());
     const NoisySamples ns = Sample(mesh, samples, noise, seed);
@@ -219,11 +223,12 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         << angles.size() << std::setw(12) << F(Median(angles), 2) << " deg" << std::setw(8)
         << F(p95, 1) << " deg" << std::setw(14) << F(100 * rate, 2) << " %" << std::setw(9)
         << F(100 * ceiling, 2) << " %\n";
-    json << (first ? "\n" : ",\n") << "    { \"object\": \"" << path.stem().string()
-         << "\", \"points\": " << angles.size() << ", \"median_deg\": " << Median(angles)
-         << ", \"p95_deg\": " << p95 << ", \"oriented\": " << rate
-         << ", \"ceiling\": " << ceiling << " }";
-    first = false;
+    json["normals"].push_back({{"object", path.stem().string()},
+                               {"points", angles.size()},
+                               {"median_deg", Median(angles)},
+                               {"p95_deg", p95},
+                               {"oriented", rate},
+                               {"ceiling", ceiling}});
 
     // --- 2. Robustness: plan on estimated normals, rebuild with the true ones ----------------
     for (const RobustnessSetting& s : settings) {
@@ -274,7 +279,6 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
       robust_fine[s.name].second += static_cast<int>(r.grasps.size());
     }
   }
-  json << "\n  ],\n";
   const double pooled_rate = static_cast<double>(oriented) / static_cast<double>(total);
   out << "all objects: median angle " << F(Median(all_angles), 2) << " deg (target <= 5), "
       << F(100 * pooled_rate, 2) << " % oriented outward (target >= 99)\n";
@@ -291,17 +295,17 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   out << "(ceiling: the best outward rate any estimator can reach from positions with this"
          " noise, mean of Phi(t / 2 sigma) over the points, t = distance to the surface's other"
          " side)\n\n";
-  json << "  \"normals_median_deg_without_thin_walls\": " << Median(open_angles)
-       << ",\n  \"normals_oriented_without_thin_walls\": " << open_rate << ",\n";
-  json << "  \"normals_median_deg\": " << Median(all_angles)
-       << ",\n  \"normals_oriented\": " << pooled_rate << ",\n  \"robustness\": {";
+  json["normals_median_deg_without_thin_walls"] = Median(open_angles);
+  json["normals_oriented_without_thin_walls"] = open_rate;
+  json["normals_median_deg"] = Median(all_angles);
+  json["normals_oriented"] = pooled_rate;
+  json["robustness"] = ordered_json::object();
 
   out << "== Robustness: " << grasps_per_mesh
       << " grasps per object planned on estimated normals (4 fingers, mu 0.5, m 3), rebuilt with"
          " the TRUE normals at the same contacts and checked exactly\n"
       << "setting                 closing with m 3     with m 32 (near the true cone)"
          "   without thin walls, m 3\n";
-  first = true;
   for (const RobustnessSetting& s : settings) {
     const auto [ok, n] = robust[s.name];
     const auto [ok_fine, n_fine] = robust_fine[s.name];
@@ -312,21 +316,21 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         << robust_open[s.name].first << " / " << robust_open[s.name].second << " = "
         << F(robust_open[s.name].second ? 100.0 * robust_open[s.name].first / robust_open[s.name].second : 0, 1)
         << " %\n";
-    json << (first ? "\n" : ",\n") << "    \"" << s.name << "\": { \"planned\": " << n
-         << ", \"closing\": " << ok << ", \"rate\": " << (n ? 1.0 * ok / n : 0)
-         << ", \"rate_m32\": " << (n_fine ? 1.0 * ok_fine / n_fine : 0)
-         << ", \"rate_without_thin_walls\": "
-         << (robust_open[s.name].second ? 1.0 * robust_open[s.name].first / robust_open[s.name].second : 0)
-         << " }";
-    first = false;
+    json["robustness"][s.name] = {
+        {"planned", n},
+        {"closing", ok},
+        {"rate", n ? 1.0 * ok / n : 0},
+        {"rate_m32", n_fine ? 1.0 * ok_fine / n_fine : 0},
+        {"rate_without_thin_walls",
+         robust_open[s.name].second ? 1.0 * robust_open[s.name].first / robust_open[s.name].second
+                                    : 0}};
   }
-  json << "\n  },\n";
   out << "(target >= 95 %)\n\n";
 
   // --- 3. Speed ---------------------------------------------------------------------------------
   const int runs = quick ? 2 : 5;
   const std::filesystem::path scene = data / "scans" / "table_scene_mug_stereo_textured.pcd";
-  json << "  \"speed_ms\": {";
+  ordered_json speed = ordered_json::object();
   if (std::filesystem::exists(scene)) {
     std::vector<double> times, plan_times, prep_times;
     size_t found = 0, cluster_points = 0;
@@ -359,9 +363,10 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         << cluster_points << " points kept) + normals: " << F(Median(prep_times), 1)
         << " ms; planning " << found << " of 10 grasps: " << F(Median(plan_times), 1)
         << " ms; total " << F(Median(times), 1) << " ms (target <= 1000)\n";
-    json << "\n    \"mug_scene_total\": " << Median(times) << ", \"mug_scene_prepare\": "
-         << Median(prep_times) << ", \"mug_scene_plan\": " << Median(plan_times)
-         << ", \"mug_scene_grasps\": " << found;
+    speed["mug_scene_total"] = Median(times);
+    speed["mug_scene_prepare"] = Median(prep_times);
+    speed["mug_scene_plan"] = Median(plan_times);
+    speed["mug_scene_grasps"] = found;
   }
   // A 100k-vertex mesh: a YCB mesh with each triangle split in four, twice (midpoint
   // subdivision), written as binary PLY and read back as a user's file would be.
@@ -428,14 +433,15 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     out << meshes[0].stem().string() << " subdivided to " << m.points.cols() << " vertices, "
         << m.triangles.size() << " faces (binary PLY): load + face normals + downsampling + "
         << found << " of 10 grasps: " << F(Median(times), 1) << " ms (target <= 1000)\n";
-    json << (std::filesystem::exists(scene) ? ",\n" : "\n") << "    \"mesh_100k_total\": "
-         << Median(times) << ", \"mesh_100k_vertices\": " << m.points.cols()
-         << ", \"mesh_100k_grasps\": " << found;
+    speed["mesh_100k_total"] = Median(times);
+    speed["mesh_100k_vertices"] = m.points.cols();
+    speed["mesh_100k_grasps"] = found;
   }
-  json << "\n  }\n}\n";
+  json["speed_ms"] = std::move(speed);
   if (!json_path.empty()) {
     std::ofstream f(json_path);
-    f << json.str();
+    // The document, "normals" and "robustness" one member per line.
+    f << cli::DumpJson(json, 2);
     if (!f) {
       err << "fcgrasp bench frontend: cannot write '" << json_path << "'\n";
       return 2;

@@ -9,12 +9,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include "apps/cli_util.h"
-#include "apps/json.h"
+#include "cli/arguments.h"
+#include "cli/json.h"
+#include "cli/output_file.h"
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
@@ -26,10 +28,9 @@
 namespace fcgrasp::bench {
 namespace {
 
-using apps::ArgCursor;
-using apps::JsonNumber;
-using apps::JsonString;
-using apps::UsageError;
+using cli::ArgCursor;
+using cli::UsageError;
+using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 double Median(std::vector<double> v) {
@@ -353,7 +354,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     }
     if (args.empty()) throw UsageError("which benchmark? (known: paper, frontend)");
     std::filesystem::create_directories(dir);
-    if (!json_path.empty()) apps::RequireWritable("--json", json_path);
+    if (!json_path.empty()) cli::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {
     err << "fcgrasp bench: " << e.what() << " (see fcgrasp bench --help)\n";
     return 2;
@@ -539,7 +540,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
       f << th[k] << ',' << f4_new[k].median_us << ',' << f4_classic[k].median_us << ','
         << f4_cone_full[k].median_us << '\n';
   }
-  const bool plotted =
+  // Both figures are drawn even when the first fails.
+  const bool figure3 =
       Plot(dir, "figure3",
            "set title 'Figure 3: mean epsilon of the force-closure completions'\n"
            "set xlabel 'basis quality of the first three contacts (eq. 4)'\n"
@@ -547,7 +549,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
            "plot '" +
                (dir / "figure3.csv").string() +
                "' every ::1 using 1:2 with points pt 7 ps 0.6 title 'first-contact sets'\n",
-           err) &
+           err);
+  const bool figure4 =
       Plot(dir, "figure4",
            "set title 'Figure 4: time per 4-finger grasp against the threshold'\n"
            "set xlabel 'threshold (basis quality)'\nset ylabel 'median time per grasp (us)'\n"
@@ -558,6 +561,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
                "every ::1 using 1:3 with linespoints lw 2 title 'classic (qhull)', '' every ::1 "
                "using 1:4 with linespoints lw 2 title 'cone-full (complete cone test)'\n",
            err);
+  const bool plotted = figure3 && figure4;
 
   // Markdown report.
   std::ostringstream md;
@@ -684,49 +688,48 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   std::ofstream(dir / "report.md") << md.str();
 
   if (!json_path.empty()) {
-    std::ostringstream j;
-    j << "{\n  \"per_grasp_us\": { \"new\": " << JsonNumber(new_us)
-      << ", \"classic\": " << JsonNumber(classic_us) << ", \"cone\": " << JsonNumber(cone_us)
-      << ", \"cone_full\": " << JsonNumber(cone_full_us) << " },\n"
-      << "  \"ratio_new_classic\": " << JsonNumber(ratio) << ",\n"
-      << "  \"per_candidate_ns\": " << JsonNumber(per_candidate_ns) << ",\n"
-      << "  \"per_candidate_ns_cone\": " << JsonNumber(pc.cone_ns) << ",\n"
-      << "  \"cone_facets_median\": " << JsonNumber(pc.facets) << ",\n"
-      << "  \"cone_build_us_median\": " << JsonNumber(pc.build_us) << ",\n"
-      << "  \"grasps_per_second\": " << JsonNumber(1e6 / new_us) << ",\n"
-      << "  \"epsilon_mean\": { \"new\": " << JsonNumber(t3_new[0].mean_epsilon)
-      << ", \"classic\": " << JsonNumber(t3_classic[0].mean_epsilon)
-      << ", \"cone\": " << JsonNumber(t3_cone[0].mean_epsilon)
-      << ", \"cone_full\": " << JsonNumber(t3_cone_full[0].mean_epsilon) << " },\n"
-      << "  \"epsilon_selection\": {";
-    for (int t = 0; t < 4; ++t)
-      j << (t ? ", " : " ") << JsonString(ToString(kKinds[t])) << ": { \"first\": "
-        << JsonNumber(sel_first[t].mean_epsilon)
-        << ", \"deepest\": " << JsonNumber(sel_deep[t].mean_epsilon) << " }";
-    j << " },\n"
-      << "  \"completeness_th0\": { \"all_bases\": " << JsonNumber(t1[0].all_bases / t1[0].classic)
-      << ", \"best_basis\": " << JsonNumber(t1[0].best_basis / t1[0].classic)
-      << ", \"cone\": " << JsonNumber(cone_completeness)
-      << ", \"cone_full\": " << JsonNumber(cone_full_completeness) << " },\n"
-      << "  \"cone_exact_check\": { \"candidates\": " << t1[0].candidates
-      << ", \"acceptances_checked\": " << t1[0].exact_checked
-      << ", \"false_positives\": " << t1[0].exact_false_positives << " },\n"
-      << "  \"cone_full_missed\": " << missed << ",\n"
-      << "  \"cone_full_missed_clear\": " << missed_clear << ",\n"
-      << "  \"threads_speedup\": " << JsonNumber(speedup) << ",\n"
-      << "  \"threads\": " << used_threads << ",\n"
-      << "  \"same_grasps_across_threads\": " << (same ? "true" : "false") << ",\n"
-      << "  \"per_grasp_us_m8\": { \"new\": " << JsonNumber(m8_new.median_us)
-      << ", \"classic\": " << JsonNumber(m8_classic.median_us)
-      << ", \"cone\": " << JsonNumber(m8_cone.median_us)
-      << ", \"cone_full\": " << JsonNumber(m8_cone_full.median_us) << " },\n"
-      << "  \"false_positives\": " << false_positives << ",\n"
-      << "  \"thresholds\": [";
-    for (int k = 0; k < 5; ++k) j << (k ? ", " : "") << JsonNumber(th[k]);
-    j << "],\n  \"quick\": " << (quick ? "true" : "false")
-      << ",\n  \"seconds\": " << JsonNumber(seconds) << "\n}\n";
+    ordered_json j;
+    j["per_grasp_us"] = {
+        {"new", new_us}, {"classic", classic_us}, {"cone", cone_us}, {"cone_full", cone_full_us}};
+    j["ratio_new_classic"] = ratio;
+    j["per_candidate_ns"] = per_candidate_ns;
+    j["per_candidate_ns_cone"] = pc.cone_ns;
+    j["cone_facets_median"] = pc.facets;
+    j["cone_build_us_median"] = pc.build_us;
+    j["grasps_per_second"] = 1e6 / new_us;
+    j["epsilon_mean"] = {{"new", t3_new[0].mean_epsilon},
+                         {"classic", t3_classic[0].mean_epsilon},
+                         {"cone", t3_cone[0].mean_epsilon},
+                         {"cone_full", t3_cone_full[0].mean_epsilon}};
+    ordered_json selection = ordered_json::object();
+    for (int t = 0; t < 4; ++t) {
+      selection[ToString(kKinds[t])] = {{"first", sel_first[t].mean_epsilon},
+                                        {"deepest", sel_deep[t].mean_epsilon}};
+    }
+    j["epsilon_selection"] = std::move(selection);
+    j["completeness_th0"] = {{"all_bases", t1[0].all_bases / t1[0].classic},
+                             {"best_basis", t1[0].best_basis / t1[0].classic},
+                             {"cone", cone_completeness},
+                             {"cone_full", cone_full_completeness}};
+    j["cone_exact_check"] = {{"candidates", t1[0].candidates},
+                             {"acceptances_checked", t1[0].exact_checked},
+                             {"false_positives", t1[0].exact_false_positives}};
+    j["cone_full_missed"] = missed;
+    j["cone_full_missed_clear"] = missed_clear;
+    j["threads_speedup"] = speedup;
+    j["threads"] = used_threads;
+    j["same_grasps_across_threads"] = same;
+    j["per_grasp_us_m8"] = {{"new", m8_new.median_us},
+                            {"classic", m8_classic.median_us},
+                            {"cone", m8_cone.median_us},
+                            {"cone_full", m8_cone_full.median_us}};
+    j["false_positives"] = false_positives;
+    j["thresholds"] = th;
+    j["quick"] = quick;
+    j["seconds"] = seconds;
     std::ofstream f(json_path, std::ios::binary);
-    f << j.str();
+    // The document and "epsilon_selection" one member per line.
+    f << cli::DumpJson(j, 2);
     if (!f) {
       err << "fcgrasp bench: cannot write JSON to '" << json_path << "'\n";
       return 2;

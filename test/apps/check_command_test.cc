@@ -4,14 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "apps/json.h"
 #include "apps/plan_command.h"
+#include "cli/json.h"
 
 namespace fcgrasp::apps {
 namespace {
 
+using cli::ParseJson;
+using nlohmann::json;
 using ::testing::HasSubstr;
 
 struct VerbRun {
@@ -42,18 +45,30 @@ TEST(CheckCommandTest, ChecksWhatPlanWroteAndAgreesWithVerify) {
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_THAT(c.err, HasSubstr("4 of 4 grasps are force closure"));
   std::ifstream f(plan);
-  const JsonValue planned = JsonValue::Parse(std::string(std::istreambuf_iterator<char>(f), {}));
-  const JsonValue checked = JsonValue::Parse(c.out);
-  ASSERT_EQ(checked.At("grasps").AsArray().size(), 4u);
+  const json planned = ParseJson(std::string(std::istreambuf_iterator<char>(f), {}));
+  const json checked = ParseJson(c.out);
+  ASSERT_EQ(checked.at("grasps").size(), 4u);
   for (size_t g = 0; g < 4; ++g) {
-    const JsonValue& r = checked.At("grasps").AsArray()[g];
-    EXPECT_TRUE(r.At("force_closure").AsBool());
-    EXPECT_GT(r.At("lp_margin").AsNumber(), 0.0);
-    EXPECT_EQ(r.At("rank").AsNumber(), 6);
-    const double eps = planned.At("grasps").AsArray()[g].At("epsilon").AsNumber();
+    const json& r = checked.at("grasps")[g];
+    EXPECT_TRUE(r.at("force_closure").get<bool>());
+    EXPECT_GT(r.at("lp_margin").get<double>(), 0.0);
+    EXPECT_TRUE(r.at("rank").is_number_integer());
+    EXPECT_EQ(r.at("rank").get<int>(), 6);
+    const double eps = planned.at("grasps")[g].at("epsilon").get<double>();
     EXPECT_GT(eps, 0.0);
-    EXPECT_NEAR(r.At("epsilon").AsNumber(), eps, 1e-12);
+    EXPECT_NEAR(r.at("epsilon").get<double>(), eps, 1e-12);
   }
+  // The keys in their order.
+  const nlohmann::ordered_json in_order = nlohmann::ordered_json::parse(c.out);
+  std::vector<std::string> keys, grasp_keys;
+  for (const auto& [k, unused] : in_order.items()) keys.push_back(k);
+  for (const auto& [k, unused] : in_order.at("grasps")[0].items()) grasp_keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"input", "torque_reference", "torque_scale", "grasps",
+                                            "timing_ms"}));
+  EXPECT_EQ(grasp_keys, (std::vector<std::string>{"force_closure", "epsilon", "lp_margin", "rank",
+                                                  "degeneracy"}));
+  EXPECT_EQ(checked.at("input").get<std::string>(), plan);
+  EXPECT_TRUE(checked.at("timing_ms").at("check").is_number());
 }
 
 TEST(CheckCommandTest, EdgesOptionalTorqueFrameOptionalAndNonClosingGraspsExitOne) {
@@ -79,7 +94,7 @@ TEST(CheckCommandTest, EdgesOptionalTorqueFrameOptionalAndNonClosingGraspsExitOn
   // --mu overrides the file's: less friction, a smaller ball.
   const auto epsilon_with = [&](const std::string& mu) {
     const VerbRun j = Call(RunCheck, {file, "--mu", mu, "--json", "-"});
-    return JsonValue::Parse(j.out).At("grasps").AsArray()[0].At("epsilon").AsNumber();
+    return ParseJson(j.out).at("grasps")[0].at("epsilon").get<double>();
   };
   EXPECT_LT(epsilon_with("0.05"), epsilon_with("0.5"));
   EXPECT_GT(epsilon_with("0.05"), 0.0);
@@ -103,6 +118,22 @@ TEST(CheckCommandTest, BadFilesAndUsageExitTwoNamingTheProblem) {
        "mu must be finite and > 0, got -1"},
       {R"({"mu": 0.5, "grasps": [{"contacts": [{"position": [0, 0, "x"], "normal": [0, 0, 1]}]}]})",
        "position[2]: expected a JSON number, found string"},
+      {"[]", "top level: expected a JSON object, found array"},
+      {R"({"grasps": [5]})", "grasps[0]: expected a JSON object, found number"},
+      {R"({"grasps": [{}]})", "grasps[0]: missing JSON member \"contacts\""},
+      {R"({"grasps": [{"contacts": {}}]})",
+       "grasps[0].contacts: expected a JSON array, found object"},
+      {R"({"grasps": [{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1], "edges": [[1, 0]]}]}]})",
+       "grasps[0].contacts[0].edges[0]: expected 3 numbers, found 2"},
+      {R"({"grasps": [{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1], "edges": []}]}]})",
+       "grasps[0].contacts[0].edges: empty"},
+      {R"({"mu": 0.5, "cone_edges": 2.5, "grasps": [{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1]}]}]})",
+       "cone_edges: expected an integer in [3, 128], got 2.5"},
+      {R"({"mu": "x", "grasps": [{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1]}]}]})",
+       "mu: expected a JSON number, found string"},
+      {R"({"torque_reference": [0, 0, 0], "torque_scale": 0, "grasps": []})",
+       "torque_scale must be finite and > 0, got 0"},
+      {"{\"grasps\": [],\n \"x\" 1}", "line 2, column "},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const std::string file = Temp("bad" + std::to_string(i) + ".json", cases[i].text);
@@ -121,10 +152,10 @@ TEST(CheckCommandTest, PlanWithTheClassicTestIsVerifiedToo) {
   const VerbRun p =
       Call(RunPlan, {"--test", "classic", "--grasps", "3", "--verify", "--json", "-"});
   ASSERT_EQ(p.code, 0) << p.err;
-  const JsonValue j = JsonValue::Parse(p.out);
-  for (const JsonValue& g : j.At("grasps").AsArray()) {
-    EXPECT_EQ(g.At("test").AsString(), "classic");
-    EXPECT_GT(g.At("epsilon").AsNumber(), 0.0);
+  const json j = ParseJson(p.out);
+  for (const json& g : j.at("grasps")) {
+    EXPECT_EQ(g.at("test").get<std::string>(), "classic");
+    EXPECT_GT(g.at("epsilon").get<double>(), 0.0);
   }
   const VerbRun big = Call(RunPlan, {"--edges", "64", "--verify"});
   EXPECT_EQ(big.code, 2);
@@ -143,15 +174,15 @@ TEST(CheckCommandTest, PlanWithTheConeTestsNamesThemAndIsVerified) {
       if (deepest) args.push_back("--deepest");
       const VerbRun p = Call(RunPlan, args);
       ASSERT_EQ(p.code, 0) << p.err;
-      const JsonValue j = JsonValue::Parse(p.out);
-      ASSERT_EQ(j.At("grasps").AsArray().size(), 4u) << test;
+      const json j = ParseJson(p.out);
+      ASSERT_EQ(j.at("grasps").size(), 4u) << test;
       double margins = 0.0;
-      for (const JsonValue& g : j.At("grasps").AsArray()) {
-        EXPECT_EQ(g.At("test").AsString(), test);
-        EXPECT_GT(g.At("epsilon").AsNumber(), 0.0) << test;
-        EXPECT_GT(g.At("test_margin").AsNumber(), 0.0) << test;
-        EXPECT_LE(g.At("test_margin").AsNumber(), 1.0) << test;
-        margins += g.At("test_margin").AsNumber();
+      for (const json& g : j.at("grasps")) {
+        EXPECT_EQ(g.at("test").get<std::string>(), test);
+        EXPECT_GT(g.at("epsilon").get<double>(), 0.0) << test;
+        EXPECT_GT(g.at("test_margin").get<double>(), 0.0) << test;
+        EXPECT_LE(g.at("test_margin").get<double>(), 1.0) << test;
+        margins += g.at("test_margin").get<double>();
       }
       if (deepest) {
         EXPECT_GT(margins, first_margins) << test << ": --deepest kept shallower completions";

@@ -3,19 +3,24 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
-#include "apps/json.h"
+#include "cli/json.h"
 #include "fcgrasp/builtin_objects.h"
 #include "test_utilities/closure_oracle.h"
 
 namespace fcgrasp::apps {
 namespace {
 
+using cli::ParseJson;
+using nlohmann::json;
+using nlohmann::ordered_json;
 using ::testing::HasSubstr;
 
 struct PlanRun {
@@ -36,60 +41,87 @@ std::string ReadFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
-Eigen::Vector3d Vec(const JsonValue& v) {
-  const auto& a = v.AsArray();
-  EXPECT_EQ(a.size(), 3u);
-  return Eigen::Vector3d(a[0].AsNumber(), a[1].AsNumber(), a[2].AsNumber());
+Eigen::Vector3d Vec(const json& v) {
+  EXPECT_TRUE(v.is_array());
+  EXPECT_EQ(v.size(), 3u);
+  return Eigen::Vector3d(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>());
 }
 
-std::set<std::string> Keys(const JsonValue& v) {
-  std::set<std::string> keys;
-  for (const auto& [k, unused] : v.AsObject()) keys.insert(k);
+// An object's keys in the order of the document.
+std::vector<std::string> Keys(const ordered_json& v) {
+  std::vector<std::string> keys;
+  for (const auto& [k, unused] : v.items()) keys.push_back(k);
   return keys;
 }
 
-// Checks a plan's JSON from its own numbers only: DESIGN.md's keys, each edge in the Coulomb
-// cone of its normal, and the wrenches rebuilt from positions, edges, torque reference and
-// scale positively spanning R^6 (independent oracle). Returns the contact sets.
+// Checks a plan's JSON from its own numbers only: DESIGN.md's keys in their order and with their
+// types, each edge in the Coulomb cone of its normal, and the wrenches rebuilt from positions,
+// edges, torque reference and scale positively spanning R^6 (independent oracle). Returns the
+// contact sets.
 std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers, double mu,
                                             int edges) {
-  const JsonValue j = JsonValue::Parse(text);
+  const json j = ParseJson(text);
+  const ordered_json in_order = ordered_json::parse(text);
   // DESIGN.md's keys, plus the robustness and stop fields, and the front end's report for files.
-  std::set<std::string> keys = {"input",        "points", "mu",    "cone_edges", "fingers",
-                                "torque_reference", "torque_scale", "seed", "grasps",
-                                "timing_ms",    "planning_mu", "normal_error_deg", "stop_reason"};
-  const bool from_file = j.AsObject().count("pipeline") > 0;
-  if (from_file) keys.insert("pipeline");
-  EXPECT_EQ(Keys(j), keys);
-  EXPECT_EQ(Keys(j.At("timing_ms")), (std::set<std::string>{"load", "normals", "plan"}));
-  EXPECT_EQ(j.At("fingers").AsNumber(), fingers);
-  EXPECT_EQ(j.At("planning_mu").AsNumber(), mu);  // the cone the edges come from
-  EXPECT_EQ(j.At("cone_edges").AsNumber(), edges);
-  const Eigen::Vector3d c = Vec(j.At("torque_reference"));
-  const double rho = j.At("torque_scale").AsNumber();
+  const bool from_file = j.contains("pipeline");
+  std::vector<std::string> keys = {"input",       "points",           "mu",
+                                   "planning_mu", "normal_error_deg", "cone_edges",
+                                   "fingers",     "torque_reference", "torque_scale",
+                                   "seed",        "grasps",           "timing_ms"};
+  if (from_file) keys.push_back("pipeline");
+  keys.push_back("stop_reason");
+  EXPECT_EQ(Keys(in_order), keys);
+  EXPECT_EQ(Keys(in_order.at("timing_ms")), (std::vector<std::string>{"load", "normals", "plan"}));
+  if (from_file) {
+    EXPECT_EQ(
+        Keys(in_order.at("pipeline")),
+        (std::vector<std::string>{"input_points", "finite_points", "plane_removed", "clusters",
+                                  "outliers", "object_points", "region_points", "output_points",
+                                  "normals", "single_view", "downsample_leaf"}));
+    for (const char* count : {"input_points", "finite_points", "plane_removed", "clusters",
+                              "outliers", "object_points", "region_points", "output_points"}) {
+      EXPECT_TRUE(j.at("pipeline").at(count).is_number_integer()) << count;
+    }
+    EXPECT_TRUE(j.at("pipeline").at("single_view").is_boolean());
+  }
+  // Counts are integers, as they always were.
+  for (const char* count : {"points", "cone_edges", "fingers", "seed"}) {
+    EXPECT_TRUE(j.at(count).is_number_integer()) << count;
+  }
+  EXPECT_TRUE(j.at("stop_reason").is_string());
+  EXPECT_EQ(j.at("fingers").get<int>(), fingers);
+  EXPECT_EQ(j.at("planning_mu").get<double>(), mu);  // the cone the edges come from
+  EXPECT_EQ(j.at("cone_edges").get<int>(), edges);
+  const Eigen::Vector3d c = Vec(j.at("torque_reference"));
+  const double rho = j.at("torque_scale").get<double>();
   std::vector<std::vector<int>> sets;
-  for (const JsonValue& g : j.At("grasps").AsArray()) {
+  for (const ordered_json& g : in_order.at("grasps")) {
     // The design card's keys, and test_margin (added with the cone tests).
-    EXPECT_EQ(Keys(g), (std::set<std::string>{"contacts", "basis_quality", "epsilon", "test",
-                                              "test_margin"}));
-    EXPECT_EQ(g.At("test").AsString(), "basis");
-    EXPECT_GT(g.At("test_margin").AsNumber(), 0.0);
-    EXPECT_GT(g.At("basis_quality").AsNumber(), 0.0);
-    const auto& contacts = g.At("contacts").AsArray();
+    EXPECT_EQ(Keys(g), (std::vector<std::string>{"contacts", "basis_quality", "epsilon", "test",
+                                                 "test_margin"}));
+    EXPECT_EQ(g.at("test").get<std::string>(), "basis");
+    EXPECT_GT(g.at("test_margin").get<double>(), 0.0);
+    EXPECT_GT(g.at("basis_quality").get<double>(), 0.0);
+    EXPECT_TRUE(g.at("epsilon").is_null() || g.at("epsilon").is_number_float());
+    const auto& contacts = g.at("contacts");
     EXPECT_EQ(static_cast<int>(contacts.size()), fingers);
     WrenchMatrix w(6, fingers * edges);
     std::vector<int> set;
     int col = 0;
-    for (const JsonValue& contact : contacts) {
-      std::set<std::string> contact_keys = {"index", "position", "normal", "edges"};
-      if (from_file) contact_keys.insert("source_index");
+    for (const ordered_json& contact : contacts) {
+      std::vector<std::string> contact_keys = {"index", "position", "normal", "edges"};
+      if (from_file) contact_keys.insert(contact_keys.begin() + 1, "source_index");
       EXPECT_EQ(Keys(contact), contact_keys);
-      set.push_back(static_cast<int>(contact.At("index").AsNumber()));
-      const Eigen::Vector3d p = Vec(contact.At("position"));
-      const Eigen::Vector3d n = Vec(contact.At("normal"));
+      EXPECT_TRUE(contact.at("index").is_number_integer());
+      if (from_file) {
+        EXPECT_TRUE(contact.at("source_index").is_number_integer());
+      }
+      set.push_back(contact.at("index").get<int>());
+      const Eigen::Vector3d p = Vec(contact.at("position"));
+      const Eigen::Vector3d n = Vec(contact.at("normal"));
       EXPECT_NEAR(n.norm(), 1.0, 1e-12);
-      EXPECT_EQ(static_cast<int>(contact.At("edges").AsArray().size()), edges);
-      for (const JsonValue& e : contact.At("edges").AsArray()) {
+      EXPECT_EQ(static_cast<int>(contact.at("edges").size()), edges);
+      for (const ordered_json& e : contact.at("edges")) {
         const Eigen::Vector3d f = Vec(e);
         const double normal = -f.dot(n);
         EXPECT_GT(normal, 0.0);
@@ -105,18 +137,51 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
 }
 
 TEST(PlanCommandTest, SphereGraspsAreForceClosureByTheirOwnJson) {
-  const std::string json = TempPath("sphere.json");
-  const PlanRun r = Plan({"--object", "sphere", "--grasps", "5", "--json", json});
+  const std::string path = TempPath("sphere.json");
+  const PlanRun r = Plan({"--object", "sphere", "--grasps", "5", "--json", path});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("sphere (762 points), 4 fingers"));
   EXPECT_THAT(r.out, HasSubstr("found 5 of 5 grasps"));
-  const auto sets = CheckPlanJson(ReadFile(json), 4, 0.5, 3);
+  const auto sets = CheckPlanJson(ReadFile(path), 4, 0.5, 3);
   EXPECT_EQ(sets.size(), 5u);
-  const JsonValue j = JsonValue::Parse(ReadFile(json));
-  EXPECT_EQ(j.At("input").AsString(), "sphere");
-  EXPECT_EQ(j.At("points").AsNumber(), 762);
-  EXPECT_EQ(j.At("seed").AsNumber(), 1);
-  EXPECT_NEAR(j.At("torque_scale").AsNumber(), 0.05, 1e-15);
+  const json j = ParseJson(ReadFile(path));
+  EXPECT_EQ(j.at("input").get<std::string>(), "sphere");
+  EXPECT_EQ(j.at("points").get<int>(), 762);
+  EXPECT_EQ(j.at("seed").get<int>(), 1);
+  EXPECT_NEAR(j.at("torque_scale").get<double>(), 0.05, 1e-15);
+}
+
+// Top-level keys and each grasp's keys one per line, each contact on one line: the README's
+// `sed -n '/"grasps"/,/"test"/p'` prints the first grasp.
+TEST(PlanCommandTest, JsonHasOneKeyPerLineAndOneContactPerLine) {
+  const PlanRun r = Plan({"--grasps", "2", "--json", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> lines;
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_GE(lines.size(), 30u);
+  EXPECT_EQ(lines.front(), "{");
+  EXPECT_EQ(lines.back(), "}");
+  EXPECT_EQ(lines[1], "  \"input\": \"sphere\",");
+  EXPECT_EQ(lines[2], "  \"points\": 762,");
+  const auto grasps = std::find(lines.begin(), lines.end(), "  \"grasps\": [");
+  ASSERT_NE(grasps, lines.end());
+  EXPECT_EQ(grasps[1], "    {");
+  EXPECT_EQ(grasps[2], "      \"contacts\": [");
+  for (int c = 0; c < 4; ++c) {
+    const std::string& contact = grasps[3 + c];
+    EXPECT_EQ(contact.rfind("        {\"index\":", 0), 0u) << contact;
+    EXPECT_EQ(contact.back(), c < 3 ? ',' : '}') << contact;
+    EXPECT_NO_THROW(ParseJson(contact.substr(0, contact.find_last_of('}') + 1))) << contact;
+  }
+  EXPECT_EQ(grasps[7], "      ],");
+  EXPECT_EQ(grasps[8].rfind("      \"basis_quality\": ", 0), 0u);
+  EXPECT_EQ(grasps[9], "      \"epsilon\": null,");
+  EXPECT_EQ(grasps[10], "      \"test\": \"basis\",");
+  EXPECT_EQ(grasps[11].rfind("      \"test_margin\": ", 0), 0u);
+  EXPECT_EQ(grasps[12], "    },");
+  EXPECT_EQ(lines.end()[-2].rfind("  \"stop_reason\": ", 0), 0u);
+  EXPECT_EQ(lines.end()[-3].rfind("  \"timing_ms\": {\"load\":", 0), 0u);
 }
 
 TEST(PlanCommandTest, OptionsReachThePlanner) {
@@ -127,7 +192,7 @@ TEST(PlanCommandTest, OptionsReachThePlanner) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto sets = CheckPlanJson(r.out, 5, 0.7, 6);
   EXPECT_EQ(sets.size(), 3u);
-  EXPECT_EQ(JsonValue::Parse(r.out).At("seed").AsNumber(), 99);
+  EXPECT_EQ(ParseJson(r.out).at("seed").get<int>(), 99);
   // With --json - the summary moves to standard error.
   EXPECT_THAT(r.err, HasSubstr("box (992 points), 5 fingers, mu 0.7, 6 cone edges, seed 99"));
 }
@@ -162,7 +227,7 @@ TEST(PlanCommandTest, FilesWithNormalsPlanLikeTheBuiltInObject) {
     const PlanRun r = Plan({path, "--grasps", "3", "--json", "-"});
     ASSERT_EQ(r.code, 0) << format << ": " << r.err;
     EXPECT_EQ(CheckPlanJson(r.out, 4, 0.5, 3), expected) << format;
-    EXPECT_EQ(JsonValue::Parse(r.out).At("input").AsString(), path);
+    EXPECT_EQ(ParseJson(r.out).at("input").get<std::string>(), path);
   }
 }
 
@@ -237,13 +302,13 @@ TEST(PlanCommandTest, PointsWithoutNormalsGetEstimatedNormals) {
   const PlanRun r = Plan({path, "--grasps", "3", "--verify", "--json", "-"});
   ASSERT_EQ(r.code, 0) << r.err;
   CheckPlanJson(r.out, 4, 0.5, 3);
-  const JsonValue j = JsonValue::Parse(r.out);
-  EXPECT_THAT(j.At("pipeline").At("normals").AsString(), HasSubstr("estimated"));
+  const json j = ParseJson(r.out);
+  EXPECT_THAT(j.at("pipeline").at("normals").get<std::string>(), HasSubstr("estimated"));
   EXPECT_THAT(r.err, HasSubstr("front end: " + std::to_string(s.size()) + " points read"));
-  for (const JsonValue& g : j.At("grasps").AsArray()) {
-    for (const JsonValue& c : g.At("contacts").AsArray()) {
+  for (const json& g : j.at("grasps")) {
+    for (const json& c : g.at("contacts")) {
       // Outward: the estimated normal points away from the centre.
-      EXPECT_GT(Vec(c.At("normal")).dot(Vec(c.At("position"))), 0.0);
+      EXPECT_GT(Vec(c.at("normal")).dot(Vec(c.at("position"))), 0.0);
     }
   }
 }
@@ -278,9 +343,9 @@ TEST(PlanCommandTest, WritesPicturesAndNarrowsTheConeForNormalErrors) {
   const PlanRun r = Plan({"--grasps", "2", "--normal-error", "5", "--export-ply", ply, "--svg",
                           svg, "--json", "-"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const JsonValue j = JsonValue::Parse(r.out);
-  EXPECT_EQ(j.At("mu").AsNumber(), 0.5);
-  const double planning = j.At("planning_mu").AsNumber();
+  const json j = ParseJson(r.out);
+  EXPECT_EQ(j.at("mu").get<double>(), 0.5);
+  const double planning = j.at("planning_mu").get<double>();
   // atan(planning mu) = atan(0.5) - 5 degrees.
   EXPECT_NEAR(std::atan(planning), std::atan(0.5) - 5 * 3.14159265358979323846 / 180, 1e-12);
   CheckPlanJson(r.out, 4, planning, 3);
@@ -295,7 +360,7 @@ TEST(PlanCommandTest, ManyGraspsAreSummarisedAndAllWritten) {
   EXPECT_THAT(r.err, HasSubstr("grasp 20:"));
   EXPECT_THAT(r.err, ::testing::Not(HasSubstr("grasp 21:")));
   EXPECT_THAT(r.err, HasSubstr("... and 10 more in the JSON"));
-  EXPECT_EQ(JsonValue::Parse(r.out).At("grasps").AsArray().size(), 30u);
+  EXPECT_EQ(ParseJson(r.out).at("grasps").size(), 30u);
 }
 
 TEST(PlanCommandTest, HelpListsEveryOption) {

@@ -1,22 +1,15 @@
 #pragma once
 
-// Small helpers the fcgrasp verbs share.
+// Command-line arguments: walking them, reading numbers, and the usage errors they raise.
 
-#include <Eigen/Core>
-#include <cerrno>
 #include <charconv>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
-#include "apps/json.h"
-
-namespace fcgrasp::apps {
+namespace fcgrasp::cli {
 
 /// A usage error: the verb prints it with a pointer to --help and exits 2.
 struct UsageError : std::runtime_error {
@@ -40,6 +33,14 @@ T ParseNumber(const std::string& flag, const std::string& text) {
   return value;
 }
 
+/// `value` as a message shows it: the shortest text that ParseNumber reads back as exactly
+/// `value` ("nan", "inf" and "-inf" for those).
+inline std::string NumberText(double value) {
+  char buf[32];  // the longest shortest form, "-2.2250738585072014e-308", has 24
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), value);
+  return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
+
 /// A UsageError "FLAG must be WHAT, got VALUE" unless `ok`.
 template <typename T>
 void Require(bool ok, const std::string& flag, const std::string& what, T value) {
@@ -47,36 +48,6 @@ void Require(bool ok, const std::string& flag, const std::string& what, T value)
   std::ostringstream s;
   s << flag << " must be " << what << ", got " << value;
   throw UsageError(s.str());
-}
-
-/// Checks before any work that an output file can be created: `path` is not a directory and its
-/// directory exists (and is one). Throws a UsageError naming the flag, the path and the problem.
-/// "-" (standard output) passes when `dash_is_stdout`.
-inline void RequireWritable(const std::string& flag, const std::string& path,
-                            bool dash_is_stdout = false) {
-  namespace fs = std::filesystem;
-  if (path.empty()) throw UsageError(flag + ": empty file name");
-  if (dash_is_stdout && path == "-") return;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw UsageError(flag + ": '" + path + "' is a directory");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec)) {
-    throw UsageError(flag + ": cannot write '" + path + "': " +
-                     (fs::exists(parent, ec) ? "'" + parent.string() + "' is not a directory"
-                                             : "directory '" + parent.string() +
-                                                   "' does not exist"));
-  }
-}
-
-/// Writes `text` to `path`; on failure one line "cannot write 'PATH' (REASON)" for the caller to
-/// prefix, else empty.
-inline std::string WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) return "cannot write '" + path + "' (" + std::strerror(errno) + ")";
-  f << text;
-  f.close();
-  if (!f) return "cannot write '" + path + "' (write error)";
-  return "";
 }
 
 /// Walks a verb's arguments: `while (cursor.Next())`, then `cursor.arg()`, and for options that
@@ -108,9 +79,4 @@ class ArgCursor {
   size_t current_ = 0;
 };
 
-/// "[x, y, z]" with shortest round-trip numbers.
-inline std::string JsonVector3(const Eigen::Vector3d& v) {
-  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " + JsonNumber(v.z()) + "]";
-}
-
-}  // namespace fcgrasp::apps
+}  // namespace fcgrasp::cli

@@ -1,0 +1,7 @@
+# fcgrasp_cli: the command-line helpers that the fcgrasp tool (apps/) and the benchmarks (bench/)
+# share: argument parsing, output files, JSON. Neither folder includes the other's headers.
+add_library(fcgrasp_cli STATIC json.cc)
+target_include_directories(fcgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(fcgrasp_cli PUBLIC cxx_std_17)
+target_link_libraries(fcgrasp_cli PUBLIC nlohmann_json::nlohmann_json)
+fcgrasp_warnings(fcgrasp_cli)
