@@ -2,7 +2,16 @@ cmake_minimum_required(VERSION 3.16)
 # C as well as CXX: PCL's VTK dependency needs MPI::MPI_C once the PCL front end is built.
 project(fcgrasp VERSION 0.1.0 LANGUAGES C CXX)
 
-option(FCGRASP_BUILD_TESTS "Build the GoogleTest suites and the install test" ON)
+# In a catkin workspace (catkin_make, catkin_toplevel) a ROS user builds the nodelet, the node
+# and the messages with the libraries under them; the tool, the benchmarks and the test suite are
+# this project's own build's, and can be asked for there with these options.
+if(CATKIN_TOPLEVEL)
+  set(FCGRASP_STANDALONE OFF)
+else()
+  set(FCGRASP_STANDALONE ON)
+endif()
+option(FCGRASP_BUILD_TESTS "Build the GoogleTest suites and the install test" ${FCGRASP_STANDALONE})
+option(FCGRASP_BUILD_TOOLS "Build the fcgrasp tool and the benchmarks" ${FCGRASP_STANDALONE})
 option(FCGRASP_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(FCGRASP_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FCGRASP_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; implies the sanitizers)" OFF)
@@ -22,7 +31,18 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  set(FCGRASP_SANITIZER_LINK_OPTIONS -fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # clang links its ASan runtime statically into each executable by default, and a program
+    # with its own copy refuses to start under the shared runtime that the rostests preload
+    # ("incompatible ASan runtimes"). So every executable takes the shared runtime, as with gcc,
+    # found through an rpath to clang's runtime directory.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-runtime-dir
+      OUTPUT_VARIABLE FCGRASP_CLANG_RUNTIME_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND FCGRASP_SANITIZER_LINK_OPTIONS -shared-libasan
+      "-Wl,-rpath,${FCGRASP_CLANG_RUNTIME_DIR}")
+  endif()
+  add_link_options(${FCGRASP_SANITIZER_LINK_OPTIONS})
   # These builds keep assertions (no NDEBUG: Eigen checks every index), but not CGAL's: its QP
   # solver re-checks its invariants at every pivot, which made the exact checker 5x slower.
   add_compile_definitions(CGAL_NDEBUG)
@@ -30,7 +50,7 @@ endif()
 if(FCGRASP_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "FCGRASP_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
-      "configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (fuzz/run.sh does)")
+      "configure with -C cmake/instrumented.cmake (dev.sh test and fuzz/run.sh do)")
   endif()
   # Coverage feedback for libFuzzer in every library the fuzzers link; the fuzzers themselves
   # link -fsanitize=fuzzer (libFuzzer's main).
@@ -64,12 +84,17 @@ if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
   # trusting malloc's alignment and offsets its heap blocks, so a matrix allocated in our code and
   # freed in uninstrumented code is a bad free (ASan found it in the install test). Exported.
   target_compile_options(fcgrasp_core INTERFACE -fsanitize=address,undefined)
-  target_link_options(fcgrasp_core INTERFACE -fsanitize=address,undefined)
+  target_link_options(fcgrasp_core INTERFACE ${FCGRASP_SANITIZER_LINK_OPTIONS})
 endif()
 add_subdirectory(pcl_frontend)
-add_subdirectory(apps)
-add_subdirectory(bench)
+if(FCGRASP_BUILD_TOOLS)
+  add_subdirectory(apps)
+  add_subdirectory(bench)
+endif()
 
+if(BUILD_TESTING AND FCGRASP_BUILD_TESTS AND NOT FCGRASP_BUILD_TOOLS)
+  message(FATAL_ERROR "FCGRASP_BUILD_TESTS=ON needs FCGRASP_BUILD_TOOLS=ON (the tests run the tool)")
+endif()
 if(FCGRASP_BUILD_FUZZERS OR (BUILD_TESTING AND FCGRASP_BUILD_TESTS))
   add_subdirectory(fuzz)
 endif()

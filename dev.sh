@@ -3,10 +3,14 @@
 # and builds, then runs what was asked.
 #   ./dev.sh demo   plan 4-finger grasps on a real object (the YCB mug in data/) and show them
 #   ./dev.sh test   run the whole test suite (CI runs this through .ci/run): the normal build's
-#                   tests, the same suite built with ASan + UBSan in build-asan/, and a short
-#                   fuzz run (fuzz/run.sh, FCGRASP_FUZZ_SECONDS per target, default 30);
-#                   FCGRASP_HARDENING=0 runs the normal build's tests alone
+#                   tests, then the same suite in the one instrumented build (build-asan/: clang,
+#                   ASan + UBSan, libFuzzer coverage), then a short run of every fuzz target from
+#                   that build (fuzz/run.sh, FCGRASP_FUZZ_SECONDS per target, default 30);
+#                   FCGRASP_HARDENING=0 runs the normal build's tests alone. It prints each stage's
+#                   time at the end.
 #   ./dev.sh build  only set up and build
+# ccache (installed with the rest) caches every compilation when it is there: a rerun on the same
+# machine, from any clone, recompiles only what changed. FCGRASP_CCACHE=0 turns it off.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -25,8 +29,27 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   ros-message-generation python3-genmsg python3-gencpp librostest-dev python3-rostest
   python3-rosmaster python3-roslaunch python3-rostopic python3-rosnode rosbash
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
-  # clang's libFuzzer and sanitizer runtimes: the fuzzers (fuzz/run.sh).
-  clang libclang-rt-14-dev)
+  # The plan and check JSON.
+  nlohmann-json3-dev
+  # clang's libFuzzer and sanitizer runtimes: the instrumented build and the fuzzers.
+  clang libclang-rt-14-dev
+  # Compiler cache: reruns on the same machine recompile only what changed.
+  ccache)
+# Each stage's time, printed at the end (and when a stage fails, up to it).
+stages=()
+stage_start=$SECONDS
+stage() {
+  stages+=("$(printf '%-20s %5d s' "$1" $((SECONDS - stage_start)))")
+  stage_start=$SECONDS
+}
+report() {
+  [ "$what" = test ] && ((${#stages[@]})) || return 0
+  echo "dev.sh: stage times"
+  printf '  %s\n' "${stages[@]}"
+  printf '  %-20s %5d s\n' total "$SECONDS"
+}
+trap report EXIT
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -38,6 +61,18 @@ if ((${#missing[@]})); then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+stage apt
+
+launcher=()
+if [ "${FCGRASP_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Paths under the checkout are hashed relative to it, so another clone hits the same entries;
+  # the instrumented build's line tables then name the first clone's paths, which is harmless.
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+else
+  # An earlier configure's launcher stays in the cache unless it is cleared.
+  launcher=(-UCMAKE_C_COMPILER_LAUNCHER -UCMAKE_CXX_COMPILER_LAUNCHER)
+fi
 
 build=${FCGRASP_BUILD_DIR:-build}
 werror=OFF
@@ -46,8 +81,11 @@ werror=OFF
 # and caches go into the build tree.
 export ROS_HOME="$PWD/$build/ros_home"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFCGRASP_WERROR="$werror" \
-  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+  "${launcher[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+  >/dev/null
+stage configure
 cmake --build "$build" -j2
+stage build
 
 case "$what" in
   demo)
@@ -58,28 +96,24 @@ case "$what" in
     sed -n '/"grasps"/,/"test"/p' "$build/mug_plan.json"
     ;;
   test)
-    start=$SECONDS
     ctest --test-dir "$build" --output-on-failure -j2
-    echo "dev.sh: tests of $build/ passed in $((SECONDS - start)) s"
+    stage tests
     [ "${FCGRASP_HARDENING:-1}" = 0 ] && exit 0
-    # The same suite under AddressSanitizer + UndefinedBehaviorSanitizer (gcc, FCGRASP_SANITIZE):
-    # -O2 without NDEBUG, so Eigen's and CGAL's assertions check indices and preconditions too.
+    # The one instrumented build (cmake/instrumented.cmake: clang, ASan + UBSan, assertions on,
+    # libFuzzer coverage): the same suite, then the fuzz targets linked from the same objects.
     # The rostests preload the ASan runtime (ros/CMakeLists.txt says why); catkin_make_test is
     # not registered there (it builds an uninstrumented copy of its own).
-    start=$SECONDS
     asan=${FCGRASP_ASAN_BUILD_DIR:-build-asan}
     export ROS_HOME="$PWD/$asan/ros_home"
-    cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="-O2 -g1" \
-      -DCMAKE_CXX_FLAGS="-O2 -g1" -DFCGRASP_SANITIZE=ON -DFCGRASP_WERROR="$werror" \
-      -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+    cmake -S . -B "$asan" -G Ninja -C cmake/instrumented.cmake -DFCGRASP_WERROR="$werror" \
+      "${launcher[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+      -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
     cmake --build "$asan" -j2
-    echo "dev.sh: sanitizer build in $((SECONDS - start)) s"
-    start=$SECONDS
+    stage "instrumented build"
     UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$asan" --output-on-failure -j2
-    echo "dev.sh: tests of $asan/ (ASan + UBSan) passed in $((SECONDS - start)) s"
-    # A short run of every fuzz target (clang, build-fuzz/); any crash fails.
-    start=$SECONDS
-    fuzz/run.sh "${FCGRASP_FUZZ_SECONDS:-30}"
-    echo "dev.sh: fuzz run (build and ${FCGRASP_FUZZ_SECONDS:-30} s per target) in $((SECONDS - start)) s"
+    stage "instrumented tests"
+    # A short run of every fuzz target, two at a time; any crash fails.
+    FCGRASP_FUZZ_BUILD_DIR="$asan" fuzz/run.sh "${FCGRASP_FUZZ_SECONDS:-30}"
+    stage fuzz
     ;;
 esac

@@ -62,8 +62,17 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
     # does not come first in initial library list"). Leak detection is off there: it would
     # report the Python interpreter's and roscpp's deliberate at-exit leaks, and fail the
     # launch. Our own executables (gtests, the node, the publisher) keep it everywhere else.
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-      OUTPUT_VARIABLE FCGRASP_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    # gcc's libasan.so, or clang's shared runtime (every executable of a clang build links that
+    # one too: the top-level CMakeLists.txt says why).
+    if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      set(FCGRASP_ASAN_RUNTIME ${FCGRASP_CLANG_RUNTIME_DIR}/libclang_rt.asan-x86_64.so)
+    else()
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+        OUTPUT_VARIABLE FCGRASP_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    endif()
+    if(NOT EXISTS ${FCGRASP_ASAN_RUNTIME})
+      message(FATAL_ERROR "the ASan runtime for the rostests is not at '${FCGRASP_ASAN_RUNTIME}'")
+    endif()
     foreach(test planner planner_node demo)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_ros_test_${test}.test PROPERTIES
         ENVIRONMENT "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0")
@@ -72,20 +81,25 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
 endif()
 
 # Latency and memory of the nodelet (ros/bench/run_latency_bench.sh runs it with a master).
-add_executable(fcgrasp_latency_bench bench/latency_bench.cc)
-target_link_libraries(fcgrasp_latency_bench PRIVATE fcgrasp_ros ${catkin_LIBRARIES})
-add_dependencies(fcgrasp_latency_bench fcgrasp_nodelet)
-fcgrasp_warnings(fcgrasp_latency_bench)
+if(FCGRASP_BUILD_TOOLS)
+  add_executable(fcgrasp_latency_bench bench/latency_bench.cc)
+  target_link_libraries(fcgrasp_latency_bench PRIVATE fcgrasp_ros ${catkin_LIBRARIES})
+  add_dependencies(fcgrasp_latency_bench fcgrasp_nodelet)
+  fcgrasp_warnings(fcgrasp_latency_bench)
+endif()
 
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
-  # The legacy route: catkin_make in a workspace (a full build of its own, a few minutes).
+  # The legacy route: catkin_make in a workspace, which builds what a catkin user gets (the
+  # libraries, the nodelet, the node, the messages; not the tool, the benches or the tests), with
+  # this build's compiler launcher (ccache when dev.sh found it).
   find_program(FCGRASP_CATKIN_MAKE catkin_make)
   # Not in the sanitizer build: it builds its own uninstrumented copy of the package in a
   # scratch workspace (nothing of this build is tested), and the normal build runs it already.
   if(FCGRASP_CATKIN_MAKE AND NOT FCGRASP_SANITIZE)
     add_test(NAME catkin_make_test
       COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-              -DWORK_DIR=${PROJECT_BINARY_DIR}/catkin_ws -P ${CMAKE_CURRENT_SOURCE_DIR}/test/catkin_make_test.cmake)
+              -DWORK_DIR=${PROJECT_BINARY_DIR}/catkin_ws
+              "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}" -P ${CMAKE_CURRENT_SOURCE_DIR}/test/catkin_make_test.cmake)
     set_tests_properties(catkin_make_test PROPERTIES LABELS slow)
   endif()
 endif()

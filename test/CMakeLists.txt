@@ -32,17 +32,22 @@ fcgrasp_test(core/exact_checker_test.cc)
 fcgrasp_test(core/classic_closure_test_test.cc)
 fcgrasp_test(core/cone_closure_test_test.cc)
 fcgrasp_test(core/force_half_space_test.cc)
-# The agreement runs (100,000 grasps at m = 3, 10,000 at m = 8) as two CTest tests, so that
-# `ctest -j2` uses both cores.
+# The agreement runs (100,000 grasps at m = 3, 10,000 at m = 8) as one CTest test per object and
+# m, so that `ctest -j2` shares them between the two cores; they are the longest tests, so their
+# COST starts them first instead of leaving one of them alone at the end.
 add_executable(checker_agreement_test core/checker_agreement_test.cc)
 target_link_libraries(checker_agreement_test PRIVATE fcgrasp_test_utilities GTest::gtest_main)
 fcgrasp_warnings(checker_agreement_test)
 if(FCGRASP_SANITIZE)
   target_compile_definitions(checker_agreement_test PRIVATE FCGRASP_SANITIZED)  # a tenth
 endif()
-add_test(NAME checker_agreement_m3 COMMAND checker_agreement_test --gtest_filter=M3/*)
-add_test(NAME checker_agreement_m8 COMMAND checker_agreement_test --gtest_filter=M8/*)
-set_tests_properties(checker_agreement_m3 checker_agreement_m8 PROPERTIES LABELS slow)
+foreach(m 3 8)
+  foreach(object sphere box cylinder)
+    add_test(NAME checker_agreement_m${m}_${object}
+      COMMAND checker_agreement_test --gtest_filter=M${m}/*/${object})
+    set_tests_properties(checker_agreement_m${m}_${object} PROPERTIES LABELS slow COST 1000)
+  endforeach()
+endforeach()
 fcgrasp_test(apps/json_test.cc LIBS fcgrasp_apps)
 fcgrasp_test(apps/plan_command_test.cc LIBS fcgrasp_apps)
 fcgrasp_test(apps/check_command_test.cc LIBS fcgrasp_apps)
@@ -65,7 +70,8 @@ add_test(NAME install_test
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
-          -DGENERATOR=${CMAKE_GENERATOR}
+          -DGENERATOR=${CMAKE_GENERATOR} -DC_COMPILER=${CMAKE_C_COMPILER}
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_test PROPERTIES LABELS slow)
 
