@@ -539,7 +539,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
       f << th[k] << ',' << f4_new[k].median_us << ',' << f4_classic[k].median_us << ','
         << f4_cone_full[k].median_us << '\n';
   }
-  const bool plotted =
+  // Both figures are drawn even when the first fails.
+  const bool plotted3 =
       Plot(dir, "figure3",
            "set title 'Figure 3: mean epsilon of the force-closure completions'\n"
            "set xlabel 'basis quality of the first three contacts (eq. 4)'\n"
@@ -547,7 +548,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
            "plot '" +
                (dir / "figure3.csv").string() +
                "' every ::1 using 1:2 with points pt 7 ps 0.6 title 'first-contact sets'\n",
-           err) &
+           err);
+  const bool plotted4 =
       Plot(dir, "figure4",
            "set title 'Figure 4: time per 4-finger grasp against the threshold'\n"
            "set xlabel 'threshold (basis quality)'\nset ylabel 'median time per grasp (us)'\n"
@@ -558,6 +560,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
                "every ::1 using 1:3 with linespoints lw 2 title 'classic (qhull)', '' every ::1 "
                "using 1:4 with linespoints lw 2 title 'cone-full (complete cone test)'\n",
            err);
+  const bool plotted = plotted3 && plotted4;
 
   // Markdown report.
   std::ostringstream md;

@@ -45,7 +45,9 @@ foreach(m 3 8)
   foreach(object sphere box cylinder)
     add_test(NAME checker_agreement_m${m}_${object}
       COMMAND checker_agreement_test --gtest_filter=M${m}/*/${object})
-    set_tests_properties(checker_agreement_m${m}_${object} PROPERTIES LABELS slow COST 1000)
+    # Exactly one test must pass: a filter that matched nothing would pass with none.
+    set_tests_properties(checker_agreement_m${m}_${object} PROPERTIES LABELS slow COST 1000
+      PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test\\.")
   endforeach()
 endforeach()
 fcgrasp_test(apps/json_test.cc LIBS fcgrasp_apps)
