@@ -63,7 +63,6 @@ include(CTest)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
-find_package(nlohmann_json 3.9 REQUIRED)  # 3.9: ordered_json
 
 # Warnings stay PRIVATE to our own targets.
 function(fcgrasp_warnings target)

@@ -31,6 +31,8 @@
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
 
+  <!-- the fcgrasp tool's JSON (FCGRASP_BUILD_TOOLS) -->
+  <build_depend>nlohmann-json-dev</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>

@@ -1,5 +1,7 @@
 # fcgrasp_cli: the command-line helpers that the fcgrasp tool (apps/) and the benchmarks (bench/)
 # share: argument parsing, output files, JSON. Neither folder includes the other's headers.
+# Only the tool's build needs nlohmann-json (a catkin workspace builds no tool: CMakeLists.txt).
+find_package(nlohmann_json 3.9 REQUIRED)  # 3.9: ordered_json
 add_library(fcgrasp_cli STATIC json.cc)
 target_include_directories(fcgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(fcgrasp_cli PUBLIC cxx_std_17)
