@@ -36,10 +36,13 @@ if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
     # clang links its ASan runtime statically into each executable by default, and a program
     # with its own copy refuses to start under the shared runtime that the rostests preload
     # ("incompatible ASan runtimes"). So every executable takes the shared runtime, as with gcc,
-    # found through an rpath to clang's runtime directory.
+    # found through an rpath to clang's runtime directory; all but the fuzzers (a target with
+    # the property FCGRASP_STATIC_ASAN), whose libFuzzer puts libstdc++ before that runtime
+    # ("ASan runtime does not come first"), and which no rostest starts.
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-runtime-dir
       OUTPUT_VARIABLE FCGRASP_CLANG_RUNTIME_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND FCGRASP_SANITIZER_LINK_OPTIONS -shared-libasan
+    list(APPEND FCGRASP_SANITIZER_LINK_OPTIONS
+      "$<$<NOT:$<BOOL:$<TARGET_PROPERTY:FCGRASP_STATIC_ASAN>>>:-shared-libasan>"
       "-Wl,-rpath,${FCGRASP_CLANG_RUNTIME_DIR}")
   endif()
   add_link_options(${FCGRASP_SANITIZER_LINK_OPTIONS})

@@ -32,6 +32,7 @@ if(FCGRASP_BUILD_FUZZERS)
     target_compile_definitions(${name} PRIVATE FCGRASP_FUZZ_TARGET=${name})
     # libFuzzer's main; the libraries are instrumented by the top-level -fsanitize=fuzzer-no-link.
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${name} PROPERTIES FCGRASP_STATIC_ASAN ON)  # CMakeLists.txt says why
     target_link_libraries(${name} PRIVATE fcgrasp_fuzz_targets)
     fcgrasp_warnings(${name})
   endforeach()

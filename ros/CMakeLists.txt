@@ -100,6 +100,7 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
       COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
               -DWORK_DIR=${PROJECT_BINARY_DIR}/catkin_ws
               "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}" -P ${CMAKE_CURRENT_SOURCE_DIR}/test/catkin_make_test.cmake)
-    set_tests_properties(catkin_make_test PROPERTIES LABELS slow)
+    # A build of its own (two minutes without ccache): started first, beside the agreement tests.
+    set_tests_properties(catkin_make_test PROPERTIES LABELS slow COST 1000)
   endif()
 endif()

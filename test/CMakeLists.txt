@@ -83,6 +83,10 @@ add_test(NAME package_xml_test
   COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/package_xml_test.py
           ${PROJECT_SOURCE_DIR}/package.xml ${PROJECT_VERSION})
 
+# No two top-level folders include each other's headers (apps/ and bench/ once did).
+add_test(NAME layering_test
+  COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py ${PROJECT_SOURCE_DIR})
+
 # `fcgrasp bench paper --quick`: every output is written and the JSON has the figures the
 # benchmark issue asks for.
 add_test(NAME bench_paper_quick
