@@ -28,6 +28,8 @@ using cli::NumberText;
 using cli::Require;
 using cli::RequireWritable;
 using cli::UsageError;
+using cli::Vector3Json;
+using cli::Vector3Text;
 using cli::WriteFile;
 using nlohmann::json;
 using nlohmann::ordered_json;
@@ -67,15 +69,6 @@ Eigen::Vector3d Vector3(const json& v, const std::string& where) {
     if (!std::isfinite(x(i))) throw std::runtime_error(where + ": non-finite value");
   }
   return x;
-}
-
-ordered_json Vector3Json(const Eigen::Vector3d& v) {
-  return ordered_json::array({v.x(), v.y(), v.z()});
-}
-
-// "[x, y, z]" for messages.
-std::string Vector3Text(const Eigen::Vector3d& v) {
-  return "[" + NumberText(v.x()) + ", " + NumberText(v.y()) + ", " + NumberText(v.z()) + "]";
 }
 
 struct Contact {

@@ -31,6 +31,8 @@ using cli::ParseNumber;
 using cli::Require;
 using cli::RequireWritable;
 using cli::UsageError;
+using cli::Vector3Json;
+using cli::Vector3Text;
 using cli::WriteFile;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
@@ -43,15 +45,6 @@ std::string Fixed(double x, int digits) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << x;
   return s.str();
-}
-
-ordered_json Vector3Json(const Eigen::Vector3d& v) {
-  return ordered_json::array({v.x(), v.y(), v.z()});
-}
-
-// "[x, y, z]" for messages.
-std::string Vector3Text(const Eigen::Vector3d& v) {
-  return "[" + NumberText(v.x()) + ", " + NumberText(v.y()) + ", " + NumberText(v.z()) + "]";
 }
 
 }  // namespace

@@ -5,5 +5,5 @@ find_package(nlohmann_json 3.9 REQUIRED)  # 3.9: ordered_json
 add_library(fcgrasp_cli STATIC json.cc)
 target_include_directories(fcgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(fcgrasp_cli PUBLIC cxx_std_17)
-target_link_libraries(fcgrasp_cli PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(fcgrasp_cli PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen)
 fcgrasp_warnings(fcgrasp_cli)

@@ -2,6 +2,7 @@
 
 // Command-line arguments: walking them, reading numbers, and the usage errors they raise.
 
+#include <Eigen/Core>
 #include <charconv>
 #include <sstream>
 #include <stdexcept>
@@ -39,6 +40,11 @@ inline std::string NumberText(double value) {
   char buf[32];  // the longest shortest form, "-2.2250738585072014e-308", has 24
   const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), value);
   return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
+
+/// "[x, y, z]" with NumberText's numbers, for messages.
+inline std::string Vector3Text(const Eigen::Vector3d& v) {
+  return "[" + NumberText(v.x()) + ", " + NumberText(v.y()) + ", " + NumberText(v.z()) + "]";
 }
 
 /// A UsageError "FLAG must be WHAT, got VALUE" unless `ok`.

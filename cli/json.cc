@@ -83,6 +83,10 @@ nlohmann::json ParseJson(const std::string& text) {
   }
 }
 
+nlohmann::ordered_json Vector3Json(const Eigen::Vector3d& v) {
+  return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
+}
+
 std::string DumpJson(const nlohmann::ordered_json& value, int expand_depth) {
   std::ostringstream out;
   Write(out, value, 0, expand_depth);

@@ -3,6 +3,7 @@
 // JSON in and out of the tool and the benchmarks, with nlohmann-json: reading with messages that
 // say where a document is broken, writing in a layout that people can read and diff.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <iosfwd>
 #include <nlohmann/json_fwd.hpp>
@@ -13,6 +14,9 @@ namespace fcgrasp::cli {
 /// Parses a whole document (RFC 8259). A malformed one throws std::runtime_error with one line
 /// "line L, column C: problem", e.g. "line 1, column 13: unexpected end of input".
 nlohmann::json ParseJson(const std::string& text);
+
+/// [x, y, z] as a JSON array of three numbers.
+nlohmann::ordered_json Vector3Json(const Eigen::Vector3d& v);
 
 /// `value` as JSON text ending in a newline. Objects and arrays nested less than `expand_depth`
 /// deep (the document itself is depth 0) have one member per line, indented by two spaces per
