@@ -96,6 +96,48 @@ if(FCGRASP_BUILD_TOOLS)
   add_subdirectory(bench)
 endif()
 
+# Debian's Python modules (ROS's, pybind11's, numpy, pytest) are those of /usr/bin/python3; a
+# pyenv python3 first on PATH lacks them (catkin_pkg: ROS1_ON_DEBIAN.md), so that one is the
+# default of both the module and the ROS tools.
+if(EXISTS /usr/bin/python3)
+  if(NOT Python3_EXECUTABLE)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python of the module and ROS tools")
+  endif()
+  if(NOT PYTHON_EXECUTABLE)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for ROS tools")
+  endif()
+endif()
+
+# The Python module (python/): built when pybind11 and the Python headers are there (AUTO),
+# always (ON) or never (OFF).
+# A catkin workspace builds what a ROS user loads, not the module (as not the tool).
+if(CATKIN_TOPLEVEL)
+  set(FCGRASP_PYTHON_DEFAULT OFF)
+else()
+  set(FCGRASP_PYTHON_DEFAULT AUTO)
+endif()
+set(FCGRASP_BUILD_PYTHON ${FCGRASP_PYTHON_DEFAULT} CACHE STRING
+  "Build the Python module: AUTO, ON or OFF")
+set_property(CACHE FCGRASP_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+if(NOT FCGRASP_BUILD_PYTHON STREQUAL "OFF")
+  if(FCGRASP_BUILD_PYTHON STREQUAL "ON")
+    set(FCGRASP_PYTHON_REQUIRED REQUIRED)
+  endif()
+  # Python3 first, so that pybind11 uses CMake's FindPython and this interpreter.
+  find_package(Python3 3.7 ${FCGRASP_PYTHON_REQUIRED} COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG ${FCGRASP_PYTHON_REQUIRED})
+  endif()
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(FCGRASP_PYTHON ON)
+  add_subdirectory(python)
+else()
+  set(FCGRASP_PYTHON OFF)
+  message(STATUS "fcgrasp: Python module not built (FCGRASP_BUILD_PYTHON=${FCGRASP_BUILD_PYTHON}, "
+    "Python3 found: ${Python3_FOUND}, pybind11 found: ${pybind11_FOUND})")
+endif()
+
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS AND NOT FCGRASP_BUILD_TOOLS)
   message(FATAL_ERROR "FCGRASP_BUILD_TESTS=ON needs FCGRASP_BUILD_TOOLS=ON (the tests run the tool)")
 endif()
@@ -112,16 +154,6 @@ endif()
 set(FCGRASP_BUILD_ROS AUTO CACHE STRING "Build the ROS 1 nodelet: AUTO, ON or OFF")
 set(FCGRASP_ROS_COMPONENTS roscpp nodelet pluginlib sensor_msgs geometry_msgs std_msgs
   visualization_msgs message_generation dynamic_reconfigure)
-# Debian's ROS Python modules are those of /usr/bin/python3; a pyenv python3 first on PATH
-# lacks them (catkin_pkg, ament_package: ROS1_ON_DEBIAN.md), so that one is the default.
-if(NOT FCGRASP_BUILD_ROS STREQUAL "OFF" AND EXISTS /usr/bin/python3)
-  if(NOT Python3_EXECUTABLE)
-    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for ROS tools")
-  endif()
-  if(NOT PYTHON_EXECUTABLE)
-    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for ROS tools")
-  endif()
-endif()
 if(FCGRASP_BUILD_ROS STREQUAL "ON")
   find_package(catkin REQUIRED COMPONENTS ${FCGRASP_ROS_COMPONENTS})
 elseif(FCGRASP_BUILD_ROS STREQUAL "AUTO")

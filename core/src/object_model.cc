@@ -30,7 +30,10 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
       ThrowInvalid("normal ", i, " has zero length ", FormatVector(normals_.col(i)),
                    " (|n| = ", norm, ")");
     }
-    normals_.col(i) /= norm;
+    // A normal that is already unit to rounding (|n| within 4 ulp of 1) is kept bit for bit, so
+    // that a model built from another model's normals (the Python module's, a plan file's) is
+    // the same model and gives the same grasps for a seed.
+    if (std::abs(norm - 1.0) > kUnitNormTolerance) normals_.col(i) /= norm;
   }
 
   if (options.torque_reference) {

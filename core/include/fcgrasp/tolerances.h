@@ -7,6 +7,9 @@ namespace fcgrasp {
 /// Smallest accepted length of an input normal, absolute, in the input's units. Shorter normals
 /// have no reliable direction and are rejected as invalid input rather than normalised.
 inline constexpr double kMinNormalNorm = 1e-12;
+/// Absolute: a normal whose norm is within this of 1 counts as unit and is not divided by its
+/// norm (4 ulp at 1; the round-off of normalising a vector is about 1 ulp).
+inline constexpr double kUnitNormTolerance = 4 * 2.220446049250313e-16;
 
 /// Points are "aligned" (prop. 6 does not apply) when the largest triangle they span has an
 /// area below this fraction of rho^2 (relative to the squared torque scale). 1e-8 rho^2 is a

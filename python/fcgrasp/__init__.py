@@ -1,0 +1,18 @@
+"""fcgrasp: robust n-finger force-closure grasps of 3D objects, on numpy arrays.
+
+El-Khoury & Sahbani, "On Computing Robust N-Finger Force-Closure Grasps of 3D Objects": a
+sufficient force-closure test (a 6D wrench basis of the first n-1 fingers, then B^-1 gamma < 0
+for the nth, prop. 7), the hypertetrahedron quality of that basis (eq. 4) and a randomised
+synthesis loop (section VI); with an exact checker (CGAL) for verdicts and epsilon.
+
+    import fcgrasp
+    points, normals, report = fcgrasp.load("025_mug.ply")
+    result = fcgrasp.plan(points, normals, grasps=5, torque_reference=report["torque_reference"],
+                          torque_scale=report["torque_scale"])
+    verdicts = fcgrasp.check(points, normals, result.contacts)
+"""
+from ._fcgrasp import (CheckResult, PlanResult, __version__, builtin_object, check, epsilon,
+                       is_force_closure, load, plan)
+
+__all__ = ["CheckResult", "PlanResult", "builtin_object", "check", "epsilon",
+           "is_force_closure", "load", "plan", "__version__"]

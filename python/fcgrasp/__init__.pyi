@@ -1,0 +1,125 @@
+"""Type stubs of fcgrasp (the compiled fcgrasp._fcgrasp, re-exported)."""
+import os
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Path = Union[str, "os.PathLike[str]"]
+_Vector3 = Union[Sequence[float], npt.NDArray[np.float64]]
+_Float64Rows = npt.NDArray[np.float64]  # N x 3, C or Fortran order
+_Indices = npt.NDArray[np.integer[Any]]
+
+class PlanResult:
+    """The grasps plan() found, K of them, with n contacts and m cone edges each."""
+    contacts: npt.NDArray[np.int64]  # K x n point indices; the last is the nth finger
+    edges: npt.NDArray[np.float64]  # K x n x m x 3 edge forces of the linearised cones
+    wrenches: npt.NDArray[np.float64]  # K x 6 x (n m) primitive wrenches (eq. 1)
+    basis_quality: npt.NDArray[np.float64]  # K, eq. 4 quality of the first n-1 fingers' basis
+    epsilon: npt.NDArray[np.float64]  # K, exact epsilon with verify=True, NaN otherwise
+    test_margin: npt.NDArray[np.float64]  # K, depth of the acceptance
+    search_ms: npt.NDArray[np.float64]  # K, wall time of each grasp's search
+    tests: List[str]  # K, "basis", "cone", "cone-full" or "classic"
+    stop_reason: str  # found_all, iteration_limit, time_limit or one_sided_forces
+    message: str  # the stop reason as one line
+    stats: Dict[str, Union[int, float]]  # iterations, rejections, candidates_tested, elapsed_ms
+    one_sided_direction: Optional[npt.NDArray[np.float64]]
+    torque_reference: npt.NDArray[np.float64]  # c, shape (3,)
+    torque_scale: float  # rho
+    def __len__(self) -> int: ...
+
+class CheckResult:
+    """check()'s exact verdicts, one per contact set."""
+    force_closure: npt.NDArray[np.bool_]  # K
+    epsilon: npt.NDArray[np.float64]  # K, 0 when not force closure
+    rank: npt.NDArray[np.int32]  # K, exact rank of each wrench set
+    def __len__(self) -> int: ...
+
+def load(
+    path: Union[_Path, Sequence[_Path]],
+    *,
+    normals: str = "auto",
+    orientation: str = "auto",
+    viewpoint: Optional[_Vector3] = None,
+    normal_k: int = 100,
+    normal_radius: float = 0.0,
+    keep_outliers: bool = False,
+    remove_plane: bool = False,
+    plane_distance: float = 0.0,
+    cluster: str = "none",
+    cluster_near: Optional[_Vector3] = None,
+    cluster_tolerance: float = 0.0,
+    mesh_samples: int = 0,
+    crop_box: Optional[npt.ArrayLike] = None,
+    crop_sphere: Optional[Tuple[_Vector3, float]] = None,
+    crop_indices: Optional[_Indices] = None,
+    flat_fraction: float = 1.0,
+    points: int = 3000,
+    seed: int = 1,
+    threads: int = 0,
+) -> Tuple[_Float64Rows, _Float64Rows, Dict[str, Any]]:
+    """Read a mesh or point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
+
+    Returns (points, normals, report); report["torque_reference"] and report["torque_scale"]
+    make plan() and check() use the tool's wrench frame. FileNotFoundError for a missing file,
+    ValueError for a malformed one or a bad option.
+    """
+
+def builtin_object(name: str = "sphere") -> Tuple[_Float64Rows, _Float64Rows]:
+    """A built-in object ("sphere", "box", "cylinder") as (points, normals)."""
+
+def plan(
+    points: _Float64Rows,
+    normals: _Float64Rows,
+    *,
+    fingers: int = 4,
+    mu: float = 0.5,
+    edges: int = 3,
+    grasps: int = 1,
+    test: str = "basis",
+    seed: int = 1,
+    threads: int = 1,
+    threshold: float = 0.0,
+    alpha: float = 0.5,
+    nbpoints: int = 100,
+    min_distance: float = 0.0,
+    max_iterations: int = 1000000,
+    time_limit: float = 10.0,
+    allow_closing_first: bool = False,
+    deepest: bool = False,
+    region: Optional[_Indices] = None,
+    torque_reference: Optional[_Vector3] = None,
+    torque_scale: Optional[float] = None,
+    verify: bool = False,
+) -> PlanResult:
+    """Plan n-finger force-closure grasps (section VI; prop. 7's test, eq. 4's quality).
+
+    The same seed and options give the same grasps as `fcgrasp plan`, to the bit, whatever
+    `threads` is. ValueError on bad input.
+    """
+
+def check(
+    points: _Float64Rows,
+    normals: _Float64Rows,
+    contacts: _Indices,
+    *,
+    mu: float = 0.5,
+    edges: int = 3,
+    torque_reference: Optional[_Vector3] = None,
+    torque_scale: Optional[float] = None,
+    threads: int = 1,
+    epsilon: bool = True,
+) -> CheckResult:
+    """Exact force-closure verdict and epsilon for each row of a K x n contact array."""
+
+def epsilon(
+    wrenches: npt.NDArray[np.float64], *, threads: int = 1
+) -> Union[float, npt.NDArray[np.float64]]:
+    """Exact Ferrari-Canny epsilon of a 6 x k wrench matrix (a float) or a B x 6 x k batch."""
+
+def is_force_closure(
+    wrenches: npt.NDArray[np.float64], *, exact: bool = True, threads: int = 1
+) -> Union[bool, npt.NDArray[np.bool_]]:
+    """Do the wrenches positively span R^6? A bool for 6 x k, an array for B x 6 x k."""

@@ -1,0 +1,194 @@
+// fcgrasp.load and builtin_object: the front end (files, meshes, scans) and the built-in
+// objects, giving the planner's points and normals as arrays.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "arrays.h"
+#include "bindings.h"
+#include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/frontend/surface.h"
+
+namespace fcgrasp::python {
+namespace {
+
+template <typename Enum>
+Enum Choice(const std::string& name, const std::string& value,
+            const std::vector<std::pair<const char*, Enum>>& known) {
+  std::string names;
+  for (const auto& [text, choice] : known) {
+    if (value == text) return choice;
+    names += (names.empty() ? "" : ", ") + std::string(text);
+  }
+  throw py::value_error(name + ": unknown choice '" + value + "' (known: " + names + ")");
+}
+
+// A path, a path-like object, or a sequence of them (registered views of one object).
+std::vector<std::string> Paths(const py::object& value) {
+  const py::module_ os = py::module_::import("os");
+  if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {
+    return {os.attr("fsdecode")(value).cast<std::string>()};
+  }
+  if (!py::isinstance<py::sequence>(value)) {
+    throw py::value_error("path: expected a file path or a list of them, got " +
+                          std::string(py::str(value.get_type())));
+  }
+  std::vector<std::string> paths;
+  for (const py::handle item : value) paths.push_back(os.attr("fsdecode")(item).cast<std::string>());
+  if (paths.empty()) throw py::value_error("path: empty list of files");
+  return paths;
+}
+
+void RequireExisting(const std::vector<std::string>& paths) {
+  const py::object exists = py::module_::import("os.path").attr("exists");
+  for (const std::string& p : paths) {
+    if (!exists(p).cast<bool>()) {
+      PyErr_SetObject(PyExc_FileNotFoundError,
+                      py::make_tuple(ENOENT, "No such file or directory", p).ptr());
+      throw py::error_already_set();
+    }
+  }
+}
+
+py::tuple Load(const py::object& path, const std::string& normals, const std::string& orientation,
+               const py::object& viewpoint, int normal_k, double normal_radius,
+               bool keep_outliers, bool remove_plane, double plane_distance,
+               const std::string& cluster, const py::object& cluster_near,
+               double cluster_tolerance, int mesh_samples, const py::object& crop_box,
+               const py::object& crop_sphere, const py::object& crop_indices,
+               double flat_fraction, int points, std::uint64_t seed, int threads) {
+  using frontend::ClusterChoice;
+  using frontend::NormalOrientation;
+  using frontend::NormalSource;
+  frontend::PipelineOptions o;
+  o.normals = Choice<NormalSource>("normals", normals,
+                                   {{"auto", NormalSource::kAuto},
+                                    {"file", NormalSource::kFile},
+                                    {"faces", NormalSource::kFaces},
+                                    {"estimate", NormalSource::kEstimate}});
+  o.orientation = Choice<NormalOrientation>("orientation", orientation,
+                                            {{"auto", NormalOrientation::kAuto},
+                                             {"viewpoint", NormalOrientation::kViewpoint},
+                                             {"outward", NormalOrientation::kOutward}});
+  o.viewpoint = OptionalVector3(viewpoint, "viewpoint");
+  o.normal_neighbours = normal_k;
+  o.normal_radius = normal_radius;
+  o.remove_outliers = !keep_outliers;
+  o.remove_plane = remove_plane;
+  o.plane_distance = plane_distance;
+  o.cluster = Choice<ClusterChoice>("cluster", cluster,
+                                    {{"none", ClusterChoice::kNone},
+                                     {"largest", ClusterChoice::kLargest},
+                                     {"nearest", ClusterChoice::kNearest}});
+  if (const auto near = OptionalVector3(cluster_near, "cluster_near")) {
+    o.cluster_near = *near;
+    if (o.cluster == ClusterChoice::kNone) o.cluster = ClusterChoice::kNearest;
+  }
+  o.cluster_tolerance = cluster_tolerance;
+  o.mesh_samples = mesh_samples;
+  if (!crop_box.is_none()) {
+    const Eigen::Matrix3Xd corners = PointColumns(crop_box, "crop_box");
+    if (corners.cols() != 2) throw py::value_error("crop_box: expected 2 x 3 corners (min, max)");
+    if (!(corners.col(0).array() <= corners.col(1).array()).all()) {
+      throw py::value_error("crop_box: the minimum corner exceeds the maximum");
+    }
+    o.crop_box = std::make_pair(Eigen::Vector3d(corners.col(0)), Eigen::Vector3d(corners.col(1)));
+  }
+  if (!crop_sphere.is_none()) {
+    const auto sphere = crop_sphere.cast<std::pair<py::object, double>>();
+    o.crop_sphere = std::make_pair(*OptionalVector3(sphere.first, "crop_sphere centre"),
+                                   sphere.second);
+    if (!(sphere.second > 0)) throw py::value_error("crop_sphere: the radius must be > 0");
+  }
+  if (!crop_indices.is_none()) {
+    // Indices of the file, checked by the front end against its own point count.
+    const ContactRows row = ContactIndexRows(crop_indices, "crop_indices", 2147483647);
+    o.crop_indices.assign(row.data(), row.data() + row.size());
+  }
+  o.flat_fraction = flat_fraction;
+  o.target_points = points;
+  o.seed = seed;
+  o.threads = threads;
+
+  const std::vector<std::string> files = Paths(path);
+  RequireExisting(files);
+  frontend::PreparedObject prepared;
+  {
+    py::gil_scoped_release release;
+    std::vector<frontend::Surface> views;
+    for (const std::string& f : files) views.push_back(frontend::LoadSurface(f));
+    try {
+      prepared = frontend::PrepareViews(views, o);
+    } catch (const std::invalid_argument& e) {
+      // As the tool says it: the input, then the problem.
+      throw std::invalid_argument(files[0] + ": " + e.what());
+    }
+  }
+  const frontend::PipelineReport& r = prepared.report;
+  py::dict report;
+  report["input_points"] = r.input_points;
+  report["finite_points"] = r.finite_points;
+  report["plane_removed"] = r.plane_inliers;
+  report["clusters"] = r.clusters;
+  report["outliers"] = r.outliers;
+  report["object_points"] = r.object_points;
+  report["region_points"] = r.region_points;
+  report["output_points"] = r.output_points;
+  report["normals"] = r.normals;
+  report["single_view"] = r.single_view;
+  report["downsample_leaf"] = r.downsample_leaf;
+  report["normals_ms"] = r.normals_ms;
+  report["total_ms"] = r.total_ms;
+  report["torque_reference"] = VectorArray(prepared.torque_reference);
+  report["torque_scale"] = prepared.torque_scale;
+  report["source_index"] = py::array_t<std::int64_t>(
+      static_cast<py::ssize_t>(prepared.source_index.size()),
+      std::vector<std::int64_t>(prepared.source_index.begin(), prepared.source_index.end()).data());
+  report["curvature"] = py::array_t<double>(static_cast<py::ssize_t>(prepared.curvature.size()),
+                                            prepared.curvature.data());
+  return py::make_tuple(RowsArray(prepared.points), RowsArray(prepared.normals), report);
+}
+
+}  // namespace
+
+void DefineFrontEnd(py::module_& m) {
+  m.def("load", &Load, py::arg("path"), py::kw_only(), py::arg("normals") = "auto",
+        py::arg("orientation") = "auto", py::arg("viewpoint") = py::none(),
+        py::arg("normal_k") = 100, py::arg("normal_radius") = 0.0,
+        py::arg("keep_outliers") = false, py::arg("remove_plane") = false,
+        py::arg("plane_distance") = 0.0, py::arg("cluster") = "none",
+        py::arg("cluster_near") = py::none(), py::arg("cluster_tolerance") = 0.0,
+        py::arg("mesh_samples") = 0, py::arg("crop_box") = py::none(),
+        py::arg("crop_sphere") = py::none(), py::arg("crop_indices") = py::none(),
+        py::arg("flat_fraction") = 1.0, py::arg("points") = 3000, py::arg("seed") = 1,
+        py::arg("threads") = 0,
+        R"doc(Read a mesh or a point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
+
+path: a file (.pcd, .ply, .obj, .stl, .off, .xyz/.txt/.pts), or a list of registered views of
+one object. The options are the front end options of `fcgrasp plan` (--normals, --orientation,
+--remove-plane, --cluster, --crop-*, --flat-fraction, --points, ...), with underscores.
+Returns (points, normals, report): N x 3 float64 points and outward unit normals, and a dict of
+what each step did, with the torque_reference and torque_scale to give plan() and check() so
+that they plan as the tool does on the same file, source_index (each point's index in the file)
+and curvature. Raises FileNotFoundError for a missing file, and ValueError naming the problem
+and the offending value on a malformed file or bad options.)doc");
+
+  m.def(
+      "builtin_object",
+      [](const std::string& name) {
+        const ObjectModel object = MakeBuiltinObject(name);
+        return py::make_tuple(RowsArray(object.points()), RowsArray(object.normals()));
+      },
+      py::arg("name") = "sphere",
+      R"doc(A built-in object as (points, normals), N x 3 each: "sphere" (the paper's 762 points,
+radius 0.05 m), "box" or "cylinder", as `fcgrasp plan --object NAME` uses them.)doc");
+}
+
+}  // namespace fcgrasp::python

@@ -1,0 +1,243 @@
+// fcgrasp.plan: the randomised synthesis loop of section VI on numpy arrays.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "arrays.h"
+#include "bindings.h"
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/object_model.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::python {
+namespace {
+
+/// What plan() returns: K grasps of n contacts with m cone edges each, as arrays.
+struct PlanResult {
+  py::array_t<std::int64_t> contacts;
+  py::array_t<double> edges;
+  py::array_t<double> wrenches;
+  py::array_t<double> basis_quality;
+  py::array_t<double> epsilon;
+  py::array_t<double> test_margin;
+  py::array_t<double> search_ms;
+  py::list tests;
+  std::string stop_reason;
+  std::string message;
+  py::dict stats;
+  py::object one_sided_direction = py::none();
+  py::array_t<double> torque_reference;
+  double torque_scale = 0.0;
+};
+
+const char* StopReasonName(StopReason reason) {
+  switch (reason) {
+    case StopReason::kFoundAll:
+      return "found_all";
+    case StopReason::kIterationLimit:
+      return "iteration_limit";
+    case StopReason::kTimeLimit:
+      return "time_limit";
+    case StopReason::kOneSidedForces:
+      return "one_sided_forces";
+  }
+  return "unknown";
+}
+
+ObjectModel Model(const py::handle& points, const py::handle& normals,
+                  const py::handle& torque_reference, const py::handle& torque_scale) {
+  Eigen::Matrix3Xd p = PointColumns(points, "points");
+  Eigen::Matrix3Xd n = PointColumns(normals, "normals");
+  if (p.cols() != n.cols()) {
+    throw py::value_error("normals: " + std::to_string(n.cols()) + " normals for " +
+                          std::to_string(p.cols()) + " points");
+  }
+  ObjectModelOptions options;
+  options.torque_reference = OptionalVector3(torque_reference, "torque_reference");
+  if (!torque_scale.is_none()) options.torque_scale = torque_scale.cast<double>();
+  py::gil_scoped_release release;
+  return ObjectModel(std::move(p), std::move(n), options);
+}
+
+PlanResult Plan(const py::object& points, const py::object& normals, int fingers, double mu,
+                int edges, int grasps, const std::string& test, std::uint64_t seed, int threads,
+                double threshold, double alpha, int nbpoints, double min_distance,
+                long max_iterations, double time_limit, bool allow_closing_first, bool deepest,
+                const py::object& region, const py::object& torque_reference,
+                const py::object& torque_scale, bool verify) {
+  SynthesisOptions options;
+  options.fingers = fingers;
+  options.mu = mu;
+  options.cone_edges = edges;
+  options.grasps = grasps;
+  if (!ParseClosureTestKind(test, &options.test)) {
+    throw py::value_error("test: unknown test '" + test + "' (known: " + ClosureTestNames() +
+                          ")");
+  }
+  options.seed = seed;
+  options.threads = threads;
+  options.quality_threshold = threshold;
+  options.alpha = alpha;
+  options.nbpoints = nbpoints;
+  options.min_contact_distance = min_distance;
+  options.max_iterations = max_iterations;
+  options.time_limit_s = time_limit;
+  options.reject_closing_first_contacts = !allow_closing_first;
+  options.deepest_completion = deepest;
+  if (verify && fingers * edges > kMaxHullWrenches) {
+    throw py::value_error("verify needs the hull of fingers x edges = " +
+                          std::to_string(fingers * edges) + " wrenches, more than the " +
+                          std::to_string(kMaxHullWrenches) + " accepted");
+  }
+
+  const ObjectModel object = Model(points, normals, torque_reference, torque_scale);
+  options.region = IndexList(region, "region", object.size());
+  SynthesisResult result;
+  std::vector<ExactCheckResult> exact;
+  {
+    py::gil_scoped_release release;
+    result = PlanGrasps(object, options);
+    if (verify) {
+      const ExactClosureChecker checker;
+      for (const Grasp& g : result.grasps) exact.push_back(checker.Check(GraspWrenches(object, g)));
+    }
+  }
+  for (size_t g = 0; g < exact.size(); ++g) {
+    if (!exact[g].force_closure) {
+      throw std::runtime_error("internal error: grasp " + std::to_string(g) +
+                               " is not force closure by the exact checker (" +
+                               exact[g].degeneracy + "); please report it with this call");
+    }
+  }
+
+  const auto k = static_cast<py::ssize_t>(result.grasps.size());
+  const py::ssize_t n = fingers;
+  const py::ssize_t m = edges;
+  PlanResult out;
+  out.contacts = py::array_t<std::int64_t>({k, n});
+  out.edges = py::array_t<double>({k, n, m, py::ssize_t{3}});
+  out.wrenches = py::array_t<double>({k, py::ssize_t{6}, n * m});
+  out.basis_quality = py::array_t<double>(k);
+  out.epsilon = py::array_t<double>(k);
+  out.test_margin = py::array_t<double>(k);
+  out.search_ms = py::array_t<double>(k);
+  auto contacts = out.contacts.mutable_unchecked<2>();
+  auto edge_values = out.edges.mutable_unchecked<4>();
+  auto wrench_values = out.wrenches.mutable_unchecked<3>();
+  for (py::ssize_t g = 0; g < k; ++g) {
+    const Grasp& grasp = result.grasps[g];
+    for (py::ssize_t c = 0; c < n; ++c) {
+      contacts(g, c) = grasp.contacts[c];
+      for (py::ssize_t e = 0; e < m; ++e) {
+        for (int i = 0; i < 3; ++i) edge_values(g, c, e, i) = grasp.edges[c](i, e);
+      }
+    }
+    const WrenchMatrix w = GraspWrenches(object, grasp);
+    for (int i = 0; i < 6; ++i) {
+      for (py::ssize_t j = 0; j < n * m; ++j) wrench_values(g, i, j) = w(i, j);
+    }
+    out.basis_quality.mutable_at(g) = grasp.basis_quality;
+    out.epsilon.mutable_at(g) = verify ? exact[g].epsilon : std::nan("");
+    out.test_margin.mutable_at(g) = grasp.test_margin;
+    out.search_ms.mutable_at(g) = grasp.search_ms;
+    out.tests.append(ToString(grasp.test));
+  }
+  out.stop_reason = StopReasonName(result.stop_reason);
+  out.message = Describe(result.stop_reason, options);
+  const SynthesisStats& s = result.stats;
+  out.stats["iterations"] = s.iterations;
+  out.stats["rejected_spacing"] = s.rejected_spacing;
+  out.stats["rejected_aligned"] = s.rejected_aligned;
+  out.stats["rejected_quality"] = s.rejected_quality;
+  out.stats["rejected_closing"] = s.rejected_closing;
+  out.stats["candidates_tested"] = s.candidates_tested;
+  out.stats["rejected_by_confirmation"] = s.rejected_by_confirmation;
+  out.stats["elapsed_ms"] = s.elapsed_ms;
+  if (result.stop_reason == StopReason::kOneSidedForces) {
+    out.one_sided_direction = VectorArray(result.one_sided.direction);
+  }
+  out.torque_reference = VectorArray(object.torque_reference());
+  out.torque_scale = object.torque_scale();
+  return out;
+}
+
+}  // namespace
+
+void DefinePlan(py::module_& m) {
+  py::class_<PlanResult>(m, "PlanResult",
+                         "The grasps plan() found, K of them, with n contacts and m cone edges "
+                         "each, and why the search stopped.")
+      .def_readonly("contacts", &PlanResult::contacts,
+                    "K x n int64: point indices of each grasp's contacts; the last is the nth "
+                    "finger")
+      .def_readonly("edges", &PlanResult::edges,
+                    "K x n x m x 3: the edge forces f_j = -n + mu (cos t_j t1 + sin t_j t2) of "
+                    "each contact's linearised cone (inscribed pyramid, section III-A)")
+      .def_readonly("wrenches", &PlanResult::wrenches,
+                    "K x 6 x (n m): the primitive wrenches (f; (p - c) x f / rho) of every edge, "
+                    "contact after contact (eq. 1): what epsilon() and is_force_closure() take")
+      .def_readonly("basis_quality", &PlanResult::basis_quality,
+                    "K: eq. 4 quality (the hypertetrahedron criterion) of the best basis of the "
+                    "first n-1 fingers")
+      .def_readonly("epsilon", &PlanResult::epsilon,
+                    "K: the exact checker's epsilon (largest origin-centred ball in the wrench "
+                    "hull) with verify=True; NaN otherwise")
+      .def_readonly("test_margin", &PlanResult::test_margin,
+                    "K: depth of the acceptance: -max beta_i / max |beta_i| of prop. 7 for the "
+                    "basis test, the smallest normalised facet distance for the cone tests, "
+                    "qhull's epsilon for the classic one")
+      .def_readonly("search_ms", &PlanResult::search_ms, "K: wall time of each grasp's search")
+      .def_readonly("tests", &PlanResult::tests, "K: the test that accepted each grasp")
+      .def_readonly("stop_reason", &PlanResult::stop_reason,
+                    "found_all, iteration_limit, time_limit or one_sided_forces (no grasp "
+                    "exists: every friction cone lies in one open half-space)")
+      .def_readonly("message", &PlanResult::message, "the stop reason as one line")
+      .def_readonly("stats", &PlanResult::stats,
+                    "counters of the loop (iterations, rejections, candidates_tested) and "
+                    "elapsed_ms, the planner's own wall time")
+      .def_readonly("one_sided_direction", &PlanResult::one_sided_direction,
+                    "with stop_reason one_sided_forces, the direction d every contact force "
+                    "pushes along; None otherwise")
+      .def_readonly("torque_reference", &PlanResult::torque_reference,
+                    "the torque reference c of the wrenches")
+      .def_readonly("torque_scale", &PlanResult::torque_scale,
+                    "the torque scale rho of the wrenches")
+      .def("__len__", [](const PlanResult& r) { return r.contacts.shape(0); })
+      .def("__repr__", [](const PlanResult& r) {
+        return "<fcgrasp.PlanResult: " + std::to_string(r.contacts.shape(0)) + " grasps, " +
+               r.message + ">";
+      });
+
+  m.def("plan", &Plan, py::arg("points"), py::arg("normals"), py::kw_only(),
+        py::arg("fingers") = 4, py::arg("mu") = 0.5, py::arg("edges") = 3, py::arg("grasps") = 1,
+        py::arg("test") = "basis", py::arg("seed") = 1, py::arg("threads") = 1,
+        py::arg("threshold") = 0.0, py::arg("alpha") = 0.5, py::arg("nbpoints") = 100,
+        py::arg("min_distance") = 0.0, py::arg("max_iterations") = 1000000,
+        py::arg("time_limit") = 10.0, py::arg("allow_closing_first") = false,
+        py::arg("deepest") = false, py::arg("region") = py::none(),
+        py::arg("torque_reference") = py::none(), py::arg("torque_scale") = py::none(),
+        py::arg("verify") = false,
+        R"doc(Plan n-finger force-closure grasps on points with outward normals.
+
+The randomised loop of section VI: draw n-1 non-aligned contacts, keep them when the best basis
+of their cone edges has eq. 4 quality >= threshold and they do not already close, then look for
+an nth contact whose normal force passes the sufficient test of prop. 7 (B^-1 gamma < 0),
+scanning up to nbpoints candidates with probability 1 - alpha. Every returned grasp is force
+closure with its linearised cones (each acceptance is re-confirmed).
+
+points, normals: N x 3 float64 arrays (C or Fortran order).
+The options are those of `fcgrasp plan`: the same seed and options give the same grasps, to the
+bit, whatever `threads` is. torque_reference and torque_scale default to the centroid of the
+points and their largest distance from it; pass those of load()'s report to plan on a file as
+the command-line tool does. region: point indices contacts may use. verify: re-check every
+grasp with the exact checker and fill `epsilon`.
+Raises ValueError on bad input (shapes, NaN, mu <= 0, fewer points than fingers).)doc");
+}
+
+}  // namespace fcgrasp::python
