@@ -46,6 +46,18 @@ if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
       "-Wl,-rpath,${FCGRASP_CLANG_RUNTIME_DIR}")
   endif()
   add_link_options(${FCGRASP_SANITIZER_LINK_OPTIONS})
+  # The shared ASan runtime, preloaded into the uninstrumented programs that load our
+  # instrumented code: Debian's nodelet manager (the rostests) and python3 (the module's tests).
+  # gcc's libasan.so, or clang's shared runtime (every executable of a clang build links it too).
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(FCGRASP_ASAN_RUNTIME ${FCGRASP_CLANG_RUNTIME_DIR}/libclang_rt.asan-x86_64.so)
+  else()
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+      OUTPUT_VARIABLE FCGRASP_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endif()
+  if(NOT EXISTS ${FCGRASP_ASAN_RUNTIME})
+    message(FATAL_ERROR "the shared ASan runtime is not at '${FCGRASP_ASAN_RUNTIME}'")
+  endif()
   # These builds keep assertions (no NDEBUG: Eigen checks every index), but not CGAL's: its QP
   # solver re-checks its invariants at every pivot, which made the exact checker 5x slower.
   add_compile_definitions(CGAL_NDEBUG)

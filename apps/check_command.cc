@@ -18,6 +18,7 @@
 #include "cli/output_file.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
+#include "fcgrasp/tolerances.h"
 #include "fcgrasp/wrench.h"
 
 namespace fcgrasp::apps {
@@ -166,7 +167,9 @@ int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostre
         contact.normal = Vector3(Member(contact_values[c], "normal", cw), cw + ".normal");
         const double norm = contact.normal.norm();
         if (!(norm > 1e-12)) throw std::runtime_error(cw + ".normal: zero length");
-        contact.normal /= norm;
+        // As ObjectModel does: a unit normal (a plan file's) keeps its bits, and its cone edges
+        // are those the planner built.
+        if (std::abs(norm - 1.0) > kUnitNormTolerance) contact.normal /= norm;
         if (Has(contact_values[c], "edges")) {
           const json& e = Array(contact_values[c].at("edges"), cw + ".edges");
           if (e.empty()) throw std::runtime_error(cw + ".edges: empty");

@@ -62,17 +62,7 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
     # does not come first in initial library list"). Leak detection is off there: it would
     # report the Python interpreter's and roscpp's deliberate at-exit leaks, and fail the
     # launch. Our own executables (gtests, the node, the publisher) keep it everywhere else.
-    # gcc's libasan.so, or clang's shared runtime (every executable of a clang build links that
-    # one too: the top-level CMakeLists.txt says why).
-    if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-      set(FCGRASP_ASAN_RUNTIME ${FCGRASP_CLANG_RUNTIME_DIR}/libclang_rt.asan-x86_64.so)
-    else()
-      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-        OUTPUT_VARIABLE FCGRASP_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
-    endif()
-    if(NOT EXISTS ${FCGRASP_ASAN_RUNTIME})
-      message(FATAL_ERROR "the ASan runtime for the rostests is not at '${FCGRASP_ASAN_RUNTIME}'")
-    endif()
+    # FCGRASP_ASAN_RUNTIME: the top-level CMakeLists.txt finds it.
     foreach(test planner planner_node demo)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_ros_test_${test}.test PROPERTIES
         ENVIRONMENT "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0")

@@ -92,3 +92,44 @@ add_test(NAME layering_test
 add_test(NAME bench_paper_quick
   COMMAND ${CMAKE_COMMAND} -DFCGRASP=$<TARGET_FILE:fcgrasp> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
           -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_quick_test.cmake)
+
+# The Python module's tests (pytest, Debian's python3-pytest and python3-numpy), one CTest test
+# per file, against the module in the build tree (build/python) and the tool beside it.
+if(FCGRASP_PYTHON)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
+    RESULT_VARIABLE FCGRASP_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(FCGRASP_PYTEST_MISSING)
+    message(FATAL_ERROR "the Python module's tests need numpy and pytest for ${Python3_EXECUTABLE} "
+      "(Debian: apt-get install python3-numpy python3-pytest; ./dev.sh installs them), or "
+      "-DFCGRASP_BUILD_PYTHON=OFF")
+  endif()
+  set(FCGRASP_PYTHON_TEST_ENV
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "FCGRASP_CLI=$<TARGET_FILE:fcgrasp>"
+    "FCGRASP_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "FCGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "FCGRASP_CMAKE=${CMAKE_COMMAND}"
+    "PYTHONDONTWRITEBYTECODE=1")
+  if(FCGRASP_SANITIZE)
+    # python3 is not instrumented: the runtime comes first (ros/CMakeLists.txt says why), and
+    # leak detection is off (the interpreter's at-exit leaks).
+    list(APPEND FCGRASP_PYTHON_TEST_ENV "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME}"
+      "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  foreach(name check errors install load plan)
+    add_test(NAME python_${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py
+              --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_${name})
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${FCGRASP_PYTHON_TEST_ENV}"
+      LABELS python)
+  endforeach()
+  # The installed module's test installs the whole build tree: after everything is built.
+  set_tests_properties(python_install PROPERTIES LABELS "python;slow")
+  # The module's benchmark runs (its figures are printed, not asserted).
+  add_test(NAME python_bench_quick
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python/python_bench.py --quick
+            --json ${CMAKE_CURRENT_BINARY_DIR}/python_bench_quick.json)
+  set_tests_properties(python_bench_quick PROPERTIES ENVIRONMENT "${FCGRASP_PYTHON_TEST_ENV}"
+    LABELS python PASS_REGULAR_EXPRESSION "binding overhead: mean")
+endif()

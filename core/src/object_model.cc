@@ -25,7 +25,10 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
     if (!normals_.col(i).allFinite()) {
       ThrowInvalid("normal ", i, " has a non-finite component ", FormatVector(normals_.col(i)));
     }
-    const double norm = normals_.col(i).stableNorm();
+    // norm() is a third of stableNorm()'s cost, and exact enough unless its square overflows or
+    // underflows; then stableNorm() decides.
+    double norm = normals_.col(i).norm();
+    if (!(norm > 1e-150 && norm < 1e150)) norm = normals_.col(i).stableNorm();
     if (!(norm >= kMinNormalNorm)) {
       ThrowInvalid("normal ", i, " has zero length ", FormatVector(normals_.col(i)),
                    " (|n| = ", norm, ")");

@@ -94,7 +94,10 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   o.cluster_tolerance = cluster_tolerance;
   o.mesh_samples = mesh_samples;
   if (!crop_box.is_none()) {
-    const Eigen::Matrix3Xd corners = PointColumns(crop_box, "crop_box");
+    const auto numbers =
+        py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(crop_box);
+    if (!numbers) throw py::value_error("crop_box: expected 2 x 3 numbers (min, max corners)");
+    const Eigen::Matrix3Xd corners = PointColumns(numbers, "crop_box");
     if (corners.cols() != 2) throw py::value_error("crop_box: expected 2 x 3 corners (min, max)");
     if (!(corners.col(0).array() <= corners.col(1).array()).all()) {
       throw py::value_error("crop_box: the minimum corner exceeds the maximum");

@@ -1,0 +1,43 @@
+"""`cmake --install` puts a package that `import fcgrasp` finds from any folder, with no pip
+step and no PYTHONPATH: the prefix's lib/pythonX.Y/site-packages is the user site of a
+`--prefix ~/.local` install. The README's Python example runs against it."""
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+
+def readme_example(source_dir):
+    with open(os.path.join(source_dir, "README.md")) as f:
+        text = f.read()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks, "README.md has no ```python block"
+    return blocks[0]
+
+
+def test_installed_module_runs_the_readme_example(tmp_path, source_dir):
+    build = os.environ["FCGRASP_BUILD_DIR"]
+    cmake = os.environ.get("FCGRASP_CMAKE", "cmake")
+    prefix = tmp_path / "home" / ".local"
+    done = subprocess.run([cmake, "--install", build, "--prefix", str(prefix)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    version = f"python{sys.version_info.major}.{sys.version_info.minor}"
+    package = prefix / "lib" / version / "site-packages" / "fcgrasp"
+    assert (package / "__init__.pyi").is_file() and (package / "py.typed").is_file()
+
+    # A scratch folder with the mug where the README's example expects it.
+    scratch = tmp_path / "scratch"
+    (scratch / "data").mkdir(parents=True)
+    os.symlink(os.path.join(source_dir, "data", "025_mug.ply"), scratch / "data" / "025_mug.ply")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PYTHONUSERBASE"] = str(prefix)  # what ~/.local is to a user
+    code = readme_example(source_dir) + "\nprint('FCGRASP_FROM', fcgrasp.__file__)\n"
+    done = subprocess.run([sys.executable, "-c", code], cwd=scratch, env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+    origin = done.stdout.split("FCGRASP_FROM ")[-1].strip()
+    assert origin.startswith(str(package)), origin
+    assert "force closure" in done.stdout, done.stdout

@@ -1,0 +1,46 @@
+"""fcgrasp.load prepares a file as `fcgrasp plan FILE` does."""
+import numpy as np
+
+import fcgrasp
+
+
+def test_the_mug_as_the_tool_prepares_it(mug_path):
+    points, normals, report = fcgrasp.load(mug_path)
+    assert points.shape == normals.shape == (report["output_points"], 3)
+    assert points.dtype == np.float64 and points.flags["C_CONTIGUOUS"]
+    assert np.allclose(np.linalg.norm(normals, axis=1), 1.0)
+    assert report["normals"] == "faces" and not report["single_view"]
+    assert report["input_points"] >= report["object_points"] >= report["output_points"] > 1000
+    assert report["source_index"].shape == (len(points),)
+    assert report["torque_scale"] > 0 and report["torque_reference"].shape == (3,)
+
+
+def test_front_end_options_take_effect(mug_path):
+    full, _, full_report = fcgrasp.load(mug_path, points=0)
+    few, _, few_report = fcgrasp.load(mug_path, points=500)
+    assert len(full) == full_report["object_points"] > len(few)
+    assert 300 < len(few) < 800
+    centre = full_report["torque_reference"]
+    ball, _, ball_report = fcgrasp.load(mug_path, crop_sphere=(centre, 0.04), points=0)
+    assert np.all(np.linalg.norm(ball - centre, axis=1) <= 0.04 + 1e-12)
+    # Cropping does not move the torque frame (DESIGN.md): grasps of a region stay comparable.
+    assert np.array_equal(ball_report["torque_reference"], centre)
+    sampled, _, sampled_report = fcgrasp.load(mug_path, mesh_samples=4000, points=0, seed=3)
+    again, _, _ = fcgrasp.load(mug_path, mesh_samples=4000, points=0, seed=3)
+    assert sampled_report["normals"] == "samples" and np.array_equal(sampled, again)
+
+
+def test_estimated_normals_of_a_point_cloud(tmp_path):
+    # A sphere written as bare points: the front end estimates and orients the normals outward.
+    rng = np.random.default_rng(2)
+    p = rng.normal(size=(3000, 3))
+    p /= np.linalg.norm(p, axis=1)[:, None]
+    path = tmp_path / "ball.xyz"
+    np.savetxt(path, 0.05 * p)
+    points, normals, report = fcgrasp.load(path, points=0)
+    assert report["normals"].startswith("estimated")
+    radial = points / np.linalg.norm(points, axis=1)[:, None]
+    assert np.mean(np.einsum("ij,ij->i", radial, normals) > 0.95) > 0.97
+    result = fcgrasp.plan(points, normals, grasps=3, torque_reference=report["torque_reference"],
+                          torque_scale=report["torque_scale"])
+    assert len(result) == 3
