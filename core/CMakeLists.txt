@@ -4,6 +4,7 @@ add_library(fcgrasp_core STATIC
   src/closure_test.cc
   src/cone_closure_test.cc
   src/exact_checker.cc
+  src/filtered_checker.cc
   src/force_half_space.cc
   src/friction_cone.cc
   src/lp_closure_test.cc

@@ -17,6 +17,7 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/filtered_checker.h"
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/object_model.h"
@@ -94,7 +95,7 @@ CheckResult Check(const py::object& points, const py::object& normals, const py:
   std::int32_t* rank = out.rank.mutable_data();
   ExactCheckOptions options;
   options.compute_epsilon = compute_epsilon;
-  const ExactClosureChecker checker(options);
+  const FilteredClosureChecker checker(options);
   py::gil_scoped_release release;
   ParallelFor(k, threads, [&](std::int64_t r) {
     WrenchMatrix w(6, fingers * edges);

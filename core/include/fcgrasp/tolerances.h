@@ -57,4 +57,12 @@ inline constexpr double kConeAcceptMargin = 1e-8;
 /// infeasible points (residual 7e-5); at 1e-9 every solve certified (A x = b, x >= 0 to 1e-9).
 inline constexpr double kSimplexPivot = 1e-9;
 
+/// FilteredClosureChecker: relative (to |facet normal| |lifted point|, both about 1). A side
+/// value of the double description must be at least this far from 0 to be trusted: the
+/// round-off of a side is about 1e-15 for a start basis within kFilterConditioning, so this is
+/// a million times it; a set with a closer value goes to the exact checker.
+inline constexpr double kFilterMargin = 1e-9;
+/// FilteredClosureChecker: largest 1-norm condition number of the 7 x 7 start basis it trusts.
+inline constexpr double kFilterConditioning = 1e6;
+
 }  // namespace fcgrasp
