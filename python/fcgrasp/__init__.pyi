@@ -111,11 +111,16 @@ def check(
     torque_scale: Optional[float] = None,
     threads: int = 1,
     epsilon: bool = True,
+    exact_epsilon: bool = False,
 ) -> CheckResult:
-    """Exact force-closure verdict and epsilon for each row of a K x n contact array."""
+    """Exact force-closure verdict and epsilon for each row of a K x n contact array.
+
+    epsilon is the double-precision minimum over the hull's facets (within about 1e-12 of the
+    exact one); exact_epsilon=True gives `fcgrasp check`'s exactly rounded minimum.
+    """
 
 def epsilon(
-    wrenches: npt.NDArray[np.float64], *, threads: int = 1
+    wrenches: npt.NDArray[np.float64], *, threads: int = 1, exact: bool = False
 ) -> Union[float, npt.NDArray[np.float64]]:
     """Exact Ferrari-Canny epsilon of a 6 x k wrench matrix (a float) or a B x 6 x k batch."""
 

@@ -64,7 +64,8 @@ void ParallelFor(std::int64_t count, int threads, const std::function<void(std::
 
 CheckResult Check(const py::object& points, const py::object& normals, const py::object& contacts,
                   double mu, int edges, const py::object& torque_reference,
-                  const py::object& torque_scale, int threads, bool compute_epsilon) {
+                  const py::object& torque_scale, int threads, bool compute_epsilon,
+                  bool exact_epsilon) {
   Eigen::Matrix3Xd p = PointColumns(points, "points");
   Eigen::Matrix3Xd n = PointColumns(normals, "normals");
   if (p.cols() != n.cols()) {
@@ -95,7 +96,9 @@ CheckResult Check(const py::object& points, const py::object& normals, const py:
   std::int32_t* rank = out.rank.mutable_data();
   ExactCheckOptions options;
   options.compute_epsilon = compute_epsilon;
-  const FilteredClosureChecker checker(options);
+  const FilteredClosureChecker filtered(options);
+  const ExactClosureChecker exact(options);
+  const bool use_exact = compute_epsilon && exact_epsilon;
   py::gil_scoped_release release;
   ParallelFor(k, threads, [&](std::int64_t r) {
     WrenchMatrix w(6, fingers * edges);
@@ -105,7 +108,7 @@ CheckResult Check(const py::object& points, const py::object& normals, const py:
       cone.Edges(object.normals().col(i), &forces);
       for (int e = 0; e < edges; ++e) w.col(c * edges + e) = object.WrenchAt(i, forces.col(e));
     }
-    const ExactCheckResult result = checker.Check(w);
+    const ExactCheckResult result = use_exact ? exact.Check(w) : filtered.Check(w);
     verdict[r] = result.force_closure;
     epsilon[r] = result.epsilon;
     rank[r] = result.rank;
@@ -137,7 +140,7 @@ void DefineCheck(py::module_& m) {
                     "arithmetic on the doubles")
       .def_readonly("epsilon", &CheckResult::epsilon,
                     "K float64: radius of the largest origin-centred ball inside the wrench hull "
-                    "(Ferrari-Canny), the exact minimum rounded once; 0 when not force closure")
+                    "(Ferrari-Canny); 0 when not force closure")
       .def_readonly("rank", &CheckResult::rank, "K int32: exact rank of each wrench set")
       .def("__len__", [](const CheckResult& r) { return r.force_closure.shape(0); })
       .def("__repr__", [](const CheckResult& r) {
@@ -150,14 +153,18 @@ void DefineCheck(py::module_& m) {
   m.def("check", &Check, py::arg("points"), py::arg("normals"), py::arg("contacts"),
         py::kw_only(), py::arg("mu") = 0.5, py::arg("edges") = 3,
         py::arg("torque_reference") = py::none(), py::arg("torque_scale") = py::none(),
-        py::arg("threads") = 1, py::arg("epsilon") = true,
+        py::arg("threads") = 1, py::arg("epsilon") = true, py::arg("exact_epsilon") = false,
         R"doc(Decide force closure exactly for each row of a K x n contact array.
 
 Each contact i gets the m-edge pyramid inscribed in its Coulomb cone of coefficient mu (edges
 f_j = -n_i + mu (cos t_j t1 + sin t_j t2), section III-A) and the primitive wrenches
 (f; (p_i - c) x f / rho) of eq. 1; the grasp is force closure when these n m wrenches positively
-span R^6. The verdict comes from CGAL's exact 6D hull, epsilon is the exact smallest
-origin-facet distance, as `fcgrasp check` and `plan --verify` compute them.
+span R^6 (prop. 1-2). The verdict is exact: the hull's facets are enumerated in double precision
+(FilteredClosureChecker) when every decision clears a margin a million times its round-off, and
+by CGAL's exact 6D triangulation otherwise. epsilon, the smallest origin-facet distance
+(Ferrari-Canny), is then the double-precision minimum, within about 1e-12 of the exactly rounded
+one; exact_epsilon=True computes it as `fcgrasp check` and `plan --verify` do (CGAL, exact
+rationals near the minimum), bit for bit, about 30 times slower.
 
 points, normals: N x 3 float64 arrays; contacts: K x n integer point indices (a 1-D array is
 one set). The torque reference and scale default to those plan() uses for the same points.
@@ -166,18 +173,23 @@ epsilon=False gives the verdicts alone, faster.)doc");
 
   m.def(
       "epsilon",
-      [](const py::object& wrenches, int threads) {
-        const ExactClosureChecker checker;
+      [](const py::object& wrenches, int threads, bool exact) {
+        if (exact) {
+          const ExactClosureChecker checker;
+          return PerSet<double>(wrenches, threads,
+                                [&](const WrenchMatrix& w) { return checker.Check(w).epsilon; });
+        }
+        const FilteredClosureChecker checker;
         return PerSet<double>(wrenches, threads,
                               [&](const WrenchMatrix& w) { return checker.Check(w).epsilon; });
       },
-      py::arg("wrenches"), py::kw_only(), py::arg("threads") = 1,
+      py::arg("wrenches"), py::kw_only(), py::arg("threads") = 1, py::arg("exact") = false,
       R"doc(Ferrari-Canny epsilon of raw wrenches, exactly.
 
 wrenches: a 6 x k float64 matrix (one wrench per column: force; torque / rho), or a B x 6 x k
-batch. Gives the radius of the largest origin-centred ball inside their convex hull, the exact
-minimum over the hull's facets rounded once, and 0 when the set is not force closure: a float,
-or an array of B floats.)doc");
+batch. Gives the radius of the largest origin-centred ball inside their convex hull, 0 when the
+set is not force closure: a float, or an array of B floats. As in check(): the minimum over the
+facets in double precision, or with exact=True the exact minimum rounded once (CGAL).)doc");
 
   m.def(
       "is_force_closure",
@@ -185,7 +197,7 @@ or an array of B floats.)doc");
         if (exact) {
           ExactCheckOptions options;
           options.compute_epsilon = false;
-          const ExactClosureChecker checker(options);
+          const FilteredClosureChecker checker(options);
           return PerSet<bool>(wrenches, threads,
                               [&](const WrenchMatrix& w) { return checker.Check(w).force_closure; });
         }
@@ -196,8 +208,9 @@ or an array of B floats.)doc");
       py::arg("wrenches"), py::kw_only(), py::arg("exact") = true, py::arg("threads") = 1,
       R"doc(Do raw wrenches positively span R^6 (force closure, prop. 1-2)?
 
-wrenches: a 6 x k float64 matrix or a B x 6 x k batch. exact=True decides in exact arithmetic
-(CGAL's 6D hull); exact=False solves the closure LP max t s.t. sum l_i w_i = 0, sum l_i = 1,
+wrenches: a 6 x k float64 matrix or a B x 6 x k batch. exact=True gives the exact verdict (a
+double-precision hull whose decisions all clear their round-off, CGAL's exact 6D hull when one
+does not); exact=False solves the closure LP max t s.t. sum l_i w_i = 0, sum l_i = 1,
 l_i >= t in double precision, a few microseconds per set, and reports boundary cases as not
 force closure. Gives a bool, or an array of B bools.)doc");
 }

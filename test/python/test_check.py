@@ -13,7 +13,8 @@ from conftest import random_contact_sets, read_json
 def test_verdicts_equal_the_tools_exact_checker(cli, tmp_path, name, fingers, mu, edges, count):
     points, normals = fcgrasp.builtin_object(name)
     sets = random_contact_sets(points, count, fingers, seed=fingers * 1000 + count)
-    result = fcgrasp.check(points, normals, sets, mu=mu, edges=edges)
+    result = fcgrasp.check(points, normals, sets, mu=mu, edges=edges, exact_epsilon=True)
+    fast = fcgrasp.check(points, normals, sets, mu=mu, edges=edges)
     # The same sets as a plan file (positions and normals, no edges): `fcgrasp check` builds
     # each cone from mu and cone_edges and decides with the exact checker.
     plan = tmp_path / "sets.json"
@@ -30,6 +31,9 @@ def test_verdicts_equal_the_tools_exact_checker(cli, tmp_path, name, fingers, mu
     assert [v["force_closure"] for v in verdicts] == result.force_closure.tolist()
     assert [v["epsilon"] for v in verdicts] == result.epsilon.tolist()
     assert [v["rank"] for v in verdicts] == result.rank.tolist()
+    # The default epsilon: the same verdicts, epsilon to round-off.
+    assert np.array_equal(fast.force_closure, result.force_closure)
+    assert np.allclose(fast.epsilon, result.epsilon, rtol=1e-10, atol=1e-14)
     closing = result.force_closure.mean()
     assert 0.05 < closing < 0.95, f"{closing:.2f} of the sets close: the sample decides little"
 
@@ -85,6 +89,7 @@ def test_raw_wrenches_single_and_batched():
     lp = fcgrasp.is_force_closure(batch, exact=False, threads=2)
     assert np.array_equal(lp[result.epsilon > 1e-6], result.force_closure[result.epsilon > 1e-6])
     # One 6 x k matrix gives a scalar, C or Fortran order.
+    assert np.allclose(fcgrasp.epsilon(batch, exact=True), eps, rtol=1e-10, atol=1e-14)
     assert isinstance(fcgrasp.epsilon(batch[0]), float)
     assert fcgrasp.epsilon(np.asfortranarray(batch[0])) == eps[0]
     assert fcgrasp.is_force_closure(batch[1]) == closing[1]
