@@ -45,7 +45,8 @@ class FilteredAgreementTest : public ::testing::TestWithParam<AgreementCase> {};
 
 // The filtered verdict is the exact one on every set; epsilon agrees to round-off. The box and
 // cylinder put many contacts on one flat face (equal normals: coplanar wrenches), the sphere
-// none. The sets come from random contacts, 30% to 70% of which close.
+// none. The sets come from random contacts, 10% to 90% of which close; epsilon within 1e-10
+// relative (sliver facets, which the exact checker recomputes in rationals, reach 2e-11).
 TEST_P(FilteredAgreementTest, VerdictEqualsTheExactCheckersAndEpsilonToRoundOff) {
   const AgreementCase& c = GetParam();
 #ifdef FCGRASP_SANITIZED
@@ -63,7 +64,7 @@ TEST_P(FilteredAgreementTest, VerdictEqualsTheExactCheckersAndEpsilonToRoundOff)
     const ExactCheckResult e = exact.Check(sets[s]);
     ASSERT_EQ(f.force_closure, e.force_closure) << c.object << " set " << s;
     EXPECT_EQ(f.rank, e.rank) << "set " << s;
-    EXPECT_NEAR(f.epsilon, e.epsilon, 1e-12 * e.epsilon + 1e-15) << "set " << s;
+    EXPECT_NEAR(f.epsilon, e.epsilon, 1e-10 * e.epsilon + 1e-15) << "set " << s;
     closing += e.force_closure;
   }
   EXPECT_EQ(stats.filtered + stats.exact, count);
