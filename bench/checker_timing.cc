@@ -11,6 +11,7 @@
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/filtered_checker.h"
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/lp_closure_test.h"
 
@@ -72,6 +73,8 @@ int main(int argc, char** argv) {
        [&](const WrenchMatrix& w) { fcgrasp::ExactClosureChecker(verdict).Check(w); }},
       {"exact verdict + epsilon",
        [&](const WrenchMatrix& w) { fcgrasp::ExactClosureChecker(epsilon).Check(w); }},
+      {"filtered verdict + epsilon",
+       [&](const WrenchMatrix& w) { fcgrasp::FilteredClosureChecker(epsilon).Check(w); }},
       {"exact LP margin",
        [&](const WrenchMatrix& w) { fcgrasp::ExactClosureChecker(margin).Check(w); }},
   };

@@ -16,7 +16,7 @@ class PlanResult:
     """The grasps plan() found, K of them, with n contacts and m cone edges each."""
     contacts: npt.NDArray[np.int64]  # K x n point indices; the last is the nth finger
     edges: npt.NDArray[np.float64]  # K x n x m x 3 edge forces of the linearised cones
-    wrenches: npt.NDArray[np.float64]  # K x 6 x (n m) primitive wrenches (eq. 1)
+    wrenches: npt.NDArray[np.float64]  # K x 6 x (n m) primitive wrenches (section III-B)
     basis_quality: npt.NDArray[np.float64]  # K, eq. 4 quality of the first n-1 fingers' basis
     epsilon: npt.NDArray[np.float64]  # K, exact epsilon with verify=True, NaN otherwise
     test_margin: npt.NDArray[np.float64]  # K, depth of the acceptance

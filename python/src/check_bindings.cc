@@ -158,7 +158,7 @@ void DefineCheck(py::module_& m) {
 
 Each contact i gets the m-edge pyramid inscribed in its Coulomb cone of coefficient mu (edges
 f_j = -n_i + mu (cos t_j t1 + sin t_j t2), section III-A) and the primitive wrenches
-(f; (p_i - c) x f / rho) of eq. 1; the grasp is force closure when these n m wrenches positively
+(f; (p_i - c) x f / rho) of section III-B; the grasp is force closure when these n m wrenches positively
 span R^6 (prop. 1-2). The verdict is exact: the hull's facets are enumerated in double precision
 (FilteredClosureChecker) when every decision clears a margin a million times its round-off, and
 by CGAL's exact 6D triangulation otherwise. epsilon, the smallest origin-facet distance

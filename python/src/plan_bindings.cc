@@ -181,7 +181,7 @@ void DefinePlan(py::module_& m) {
                     "each contact's linearised cone (inscribed pyramid, section III-A)")
       .def_readonly("wrenches", &PlanResult::wrenches,
                     "K x 6 x (n m): the primitive wrenches (f; (p - c) x f / rho) of every edge, "
-                    "contact after contact (eq. 1): what epsilon() and is_force_closure() take")
+                    "contact after contact (section III-B): what epsilon() and is_force_closure() take")
       .def_readonly("basis_quality", &PlanResult::basis_quality,
                     "K: eq. 4 quality (the hypertetrahedron criterion) of the best basis of the "
                     "first n-1 fingers")

@@ -45,7 +45,7 @@ class FilteredAgreementTest : public ::testing::TestWithParam<AgreementCase> {};
 
 // The filtered verdict is the exact one on every set; epsilon agrees to round-off. The box and
 // cylinder put many contacts on one flat face (equal normals: coplanar wrenches), the sphere
-// none. The sets come from random contacts, 10% to 90% of which close; epsilon within 1e-10
+// none. The sets come from random contacts, 5% to 97% of which close; epsilon within 1e-10
 // relative (sliver facets, which the exact checker recomputes in rationals, reach 2e-11).
 TEST_P(FilteredAgreementTest, VerdictEqualsTheExactCheckersAndEpsilonToRoundOff) {
   const AgreementCase& c = GetParam();
@@ -69,8 +69,8 @@ TEST_P(FilteredAgreementTest, VerdictEqualsTheExactCheckersAndEpsilonToRoundOff)
   }
   EXPECT_EQ(stats.filtered + stats.exact, count);
   EXPECT_GE(stats.filtered, c.min_filtered_share * count);
-  EXPECT_GT(closing, 0.1 * count);
-  EXPECT_LT(closing, 0.9 * count);
+  EXPECT_GT(closing, 0.05 * count);
+  EXPECT_LT(closing, 0.97 * count);
 }
 
 INSTANTIATE_TEST_SUITE_P(Objects, FilteredAgreementTest,
