@@ -103,7 +103,8 @@ def bench_plan(plans):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--sets", type=int, default=100000)
-    parser.add_argument("--scipy-sets", type=int, default=5000)
+    parser.add_argument("--scipy-sets", type=int, default=100000,
+                        help="sets of the scipy loop (its first S sets; default: all)")
     parser.add_argument("--plans", type=int, default=2000)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--quick", action="store_true", help="2,000 sets, 200 scipy sets, 50 plans")

@@ -115,8 +115,8 @@ def check(
 ) -> CheckResult:
     """Exact force-closure verdict and epsilon for each row of a K x n contact array.
 
-    epsilon is the double-precision minimum over the hull's facets (within about 1e-12 of the
-    exact one); exact_epsilon=True gives `fcgrasp check`'s exactly rounded minimum.
+    epsilon is the double-precision minimum over the hull's facets (within about 1e-10 relative
+    of the exact one); exact_epsilon=True gives `fcgrasp check`'s exactly rounded minimum.
     """
 
 def epsilon(

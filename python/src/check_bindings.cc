@@ -162,8 +162,8 @@ f_j = -n_i + mu (cos t_j t1 + sin t_j t2), section III-A) and the primitive wren
 span R^6 (prop. 1-2). The verdict is exact: the hull's facets are enumerated in double precision
 (FilteredClosureChecker) when every decision clears a margin a million times its round-off, and
 by CGAL's exact 6D triangulation otherwise. epsilon, the smallest origin-facet distance
-(Ferrari-Canny), is then the double-precision minimum, within about 1e-12 of the exactly rounded
-one; exact_epsilon=True computes it as `fcgrasp check` and `plan --verify` do (CGAL, exact
+(Ferrari-Canny), is then the double-precision minimum, within about 1e-10 relative of the
+exactly rounded one; exact_epsilon=True computes it as `fcgrasp check` and `plan --verify` do (CGAL, exact
 rationals near the minimum), bit for bit, about 30 times slower.
 
 points, normals: N x 3 float64 arrays; contacts: K x n integer point indices (a 1-D array is

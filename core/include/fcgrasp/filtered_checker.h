@@ -25,9 +25,11 @@ struct FilteredCheckStats {
 ///    branches as an exact one would, and the verdict is the exact one.
 ///  - Anything else (a near-degenerate set, an origin near the hull's boundary, rank < 6, more
 ///    than 64 wrenches, the LP margin asked for) goes to ExactClosureChecker.
-/// The verdict always equals ExactClosureChecker's; epsilon equals it to about 1e-13 relative
-/// (the exact checker rounds the exact minimum once; this one computes the minimum in double).
-/// About 30 times faster for 12 wrenches (m = 3, n = 4).
+/// The verdict always equals ExactClosureChecker's; epsilon equals it to 1e-10 relative (2e-11
+/// seen on sliver facets, 1e-16 usually): the exact checker rounds the exact minimum once, this
+/// one computes the minimum in double. Before the hull, ten relaxation steps look for a
+/// direction every wrench points along (certified "not force closure"). 8 us against 315 us
+/// (median) for 12 wrenches (m = 3, n = 4); 290 us against 35 ms for 32 (m = 8).
 class FilteredClosureChecker {
  public:
   explicit FilteredClosureChecker(const ExactCheckOptions& options = {})
