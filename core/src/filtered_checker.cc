@@ -98,8 +98,7 @@ bool FilteredHull(const WrenchMatrix& w, Rays* rays, Rays* next, std::vector<dou
   for (int i = 0; i < 7; ++i) {
     Vector7d h;
     h << inverse.row(i).transpose(), 0.0;
-    rays->Add(h.normalized(),
-              basis_bits & ~(std::uint64_t{1} << cols[i]));
+    rays->Add(h.normalized(), basis_bits & ~(std::uint64_t{1} << cols[i]));
   }
 
   for (int j = 0; j < k; ++j) {

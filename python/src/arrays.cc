@@ -110,8 +110,8 @@ ContactRows ContactIndexRows(const py::handle& value, const char* name, int poin
   for (Eigen::Index r = 0; r < out.rows(); ++r) {
     for (Eigen::Index c = 0; c < out.cols(); ++c) {
       if (out(r, c) < 0 || out(r, c) >= points) {
-        Fail(name, "[" + std::to_string(r) + ", " + std::to_string(c) + "] = " +
-                       std::to_string(out(r, c)) + " is not a point index (there are " +
+        Fail(name, "[" + std::to_string(r) + ", " + std::to_string(c) +
+                       "] = " + std::to_string(out(r, c)) + " is not a point index (there are " +
                        std::to_string(points) + " points)");
       }
     }

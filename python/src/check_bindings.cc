@@ -150,10 +150,10 @@ void DefineCheck(py::module_& m) {
                std::to_string(n) + " force closure>";
       });
 
-  m.def("check", &Check, py::arg("points"), py::arg("normals"), py::arg("contacts"),
-        py::kw_only(), py::arg("mu") = 0.5, py::arg("edges") = 3,
-        py::arg("torque_reference") = py::none(), py::arg("torque_scale") = py::none(),
-        py::arg("threads") = 1, py::arg("epsilon") = true, py::arg("exact_epsilon") = false,
+  m.def("check", &Check, py::arg("points"), py::arg("normals"), py::arg("contacts"), py::kw_only(),
+        py::arg("mu") = 0.5, py::arg("edges") = 3, py::arg("torque_reference") = py::none(),
+        py::arg("torque_scale") = py::none(), py::arg("threads") = 1, py::arg("epsilon") = true,
+        py::arg("exact_epsilon") = false,
         R"doc(Decide force closure exactly for each row of a K x n contact array.
 
 Each contact i gets the m-edge pyramid inscribed in its Coulomb cone of coefficient mu (edges
@@ -198,12 +198,12 @@ facets in double precision, or with exact=True the exact minimum rounded once (C
           ExactCheckOptions options;
           options.compute_epsilon = false;
           const FilteredClosureChecker checker(options);
-          return PerSet<bool>(wrenches, threads,
-                              [&](const WrenchMatrix& w) { return checker.Check(w).force_closure; });
+          return PerSet<bool>(wrenches, threads, [&](const WrenchMatrix& w) {
+            return checker.Check(w).force_closure;
+          });
         }
-        return PerSet<bool>(wrenches, threads, [](const WrenchMatrix& w) {
-          return LpClosureTest(w).force_closure;
-        });
+        return PerSet<bool>(wrenches, threads,
+                            [](const WrenchMatrix& w) { return LpClosureTest(w).force_closure; });
       },
       py::arg("wrenches"), py::kw_only(), py::arg("exact") = true, py::arg("threads") = 1,
       R"doc(Do raw wrenches positively span R^6 (force closure, prop. 1-2)?

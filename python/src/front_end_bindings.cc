@@ -41,7 +41,8 @@ std::vector<std::string> Paths(const py::object& value) {
                           std::string(py::str(value.get_type())));
   }
   std::vector<std::string> paths;
-  for (const py::handle item : value) paths.push_back(os.attr("fsdecode")(item).cast<std::string>());
+  for (const py::handle item : value)
+    paths.push_back(os.attr("fsdecode")(item).cast<std::string>());
   if (paths.empty()) throw py::value_error("path: empty list of files");
   return paths;
 }
@@ -58,12 +59,12 @@ void RequireExisting(const std::vector<std::string>& paths) {
 }
 
 py::tuple Load(const py::object& path, const std::string& normals, const std::string& orientation,
-               const py::object& viewpoint, int normal_k, double normal_radius,
-               bool keep_outliers, bool remove_plane, double plane_distance,
-               const std::string& cluster, const py::object& cluster_near,
-               double cluster_tolerance, int mesh_samples, const py::object& crop_box,
-               const py::object& crop_sphere, const py::object& crop_indices,
-               double flat_fraction, int points, std::uint64_t seed, int threads) {
+               const py::object& viewpoint, int normal_k, double normal_radius, bool keep_outliers,
+               bool remove_plane, double plane_distance, const std::string& cluster,
+               const py::object& cluster_near, double cluster_tolerance, int mesh_samples,
+               const py::object& crop_box, const py::object& crop_sphere,
+               const py::object& crop_indices, double flat_fraction, int points, std::uint64_t seed,
+               int threads) {
   using frontend::ClusterChoice;
   using frontend::NormalOrientation;
   using frontend::NormalSource;
@@ -106,8 +107,8 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   }
   if (!crop_sphere.is_none()) {
     const auto sphere = crop_sphere.cast<std::pair<py::object, double>>();
-    o.crop_sphere = std::make_pair(*OptionalVector3(sphere.first, "crop_sphere centre"),
-                                   sphere.second);
+    o.crop_sphere =
+        std::make_pair(*OptionalVector3(sphere.first, "crop_sphere centre"), sphere.second);
     if (!(sphere.second > 0)) throw py::value_error("crop_sphere: the radius must be > 0");
   }
   if (!crop_indices.is_none()) {
@@ -162,17 +163,17 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
 }  // namespace
 
 void DefineFrontEnd(py::module_& m) {
-  m.def("load", &Load, py::arg("path"), py::kw_only(), py::arg("normals") = "auto",
-        py::arg("orientation") = "auto", py::arg("viewpoint") = py::none(),
-        py::arg("normal_k") = 100, py::arg("normal_radius") = 0.0,
-        py::arg("keep_outliers") = false, py::arg("remove_plane") = false,
-        py::arg("plane_distance") = 0.0, py::arg("cluster") = "none",
-        py::arg("cluster_near") = py::none(), py::arg("cluster_tolerance") = 0.0,
-        py::arg("mesh_samples") = 0, py::arg("crop_box") = py::none(),
-        py::arg("crop_sphere") = py::none(), py::arg("crop_indices") = py::none(),
-        py::arg("flat_fraction") = 1.0, py::arg("points") = 3000, py::arg("seed") = 1,
-        py::arg("threads") = 0,
-        R"doc(Read a mesh or a point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
+  m.def(
+      "load", &Load, py::arg("path"), py::kw_only(), py::arg("normals") = "auto",
+      py::arg("orientation") = "auto", py::arg("viewpoint") = py::none(), py::arg("normal_k") = 100,
+      py::arg("normal_radius") = 0.0, py::arg("keep_outliers") = false,
+      py::arg("remove_plane") = false, py::arg("plane_distance") = 0.0, py::arg("cluster") = "none",
+      py::arg("cluster_near") = py::none(), py::arg("cluster_tolerance") = 0.0,
+      py::arg("mesh_samples") = 0, py::arg("crop_box") = py::none(),
+      py::arg("crop_sphere") = py::none(), py::arg("crop_indices") = py::none(),
+      py::arg("flat_fraction") = 1.0, py::arg("points") = 3000, py::arg("seed") = 1,
+      py::arg("threads") = 0,
+      R"doc(Read a mesh or a point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
 path: a file (.pcd, .ply, .obj, .stl, .off, .xyz/.txt/.pts), or a list of registered views of
 one object. The options are the front end options of `fcgrasp plan` (--normals, --orientation,

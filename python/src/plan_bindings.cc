@@ -77,8 +77,7 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   options.cone_edges = edges;
   options.grasps = grasps;
   if (!ParseClosureTestKind(test, &options.test)) {
-    throw py::value_error("test: unknown test '" + test + "' (known: " + ClosureTestNames() +
-                          ")");
+    throw py::value_error("test: unknown test '" + test + "' (known: " + ClosureTestNames() + ")");
   }
   options.seed = seed;
   options.threads = threads;
@@ -91,9 +90,9 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   options.reject_closing_first_contacts = !allow_closing_first;
   options.deepest_completion = deepest;
   if (verify && fingers * edges > kMaxHullWrenches) {
-    throw py::value_error("verify needs the hull of fingers x edges = " +
-                          std::to_string(fingers * edges) + " wrenches, more than the " +
-                          std::to_string(kMaxHullWrenches) + " accepted");
+    throw py::value_error(
+        "verify needs the hull of fingers x edges = " + std::to_string(fingers * edges) +
+        " wrenches, more than the " + std::to_string(kMaxHullWrenches) + " accepted");
   }
 
   const ObjectModel object = Model(points, normals, torque_reference, torque_scale);
@@ -179,9 +178,10 @@ void DefinePlan(py::module_& m) {
       .def_readonly("edges", &PlanResult::edges,
                     "K x n x m x 3: the edge forces f_j = -n + mu (cos t_j t1 + sin t_j t2) of "
                     "each contact's linearised cone (inscribed pyramid, section III-A)")
-      .def_readonly("wrenches", &PlanResult::wrenches,
-                    "K x 6 x (n m): the primitive wrenches (f; (p - c) x f / rho) of every edge, "
-                    "contact after contact (section III-B): what epsilon() and is_force_closure() take")
+      .def_readonly(
+          "wrenches", &PlanResult::wrenches,
+          "K x 6 x (n m): the primitive wrenches (f; (p - c) x f / rho) of every edge, "
+          "contact after contact (section III-B): what epsilon() and is_force_closure() take")
       .def_readonly("basis_quality", &PlanResult::basis_quality,
                     "K: eq. 4 quality (the hypertetrahedron criterion) of the best basis of the "
                     "first n-1 fingers")
@@ -214,15 +214,14 @@ void DefinePlan(py::module_& m) {
                r.message + ">";
       });
 
-  m.def("plan", &Plan, py::arg("points"), py::arg("normals"), py::kw_only(),
-        py::arg("fingers") = 4, py::arg("mu") = 0.5, py::arg("edges") = 3, py::arg("grasps") = 1,
-        py::arg("test") = "basis", py::arg("seed") = 1, py::arg("threads") = 1,
-        py::arg("threshold") = 0.0, py::arg("alpha") = 0.5, py::arg("nbpoints") = 100,
-        py::arg("min_distance") = 0.0, py::arg("max_iterations") = 1000000,
-        py::arg("time_limit") = 10.0, py::arg("allow_closing_first") = false,
-        py::arg("deepest") = false, py::arg("region") = py::none(),
-        py::arg("torque_reference") = py::none(), py::arg("torque_scale") = py::none(),
-        py::arg("verify") = false,
+  m.def("plan", &Plan, py::arg("points"), py::arg("normals"), py::kw_only(), py::arg("fingers") = 4,
+        py::arg("mu") = 0.5, py::arg("edges") = 3, py::arg("grasps") = 1, py::arg("test") = "basis",
+        py::arg("seed") = 1, py::arg("threads") = 1, py::arg("threshold") = 0.0,
+        py::arg("alpha") = 0.5, py::arg("nbpoints") = 100, py::arg("min_distance") = 0.0,
+        py::arg("max_iterations") = 1000000, py::arg("time_limit") = 10.0,
+        py::arg("allow_closing_first") = false, py::arg("deepest") = false,
+        py::arg("region") = py::none(), py::arg("torque_reference") = py::none(),
+        py::arg("torque_scale") = py::none(), py::arg("verify") = false,
         R"doc(Plan n-finger force-closure grasps on points with outward normals.
 
 The randomised loop of section VI: draw n-1 non-aligned contacts, keep them when the best basis
