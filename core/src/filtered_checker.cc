@@ -36,6 +36,35 @@ constexpr double kFilterZero = 1e-13;
 // A final facet must hold its own points to this (relative; their sides are about 1e-16).
 constexpr double kFacetResidual = 1e-11;
 
+// Gram-Schmidt with column pivoting on r[0..k), the columns (scaled to unit length) overwritten
+// by their residuals: picks `count` of them, the most independent first, into `cols` and the bits
+// of `used`. False when a pick's residual norm is not above `min_norm` (rank < count).
+template <typename Vector>
+bool PivotedGramSchmidt(Vector* r, int k, int count, double min_norm, int* cols,
+                        std::uint64_t* used) {
+  *used = 0;
+  for (int i = 0; i < count; ++i) {
+    int best = -1;
+    double best_norm = min_norm * min_norm;
+    for (int j = 0; j < k; ++j) {
+      if (*used >> j & 1) continue;
+      const double norm = r[j].squaredNorm();
+      if (norm > best_norm) {
+        best_norm = norm;
+        best = j;
+      }
+    }
+    if (best < 0) return false;
+    cols[i] = best;
+    *used |= std::uint64_t{1} << best;
+    const Vector q = r[best] / std::sqrt(best_norm);
+    for (int j = 0; j < k; ++j) {
+      if (!(*used >> j & 1)) r[j] -= q.dot(r[j]) * q;
+    }
+  }
+  return true;
+}
+
 struct Rays {
   std::vector<Vector7d, Eigen::aligned_allocator<Vector7d>> h;  // unit facet normals (a; b)
   std::vector<std::uint64_t> zero;  // the lifted points each facet holds
@@ -67,28 +96,10 @@ bool FilteredHull(const WrenchMatrix& w, Rays* rays, Rays* next, std::vector<dou
   // first): the polar of their cone has the rows of the inverse as its extreme rays (row i is
   // orthogonal to every generator but i).
   std::uint64_t basis_bits = 0;
-  Matrix7d b;
   int cols[7];
-  for (int i = 0; i < 7; ++i) {
-    int best = -1;
-    double best_norm = 0.0;
-    for (int j = 0; j < k; ++j) {
-      if (basis_bits >> j & 1) continue;
-      const double norm = residual[j].squaredNorm();
-      if (norm > best_norm) {
-        best_norm = norm;
-        best = j;
-      }
-    }
-    if (best < 0) return false;  // rank < 7
-    cols[i] = best;
-    b.col(i) = x[best].head<7>();
-    basis_bits |= std::uint64_t{1} << best;
-    const Vector7d q = residual[best] / std::sqrt(best_norm);
-    for (int j = 0; j < k; ++j) {
-      if (!(basis_bits >> j & 1)) residual[j] -= q.dot(residual[j]) * q;
-    }
-  }
+  if (!PivotedGramSchmidt(residual, k, 7, 0.0, cols, &basis_bits)) return false;  // rank < 7
+  Matrix7d b;
+  for (int i = 0; i < 7; ++i) b.col(i) = x[cols[i]].head<7>();
   const Eigen::PartialPivLU<Matrix7d> lu(b);
   const Matrix7d inverse = lu.inverse();
   const double condition =
@@ -214,32 +225,15 @@ bool OneSided(const WrenchMatrix& w) {
   return false;
 }
 
-// Rank 6, certified: Gram-Schmidt with column pivoting finds 6 wrenches whose residual norms all
-// exceed kFilterMargin of their own (any perturbation of that size keeps them independent).
+// Rank 6, certified: pivoted Gram-Schmidt finds 6 wrenches whose residuals all keep more than
+// 1e-6 of their length (a perturbation of 1e-9, kFilterMargin, leaves them independent).
 bool FullRank(const WrenchMatrix& w) {
   const int k = static_cast<int>(w.cols());
   Wrench r[kMaxFilterWrenches];
   for (int j = 0; j < k; ++j) r[j] = w.col(j) / w.col(j).norm();
+  int cols[6];
   std::uint64_t used = 0;
-  for (int i = 0; i < 6; ++i) {
-    int best = -1;
-    double best_norm = 0.0;
-    for (int j = 0; j < k; ++j) {
-      if (used >> j & 1) continue;
-      const double norm = r[j].squaredNorm();
-      if (norm > best_norm) {
-        best_norm = norm;
-        best = j;
-      }
-    }
-    if (best < 0 || !(best_norm > kFilterMargin * kFilterMargin * 1e6)) return false;
-    used |= std::uint64_t{1} << best;
-    const Wrench q = r[best] / std::sqrt(best_norm);
-    for (int j = 0; j < k; ++j) {
-      if (!(used >> j & 1)) r[j] -= q.dot(r[j]) * q;
-    }
-  }
-  return true;
+  return PivotedGramSchmidt(r, k, 6, 1e-6, cols, &used);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace fcgrasp::python {
 namespace {
@@ -77,6 +78,28 @@ Eigen::Matrix3Xd PointColumns(const py::handle& value, const char* name) {
   return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>>(
              static_cast<const double*>(a.data()), n, 3)
       .transpose();
+}
+
+ObjectModel ModelFromArrays(const py::handle& points, const py::handle& normals,
+                            const py::handle& torque_reference, const py::handle& torque_scale) {
+  Eigen::Matrix3Xd p = PointColumns(points, "points");
+  Eigen::Matrix3Xd n = PointColumns(normals, "normals");
+  if (p.cols() != n.cols()) {
+    throw py::value_error("normals: " + std::to_string(n.cols()) + " normals for " +
+                          std::to_string(p.cols()) + " points");
+  }
+  ObjectModelOptions options;
+  options.torque_reference = OptionalVector3(torque_reference, "torque_reference");
+  if (!torque_scale.is_none()) {
+    try {
+      options.torque_scale = torque_scale.cast<double>();
+    } catch (const py::cast_error&) {
+      Fail("torque_scale",
+           "expected a number, got " + std::string(py::str(torque_scale.get_type())));
+    }
+  }
+  py::gil_scoped_release release;
+  return ObjectModel(std::move(p), std::move(n), options);
 }
 
 std::optional<Eigen::Vector3d> OptionalVector3(const py::handle& value, const char* name) {

@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "fcgrasp/object_model.h"
 #include "fcgrasp/wrench.h"
 
 namespace fcgrasp::python {
@@ -25,6 +26,12 @@ using ContactRows = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, 
 /// columns. `name` is the argument's name in messages: "points: expected an N x 3 array, got
 /// shape (5, 2)". Non-finite values are left to the library, which names the point.
 Eigen::Matrix3Xd PointColumns(const py::handle& value, const char* name);
+
+/// The object model of N x 3 points and normals, with the torque reference (a 3-vector or None:
+/// the centroid) and scale (a float or None: the largest distance from it). Built with the GIL
+/// released; the library's own checks name any NaN or zero normal.
+ObjectModel ModelFromArrays(const py::handle& points, const py::handle& normals,
+                            const py::handle& torque_reference, const py::handle& torque_scale);
 
 /// A 3-vector (any sequence of 3 float64), or nullopt for None.
 std::optional<Eigen::Vector3d> OptionalVector3(const py::handle& value, const char* name);

@@ -66,17 +66,8 @@ CheckResult Check(const py::object& points, const py::object& normals, const py:
                   double mu, int edges, const py::object& torque_reference,
                   const py::object& torque_scale, int threads, bool compute_epsilon,
                   bool exact_epsilon) {
-  Eigen::Matrix3Xd p = PointColumns(points, "points");
-  Eigen::Matrix3Xd n = PointColumns(normals, "normals");
-  if (p.cols() != n.cols()) {
-    throw py::value_error("normals: " + std::to_string(n.cols()) + " normals for " +
-                          std::to_string(p.cols()) + " points");
-  }
   const FrictionCone cone(mu, edges);
-  ObjectModelOptions model_options;
-  model_options.torque_reference = OptionalVector3(torque_reference, "torque_reference");
-  if (!torque_scale.is_none()) model_options.torque_scale = torque_scale.cast<double>();
-  const ObjectModel object(std::move(p), std::move(n), model_options);
+  const ObjectModel object = ModelFromArrays(points, normals, torque_reference, torque_scale);
   const ContactRows rows = ContactIndexRows(contacts, "contacts", object.size());
   const Eigen::Index k = rows.rows();
   const Eigen::Index fingers = rows.cols();

@@ -50,21 +50,6 @@ const char* StopReasonName(StopReason reason) {
   return "unknown";
 }
 
-ObjectModel Model(const py::handle& points, const py::handle& normals,
-                  const py::handle& torque_reference, const py::handle& torque_scale) {
-  Eigen::Matrix3Xd p = PointColumns(points, "points");
-  Eigen::Matrix3Xd n = PointColumns(normals, "normals");
-  if (p.cols() != n.cols()) {
-    throw py::value_error("normals: " + std::to_string(n.cols()) + " normals for " +
-                          std::to_string(p.cols()) + " points");
-  }
-  ObjectModelOptions options;
-  options.torque_reference = OptionalVector3(torque_reference, "torque_reference");
-  if (!torque_scale.is_none()) options.torque_scale = torque_scale.cast<double>();
-  py::gil_scoped_release release;
-  return ObjectModel(std::move(p), std::move(n), options);
-}
-
 PlanResult Plan(const py::object& points, const py::object& normals, int fingers, double mu,
                 int edges, int grasps, const std::string& test, std::uint64_t seed, int threads,
                 double threshold, double alpha, int nbpoints, double min_distance,
@@ -95,7 +80,7 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
         " wrenches, more than the " + std::to_string(kMaxHullWrenches) + " accepted");
   }
 
-  const ObjectModel object = Model(points, normals, torque_reference, torque_scale);
+  const ObjectModel object = ModelFromArrays(points, normals, torque_reference, torque_scale);
   options.region = IndexList(region, "region", object.size());
   SynthesisResult result;
   std::vector<ExactCheckResult> exact;

@@ -47,6 +47,7 @@ BAD = [
     (lambda: fcgrasp.plan(P[:3], N[:3]), ValueError, "3 points, fewer than the 4 fingers"),
     (lambda: fcgrasp.plan(P, N, region=[1, 2, 5000]), ValueError, "5000 is not a point index"),
     (lambda: fcgrasp.plan(P, N, torque_scale=0), ValueError, "torque scale must be finite and > 0"),
+    (lambda: fcgrasp.check(P, N, SETS, torque_scale="big"), ValueError, "torque_scale: expected a number"),
     (lambda: fcgrasp.plan(P, N, torque_reference=[1, 2]), ValueError, "torque_reference: expected 3"),
     (lambda: fcgrasp.plan(P, N, fingers=40, edges=4, verify=True), ValueError, "verify needs"),
     (lambda: fcgrasp.plan(P, N, colour=1), TypeError, "colour"),
