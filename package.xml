@@ -36,6 +36,12 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>
+  <!-- the Python module (FCGRASP_BUILD_PYTHON), its tests and its benchmark -->
+  <build_depend>pybind11-dev</build_depend>
+  <build_depend>python3-dev</build_depend>
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-scipy</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/ros/nodelet_plugins.xml"/>

@@ -1,5 +1,6 @@
-// fcgrasp.check, epsilon and is_force_closure: the exact checker (and the double LP) on numpy
-// arrays, many sets per call, with the GIL released and the sets shared between threads.
+// fcgrasp.check, epsilon and is_force_closure: exact verdicts (FilteredClosureChecker, or the
+// exact checker itself) and the double LP on numpy arrays, many sets per call, with the GIL
+// released and the sets shared between threads.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -92,8 +93,11 @@ CheckResult Check(const py::object& points, const py::object& normals, const py:
   const bool use_exact = compute_epsilon && exact_epsilon;
   py::gil_scoped_release release;
   ParallelFor(k, threads, [&](std::int64_t r) {
-    WrenchMatrix w(6, fingers * edges);
-    Eigen::Matrix3Xd forces(3, edges);
+    // Per thread, not per set: the allocation was a tenth of a 12-wrench check.
+    thread_local WrenchMatrix w;
+    thread_local Eigen::Matrix3Xd forces;
+    w.resize(6, fingers * edges);
+    forces.resize(3, edges);
     for (Eigen::Index c = 0; c < fingers; ++c) {
       const int i = static_cast<int>(rows(r, c));
       cone.Edges(object.normals().col(i), &forces);
