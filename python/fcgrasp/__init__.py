@@ -11,6 +11,10 @@ synthesis loop (section VI); with an exact checker (CGAL) for verdicts and epsil
                           torque_scale=report["torque_scale"])
     verdicts = fcgrasp.check(points, normals, result.contacts)
 """
+# catkin generates the ROS messages as a Python package of the same name (fcgrasp.msg, .srv,
+# .cfg): merge with it when it is on sys.path too, so that both import from one name.
+__path__ = __import__("pkgutil").extend_path(__path__, __name__)
+
 from ._fcgrasp import (CheckResult, PlanResult, __version__, builtin_object, check, epsilon,
                        is_force_closure, load, plan)
 

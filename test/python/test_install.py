@@ -41,3 +41,19 @@ def test_installed_module_runs_the_readme_example(tmp_path, source_dir):
     origin = done.stdout.split("FCGRASP_FROM ")[-1].strip()
     assert origin.startswith(str(package)), origin
     assert "force closure" in done.stdout, done.stdout
+
+
+def test_the_ros_message_package_of_the_same_name_merges(tmp_path):
+    # catkin installs the generated messages as a package `fcgrasp` (msg/, srv/, cfg/) with an
+    # empty __init__.py; after the module on sys.path, its subpackages import through the module.
+    ros = tmp_path / "ros_python" / "fcgrasp"
+    (ros / "msg").mkdir(parents=True)
+    (ros / "__init__.py").write_text("")
+    (ros / "msg" / "__init__.py").write_text("class GraspContact:\n    pass\n")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([os.environ["PYTHONPATH"], str(tmp_path / "ros_python")])
+    code = "import fcgrasp, fcgrasp.msg; print(fcgrasp.plan.__name__, fcgrasp.msg.GraspContact)"
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert "plan" in done.stdout and "GraspContact" in done.stdout
