@@ -42,8 +42,15 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   target_link_libraries(plugin_test PRIVATE ${catkin_LIBRARIES} GTest::gtest_main)
   add_dependencies(plugin_test fcgrasp_nodelet)
   add_test(NAME plugin_test COMMAND plugin_test)
-  set_tests_properties(plugin_test PROPERTIES ENVIRONMENT
+  set(FCGRASP_PLUGIN_TEST_ENV
     "ROS_PACKAGE_PATH=${PROJECT_SOURCE_DIR};CMAKE_PREFIX_PATH=${CATKIN_DEVEL_PREFIX};ROS_HOME=${PROJECT_BINARY_DIR}/ros_home")
+  if(FCGRASP_SANITIZE)
+    # The test passes, then LeakSanitizer's exit-time check crashed once in its own tracer thread
+    # ("Tracer caught signal 11", after class_loader had unloaded the plugin), in 1 of about 40
+    # instrumented runs; 35 reruns under load did not repeat it. ASan still checks every access.
+    list(APPEND FCGRASP_PLUGIN_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(plugin_test PROPERTIES ENVIRONMENT "${FCGRASP_PLUGIN_TEST_ENV}")
   # End to end through a nodelet manager (rostest starts its own master).
   add_executable(planner_rostest test/planner_rostest.cc)
   target_link_libraries(planner_rostest PRIVATE fcgrasp_ros ${catkin_LIBRARIES} GTest::gtest)

@@ -65,6 +65,14 @@ sensor_msgs::PointCloud2 SphereCloud(bool with_normals) {
 
 class PlannerTest : public ::testing::Test {
  protected:
+  // The subscriptions go before the members their callbacks write: shutdown() waits for a
+  // callback that the spinner thread is running (ASan once caught OnMarkers writing into a
+  // destroyed last_markers_ as a test ended).
+  ~PlannerTest() override {
+    sub_.shutdown();
+    markers_.shutdown();
+  }
+
   void SetUp() override {
     pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/planner/input", 1);
     sub_ = nh_.subscribe("/planner/grasps", 10, &PlannerTest::OnGrasps, this);
