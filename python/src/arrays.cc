@@ -7,21 +7,17 @@
 namespace fcgrasp::python {
 namespace {
 
-std::string Shape(const py::array& a) {
+// "(5, 3)" or "(5,)", as numpy prints a shape or strides tuple.
+std::string Tuple(const py::ssize_t* values, py::ssize_t count) {
   std::ostringstream s;
   s << '(';
-  for (py::ssize_t d = 0; d < a.ndim(); ++d) s << (d ? ", " : "") << a.shape(d);
-  s << (a.ndim() == 1 ? ",)" : ")");
+  for (py::ssize_t d = 0; d < count; ++d) s << (d ? ", " : "") << values[d];
+  s << (count == 1 ? ",)" : ")");
   return s.str();
 }
 
-std::string Strides(const py::array& a) {
-  std::ostringstream s;
-  s << '(';
-  for (py::ssize_t d = 0; d < a.ndim(); ++d) s << (d ? ", " : "") << a.strides(d);
-  s << (a.ndim() == 1 ? ",)" : ")");
-  return s.str();
-}
+std::string Shape(const py::array& a) { return Tuple(a.shape(), a.ndim()); }
+std::string Strides(const py::array& a) { return Tuple(a.strides(), a.ndim()); }
 
 [[noreturn]] void Fail(const char* name, const std::string& problem) {
   throw py::value_error(std::string(name) + ": " + problem);

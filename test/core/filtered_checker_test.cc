@@ -13,22 +13,15 @@
 namespace fcgrasp {
 namespace {
 
-// Random n-contact sets of a built-in object with m-edge cones, as fcgrasp.check builds them.
+// Random n-contact sets (distinct points) of a built-in object with m-edge cones.
 std::vector<WrenchMatrix> RandomSets(const std::string& object, int n, int m, int count,
                                      std::uint64_t seed) {
   const ObjectModel model = MakeBuiltinObject(object);
   const FrictionCone cone(0.5, m);
   std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<int> pick(0, model.size() - 1);
   std::vector<WrenchMatrix> sets;
   for (int s = 0; s < count; ++s) {
-    WrenchMatrix w(6, n * m);
-    for (int c = 0; c < n; ++c) {
-      const int i = pick(rng);
-      const Eigen::Matrix3Xd edges = cone.Edges(model.normals().col(i));
-      for (int j = 0; j < m; ++j) w.col(c * m + j) = model.WrenchAt(i, edges.col(j));
-    }
-    sets.push_back(w);
+    sets.push_back(test::GraspWrenches(model, test::RandomContacts(model, n, rng), cone));
   }
   return sets;
 }
