@@ -83,13 +83,16 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   const ObjectModel object = ModelFromArrays(points, normals, torque_reference, torque_scale);
   options.region = IndexList(region, "region", object.size());
   SynthesisResult result;
+  std::vector<WrenchMatrix> wrenches;
   std::vector<ExactCheckResult> exact;
   {
     py::gil_scoped_release release;
     result = PlanGrasps(object, options);
+    // Each grasp's wrenches once: the result array, and the exact checker's input with verify.
+    for (const Grasp& g : result.grasps) wrenches.push_back(GraspWrenches(object, g));
     if (verify) {
       const ExactClosureChecker checker;
-      for (const Grasp& g : result.grasps) exact.push_back(checker.Check(GraspWrenches(object, g)));
+      for (const WrenchMatrix& w : wrenches) exact.push_back(checker.Check(w));
     }
   }
   for (size_t g = 0; g < exact.size(); ++g) {
@@ -122,7 +125,7 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
         for (int i = 0; i < 3; ++i) edge_values(g, c, e, i) = grasp.edges[c](i, e);
       }
     }
-    const WrenchMatrix w = GraspWrenches(object, grasp);
+    const WrenchMatrix& w = wrenches[g];
     for (int i = 0; i < 6; ++i) {
       for (py::ssize_t j = 0; j < n * m; ++j) wrench_values(g, i, j) = w(i, j);
     }
