@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <thread>
 
@@ -289,6 +288,17 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       }
     } else if (!ctx.classic) {
       basis_test.emplace(basis);
+      // B^-1 usually tells at once whether the first contacts close (a quarter of the random
+      // sets do): those are rejected before any candidate, and the lazy LP is left for the
+      // sets it cannot tell.
+      if (options.reject_closing_first_contacts) {
+        const BasisCertificate certificate = basis_test->Certify(wrenches, basis.columns);
+        if (certificate == BasisCertificate::kCloses) {
+          ++stats.rejected_closing;
+          continue;
+        }
+        if (certificate == BasisCertificate::kDoesNotClose) first_closing = 0;
+      }
     }
 
     // The nth finger's wrenches as the test sees them, into `tested`.
@@ -373,6 +383,10 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       if (!accepts(candidate_pos, &margin)) continue;
       if (options.reject_closing_first_contacts) {
         // The first contacts hold a basis of quality >= kMinBasisQuality: rank 6 is known.
+        if (first_closing < 0 && basis_test) {
+          const BasisCertificate c = basis_test->Certify(wrenches, basis.columns, true);
+          if (c != BasisCertificate::kUnknown) first_closing = c == BasisCertificate::kCloses;
+        }
         if (first_closing < 0) first_closing = LpClosureTest(wrenches, true).force_closure ? 1 : 0;
         if (first_closing == 1) {
           ++stats.rejected_closing;
@@ -420,6 +434,49 @@ void Accumulate(const SynthesisStats& s, SynthesisStats* total) {
   total->rejected_by_confirmation += s.rejected_by_confirmation;
 }
 
+// The sorted contact sets of the grasps kept so far, to drop repeats: open addressing over one
+// flat array of keys, so a key costs no allocation (a std::set of vectors was 9% of a planning
+// run's profile, with its allocations).
+class GraspKeySet {
+ public:
+  explicit GraspKeySet(int fingers) : fingers_(fingers), slots_(1024, -1) {}
+
+  // Inserts the sorted contact set `key` (fingers_ entries); false when it was already there.
+  bool Insert(const std::vector<int>& key) {
+    if (2 * (count_ + 1) > slots_.size()) Grow();
+    size_t slot = Find(key.data());
+    if (slots_[slot] >= 0) return false;
+    slots_[slot] = static_cast<long>(count_++);
+    keys_.insert(keys_.end(), key.begin(), key.end());
+    return true;
+  }
+
+ private:
+  std::uint64_t Hash(const int* key) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int i = 0; i < fingers_; ++i) h = internal::SplitMix64(h ^ static_cast<std::uint32_t>(key[i]));
+    return h;
+  }
+  // The slot holding `key`, or the empty slot where it would go (linear probing).
+  size_t Find(const int* key) const {
+    const size_t mask = slots_.size() - 1;
+    for (size_t slot = Hash(key) & mask;; slot = (slot + 1) & mask) {
+      const long at = slots_[slot];
+      if (at < 0 || std::equal(key, key + fingers_, keys_.data() + at * fingers_)) return slot;
+    }
+  }
+  void Grow() {
+    std::vector<long> old(slots_.size() * 2, -1);
+    slots_.swap(old);
+    for (size_t k = 0; k < count_; ++k) slots_[Find(keys_.data() + k * fingers_)] = static_cast<long>(k);
+  }
+
+  int fingers_;
+  std::vector<long> slots_;  // index of a key in keys_, or -1; a power of two, at most half full
+  std::vector<int> keys_;
+  size_t count_ = 0;
+};
+
 // Runs streams [begin, end) on `threads` threads; stream k's result lands at k - begin.
 void RunStreams(const SearchContext& ctx, long begin, long end, int threads,
                 std::vector<StreamResult>* results) {
@@ -461,7 +518,8 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
     }
   }
   std::vector<StreamResult> streams;
-  std::set<std::vector<int>> seen;
+  GraspKeySet seen(options.fingers);
+  result.grasps.reserve(std::min(options.grasps, 1 << 16));
   // Streams run in chunks, so a large K never holds more than one chunk of results at once.
   constexpr long kChunk = 4096;
   const long max_streams = 4L * options.grasps + 64;
@@ -486,7 +544,7 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       }
       std::vector<int> key = s.grasp.contacts;
       std::sort(key.begin(), key.end());
-      if (!seen.insert(std::move(key)).second) continue;
+      if (!seen.Insert(key)) continue;
       if (static_cast<int>(result.grasps.size()) < options.grasps) {
         result.grasps.push_back(std::move(s.grasp));
       }

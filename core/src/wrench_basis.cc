@@ -1,10 +1,9 @@
 #include "fcgrasp/wrench_basis.h"
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -16,21 +15,32 @@ namespace {
 // sqrt(7) / 8: |det| of a regular 6-simplex with unit edges, {0, w_1..w_6}.
 constexpr double kRegularSimplexDet = 0.33071891388307382;
 
-// The 84 six-subsets of 9 columns (3 contacts x 3 edges), each with its complementary triple
-// and whether it holds all 3 edges of two contacts (singular by prop. 4).
+// Index of the pair (i, j), i <= j < 9, in a packed upper triangle of 45 entries.
+constexpr int PackedPair(int i, int j) { return i * 9 - i * (i - 1) / 2 + (j - i); }
+
+// The 81 non-singular six-subsets of 9 columns (3 contacts x 3 edges): each subset's chosen
+// columns, its complementary triple, and the 21 packed pairs (its 6 lengths and 15 distances)
+// whose largest is the longest simplex edge h_max^2. The 3 subsets that hold all 3 edges of
+// two contacts are singular by prop. 4 and are left out.
 struct SubsetTable {
-  std::array<std::array<int, 6>, 84> chosen;
-  std::array<std::array<int, 3>, 84> complement;
-  std::array<bool, 84> singular;
+  static constexpr int kCount = 81;
+  std::array<std::array<int, 6>, kCount> chosen;
+  std::array<std::array<int, 3>, kCount> complement;
+  std::array<std::array<unsigned char, 21>, kCount> pairs;
   SubsetTable() {
     int s = 0;
     for (unsigned mask = 0; mask < (1u << 9); ++mask) {
       if (__builtin_popcount(mask) != 6) continue;
-      int c = 0, k = 0, full = 0;
+      int full = 0;
+      for (int contact = 0; contact < 3; ++contact) full += ((mask >> (3 * contact)) & 7u) == 7u;
+      if (full == 2) continue;
+      int c = 0, k = 0;
       for (int bit = 0; bit < 9; ++bit)
         (mask >> bit & 1u ? chosen[s][c++] : complement[s][k++]) = bit;
-      for (int contact = 0; contact < 3; ++contact) full += ((mask >> (3 * contact)) & 7u) == 7u;
-      singular[s] = full == 2;
+      int p = 0;
+      for (int i = 0; i < 6; ++i)
+        for (int j = i; j < 6; ++j)
+          pairs[s][p++] = static_cast<unsigned char>(PackedPair(chosen[s][i], chosen[s][j]));
       ++s;
     }
   }
@@ -41,33 +51,87 @@ const SubsetTable& Subsets() {
   return table;
 }
 
-// Scores the 84 subsets of one contact triple's 9 wrenches and merges the best two into `best`.
-// The six-by-six minors of a rank-6 matrix W (6 x 9) are, up to one common factor and signs, the
-// complementary three-by-three minors of a basis N (9 x 3) of its kernel (Grassmann-Pluecker
-// duality: a subspace and its orthogonal complement have the same Pluecker coordinates), so
-// each subset's |det| costs one 3x3 determinant; the common factor is fixed by one 6x6
-// determinant of the winner.
+// A basis (9 x 3, row-major) of the kernel of the 6 x 9 matrix `a` (column-major, modified in
+// place) by Gaussian elimination with complete pivoting. False when the rank is below 6, by the
+// rank rule of Eigen's FullPivLU: a pivot at most 9 eps times the first one counts as zero.
+bool Kernel6x9(double a[9][6], double n[9][3]) {
+  int col_of[9] = {0, 1, 2, 3, 4, 5, 6, 7, 8};  // column at each position
+  double first_pivot = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    int pr = k, pc = k;
+    double best = -1.0;
+    for (int c = k; c < 9; ++c)
+      for (int r = k; r < 6; ++r)
+        if (std::abs(a[c][r]) > best) {
+          best = std::abs(a[c][r]);
+          pr = r;
+          pc = c;
+        }
+    if (k == 0) first_pivot = best;
+    if (!(best > 9.0 * std::numeric_limits<double>::epsilon() * first_pivot)) return false;
+    if (pc != k) {
+      for (int r = 0; r < 6; ++r) std::swap(a[k][r], a[pc][r]);
+      std::swap(col_of[k], col_of[pc]);
+    }
+    if (pr != k)
+      for (int c = 0; c < 9; ++c) std::swap(a[c][k], a[c][pr]);
+    const double inv = 1.0 / a[k][k];
+    for (int r = k + 1; r < 6; ++r) {
+      const double f = a[k][r] * inv;
+      if (f == 0.0) continue;
+      for (int c = k + 1; c < 9; ++c) a[c][r] -= f * a[c][k];
+    }
+  }
+  // For free position 6 + t: x = 1 there, 0 at the other free positions, and U x_pivot = -a_f.
+  for (int t = 0; t < 3; ++t) {
+    double x[6];
+    for (int r = 5; r >= 0; --r) {
+      double s = -a[6 + t][r];
+      for (int c = r + 1; c < 6; ++c) s -= a[c][r] * x[c];
+      x[r] = s / a[r][r];
+    }
+    for (int c = 0; c < 6; ++c) n[col_of[c]][t] = x[c];
+    for (int f = 0; f < 3; ++f) n[col_of[6 + f]][t] = f == t ? 1.0 : 0.0;
+  }
+  return true;
+}
+
+// Scores the 81 non-singular subsets of one contact triple's 9 wrenches and merges the best two
+// into `best`. The six-by-six minors of a rank-6 matrix W (6 x 9) are, up to one common factor
+// and signs, the complementary three-by-three minors of a basis N (9 x 3) of its kernel
+// (Grassmann-Pluecker duality: a subspace and its orthogonal complement have the same Pluecker
+// coordinates), so each subset's |det| costs one 3x3 determinant; the common factor is fixed by
+// one 6x6 determinant of the winner.
 void ScoreTriple(const WrenchMatrix& wrenches, const int* column, const int* local,
                  const double* d2, int stride, WrenchBasis* best, int* best_local) {
-  Eigen::Matrix<double, 6, 9> w9;
-  for (int i = 0; i < 9; ++i) w9.col(i) = wrenches.col(column[local[i]]);
-  const Eigen::FullPivLU<Eigen::Matrix<double, 6, 9>> lu(w9);
-  if (lu.rank() < 6) return;  // aligned contacts: no basis in this triple
-  const Eigen::Matrix<double, 9, 3> n = lu.kernel();
+  double a[9][6];
+  for (int i = 0; i < 9; ++i)
+    for (int r = 0; r < 6; ++r) a[i][r] = wrenches(r, column[local[i]]);
+  double n[9][3];
+  if (!Kernel6x9(a, n)) return;  // aligned contacts: no basis in this triple
+  double packed[45];
+  for (int i = 0; i < 9; ++i)
+    for (int j = i; j < 9; ++j) packed[PackedPair(i, j)] = d2[local[i] * stride + local[j]];
   const SubsetTable& table = Subsets();
   double top = 0.0, second = 0.0;
   int top_subset = -1;
-  for (int s = 0; s < 84; ++s) {
-    if (table.singular[s]) continue;
+  for (int s = 0; s < SubsetTable::kCount; ++s) {
     const auto& k = table.complement[s];
-    const double minor = std::abs(n.row(k[0]).dot(n.row(k[1]).cross(n.row(k[2]))));
-    const auto& c = table.chosen[s];
-    double h2 = 0.0;
-    for (int i = 0; i < 6; ++i) {
-      const int li = local[c[i]];
-      h2 = std::max(h2, d2[li * stride + li]);  // squared length (distance to the origin)
-      for (int j = i + 1; j < 6; ++j) h2 = std::max(h2, d2[li * stride + local[c[j]]]);
+    const double* u = n[k[0]];
+    const double* v = n[k[1]];
+    const double* w = n[k[2]];
+    const double minor = std::abs(u[0] * (v[1] * w[2] - v[2] * w[1]) -
+                                  u[1] * (v[0] * w[2] - v[2] * w[0]) +
+                                  u[2] * (v[0] * w[1] - v[1] * w[0]));
+    const auto& p = table.pairs[s];
+    // Three independent maxima, so the loop is not one chain of dependent maxsd.
+    double h2a = packed[p[0]], h2b = packed[p[1]], h2c = packed[p[2]];
+    for (int i = 3; i < 21; i += 3) {
+      h2a = std::max(h2a, packed[p[i]]);
+      h2b = std::max(h2b, packed[p[i + 1]]);
+      h2c = std::max(h2c, packed[p[i + 2]]);
     }
+    const double h2 = std::max(h2a, std::max(h2b, h2c));
     const double score = minor / (h2 * h2 * h2);
     if (!(score > second)) continue;
     if (score > top) {
@@ -80,7 +144,7 @@ void ScoreTriple(const WrenchMatrix& wrenches, const int* column, const int* loc
   }
   if (top_subset < 0) return;
   Matrix6d b;
-  for (int i = 0; i < 6; ++i) b.col(i) = w9.col(table.chosen[top_subset][i]);
+  for (int i = 0; i < 6; ++i) b.col(i) = wrenches.col(column[local[table.chosen[top_subset][i]]]);
   const double q1 = HypertetrahedronQuality(b);
   if (!std::isfinite(q1) || q1 <= 0.0) return;
   const double q2 = second * (q1 / top);

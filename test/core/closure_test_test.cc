@@ -195,5 +195,58 @@ TEST(InvarianceTest, VerdictsAreInvariantUnderPermutationOfContacts) {
   EXPECT_LT(ties, trials / 2);
 }
 
+// Certify decides whether the first contacts already close from B^-1 alone; every verdict it
+// gives must be the complete LP's, and with `complete` (3 contacts, m = 3) it must leave almost
+// nothing to the LP.
+TEST(SufficientClosureTest, CertifyAgreesWithTheCompleteLp) {
+  const ObjectModel sphere = MakeSphere();
+  const ObjectModel box = MakeBox();
+  struct Case {
+    const ObjectModel* object;
+    int contacts, m;
+    double mu;
+  };
+  const Case cases[] = {{&sphere, 3, 3, 0.5}, {&box, 3, 3, 0.3}, {&sphere, 4, 3, 0.5},
+                        {&sphere, 3, 4, 0.8}};
+  std::mt19937_64 rng(31);
+  for (const Case& k : cases) {
+    const FrictionCone cone(k.mu, k.m);
+    int decided[3] = {0, 0, 0}, simple_decided = 0, sets = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      const std::vector<int> c = test::RandomContacts(*k.object, k.contacts, rng);
+      const WrenchMatrix w = test::GraspWrenches(*k.object, c, cone);
+      const WrenchBasis basis = FindBestBasis(w, k.m);
+      if (basis.quality < kMinBasisQuality) continue;
+      ++sets;
+      const SufficientClosureTest t(basis);
+      const bool closes = LpClosureTest(w).force_closure;
+      const BasisCertificate simple = t.Certify(w, basis.columns);
+      const BasisCertificate full = t.Certify(w, basis.columns, true);
+      if (simple != BasisCertificate::kUnknown) {
+        ++simple_decided;
+        EXPECT_EQ(full, simple) << "trial " << trial;
+      }
+      ++decided[static_cast<int>(full)];
+      if (full == BasisCertificate::kCloses) {
+        EXPECT_TRUE(closes) << "trial " << trial;
+      } else if (full == BasisCertificate::kDoesNotClose) {
+        EXPECT_FALSE(closes) << "trial " << trial;
+      }
+    }
+    ASSERT_GT(sets, 1000);
+    // Both verdicts occur, and the simple certificates alone decide some sets.
+    EXPECT_GT(decided[static_cast<int>(BasisCertificate::kCloses)], 0);
+    EXPECT_GT(decided[static_cast<int>(BasisCertificate::kDoesNotClose)], 0);
+    EXPECT_GT(simple_decided, 0);
+    // 3 columns outside the basis (3 contacts x 3 edges): complete but for boundary cases,
+    // which the box's flat faces make common (contacts on one face: the origin on a facet).
+    if (k.contacts * k.m == 9) {
+      EXPECT_LT(decided[static_cast<int>(BasisCertificate::kUnknown)],
+                sets / (k.object == &sphere ? 100 : 20))
+          << k.contacts << " contacts, m " << k.m << ", " << sets << " sets";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fcgrasp

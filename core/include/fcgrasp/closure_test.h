@@ -1,5 +1,7 @@
 #pragma once
 
+#include <array>
+
 #include "fcgrasp/tolerances.h"
 #include "fcgrasp/wrench.h"
 #include "fcgrasp/wrench_basis.h"
@@ -13,6 +15,14 @@ struct SufficientTestResult {
   /// -max_i beta_i / max_i |beta_i| with beta = B^-1 gamma: in (0, 1] when all beta_i < 0, the
   /// depth of the acceptance; <= 0 otherwise.
   double margin = 0.0;
+};
+
+/// What B^-1 alone proves about a wrench set that holds the basis (SufficientClosureTest::
+/// Certify).
+enum class BasisCertificate {
+  kUnknown,       ///< Neither certificate applies: a complete test (LpClosureTest) must decide.
+  kCloses,        ///< Some wrench w of the set passes Accepts: {B, w} positively span R^6.
+  kDoesNotClose,  ///< A row of B^-1 separates the set: it lies in a closed half-space.
 };
 
 /// The sufficient force-closure test of prop. 7. Given a basis B of the wrenches of the first
@@ -37,6 +47,22 @@ class SufficientClosureTest {
 
   /// The acceptance of `gamma` re-decided with beta from a partial-pivoting LU solve of B.
   bool Confirms(const Wrench& gamma) const;
+
+  /// Is the set `wrenches`, whose columns `basis_columns` are the basis vectors, already force
+  /// closure? Decided from beta_j = B^-1 w_j of the other columns (6 x 6 products each):
+  /// kCloses when some beta_j passes the acceptance rule (prop. 7); kDoesNotClose when some row
+  /// i has beta_j,i > kSufficientTestMarginRelative max|beta_j| for every j, since h = -(row i
+  /// of B^-1) then has h . b_k <= 0 for the basis and h . w_j < 0 for the others. With
+  /// `complete`, a set with 2 or 3 columns outside the basis (the default n = 4, m = 3) is
+  /// decided whenever it is not within the margin of the boundary: it closes exactly when some
+  /// mu >= 0 has sum_j mu_j beta_j < 0, a minimum of a piecewise-linear function over a
+  /// triangle found by enumerating its vertices (about a tenth of LpClosureTest's time).
+  /// kUnknown otherwise: the complete LP must decide. The planner asks the simple certificates
+  /// of the first n-1 contacts before scanning candidates, and the complete one at the first
+  /// acceptance. Like Accepts, the explicit inverse can err near the boundary: a verdict
+  /// decides which first contacts are kept, never whether a returned grasp is force closure.
+  BasisCertificate Certify(const WrenchMatrix& wrenches, const std::array<int, 6>& basis_columns,
+                           bool complete = false) const;
 
   /// B^-1.
   const Matrix6d& inverse() const { return inverse_; }

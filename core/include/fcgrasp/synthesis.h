@@ -127,9 +127,10 @@ struct SynthesisStats {
   long rejected_aligned = 0;
   /// Sets rejected because their best basis scored below the threshold (or was singular).
   long rejected_quality = 0;
-  /// Sets rejected because the first n-1 contacts were already force closure (checked when a
-  /// candidate is first accepted for the set; by the cone tests also when their facets are
-  /// built, before any candidate, so this count is not comparable across tests).
+  /// Sets rejected because the first n-1 contacts were already force closure: before any
+  /// candidate when the test's own data tell (the basis test's B^-1 certificate,
+  /// SufficientClosureTest::Certify; the cone tests' facets), otherwise by the LP when a
+  /// candidate is first accepted for the set. So this count is not comparable across tests.
   long rejected_closing = 0;
   /// nth-finger candidates tested (by whichever test).
   long candidates_tested = 0;
