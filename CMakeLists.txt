@@ -78,6 +78,8 @@ include(CTest)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
+# Google Highway (Debian's libhwy-dev): the candidate kernels' run-time SIMD dispatch.
+find_package(hwy 1.0 REQUIRED CONFIG)
 
 # Warnings stay PRIVATE to our own targets.
 function(fcgrasp_warnings target)

@@ -31,6 +31,8 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   # The plan and check JSON.
   nlohmann-json3-dev
+  # Google Highway: the candidate kernels' run-time SIMD dispatch.
+  libhwy-dev
   # The Python module, its tests and its benchmark against scipy's qhull.
   pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
   # clang's libFuzzer and sanitizer runtimes: the instrumented build and the fuzzers.

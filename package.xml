@@ -31,6 +31,8 @@
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
 
+  <!-- Google Highway: the core's candidate kernels (run-time SIMD dispatch) -->
+  <depend>libhwy-dev</depend>
   <!-- the fcgrasp tool's JSON (FCGRASP_BUILD_TOOLS) -->
   <build_depend>nlohmann-json-dev</build_depend>
   <test_depend>gtest</test_depend>

@@ -2,10 +2,13 @@
 //   build/bin/fcgrasp_micro_benchmarks [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
 #include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/candidate_kernel.h"
+#include "fcgrasp/cone_closure_test.h"
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/exact_checker.h"
@@ -52,6 +55,80 @@ void BM_SufficientTestPerCandidate(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * gammas.cols());
 }
 BENCHMARK(BM_SufficientTestPerCandidate);
+
+// The candidate kernels at one SIMD target (the argument: 0 scalar, 1 SSE4, 2 AVX2, 3 AVX-512),
+// over the sphere's 762 unit normal-force wrenches: contiguous blocks of 64 (the figure the
+// paper's benchmark quotes) or gathered in a random order (as the planner draws them). A target
+// this CPU lacks is skipped.
+bool UseTarget(benchmark::State& state) {
+  const auto target = static_cast<SimdTarget>(state.range(0));
+  const std::vector<SimdTarget> supported = SupportedSimdTargets();
+  if (std::find(supported.begin(), supported.end(), target) == supported.end()) {
+    state.SkipWithError("target not supported on this CPU");
+    return false;
+  }
+  CapSimdTarget(target);
+  state.SetLabel(ToString(ActiveSimdTarget()));
+  return true;
+}
+
+struct KernelInput {
+  Matrix6d inverse;
+  WrenchMatrix facets;
+  std::vector<int> order;
+};
+
+const KernelInput& Kernel() {
+  static const KernelInput input = [] {
+    KernelInput k;
+    // The first random set that does not close already, so that the cone test has facets.
+    for (const WrenchMatrix& w : Sets(3, 3)) {
+      const WrenchBasis basis = FindBestBasis(w, 3);
+      const ConeClosureTest cone(w, basis.columns);
+      if (cone.facets() == 0 || cone.overflowed()) continue;
+      k.inverse = SufficientClosureTest(basis).inverse();
+      k.facets = cone.facet_normals();
+      break;
+    }
+    k.order.resize(Sphere().size());
+    for (int i = 0; i < Sphere().size(); ++i) k.order[i] = i;
+    std::shuffle(k.order.begin(), k.order.end(), std::mt19937_64(3));
+    return k;
+  }();
+  return input;
+}
+
+template <bool kCone, bool kGathered>
+void BM_CandidateKernel(benchmark::State& state) {
+  if (!UseTarget(state)) return;
+  const KernelInput& k = Kernel();
+  const CandidateWrenches& c = Sphere().candidate_wrenches();
+  const int n = c.size();
+  for (auto _ : state) {
+    std::uint64_t any = 0;
+    for (int first = 0; first < n; first += kCandidateBlock) {
+      const int count = std::min(kCandidateBlock, n - first);
+      if (kGathered) {
+        any ^= kCone ? ConeAcceptsBlock(k.facets, c, k.order.data() + first, count)
+                     : SufficientAcceptsBlock(k.inverse, c, k.order.data() + first, count);
+      } else {
+        any ^= kCone ? ConeAcceptsRange(k.facets, c, first, count)
+                     : SufficientAcceptsRange(k.inverse, c, first, count);
+      }
+    }
+    benchmark::DoNotOptimize(any);
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["ns_per_candidate"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate |
+                                                       benchmark::Counter::kInvert);
+  if (kCone) state.counters["facets"] = static_cast<double>(k.facets.cols());
+  CapSimdTarget(SimdTarget::kAvx512);
+}
+BENCHMARK_TEMPLATE(BM_CandidateKernel, false, false)->DenseRange(0, 3)->ArgName("target");
+BENCHMARK_TEMPLATE(BM_CandidateKernel, false, true)->DenseRange(0, 3)->ArgName("target");
+BENCHMARK_TEMPLATE(BM_CandidateKernel, true, false)->DenseRange(0, 3)->ArgName("target");
+BENCHMARK_TEMPLATE(BM_CandidateKernel, true, true)->DenseRange(0, 3)->ArgName("target");
 
 void BM_FindBestBasis(benchmark::State& state) {
   const int m = static_cast<int>(state.range(0));

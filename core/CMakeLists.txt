@@ -1,5 +1,6 @@
 add_library(fcgrasp_core STATIC
   src/builtin_objects.cc
+  src/candidate_kernel.cc
   src/classic_closure_test.cc
   src/closure_test.cc
   src/cone_closure_test.cc
@@ -22,7 +23,9 @@ target_compile_features(fcgrasp_core PUBLIC cxx_std_17)
 target_link_libraries(fcgrasp_core PUBLIC Eigen3::Eigen)
 # CGAL (header-only; exact_checker.cc) and qhull (classic_closure_test.cc) stay private. Their
 # libraries are exported as plain link names, so a consumer needs no CGAL or Qhull CMake package.
-target_link_libraries(fcgrasp_core PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> qhull_r gmpxx gmp mpfr)
+# Highway is linked by its plain name too (libhwy.so, from Debian's libhwy1).
+target_link_libraries(fcgrasp_core PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> qhull_r gmpxx gmp mpfr
+  $<BUILD_INTERFACE:hwy::hwy> $<INSTALL_INTERFACE:hwy>)
 fcgrasp_warnings(fcgrasp_core)
 
 install(TARGETS fcgrasp_core EXPORT fcgraspTargets

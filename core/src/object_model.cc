@@ -68,6 +68,11 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
                    FormatVector(torque_reference_), " and the torque scale ", torque_scale_);
     }
   }
+  WrenchMatrix normal_forces(6, points_.cols());
+  for (Eigen::Index i = 0; i < points_.cols(); ++i) {
+    normal_forces.col(i) = WrenchAt(static_cast<int>(i), -normals_.col(i));
+  }
+  candidates_ = CandidateWrenches(normal_forces);
 }
 
 }  // namespace fcgrasp

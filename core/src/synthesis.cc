@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fcgrasp/candidate_kernel.h"
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/cone_closure_test.h"
@@ -141,9 +142,9 @@ struct SearchContext {
   FrictionCone cone;
   std::vector<int> region;
   // The nth finger is tested with its normal force -n (paper section VI), whose wrench is the
-  // same for every first-contact set: computed once per point (of unit length for the cone
-  // test, whose verdict does not depend on the length).
-  WrenchMatrix normal_wrench;
+  // same for every first-contact set: the object's candidate_wrenches(), of unit length (the
+  // verdicts and margins of the basis and cone tests do not depend on the length).
+  const CandidateWrenches& candidates;
   Clock::time_point deadline;
   int first_count;
   int m;
@@ -154,15 +155,9 @@ struct SearchContext {
   bool cone_test;  // cone or cone-full
 
   SearchContext(const ObjectModel& o, const SynthesisOptions& opt, Clock::time_point start)
-      : object(o), options(opt), cone(opt.mu, opt.cone_edges) {
+      : object(o), options(opt), cone(opt.mu, opt.cone_edges), candidates(o.candidate_wrenches()) {
     ValidateOptions(opt, o.size());
     region = RegionOf(opt, o.size());
-    const int r_size = static_cast<int>(region.size());
-    normal_wrench.resize(6, r_size);
-    for (int r = 0; r < r_size; ++r) {
-      normal_wrench.col(r) = o.WrenchAt(region[r], -o.normals().col(region[r]));
-      if (opt.test == ClosureTestKind::kCone) normal_wrench.col(r).normalize();
-    }
     // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
     deadline = opt.time_limit_s > 86400.0
                    ? Clock::time_point::max()
@@ -180,6 +175,10 @@ struct SearchContext {
     return (object.points().col(a) - object.points().col(b)).squaredNorm() >= min_d2;
   }
 };
+
+// Candidates drawn and decided together in the nth-finger scan.
+constexpr int kScanBlock = 16;
+static_assert(kScanBlock <= kCandidateBlock, "a scan block must fit one kernel call");
 
 // One search stream: the loop of section VI until it finds one grasp or hits a limit.
 struct StreamResult {
@@ -302,28 +301,34 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     }
 
     // The nth finger's wrenches as the test sees them, into `tested`.
-    auto load_candidate = [&](int candidate, int candidate_pos) {
+    auto load_candidate = [&](int candidate) {
       if (ctx.whole_cone) {
         ctx.cone.Edges(object.normals().col(candidate), &edges);
         for (int j = 0; j < m; ++j) {
           tested.col(first_count * m + j) = object.WrenchAt(candidate, edges.col(j));
         }
       } else {
-        tested.col(first_count * m) = ctx.normal_wrench.col(candidate_pos);
+        tested.col(first_count * m) = ctx.candidates.col(candidate);
       }
     };
-    // The test's verdict on the loaded candidate, with its margin.
-    auto accepts = [&](int candidate_pos, double* margin) {
+    // The basis and cone tests decide a block of candidates at once (candidate_kernel.h); the
+    // cone test only while it has its facets (with rank < 6 or an overflow it has none to scan).
+    const bool block_test = options.test == ClosureTestKind::kBasis ||
+                            (options.test == ClosureTestKind::kCone &&
+                             !cone_test->closes_nothing() && !cone_test->overflowed());
+    // The test's verdict on the loaded candidate, with its margin; `passed`: the block kernel
+    // already accepted it.
+    auto accepts = [&](int candidate, bool passed, double* margin) {
       switch (options.test) {
         case ClosureTestKind::kBasis: {
-          const Wrench& gamma = ctx.normal_wrench.col(candidate_pos);
-          if (!basis_test->Accepts(gamma)) return false;
+          const Wrench gamma = ctx.candidates.col(candidate);
+          if (!passed && !basis_test->Accepts(gamma)) return false;
           *margin = basis_test->Test(gamma).margin;
           return true;
         }
         case ClosureTestKind::kCone: {
-          const Wrench& gamma = ctx.normal_wrench.col(candidate_pos);
-          if (!cone_test->Accepts(gamma)) return false;
+          const Wrench gamma = ctx.candidates.col(candidate);
+          if (!passed && !cone_test->Accepts(gamma)) return false;
           *margin = cone_test->TestForce(gamma).margin;
           return true;
         }
@@ -342,9 +347,9 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     };
     // The acceptance re-decided: the basis test's explicit B^-1 by a backward-stable solve; the
     // cone tests' facets and qhull's double arithmetic by the complete LP.
-    auto confirms = [&](int candidate_pos) {
+    auto confirms = [&](int candidate) {
       if (options.test == ClosureTestKind::kBasis) {
-        return basis_test->Confirms(ctx.normal_wrench.col(candidate_pos));
+        return basis_test->Confirms(ctx.candidates.col(candidate));
       }
       return LpClosureTest(tested, true).force_closure;
     };
@@ -360,59 +365,81 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       out.found = true;
     };
 
-    // Steps 9-26: scan up to nbpoints candidates (x > alpha) or try a single one.
+    // Steps 9-26: scan up to nbpoints candidates (x > alpha) or try a single one. Candidates are
+    // drawn kScanBlock at a time, whichever test runs and whatever the SIMD target, so a seed
+    // draws the same candidates on every machine; the block kernels then decide a block at once.
     const int remaining = region_size - first_count;
     const int tries = rng.UniformOpen() > options.alpha ? std::min(options.nbpoints, remaining) : 1;
-    int deepest = -1, deepest_pos = -1;
+    int deepest = -1;
     double deepest_margin = -std::numeric_limits<double>::infinity();
-    for (int s = 0; s < tries; ++s) {
-      // A hull per candidate (classic) can be slow enough to matter for the time limit.
-      if (ctx.classic && Clock::now() >= ctx.deadline) break;
-      const int slot = first_count + s;
-      std::swap(pool[slot], pool[slot + rng.UniformIndex(remaining - s)]);
-      const int candidate_pos = pool[slot];
-      const int candidate = ctx.region[candidate_pos];
-      bool spaced_candidate = true;
-      for (int a = 0; a < first_count && spaced_candidate; ++a) {
-        spaced_candidate = ctx.FarEnough(first[a], candidate);
+    bool scan_over = false;
+    for (int s0 = 0; s0 < tries && !scan_over; s0 += kScanBlock) {
+      const int count = std::min(kScanBlock, tries - s0);
+      int block[kScanBlock];
+      std::uint32_t far_mask = 0;  // bit b: candidate b is far enough from the first contacts
+      for (int b = 0; b < count; ++b) {
+        const int slot = first_count + s0 + b;
+        std::swap(pool[slot], pool[slot + rng.UniformIndex(remaining - s0 - b)]);
+        block[b] = ctx.region[pool[slot]];
+        bool far = true;
+        for (int a = 0; a < first_count && far; ++a) far = ctx.FarEnough(first[a], block[b]);
+        far_mask |= static_cast<std::uint32_t>(far) << b;
       }
-      if (!spaced_candidate) continue;
-      ++stats.candidates_tested;
-      if (ctx.whole_cone) load_candidate(candidate, candidate_pos);
-      double margin = 0.0;
-      if (!accepts(candidate_pos, &margin)) continue;
-      if (options.reject_closing_first_contacts) {
-        // The first contacts hold a basis of quality >= kMinBasisQuality: rank 6 is known.
-        if (first_closing < 0 && basis_test) {
-          const BasisCertificate c = basis_test->Certify(wrenches, basis.columns, true);
-          if (c != BasisCertificate::kUnknown) first_closing = c == BasisCertificate::kCloses;
-        }
-        if (first_closing < 0) first_closing = LpClosureTest(wrenches, true).force_closure ? 1 : 0;
-        if (first_closing == 1) {
-          ++stats.rejected_closing;
+      std::uint64_t passed = 0;
+      if (block_test) {
+        passed = options.test == ClosureTestKind::kBasis
+                     ? SufficientAcceptsBlock(basis_test->inverse(), ctx.candidates, block, count)
+                     : ConeAcceptsBlock(cone_test->facet_normals(), ctx.candidates, block, count);
+      }
+      for (int b = 0; b < count; ++b) {
+        // A hull per candidate (classic) can be slow enough to matter for the time limit.
+        if (ctx.classic && Clock::now() >= ctx.deadline) {
+          scan_over = true;
           break;
         }
-      }
-      if (options.deepest_completion) {
-        // Keep the deepest; only that one is confirmed, after the scan.
-        if (margin > deepest_margin) {
-          deepest = candidate;
-          deepest_pos = candidate_pos;
-          deepest_margin = margin;
+        if (!(far_mask >> b & 1u)) continue;
+        ++stats.candidates_tested;
+        const int candidate = block[b];
+        if (block_test && !(passed >> b & 1u)) continue;
+        if (ctx.whole_cone) load_candidate(candidate);
+        double margin = 0.0;
+        if (!accepts(candidate, block_test, &margin)) continue;
+        if (options.reject_closing_first_contacts) {
+          // The first contacts hold a basis of quality >= kMinBasisQuality: rank 6 is known.
+          if (first_closing < 0 && basis_test) {
+            const BasisCertificate c = basis_test->Certify(wrenches, basis.columns, true);
+            if (c != BasisCertificate::kUnknown) first_closing = c == BasisCertificate::kCloses;
+          }
+          if (first_closing < 0) {
+            first_closing = LpClosureTest(wrenches, true).force_closure ? 1 : 0;
+          }
+          if (first_closing == 1) {
+            ++stats.rejected_closing;
+            scan_over = true;
+            break;
+          }
         }
-        continue;
+        if (options.deepest_completion) {
+          // Keep the deepest; only that one is confirmed, after the scan.
+          if (margin > deepest_margin) {
+            deepest = candidate;
+            deepest_margin = margin;
+          }
+          continue;
+        }
+        if (!ctx.whole_cone) load_candidate(candidate);
+        if (!confirms(candidate)) {
+          ++stats.rejected_by_confirmation;
+          continue;
+        }
+        record(candidate, margin);
+        scan_over = true;
+        break;
       }
-      if (!ctx.whole_cone) load_candidate(candidate, candidate_pos);
-      if (!confirms(candidate_pos)) {
-        ++stats.rejected_by_confirmation;
-        continue;
-      }
-      record(candidate, margin);
-      break;
     }
     if (deepest >= 0) {
-      load_candidate(deepest, deepest_pos);
-      if (confirms(deepest_pos)) {
+      load_candidate(deepest);
+      if (confirms(deepest)) {
         record(deepest, deepest_margin);
       } else {
         ++stats.rejected_by_confirmation;

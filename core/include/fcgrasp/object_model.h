@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <optional>
 
+#include "fcgrasp/candidate_kernel.h"
 #include "fcgrasp/wrench.h"
 
 namespace fcgrasp {
@@ -35,6 +36,10 @@ class ObjectModel {
   /// Torque scale rho of the primitive wrenches.
   double torque_scale() const { return torque_scale_; }
 
+  /// The normal-force wrench w_i(-n_i) of every point, of unit length, as structure of arrays:
+  /// the nth-finger candidates of the synthesis loop (section VI), computed once here.
+  const CandidateWrenches& candidate_wrenches() const { return candidates_; }
+
   /// Primitive wrench of force `f` applied at point `i` (DESIGN.md).
   Wrench WrenchAt(int i, const Eigen::Vector3d& f) const {
     return PrimitiveWrench(points_.col(i), f, torque_reference_, torque_scale_);
@@ -45,6 +50,7 @@ class ObjectModel {
   Eigen::Matrix3Xd normals_;
   Eigen::Vector3d torque_reference_;
   double torque_scale_ = 1.0;
+  CandidateWrenches candidates_;
 };
 
 }  // namespace fcgrasp
