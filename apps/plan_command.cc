@@ -134,30 +134,46 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
   j.Member("torque_scale", object.torque_scale());
   j.Member("seed", r.options.seed);
   j.BeginArray("grasps");
+  // Each grasp formatted by hand into one reused buffer, in DumpJson's layout (the grasp's
+  // members one per line at depth 3, each contact on one line): building nlohmann values for
+  // 20,000 grasps took longer than planning them.
+  std::string text;
   for (size_t g = 0; g < r.result->grasps.size(); ++g) {
     const Grasp& grasp = r.result->grasps[g];
-    ordered_json contacts = ordered_json::array();
+    text.assign("{\n      \"contacts\": [");
     for (size_t c = 0; c < grasp.contacts.size(); ++c) {
       const int i = grasp.contacts[c];
-      ordered_json contact;
-      contact["index"] = i;
-      if (!r.source_index.empty()) contact["source_index"] = r.source_index[i];
-      contact["position"] = Vector3Json(object.points().col(i));
-      contact["normal"] = Vector3Json(object.normals().col(i));
-      ordered_json edges = ordered_json::array();
-      for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
-        edges.push_back(Vector3Json(grasp.edges[c].col(e)));
+      text.append(c ? ",\n        {\"index\":" : "\n        {\"index\":");
+      cli::AppendJsonNumber(&text, static_cast<long long>(i));
+      if (!r.source_index.empty()) {
+        text.append(",\"source_index\":");
+        cli::AppendJsonNumber(&text, static_cast<long long>(r.source_index[i]));
       }
-      contact["edges"] = std::move(edges);
-      contacts.push_back(std::move(contact));
+      text.append(",\"position\":");
+      cli::AppendJsonVector3(&text, object.points().col(i));
+      text.append(",\"normal\":");
+      cli::AppendJsonVector3(&text, object.normals().col(i));
+      text.append(",\"edges\":[");
+      for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
+        if (e) text.push_back(',');
+        cli::AppendJsonVector3(&text, grasp.edges[c].col(e));
+      }
+      text.append("]}");
     }
-    ordered_json entry;
-    entry["contacts"] = std::move(contacts);
-    entry["basis_quality"] = grasp.basis_quality;
-    entry["epsilon"] = g < r.epsilon.size() ? ordered_json(r.epsilon[g]) : ordered_json(nullptr);
-    entry["test"] = ToString(grasp.test);
-    entry["test_margin"] = grasp.test_margin;
-    j.Element(entry);
+    text.append("\n      ],\n      \"basis_quality\": ");
+    cli::AppendJsonNumber(&text, grasp.basis_quality);
+    text.append(",\n      \"epsilon\": ");
+    if (g < r.epsilon.size()) {
+      cli::AppendJsonNumber(&text, r.epsilon[g]);
+    } else {
+      text.append("null");
+    }
+    text.append(",\n      \"test\": \"");
+    text.append(ToString(grasp.test));  // a fixed ASCII name: nothing to escape
+    text.append("\",\n      \"test_margin\": ");
+    cli::AppendJsonNumber(&text, grasp.test_margin);
+    text.append("\n    }");
+    j.RawElement(text);
   }
   j.EndArray();
   j.Member("timing_ms",

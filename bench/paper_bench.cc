@@ -18,6 +18,7 @@
 #include "cli/json.h"
 #include "cli/output_file.h"
 #include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/candidate_kernel.h"
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/cone_closure_test.h"
@@ -49,7 +50,7 @@ double Mean(const std::vector<double>& v) {
 struct Sizes {
   int quantile_sets;   // random first-contact sets whose qualities define Th1..Th4
   int table1_sets;     // first-contact sets per threshold, each against all 759 candidates
-  int t2_new;          // grasps per alpha, ours
+  int t2_new;          // grasps per alpha, ours (the headline: one call of >= 10,000 in full)
   int t2_classic;      // grasps per alpha, classic
   int t3_grasps;       // grasps per threshold and method for the epsilon means
   int fig4_new;        // grasps per threshold, ours
@@ -59,7 +60,7 @@ struct Sizes {
   int m8_classic;      // grasps at m = 8, classic
 };
 
-constexpr Sizes kFull{4000, 300, 3000, 300, 300, 1000, 150, 20000, 1000, 40};
+constexpr Sizes kFull{4000, 300, 10000, 300, 300, 1000, 150, 20000, 1000, 40};
 constexpr Sizes kQuick{300, 4, 100, 10, 10, 50, 5, 400, 20, 2};
 
 // The paper's numbers (Tables I-III), printed next to ours.
@@ -203,12 +204,25 @@ Table1Row CompletenessRow(const ObjectModel& sphere, const FrictionCone& cone, d
 }
 
 struct Timing {
+  // Per grasp: each grasp's own search time (Grasp::search_ms), one core.
+  double mean_us = 0;
   double median_us = 0;
+  double p95_us = 0;
+  double wall_ms = 0;  // the whole PlanGrasps call
   double mean_epsilon = 0;
   int grasps = 0;
+  // Grasps per second of wall time: what a user who asks for many grasps gets.
+  double per_second() const { return wall_ms > 0 ? 1000.0 * grasps / wall_ms : 0.0; }
 };
 
-// Median per-grasp search time (one core) and, optionally, mean exact epsilon.
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+
+// Time per grasp (mean, median, p95 of the searches; one core) of one PlanGrasps call that asks
+// `grasps` grasps, its wall time and, optionally, the mean exact epsilon.
 Timing TimeGrasps(const ObjectModel& object, SynthesisOptions o, int grasps, bool epsilon) {
   o.grasps = grasps;
   o.threads = 1;
@@ -216,15 +230,22 @@ Timing TimeGrasps(const ObjectModel& object, SynthesisOptions o, int grasps, boo
   const SynthesisResult r = PlanGrasps(object, o);
   Timing t;
   t.grasps = static_cast<int>(r.grasps.size());
+  t.wall_ms = r.stats.elapsed_ms;
   std::vector<double> us, eps;
   const ExactClosureChecker checker;
   for (const Grasp& g : r.grasps) {
     us.push_back(1000.0 * g.search_ms);
     if (epsilon) eps.push_back(checker.Check(GraspWrenches(object, g)).epsilon);
   }
+  t.mean_us = Mean(us);
   t.median_us = Median(us);
+  t.p95_us = Quantile(us, 0.95);
   t.mean_epsilon = Mean(eps);
   return t;
+}
+
+ordered_json TimingJson(const Timing& t) {
+  return {{"mean", t.mean_us}, {"median", t.median_us}, {"p95", t.p95_us}, {"grasps", t.grasps}};
 }
 
 SynthesisOptions Options(double alpha, double threshold, ClosureTestKind test, std::uint64_t seed,
@@ -239,38 +260,42 @@ SynthesisOptions Options(double alpha, double threshold, ClosureTestKind test, s
 }
 
 struct PerCandidate {
-  double basis_ns = 0;  // the sufficient test (prop. 7), best basis
-  double cone_ns = 0;   // the cone test with the normal force (ConeClosureTest::Accepts)
+  // Nanoseconds per candidate of the block kernels (candidate_kernel.h), at the target in use
+  // and capped to AVX2 and to the scalar reference; medians over the sets.
+  double basis_ns = 0, basis_avx2_ns = 0, basis_scalar_ns = 0;  // the sufficient test (prop. 7)
+  double cone_ns = 0, cone_avx2_ns = 0, cone_scalar_ns = 0;     // the cone test's facet scan
   double facets = 0;    // median facets of cone(W)
   double build_us = 0;  // median time to enumerate them, per first-contact set
+  SimdTarget target = SimdTarget::kScalar;  // the target in use
 };
 
-// Nanoseconds per candidate of the sufficient test and of the cone test over the sphere's
-// normal wrenches (unit length for the cone test, as the planner stores them), both on the same
-// `sets` first-contact sets; medians over the sets.
+// Both kernels over the sphere's unit normal-force wrenches, 64 contiguous candidates per call,
+// on the same `sets` first-contact sets.
 PerCandidate PerCandidateNs(const ObjectModel& sphere, const FrictionCone& cone, int sets,
                             std::mt19937_64& rng) {
-  WrenchMatrix gammas(6, sphere.size()), units(6, sphere.size());
-  for (int c = 0; c < sphere.size(); ++c) {
-    gammas.col(c) = sphere.WrenchAt(c, -sphere.normals().col(c));
-    units.col(c) = gammas.col(c).normalized();
-  }
-  auto scan_ns = [&](auto&& accepts, const WrenchMatrix& g) {
+  const CandidateWrenches& c = sphere.candidate_wrenches();
+  const int n = c.size();
+  auto scan_ns = [&](auto&& block) {
     std::vector<double> ns;
-    long accepted = 0;
+    std::uint64_t accepted = 0;
     for (int rep = 0; rep < 5; ++rep) {
       const auto t0 = Clock::now();
       for (int k = 0; k < 40; ++k) {
-        for (int c = 0; c < sphere.size(); ++c) accepted += accepts(g.col(c));
-        // An empty asm that "changes" the count: the compiler may not hoist the scan out of k.
+        for (int first = 0; first < n; first += kCandidateBlock)
+          accepted ^= block(first, std::min(kCandidateBlock, n - first));
+        // An empty asm that "changes" the bits: the compiler may not hoist the scan out of k.
         asm volatile("" : "+r"(accepted));
       }
       ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() /
-                   (40.0 * sphere.size()));
+                   (40.0 * n));
     }
     return Median(ns);
   };
-  std::vector<double> basis_ns, cone_ns, facets, build_us;
+  const SimdTarget best = ActiveSimdTarget();
+  const std::vector<SimdTarget> supported = SupportedSimdTargets();
+  const bool has_avx2 =
+      std::find(supported.begin(), supported.end(), SimdTarget::kAvx2) != supported.end();
+  std::vector<double> basis[3], cone_ns[3], facets, build_us;
   for (int s = 0; s < sets; ++s) {
     const FirstSet f = DrawFirstSet(sphere, cone, 0.0, rng);
     const SufficientClosureTest test(f.best);
@@ -278,10 +303,29 @@ PerCandidate PerCandidateNs(const ObjectModel& sphere, const FrictionCone& cone,
     const ConeClosureTest facet_test(f.wrenches, f.best.columns);
     build_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     facets.push_back(facet_test.facets());
-    basis_ns.push_back(scan_ns([&](const auto& g) { return test.Accepts(g); }, gammas));
-    cone_ns.push_back(scan_ns([&](const auto& g) { return facet_test.Accepts(g); }, units));
+    const SimdTarget targets[3] = {best, SimdTarget::kAvx2, SimdTarget::kScalar};
+    for (int t = 0; t < 3; ++t) {
+      if (t == 1 && !has_avx2) continue;
+      CapSimdTarget(targets[t]);
+      basis[t].push_back(scan_ns(
+          [&](int first, int count) { return SufficientAcceptsRange(test.inverse(), c, first, count); }));
+      cone_ns[t].push_back(scan_ns([&](int first, int count) {
+        return ConeAcceptsRange(facet_test.facet_normals(), c, first, count);
+      }));
+    }
+    CapSimdTarget(best);
   }
-  return {Median(basis_ns), Median(cone_ns), Median(facets), Median(build_us)};
+  PerCandidate r;
+  r.basis_ns = Median(basis[0]);
+  r.basis_avx2_ns = Median(basis[1]);
+  r.basis_scalar_ns = Median(basis[2]);
+  r.cone_ns = Median(cone_ns[0]);
+  r.cone_avx2_ns = Median(cone_ns[1]);
+  r.cone_scalar_ns = Median(cone_ns[2]);
+  r.facets = Median(facets);
+  r.build_us = Median(build_us);
+  r.target = best;
+  return r;
 }
 
 std::string Fixed(double x, int digits) {
@@ -474,12 +518,14 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
       threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
 
   // Headline figures (Th0, alpha 0 for time; alpha 1 for epsilon, as Table III).
-  const double new_us = t2_new[0].median_us, classic_us = t2_classic[0].median_us;
+  const double new_us = t2_new[0].mean_us, classic_us = t2_classic[0].mean_us;
   const double ratio = new_us / classic_us;
+  const double ratio_median = t2_new[0].median_us / t2_classic[0].median_us;
+  const double grasps_per_second = t2_new[0].per_second();
   const double eps_ratio = t3_new[0].mean_epsilon / t3_classic[0].mean_epsilon;
   long false_positives = 0;
   for (const auto& row : t1) false_positives += row.false_positives;
-  const double cone_us = t2_cone[0].median_us, cone_full_us = t2_cone_full[0].median_us;
+  const double cone_us = t2_cone[0].mean_us, cone_full_us = t2_cone_full[0].mean_us;
   const double cone_completeness = t1[0].cone / t1[0].classic;
   const double cone_full_completeness = t1[0].cone_full / t1[0].classic;
   double cone_full_completeness_min = 1.0;
@@ -503,12 +549,13 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   {
     std::ofstream f(dir / "table2.csv");
     f << "alpha,new_us,classic_us,new_over_classic,paper_new_ms,paper_classic_ms,cone_us,"
-         "cone_full_us\n";
+         "cone_full_us,new_median_us,classic_median_us,cone_median_us,cone_full_median_us\n";
     for (int a = 0; a < 4; ++a)
-      f << kAlphas[a] << ',' << t2_new[a].median_us << ',' << t2_classic[a].median_us << ','
-        << t2_new[a].median_us / t2_classic[a].median_us << ',' << kPaperNewII[a] << ','
-        << kPaperClassicII[a] << ',' << t2_cone[a].median_us << ',' << t2_cone_full[a].median_us
-        << '\n';
+      f << kAlphas[a] << ',' << t2_new[a].mean_us << ',' << t2_classic[a].mean_us << ','
+        << t2_new[a].mean_us / t2_classic[a].mean_us << ',' << kPaperNewII[a] << ','
+        << kPaperClassicII[a] << ',' << t2_cone[a].mean_us << ',' << t2_cone_full[a].mean_us
+        << ',' << t2_new[a].median_us << ',' << t2_classic[a].median_us << ','
+        << t2_cone[a].median_us << ',' << t2_cone_full[a].median_us << '\n';
   }
   {
     std::ofstream f(dir / "table3.csv");
@@ -525,8 +572,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     f << "test,first_epsilon,deepest_epsilon,first_us,deepest_us\n";
     for (int t = 0; t < 4; ++t)
       f << ToString(kKinds[t]) << ',' << sel_first[t].mean_epsilon << ','
-        << sel_deep[t].mean_epsilon << ',' << sel_first[t].median_us << ','
-        << sel_deep[t].median_us << '\n';
+        << sel_deep[t].mean_epsilon << ',' << sel_first[t].mean_us << ','
+        << sel_deep[t].mean_us << '\n';
   }
   {
     std::ofstream f(dir / "figure3.csv");
@@ -537,8 +584,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     std::ofstream f(dir / "figure4.csv");
     f << "threshold,new_us,classic_us,cone_full_us\n";
     for (int k = 0; k < 5; ++k)
-      f << th[k] << ',' << f4_new[k].median_us << ',' << f4_classic[k].median_us << ','
-        << f4_cone_full[k].median_us << '\n';
+      f << th[k] << ',' << f4_new[k].mean_us << ',' << f4_classic[k].mean_us << ','
+        << f4_cone_full[k].mean_us << '\n';
   }
   // Both figures are drawn even when the first fails.
   const bool figure3 =
@@ -553,7 +600,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   const bool figure4 =
       Plot(dir, "figure4",
            "set title 'Figure 4: time per 4-finger grasp against the threshold'\n"
-           "set xlabel 'threshold (basis quality)'\nset ylabel 'median time per grasp (us)'\n"
+           "set xlabel 'threshold (basis quality)'\nset ylabel 'mean time per grasp (us)'\n"
            "set logscale y\n"
            "plot '" +
                (dir / "figure4.csv").string() +
@@ -612,18 +659,20 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
      << "). At Th0 every acceptance of the cone tests (" << t1[0].exact_checked << ", over "
      << t1[0].candidates << " candidates) was re-decided by the exact checker: "
      << t1[0].exact_false_positives << " not force closure."
-     << "\n\n## Table II: median time per grasp, Th0 (one core)\n\n"
+     << "\n\n## Table II: mean time per grasp, Th0 (one core)\n\n"
+     << "Each figure is the mean of one PlanGrasps call's per-grasp search times (ours: "
+     << sz.t2_new << " grasps per call; classic: " << sz.t2_classic << "); medians in table2.csv.\n\n"
      << "| alpha | 0 | 0.3 | 0.6 | 0.9 |\n|---|---|---|---|---|\n| classic (us) |";
-  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_classic[a].median_us, 1) << " |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_classic[a].mean_us, 1) << " |";
   md << "\n| ours (us) |";
-  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_new[a].median_us, 1) << " |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_new[a].mean_us, 1) << " |";
   md << "\n| ours / classic |";
   for (int a = 0; a < 4; ++a)
-    md << ' ' << Fixed(100 * t2_new[a].median_us / t2_classic[a].median_us, 2) << "% |";
+    md << ' ' << Fixed(100 * t2_new[a].mean_us / t2_classic[a].mean_us, 2) << "% |";
   md << "\n| cone (us) |";
-  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_cone[a].median_us, 1) << " |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_cone[a].mean_us, 1) << " |";
   md << "\n| cone-full (us) |";
-  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_cone_full[a].median_us, 1) << " |";
+  for (int a = 0; a < 4; ++a) md << ' ' << Fixed(t2_cone_full[a].mean_us, 1) << " |";
   md << "\n| paper: classic / new (ms) |";
   for (int a = 0; a < 4; ++a) md << ' ' << kPaperClassicII[a] << " / " << kPaperNewII[a] << " |";
   md << "\n\n## Table III: mean epsilon of the grasps found, alpha 1 (exact checker)\n\n"
@@ -642,31 +691,44 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   for (int k = 0; k < 5; ++k) md << ' ' << kPaperClassicIII[k] << " / " << kPaperNewIII[k] << " |";
   md << "\n\n## Selection: first accepted completion or deepest margin (alpha 0, Th0)\n\n"
      << "Each test's margin: beta's relative depth (basis), the smallest normalised facet "
-        "distance (cone, cone-full), qhull's epsilon (classic). Mean exact epsilon, median time "
+        "distance (cone, cone-full), qhull's epsilon (classic). Mean exact epsilon, mean time "
         "per grasp.\n\n| test | first: epsilon | deepest: epsilon | first: us | deepest: us "
         "|\n|---|---|---|---|---|\n";
   for (int t = 0; t < 4; ++t)
     md << "| " << ToString(kKinds[t]) << " | " << Fixed(sel_first[t].mean_epsilon, 4) << " | "
-       << Fixed(sel_deep[t].mean_epsilon, 4) << " | " << Fixed(sel_first[t].median_us, 1)
-       << " | " << Fixed(sel_deep[t].median_us, 1) << " |\n";
+       << Fixed(sel_deep[t].mean_epsilon, 4) << " | " << Fixed(sel_first[t].mean_us, 1)
+       << " | " << Fixed(sel_deep[t].mean_us, 1) << " |\n";
   md << "\n## Figures\n\n"
      << (plotted ? "![Figure 3](figure3.png)\n\n![Figure 4](figure4.png)\n\n"
                  : "(gnuplot was not available: see figure3.csv and figure4.csv)\n\n")
      << "## Targets\n\n| target | measured | met |\n|---|---|---|\n"
-     << "| ours / classic per grasp <= 0.02 | " << Fixed(ratio, 4) << " | "
-     << (ratio <= 0.02 ? "yes" : "no") << " |\n"
-     << "| >= 100,000 grasps/s on one core (<= 10 us median) | " << Fixed(1e6 / new_us, 0)
-     << " grasps/s (" << Fixed(new_us, 2) << " us) | " << (new_us <= 10 ? "yes" : "no") << " |\n"
-     << "| per-candidate test <= 2 ns | " << Fixed(per_candidate_ns, 2) << " ns | "
-     << (per_candidate_ns <= 2 ? "yes" : "no") << " |\n"
+     << "| ours / classic per grasp <= 0.02 (means; Th0, alpha 0) | " << Fixed(ratio, 4)
+     << " (medians: " << Fixed(ratio_median, 4) << ") | " << (ratio <= 0.02 ? "yes" : "no") << " |\n"
+     << "| >= 100,000 grasps/s on one core (grasps / wall time of one call of "
+     << t2_new[0].grasps << ") | " << Fixed(grasps_per_second, 0) << " grasps/s (mean "
+     << Fixed(new_us, 2) << " us, median " << Fixed(t2_new[0].median_us, 2) << " us, p95 "
+     << Fixed(t2_new[0].p95_us, 2) << " us) | " << (grasps_per_second >= 100000 ? "yes" : "no")
+     << " |\n"
+     << "| per-candidate test <= 1.2 ns (" << ToString(pc.target) << ") | "
+     << Fixed(per_candidate_ns, 2) << " ns (scalar " << Fixed(pc.basis_scalar_ns, 2) << " ns) | "
+     << (per_candidate_ns <= 1.2 ? "yes" : "no") << " |\n"
+     << "| per-candidate test capped to AVX2 <= 2 ns | " << Fixed(pc.basis_avx2_ns, 2) << " ns | "
+     << (pc.basis_avx2_ns > 0 && pc.basis_avx2_ns <= 2 ? "yes" : "no") << " |\n"
+     << "| cone test per facet and candidate (" << ToString(pc.target) << "; AVX2; scalar) | "
+     << Fixed(pc.cone_ns / pc.facets, 3) << " ns; " << Fixed(pc.cone_avx2_ns / pc.facets, 3)
+     << " ns; " << Fixed(pc.cone_scalar_ns / pc.facets, 3) << " ns | reported |\n"
      << "| mean epsilon ours / classic >= 1.9 (Th0) | " << Fixed(eps_ratio, 3) << " | "
      << (eps_ratio >= 1.9 ? "yes" : "no") << " |\n"
      << "| >= 1.8x speed-up on " << used_threads << " threads, same grasps | " << Fixed(speedup, 2)
      << "x, same grasps: " << (same ? "yes" : "NO") << " | "
-     << (speedup >= 1.8 && same ? "yes" : "no") << " |\n"
-     << "| m = 8: time per grasp | ours " << Fixed(m8_new.median_us, 1) << " us, cone "
-     << Fixed(m8_cone.median_us, 1) << " us, cone-full " << Fixed(m8_cone_full.median_us, 1)
-     << " us, classic " << Fixed(m8_classic.median_us, 1) << " us | reported |\n"
+     << (speedup >= 1.85 && same ? "yes" : "no") << " |\n"
+     << "| m = 8: mean time per grasp | ours " << Fixed(m8_new.mean_us, 1) << " us, cone "
+     << Fixed(m8_cone.mean_us, 1) << " us, cone-full " << Fixed(m8_cone_full.mean_us, 1)
+     << " us, classic " << Fixed(m8_classic.mean_us, 1) << " us | reported |\n"
+     << "| m = 8: cone-full per grasp <= 2x basis (means) | "
+     << Fixed(m8_cone_full.mean_us / m8_new.mean_us, 2) << "x (medians: "
+     << Fixed(m8_cone_full.median_us / m8_new.median_us, 2) << "x) | "
+     << (m8_cone_full.mean_us <= 2 * m8_new.mean_us ? "yes" : "no") << " |\n"
      << "| cone-full finds >= 99% of classic's completions (Th0; lowest threshold) | "
      << Fixed(100 * cone_full_completeness, 2) << "% (" << Fixed(100 * cone_full_completeness_min, 2)
      << "%) | " << (cone_full_completeness >= 0.99 ? "yes" : "no") << " |\n"
@@ -689,14 +751,27 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
 
   if (!json_path.empty()) {
     ordered_json j;
-    j["per_grasp_us"] = {
-        {"new", new_us}, {"classic", classic_us}, {"cone", cone_us}, {"cone_full", cone_full_us}};
+    j["per_grasp_us"] = {{"new", TimingJson(t2_new[0])},
+                         {"classic", TimingJson(t2_classic[0])},
+                         {"cone", TimingJson(t2_cone[0])},
+                         {"cone_full", TimingJson(t2_cone_full[0])}};
+    j["per_grasp_us_median"] = {{"new", t2_new[0].median_us},
+                                {"classic", t2_classic[0].median_us},
+                                {"cone", t2_cone[0].median_us},
+                                {"cone_full", t2_cone_full[0].median_us}};
     j["ratio_new_classic"] = ratio;
+    j["ratio_new_classic_median"] = ratio_median;
     j["per_candidate_ns"] = per_candidate_ns;
+    j["per_candidate_ns_avx2"] = pc.basis_avx2_ns;
+    j["per_candidate_ns_scalar"] = pc.basis_scalar_ns;
+    j["simd_target"] = ToString(pc.target);
     j["per_candidate_ns_cone"] = pc.cone_ns;
+    j["per_candidate_ns_cone_avx2"] = pc.cone_avx2_ns;
+    j["per_candidate_ns_cone_scalar"] = pc.cone_scalar_ns;
     j["cone_facets_median"] = pc.facets;
     j["cone_build_us_median"] = pc.build_us;
-    j["grasps_per_second"] = 1e6 / new_us;
+    j["grasps_per_second"] = grasps_per_second;
+    j["grasps_per_second_from_median"] = 1e6 / t2_new[0].median_us;
     j["epsilon_mean"] = {{"new", t3_new[0].mean_epsilon},
                          {"classic", t3_classic[0].mean_epsilon},
                          {"cone", t3_cone[0].mean_epsilon},
@@ -719,10 +794,10 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     j["threads_speedup"] = speedup;
     j["threads"] = used_threads;
     j["same_grasps_across_threads"] = same;
-    j["per_grasp_us_m8"] = {{"new", m8_new.median_us},
-                            {"classic", m8_classic.median_us},
-                            {"cone", m8_cone.median_us},
-                            {"cone_full", m8_cone_full.median_us}};
+    j["per_grasp_us_m8"] = {{"new", TimingJson(m8_new)},
+                            {"classic", TimingJson(m8_classic)},
+                            {"cone", TimingJson(m8_cone)},
+                            {"cone_full", TimingJson(m8_cone_full)}};
     j["false_positives"] = false_positives;
     j["thresholds"] = th;
     j["quick"] = quick;

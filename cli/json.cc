@@ -1,5 +1,7 @@
 #include "cli/json.h"
 
+#include <charconv>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
@@ -94,6 +96,38 @@ std::string DumpJson(const nlohmann::ordered_json& value, int expand_depth) {
   return out.str();
 }
 
+void AppendJsonNumber(std::string* out, double value) {
+  if (!std::isfinite(value)) {
+    out->append("null");
+    return;
+  }
+  char buffer[32];
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out->append(buffer, r.ptr);
+  // "1" -> "1.0" and "1e+20" stays: a number without '.' or an exponent reads back as an integer
+  // in some readers.
+  for (const char* c = buffer; c != r.ptr; ++c) {
+    if (*c == '.' || *c == 'e') return;
+  }
+  out->append(".0");
+}
+
+void AppendJsonNumber(std::string* out, long long value) {
+  char buffer[24];
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out->append(buffer, r.ptr);
+}
+
+void AppendJsonVector3(std::string* out, const Eigen::Vector3d& v) {
+  out->push_back('[');
+  AppendJsonNumber(out, v.x());
+  out->push_back(',');
+  AppendJsonNumber(out, v.y());
+  out->push_back(',');
+  AppendJsonNumber(out, v.z());
+  out->push_back(']');
+}
+
 JsonObjectWriter::JsonObjectWriter(std::ostream& out, int expand_depth)
     : out_(out), expand_depth_(expand_depth) {
   out_.put('{');
@@ -121,6 +155,12 @@ void JsonObjectWriter::Element(const nlohmann::ordered_json& value) {
   out_ << (elements_++ ? ",\n" : "\n");
   Indent(out_, 2);
   Write(out_, value, 2, expand_depth_);
+}
+
+void JsonObjectWriter::RawElement(const std::string& text) {
+  out_ << (elements_++ ? ",\n" : "\n");
+  Indent(out_, 2);
+  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 void JsonObjectWriter::EndArray() {

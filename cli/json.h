@@ -26,6 +26,15 @@ nlohmann::ordered_json Vector3Json(const Eigen::Vector3d& v);
 /// digits), NaN and infinities as null; bytes that are not UTF-8 as U+FFFD.
 std::string DumpJson(const nlohmann::ordered_json& value, int expand_depth);
 
+/// Appends `value` to `out` as a JSON number: the shortest digits that read back to the same double
+/// (std::to_chars), with ".0" added to an integral value as nlohmann writes it; NaN and
+/// infinities as null, as DumpJson writes them.
+void AppendJsonNumber(std::string* out, double value);
+/// Appends an integer.
+void AppendJsonNumber(std::string* out, long long value);
+/// Appends [x, y, z] in compact form.
+void AppendJsonVector3(std::string* out, const Eigen::Vector3d& v);
+
 /// Writes a JSON object to a stream member by member in DumpJson's layout, for documents too big
 /// to build whole: a plan's 20,000 grasps are 70 MB of nlohmann values, and building, writing
 /// and freeing them one grasp at a time needs no more memory than one grasp and is faster (fresh
@@ -39,6 +48,9 @@ class JsonObjectWriter {
   void Member(const std::string& key, const nlohmann::ordered_json& value);
   void BeginArray(const std::string& key);
   void Element(const nlohmann::ordered_json& value);
+  /// An element already written as JSON text (for the hot loops that format their own, with
+  /// AppendJsonNumber); its lines after the first must already carry their indentation.
+  void RawElement(const std::string& text);
   void EndArray();
   void Finish();
 
