@@ -719,7 +719,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
      << " ns; " << Fixed(pc.cone_scalar_ns / pc.facets, 3) << " ns | reported |\n"
      << "| mean epsilon ours / classic >= 1.9 (Th0) | " << Fixed(eps_ratio, 3) << " | "
      << (eps_ratio >= 1.9 ? "yes" : "no") << " |\n"
-     << "| >= 1.8x speed-up on " << used_threads << " threads, same grasps | " << Fixed(speedup, 2)
+     << "| >= 1.85x speed-up on " << used_threads << " threads, same grasps | " << Fixed(speedup, 2)
      << "x, same grasps: " << (same ? "yes" : "NO") << " | "
      << (speedup >= 1.85 && same ? "yes" : "no") << " |\n"
      << "| m = 8: mean time per grasp | ours " << Fixed(m8_new.mean_us, 1) << " us, cone "

@@ -323,5 +323,47 @@ TEST(JsonTest, DoublesReadBackBitIdenticalAndAreAlmostAlwaysShortest) {
   EXPECT_LT(all.more_digits, all.count / 1000);  // Grisu2's own figure: shortest in > 99.9 %
 }
 
+// The plan's hand-formatted numbers: shortest round trip (std::to_chars), read back by nlohmann
+// bit for bit; integral values keep a ".0"; non-finite values are null; the vector form is an
+// array of three.
+TEST(JsonTest, AppendedNumbersReadBackBitIdenticalAndShortest) {
+  std::mt19937_64 rng(17);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  std::string text = "[";
+  std::vector<double> values = {0.0, -0.0, 1.0, -3.0, 0.5, 1e20, 1e-300, 5e-324,
+                                std::numeric_limits<double>::max(), 0.1, 1.0 / 3.0};
+  while (values.size() < 20000) {
+    const std::uint64_t b = bits(rng);
+    double d;
+    std::memcpy(&d, &b, sizeof d);
+    if (std::isfinite(d)) values.push_back(d);
+  }
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i) text.push_back(',');
+    AppendJsonNumber(&text, values[i]);
+  }
+  text.push_back(']');
+  const nlohmann::json back = ParseJson(text);
+  ASSERT_EQ(back.size(), values.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    const double d = back[i].get<double>();
+    EXPECT_EQ(std::memcmp(&d, &values[i], sizeof d), 0) << i;
+  }
+  std::string one;
+  AppendJsonNumber(&one, 1.0);
+  EXPECT_EQ(one, "1.0");
+  one.clear();
+  AppendJsonNumber(&one, 0.1);
+  EXPECT_EQ(one, "0.1");
+  one.clear();
+  AppendJsonNumber(&one, std::nan(""));
+  AppendJsonNumber(&one, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(one, "nullnull");
+  one.clear();
+  AppendJsonNumber(&one, 42LL);
+  AppendJsonVector3(&one, Eigen::Vector3d(1.5, -2.0, 0.25));
+  EXPECT_EQ(one, "42[1.5,-2.0,0.25]");
+}
+
 }  // namespace
 }  // namespace fcgrasp::cli
