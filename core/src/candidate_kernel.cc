@@ -69,14 +69,14 @@ std::uint64_t Sufficient(const double* inverse, const double* const* rows, int c
   return bits;
 }
 
-// Every facet normal h (6 consecutive doubles each) has h . g < -kConeAcceptMargin; a vector of
-// lanes stops at the first facet all of its live lanes violate.
+// Every facet normal h (6 consecutive doubles each) has h . g < threshold; a vector of lanes
+// stops at the first facet all of its live lanes violate.
 template <class Loader>
-std::uint64_t Cone(const double* facets, int facet_count, const double* const* rows, int count,
-                   const Loader& loader) {
+std::uint64_t Cone(const double* facets, int facet_count, double threshold,
+                   const double* const* rows, int count, const Loader& loader) {
   const D d;
   const int n = static_cast<int>(hn::Lanes(d));
-  const V margin = hn::Set(d, -kConeAcceptMargin);
+  const V margin = hn::Set(d, threshold);
   std::uint64_t bits = 0;
   for (int b = 0; b < count; b += n) {
     V g[6];
@@ -102,13 +102,13 @@ std::uint64_t SufficientContiguous(const double* inverse, const double* const* r
                                    int count) {
   return Sufficient(inverse, rows, count, Contiguous{first});
 }
-std::uint64_t ConeGathered(const double* facets, int facet_count, const double* const* rows,
-                           const std::int64_t* index, int count) {
-  return Cone(facets, facet_count, rows, count, Gathered{index});
+std::uint64_t ConeGathered(const double* facets, int facet_count, double threshold,
+                           const double* const* rows, const std::int64_t* index, int count) {
+  return Cone(facets, facet_count, threshold, rows, count, Gathered{index});
 }
-std::uint64_t ConeContiguous(const double* facets, int facet_count, const double* const* rows,
-                             int first, int count) {
-  return Cone(facets, facet_count, rows, count, Contiguous{first});
+std::uint64_t ConeContiguous(const double* facets, int facet_count, double threshold,
+                             const double* const* rows, int first, int count) {
+  return Cone(facets, facet_count, threshold, rows, count, Contiguous{first});
 }
 
 }  // namespace HWY_NAMESPACE
@@ -205,12 +205,12 @@ bool SufficientRule(const Matrix6d& inverse, const Wrench& g) {
 }
 
 // Summed in ConeClosureTest::Accepts's order.
-bool ConeRule(const WrenchMatrix& facets, const Wrench& g) {
+bool ConeRule(const WrenchMatrix& facets, const Wrench& g, double threshold) {
   for (Eigen::Index f = 0; f < facets.cols(); ++f) {
     const double* h = facets.data() + 6 * f;
     const double dot =
         h[0] * g[0] + h[1] * g[1] + h[2] * g[2] + h[3] * g[3] + h[4] * g[4] + h[5] * g[5];
-    if (!(dot < -kConeAcceptMargin)) return false;
+    if (!(dot < threshold)) return false;
   }
   return true;
 }
@@ -312,13 +312,16 @@ std::uint64_t SufficientAcceptsRange(const Matrix6d& inverse, const CandidateWre
 }
 
 std::uint64_t ConeAcceptsBlock(const WrenchMatrix& facet_normals,
-                               const CandidateWrenches& wrenches, const int* index, int count) {
+                               const CandidateWrenches& wrenches, const int* index, int count,
+                               double threshold) {
   CheckCount(count);
   if (count == 0) return 0;
   if (UseScalar()) {
     std::uint64_t bits = 0;
     for (int k = 0; k < count; ++k)
-      bits |= static_cast<std::uint64_t>(ConeRule(facet_normals, wrenches.col(index[k]))) << k;
+      bits |= static_cast<std::uint64_t>(
+                  ConeRule(facet_normals, wrenches.col(index[k]), threshold))
+              << k;
     return bits;
   }
   std::int64_t wide[kCandidateBlock + 8];
@@ -327,12 +330,13 @@ std::uint64_t ConeAcceptsBlock(const WrenchMatrix& facet_normals,
   const double* rows[6];
   for (int r = 0; r < 6; ++r) rows[r] = wrenches.row(r);
   return HWY_DYNAMIC_DISPATCH(ConeGathered)(facet_normals.data(),
-                                            static_cast<int>(facet_normals.cols()), rows, wide,
-                                            count);
+                                            static_cast<int>(facet_normals.cols()), threshold,
+                                            rows, wide, count);
 }
 
 std::uint64_t ConeAcceptsRange(const WrenchMatrix& facet_normals,
-                               const CandidateWrenches& wrenches, int first, int count) {
+                               const CandidateWrenches& wrenches, int first, int count,
+                               double threshold) {
   CheckCount(count);
   if (first < 0 || first + count > wrenches.size()) {
     internal::ThrowInvalid("candidates ", first, " .. ", first + count - 1, " are outside the ",
@@ -342,14 +346,16 @@ std::uint64_t ConeAcceptsRange(const WrenchMatrix& facet_normals,
   if (UseScalar()) {
     std::uint64_t bits = 0;
     for (int k = 0; k < count; ++k)
-      bits |= static_cast<std::uint64_t>(ConeRule(facet_normals, wrenches.col(first + k))) << k;
+      bits |= static_cast<std::uint64_t>(
+                  ConeRule(facet_normals, wrenches.col(first + k), threshold))
+              << k;
     return bits;
   }
   const double* rows[6];
   for (int r = 0; r < 6; ++r) rows[r] = wrenches.row(r);
   return HWY_DYNAMIC_DISPATCH(ConeContiguous)(facet_normals.data(),
-                                              static_cast<int>(facet_normals.cols()), rows, first,
-                                              count);
+                                              static_cast<int>(facet_normals.cols()), threshold,
+                                              rows, first, count);
 }
 
 }  // namespace fcgrasp

@@ -55,7 +55,7 @@ bool SolveGame(const Eigen::MatrixXd& d, Eigen::VectorXd* weights, double* upper
   // Columns: y (count), w, slacks (m), right-hand side. Rows: the m game rows, 1^T y = 1, then
   // the objective (reduced costs of "maximise -w").
   const int w_col = count, slack = count + 1, rhs = count + 1 + m;
-  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(m + 2, rhs + 1);
+  internal::Tableau t = internal::Tableau::Zero(m + 2, rhs + 1);
   t.topLeftCorner(m, count) = d.transpose().array() + 1.0;
   t.block(0, w_col, m, 1).setConstant(-1.0);
   t.block(0, slack, m, m).setIdentity();

@@ -10,10 +10,14 @@
 
 namespace fcgrasp::internal {
 
+// The tableaus are row-major: a pivot is a sequence of row operations, which then run over
+// contiguous memory (with column-major storage they took a third of a cone-full run at m = 8).
+using Tableau = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 // Bland's rule for the leaving row of a dense tableau t (constraint rows 0..rows-1, right-hand
 // side in column rhs): the smallest ratio rhs / pivot over pivots above kSimplexPivot, ties
 // (within 1e-15) to the smallest basic variable. -1 when no row qualifies (unbounded).
-inline int BlandLeavingRow(const Eigen::MatrixXd& t, int rows, int enter, int rhs,
+inline int BlandLeavingRow(const Tableau& t, int rows, int enter, int rhs,
                            const std::vector<int>& basis) {
   int leave = -1;
   double best_ratio = 0.0;
@@ -31,7 +35,7 @@ inline int BlandLeavingRow(const Eigen::MatrixXd& t, int rows, int enter, int rh
 }
 
 // Pivots tableau t (all its rows, the objective included) on (row, col); col becomes basic.
-inline void PivotTableau(Eigen::MatrixXd* t, int row, int col, std::vector<int>* basis) {
+inline void PivotTableau(Tableau* t, int row, int col, std::vector<int>* basis) {
   t->row(row) /= (*t)(row, col);
   for (int i = 0; i < t->rows(); ++i) {
     if (i != row && (*t)(i, col) != 0.0) t->row(i) -= (*t)(i, col) * t->row(row);
@@ -47,7 +51,7 @@ class Simplex {
   Simplex(const Eigen::MatrixXd& a, const Eigen::VectorXd& b)
       : rows_(static_cast<int>(a.rows())), vars_(static_cast<int>(a.cols())), a_(a), b_(b) {
     // Columns: structural, artificial, right-hand side. Last row: objective (z_j - c_j).
-    t_ = Eigen::MatrixXd::Zero(rows_ + 1, vars_ + rows_ + 1);
+    t_ = Tableau::Zero(rows_ + 1, vars_ + rows_ + 1);
     t_.topLeftCorner(rows_, vars_) = a;
     t_.block(0, vars_, rows_, rows_).setIdentity();
     t_.col(vars_ + rows_).head(rows_) = b;
@@ -131,7 +135,7 @@ class Simplex {
   Eigen::MatrixXd a_;
   Eigen::VectorXd b_;
   Eigen::VectorXd x_;
-  Eigen::MatrixXd t_;
+  Tableau t_;
   std::vector<int> basis_;
 };
 

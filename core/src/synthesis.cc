@@ -145,6 +145,13 @@ struct SearchContext {
   // same for every first-contact set: the object's candidate_wrenches(), of unit length (the
   // verdicts and margins of the basis and cone tests do not depend on the length).
   const CandidateWrenches& candidates;
+  // cone-full's filter (ConeAcceptsBlock's threshold): a candidate whose unit normal-force wrench
+  // u has h . u >= this for some facet h of the first contacts' cone has every edge strictly
+  // outside that facet, so the whole-cone test would reject it. Edge j is w(-n) + mu w(t_j),
+  // |w(t_j)| <= sqrt(1 + |p - c|^2 / rho^2), hence h . e_j >= |w(-n)| h . u - mu sqrt(..) > 0
+  // once h . u exceeds mu sqrt(..) / |w(-n)|: the largest of these over the region, with room
+  // for round-off.
+  double whole_cone_filter = 0.0;
   Clock::time_point deadline;
   int first_count;
   int m;
@@ -153,11 +160,27 @@ struct SearchContext {
   // The nth finger's whole cone is tested (cone-full, classic): m wrenches per candidate.
   bool whole_cone;
   bool cone_test;  // cone or cone-full
+  // cone-full decides the first candidates of a set by the complete LP over all n m wrenches
+  // and enumerates the facets only for a set that gets further: at m = 8 the enumeration costs
+  // about three LPs (27 us against 9.5 us, 4 fingers), and most sets end at their first
+  // candidate. ((n-1) m) / 12 candidates: none at m = 3 and 4 fingers, where the facets cost
+  // about as much as one LP, two at m = 8. None when the deepest completion is kept, whose
+  // margins must all come from the facets.
+  int lp_candidates = 0;
 
   SearchContext(const ObjectModel& o, const SynthesisOptions& opt, Clock::time_point start)
       : object(o), options(opt), cone(opt.mu, opt.cone_edges), candidates(o.candidate_wrenches()) {
     ValidateOptions(opt, o.size());
     region = RegionOf(opt, o.size());
+    if (opt.test == ClosureTestKind::kConeFull) {
+      for (int i : region) {
+        const double lever = (o.points().col(i) - o.torque_reference()).norm() / o.torque_scale();
+        const double normal = o.WrenchAt(i, -o.normals().col(i)).norm();
+        whole_cone_filter =
+            std::max(whole_cone_filter, opt.mu * std::sqrt(1.0 + lever * lever) / normal);
+      }
+      whole_cone_filter = whole_cone_filter * (1.0 + 1e-9) + 1e-12;
+    }
     // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
     deadline = opt.time_limit_s > 86400.0
                    ? Clock::time_point::max()
@@ -169,6 +192,9 @@ struct SearchContext {
     classic = opt.test == ClosureTestKind::kClassic;
     whole_cone = classic || opt.test == ClosureTestKind::kConeFull;
     cone_test = opt.test == ClosureTestKind::kCone || opt.test == ClosureTestKind::kConeFull;
+    if (opt.test == ClosureTestKind::kConeFull && !opt.deepest_completion) {
+      lp_candidates = first_count * m / 12;
+    }
   }
 
   bool FarEnough(int a, int b) const {
@@ -276,20 +302,11 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     int first_closing = -1;  // unknown
     std::optional<SufficientClosureTest> basis_test;
     std::optional<ConeClosureTest> cone_test;
-    if (ctx.cone_test) {
-      cone_test.emplace(wrenches, basis.columns);
-      // No facets: the first contacts close. Facets left (or overflowed ones) do not prove the
-      // contrary within the DD's tolerance: the lazy LP below decides, as for the other tests.
-      if (cone_test->already_closes()) first_closing = 1;
-      if (first_closing == 1 && options.reject_closing_first_contacts) {
-        ++stats.rejected_closing;
-        continue;
-      }
-    } else if (!ctx.classic) {
+    if (!ctx.classic) {
       basis_test.emplace(basis);
       // B^-1 usually tells at once whether the first contacts close (a quarter of the random
-      // sets do): those are rejected before any candidate, and the lazy LP is left for the
-      // sets it cannot tell.
+      // sets do at m = 3, most at m = 8): those are rejected before any candidate or facet, and
+      // the lazy LP is left for the sets it cannot tell.
       if (options.reject_closing_first_contacts) {
         const BasisCertificate certificate = basis_test->Certify(wrenches, basis.columns);
         if (certificate == BasisCertificate::kCloses) {
@@ -297,6 +314,24 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
           continue;
         }
         if (certificate == BasisCertificate::kDoesNotClose) first_closing = 0;
+      }
+    }
+    // The cone tests' facets; false when they show that the first contacts close and such sets
+    // are rejected.
+    auto build_facets = [&] {
+      cone_test.emplace(wrenches, basis.columns);
+      // No facets: the first contacts close. Facets left (or overflowed ones) do not prove the
+      // contrary within the DD's tolerance: the lazy LP below decides, as for the other tests.
+      if (cone_test->already_closes()) first_closing = 1;
+      return !(first_closing == 1 && options.reject_closing_first_contacts);
+    };
+    // cone-full: candidates decided by the complete LP before the facets are enumerated.
+    int lp_candidates_left = 0;
+    if (ctx.cone_test) {
+      lp_candidates_left = options.test == ClosureTestKind::kConeFull ? ctx.lp_candidates : 0;
+      if (lp_candidates_left == 0 && !build_facets()) {
+        ++stats.rejected_closing;
+        continue;
       }
     }
 
@@ -385,11 +420,18 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
         for (int a = 0; a < first_count && far; ++a) far = ctx.FarEnough(first[a], block[b]);
         far_mask |= static_cast<std::uint32_t>(far) << b;
       }
+      // cone-full: once the facets are there, the block kernel filters out the candidates no
+      // force of whose cone can pass.
+      const bool block_filter = options.test == ClosureTestKind::kConeFull && cone_test &&
+                                !cone_test->closes_nothing() && !cone_test->overflowed();
       std::uint64_t passed = 0;
       if (block_test) {
         passed = options.test == ClosureTestKind::kBasis
                      ? SufficientAcceptsBlock(basis_test->inverse(), ctx.candidates, block, count)
                      : ConeAcceptsBlock(cone_test->facet_normals(), ctx.candidates, block, count);
+      } else if (block_filter) {
+        passed = ConeAcceptsBlock(cone_test->facet_normals(), ctx.candidates, block, count,
+                                  ctx.whole_cone_filter);
       }
       for (int b = 0; b < count; ++b) {
         // A hull per candidate (classic) can be slow enough to matter for the time limit.
@@ -400,10 +442,25 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
         if (!(far_mask >> b & 1u)) continue;
         ++stats.candidates_tested;
         const int candidate = block[b];
-        if (block_test && !(passed >> b & 1u)) continue;
+        if ((block_test || block_filter) && !(passed >> b & 1u)) continue;
         if (ctx.whole_cone) load_candidate(candidate);
         double margin = 0.0;
-        if (!accepts(candidate, block_test, &margin)) continue;
+        // cone-full before its facets: the complete LP decides, and is its own confirmation.
+        bool decided_by_lp = false;
+        if (options.test == ClosureTestKind::kConeFull && !cone_test) {
+          if (lp_candidates_left > 0) {
+            --lp_candidates_left;
+            const ClosureVerdict verdict = LpClosureTest(tested, true);
+            if (!verdict.force_closure) continue;
+            margin = verdict.margin;
+            decided_by_lp = true;
+          } else if (!build_facets()) {
+            ++stats.rejected_closing;
+            scan_over = true;
+            break;
+          }
+        }
+        if (!decided_by_lp && !accepts(candidate, block_test, &margin)) continue;
         if (options.reject_closing_first_contacts) {
           // The first contacts hold a basis of quality >= kMinBasisQuality: rank 6 is known.
           if (first_closing < 0 && basis_test) {
@@ -428,7 +485,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
           continue;
         }
         if (!ctx.whole_cone) load_candidate(candidate);
-        if (!confirms(candidate)) {
+        if (!decided_by_lp && !confirms(candidate)) {
           ++stats.rejected_by_confirmation;
           continue;
         }

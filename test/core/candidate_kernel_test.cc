@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/cone_closure_test.h"
+#include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/synthesis.h"
 #include "test_utilities/closure_oracle.h"
 
@@ -155,6 +157,87 @@ TEST_F(CandidateKernelTest, PlannerGivesTheSameGraspsAtEveryTarget) {
           }
         }
       }
+    }
+  }
+}
+
+// cone-full's filter: with the planner's threshold, a candidate the kernel filters out is one
+// that the whole-cone test rejects (m = 3 and 8, sphere and cylinder, 100 sets each).
+TEST_F(CandidateKernelTest, TheWholeConeFilterOnlyDropsRejectedCandidates) {
+  const ObjectModel objects[] = {MakeSphere(), MakeCylinder()};
+  std::mt19937_64 rng(21);
+  for (const ObjectModel& object : objects) {
+    for (int m : {3, 8}) {
+      const double mu = 0.5;
+      const FrictionCone cone(mu, m);
+      // The planner's threshold (synthesis.cc): mu sqrt(1 + |p - c|^2 / rho^2) / |w(-n)|.
+      double threshold = 0.0;
+      for (int i = 0; i < object.size(); ++i) {
+        const double lever =
+            (object.points().col(i) - object.torque_reference()).norm() / object.torque_scale();
+        threshold = std::max(threshold, mu * std::sqrt(1.0 + lever * lever) /
+                                            object.WrenchAt(i, -object.normals().col(i)).norm());
+      }
+      threshold = threshold * (1.0 + 1e-9) + 1e-12;
+      long dropped = 0, kept = 0;
+      for (int set = 0; set < 100; ++set) {
+        const std::vector<int> first = test::RandomContacts(object, 3, rng);
+        const WrenchMatrix w = test::GraspWrenches(object, first, cone);
+        const WrenchBasis basis = FindBestBasis(w, m);
+        if (basis.quality < kMinBasisQuality) continue;
+        const ConeClosureTest facets(w, basis.columns);
+        if (facets.closes_nothing() || facets.overflowed() || facets.already_closes()) continue;
+        for (int first_index = 0; first_index + kCandidateBlock <= object.size();
+             first_index += 4 * kCandidateBlock) {
+          const std::uint64_t bits = ConeAcceptsRange(
+              facets.facet_normals(), object.candidate_wrenches(), first_index, kCandidateBlock,
+              threshold);
+          for (int k = 0; k < kCandidateBlock; ++k) {
+            const int c = first_index + k;
+            if (bits >> k & 1u) {
+              ++kept;
+              continue;
+            }
+            ++dropped;
+            const Eigen::Matrix3Xd edges = cone.Edges(object.normals().col(c));
+            WrenchMatrix e(6, m);
+            for (int j = 0; j < m; ++j) e.col(j) = object.WrenchAt(c, edges.col(j));
+            EXPECT_FALSE(facets.TestCone(e).force_closure) << "m " << m << " candidate " << c;
+          }
+        }
+      }
+      // The filter does drop candidates, and keeps others.
+      EXPECT_GT(dropped, 20) << "m " << m;
+      EXPECT_GT(kept, 100) << "m " << m;
+    }
+  }
+}
+
+// cone-full at m = 8 decides a set's first candidates by the complete LP before it enumerates
+// facets, and filters the rest through the kernel: the same grasps at every target, each exact
+// force closure with its first contacts not closing already.
+TEST_F(CandidateKernelTest, ConeFullAtEightEdgesGivesTheSameExactGraspsAtEveryTarget) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 40;
+  o.test = ClosureTestKind::kConeFull;
+  o.cone_edges = 8;
+  o.alpha = 0.0;
+  o.seed = 4;
+  CapSimdTarget(SimdTarget::kScalar);
+  const SynthesisResult reference = PlanGrasps(sphere, o);
+  ASSERT_EQ(reference.grasps.size(), 40u);
+  for (const Grasp& g : reference.grasps) {
+    const WrenchMatrix w = GraspWrenches(sphere, g);
+    EXPECT_TRUE(test::ExactlyForceClosure(w));
+    EXPECT_FALSE(LpClosureTest(w.leftCols(3 * 8)).force_closure);
+  }
+  for (SimdTarget t : SupportedSimdTargets()) {
+    CapSimdTarget(t);
+    const SynthesisResult r = PlanGrasps(sphere, o);
+    ASSERT_EQ(r.grasps.size(), reference.grasps.size()) << ToString(t);
+    for (size_t g = 0; g < r.grasps.size(); ++g) {
+      EXPECT_EQ(r.grasps[g].contacts, reference.grasps[g].contacts) << ToString(t);
     }
   }
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fcgrasp/tolerances.h"
 #include "fcgrasp/wrench.h"
 
 namespace fcgrasp {
@@ -71,13 +72,17 @@ std::uint64_t SufficientAcceptsRange(const Matrix6d& inverse, const CandidateWre
                                      int first, int count);
 
 /// The cone test's facet scan (ConeClosureTest::Accepts) on candidates `index[0..count)`: bit k
-/// is set when h . g < -kConeAcceptMargin for every facet normal h (a column of
-/// `facet_normals`) and the unit wrench g of candidate index[k]. A block stops at the first
-/// facet that every one of its candidates violates. With no facets every candidate passes.
+/// is set when h . g < `threshold` (by default -kConeAcceptMargin) for every facet normal h (a
+/// column of `facet_normals`) and the unit wrench g of candidate index[k]. A block stops at the
+/// first facet that every one of its candidates violates. With no facets every candidate
+/// passes. The planner's whole-cone test (cone-full) uses a positive threshold as a filter: a
+/// candidate that some facet rejects by more than its cone's width cannot pass.
 std::uint64_t ConeAcceptsBlock(const WrenchMatrix& facet_normals,
-                               const CandidateWrenches& wrenches, const int* index, int count);
+                               const CandidateWrenches& wrenches, const int* index, int count,
+                               double threshold = -kConeAcceptMargin);
 /// The same on the contiguous candidates first .. first + count - 1.
 std::uint64_t ConeAcceptsRange(const WrenchMatrix& facet_normals,
-                               const CandidateWrenches& wrenches, int first, int count);
+                               const CandidateWrenches& wrenches, int first, int count,
+                               double threshold = -kConeAcceptMargin);
 
 }  // namespace fcgrasp
