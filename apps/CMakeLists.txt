@@ -4,10 +4,36 @@ add_library(fcgrasp_apps STATIC
   plan_command.cc
   progress.cc)
 target_include_directories(fcgrasp_apps PUBLIC ${PROJECT_SOURCE_DIR})
+# fcgrasp::pcl for the file readers and the pictures, which use no PCL; the point-cloud stages,
+# which do, are reached through Pipeline() (pipeline.h).
 target_link_libraries(fcgrasp_apps PUBLIC fcgrasp_cli fcgrasp::core fcgrasp::pcl)
+set_target_properties(fcgrasp_apps PROPERTIES POSITION_INDEPENDENT_CODE ON)
 fcgrasp_warnings(fcgrasp_apps)
 
-add_executable(fcgrasp main.cc)
-target_link_libraries(fcgrasp PRIVATE fcgrasp_apps fcgrasp_bench)
+# The point-cloud stages linked in: what the tests use (objects, linked into each test, so that
+# fcgrasp_apps finds Pipeline() whatever the archive order).
+add_library(fcgrasp_pipeline_linked OBJECT pipeline_linked.cc pipeline_direct.cc)
+target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp_apps fcgrasp_bench)
+fcgrasp_warnings(fcgrasp_pipeline_linked)
+
+# The same stages as a plugin that the fcgrasp executable loads on first use, so that it starts
+# without PCL's libraries (0.1 s of relocations at every start). It sits at the same path
+# relative to the executable in the build tree and in the install tree.
+set(FCGRASP_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/fcgrasp)
+add_library(fcgrasp_pipeline MODULE pipeline_plugin_entry.cc pipeline_linked.cc)
+set_target_properties(fcgrasp_pipeline PROPERTIES
+  PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FCGRASP_PLUGIN_DIR})
+target_link_libraries(fcgrasp_pipeline PRIVATE fcgrasp_bench fcgrasp::pcl fcgrasp::core)
+fcgrasp_warnings(fcgrasp_pipeline)
+install(TARGETS fcgrasp_pipeline LIBRARY DESTINATION ${FCGRASP_PLUGIN_DIR})
+
+add_executable(fcgrasp main.cc pipeline_plugin.cc)
+file(RELATIVE_PATH plugin_path ${CMAKE_INSTALL_FULL_BINDIR}
+  ${CMAKE_INSTALL_PREFIX}/${FCGRASP_PLUGIN_DIR}/fcgrasp_pipeline.so)
+target_compile_definitions(fcgrasp PRIVATE FCGRASP_PLUGIN_RELATIVE_PATH="${plugin_path}")
+target_link_libraries(fcgrasp PRIVATE fcgrasp_apps fcgrasp_bench ${CMAKE_DL_LIBS})
+# Only the libraries an object of the executable uses: PCL's are left to the plugin.
+target_link_options(fcgrasp PRIVATE -Wl,--as-needed)
+add_dependencies(fcgrasp fcgrasp_pipeline)
 fcgrasp_warnings(fcgrasp)
 install(TARGETS fcgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

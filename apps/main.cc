@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "apps/check_command.h"
+#include "apps/pipeline.h"
 #include "apps/plan_command.h"
-#include "bench/frontend_bench.h"
 #include "bench/paper_bench.h"
 
 namespace {
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     if (verb == "check") return fcgrasp::apps::RunCheck(args, std::cout, std::cerr);
     if (verb == "bench") {
       if (!args.empty() && args[0] == "frontend") {
-        return fcgrasp::bench::RunBenchFrontend(args, std::cout, std::cerr);
+        return fcgrasp::apps::Pipeline().run_bench_frontend(args, std::cout, std::cerr);
       }
       return fcgrasp::bench::RunBenchPaper(args, std::cout, std::cerr);
     }

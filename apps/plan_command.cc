@@ -11,7 +11,11 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "apps/pipeline.h"
 #include "apps/progress.h"
 #include "cli/arguments.h"
 #include "cli/json.h"
@@ -137,7 +141,29 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
   // Each grasp formatted by hand into one reused buffer, in DumpJson's layout (the grasp's
   // members one per line at depth 3, each contact on one line): building nlohmann values for
   // 20,000 grasps took longer than planning them.
-  std::string text;
+  // A point's position, normal and cone edges are the same in every grasp that uses it, so each
+  // point's text is formatted once (many grasps share the points: 20,000 grasps of the sphere
+  // use its 762 points 80,000 times) and copied after that; a contact whose edges differ from
+  // those of the point's first use is formatted on its own.
+  std::string text, cache;
+  std::vector<std::pair<std::size_t, std::size_t>> cached;  // [offset, length) into cache
+  std::vector<const Eigen::Matrix3Xd*> cached_edges;
+  if (!r.result->grasps.empty()) {
+    cached.assign(object.size(), {0, 0});
+    cached_edges.assign(object.size(), nullptr);
+  }
+  auto append_point = [&](std::string* dst, int i, const Eigen::Matrix3Xd& edges) {
+    dst->append(",\"position\":");
+    cli::AppendJsonVector3(dst, object.points().col(i));
+    dst->append(",\"normal\":");
+    cli::AppendJsonVector3(dst, object.normals().col(i));
+    dst->append(",\"edges\":[");
+    for (Eigen::Index e = 0; e < edges.cols(); ++e) {
+      if (e) dst->push_back(',');
+      cli::AppendJsonVector3(dst, edges.col(e));
+    }
+    dst->append("]}");
+  };
   for (size_t g = 0; g < r.result->grasps.size(); ++g) {
     const Grasp& grasp = r.result->grasps[g];
     text.assign("{\n      \"contacts\": [");
@@ -149,16 +175,19 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
         text.append(",\"source_index\":");
         cli::AppendJsonNumber(&text, static_cast<long long>(r.source_index[i]));
       }
-      text.append(",\"position\":");
-      cli::AppendJsonVector3(&text, object.points().col(i));
-      text.append(",\"normal\":");
-      cli::AppendJsonVector3(&text, object.normals().col(i));
-      text.append(",\"edges\":[");
-      for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
-        if (e) text.push_back(',');
-        cli::AppendJsonVector3(&text, grasp.edges[c].col(e));
+      const Eigen::Matrix3Xd& edges = grasp.edges[c];
+      if (!cached_edges[i]) {
+        cached_edges[i] = &edges;
+        const std::size_t start = cache.size();
+        append_point(&cache, i, edges);
+        cached[i] = {start, cache.size() - start};
       }
-      text.append("]}");
+      const Eigen::Matrix3Xd& first = *cached_edges[i];
+      if (first.cols() == edges.cols() && first == edges) {
+        text.append(cache, cached[i].first, cached[i].second);
+      } else {
+        append_point(&text, i, edges);
+      }
     }
     text.append("\n      ],\n      \"basis_quality\": ");
     cli::AppendJsonNumber(&text, grasp.basis_quality);
@@ -467,7 +496,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       }
       load_ms = MsSince(t_load);
       try {
-        prepared = frontend::PrepareViews(views, front);
+        prepared = Pipeline().prepare_views(views, front);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(input + ": " + e.what());
       }

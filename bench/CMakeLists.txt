@@ -7,6 +7,7 @@ fcgrasp_warnings(fcgrasp_checker_timing)
 add_library(fcgrasp_bench STATIC frontend_bench.cc paper_bench.cc)
 target_include_directories(fcgrasp_bench PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fcgrasp_bench PUBLIC fcgrasp_cli fcgrasp::pcl fcgrasp::core)
+set_target_properties(fcgrasp_bench PROPERTIES POSITION_INDEPENDENT_CODE ON)
 fcgrasp_warnings(fcgrasp_bench)
 
 find_package(benchmark QUIET)

@@ -9,6 +9,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "cli/arguments.h"
 
@@ -37,7 +38,12 @@ inline void RequireWritable(const std::string& flag, const std::string& path,
 /// for the caller to prefix, else empty.
 inline std::string WriteFile(const std::string& path,
                              const std::function<void(std::ostream&)>& write) {
-  std::ofstream f(path, std::ios::binary);
+  // A 1 MiB buffer, set before the file opens: a plan's 30 MB JSON then takes 30 writes, not
+  // 4,000.
+  std::vector<char> buffer(1 << 20);
+  std::ofstream f;
+  f.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  f.open(path, std::ios::binary);
   if (!f) return "cannot write '" + path + "' (" + std::strerror(errno) + ")";
   write(f);
   f.close();

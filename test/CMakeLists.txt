@@ -54,8 +54,8 @@ foreach(m 3 8)
   endforeach()
 endforeach()
 fcgrasp_test(cli/json_test.cc LIBS fcgrasp_cli)
-fcgrasp_test(apps/plan_command_test.cc LIBS fcgrasp_apps)
-fcgrasp_test(apps/check_command_test.cc LIBS fcgrasp_apps)
+fcgrasp_test(apps/plan_command_test.cc LIBS fcgrasp_pipeline_linked)
+fcgrasp_test(apps/check_command_test.cc LIBS fcgrasp_pipeline_linked)
 fcgrasp_test(frontend/mesh_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/export_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/surface_test.cc LIBS fcgrasp::pcl)
@@ -68,6 +68,7 @@ target_compile_definitions(fuzz_regression_test PRIVATE FCGRASP_FUZZ_DIR="${PROJ
 # The real binary, as a user runs it.
 add_test(NAME cli_test
   COMMAND ${CMAKE_COMMAND} -DFCGRASP=$<TARGET_FILE:fcgrasp> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
+          -DPLUGIN=$<TARGET_FILE:fcgrasp_pipeline> -DMUG=${PROJECT_SOURCE_DIR}/data/025_mug.ply
           -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.cmake)
 
 # A program outside the project links the installed library with find_package(fcgrasp).

@@ -180,3 +180,36 @@ expect_run(1 "no force-closure grasp found: time limit reached \\(0.2 s\\)"
            plan --threshold 0.999 --time-limit 0.2)
 expect_run(1 "no force-closure grasp exists: every friction cone of the 400 points lies in one open half-space"
            plan ${OUT}/face.xyz)
+
+# The executable starts without PCL: its point-cloud stages come from the plugin, loaded when a
+# file needs them. A copy of the executable away from the plugin fails on a file with one line
+# that names the plugin, finds it again through FCGRASP_PIPELINE_PLUGIN, and plans on a built-in
+# object without it.
+execute_process(COMMAND readelf -d ${FCGRASP} OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR NOT dynamic MATCHES "NEEDED")
+  message(FATAL_ERROR "readelf -d ${FCGRASP} failed (${rc})")
+endif()
+if(dynamic MATCHES "libpcl")
+  message(FATAL_ERROR "fcgrasp links PCL's libraries at start:\n${dynamic}")
+endif()
+file(MAKE_DIRECTORY ${OUT}/alone)
+file(COPY ${FCGRASP} DESTINATION ${OUT}/alone)
+get_filename_component(exe_name ${FCGRASP} NAME)
+set(alone ${OUT}/alone/${exe_name})
+execute_process(COMMAND ${alone} plan ${MUG} --grasps 1 RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "^fcgrasp plan: cannot load the point-cloud front end \\([^\n]*fcgrasp_pipeline.so[^\n]*FCGRASP_PIPELINE_PLUGIN[^\n]*\n$")
+  message(FATAL_ERROR "plan without the plugin: exit ${rc}\n${out}${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env FCGRASP_PIPELINE_PLUGIN=${PLUGIN}
+                        ${alone} plan ${MUG} --grasps 1
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "found 1 of 1 grasps")
+  message(FATAL_ERROR "plan with FCGRASP_PIPELINE_PLUGIN: exit ${rc}\n${out}${err}")
+endif()
+execute_process(COMMAND ${alone} plan --object box --grasps 1 RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "found 1 of 1 grasps")
+  message(FATAL_ERROR "plan --object without the plugin: exit ${rc}\n${out}${err}")
+endif()
+message(STATUS "the point-cloud front end is a plugin, loaded on demand")

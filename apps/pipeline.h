@@ -1,0 +1,35 @@
+#pragma once
+
+// The point-cloud stages of the front end: the one part of the tool that needs PCL.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/frontend/surface.h"
+
+namespace fcgrasp::apps {
+
+/// What the tool calls of the PCL front end: frontend::PrepareViews (plan on a file) and the
+/// frontend benchmark. PCL's libraries cost 0.1 s of dynamic relocation at every start of a
+/// program that links them, so the fcgrasp executable loads these from a plugin
+/// (fcgrasp_pipeline.so, pipeline_plugin.cc) the first time a command needs them, and
+/// `plan --object`, `check`, `bench paper` and `--help` start without PCL. The tests link them
+/// directly (pipeline_linked.cc).
+struct PipelineFunctions {
+  frontend::PreparedObject (*prepare_views)(const std::vector<frontend::Surface>& views,
+                                            const frontend::PipelineOptions& options);
+  int (*run_bench_frontend)(const std::vector<std::string>& args, std::ostream& out,
+                            std::ostream& err);
+};
+
+/// The functions, from the plugin or linked in, whichever this program was built with. Throws
+/// std::runtime_error naming the plugin's path and the loader's reason when it cannot be
+/// loaded.
+const PipelineFunctions& Pipeline();
+
+/// The linked-in table (pipeline_linked.cc), which the plugin exports.
+const PipelineFunctions& LinkedPipeline();
+
+}  // namespace fcgrasp::apps
