@@ -9,6 +9,16 @@ function(run)
   message(STATUS "${out}")
 endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
+# The installed tool finds its point-cloud plugin in the prefix (a file needs it).
+if(EXISTS ${WORK_DIR}/prefix/bin/fcgrasp)
+  execute_process(COMMAND ${WORK_DIR}/prefix/bin/fcgrasp plan ${SOURCE_DIR}/../../data/025_mug.ply
+                          --grasps 1
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "found 1 of 1 grasps")
+    message(FATAL_ERROR "the installed fcgrasp on the mug: exit ${rc}\n${out}${err}")
+  endif()
+  message(STATUS "the installed fcgrasp loads its plugin from the prefix")
+endif()
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release
     # The library's own compilers: an instrumented build's exported sanitizer options are theirs.
