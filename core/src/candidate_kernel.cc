@@ -119,7 +119,6 @@ HWY_AFTER_NAMESPACE();
 #include <atomic>
 #include <cstdlib>
 #include <iostream>
-#include <mutex>
 
 #include "format.h"
 
@@ -273,42 +272,65 @@ Wrench CandidateWrenches::col(int i) const {
   return w;
 }
 
-std::uint64_t SufficientAcceptsBlock(const Matrix6d& inverse, const CandidateWrenches& wrenches,
-                                     const int* index, int count) {
-  CheckCount(count);
-  if (count == 0) return 0;
-  if (UseScalar()) {
-    std::uint64_t bits = 0;
-    for (int k = 0; k < count; ++k)
-      bits |= static_cast<std::uint64_t>(SufficientRule(inverse, wrenches.col(index[k]))) << k;
-    return bits;
+namespace {
+
+// The component rows of `wrenches`, as the vector kernels take them.
+struct Rows {
+  const double* row[6];
+  explicit Rows(const CandidateWrenches& w) {
+    for (int r = 0; r < 6; ++r) row[r] = w.row(r);
   }
-  // Indices widened for the gathers, padded with a valid one to a whole vector.
-  std::int64_t wide[kCandidateBlock + 8];
-  for (int k = 0; k < count; ++k) wide[k] = index[k];
-  for (int k = count; k < kCandidateBlock + 8; ++k) wide[k] = index[0];
-  const double* rows[6];
-  for (int r = 0; r < 6; ++r) rows[r] = wrenches.row(r);
-  return HWY_DYNAMIC_DISPATCH(SufficientGathered)(inverse.data(), rows, wide, count);
+};
+
+// Block indices widened for the gathers, padded with a valid one to a whole vector.
+struct WideIndex {
+  std::int64_t value[kCandidateBlock + 8];
+  WideIndex(const int* index, int count) {
+    for (int k = 0; k < kCandidateBlock + 8; ++k) value[k] = index[k < count ? k : 0];
+  }
+};
+
+// The scalar reference: bit k set when `rule` holds for the kth candidate.
+template <class Rule>
+std::uint64_t ScalarBits(int count, const Rule& rule) {
+  std::uint64_t bits = 0;
+  for (int k = 0; k < count; ++k) bits |= static_cast<std::uint64_t>(rule(k)) << k;
+  return bits;
 }
 
-std::uint64_t SufficientAcceptsRange(const Matrix6d& inverse, const CandidateWrenches& wrenches,
-                                     int first, int count) {
+void CheckRange(const CandidateWrenches& wrenches, int first, int count) {
   CheckCount(count);
   if (first < 0 || first + count > wrenches.size()) {
     internal::ThrowInvalid("candidates ", first, " .. ", first + count - 1, " are outside the ",
                            wrenches.size(), " candidates");
   }
+}
+
+}  // namespace
+
+std::uint64_t SufficientAcceptsBlock(const Matrix6d& inverse, const CandidateWrenches& wrenches,
+                                     const int* index, int count) {
+  CheckCount(count);
   if (count == 0) return 0;
   if (UseScalar()) {
-    std::uint64_t bits = 0;
-    for (int k = 0; k < count; ++k)
-      bits |= static_cast<std::uint64_t>(SufficientRule(inverse, wrenches.col(first + k))) << k;
-    return bits;
+    return ScalarBits(count,
+                      [&](int k) { return SufficientRule(inverse, wrenches.col(index[k])); });
   }
-  const double* rows[6];
-  for (int r = 0; r < 6; ++r) rows[r] = wrenches.row(r);
-  return HWY_DYNAMIC_DISPATCH(SufficientContiguous)(inverse.data(), rows, first, count);
+  const WideIndex wide(index, count);
+  return HWY_DYNAMIC_DISPATCH(SufficientGathered)(inverse.data(), Rows(wrenches).row, wide.value,
+                                                  count);
+}
+
+std::uint64_t SufficientAcceptsRange(const Matrix6d& inverse, const CandidateWrenches& wrenches,
+                                     int first, int count) {
+  CheckRange(wrenches, first, count);
+  if (count == 0) return 0;
+  if (UseScalar()) {
+    return ScalarBits(count,
+                      [&](int k) { return SufficientRule(inverse, wrenches.col(first + k)); });
+  }
+  return HWY_DYNAMIC_DISPATCH(SufficientContiguous)(inverse.data(), Rows(wrenches).row, first,
+                                                    count);
 }
 
 std::uint64_t ConeAcceptsBlock(const WrenchMatrix& facet_normals,
@@ -317,45 +339,29 @@ std::uint64_t ConeAcceptsBlock(const WrenchMatrix& facet_normals,
   CheckCount(count);
   if (count == 0) return 0;
   if (UseScalar()) {
-    std::uint64_t bits = 0;
-    for (int k = 0; k < count; ++k)
-      bits |= static_cast<std::uint64_t>(
-                  ConeRule(facet_normals, wrenches.col(index[k]), threshold))
-              << k;
-    return bits;
+    return ScalarBits(count, [&](int k) {
+      return ConeRule(facet_normals, wrenches.col(index[k]), threshold);
+    });
   }
-  std::int64_t wide[kCandidateBlock + 8];
-  for (int k = 0; k < count; ++k) wide[k] = index[k];
-  for (int k = count; k < kCandidateBlock + 8; ++k) wide[k] = index[0];
-  const double* rows[6];
-  for (int r = 0; r < 6; ++r) rows[r] = wrenches.row(r);
+  const WideIndex wide(index, count);
   return HWY_DYNAMIC_DISPATCH(ConeGathered)(facet_normals.data(),
                                             static_cast<int>(facet_normals.cols()), threshold,
-                                            rows, wide, count);
+                                            Rows(wrenches).row, wide.value, count);
 }
 
 std::uint64_t ConeAcceptsRange(const WrenchMatrix& facet_normals,
                                const CandidateWrenches& wrenches, int first, int count,
                                double threshold) {
-  CheckCount(count);
-  if (first < 0 || first + count > wrenches.size()) {
-    internal::ThrowInvalid("candidates ", first, " .. ", first + count - 1, " are outside the ",
-                           wrenches.size(), " candidates");
-  }
+  CheckRange(wrenches, first, count);
   if (count == 0) return 0;
   if (UseScalar()) {
-    std::uint64_t bits = 0;
-    for (int k = 0; k < count; ++k)
-      bits |= static_cast<std::uint64_t>(
-                  ConeRule(facet_normals, wrenches.col(first + k), threshold))
-              << k;
-    return bits;
+    return ScalarBits(count, [&](int k) {
+      return ConeRule(facet_normals, wrenches.col(first + k), threshold);
+    });
   }
-  const double* rows[6];
-  for (int r = 0; r < 6; ++r) rows[r] = wrenches.row(r);
   return HWY_DYNAMIC_DISPATCH(ConeContiguous)(facet_normals.data(),
                                               static_cast<int>(facet_normals.cols()), threshold,
-                                              rows, first, count);
+                                              Rows(wrenches).row, first, count);
 }
 
 }  // namespace fcgrasp
