@@ -12,7 +12,7 @@ fcgrasp_warnings(fcgrasp_apps)
 
 # The point-cloud stages linked in: what the tests use (objects, linked into each test, so that
 # fcgrasp_apps finds Pipeline() whatever the archive order).
-add_library(fcgrasp_pipeline_linked OBJECT pipeline_linked.cc pipeline_direct.cc)
+add_library(fcgrasp_pipeline_linked OBJECT pipeline_linked.cc)
 target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp_apps fcgrasp_bench)
 fcgrasp_warnings(fcgrasp_pipeline_linked)
 

@@ -16,7 +16,7 @@ namespace fcgrasp::apps {
 /// program that links them, so the fcgrasp executable loads these from a plugin
 /// (fcgrasp_pipeline.so, pipeline_plugin.cc) the first time a command needs them, and
 /// `plan --object`, `check`, `bench paper` and `--help` start without PCL. The tests link them
-/// directly (pipeline_linked.cc).
+/// directly (pipeline_linked.cc, which the plugin holds too).
 struct PipelineFunctions {
   frontend::PreparedObject (*prepare_views)(const std::vector<frontend::Surface>& views,
                                             const frontend::PipelineOptions& options);

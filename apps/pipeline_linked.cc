@@ -1,4 +1,5 @@
-// The point-cloud stages linked into the program (the tests), and the table the plugin exports.
+// The point-cloud stages linked into the program: the table the plugin exports, and Pipeline()
+// for the programs that link them (the tests).
 #include "apps/pipeline.h"
 #include "bench/frontend_bench.h"
 
@@ -8,5 +9,7 @@ const PipelineFunctions& LinkedPipeline() {
   static const PipelineFunctions functions{&frontend::PrepareViews, &bench::RunBenchFrontend};
   return functions;
 }
+
+const PipelineFunctions& Pipeline() { return LinkedPipeline(); }
 
 }  // namespace fcgrasp::apps

@@ -120,6 +120,7 @@ HWY_AFTER_NAMESPACE();
 #include <cstdlib>
 #include <iostream>
 
+#include "fcgrasp/closure_test.h"
 #include "format.h"
 
 namespace fcgrasp {
@@ -199,8 +200,7 @@ void CheckCount(int count) {
 }
 
 bool SufficientRule(const Matrix6d& inverse, const Wrench& g) {
-  const Wrench beta = inverse * g;
-  return beta.maxCoeff() < -kSufficientTestMarginRelative * beta.cwiseAbs().maxCoeff();
+  return SufficientClosureTest::AcceptsCoordinates(inverse * g);
 }
 
 // Summed in ConeClosureTest::Accepts's order.

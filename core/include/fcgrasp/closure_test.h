@@ -67,12 +67,13 @@ class SufficientClosureTest {
   /// B^-1.
   const Matrix6d& inverse() const { return inverse_; }
 
- private:
-  /// The acceptance rule on beta = B^-1 gamma, shared by Accepts and Test.
+  /// The acceptance rule on beta = B^-1 gamma, shared by Accepts, Test and the scalar reference
+  /// of the candidate kernels (candidate_kernel.h).
   static bool AcceptsCoordinates(const Wrench& beta) {
     return beta.maxCoeff() < -kSufficientTestMarginRelative * beta.cwiseAbs().maxCoeff();
   }
 
+ private:
   Matrix6d basis_;
   Matrix6d inverse_;
 };
