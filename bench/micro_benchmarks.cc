@@ -12,6 +12,7 @@
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/grasp_robustness.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/synthesis.h"
 
@@ -167,6 +168,7 @@ void BM_OneGrasp(benchmark::State& state) {
   SynthesisOptions o;
   o.alpha = 0.0;
   o.grasps = 100;
+  o.measure_robustness = false;  // the paper's loop alone (BM_GraspRobustness times the rest)
   o.cone_edges = static_cast<int>(state.range(0));
   std::uint64_t seed = 1;
   for (auto _ : state) {
@@ -176,6 +178,22 @@ void BM_OneGrasp(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * o.grasps);
 }
 BENCHMARK(BM_OneGrasp)->Arg(3)->Arg(8)->Unit(benchmark::kMillisecond);
+
+// min_mu and normal_tolerance of one 4-finger grasp (the bisection on the complete LP).
+void BM_GraspRobustness(benchmark::State& state) {
+  SynthesisOptions o;
+  o.alpha = 0.0;
+  o.grasps = 64;
+  o.cone_edges = static_cast<int>(state.range(0));
+  o.measure_robustness = false;
+  const SynthesisResult r = PlanGrasps(Sphere(), o);
+  size_t i = 0;
+  for (auto _ : state) {
+    const Grasp& g = r.grasps[i++ % r.grasps.size()];
+    benchmark::DoNotOptimize(MeasureGraspRobustness(Sphere(), g.contacts, o.mu, o.cone_edges));
+  }
+}
+BENCHMARK(BM_GraspRobustness)->Arg(3)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace fcgrasp

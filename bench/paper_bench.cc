@@ -256,6 +256,8 @@ SynthesisOptions Options(double alpha, double threshold, ClosureTestKind test, s
   o.test = test;
   o.seed = seed;
   o.deepest_completion = deepest;
+  // The paper's loop finds grasps; their robustness figures are not part of what it times.
+  o.measure_robustness = false;
   return o;
 }
 

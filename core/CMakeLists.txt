@@ -8,6 +8,7 @@ add_library(fcgrasp_core STATIC
   src/filtered_checker.cc
   src/force_half_space.cc
   src/friction_cone.cc
+  src/grasp_robustness.cc
   src/lp_closure_test.cc
   src/object_model.cc
   src/synthesis.cc

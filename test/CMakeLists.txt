@@ -23,6 +23,7 @@ endfunction()
 
 fcgrasp_test(core/object_model_test.cc)
 fcgrasp_test(core/friction_cone_test.cc)
+fcgrasp_test(core/grasp_robustness_test.cc)
 fcgrasp_test(core/wrench_basis_test.cc)
 fcgrasp_test(core/candidate_kernel_test.cc)
 fcgrasp_test(core/closure_test_test.cc LABELS slow)

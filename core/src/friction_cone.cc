@@ -47,12 +47,22 @@ Eigen::Matrix3Xd FrictionCone::Edges(const Eigen::Vector3d& n) const {
 }
 
 void FrictionCone::Edges(const Eigen::Vector3d& n, Eigen::Matrix3Xd* out) const {
+  Edges(n, mu_, out);
+}
+
+void FrictionCone::Edges(const Eigen::Vector3d& n, double mu, Eigen::Matrix3Xd* out) const {
   Eigen::Vector3d t1, t2;
   TangentBasis(n, &t1, &t2);
   out->resize(3, edges());
   for (int j = 0; j < edges(); ++j) {
-    out->col(j) = -n + mu_ * (cos_[j] * t1 + sin_[j] * t2);
+    out->col(j) = -n + mu * (cos_[j] * t1 + sin_[j] * t2);
   }
+}
+
+double NarrowedMu(double mu, double angle) {
+  if (angle == 0.0) return mu;
+  const double half_angle = std::atan(mu) - angle;
+  return half_angle > 0.0 ? std::tan(half_angle) : 0.0;
 }
 
 }  // namespace fcgrasp

@@ -68,6 +68,28 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
                    FormatVector(torque_reference_), " and the torque scale ", torque_scale_);
     }
   }
+  const Eigen::Index n = points_.cols();
+  normal_error_ = options.normal_error.size() ? options.normal_error : Eigen::VectorXd::Zero(n);
+  if (normal_error_.size() != n) {
+    ThrowInvalid("object has ", n, " points but ", normal_error_.size(), " normal error bounds");
+  }
+  orientation_confidence_ = options.orientation_confidence.size()
+                                ? options.orientation_confidence
+                                : Eigen::VectorXd::Ones(n);
+  if (orientation_confidence_.size() != n) {
+    ThrowInvalid("object has ", n, " points but ", orientation_confidence_.size(),
+                 " orientation confidences");
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!(std::isfinite(normal_error_(i)) && normal_error_(i) >= 0.0)) {
+      ThrowInvalid("normal error bound ", i, " must be finite and >= 0 radians, got ",
+                   normal_error_(i));
+    }
+    if (!(orientation_confidence_(i) >= 0.0 && orientation_confidence_(i) <= 1.0)) {
+      ThrowInvalid("orientation confidence ", i, " must be in [0, 1], got ",
+                   orientation_confidence_(i));
+    }
+  }
   WrenchMatrix normal_forces(6, points_.cols());
   for (Eigen::Index i = 0; i < points_.cols(); ++i) {
     normal_forces.col(i) = WrenchAt(static_cast<int>(i), -normals_.col(i));

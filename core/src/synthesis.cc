@@ -13,6 +13,7 @@
 #include "fcgrasp/classic_closure_test.h"
 #include "fcgrasp/closure_test.h"
 #include "fcgrasp/cone_closure_test.h"
+#include "fcgrasp/grasp_robustness.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/tolerances.h"
 #include "fcgrasp/wrench_basis.h"
@@ -66,6 +67,10 @@ std::string Describe(StopReason reason, const SynthesisOptions& options) {
       out << "every friction cone lies in one open half-space, so no grasp of these points can "
              "be force closure";
       break;
+    case StopReason::kTooFewContacts:
+      out << "fewer than " << options.fingers
+          << " points can be contacts once the uncertain normals are excluded";
+      break;
   }
   return out.str();
 }
@@ -88,6 +93,14 @@ void ValidateOptions(const SynthesisOptions& o, int points) {
   }
   if (o.max_iterations < 1) ThrowInvalid("max iterations must be >= 1, got ", o.max_iterations);
   if (!(o.time_limit_s > 0.0)) ThrowInvalid("time limit must be > 0 s, got ", o.time_limit_s);
+  if (!(o.normal_margin >= 0.0 && o.normal_margin < std::atan(o.mu))) {
+    ThrowInvalid("normal margin must be in [0, atan(mu) = ", std::atan(o.mu), ") radians, got ",
+                 o.normal_margin);
+  }
+  if (!(o.min_orientation_confidence >= 0.0 && o.min_orientation_confidence <= 1.0)) {
+    ThrowInvalid("minimum orientation confidence must be in [0, 1], got ",
+                 o.min_orientation_confidence);
+  }
   if (o.threads < 0) ThrowInvalid("threads must be >= 0, got ", o.threads);
   if (o.test == ClosureTestKind::kClassic && o.fingers * o.cone_edges > kMaxHullWrenches) {
     ThrowInvalid(
@@ -140,7 +153,11 @@ struct SearchContext {
   const ObjectModel& object;
   const SynthesisOptions& options;
   FrictionCone cone;
+  // The points that can be contacts, and the coefficient of each point's own cone.
   std::vector<int> region;
+  std::vector<double> contact_mu;
+  long excluded_normal_error = 0;
+  long excluded_orientation = 0;
   // The nth finger is tested with its normal force -n (paper section VI), whose wrench is the
   // same for every first-contact set: the object's candidate_wrenches(), of unit length (the
   // verdicts and margins of the basis and cone tests do not depend on the length).
@@ -172,12 +189,30 @@ struct SearchContext {
       : object(o), options(opt), cone(opt.mu, opt.cone_edges), candidates(o.candidate_wrenches()) {
     ValidateOptions(opt, o.size());
     region = RegionOf(opt, o.size());
+    // Each contact's own cone, narrowed by its normal's error bound and the global margin; the
+    // points left with no cone, or whose normals may point inward, are not contacts.
+    contact_mu.assign(o.size(), 0.0);
+    std::vector<int> usable;
+    usable.reserve(region.size());
+    for (int i : region) {
+      if (o.orientation_confidence()(i) < opt.min_orientation_confidence) {
+        ++excluded_orientation;
+        continue;
+      }
+      contact_mu[i] = NarrowedMu(opt.mu, o.normal_error()(i) + opt.normal_margin);
+      if (!(contact_mu[i] > 0.0)) {
+        ++excluded_normal_error;
+        continue;
+      }
+      usable.push_back(i);
+    }
+    region = std::move(usable);
     if (opt.test == ClosureTestKind::kConeFull) {
       for (int i : region) {
         const double lever = (o.points().col(i) - o.torque_reference()).norm() / o.torque_scale();
         const double normal = o.WrenchAt(i, -o.normals().col(i)).norm();
         whole_cone_filter =
-            std::max(whole_cone_filter, opt.mu * std::sqrt(1.0 + lever * lever) / normal);
+            std::max(whole_cone_filter, contact_mu[i] * std::sqrt(1.0 + lever * lever) / normal);
       }
       whole_cone_filter = whole_cone_filter * (1.0 + 1e-9) + 1e-12;
     }
@@ -287,7 +322,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
 
     // Steps 3-8: wrenches, best basis, threshold.
     for (int i = 0; i < first_count; ++i) {
-      ctx.cone.Edges(object.normals().col(first[i]), &edges);
+      ctx.cone.Edges(object.normals().col(first[i]), ctx.contact_mu[first[i]], &edges);
       for (int j = 0; j < m; ++j) wrenches.col(i * m + j) = object.WrenchAt(first[i], edges.col(j));
     }
     const WrenchBasis basis = FindBestBasis(wrenches, m);
@@ -338,7 +373,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     // The nth finger's wrenches as the test sees them, into `tested`.
     auto load_candidate = [&](int candidate) {
       if (ctx.whole_cone) {
-        ctx.cone.Edges(object.normals().col(candidate), &edges);
+        ctx.cone.Edges(object.normals().col(candidate), ctx.contact_mu[candidate], &edges);
         for (int j = 0; j < m; ++j) {
           tested.col(first_count * m + j) = object.WrenchAt(candidate, edges.col(j));
         }
@@ -392,7 +427,10 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       Grasp& grasp = out.grasp;
       grasp.contacts = first;
       grasp.contacts.push_back(candidate);
-      for (int c : grasp.contacts) grasp.edges.push_back(ctx.cone.Edges(object.normals().col(c)));
+      for (int c : grasp.contacts) {
+        grasp.edges.emplace_back(3, m);
+        ctx.cone.Edges(object.normals().col(c), ctx.contact_mu[c], &grasp.edges.back());
+      }
       grasp.basis_quality = basis.quality;
       grasp.basis_columns = basis.columns;
       grasp.test_margin = margin;
@@ -503,6 +541,12 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       }
     }
   }
+  if (out.found && options.measure_robustness) {
+    const GraspRobustness r =
+        MeasureGraspRobustness(object, out.grasp.contacts, options.mu, options.cone_edges);
+    out.grasp.min_mu = r.min_mu;
+    out.grasp.normal_tolerance = r.normal_tolerance;
+  }
   stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   out.grasp.search_ms = stats.elapsed_ms;
   return out;
@@ -592,8 +636,19 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   // order, so the grasps depend on the seed only, never on the thread count. A stream whose grasp
   // repeats an earlier one is replaced by a further stream.
   SynthesisResult result;
+  result.stats.excluded_normal_error = ctx.excluded_normal_error;
+  result.stats.excluded_orientation = ctx.excluded_orientation;
+  if (static_cast<int>(ctx.region.size()) < options.fingers) {
+    result.stop_reason = StopReason::kTooFewContacts;
+    result.stats.elapsed_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    return result;
+  }
   if (options.check_one_sided) {
-    result.one_sided = OneSidedForces(object, options.mu, options.cone_edges, options.region);
+    // On the contacts, with the widest cone any of them plans with: one-sided there, one-sided
+    // with every narrower cone.
+    result.one_sided = OneSidedForces(object, NarrowedMu(options.mu, options.normal_margin),
+                                      options.cone_edges, ctx.region);
     if (result.one_sided.one_sided) {
       result.stop_reason = StopReason::kOneSidedForces;
       result.stats.elapsed_ms =

@@ -3,11 +3,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <map>
+#include <random>
 #include <set>
 
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "test_utilities/closure_oracle.h"
 
@@ -418,6 +422,127 @@ TEST(SynthesisTest, CollinearAndCoplanarObjectsGiveNoGraspAndNoCrash) {
   o.grasps = 3;
   r = PlanGrasps(ring, o);
   ExpectSound(ring, o, r);
+}
+
+
+// The model with a per-point normal error bound and orientation confidence: every third point
+// an error of 2i mod 20 degrees, every seventh a low confidence.
+ObjectModel WithUncertainNormals(const ObjectModel& base, int* beyond_friction, int* unsure) {
+  ObjectModelOptions mo;
+  mo.normal_error = Eigen::VectorXd::Zero(base.size());
+  mo.orientation_confidence = Eigen::VectorXd::Ones(base.size());
+  *beyond_friction = *unsure = 0;
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  for (int i = 0; i < base.size(); ++i) {
+    if (i % 7 == 0) {
+      mo.orientation_confidence(i) = 0.6;
+      ++*unsure;
+      continue;
+    }
+    if (i % 3 == 0) mo.normal_error(i) = (2 * i % 20) * kDeg;
+    if (i % 11 == 0) {
+      mo.normal_error(i) = 30 * kDeg;  // beyond atan(0.5) = 26.6 deg
+      ++*beyond_friction;
+    }
+  }
+  return ObjectModel(base.points(), base.normals(), mo);
+}
+
+// Each contact plans with its own narrowed cone: every planned edge force stays inside the
+// Coulomb cone of mu around ANY normal within that contact's bound, so the grasp's forces are
+// admissible whatever the true normals are within their bounds; the uncertain points are never
+// contacts, and the summary counts them.
+TEST(SynthesisRobustCones, EachContactIsNarrowedByItsOwnBound) {
+  int beyond = 0, unsure = 0;
+  const ObjectModel object = WithUncertainNormals(MakeSphere(), &beyond, &unsure);
+  SynthesisOptions o;
+  o.grasps = 30;
+  o.normal_margin = 1.0 * 3.14159265358979323846 / 180.0;
+  const SynthesisResult r = PlanGrasps(object, o);
+  ASSERT_EQ(r.grasps.size(), 30u);
+  EXPECT_EQ(r.stats.excluded_normal_error, beyond);
+  EXPECT_EQ(r.stats.excluded_orientation, unsure);
+  ExpectExactlyForceClosure(object, r);
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> gauss;
+  for (const Grasp& g : r.grasps) {
+    for (size_t c = 0; c < g.contacts.size(); ++c) {
+      const int i = g.contacts[c];
+      ASSERT_NE(i % 7, 0) << "point " << i << " has an unsure orientation";
+      ASSERT_LT(object.normal_error()(i), std::atan(o.mu));
+      const double bound = object.normal_error()(i) + o.normal_margin;
+      const Eigen::Vector3d n = object.normals().col(i);
+      for (int sample = 0; sample < 20; ++sample) {
+        // A true normal at the bound, in a random direction.
+        Eigen::Vector3d axis(gauss(gen), gauss(gen), gauss(gen));
+        axis = (axis - axis.dot(n) * n).normalized();
+        const Eigen::Vector3d truth = Eigen::AngleAxisd(bound, axis) * n;
+        for (Eigen::Index j = 0; j < g.edges[c].cols(); ++j) {
+          const Eigen::Vector3d f = g.edges[c].col(j);
+          const double angle = std::acos(std::clamp(-f.normalized().dot(truth), -1.0, 1.0));
+          EXPECT_LE(angle, std::atan(o.mu) + 1e-9) << "contact " << i << " edge " << j;
+        }
+      }
+    }
+  }
+}
+
+// With every point excluded, the call says so at once instead of searching until a limit.
+TEST(SynthesisRobustCones, TooFewContactsStopAtOnce) {
+  const ObjectModel base = MakeBox();
+  ObjectModelOptions mo;
+  mo.orientation_confidence = Eigen::VectorXd::Constant(base.size(), 0.5);
+  mo.orientation_confidence.head(3).setOnes();
+  const ObjectModel unsure(base.points(), base.normals(), mo);
+  SynthesisOptions o;
+  o.time_limit_s = 30;
+  const SynthesisResult r = PlanGrasps(unsure, o);
+  EXPECT_EQ(r.stop_reason, StopReason::kTooFewContacts);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.stats.excluded_orientation, base.size() - 3);
+  EXPECT_EQ(r.stats.iterations, 0);
+  EXPECT_THAT(Describe(r.stop_reason, o), HasSubstr("uncertain normals"));
+
+  ObjectModelOptions wide;
+  wide.normal_error = Eigen::VectorXd::Constant(base.size(), std::atan(0.5));
+  const SynthesisResult w = PlanGrasps(ObjectModel(base.points(), base.normals(), wide), o);
+  EXPECT_EQ(w.stop_reason, StopReason::kTooFewContacts);
+  EXPECT_EQ(w.stats.excluded_normal_error, base.size());
+}
+
+TEST(SynthesisRobustCones, RejectsBadBoundsAndMargins) {
+  const ObjectModel box = MakeBox();
+  ObjectModelOptions mo;
+  mo.normal_error = Eigen::VectorXd::Zero(box.size());
+  mo.normal_error(5) = -0.1;
+  EXPECT_THROW(ObjectModel(box.points(), box.normals(), mo), std::invalid_argument);
+  mo.normal_error = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(ObjectModel(box.points(), box.normals(), mo), std::invalid_argument);
+  ObjectModelOptions mc;
+  mc.orientation_confidence = Eigen::VectorXd::Constant(box.size(), 1.5);
+  EXPECT_THROW(ObjectModel(box.points(), box.normals(), mc), std::invalid_argument);
+  SynthesisOptions o;
+  o.normal_margin = std::atan(o.mu);
+  EXPECT_THROW(PlanGrasps(box, o), std::invalid_argument);
+  o.normal_margin = 0;
+  o.min_orientation_confidence = -1;
+  EXPECT_THROW(PlanGrasps(box, o), std::invalid_argument);
+}
+
+// Without bounds (every normal exact) the planner gives the grasps it gave before there were
+// bounds: the cones are the user's mu bit for bit.
+TEST(SynthesisRobustCones, ExactNormalsKeepTheUsersCone) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 5;
+  const SynthesisResult r = PlanGrasps(sphere, o);
+  const FrictionCone cone(o.mu, o.cone_edges);
+  for (const Grasp& g : r.grasps) {
+    for (size_t c = 0; c < g.contacts.size(); ++c) {
+      EXPECT_EQ(g.edges[c], cone.Edges(sphere.normals().col(g.contacts[c])));
+    }
+  }
+  EXPECT_EQ(r.stats.excluded_normal_error + r.stats.excluded_orientation, 0);
 }
 
 }  // namespace

@@ -120,7 +120,10 @@ ObjectModel TetrahedronContactsOnSphere(double radius) {
       1, -1, 1, -1,   //
       1, -1, -1, 1;
   n /= std::sqrt(3.0);
-  return ObjectModel(radius * n, n, {Eigen::Vector3d::Zero(), radius});
+  ObjectModelOptions o;
+  o.torque_reference = Eigen::Vector3d::Zero();
+  o.torque_scale = radius;
+  return ObjectModel(radius * n, n, o);
 }
 
 ::testing::AssertionResult ExactlyForceClosure(const WrenchMatrix& w) {

@@ -36,11 +36,19 @@ class FrictionCone {
   Eigen::Matrix3Xd Edges(const Eigen::Vector3d& n) const;
   /// Same, written into `out` (3 x m), without allocating when `out` already has that size.
   void Edges(const Eigen::Vector3d& n, Eigen::Matrix3Xd* out) const;
+  /// The same pyramid's edges for another coefficient `mu` (>= 0; 0 gives m copies of -n): a
+  /// contact whose own cone is narrower (NarrowedMu) keeps this cone's edge directions.
+  void Edges(const Eigen::Vector3d& n, double mu, Eigen::Matrix3Xd* out) const;
 
  private:
   double mu_;
   std::vector<double> cos_;
   std::vector<double> sin_;
 };
+
+/// The coefficient of the cone narrowed by `angle` radians, tan(atan(mu) - angle) (DESIGN.md's
+/// narrowing rule): a force in it stays in the Coulomb cone of mu around any normal within
+/// `angle` of the given one. Exactly `mu` when angle is 0; 0 when the angle reaches atan(mu).
+double NarrowedMu(double mu, double angle);
 
 }  // namespace fcgrasp

@@ -14,6 +14,12 @@ struct ObjectModelOptions {
   std::optional<Eigen::Vector3d> torque_reference;
   /// Torque scale rho > 0; default: the largest distance of a point from c.
   std::optional<double> torque_scale;
+  /// Bound on each normal's angular error in radians (>= 0, finite), one per point: the planner
+  /// narrows that point's cone by it (SynthesisOptions). Empty: every normal is exact (0).
+  Eigen::VectorXd normal_error;
+  /// Probability that each normal points to the object's outside, in [0, 1], one per point:
+  /// points below SynthesisOptions::min_orientation_confidence are not contacts. Empty: 1.
+  Eigen::VectorXd orientation_confidence;
 };
 
 /// An object as the paper models it (section II): points with outward unit normals.
@@ -35,6 +41,10 @@ class ObjectModel {
   const Eigen::Vector3d& torque_reference() const { return torque_reference_; }
   /// Torque scale rho of the primitive wrenches.
   double torque_scale() const { return torque_scale_; }
+  /// Angular error bound of each normal, radians (all 0 unless given).
+  const Eigen::VectorXd& normal_error() const { return normal_error_; }
+  /// Probability that each normal points outward (all 1 unless given).
+  const Eigen::VectorXd& orientation_confidence() const { return orientation_confidence_; }
 
   /// The normal-force wrench w_i(-n_i) of every point, of unit length, as structure of arrays:
   /// the nth-finger candidates of the synthesis loop (section VI), computed once here.
@@ -50,6 +60,8 @@ class ObjectModel {
   Eigen::Matrix3Xd normals_;
   Eigen::Vector3d torque_reference_;
   double torque_scale_ = 1.0;
+  Eigen::VectorXd normal_error_;
+  Eigen::VectorXd orientation_confidence_;
   CandidateWrenches candidates_;
 };
 

@@ -77,6 +77,17 @@ struct SynthesisOptions {
   /// Wall-clock limit in seconds (> 0; above 86400, or infinity, means none). Reaching it ends
   /// the search early but never changes which grasps a seed produces, only how many.
   double time_limit_s = 10.0;
+  /// Extra narrowing of every contact's cone in radians, in [0, atan(mu)): contact i plans with
+  /// the cone NarrowedMu(mu, e_i + normal_margin), e_i its ObjectModel::normal_error, so that a
+  /// planned force stays in the true Coulomb cone whenever the true normal is within that angle
+  /// of the model's (Zheng & Qian 2005). A point whose angle reaches atan(mu) is not a contact.
+  double normal_margin = 0.0;
+  /// Points whose ObjectModel::orientation_confidence is below this, in [0, 1], are not
+  /// contacts: a normal that may point inward gives forces that pull.
+  double min_orientation_confidence = 0.99;
+  /// Measure each grasp's robustness (Grasp::min_mu, Grasp::normal_tolerance,
+  /// grasp_robustness.h): about 20 complete LPs per grasp, in the search threads.
+  bool measure_robustness = true;
   /// Before searching, run the necessary check OneSidedForces (force_half_space.h) on the
   /// region: when every friction cone lies in one open half-space no grasp exists, and the call
   /// returns at once with StopReason::kOneSidedForces instead of searching until a limit.
@@ -102,6 +113,14 @@ struct Grasp {
   double test_margin = 0.0;
   /// The test that accepted the grasp.
   ClosureTestKind test = ClosureTestKind::kBasis;
+  /// Smallest friction coefficient at which these contacts are force closure, with uniform cones
+  /// of cone_edges edges around the model's normals (MeasureGraspRobustness); 0 when not
+  /// measured.
+  double min_mu = 0.0;
+  /// Largest angle (radians) by which every contact's cone of coefficient mu can be narrowed with
+  /// the grasp still force closure: the normal errors it withstands at every contact at once,
+  /// atan(mu) - atan(min_mu); 0 when not measured.
+  double normal_tolerance = 0.0;
   /// Wall-clock time the search for this grasp took, in milliseconds.
   double search_ms = 0.0;
 };
@@ -112,6 +131,9 @@ enum class StopReason {
   kIterationLimit,  ///< max_iterations first-contact sets were drawn.
   kTimeLimit,       ///< time_limit_s elapsed.
   kOneSidedForces,  ///< Every friction cone lies in one open half-space: no grasp exists.
+  /// Fewer region points than fingers can be contacts once the points whose normals are too
+  /// uncertain (SynthesisOptions::normal_margin, min_orientation_confidence) are excluded.
+  kTooFewContacts,
 };
 
 /// One line naming the reason ("found all requested grasps", "iteration limit (1000) reached").
@@ -137,6 +159,12 @@ struct SynthesisStats {
   /// Candidates the test accepted but its confirmation did not (expected 0: the confirmation
   /// guards against round-off in B^-1, in the cone's facets or in qhull).
   long rejected_by_confirmation = 0;
+  /// Region points that are not contacts because their cone narrowed to nothing: the normal's
+  /// error bound plus normal_margin reaches the friction angle atan(mu).
+  long excluded_normal_error = 0;
+  /// Region points that are not contacts because their orientation confidence is below
+  /// min_orientation_confidence (counted first when both apply).
+  long excluded_orientation = 0;
   /// Wall-clock time of the whole call in milliseconds.
   double elapsed_ms = 0.0;
 };

@@ -1,0 +1,65 @@
+#include "fcgrasp/grasp_robustness.h"
+
+#include <cmath>
+#include <limits>
+
+#include "fcgrasp/friction_cone.h"
+#include "fcgrasp/lp_closure_test.h"
+#include "format.h"
+
+namespace fcgrasp {
+
+WrenchMatrix UniformConeWrenches(const ObjectModel& object, const std::vector<int>& contacts,
+                                 double mu, int cone_edges) {
+  const FrictionCone cone(1.0, cone_edges);
+  WrenchMatrix w(6, static_cast<Eigen::Index>(contacts.size()) * cone_edges);
+  Eigen::Matrix3Xd edges(3, cone_edges);
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    const int i = contacts[c];
+    if (i < 0 || i >= object.size()) {
+      internal::ThrowInvalid("contact index ", i, " is outside the object's ", object.size(),
+                             " points");
+    }
+    cone.Edges(object.normals().col(i), mu, &edges);
+    for (int j = 0; j < cone_edges; ++j) {
+      w.col(static_cast<Eigen::Index>(c) * cone_edges + j) = object.WrenchAt(i, edges.col(j));
+    }
+  }
+  return w;
+}
+
+GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vector<int>& contacts,
+                                       double mu, int cone_edges) {
+  const FrictionCone validated(mu, cone_edges);
+  GraspRobustness out;
+  const double top = std::atan(mu);
+  // For every coefficient > 0 the edges of a contact span its normal and both tangents, so the
+  // rank is the same at every angle: decided once.
+  const ClosureVerdict at_mu = LpClosureTest(UniformConeWrenches(object, contacts, mu, cone_edges));
+  auto closes = [&](double angle) {
+    return LpClosureTest(UniformConeWrenches(object, contacts, std::tan(angle), cone_edges), true)
+        .force_closure;
+  };
+  double lo = 0.0, hi = top;  // not force closure at lo (no friction), force closure at hi
+  if (at_mu.rank < 6) {
+    hi = std::numeric_limits<double>::infinity();
+  } else if (!at_mu.force_closure) {
+    lo = top;
+    hi = std::atan(FrictionCone::kMaxMu);
+    if (!closes(hi)) hi = std::numeric_limits<double>::infinity();
+  }
+  if (std::isinf(hi)) {
+    out.min_mu = std::numeric_limits<double>::infinity();
+    out.normal_tolerance = -std::numeric_limits<double>::infinity();
+    return out;
+  }
+  while (hi - lo > kRobustnessResolution) {
+    const double mid = 0.5 * (lo + hi);
+    (closes(mid) ? hi : lo) = mid;
+  }
+  out.min_mu = std::tan(hi);
+  out.normal_tolerance = top - hi;
+  return out;
+}
+
+}  // namespace fcgrasp
