@@ -106,11 +106,100 @@ double OrientationCeiling(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& n, 
   return sum / static_cast<double>(p.cols());
 }
 
+// One way of planning on estimated normals.
 struct RobustnessSetting {
   std::string name;
-  double normal_error_deg = 0.0;  // planning cone shrunk by this angle
+  bool confidence = true;         // per-point bounds and orientation confidence (the default)
+  double normal_error_deg = 0.0;  // --normal-error: every cone narrowed by this angle
   double flat_fraction = 1.0;
 };
+
+// What a setting gave, over some objects.
+struct Tally {
+  int planned = 0;
+  int closing = 0;       // with the true normals, m = 3 as planned
+  int closing_fine = 0;  // with the true normals, m = 32 (near the true cone)
+  int points = 0, excluded_orientation = 0, excluded_normal_error = 0;
+  long covered = 0, bounded = 0;  // points whose true error is within the bound
+  double seconds = 0.0;           // prepare + plan, wall
+  std::vector<double> tolerance_deg;
+  void Add(const Tally& t) {
+    planned += t.planned;
+    closing += t.closing;
+    closing_fine += t.closing_fine;
+    points += t.points;
+    excluded_orientation += t.excluded_orientation;
+    excluded_normal_error += t.excluded_normal_error;
+    covered += t.covered;
+    bounded += t.bounded;
+    seconds += t.seconds;
+    tolerance_deg.insert(tolerance_deg.end(), t.tolerance_deg.begin(), t.tolerance_deg.end());
+  }
+  double Rate() const { return planned ? static_cast<double>(closing) / planned : 0.0; }
+  double RateFine() const { return planned ? static_cast<double>(closing_fine) / planned : 0.0; }
+  double PerSecond() const { return seconds > 0 ? planned / seconds : 0.0; }
+};
+
+// Plans `grasps` grasps on `cloud` with setting `s` and judges each with the true normals.
+Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_normals,
+                   frontend::PipelineOptions po, const RobustnessSetting& s, int grasps,
+                   std::uint64_t seed, const ExactClosureChecker& checker) {
+  Tally t;
+  const auto t0 = Clock::now();
+  po.target_points = 3000;
+  po.flat_fraction = s.flat_fraction;
+  po.normal_confidence = s.confidence;
+  const frontend::PreparedObject obj = frontend::PrepareObject(cloud, po);
+  ObjectModelOptions mo;
+  mo.torque_reference = obj.torque_reference;
+  mo.torque_scale = obj.torque_scale;
+  Eigen::Matrix3Xd truth(3, obj.points.cols());
+  for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
+    truth.col(k) = true_normals.col(obj.source_index[k]);
+  }
+  const ObjectModel real(obj.points, truth, mo);
+  mo.normal_error = obj.normal_error;
+  mo.orientation_confidence = obj.orientation_confidence;
+  const ObjectModel planned(obj.points, obj.normals, mo);
+  SynthesisOptions so;
+  so.grasps = grasps;
+  so.seed = seed;
+  so.time_limit_s = 20;
+  so.normal_margin = s.normal_error_deg * kPi / 180;
+  const SynthesisResult r = PlanGrasps(planned, so);
+  t.seconds = MsSince(t0) / 1000;
+  t.points = static_cast<int>(obj.points.cols());
+  t.excluded_orientation = static_cast<int>(r.stats.excluded_orientation);
+  t.excluded_normal_error = static_cast<int>(r.stats.excluded_normal_error);
+  for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
+    if (!s.confidence) break;
+    const double angle = std::acos(std::clamp(obj.normals.col(k).dot(truth.col(k)), -1.0, 1.0));
+    t.covered += angle <= obj.normal_error(k) ? 1 : 0;
+    ++t.bounded;
+  }
+  const FrictionCone cone(so.mu, so.cone_edges);
+  const FrictionCone fine(so.mu, 32);
+  for (const Grasp& g : r.grasps) {
+    Grasp rebuilt = g;
+    Grasp rebuilt_fine = g;
+    for (size_t c = 0; c < g.contacts.size(); ++c) {
+      rebuilt.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
+      rebuilt_fine.edges[c] = fine.Edges(real.normals().col(g.contacts[c]));
+    }
+    t.closing += checker.Check(GraspWrenches(real, rebuilt)).force_closure;
+    t.closing_fine += LpClosureTest(GraspWrenches(real, rebuilt_fine)).force_closure;
+    t.tolerance_deg.push_back(g.normal_tolerance * 180 / kPi);
+  }
+  t.planned = static_cast<int>(r.grasps.size());
+  return t;
+}
+
+std::string Percent(int ok, int n) {
+  return std::to_string(ok) + " / " + std::to_string(n) + " = " + F(n ? 100.0 * ok / n : 0, 1) +
+         " %";
+}
+
+const char* Met(bool met) { return met ? "met" : "NOT met"; }
 
 }  // namespace
 
@@ -177,13 +266,14 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   long oriented = 0, total = 0, open_oriented = 0, open_total = 0;
   std::vector<std::string> thin;
   const ExactClosureChecker checker;
-  std::vector<RobustnessSetting> settings = {{"plain", 0.0, 1.0},
-                                             {"normal-error 5 deg", 5.0, 1.0},
-                                             {"flat-fraction 0.5", 0.0, 0.5},
-                                             {"both", 5.0, 0.5}};
-  std::map<std::string, std::pair<int, int>> robust;  // setting -> (closing, planned)
-  std::map<std::string, std::pair<int, int>> robust_fine;
-  std::map<std::string, std::pair<int, int>> robust_open;  // objects without thin walls
+  // The defaults, and what the defaults were before the per-point confidence ("before"),
+  // with the global knobs of then.
+  const std::vector<RobustnessSetting> settings = {{"defaults", true, 0.0, 1.0},
+                                                   {"before (no confidence)", false, 0.0, 1.0},
+                                                   {"before, --normal-error 5", false, 5.0, 1.0},
+                                                   {"before, --flat-fraction 0.5", false, 0.0, 0.5}};
+  std::map<std::string, Tally> robust, robust_open;  // all objects; without thin walls
+  std::vector<std::pair<std::string, Tally>> per_object;  // the defaults, object by object
   const int grasps_per_mesh = quick ? 5 : 20;
   for (const auto& path : meshes) {
     const frontend::Surface mesh = frontend::LoadSurface(path.string());
@@ -232,51 +322,17 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
 
     // --- 2. Robustness: plan on estimated normals, rebuild with the true ones ----------------
     for (const RobustnessSetting& s : settings) {
-      frontend::PipelineOptions ro = po;
-      ro.target_points = 3000;
-      ro.flat_fraction = s.flat_fraction;
-      const frontend::PreparedObject obj = frontend::PrepareObject(ns.cloud, ro);
-      ObjectModelOptions mo;
-      mo.torque_reference = obj.torque_reference;
-      mo.torque_scale = obj.torque_scale;
-      const ObjectModel planned(obj.points, obj.normals, mo);
-      Eigen::Matrix3Xd truth(3, obj.points.cols());
-      for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
-        truth.col(k) = ns.true_normals.col(obj.source_index[k]);
-      }
-      const ObjectModel real(obj.points, truth, mo);
-      SynthesisOptions so;
-      so.grasps = grasps_per_mesh;
-      so.seed = seed;
-      so.time_limit_s = 20;
-      const double mu = 0.5;
-      so.mu = std::tan(std::atan(mu) - s.normal_error_deg * kPi / 180);
-      SynthesisResult r;
+      Tally t;
       try {
-        r = PlanGrasps(planned, so);
+        t = PlanAndJudge(ns.cloud, ns.true_normals, po, s, grasps_per_mesh, seed, checker);
       } catch (const std::invalid_argument& e) {
         err << "fcgrasp bench frontend: " << path.stem().string() << ", " << s.name << ": "
             << e.what() << "\n";
         continue;
       }
-      const FrictionCone cone(mu, so.cone_edges);
-      const FrictionCone fine(mu, 32);
-      for (const Grasp& g : r.grasps) {
-        Grasp rebuilt = g;
-        Grasp rebuilt_fine = g;
-        for (size_t c = 0; c < g.contacts.size(); ++c) {
-          rebuilt.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
-          rebuilt_fine.edges[c] = fine.Edges(real.normals().col(g.contacts[c]));
-        }
-        const bool holds = checker.Check(GraspWrenches(real, rebuilt)).force_closure;
-        robust[s.name].first += holds;
-        if (!is_thin) robust_open[s.name].first += holds;
-        robust_fine[s.name].first +=
-            LpClosureTest(GraspWrenches(real, rebuilt_fine)).force_closure;
-      }
-      robust[s.name].second += static_cast<int>(r.grasps.size());
-      if (!is_thin) robust_open[s.name].second += static_cast<int>(r.grasps.size());
-      robust_fine[s.name].second += static_cast<int>(r.grasps.size());
+      robust[s.name].Add(t);
+      if (!is_thin) robust_open[s.name].Add(t);
+      if (&s == &settings[0]) per_object.emplace_back(path.stem().string(), t);
     }
   }
   const double pooled_rate = static_cast<double>(oriented) / static_cast<double>(total);
@@ -300,32 +356,64 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   json["normals_median_deg"] = Median(all_angles);
   json["normals_oriented"] = pooled_rate;
   json["robustness"] = ordered_json::object();
+  json["robustness_objects"] = ordered_json::array();
 
   out << "== Robustness: " << grasps_per_mesh
       << " grasps per object planned on estimated normals (4 fingers, mu 0.5, m 3), rebuilt with"
          " the TRUE normals at the same contacts and checked exactly\n"
-      << "setting                 closing with m 3     with m 32 (near the true cone)"
-         "   without thin walls, m 3\n";
-  for (const RobustnessSetting& s : settings) {
-    const auto [ok, n] = robust[s.name];
-    const auto [ok_fine, n_fine] = robust_fine[s.name];
-    out << std::left << std::setw(22) << s.name << std::right << std::setw(6) << ok << " / "
-        << std::setw(4) << n << " = " << std::setw(6) << F(n ? 100.0 * ok / n : 0, 1) << " %"
-        << std::setw(8) << ok_fine << " / " << n_fine << " = "
-        << F(n_fine ? 100.0 * ok_fine / n_fine : 0, 1) << " %" << std::setw(10)
-        << robust_open[s.name].first << " / " << robust_open[s.name].second << " = "
-        << F(robust_open[s.name].second ? 100.0 * robust_open[s.name].first / robust_open[s.name].second : 0, 1)
-        << " %\n";
-    json["robustness"][s.name] = {
-        {"planned", n},
-        {"closing", ok},
-        {"rate", n ? 1.0 * ok / n : 0},
-        {"rate_m32", n_fine ? 1.0 * ok_fine / n_fine : 0},
-        {"rate_without_thin_walls",
-         robust_open[s.name].second ? 1.0 * robust_open[s.name].first / robust_open[s.name].second
-                                    : 0}};
+      << "object                  holds (m 3)           m 32      excluded: inward? / error"
+         "   median tolerance  bound covers\n";
+  for (const auto& [name, t] : per_object) {
+    out << std::left << std::setw(22) << name << std::right << std::setw(20)
+        << Percent(t.closing, t.planned) << std::setw(9) << F(100 * t.RateFine(), 1) << " %"
+        << std::setw(10) << t.excluded_orientation << " / " << std::setw(4)
+        << t.excluded_normal_error << " of " << std::setw(4) << t.points << std::setw(12)
+        << F(Median(t.tolerance_deg), 2) << " deg" << std::setw(10)
+        << F(t.bounded ? 100.0 * t.covered / t.bounded : 0, 1) << " %\n";
+    json["robustness_objects"].push_back(
+        {{"object", name},
+         {"planned", t.planned},
+         {"closing", t.closing},
+         {"rate", t.Rate()},
+         {"rate_m32", t.RateFine()},
+         {"points", t.points},
+         {"excluded_orientation", t.excluded_orientation},
+         {"excluded_normal_error", t.excluded_normal_error},
+         {"median_tolerance_deg", Median(t.tolerance_deg)},
+         {"bound_coverage", t.bounded ? 1.0 * t.covered / t.bounded : 0.0}});
   }
-  out << "(target >= 95 %)\n\n";
+  out << "\nsetting                        all objects (m 3)    m 32     without thin walls"
+         "   median tolerance  grasps/s\n";
+  for (const RobustnessSetting& s : settings) {
+    const Tally& t = robust[s.name];
+    const Tally& u = robust_open[s.name];
+    out << std::left << std::setw(28) << s.name << std::right << std::setw(20)
+        << Percent(t.closing, t.planned) << std::setw(9) << F(100 * t.RateFine(), 1) << " %"
+        << std::setw(22) << Percent(u.closing, u.planned) << std::setw(12)
+        << F(Median(t.tolerance_deg), 2) << " deg" << std::setw(10) << F(t.PerSecond(), 1)
+        << "\n";
+    json["robustness"][s.name] = {{"planned", t.planned},
+                                  {"closing", t.closing},
+                                  {"rate", t.Rate()},
+                                  {"rate_m32", t.RateFine()},
+                                  {"rate_without_thin_walls", u.Rate()},
+                                  {"median_tolerance_deg", Median(t.tolerance_deg)},
+                                  {"grasps_per_second", t.PerSecond()},
+                                  {"seconds", t.seconds}};
+  }
+  const Tally& now = robust[settings[0].name];
+  const Tally& before = robust[settings[1].name];
+  const double speed_ratio = before.PerSecond() > 0 ? now.PerSecond() / before.PerSecond() : 0.0;
+  out << "defaults, all objects pooled: " << F(100 * now.Rate(), 1) << " % hold (target >= 98: "
+      << Met(now.Rate() >= 0.98) << "); without thin walls "
+      << F(100 * robust_open[settings[0].name].Rate(), 1) << " % (target >= 99.5: "
+      << Met(robust_open[settings[0].name].Rate() >= 0.995) << ")\n"
+      << "grasps found per second at defaults: " << F(now.PerSecond(), 1) << " against "
+      << F(before.PerSecond(), 1) << " before, " << F(100 * speed_ratio, 0)
+      << " % (target >= 50: " << Met(speed_ratio >= 0.5) << ")\n\n";
+  json["robustness_targets"] = {{"pooled_rate", now.Rate()},
+                                {"without_thin_walls_rate", robust_open[settings[0].name].Rate()},
+                                {"speed_ratio", speed_ratio}};
 
   // --- 3. Speed ---------------------------------------------------------------------------------
   const int runs = quick ? 2 : 5;

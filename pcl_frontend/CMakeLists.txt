@@ -1,10 +1,12 @@
 # fcgrasp::pcl, the front end: file loading (no PCL), mesh normals and sampling, pictures, and the
-# point-cloud pipeline (PCL, only in cloud_pipeline.cc).
+# point-cloud pipeline (PCL only in cloud_pipeline.cc and the stages of stages.h).
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search features filters sample_consensus
   segmentation)
 
 add_library(fcgrasp_pcl STATIC
   src/cloud_pipeline.cc
+  src/normal_confidence.cc
+  src/normal_orientation.cc
   src/export.cc
   src/load_surface.cc
   src/mesh.cc

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "fcgrasp/frontend/mesh.h"
+#include "stages.h"
 
 namespace fcgrasp::frontend {
 namespace {
@@ -63,13 +64,6 @@ double Diagonal(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
 bool UsableNormal(const Eigen::Vector3d& v, double min_norm) {
   const double norm = v.stableNorm();
   return std::isfinite(norm) && norm > min_norm;
-}
-
-// A grid cell index, clamped to the 31 bits the keys hold: a far outlier over a tiny spacing
-// would otherwise overflow the conversion (undefined behaviour), and shares the edge cell instead.
-std::int64_t Cell(double x) {
-  constexpr double kLimit = (1 << 30) - 1;
-  return static_cast<std::int64_t>(std::clamp(std::floor(x), -kLimit, kLimit));
 }
 
 Cloud::Ptr ToCloud(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
@@ -217,181 +211,6 @@ int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vec
   return removed;
 }
 
-// Outward orientation of a complete object's normals, in two stages.
-// 1. Visibility votes: the points are looked at from kViews directions spread over the sphere
-//    (orthographic views). In each view a point is visible when it is within one cell of the
-//    front-most point of its image cell; a visible point's outward normal must face the viewer,
-//    so it collects the vote n . v. This orients thin walls and cavities (the inside of a mug is
-//    seen through its opening, the inner sheet of a bowl from above, the outer from below),
-//    where propagation over neighbours flips whole sheets.
-// 2. Points no view saw (or with tied votes) get their sign by propagation from the voted ones
-//    along a maximum spanning tree of the k-nearest-neighbour graph weighted by |n_i . n_j|
-//    (Hoppe et al. 1992).
-void OrientOutward(const Cloud::Ptr& cloud, pcl::search::KdTree<pcl::PointXYZ>& tree,
-                   int local_neighbours, Eigen::Matrix3Xd* normals) {
-  const int n = static_cast<int>(cloud->size());
-  if (n == 0) return;
-  constexpr int kGraph = 10;
-  const int k = std::min(kGraph + 1, n);
-  std::vector<std::vector<int>> adj(n);
-  pcl::Indices nb;
-  std::vector<float> d2;
-  std::vector<double> spacing;
-  for (int i = 0; i < n; ++i) {
-    tree.nearestKSearch((*cloud)[i], k, nb, d2);
-    for (size_t m = 0; m < nb.size(); ++m) {
-      const int j = static_cast<int>(nb[m]);
-      if (j == i) continue;
-      adj[i].push_back(j);
-      adj[j].push_back(i);
-    }
-    if (d2.size() > 1) spacing.push_back(std::sqrt(d2[1]));
-  }
-  // Image cells of a few point spacings leave no holes in a projected surface (a hole would let
-  // the sheet behind vote); the depth tolerance of one spacing keeps a sheet behind a thin wall
-  // out of the vote.
-  double gap = 1.0;
-  if (!spacing.empty()) {
-    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-    gap = spacing[spacing.size() / 2];
-  }
-  double cell = 6.0 * gap;
-  Eigen::Matrix3Xd pts(3, n);
-  for (int i = 0; i < n; ++i) pts.col(i) = (*cloud)[i].getVector3fMap().cast<double>();
-  if (!(cell > 0)) {
-    gap = std::max(1e-12, (pts.rowwise().maxCoeff() - pts.rowwise().minCoeff()).norm() * 1e-3);
-    cell = 6.0 * gap;
-  }
-
-  // Stage 1: votes from kViews orthographic views (a Fibonacci lattice of directions).
-  constexpr int kViews = 64;
-  constexpr double kPiLocal = 3.14159265358979323846;
-  // Views that see a surface at a grazing angle say little about its side.
-  constexpr double kMinFacing = 0.2;
-  std::vector<double> vote(n, 0.0);
-  std::vector<double> against(n, 0.0);  // the smaller side's votes, for ambiguity
-  std::vector<std::pair<std::uint64_t, int>> keys(n);
-  std::vector<double> depth(n);
-  const Eigen::Vector3d lo = pts.rowwise().minCoeff();
-  for (int v = 0; v < kViews; ++v) {
-    const double z = 1.0 - 2.0 * (v + 0.5) / kViews;
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const double phi = kPiLocal * (3.0 - std::sqrt(5.0)) * v;
-    const Eigen::Vector3d view(r * std::cos(phi), r * std::sin(phi), z);
-    Eigen::Vector3d a = view.unitOrthogonal();
-    Eigen::Vector3d b = view.cross(a);
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector3d q = pts.col(i) - lo;
-      const auto u = Cell(q.dot(a) / cell) + (1 << 30);
-      const auto w = Cell(q.dot(b) / cell) + (1 << 30);
-      keys[i] = {(static_cast<std::uint64_t>(u) << 32) ^ static_cast<std::uint64_t>(w), i};
-      depth[i] = q.dot(view);
-    }
-    std::sort(keys.begin(), keys.end());
-    for (int s = 0; s < n;) {
-      int e = s;
-      double front = -std::numeric_limits<double>::infinity();
-      while (e < n && keys[e].first == keys[s].first) front = std::max(front, depth[keys[e++].second]);
-      for (int t = s; t < e; ++t) {
-        const int i = keys[t].second;
-        if (depth[i] < front - 3.0 * gap) continue;
-        const double facing = normals->col(i).dot(view);
-        if (facing >= kMinFacing) {
-          vote[i] += facing;
-        } else if (facing <= -kMinFacing) {
-          against[i] += facing;
-        }
-      }
-      s = e;
-    }
-  }
-  // Seen from both sides: a wall thinner than the depth tolerance. Its neighbourhood then holds
-  // both of the wall's sheets, and a point's own sheet is the side of the neighbourhood's
-  // centroid it lies on: its outward normal points away from that centroid.
-  std::vector<char> done(n, 0);
-  const int kl = std::min(std::max(local_neighbours, 3), n);
-  for (int i = 0; i < n; ++i) {
-    // No normal (too few neighbours for PCA): dropped later, kept out of the propagation.
-    if (!normals->col(i).allFinite()) {
-      normals->col(i).setZero();
-      done[i] = 1;
-      continue;
-    }
-    const double pos = vote[i], neg = -against[i];
-    if (std::min(pos, neg) > 0.3 * std::max(pos, neg)) {
-      tree.nearestKSearch((*cloud)[i], kl, nb, d2);
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (auto j : nb) c += pts.col(j);
-      c /= static_cast<double>(nb.size());
-      const double offset = normals->col(i).dot(pts.col(i) - c);
-      if (std::abs(offset) > 0.25 * gap) {
-        if (offset < 0) normals->col(i) *= -1.0;
-        done[i] = 1;
-      }
-      continue;
-    }
-    if (pos + against[i] < 0) normals->col(i) *= -1.0;
-    if (std::abs(pos + against[i]) >= 0.5) done[i] = 1;
-  }
-
-  // Stage 2: propagation from the voted points (Prim's algorithm, largest |n_i . n_j| first). A
-  // component nobody voted in is seeded at its point farthest from its centroid, whose outward
-  // normal points away from the centroid.
-  using Edge = std::pair<double, std::pair<int, int>>;
-  std::priority_queue<Edge> heap;
-  auto push = [&](int i) {
-    for (int j : adj[i]) {
-      if (!done[j]) heap.push({std::abs(normals->col(i).dot(normals->col(j))), {i, j}});
-    }
-  };
-  auto grow = [&] {
-    while (!heap.empty()) {
-      const auto [from, to] = heap.top().second;
-      heap.pop();
-      if (done[to]) continue;
-      if (normals->col(from).dot(normals->col(to)) < 0) normals->col(to) *= -1.0;
-      done[to] = 1;
-      push(to);
-    }
-  };
-  for (int i = 0; i < n; ++i) {
-    if (done[i]) push(i);
-  }
-  grow();
-  std::vector<int> component;
-  for (int start = 0; start < n; ++start) {
-    if (done[start]) continue;
-    component.clear();
-    component.push_back(start);
-    done[start] = 2;
-    for (size_t h = 0; h < component.size(); ++h) {
-      for (int j : adj[component[h]]) {
-        if (!done[j]) {
-          done[j] = 2;
-          component.push_back(j);
-        }
-      }
-    }
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (int i : component) centroid += pts.col(i);
-    centroid /= static_cast<double>(component.size());
-    int seed = component[0];
-    double far = -1.0;
-    for (int i : component) {
-      const double d = (pts.col(i) - centroid).squaredNorm();
-      if (d > far) {
-        far = d;
-        seed = i;
-      }
-    }
-    for (int i : component) done[i] = 0;
-    if (normals->col(seed).dot(pts.col(seed) - centroid) < 0) normals->col(seed) *= -1.0;
-    done[seed] = 1;
-    push(seed);
-    grow();
-  }
-}
-
 // Normal estimation (PCA of the neighbours, PCL, OpenMP) and orientation. Points whose normal
 // cannot be estimated (too few neighbours) are dropped from idx.
 void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
@@ -421,7 +240,11 @@ void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
     nrm.col(i) = out[i].getNormalVector3fMap().cast<double>();
     curv(i) = out[i].curvature;
   }
-  if (!sensor) OrientOutward(cloud, *tree, o.normal_neighbours, &nrm);
+  if (!sensor) {
+    Eigen::Matrix3Xd sub(3, n);
+    for (int i = 0; i < n; ++i) sub.col(i) = p.col((*idx)[i]);
+    internal::OrientOutward(sub, o.normal_neighbours, &nrm);
+  }
   std::vector<int> kept;
   std::vector<int> rows;
   for (int i = 0; i < n; ++i) {
@@ -509,9 +332,16 @@ std::vector<int> Downsample(const Eigen::Matrix3Xd& pts, int target, double* lea
 
 // Crop, curvature filter, downsampling and the torque reference: the common tail of both entry
 // points. `object` holds the full-resolution object with its normals.
+// Where the object's normals came from, for their confidence.
+struct NormalEvidence {
+  bool estimated = false;            // PCA normals: bounds from their neighbourhoods
+  std::vector<char> file_disagrees;  // a file's normals that the front end would flip
+};
+
 PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
                       const Eigen::VectorXd& curv, const std::vector<int>& source,
-                      const PipelineOptions& o, PipelineReport report, Clock::time_point t0) {
+                      const PipelineOptions& o, PipelineReport report, Clock::time_point t0,
+                      const NormalEvidence& evidence = {}) {
   PreparedObject out;
   const int n = static_cast<int>(pts.cols());
   report.object_points = n;
@@ -580,6 +410,23 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     out.source_index[k] = source[i];
   }
   report.output_points = static_cast<int>(picked.size());
+  out.normal_error = Eigen::VectorXd::Zero(picked.size());
+  out.orientation_confidence = Eigen::VectorXd::Ones(picked.size());
+  if (o.normal_confidence && evidence.estimated) {
+    Step(o, "estimating the normals' confidence");
+    std::vector<int> queries(picked.size());
+    for (size_t k = 0; k < picked.size(); ++k) queries[k] = region[picked[k]];
+    const internal::NormalConfidence c = internal::EstimateNormalConfidence(
+        pts, nrm, queries, o.normal_neighbours, o.normal_radius, o.noise);
+    out.normal_error = c.error;
+    out.orientation_confidence = c.orientation;
+    report.noise = c.noise;
+  } else if (o.normal_confidence && !evidence.file_disagrees.empty()) {
+    // A file's normal that the front end would orient the other way: either may be wrong.
+    for (size_t k = 0; k < picked.size(); ++k) {
+      if (evidence.file_disagrees[region[picked[k]]]) out.orientation_confidence(k) = 0.5;
+    }
+  }
   report.total_ms = MsSince(t0);
   out.report = report;
   return out;
@@ -592,6 +439,7 @@ void Validate(const PipelineOptions& o) {
   if (o.outlier_neighbours < 1) Fail("outlier neighbours must be >= 1, got ", o.outlier_neighbours);
   if (!(o.outlier_stddev > 0)) Fail("outlier stddev must be > 0, got ", o.outlier_stddev);
   if (!std::isfinite(o.plane_distance)) Fail("plane distance must be finite");
+  if (!std::isfinite(o.noise)) Fail("noise must be finite, got ", o.noise);
   if (!std::isfinite(o.cluster_tolerance)) Fail("cluster tolerance must be finite");
   if (!o.cluster_near.allFinite()) Fail("the cluster point must be finite");
   if (o.min_cluster_points < 1) Fail("min cluster points must be >= 1, got ", o.min_cluster_points);
@@ -655,6 +503,10 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   if (source == NormalSource::kFaces && surface.triangles.empty()) {
     Fail("the input has no faces to take normals from");
   }
+  if (source == NormalSource::kEstimate && o.orientation == NormalOrientation::kKeep) {
+    Fail("orientation 'keep' applies to a file's normals; estimated normals need auto, viewpoint "
+         "or outward");
+  }
 
   Step(o, "removing invalid points");
   std::vector<int> idx;
@@ -678,6 +530,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
 
   Eigen::Matrix3Xd nrm;
   Eigen::VectorXd curv;
+  NormalEvidence evidence;
   if (source == NormalSource::kFaces && o.mesh_samples > 0) {
     Step(o, "sampling the mesh surface");
     const auto tn = Clock::now();
@@ -714,6 +567,21 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
     curv = Eigen::VectorXd::Zero(idx.size());
     report.normals = "file";
+    if (o.orientation != NormalOrientation::kKeep && !idx.empty()) {
+      Step(o, "checking the file's normal orientation");
+      const auto tn = Clock::now();
+      Eigen::Matrix3Xd sub(3, idx.size());
+      for (size_t k = 0; k < idx.size(); ++k) sub.col(k) = p.col(idx[k]);
+      report.file_normals_disagreeing = internal::OrientLikeTheFrontEnd(
+          sub, SensorFor(surface, o, p, idx), o.normal_neighbours, &nrm, &evidence.file_disagrees);
+      report.file_normals_reoriented =
+          report.file_normals_disagreeing > kReorientFraction * static_cast<double>(idx.size());
+      if (report.file_normals_reoriented) {
+        evidence.file_disagrees.clear();
+        report.normals = "file, re-oriented";
+      }
+      report.normals_ms = MsSince(tn);
+    }
   } else {
     const std::optional<Eigen::Vector3d> sensor = SensorFor(surface, o, p, idx);
     if (o.remove_plane) {
@@ -739,6 +607,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
     Step(o, "estimating normals");
     EstimateNormals(p, o, sensor, &idx, &nrm, &curv);
+    evidence.estimated = true;
     report.normals_ms = MsSince(tn);
     report.single_view = sensor.has_value();
     std::ostringstream what;
@@ -753,7 +622,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   }
   Eigen::Matrix3Xd pts(3, idx.size());
   for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
-  return Finish(pts, nrm, curv, idx, o, report, t0);
+  return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
 }
 
 PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOptions& o) {
@@ -768,20 +637,24 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
   per_view.crop_indices.clear();
   per_view.flat_fraction = 1.0;
   per_view.target_points = 0;
+  per_view.normal_confidence = false;  // on the merged object, where the views overlap
   std::vector<PreparedObject> parts;
   PipelineReport report;
+  int estimated_views = 0;
   Eigen::Index total = 0;
   for (size_t v = 0; v < views.size(); ++v) {
     try {
       PipelineOptions vo = per_view;
       if (views[v].normals.cols() > 0 && o.normals != NormalSource::kEstimate) {
-        vo.orientation = NormalOrientation::kAuto;
+        vo.orientation =
+            o.orientation == NormalOrientation::kKeep ? o.orientation : NormalOrientation::kAuto;
       }
       parts.push_back(PrepareObject(views[v], vo));
     } catch (const std::invalid_argument& e) {
       Fail("view ", v + 1, ": ", e.what());
     }
     const PipelineReport& r = parts.back().report;
+    estimated_views += r.normals.rfind("estimated", 0) == 0 ? 1 : 0;
     report.input_points += r.input_points;
     report.finite_points += r.finite_points;
     report.plane_inliers += r.plane_inliers;
@@ -806,7 +679,9 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
     col += c;
     offset += static_cast<int>(views[v].points.cols());
   }
-  return Finish(pts, nrm, curv, source, o, report, t0);
+  NormalEvidence evidence;
+  evidence.estimated = estimated_views > 0;
+  return Finish(pts, nrm, curv, source, o, report, t0, evidence);
 }
 
 }  // namespace fcgrasp::frontend

@@ -15,13 +15,21 @@ namespace fcgrasp::frontend {
 /// single precision, whose squared distances must stay finite (3.4e38); larger is an error.
 inline constexpr double kMaxCoordinate = 1e15;
 
-/// Where estimated normals point (DESIGN.md conventions).
+/// Where normals point (DESIGN.md conventions). Estimated normals are oriented so; a file's
+/// normals are checked against the same orientation and re-oriented when most of them disagree.
 enum class NormalOrientation {
   kAuto,       ///< a single view when a sensor origin is known and outside the points' box,
                ///< a complete object otherwise
   kViewpoint,  ///< towards the sensor origin (a single view)
   kOutward,    ///< out of a complete object: consistent propagation over the neighbour graph
+  kKeep,       ///< a file's normals exactly as they are (an error for estimated normals)
 };
+
+/// Share of a file's normals that must disagree with the front end's own orientation for all of
+/// them to be re-oriented. A correctly oriented file disagrees only where the orientation itself
+/// fails (thin walls under noise: at most 22% of a noisy bowl's points in the bench); a file whose
+/// normals were never oriented (PCA normals, each sign a coin toss) disagrees at about half.
+inline constexpr double kReorientFraction = 0.25;
 
 /// Where the normals of the prepared points come from.
 enum class NormalSource {
@@ -89,6 +97,14 @@ struct PipelineOptions {
   /// Downsample the region to about this many points (0: keep all): one real point per voxel of
   /// a grid whose size is searched for, so every kept point has its full-resolution normal.
   int target_points = 3000;
+  /// Estimate each estimated normal's error bound and orientation confidence
+  /// (PreparedObject::normal_error, orientation_confidence; normal_confidence.h explains how), so
+  /// that the planner narrows each contact's cone by its own bound and leaves out the points
+  /// that may point inward. Off: every normal counts as exact, as before there were bounds.
+  bool normal_confidence = true;
+  /// Standard deviation of the sensor's depth noise, input units; <= 0: estimated from the
+  /// points (the median residual of the neighbourhoods' plane fits).
+  double noise = 0.0;
   /// Seed of the mesh sampling.
   std::uint64_t seed = 1;
   /// Called at the start of each step with its name ("estimating normals"), for progress lines.
@@ -108,6 +124,11 @@ struct PipelineReport {
   std::string normals;        ///< "file", "faces", "samples" or "estimated (k = 20, viewpoint)"
   bool single_view = false;   ///< normals were oriented towards a sensor
   double downsample_leaf = 0; ///< voxel size of the downsampling, 0 when none
+  double noise = 0;           ///< the noise used for the confidences (given or estimated), 0 when none
+  /// A file's normals that disagreed with the front end's orientation, and whether they were all
+  /// re-oriented for it (more than kReorientFraction disagreed); -1 when not checked.
+  int file_normals_disagreeing = -1;
+  bool file_normals_reoriented = false;
   double normals_ms = 0;      ///< time spent estimating and orienting normals
   double total_ms = 0;        ///< time of the whole pipeline
 };
@@ -117,6 +138,13 @@ struct PreparedObject {
   Eigen::Matrix3Xd points;       ///< the region, downsampled
   Eigen::Matrix3Xd normals;      ///< unit, outward
   Eigen::VectorXd curvature;     ///< surface variation per point (0 when not estimated)
+  /// Bound on each normal's angular error, radians: 0 for a mesh's faces and a file's normals,
+  /// the estimator's own evidence for estimated normals (PipelineOptions::normal_confidence).
+  Eigen::VectorXd normal_error;
+  /// Probability that each normal points outward (towards the sensor for a single view): 1 but
+  /// where the surface's other side lies within a few noise widths, or where a file's normal
+  /// disagrees with the front end's orientation.
+  Eigen::VectorXd orientation_confidence;
   std::vector<int> source_index; ///< index of each point in the input (file) order
   /// Centroid and largest centroid distance of the whole object at full resolution, so that the
   /// torque reference does not move when the region is cropped (DESIGN.md conventions).

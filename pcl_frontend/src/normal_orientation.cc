@@ -1,0 +1,233 @@
+// Orientation of normals: outward for a complete object (visibility votes, then propagation),
+// and the check of a file's normals against it.
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <vector>
+
+#include "stages.h"
+
+namespace fcgrasp::frontend::internal {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+// A grid cell index, clamped to the 31 bits the keys hold: a far outlier over a tiny spacing
+// would otherwise overflow the conversion (undefined behaviour), and shares the edge cell instead.
+std::int64_t Cell(double x) {
+  constexpr double kLimit = (1 << 30) - 1;
+  return static_cast<std::int64_t>(std::clamp(std::floor(x), -kLimit, kLimit));
+}
+
+}  // namespace
+
+// Outward orientation of a complete object's normals, in two stages.
+// 1. Visibility votes: the points are looked at from kViews directions spread over the sphere
+//    (orthographic views). In each view a point is visible when it is within one cell of the
+//    front-most point of its image cell; a visible point's outward normal must face the viewer,
+//    so it collects the vote n . v. This orients thin walls and cavities (the inside of a mug is
+//    seen through its opening, the inner sheet of a bowl from above, the outer from below),
+//    where propagation over neighbours flips whole sheets.
+// 2. Points no view saw (or with tied votes) get their sign by propagation from the voted ones
+//    along a maximum spanning tree of the k-nearest-neighbour graph weighted by |n_i . n_j|
+//    (Hoppe et al. 1992).
+void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
+                   Eigen::Matrix3Xd* normals) {
+  const int n = static_cast<int>(points.cols());
+  if (n == 0) return;
+  Cloud::Ptr cloud(new Cloud);
+  cloud->resize(n);
+  for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  constexpr int kGraph = 10;
+  const int k = std::min(kGraph + 1, n);
+  std::vector<std::vector<int>> adj(n);
+  pcl::Indices nb;
+  std::vector<float> d2;
+  std::vector<double> spacing;
+  for (int i = 0; i < n; ++i) {
+    tree.nearestKSearch((*cloud)[i], k, nb, d2);
+    for (size_t m = 0; m < nb.size(); ++m) {
+      const int j = static_cast<int>(nb[m]);
+      if (j == i) continue;
+      adj[i].push_back(j);
+      adj[j].push_back(i);
+    }
+    if (d2.size() > 1) spacing.push_back(std::sqrt(d2[1]));
+  }
+  // Image cells of a few point spacings leave no holes in a projected surface (a hole would let
+  // the sheet behind vote); the depth tolerance of one spacing keeps a sheet behind a thin wall
+  // out of the vote.
+  double gap = 1.0;
+  if (!spacing.empty()) {
+    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+    gap = spacing[spacing.size() / 2];
+  }
+  double cell = 6.0 * gap;
+  Eigen::Matrix3Xd pts(3, n);
+  for (int i = 0; i < n; ++i) pts.col(i) = (*cloud)[i].getVector3fMap().cast<double>();
+  if (!(cell > 0)) {
+    gap = std::max(1e-12, (pts.rowwise().maxCoeff() - pts.rowwise().minCoeff()).norm() * 1e-3);
+    cell = 6.0 * gap;
+  }
+
+  // Stage 1: votes from kViews orthographic views (a Fibonacci lattice of directions).
+  constexpr int kViews = 64;
+  constexpr double kPiLocal = 3.14159265358979323846;
+  // Views that see a surface at a grazing angle say little about its side.
+  constexpr double kMinFacing = 0.2;
+  std::vector<double> vote(n, 0.0);
+  std::vector<double> against(n, 0.0);  // the smaller side's votes, for ambiguity
+  std::vector<std::pair<std::uint64_t, int>> keys(n);
+  std::vector<double> depth(n);
+  const Eigen::Vector3d lo = pts.rowwise().minCoeff();
+  for (int v = 0; v < kViews; ++v) {
+    const double z = 1.0 - 2.0 * (v + 0.5) / kViews;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = kPiLocal * (3.0 - std::sqrt(5.0)) * v;
+    const Eigen::Vector3d view(r * std::cos(phi), r * std::sin(phi), z);
+    Eigen::Vector3d a = view.unitOrthogonal();
+    Eigen::Vector3d b = view.cross(a);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d q = pts.col(i) - lo;
+      const auto u = Cell(q.dot(a) / cell) + (1 << 30);
+      const auto w = Cell(q.dot(b) / cell) + (1 << 30);
+      keys[i] = {(static_cast<std::uint64_t>(u) << 32) ^ static_cast<std::uint64_t>(w), i};
+      depth[i] = q.dot(view);
+    }
+    std::sort(keys.begin(), keys.end());
+    for (int s = 0; s < n;) {
+      int e = s;
+      double front = -std::numeric_limits<double>::infinity();
+      while (e < n && keys[e].first == keys[s].first) front = std::max(front, depth[keys[e++].second]);
+      for (int t = s; t < e; ++t) {
+        const int i = keys[t].second;
+        if (depth[i] < front - 3.0 * gap) continue;
+        const double facing = normals->col(i).dot(view);
+        if (facing >= kMinFacing) {
+          vote[i] += facing;
+        } else if (facing <= -kMinFacing) {
+          against[i] += facing;
+        }
+      }
+      s = e;
+    }
+  }
+  // Seen from both sides: a wall thinner than the depth tolerance. Its neighbourhood then holds
+  // both of the wall's sheets, and a point's own sheet is the side of the neighbourhood's
+  // centroid it lies on: its outward normal points away from that centroid.
+  std::vector<char> done(n, 0);
+  const int kl = std::min(std::max(local_neighbours, 3), n);
+  for (int i = 0; i < n; ++i) {
+    // No normal (too few neighbours for PCA): dropped later, kept out of the propagation.
+    if (!normals->col(i).allFinite()) {
+      normals->col(i).setZero();
+      done[i] = 1;
+      continue;
+    }
+    const double pos = vote[i], neg = -against[i];
+    if (std::min(pos, neg) > 0.3 * std::max(pos, neg)) {
+      tree.nearestKSearch((*cloud)[i], kl, nb, d2);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (auto j : nb) c += pts.col(j);
+      c /= static_cast<double>(nb.size());
+      const double offset = normals->col(i).dot(pts.col(i) - c);
+      if (std::abs(offset) > 0.25 * gap) {
+        if (offset < 0) normals->col(i) *= -1.0;
+        done[i] = 1;
+      }
+      continue;
+    }
+    if (pos + against[i] < 0) normals->col(i) *= -1.0;
+    if (std::abs(pos + against[i]) >= 0.5) done[i] = 1;
+  }
+
+  // Stage 2: propagation from the voted points (Prim's algorithm, largest |n_i . n_j| first). A
+  // component nobody voted in is seeded at its point farthest from its centroid, whose outward
+  // normal points away from the centroid.
+  using Edge = std::pair<double, std::pair<int, int>>;
+  std::priority_queue<Edge> heap;
+  auto push = [&](int i) {
+    for (int j : adj[i]) {
+      if (!done[j]) heap.push({std::abs(normals->col(i).dot(normals->col(j))), {i, j}});
+    }
+  };
+  auto grow = [&] {
+    while (!heap.empty()) {
+      const auto [from, to] = heap.top().second;
+      heap.pop();
+      if (done[to]) continue;
+      if (normals->col(from).dot(normals->col(to)) < 0) normals->col(to) *= -1.0;
+      done[to] = 1;
+      push(to);
+    }
+  };
+  for (int i = 0; i < n; ++i) {
+    if (done[i]) push(i);
+  }
+  grow();
+  std::vector<int> component;
+  for (int start = 0; start < n; ++start) {
+    if (done[start]) continue;
+    component.clear();
+    component.push_back(start);
+    done[start] = 2;
+    for (size_t h = 0; h < component.size(); ++h) {
+      for (int j : adj[component[h]]) {
+        if (!done[j]) {
+          done[j] = 2;
+          component.push_back(j);
+        }
+      }
+    }
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int i : component) centroid += pts.col(i);
+    centroid /= static_cast<double>(component.size());
+    int seed = component[0];
+    double far = -1.0;
+    for (int i : component) {
+      const double d = (pts.col(i) - centroid).squaredNorm();
+      if (d > far) {
+        far = d;
+        seed = i;
+      }
+    }
+    for (int i : component) done[i] = 0;
+    if (normals->col(seed).dot(pts.col(seed) - centroid) < 0) normals->col(seed) *= -1.0;
+    done[seed] = 1;
+    push(seed);
+    grow();
+  }
+}
+
+
+int OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
+                          const std::optional<Eigen::Vector3d>& sensor, int local_neighbours,
+                          Eigen::Matrix3Xd* normals, std::vector<char>* disagrees) {
+  const int n = static_cast<int>(points.cols());
+  Eigen::Matrix3Xd ours = *normals;
+  if (sensor) {
+    for (int i = 0; i < n; ++i) {
+      if (ours.col(i).dot(*sensor - points.col(i)) < 0) ours.col(i) *= -1.0;
+    }
+  } else {
+    OrientOutward(points, local_neighbours, &ours);
+  }
+  disagrees->assign(n, 0);
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    (*disagrees)[i] = ours.col(i).dot(normals->col(i)) < 0;
+    count += (*disagrees)[i];
+  }
+  if (count > kReorientFraction * n) *normals = std::move(ours);
+  return count;
+}
+
+}  // namespace fcgrasp::frontend::internal
