@@ -23,6 +23,7 @@
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
+#include "fcgrasp/grasp_robustness.h"
 #include "fcgrasp/frontend/export.h"
 #include "fcgrasp/frontend/surface.h"
 
@@ -66,9 +67,15 @@ std::string PlanUsage() {
          "front end (files):\n"
          "  --normals SRC        auto (default: a mesh's faces, else the file's normals, else\n"
          "                       estimated), file, faces, estimate\n"
-         "  --orientation O      of estimated normals: auto (default: towards the sensor when\n"
-         "                       the file gives one outside the points, else outward), viewpoint,\n"
-         "                       outward\n"
+         "  --orientation O      auto (default: towards the sensor when the file gives one\n"
+         "                       outside the points, else outward), viewpoint, outward, or keep\n"
+         "                       (a file's normals as they are; otherwise they are re-oriented\n"
+         "                       when more than a quarter disagree with this orientation)\n"
+         "  --normal-confidence on|off  bound each estimated normal's error and its orientation\n"
+         "                       from its neighbourhood, narrow each contact's cone by its own\n"
+         "                       bound and leave out points that may point inward (default on)\n"
+         "  --noise S            sensor noise (standard deviation), input units (default:\n"
+         "                       estimated from the points)\n"
          "  --viewpoint X,Y,Z    sensor origin (overrides the file's)\n"
          "  --normal-k K         neighbours for normal estimation (default 100)\n"
          "  --normal-radius R    neighbourhood radius instead of k, input units\n"
@@ -88,9 +95,9 @@ std::string PlanUsage() {
          "planner:\n"
          "  --fingers N          number of fingers, 4 to 32 (default 4)\n"
          "  --mu X               Coulomb friction coefficient, (0, 1000] (default 0.5)\n"
-         "  --normal-error DEG   robustness to normal errors up to DEG degrees: plan with the\n"
-         "                       friction cone narrowed by DEG, so the planned forces stay inside\n"
-         "                       the true Coulomb cone (default 0)\n"
+         "  --normal-error DEG   an extra margin for normal errors up to DEG degrees at every\n"
+         "                       contact: every cone is narrowed by DEG more, so the planned forces\n"
+         "                       stay inside the true Coulomb cone (default 0)\n"
          "  --edges M            edges of the linearised friction cone, 3 to 128 (default 3)\n"
          "  --grasps K           number of distinct grasps to find (default 1)\n"
          "  --threshold Q        minimum basis quality of the first n-1 fingers, [0,1) (default "
@@ -112,7 +119,10 @@ std::string PlanUsage() {
          "  --deepest            keep the scanned candidate with the largest test margin, not\n"
          "                       the first accepted (slower, deeper completions)\n"
          "  --verify             re-check every grasp with the exact checker and report its\n"
-         "                       epsilon (largest-ball quality)\n"
+         "                       epsilon (largest-ball quality); confirm its normal tolerance and\n"
+         "                       min mu at 0.01 deg either side\n"
+         "  --rank R             order of the grasps: found (default), epsilon (largest first,\n"
+         "                       from the exact checker) or tolerance (largest first)\n"
          "output:\n"
          "  --json FILE          write the plan as JSON to FILE ('-' for standard output)\n"
          "  --export-ply FILE    the object with the contacts and friction-cone edges as a PLY\n"
@@ -130,13 +140,17 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
   j.Member("input", r.input);
   j.Member("points", object.size());
   j.Member("mu", r.mu);
-  j.Member("planning_mu", r.options.mu);
+  j.Member("planning_mu", NarrowedMu(r.options.mu, r.options.normal_margin));
   j.Member("normal_error_deg", r.normal_error_deg);
   j.Member("cone_edges", r.options.cone_edges);
   j.Member("fingers", r.options.fingers);
   j.Member("torque_reference", Vector3Json(object.torque_reference()));
   j.Member("torque_scale", object.torque_scale());
   j.Member("seed", r.options.seed);
+  // Points that could not be contacts: their normals may point inward, or their error bound
+  // reaches the friction angle (synthesis.h).
+  j.Member("excluded", {{"orientation", r.result->stats.excluded_orientation},
+                        {"normal_error", r.result->stats.excluded_normal_error}});
   j.BeginArray("grasps");
   // Each grasp formatted by hand into one reused buffer, in DumpJson's layout (the grasp's
   // members one per line at depth 3, each contact on one line): building nlohmann values for
@@ -201,6 +215,10 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
     text.append(ToString(grasp.test));  // a fixed ASCII name: nothing to escape
     text.append("\",\n      \"test_margin\": ");
     cli::AppendJsonNumber(&text, grasp.test_margin);
+    text.append(",\n      \"normal_tolerance_deg\": ");
+    cli::AppendJsonNumber(&text, grasp.normal_tolerance * 180 / 3.14159265358979323846);
+    text.append(",\n      \"min_mu\": ");
+    cli::AppendJsonNumber(&text, grasp.min_mu);
     text.append("\n    }");
     j.RawElement(text);
   }
@@ -219,7 +237,10 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
                           {"output_points", p.output_points},
                           {"normals", p.normals},
                           {"single_view", p.single_view},
-                          {"downsample_leaf", p.downsample_leaf}});
+                          {"downsample_leaf", p.downsample_leaf},
+                          {"noise", p.noise},
+                          {"file_normals_disagreeing", p.file_normals_disagreeing},
+                          {"file_normals_reoriented", p.file_normals_reoriented}});
   }
   j.Member("stop_reason", Describe(r.result->stop_reason, r.options));
   j.Finish();
@@ -292,6 +313,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   std::vector<std::string> files;
   std::string object_name, json_path, ply_path, svg_path;
   bool verify = false;
+  std::string rank = "found";
   double normal_error_deg = 0.0;
   SynthesisOptions options;
   frontend::PipelineOptions front;
@@ -340,6 +362,20 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         options.deepest_completion = true;
       } else if (arg == "--verify") {
         verify = true;
+      } else if (arg == "--rank") {
+        rank = cursor.Value();
+        if (rank != "found" && rank != "epsilon" && rank != "tolerance") {
+          throw UsageError("--rank: unknown order '" + rank + "' (known: found, epsilon, tolerance)");
+        }
+      } else if (arg == "--normal-confidence") {
+        const std::string& v = cursor.Value();
+        if (v != "on" && v != "off") {
+          throw UsageError("--normal-confidence must be on or off, got '" + v + "'");
+        }
+        front.normal_confidence = v == "on";
+      } else if (arg == "--noise") {
+        front.noise = cursor.Number<double>();
+        Require(front.noise > 0 && std::isfinite(front.noise), arg, "finite and > 0", front.noise);
       } else if (arg == "--allow-closing-first") {
         options.reject_closing_first_contacts = false;
       } else if (arg == "--json") {
@@ -370,9 +406,11 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           front.orientation = frontend::NormalOrientation::kViewpoint;
         } else if (v == "outward") {
           front.orientation = frontend::NormalOrientation::kOutward;
+        } else if (v == "keep") {
+          front.orientation = frontend::NormalOrientation::kKeep;
         } else {
           throw UsageError("--orientation: unknown orientation '" + v +
-                           "' (known: auto, viewpoint, outward)");
+                           "' (known: auto, viewpoint, outward, keep)");
         }
       } else if (arg == "--viewpoint") {
         front.viewpoint = ParseVector3(arg, cursor.Value());
@@ -458,10 +496,10 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   PlanReport report;
   report.mu = options.mu;
   report.normal_error_deg = normal_error_deg;
+  constexpr double kPi = 3.14159265358979323846;
   if (normal_error_deg > 0) {
-    // Narrow the cone by the error bound: any force of the narrowed cone around a normal that is
-    // off by at most DEG lies in the true cone of half-angle atan(mu).
-    constexpr double kPi = 3.14159265358979323846;
+    // Every cone narrowed by the extra margin too: any force of the narrowed cone around a
+    // normal that is off by at most DEG lies in the true cone of half-angle atan(mu).
     const double half_angle = std::atan(options.mu) - normal_error_deg * kPi / 180;
     if (!(options.mu > 0) || half_angle <= 0) {
       err << "fcgrasp plan: --normal-error " << normal_error_deg
@@ -469,7 +507,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           << Fixed(std::atan(std::max(options.mu, 0.0)) * 180 / kPi, 2) << " degrees\n";
       return 2;
     }
-    options.mu = std::tan(half_angle);
+    options.normal_margin = normal_error_deg * kPi / 180;
   }
 
   const std::string input =
@@ -503,8 +541,17 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ObjectModelOptions mo;
       mo.torque_reference = prepared.torque_reference;
       mo.torque_scale = prepared.torque_scale;
+      const frontend::PipelineReport& pr = prepared.report;
+      if (pr.file_normals_reoriented) {
+        progress.Step("");
+        err << "fcgrasp plan: " << input << ": the file's normals disagree with the "
+            << (pr.single_view ? "orientation towards the sensor" : "outward orientation")
+            << " at " << pr.file_normals_disagreeing << " of " << pr.object_points
+            << " points (" << Fixed(100.0 * pr.file_normals_disagreeing / std::max(1, pr.object_points), 1)
+            << "%): re-oriented (--orientation keep keeps them)\n";
+      }
       try {
-        object.emplace(prepared.points, prepared.normals, mo);
+        object.emplace(prepared.points, prepared.normals, mo, prepared.uncertainty);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(input + ": " + e.what());
       }
@@ -552,12 +599,51 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   report.result = &result;
   report.load_ms = load_ms;
   std::vector<ExactCheckResult> exact;
-  if (verify) {
+  const ExactClosureChecker checker;
+  if (verify || rank == "epsilon") {
     progress.Step("verifying with the exact checker");
-    const ExactClosureChecker checker;
     for (const Grasp& g : result.grasps) {
       exact.push_back(checker.Check(GraspWrenches(*object, g)));
       report.epsilon.push_back(exact.back().epsilon);
+    }
+  }
+  if (rank != "found") {
+    // Largest first; ties keep the order found.
+    std::vector<size_t> order(result.grasps.size());
+    for (size_t g = 0; g < order.size(); ++g) order[g] = g;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return rank == "epsilon" ? exact[a].epsilon > exact[b].epsilon
+                               : result.grasps[a].normal_tolerance > result.grasps[b].normal_tolerance;
+    });
+    std::vector<Grasp> grasps;
+    std::vector<ExactCheckResult> checks;
+    std::vector<double> epsilon;
+    for (size_t g : order) {
+      grasps.push_back(std::move(result.grasps[g]));
+      if (!exact.empty()) {
+        checks.push_back(exact[g]);
+        epsilon.push_back(report.epsilon[g]);
+      }
+    }
+    result.grasps = std::move(grasps);
+    exact = std::move(checks);
+    report.epsilon = std::move(epsilon);
+  }
+  // --verify: each robustness figure is a threshold of the exact checker, 0.01 deg either side
+  // (closing only by the rounding of the wrenches' doubles, epsilon < 1e-15, counts as not).
+  std::vector<int> figures_confirmed;
+  if (verify) {
+    auto closes = [&](const Grasp& g, double mu) {
+      const ExactCheckResult e =
+          checker.Check(UniformConeWrenches(*object, g.contacts, mu, options.cone_edges));
+      return e.force_closure && e.epsilon >= 1e-15;
+    };
+    constexpr double kStep = 0.01 * kPi / 180;
+    for (const Grasp& g : result.grasps) {
+      const double half = std::atan(g.min_mu);
+      bool ok = closes(g, std::tan(half + kStep));
+      if (half > kStep) ok = ok && !closes(g, std::tan(half - kStep));
+      figures_confirmed.push_back(ok);
     }
   }
   progress.Step("");
@@ -590,6 +676,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
             << normal_error_deg << " deg)";
   }
   summary << ", " << options.cone_edges << " cone edges, seed " << options.seed << "\n";
+  const long excluded = s.excluded_orientation + s.excluded_normal_error;
   if (report.pipeline) {
     const frontend::PipelineReport& p = *report.pipeline;
     summary << "front end: " << p.input_points << " points read";
@@ -602,10 +689,16 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (p.output_points != p.region_points) summary << ", downsampled to " << p.output_points;
     summary << " (" << Fixed(load_ms + p.total_ms, 1) << " ms)\n";
   }
+  if (excluded > 0) {
+    summary << "contacts: " << excluded << " of " << object->size() << " points excluded, "
+            << s.excluded_orientation << " whose normals may point inward (the surface's other "
+            << "side within a few noise widths) and " << s.excluded_normal_error
+            << " whose error bound reaches the friction angle ("
+            << Fixed(std::atan(report.mu) * 180 / kPi, 1) << " deg)\n";
+  }
   if (result.stop_reason == StopReason::kOneSidedForces) {
     // Rounded to the printed digits first, so that no "-0.000" appears.
     const Eigen::Vector3d d = (result.one_sided.direction * 1000).array().round() / 1000 + 0.0;
-    constexpr double kPi = 3.14159265358979323846;
     summary << "no force-closure grasp exists: every "
             << (result.one_sided.coulomb_one_sided ? "friction cone" : "linearised friction cone")
             << " of the " << object->size()
@@ -644,17 +737,27 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     const Grasp& grasp = result.grasps[g];
     summary << "  grasp " << g + 1 << ": contacts";
     for (int c : grasp.contacts) summary << ' ' << c;
-    summary << "  basis quality " << Fixed(grasp.basis_quality, 4) << "  test "
-            << ToString(grasp.test);
+    summary << "  basis quality " << Fixed(grasp.basis_quality, 4) << "  tolerance "
+            << Fixed(grasp.normal_tolerance * 180 / kPi, 2) << " deg  min mu "
+            << Fixed(grasp.min_mu, 4) << "  test " << ToString(grasp.test);
     if (verify) {
       summary << "  exact: " << (exact[g].force_closure ? "force closure" : "NOT FORCE CLOSURE")
-              << ", epsilon " << Fixed(exact[g].epsilon, 5);
+              << ", epsilon " << Fixed(exact[g].epsilon, 5)
+              << (figures_confirmed[g] ? ", tolerance confirmed" : ", TOLERANCE NOT CONFIRMED");
     }
     summary << "\n";
   }
   if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
   if (!ply_path.empty()) summary << "PLY written to " << ply_path << "\n";
   if (!svg_path.empty()) summary << "SVG written to " << svg_path << "\n";
+  for (size_t g = 0; g < figures_confirmed.size(); ++g) {
+    if (!figures_confirmed[g]) {
+      err << "fcgrasp plan: internal error: grasp " << g + 1
+          << "'s normal tolerance and min mu are not confirmed by the exact checker; please "
+             "report it with this command\n";
+      return 3;
+    }
+  }
   for (size_t g = 0; g < exact.size(); ++g) {
     if (!exact[g].force_closure) {
       err << "fcgrasp plan: internal error: grasp " << g + 1
@@ -664,7 +767,12 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (result.grasps.empty()) {
     summary << "no force-closure grasp found: " << Describe(result.stop_reason, options) << "\n";
-    if (s.rejected_closing > 0) {
+    if (result.stop_reason == StopReason::kTooFewContacts) {
+      summary << "the normals of " << excluded << " of the " << object->size()
+              << " points are too uncertain to plan on: give the noise (--noise), use more "
+                 "neighbours (--normal-k), a larger --mu, or plan without the bounds "
+                 "(--normal-confidence off)\n";
+    } else if (s.rejected_closing > 0) {
       summary << "in " << s.rejected_closing << " of " << s.iterations
               << " sets drawn an nth finger was found but the first " << options.fingers - 1
               << " fingers already closed without it: use fewer --fingers, a lower --mu, or "

@@ -158,9 +158,7 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
     truth.col(k) = true_normals.col(obj.source_index[k]);
   }
   const ObjectModel real(obj.points, truth, mo);
-  mo.normal_error = obj.normal_error;
-  mo.orientation_confidence = obj.orientation_confidence;
-  const ObjectModel planned(obj.points, obj.normals, mo);
+  const ObjectModel planned(obj.points, obj.normals, mo, obj.uncertainty);
   SynthesisOptions so;
   so.grasps = grasps;
   so.seed = seed;
@@ -174,7 +172,7 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
   for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
     if (!s.confidence) break;
     const double angle = std::acos(std::clamp(obj.normals.col(k).dot(truth.col(k)), -1.0, 1.0));
-    t.covered += angle <= obj.normal_error(k) ? 1 : 0;
+    t.covered += angle <= obj.uncertainty.error(k) ? 1 : 0;
     ++t.bounded;
   }
   const FrictionCone cone(so.mu, so.cone_edges);

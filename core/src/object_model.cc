@@ -12,7 +12,7 @@ using internal::FormatVector;
 using internal::ThrowInvalid;
 
 ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
-                         const ObjectModelOptions& options)
+                         const ObjectModelOptions& options, const NormalUncertainty& uncertainty)
     : points_(std::move(points)), normals_(std::move(normals)) {
   if (points_.cols() == 0) ThrowInvalid("object has no points");
   if (normals_.cols() != points_.cols()) {
@@ -69,12 +69,12 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
     }
   }
   const Eigen::Index n = points_.cols();
-  normal_error_ = options.normal_error.size() ? options.normal_error : Eigen::VectorXd::Zero(n);
+  normal_error_ = uncertainty.error.size() ? uncertainty.error : Eigen::VectorXd::Zero(n);
   if (normal_error_.size() != n) {
     ThrowInvalid("object has ", n, " points but ", normal_error_.size(), " normal error bounds");
   }
-  orientation_confidence_ = options.orientation_confidence.size()
-                                ? options.orientation_confidence
+  orientation_confidence_ = uncertainty.orientation_confidence.size()
+                                ? uncertainty.orientation_confidence
                                 : Eigen::VectorXd::Ones(n);
   if (orientation_confidence_.size() != n) {
     ThrowInvalid("object has ", n, " points but ", orientation_confidence_.size(),

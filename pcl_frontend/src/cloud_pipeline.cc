@@ -410,21 +410,21 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     out.source_index[k] = source[i];
   }
   report.output_points = static_cast<int>(picked.size());
-  out.normal_error = Eigen::VectorXd::Zero(picked.size());
-  out.orientation_confidence = Eigen::VectorXd::Ones(picked.size());
+  out.uncertainty.error = Eigen::VectorXd::Zero(picked.size());
+  out.uncertainty.orientation_confidence = Eigen::VectorXd::Ones(picked.size());
   if (o.normal_confidence && evidence.estimated) {
     Step(o, "estimating the normals' confidence");
     std::vector<int> queries(picked.size());
     for (size_t k = 0; k < picked.size(); ++k) queries[k] = region[picked[k]];
     const internal::NormalConfidence c = internal::EstimateNormalConfidence(
         pts, nrm, queries, o.normal_neighbours, o.normal_radius, o.noise);
-    out.normal_error = c.error;
-    out.orientation_confidence = c.orientation;
+    out.uncertainty.error = c.error;
+    out.uncertainty.orientation_confidence = c.orientation;
     report.noise = c.noise;
   } else if (o.normal_confidence && !evidence.file_disagrees.empty()) {
     // A file's normal that the front end would orient the other way: either may be wrong.
     for (size_t k = 0; k < picked.size(); ++k) {
-      if (evidence.file_disagrees[region[picked[k]]]) out.orientation_confidence(k) = 0.5;
+      if (evidence.file_disagrees[region[picked[k]]]) out.uncertainty.orientation_confidence(k) = 0.5;
     }
   }
   report.total_ms = MsSince(t0);

@@ -8,9 +8,15 @@
 //   probability exp(-4.5) = 1.1%);
 // - the bias: where the surface bends within the neighbourhood (an edge, a corner, a thin
 //   part), PCA averages normals that differ, and the estimate lies between them. Its size shows
-//   in the spread of the neighbours' own normals, of which the 90th percentile of the angles to
-//   this one is taken. The noise term alone misses this: on a cube's edge the fit is tilted by
-//   up to 45 degrees while its residual says 3.
+//   in the spread of the neighbours' own normals: the largest angle between this normal and a
+//   neighbour's is taken. The noise term alone misses this: on a cube's edge the fit is tilted
+//   by up to 45 degrees while its residual says 3. The largest angle, not the 90th percentile:
+//   over the ten shared YCB objects (bench frontend, 30,000 noisy samples each) the bound then
+//   covers the true error at 92-100% of the points instead of 88-100%, and 180 of 180 grasps
+//   hold with the true normals instead of 179 (the power drill's edges); grasps per second fell
+//   from 85% to 84% of planning without bounds. On a coarse cloud whose neighbourhoods span a
+//   large part of the object (the 762-point sphere at k = 100) the bound excludes most points:
+//   fewer neighbours (--normal-k) or --normal-confidence off, which the message says.
 // Eigenvalues alone (the surface variation) measure the bending but not its direction; the
 // neighbours' spread alone misses the noise, since neighbouring estimates share most of their
 // points and so most of their error. `fcgrasp bench frontend` reports how often the true error
@@ -39,8 +45,6 @@ namespace {
 
 // The standard errors of the noise term.
 constexpr double kNoiseSigmas = 3.0;
-// The percentile of the neighbours' normal angles taken as the bias term.
-constexpr double kSpreadQuantile = 0.9;
 // Neighbours whose normals make more than 120 degrees with this one point the other way.
 constexpr double kOppositeCosine = -0.5;
 
@@ -106,10 +110,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     if (angles.empty()) {
       spread[r] = M_PI;
     } else {
-      const size_t at = std::min(angles.size() - 1,
-                                 static_cast<size_t>(kSpreadQuantile * static_cast<double>(angles.size())));
-      std::nth_element(angles.begin(), angles.begin() + at, angles.end());
-      spread[r] = angles[at];
+      spread[r] = *std::max_element(angles.begin(), angles.end());
     }
     opposite[r] = t;
   }

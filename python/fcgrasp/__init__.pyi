@@ -21,6 +21,8 @@ class PlanResult:
     epsilon: npt.NDArray[np.float64]  # K, exact epsilon with verify=True, NaN otherwise
     test_margin: npt.NDArray[np.float64]  # K, depth of the acceptance
     search_ms: npt.NDArray[np.float64]  # K, wall time of each grasp's search
+    normal_tolerance_deg: npt.NDArray[np.float64]  # K, normal error withstood at every contact
+    min_mu: npt.NDArray[np.float64]  # K, smallest mu at which the grasp is force closure
     tests: List[str]  # K, "basis", "cone", "cone-full" or "classic"
     stop_reason: str  # found_all, iteration_limit, time_limit or one_sided_forces
     message: str  # the stop reason as one line

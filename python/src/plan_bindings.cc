@@ -27,6 +27,8 @@ struct PlanResult {
   py::array_t<double> epsilon;
   py::array_t<double> test_margin;
   py::array_t<double> search_ms;
+  py::array_t<double> normal_tolerance_deg;
+  py::array_t<double> min_mu;
   py::list tests;
   std::string stop_reason;
   std::string message;
@@ -46,6 +48,8 @@ const char* StopReasonName(StopReason reason) {
       return "time_limit";
     case StopReason::kOneSidedForces:
       return "one_sided_forces";
+    case StopReason::kTooFewContacts:
+      return "too_few_contacts";
   }
   return "unknown";
 }
@@ -114,6 +118,8 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   out.epsilon = py::array_t<double>(k);
   out.test_margin = py::array_t<double>(k);
   out.search_ms = py::array_t<double>(k);
+  out.normal_tolerance_deg = py::array_t<double>(k);
+  out.min_mu = py::array_t<double>(k);
   auto contacts = out.contacts.mutable_unchecked<2>();
   auto edge_values = out.edges.mutable_unchecked<4>();
   auto wrench_values = out.wrenches.mutable_unchecked<3>();
@@ -133,6 +139,8 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
     out.epsilon.mutable_at(g) = verify ? exact[g].epsilon : std::nan("");
     out.test_margin.mutable_at(g) = grasp.test_margin;
     out.search_ms.mutable_at(g) = grasp.search_ms;
+    out.normal_tolerance_deg.mutable_at(g) = grasp.normal_tolerance * 180 / 3.14159265358979323846;
+    out.min_mu.mutable_at(g) = grasp.min_mu;
     out.tests.append(ToString(grasp.test));
   }
   out.stop_reason = StopReasonName(result.stop_reason);
@@ -181,6 +189,10 @@ void DefinePlan(py::module_& m) {
                     "basis test, the smallest normalised facet distance for the cone tests, "
                     "qhull's epsilon for the classic one")
       .def_readonly("search_ms", &PlanResult::search_ms, "K: wall time of each grasp's search")
+      .def_readonly("normal_tolerance_deg", &PlanResult::normal_tolerance_deg,
+                    "K: normal error (degrees) at every contact at once that each grasp withstands")
+      .def_readonly("min_mu", &PlanResult::min_mu,
+                    "K: smallest friction coefficient at which each grasp is force closure")
       .def_readonly("tests", &PlanResult::tests, "K: the test that accepted each grasp")
       .def_readonly("stop_reason", &PlanResult::stop_reason,
                     "found_all, iteration_limit, time_limit or one_sided_forces (no grasp "

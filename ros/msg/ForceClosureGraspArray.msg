@@ -9,6 +9,10 @@ fcgrasp/ForceClosureGrasp[] grasps
 geometry_msgs/Point torque_reference  # c of the wrenches (w = (f; (p - c) x f / rho))
 float64 torque_scale                  # rho
 uint32 points                       # points the planner used
+float64 mu                          # the friction coefficient planned with (normal_tolerance_deg's)
+uint32 cone_edges                   # edges of each linearised friction cone
+uint32 excluded_orientation         # points left out: their normals may point inward
+uint32 excluded_normal_error        # points left out: their normal's error bound reaches atan(mu)
 float64 planning_time               # seconds from the cloud's arrival to this result
 uint8 status
 string message                      # one line: what happened

@@ -13,6 +13,8 @@
 namespace fcgrasp::ros1 {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 template <typename T>
 T Param(const ros::NodeHandle& nh, const std::string& name, T fallback) {
   T value = fallback;
@@ -101,9 +103,20 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
     f.orientation = frontend::NormalOrientation::kViewpoint;
   } else if (orientation == "outward") {
     f.orientation = frontend::NormalOrientation::kOutward;
+  } else if (orientation == "keep") {
+    f.orientation = frontend::NormalOrientation::kKeep;
   } else {
-    Bad("~orientation must be auto, viewpoint or outward, got '", orientation, "'");
+    Bad("~orientation must be auto, viewpoint, outward or keep, got '", orientation, "'");
   }
+  f.normal_confidence = Param(nh, "normal_confidence", true);
+  f.noise = Param(nh, "noise", 0.0);
+  if (!(f.noise >= 0 && std::isfinite(f.noise))) Bad("~noise must be finite and >= 0, got ", f.noise);
+  const double normal_error_deg = Param(nh, "normal_error", 0.0);
+  if (!(normal_error_deg >= 0 && normal_error_deg * kPi / 180 < std::atan(s.mu))) {
+    Bad("~normal_error must be in [0, atan(mu) = ", std::atan(s.mu) * 180 / kPi,
+        ") degrees, got ", normal_error_deg);
+  }
+  s.normal_margin = normal_error_deg * kPi / 180;
   f.normal_neighbours = Param(nh, "normal_k", f.normal_neighbours);
   if (f.normal_neighbours < 3) Bad("~normal_k must be >= 3, got ", f.normal_neighbours);
   f.remove_plane = Param(nh, "remove_plane", false);
@@ -158,11 +171,15 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
     ObjectModelOptions mo;
     mo.torque_reference = prepared.torque_reference;
     mo.torque_scale = prepared.torque_scale;
-    model.emplace(prepared.points, prepared.normals, mo);
+    model.emplace(prepared.points, prepared.normals, mo, prepared.uncertainty);
     out.points = static_cast<std::uint32_t>(prepared.points.cols());
+    out.mu = params.synthesis.mu;
+    out.cone_edges = static_cast<std::uint32_t>(params.synthesis.cone_edges);
     out.torque_reference = Point(model->torque_reference());
     out.torque_scale = model->torque_scale();
     const SynthesisResult r = PlanGrasps(*model, params.synthesis);
+    out.excluded_orientation = static_cast<std::uint32_t>(r.stats.excluded_orientation);
+    out.excluded_normal_error = static_cast<std::uint32_t>(r.stats.excluded_normal_error);
     const ExactClosureChecker checker;
     for (const Grasp& g : r.grasps) {
       fcgrasp::ForceClosureGrasp msg;
@@ -182,6 +199,8 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
       msg.epsilon = params.compute_epsilon ? checker.Check(GraspWrenches(*model, g)).epsilon
                                            : std::numeric_limits<double>::quiet_NaN();
       msg.test = ToString(g.test);
+      msg.normal_tolerance_deg = g.normal_tolerance * 180 / kPi;
+      msg.min_mu = g.min_mu;
       out.grasps.push_back(msg);
     }
     if (r.stop_reason == StopReason::kOneSidedForces) {
@@ -193,13 +212,22 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
       if (prepared.report.single_view) why += "; a single view: merge views from around the object";
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS, why);
     }
+    std::string excluded;
+    if (out.excluded_orientation + out.excluded_normal_error > 0) {
+      excluded = "; " + std::to_string(out.excluded_orientation + out.excluded_normal_error) +
+                 " of " + std::to_string(out.points) + " points excluded (" +
+                 std::to_string(out.excluded_orientation) + " may point inward, " +
+                 std::to_string(out.excluded_normal_error) +
+                 " with an error bound beyond the friction angle)";
+    }
     if (r.grasps.empty()) {
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP,
-                    "no force-closure grasp found: " + Describe(r.stop_reason, params.synthesis));
+                    "no force-closure grasp found: " + Describe(r.stop_reason, params.synthesis) +
+                        excluded);
     }
     return finish(fcgrasp::ForceClosureGraspArray::OK,
                   "found " + std::to_string(r.grasps.size()) + " of " +
-                      std::to_string(params.synthesis.grasps) + " grasps");
+                      std::to_string(params.synthesis.grasps) + " grasps" + excluded);
   } catch (const std::exception& e) {
     out.grasps.clear();
     return finish(fcgrasp::ForceClosureGraspArray::BAD_INPUT, e.what());

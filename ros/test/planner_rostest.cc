@@ -20,6 +20,7 @@
 #include "cloud_conversion.h"
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
 #include "fcgrasp/wrench.h"
 
 namespace fcgrasp::ros1 {
@@ -28,8 +29,11 @@ namespace {
 using Array = fcgrasp::ForceClosureGraspArray;
 
 // The built-in sphere as a camera would see it... all of it: a complete object 0.5 m in front.
+// Without normals, a denser sphere (7,080 points): estimated at k = 100 on the paper's 762
+// points, each neighbourhood spans 40 degrees of the sphere, and the normals' error bounds then
+// leave no point to plan on (normal_confidence.cc), as a coarse cloud should.
 sensor_msgs::PointCloud2 SphereCloud(bool with_normals) {
-  const ObjectModel sphere = MakeSphere();
+  const ObjectModel sphere = with_normals ? MakeSphere() : MakeSphere(0.05, 60, 118);
   frontend::Surface s;
   s.points = sphere.points();
   if (with_normals) s.normals = sphere.normals();
@@ -58,6 +62,50 @@ sensor_msgs::PointCloud2 SphereCloud(bool with_normals) {
     if (std::isfinite(a.grasps[g].epsilon) && std::abs(r.epsilon - a.grasps[g].epsilon) > 1e-9) {
       return ::testing::AssertionFailure() << "grasp " << g << " epsilon " << a.grasps[g].epsilon
                                            << " but the checker says " << r.epsilon;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// Every grasp's normal_tolerance_deg and min_mu are thresholds of the exact checker, from the
+// message's own numbers: force closure with every contact's cone of coefficient mu narrowed by
+// the tolerance - 0.01 deg, not with + 0.01 deg (or only by the rounding of the doubles).
+::testing::AssertionResult RobustnessFiguresHold(const Array& a) {
+  const ExactClosureChecker checker;
+  const Eigen::Vector3d c(a.torque_reference.x, a.torque_reference.y, a.torque_reference.z);
+  const FrictionCone cone(1.0, static_cast<int>(a.cone_edges));
+  constexpr double kDeg = 3.14159265358979323846 / 180;
+  for (size_t g = 0; g < a.grasps.size(); ++g) {
+    const auto& grasp = a.grasps[g];
+    auto closes = [&](double angle) {
+      WrenchMatrix w(6, grasp.contacts.size() * a.cone_edges);
+      Eigen::Matrix3Xd edges;
+      int col = 0;
+      for (const auto& contact : grasp.contacts) {
+        const Eigen::Vector3d p(contact.position.x, contact.position.y, contact.position.z);
+        const Eigen::Vector3d n(contact.normal.x, contact.normal.y, contact.normal.z);
+        cone.Edges(n, NarrowedMu(a.mu, angle), &edges);
+        for (Eigen::Index e = 0; e < edges.cols(); ++e) {
+          w.col(col++) = PrimitiveWrench(p, edges.col(e), c, a.torque_scale);
+        }
+      }
+      const ExactCheckResult r = checker.Check(w);
+      return r.force_closure && r.epsilon >= 1e-15;
+    };
+    const double tolerance = grasp.normal_tolerance_deg * kDeg;
+    if (!(tolerance > 0) ||
+        std::abs(tolerance - (std::atan(a.mu) - std::atan(grasp.min_mu))) > 1e-9) {
+      return ::testing::AssertionFailure()
+             << "grasp " << g << ": tolerance " << grasp.normal_tolerance_deg << " deg, min_mu "
+             << grasp.min_mu << " at mu " << a.mu;
+    }
+    if (!closes(tolerance - 0.01 * kDeg)) {
+      return ::testing::AssertionFailure() << "grasp " << g << " does not close at its tolerance "
+                                           << grasp.normal_tolerance_deg << " - 0.01 deg";
+    }
+    if (tolerance + 0.01 * kDeg < std::atan(a.mu) && closes(tolerance + 0.01 * kDeg)) {
+      return ::testing::AssertionFailure() << "grasp " << g << " still closes past its tolerance "
+                                           << grasp.normal_tolerance_deg << " + 0.01 deg";
     }
   }
   return ::testing::AssertionSuccess();
@@ -132,6 +180,11 @@ TEST_F(PlannerTest, CloudInGraspsOutAllForceClosure) {
     EXPECT_EQ(a.header.stamp, ros::Time(1234, 5678));
     EXPECT_GT(a.planning_time, 0.0);
     EXPECT_TRUE(AllForceClosure(a));
+    EXPECT_TRUE(RobustnessFiguresHold(a));
+    EXPECT_EQ(a.mu, 0.5);
+    EXPECT_EQ(a.cone_edges, 3u);
+    // File normals are exact; estimated ones on this smooth, dense sphere keep every point.
+    EXPECT_EQ(a.excluded_orientation, 0u);
     for (const auto& g : a.grasps) {
       EXPECT_EQ(g.contacts.size(), 4u);
       EXPECT_EQ(g.test, "basis");

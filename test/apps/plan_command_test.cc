@@ -67,17 +67,23 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
   std::vector<std::string> keys = {"input",       "points",           "mu",
                                    "planning_mu", "normal_error_deg", "cone_edges",
                                    "fingers",     "torque_reference", "torque_scale",
-                                   "seed",        "grasps",           "timing_ms"};
+                                   "seed",        "excluded",         "grasps",
+                                   "timing_ms"};
   if (from_file) keys.push_back("pipeline");
   keys.push_back("stop_reason");
   EXPECT_EQ(Keys(in_order), keys);
   EXPECT_EQ(Keys(in_order.at("timing_ms")), (std::vector<std::string>{"load", "normals", "plan"}));
+  EXPECT_EQ(Keys(in_order.at("excluded")),
+            (std::vector<std::string>{"orientation", "normal_error"}));
+  EXPECT_TRUE(j.at("excluded").at("orientation").is_number_integer());
+  EXPECT_TRUE(j.at("excluded").at("normal_error").is_number_integer());
   if (from_file) {
     EXPECT_EQ(
         Keys(in_order.at("pipeline")),
         (std::vector<std::string>{"input_points", "finite_points", "plane_removed", "clusters",
                                   "outliers", "object_points", "region_points", "output_points",
-                                  "normals", "single_view", "downsample_leaf"}));
+                                  "normals", "single_view", "downsample_leaf", "noise",
+                                  "file_normals_disagreeing", "file_normals_reoriented"}));
     for (const char* count : {"input_points", "finite_points", "plane_removed", "clusters",
                               "outliers", "object_points", "region_points", "output_points"}) {
       EXPECT_TRUE(j.at("pipeline").at(count).is_number_integer()) << count;
@@ -96,9 +102,17 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
   const double rho = j.at("torque_scale").get<double>();
   std::vector<std::vector<int>> sets;
   for (const ordered_json& g : in_order.at("grasps")) {
-    // The design card's keys, and test_margin (added with the cone tests).
+    // The design card's keys, test_margin (added with the cone tests) and the two robustness
+    // figures, which agree with each other.
     EXPECT_EQ(Keys(g), (std::vector<std::string>{"contacts", "basis_quality", "epsilon", "test",
-                                                 "test_margin"}));
+                                                 "test_margin", "normal_tolerance_deg",
+                                                 "min_mu"}));
+    const double tolerance = g.at("normal_tolerance_deg").get<double>();
+    EXPECT_GT(tolerance, 0.0);
+    EXPECT_NEAR(tolerance,
+                (std::atan(j.at("mu").get<double>()) - std::atan(g.at("min_mu").get<double>())) *
+                    180 / 3.14159265358979323846,
+                1e-9);
     EXPECT_EQ(g.at("test").get<std::string>(), "basis");
     EXPECT_GT(g.at("test_margin").get<double>(), 0.0);
     EXPECT_GT(g.at("basis_quality").get<double>(), 0.0);
@@ -179,7 +193,9 @@ TEST(PlanCommandTest, JsonHasOneKeyPerLineAndOneContactPerLine) {
   EXPECT_EQ(grasps[9], "      \"epsilon\": null,");
   EXPECT_EQ(grasps[10], "      \"test\": \"basis\",");
   EXPECT_EQ(grasps[11].rfind("      \"test_margin\": ", 0), 0u);
-  EXPECT_EQ(grasps[12], "    },");
+  EXPECT_EQ(grasps[12].rfind("      \"normal_tolerance_deg\": ", 0), 0u);
+  EXPECT_EQ(grasps[13].rfind("      \"min_mu\": ", 0), 0u);
+  EXPECT_EQ(grasps[14], "    },");
   EXPECT_EQ(lines.end()[-2].rfind("  \"stop_reason\": ", 0), 0u);
   EXPECT_EQ(lines.end()[-3].rfind("  \"timing_ms\": {\"load\":", 0), 0u);
 }

@@ -428,8 +428,8 @@ TEST(SynthesisTest, CollinearAndCoplanarObjectsGiveNoGraspAndNoCrash) {
 // The model with a per-point normal error bound and orientation confidence: every third point
 // an error of 2i mod 20 degrees, every seventh a low confidence.
 ObjectModel WithUncertainNormals(const ObjectModel& base, int* beyond_friction, int* unsure) {
-  ObjectModelOptions mo;
-  mo.normal_error = Eigen::VectorXd::Zero(base.size());
+  NormalUncertainty mo;
+  mo.error = Eigen::VectorXd::Zero(base.size());
   mo.orientation_confidence = Eigen::VectorXd::Ones(base.size());
   *beyond_friction = *unsure = 0;
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -439,13 +439,13 @@ ObjectModel WithUncertainNormals(const ObjectModel& base, int* beyond_friction, 
       ++*unsure;
       continue;
     }
-    if (i % 3 == 0) mo.normal_error(i) = (2 * i % 20) * kDeg;
+    if (i % 3 == 0) mo.error(i) = (2 * i % 20) * kDeg;
     if (i % 11 == 0) {
-      mo.normal_error(i) = 30 * kDeg;  // beyond atan(0.5) = 26.6 deg
+      mo.error(i) = 30 * kDeg;  // beyond atan(0.5) = 26.6 deg
       ++*beyond_friction;
     }
   }
-  return ObjectModel(base.points(), base.normals(), mo);
+  return ObjectModel(base.points(), base.normals(), {}, mo);
 }
 
 // Each contact plans with its own narrowed cone: every planned edge force stays inside the
@@ -490,10 +490,10 @@ TEST(SynthesisRobustCones, EachContactIsNarrowedByItsOwnBound) {
 // With every point excluded, the call says so at once instead of searching until a limit.
 TEST(SynthesisRobustCones, TooFewContactsStopAtOnce) {
   const ObjectModel base = MakeBox();
-  ObjectModelOptions mo;
+  NormalUncertainty mo;
   mo.orientation_confidence = Eigen::VectorXd::Constant(base.size(), 0.5);
   mo.orientation_confidence.head(3).setOnes();
-  const ObjectModel unsure(base.points(), base.normals(), mo);
+  const ObjectModel unsure(base.points(), base.normals(), {}, mo);
   SynthesisOptions o;
   o.time_limit_s = 30;
   const SynthesisResult r = PlanGrasps(unsure, o);
@@ -503,24 +503,24 @@ TEST(SynthesisRobustCones, TooFewContactsStopAtOnce) {
   EXPECT_EQ(r.stats.iterations, 0);
   EXPECT_THAT(Describe(r.stop_reason, o), HasSubstr("uncertain normals"));
 
-  ObjectModelOptions wide;
-  wide.normal_error = Eigen::VectorXd::Constant(base.size(), std::atan(0.5));
-  const SynthesisResult w = PlanGrasps(ObjectModel(base.points(), base.normals(), wide), o);
+  NormalUncertainty wide;
+  wide.error = Eigen::VectorXd::Constant(base.size(), std::atan(0.5));
+  const SynthesisResult w = PlanGrasps(ObjectModel(base.points(), base.normals(), {}, wide), o);
   EXPECT_EQ(w.stop_reason, StopReason::kTooFewContacts);
   EXPECT_EQ(w.stats.excluded_normal_error, base.size());
 }
 
 TEST(SynthesisRobustCones, RejectsBadBoundsAndMargins) {
   const ObjectModel box = MakeBox();
-  ObjectModelOptions mo;
-  mo.normal_error = Eigen::VectorXd::Zero(box.size());
-  mo.normal_error(5) = -0.1;
-  EXPECT_THROW(ObjectModel(box.points(), box.normals(), mo), std::invalid_argument);
-  mo.normal_error = Eigen::VectorXd::Zero(3);
-  EXPECT_THROW(ObjectModel(box.points(), box.normals(), mo), std::invalid_argument);
-  ObjectModelOptions mc;
+  NormalUncertainty mo;
+  mo.error = Eigen::VectorXd::Zero(box.size());
+  mo.error(5) = -0.1;
+  EXPECT_THROW(ObjectModel(box.points(), box.normals(), {}, mo), std::invalid_argument);
+  mo.error = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(ObjectModel(box.points(), box.normals(), {}, mo), std::invalid_argument);
+  NormalUncertainty mc;
   mc.orientation_confidence = Eigen::VectorXd::Constant(box.size(), 1.5);
-  EXPECT_THROW(ObjectModel(box.points(), box.normals(), mc), std::invalid_argument);
+  EXPECT_THROW(ObjectModel(box.points(), box.normals(), {}, mc), std::invalid_argument);
   SynthesisOptions o;
   o.normal_margin = std::atan(o.mu);
   EXPECT_THROW(PlanGrasps(box, o), std::invalid_argument);

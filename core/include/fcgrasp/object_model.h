@@ -14,9 +14,13 @@ struct ObjectModelOptions {
   std::optional<Eigen::Vector3d> torque_reference;
   /// Torque scale rho > 0; default: the largest distance of a point from c.
   std::optional<double> torque_scale;
+};
+
+/// How far each normal can be trusted (the front end's PreparedObject has both).
+struct NormalUncertainty {
   /// Bound on each normal's angular error in radians (>= 0, finite), one per point: the planner
   /// narrows that point's cone by it (SynthesisOptions). Empty: every normal is exact (0).
-  Eigen::VectorXd normal_error;
+  Eigen::VectorXd error;
   /// Probability that each normal points to the object's outside, in [0, 1], one per point:
   /// points below SynthesisOptions::min_orientation_confidence are not contacts. Empty: 1.
   Eigen::VectorXd orientation_confidence;
@@ -25,11 +29,12 @@ struct ObjectModelOptions {
 /// An object as the paper models it (section II): points with outward unit normals.
 /// The constructor validates the input and throws std::invalid_argument naming the offending
 /// point and value: non-finite coordinates, zero or non-finite normals, mismatched counts, no
-/// points, a non-positive torque scale. Normals are normalised.
+/// points, a non-positive torque scale, uncertainties of the wrong size or range. Normals are
+/// normalised.
 class ObjectModel {
  public:
   ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
-              const ObjectModelOptions& options = {});
+              const ObjectModelOptions& options = {}, const NormalUncertainty& uncertainty = {});
 
   /// Number of points.
   int size() const { return static_cast<int>(points_.cols()); }

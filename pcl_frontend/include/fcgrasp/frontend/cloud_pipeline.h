@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fcgrasp/frontend/surface.h"
+#include "fcgrasp/object_model.h"
 
 namespace fcgrasp::frontend {
 
@@ -138,13 +139,12 @@ struct PreparedObject {
   Eigen::Matrix3Xd points;       ///< the region, downsampled
   Eigen::Matrix3Xd normals;      ///< unit, outward
   Eigen::VectorXd curvature;     ///< surface variation per point (0 when not estimated)
-  /// Bound on each normal's angular error, radians: 0 for a mesh's faces and a file's normals,
-  /// the estimator's own evidence for estimated normals (PipelineOptions::normal_confidence).
-  Eigen::VectorXd normal_error;
-  /// Probability that each normal points outward (towards the sensor for a single view): 1 but
-  /// where the surface's other side lies within a few noise widths, or where a file's normal
-  /// disagrees with the front end's orientation.
-  Eigen::VectorXd orientation_confidence;
+  /// How far each normal can be trusted, for ObjectModel: the error bound (radians) is 0 for a
+  /// mesh's faces and a file's normals, the estimator's own evidence for estimated normals
+  /// (PipelineOptions::normal_confidence); the orientation confidence is 1 but where the
+  /// surface's other side lies within a few noise widths, or where a file's normal disagrees
+  /// with the front end's orientation.
+  NormalUncertainty uncertainty;
   std::vector<int> source_index; ///< index of each point in the input (file) order
   /// Centroid and largest centroid distance of the whole object at full resolution, so that the
   /// torque reference does not move when the region is cropped (DESIGN.md conventions).
