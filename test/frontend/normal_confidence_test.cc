@@ -1,0 +1,217 @@
+// The normals' confidence as the planner gets it from PrepareObject: error bounds and
+// orientation confidences of estimated normals, the points they exclude, and the check of a
+// file's normals against the front end's own orientation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::frontend {
+namespace {
+
+constexpr double kNoise = 0.001;  // 1 mm, in metres like the YCB meshes
+
+// Uniform samples of the surface of an axis-aligned box of the given size centred at the
+// origin, with their true outward normals, and Gaussian noise of `noise` on the positions.
+struct Samples {
+  Surface cloud;
+  Eigen::Matrix3Xd truth;
+};
+
+Samples BoxSurface(const Eigen::Vector3d& size, int count, double noise, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> unit(-0.5, 0.5);
+  std::normal_distribution<double> gauss(0.0, noise);
+  const double areas[3] = {size.y() * size.z(), size.x() * size.z(), size.x() * size.y()};
+  std::discrete_distribution<int> face({areas[0], areas[0], areas[1], areas[1], areas[2], areas[2]});
+  Samples s;
+  s.cloud.points.resize(3, count);
+  s.truth.resize(3, count);
+  for (int i = 0; i < count; ++i) {
+    const int f = face(gen);
+    const int axis = f / 2;
+    const double sign = f % 2 ? 1.0 : -1.0;
+    Eigen::Vector3d p(unit(gen) * size.x(), unit(gen) * size.y(), unit(gen) * size.z());
+    p(axis) = sign * 0.5 * size(axis);
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    n(axis) = sign;
+    for (int r = 0; r < 3; ++r) p(r) += gauss(gen);
+    s.cloud.points.col(i) = p;
+    s.truth.col(i) = n;
+  }
+  return s;
+}
+
+PipelineOptions Estimated() {
+  PipelineOptions o;
+  o.normals = NormalSource::kEstimate;
+  o.orientation = NormalOrientation::kOutward;
+  o.threads = 2;
+  return o;
+}
+
+SynthesisResult Plan(const PreparedObject& p, int grasps = 5) {
+  ObjectModelOptions mo;
+  mo.torque_reference = p.torque_reference;
+  mo.torque_scale = p.torque_scale;
+  SynthesisOptions so;
+  so.grasps = grasps;
+  so.time_limit_s = 20;
+  return PlanGrasps(ObjectModel(p.points, p.normals, mo, p.uncertainty), so);
+}
+
+// The distance from a point to the nearest edge of the box (the lines where two faces meet).
+double EdgeDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& size) {
+  const Eigen::Vector3d gap = (0.5 * size - p.cwiseAbs()).cwiseAbs();  // to each face's plane
+  double best = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    for (int b = a + 1; b < 3; ++b) best = std::min(best, std::hypot(gap(a), gap(b)));
+  }
+  return best;
+}
+
+// A 6 cm cube with 1 mm noise: no point is doubtful about its side; the points whose bound
+// reaches the friction angle are the ones near the edges, where PCA mixes two faces; the face
+// centres are kept; the bound covers the true error almost everywhere, and grasps hold with the
+// true normals at every contact (each edge force in the true Coulomb cone).
+TEST(NormalConfidence, OnACubeTheEdgesAreExcludedAndTheFacesKept) {
+  const Eigen::Vector3d size(0.06, 0.06, 0.06);
+  const Samples s = BoxSurface(size, 30000, kNoise, 1);
+  const PreparedObject p = PrepareObject(s.cloud, Estimated());
+  ASSERT_EQ(p.uncertainty.error.size(), p.points.cols());
+  const SynthesisResult r = Plan(p);
+  EXPECT_EQ(r.stats.excluded_orientation, 0);
+  EXPECT_GT(r.stats.excluded_normal_error, 0);
+  long excluded = 0, near_edges = 0, centres = 0, centres_kept = 0, covered = 0;
+  const double friction_angle = std::atan(0.5);
+  for (Eigen::Index k = 0; k < p.points.cols(); ++k) {
+    const double d = EdgeDistance(p.points.col(k), size);
+    const bool out = p.uncertainty.error(k) >= friction_angle;
+    excluded += out;
+    near_edges += out && d < 0.015;
+    if (d > 0.02) {
+      ++centres;
+      centres_kept += !out;
+    }
+    const double angle = std::acos(std::clamp(
+        p.normals.col(k).dot(s.truth.col(p.source_index[k])), -1.0, 1.0));
+    covered += angle <= p.uncertainty.error(k);
+  }
+  EXPECT_EQ(excluded, r.stats.excluded_normal_error);
+  EXPECT_EQ(near_edges, excluded) << "every excluded point is within 15 mm of an edge";
+  EXPECT_GT(centres, 100);
+  EXPECT_EQ(centres_kept, centres) << "no face centre is excluded";
+  EXPECT_GE(covered, 0.95 * static_cast<double>(p.points.cols()));
+  ASSERT_EQ(r.grasps.size(), 5u);
+}
+
+// A plate 1.2 mm thick (its two sides closer than the noise can separate): nearly every point
+// may point inward and is excluded, and the planner says so at once.
+TEST(NormalConfidence, OnAThinWallThePointsMayPointInward) {
+  const Samples s = BoxSurface(Eigen::Vector3d(0.08, 0.08, 0.0012), 30000, kNoise, 2);
+  const PreparedObject p = PrepareObject(s.cloud, Estimated());
+  const SynthesisResult r = Plan(p);
+  EXPECT_GT(r.stats.excluded_orientation, 0.9 * static_cast<double>(p.points.cols()));
+  EXPECT_GT(p.report.noise, 0.5 * kNoise);
+  EXPECT_LT(p.report.noise, 2.0 * kNoise);
+  // Every point that stays has a confident side.
+  for (Eigen::Index k = 0; k < p.points.cols(); ++k) {
+    if (p.uncertainty.orientation_confidence(k) >= 0.99) {
+      EXPECT_GT(p.normals.col(k).dot(s.truth.col(p.source_index[k])), 0.0) << "point " << k;
+    }
+  }
+  // The same plate 2 cm thick is a box like any other: its sides are kept.
+  const Samples thick = BoxSurface(Eigen::Vector3d(0.08, 0.08, 0.02), 30000, kNoise, 2);
+  const SynthesisResult rt = Plan(PrepareObject(thick.cloud, Estimated()));
+  EXPECT_EQ(rt.stats.excluded_orientation, 0);
+  EXPECT_EQ(rt.grasps.size(), 5u);
+}
+
+// Without the confidence, every point is a contact again, as before there were bounds.
+TEST(NormalConfidence, OffMeansEveryNormalCountsAsExact) {
+  const Samples s = BoxSurface(Eigen::Vector3d(0.06, 0.06, 0.06), 8000, kNoise, 3);
+  PipelineOptions o = Estimated();
+  o.normal_confidence = false;
+  const PreparedObject p = PrepareObject(s.cloud, o);
+  EXPECT_EQ(p.uncertainty.error, Eigen::VectorXd::Zero(p.points.cols()));
+  EXPECT_EQ(p.uncertainty.orientation_confidence, Eigen::VectorXd::Ones(p.points.cols()));
+}
+
+// A file whose normals were never oriented (each sign a coin toss) is re-oriented: its normals
+// then agree with the true outward ones as an oriented copy's do, and plan the same grasps;
+// `keep` keeps them; the oriented copy is left alone.
+TEST(NormalConfidence, AFileWithNormalsFlippedAtRandomIsReoriented) {
+  Samples s = BoxSurface(Eigen::Vector3d(0.06, 0.04, 0.03), 6000, 0.0, 4);
+  Surface oriented = s.cloud;
+  oriented.normals = s.truth;
+  Surface flipped = oriented;
+  std::mt19937_64 gen(5);
+  int flips = 0;
+  for (Eigen::Index i = 0; i < flipped.normals.cols(); ++i) {
+    if (gen() & 1) {
+      flipped.normals.col(i) *= -1.0;
+      ++flips;
+    }
+  }
+  ASSERT_GT(flips, 2800);
+  PipelineOptions o;  // defaults: the file's normals, orientation auto
+  const PreparedObject a = PrepareObject(oriented, o);
+  EXPECT_FALSE(a.report.file_normals_reoriented);
+  EXPECT_EQ(a.report.file_normals_disagreeing, 0);
+  const PreparedObject b = PrepareObject(flipped, o);
+  EXPECT_TRUE(b.report.file_normals_reoriented);
+  EXPECT_NEAR(b.report.file_normals_disagreeing, flips, 0.01 * flips);
+  EXPECT_EQ(b.report.normals, "file, re-oriented");
+  ASSERT_EQ(a.points.cols(), b.points.cols());
+  EXPECT_EQ(a.normals, b.normals);
+  const SynthesisResult ra = Plan(a, 10), rb = Plan(b, 10);
+  ASSERT_EQ(ra.grasps.size(), 10u);
+  ASSERT_EQ(rb.grasps.size(), 10u);
+  for (size_t g = 0; g < ra.grasps.size(); ++g) EXPECT_EQ(ra.grasps[g].contacts, rb.grasps[g].contacts);
+
+  o.orientation = NormalOrientation::kKeep;
+  const PreparedObject kept = PrepareObject(flipped, o);
+  EXPECT_FALSE(kept.report.file_normals_reoriented);
+  EXPECT_EQ(kept.report.file_normals_disagreeing, -1);
+  long inward = 0;
+  for (Eigen::Index k = 0; k < kept.points.cols(); ++k) {
+    inward += kept.normals.col(k).dot(s.truth.col(kept.source_index[k])) < 0;
+  }
+  EXPECT_GT(inward, kept.points.cols() / 3);
+}
+
+// A file with a few wrong normals keeps its own but leaves those points out of the contacts.
+TEST(NormalConfidence, AFewDisagreeingFileNormalsAreNotContacts) {
+  Samples s = BoxSurface(Eigen::Vector3d(0.06, 0.04, 0.03), 6000, 0.0, 6);
+  Surface file = s.cloud;
+  file.normals = s.truth;
+  for (Eigen::Index i = 0; i < file.normals.cols(); i += 20) file.normals.col(i) *= -1.0;
+  PipelineOptions o;
+  o.target_points = 0;
+  const PreparedObject p = PrepareObject(file, o);
+  EXPECT_FALSE(p.report.file_normals_reoriented);
+  EXPECT_EQ(p.report.file_normals_disagreeing, 300);
+  const SynthesisResult r = Plan(p);
+  EXPECT_EQ(r.stats.excluded_orientation, 300);
+  for (const Grasp& g : r.grasps) {
+    for (int c : g.contacts) EXPECT_NE(p.source_index[c] % 20, 0) << "contact " << c;
+  }
+}
+
+TEST(NormalConfidence, KeepIsForFileNormals) {
+  const Samples s = BoxSurface(Eigen::Vector3d(0.06, 0.06, 0.06), 2000, kNoise, 7);
+  PipelineOptions o = Estimated();
+  o.orientation = NormalOrientation::kKeep;
+  try {
+    PrepareObject(s.cloud, o);
+    FAIL() << "keep with estimated normals was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("keep"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fcgrasp::frontend
