@@ -413,7 +413,92 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
                                 {"without_thin_walls_rate", robust_open[settings[0].name].Rate()},
                                 {"speed_ratio", speed_ratio}};
 
-  // --- 3. Speed ---------------------------------------------------------------------------------
+  // --- 3. Unoriented file normals -----------------------------------------------------------------
+  // Each mesh's clean surface samples written as an oriented point set, once with the true
+  // normals and once with each normal's sign a coin toss (PCA normals never oriented), planned
+  // at defaults: the file's normals, checked against the front end's orientation.
+  {
+    out << "== Files with unoriented normals: " << grasps_per_mesh
+        << " grasps per object at defaults from clean samples with true normals, and from the same"
+           " with each sign a coin toss\n"
+        << "object                  oriented copy: holding   unoriented: holding   disagreeing"
+           "   re-oriented  stop\n";
+    int requested = 0, ok_oriented = 0, ok_unoriented = 0;
+    bool any_limit = false;
+    ordered_json rows = ordered_json::array();
+    for (const auto& path : meshes) {
+      const frontend::Surface mesh = frontend::LoadSurface(path.string());
+      const frontend::SurfaceSamples clean =
+          frontend::SampleSurface(mesh.points, mesh.triangles, samples, seed);
+      frontend::Surface oriented;
+      oriented.points = clean.points;
+      oriented.normals = clean.normals;
+      frontend::Surface coin = oriented;
+      std::mt19937_64 gen(seed ^ 0x5bd1e995ULL);
+      for (Eigen::Index i = 0; i < coin.normals.cols(); ++i) {
+        if (gen() & 1) coin.normals.col(i) *= -1.0;
+      }
+      int holding[2] = {0, 0};
+      std::string stop;
+      frontend::PipelineReport report;
+      for (int variant = 0; variant < 2; ++variant) {
+        frontend::PipelineOptions po;
+        po.threads = 2;
+        const frontend::PreparedObject obj = frontend::PrepareObject(variant ? coin : oriented, po);
+        ObjectModelOptions mo;
+        mo.torque_reference = obj.torque_reference;
+        mo.torque_scale = obj.torque_scale;
+        SynthesisOptions so;
+        so.grasps = grasps_per_mesh;
+        so.seed = seed;
+        const SynthesisResult r =
+            PlanGrasps(ObjectModel(obj.points, obj.normals, mo, obj.uncertainty), so);
+        Eigen::Matrix3Xd truth(3, obj.points.cols());
+        for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
+          truth.col(k) = clean.normals.col(obj.source_index[k]);
+        }
+        const ObjectModel real(obj.points, truth, mo);
+        const FrictionCone cone(so.mu, so.cone_edges);
+        for (const Grasp& g : r.grasps) {
+          Grasp rebuilt = g;
+          for (size_t c = 0; c < g.contacts.size(); ++c) {
+            rebuilt.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
+          }
+          holding[variant] += checker.Check(GraspWrenches(real, rebuilt)).force_closure;
+        }
+        any_limit = any_limit || r.stop_reason == StopReason::kTimeLimit;
+        if (variant) {
+          stop = r.stop_reason == StopReason::kFoundAll ? "found all" : Describe(r.stop_reason, so);
+          report = obj.report;
+        }
+      }
+      requested += grasps_per_mesh;
+      ok_oriented += holding[0];
+      ok_unoriented += holding[1];
+      out << std::left << std::setw(22) << path.stem().string() << std::right << std::setw(22)
+          << Percent(holding[0], grasps_per_mesh) << std::setw(22)
+          << Percent(holding[1], grasps_per_mesh) << std::setw(13)
+          << report.file_normals_disagreeing << std::setw(13)
+          << (report.file_normals_reoriented ? "yes" : "no") << "  " << stop << "\n";
+      rows.push_back({{"object", path.stem().string()},
+                      {"holding_oriented", holding[0]},
+                      {"holding_unoriented", holding[1]},
+                      {"disagreeing", report.file_normals_disagreeing},
+                      {"reoriented", report.file_normals_reoriented}});
+    }
+    const double a = requested ? 1.0 * ok_oriented / requested : 0.0;
+    const double b = requested ? 1.0 * ok_unoriented / requested : 0.0;
+    out << "success (grasps that hold with the true normals, of those requested): oriented "
+        << F(100 * a, 1) << " %, unoriented " << F(100 * b, 1) << " % (target within 2 points: "
+        << Met(std::abs(a - b) <= 0.02) << "); time limit reached: " << (any_limit ? "yes" : "no")
+        << " (target no: " << Met(!any_limit) << ")\n\n";
+    json["unoriented_files"] = {{"objects", rows},
+                                {"success_oriented", a},
+                                {"success_unoriented", b},
+                                {"time_limit_reached", any_limit}};
+  }
+
+  // --- 4. Speed ---------------------------------------------------------------------------------
   const int runs = quick ? 2 : 5;
   const std::filesystem::path scene = data / "scans" / "table_scene_mug_stereo_textured.pcd";
   ordered_json speed = ordered_json::object();

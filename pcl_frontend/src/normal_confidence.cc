@@ -27,7 +27,8 @@
 // surface's other side, or a normal flipped by the orientation), sigma the noise. Noise puts a
 // point past the mid-plane of a wall of thickness t with probability Phi(-t / 2 sigma), where no
 // estimator can tell its side; the same quantity is the bench's ceiling, there with the true
-// normals.
+// normals. A file's normals that the front end re-oriented get the orientation confidence only
+// (their directions are the file's, their signs ours).
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -59,7 +60,7 @@ double Median(std::vector<double> v) {
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
-                                          double radius, double noise) {
+                                          double radius, double noise, bool orientation_only) {
   const int n = static_cast<int>(points.cols());
   const int q = static_cast<int>(queries.size());
   NormalConfidence out;
@@ -73,7 +74,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   tree.setInputCloud(cloud);
   const int k = std::min(neighbours, n);
 
-  std::vector<double> residual(q), standard_error(q), spread(q), opposite(q);
+  std::vector<double> residual(q), standard_error(q), spread(q), opposite(q), nearest(q);
   pcl::Indices nb;
   std::vector<float> d2;
   std::vector<double> angles;
@@ -93,10 +94,12 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     angles.clear();
     double t = std::numeric_limits<double>::infinity();
+    nearest[r] = std::numeric_limits<double>::infinity();
     for (auto j : nb) {
       const Eigen::Vector3d d = points.col(j) - c;
       cov += d * d.transpose();
       if (static_cast<int>(j) == i) continue;
+      nearest[r] = std::min(nearest[r], (points.col(j) - p).norm());
       const double cosine = std::clamp(ni.dot(normals.col(j)), -1.0, 1.0);
       angles.push_back(std::acos(cosine));
       if (cosine < kOppositeCosine) t = std::min(t, (points.col(j) - p).norm());
@@ -115,11 +118,18 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     opposite[r] = t;
   }
   out.noise = noise > 0 ? noise : Median(residual);
+  // The orientation itself resolves no finer than the points' spacing (OrientOutward's depth
+  // test and neighbourhoods): on clean samples of a wall thinner than about two spacings it
+  // can err as noise makes it err, so the width used is at least half the median spacing.
+  for (double& d : nearest) {
+    if (!std::isfinite(d)) d = 0.0;
+  }
+  const double width = std::max(out.noise, 0.5 * Median(nearest));
   for (int r = 0; r < q; ++r) {
-    out.error(r) = std::min(M_PI, kNoiseSigmas * standard_error[r] + spread[r]);
+    out.error(r) = orientation_only ? 0.0 : std::min(M_PI, kNoiseSigmas * standard_error[r] + spread[r]);
     if (std::isfinite(opposite[r])) {
-      const double z = out.noise > 0 ? opposite[r] / (2.0 * out.noise)
-                                     : std::numeric_limits<double>::infinity();
+      const double z = width > 0 ? opposite[r] / (2.0 * width)
+                                 : std::numeric_limits<double>::infinity();
       out.orientation(r) = 0.5 * std::erfc(-z / std::sqrt(2.0));
     }
   }

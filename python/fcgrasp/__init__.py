@@ -8,7 +8,10 @@ synthesis loop (section VI); with an exact checker (CGAL) for verdicts and epsil
     import fcgrasp
     points, normals, report = fcgrasp.load("025_mug.ply")
     result = fcgrasp.plan(points, normals, grasps=5, torque_reference=report["torque_reference"],
-                          torque_scale=report["torque_scale"])
+                          torque_scale=report["torque_scale"],
+                          normal_error_deg=report["normal_error_deg"],
+                          orientation_confidence=report["orientation_confidence"])
+    print(result.normal_tolerance_deg, result.min_mu)
     verdicts = fcgrasp.check(points, normals, result.contacts)
 """
 # catkin generates the ROS messages as a Python package of the same name (fcgrasp.msg, .srv,

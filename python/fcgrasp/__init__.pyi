@@ -24,7 +24,7 @@ class PlanResult:
     normal_tolerance_deg: npt.NDArray[np.float64]  # K, normal error withstood at every contact
     min_mu: npt.NDArray[np.float64]  # K, smallest mu at which the grasp is force closure
     tests: List[str]  # K, "basis", "cone", "cone-full" or "classic"
-    stop_reason: str  # found_all, iteration_limit, time_limit or one_sided_forces
+    stop_reason: str  # found_all, iteration_limit, time_limit, one_sided_forces, too_few_contacts
     message: str  # the stop reason as one line
     stats: Dict[str, Union[int, float]]  # iterations, rejections, candidates_tested, elapsed_ms
     one_sided_direction: Optional[npt.NDArray[np.float64]]
@@ -61,11 +61,14 @@ def load(
     points: int = 3000,
     seed: int = 1,
     threads: int = 0,
+    normal_confidence: bool = True,
+    noise: float = 0.0,
 ) -> Tuple[_Float64Rows, _Float64Rows, Dict[str, Any]]:
     """Read a mesh or point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
     Returns (points, normals, report); report["torque_reference"] and report["torque_scale"]
-    make plan() and check() use the tool's wrench frame. FileNotFoundError for a missing file,
+    make plan() and check() use the tool's wrench frame, report["normal_error_deg"] and
+    report["orientation_confidence"] make plan() narrow each contact's cone as the tool does. FileNotFoundError for a missing file,
     ValueError for a malformed one or a bad option.
     """
 
@@ -95,6 +98,9 @@ def plan(
     torque_reference: Optional[_Vector3] = None,
     torque_scale: Optional[float] = None,
     verify: bool = False,
+    normal_error_deg: Optional[npt.ArrayLike] = None,
+    orientation_confidence: Optional[npt.ArrayLike] = None,
+    normal_margin_deg: float = 0.0,
 ) -> PlanResult:
     """Plan n-finger force-closure grasps (section VI; prop. 7's test, eq. 4's quality).
 

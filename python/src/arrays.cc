@@ -76,8 +76,25 @@ Eigen::Matrix3Xd PointColumns(const py::handle& value, const char* name) {
       .transpose();
 }
 
+namespace {
+
+// N numbers (a list or an array), or an empty vector for None.
+Eigen::VectorXd PerPoint(const py::handle& value, const char* name, Eigen::Index n) {
+  if (value.is_none()) return Eigen::VectorXd();
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 1 || a.shape(0) != n) {
+    Fail(name, "expected " + std::to_string(n) + " numbers, one per point" +
+                   (a ? ", got shape " + Shape(a) : std::string()));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+}
+
+}  // namespace
+
 ObjectModel ModelFromArrays(const py::handle& points, const py::handle& normals,
-                            const py::handle& torque_reference, const py::handle& torque_scale) {
+                            const py::handle& torque_reference, const py::handle& torque_scale,
+                            const py::handle& normal_error_deg,
+                            const py::handle& orientation_confidence) {
   Eigen::Matrix3Xd p = PointColumns(points, "points");
   Eigen::Matrix3Xd n = PointColumns(normals, "normals");
   if (p.cols() != n.cols()) {
@@ -94,8 +111,13 @@ ObjectModel ModelFromArrays(const py::handle& points, const py::handle& normals,
            "expected a number, got " + std::string(py::str(torque_scale.get_type())));
     }
   }
+  NormalUncertainty uncertainty;
+  uncertainty.error = PerPoint(normal_error_deg, "normal_error_deg", p.cols()) *
+                      (3.14159265358979323846 / 180);
+  uncertainty.orientation_confidence =
+      PerPoint(orientation_confidence, "orientation_confidence", p.cols());
   py::gil_scoped_release release;
-  return ObjectModel(std::move(p), std::move(n), options);
+  return ObjectModel(std::move(p), std::move(n), options, uncertainty);
 }
 
 std::optional<Eigen::Vector3d> OptionalVector3(const py::handle& value, const char* name) {

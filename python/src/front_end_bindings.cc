@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -64,7 +65,7 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
                const py::object& cluster_near, double cluster_tolerance, int mesh_samples,
                const py::object& crop_box, const py::object& crop_sphere,
                const py::object& crop_indices, double flat_fraction, int points, std::uint64_t seed,
-               int threads) {
+               int threads, bool normal_confidence, double noise) {
   using frontend::ClusterChoice;
   using frontend::NormalOrientation;
   using frontend::NormalSource;
@@ -77,7 +78,13 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   o.orientation = Choice<NormalOrientation>("orientation", orientation,
                                             {{"auto", NormalOrientation::kAuto},
                                              {"viewpoint", NormalOrientation::kViewpoint},
-                                             {"outward", NormalOrientation::kOutward}});
+                                             {"outward", NormalOrientation::kOutward},
+                                             {"keep", NormalOrientation::kKeep}});
+  o.normal_confidence = normal_confidence;
+  if (!(noise >= 0 && std::isfinite(noise))) {
+    throw py::value_error("noise: must be finite and >= 0, got " + std::to_string(noise));
+  }
+  o.noise = noise;
   o.viewpoint = OptionalVector3(viewpoint, "viewpoint");
   o.normal_neighbours = normal_k;
   o.normal_radius = normal_radius;
@@ -157,6 +164,15 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
       std::vector<std::int64_t>(prepared.source_index.begin(), prepared.source_index.end()).data());
   report["curvature"] = py::array_t<double>(static_cast<py::ssize_t>(prepared.curvature.size()),
                                             prepared.curvature.data());
+  const Eigen::VectorXd error_deg = prepared.uncertainty.error * (180 / 3.14159265358979323846);
+  report["normal_error_deg"] =
+      py::array_t<double>(static_cast<py::ssize_t>(error_deg.size()), error_deg.data());
+  report["orientation_confidence"] =
+      py::array_t<double>(static_cast<py::ssize_t>(prepared.uncertainty.orientation_confidence.size()),
+                          prepared.uncertainty.orientation_confidence.data());
+  report["noise"] = r.noise;
+  report["file_normals_disagreeing"] = r.file_normals_disagreeing;
+  report["file_normals_reoriented"] = r.file_normals_reoriented;
   return py::make_tuple(RowsArray(prepared.points), RowsArray(prepared.normals), report);
 }
 
@@ -172,7 +188,7 @@ void DefineFrontEnd(py::module_& m) {
       py::arg("mesh_samples") = 0, py::arg("crop_box") = py::none(),
       py::arg("crop_sphere") = py::none(), py::arg("crop_indices") = py::none(),
       py::arg("flat_fraction") = 1.0, py::arg("points") = 3000, py::arg("seed") = 1,
-      py::arg("threads") = 0,
+      py::arg("threads") = 0, py::arg("normal_confidence") = true, py::arg("noise") = 0.0,
       R"doc(Read a mesh or a point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
 path: a file (.pcd, .ply, .obj, .stl, .off, .xyz/.txt/.pts), or a list of registered views of
@@ -180,8 +196,9 @@ one object. The options are the front end options of `fcgrasp plan` (--normals, 
 --remove-plane, --cluster, --crop-*, --flat-fraction, --points, ...), with underscores.
 Returns (points, normals, report): N x 3 float64 points and outward unit normals, and a dict of
 what each step did, with the torque_reference and torque_scale to give plan() and check() so
-that they plan as the tool does on the same file, source_index (each point's index in the file)
-and curvature. Raises FileNotFoundError for a missing file, and ValueError naming the problem
+that they plan as the tool does on the same file, source_index (each point's index in the file),
+curvature, and normal_error_deg and orientation_confidence to give plan() so that it narrows
+each contact's cone as the tool does. Raises FileNotFoundError for a missing file, and ValueError naming the problem
 and the offending value on a malformed file or bad options.)doc");
 
   m.def(

@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -59,7 +60,8 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
                 double threshold, double alpha, int nbpoints, double min_distance,
                 long max_iterations, double time_limit, bool allow_closing_first, bool deepest,
                 const py::object& region, const py::object& torque_reference,
-                const py::object& torque_scale, bool verify) {
+                const py::object& torque_scale, bool verify, const py::object& normal_error_deg,
+                const py::object& orientation_confidence, double normal_margin_deg) {
   SynthesisOptions options;
   options.fingers = fingers;
   options.mu = mu;
@@ -84,7 +86,13 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
         " wrenches, more than the " + std::to_string(kMaxHullWrenches) + " accepted");
   }
 
-  const ObjectModel object = ModelFromArrays(points, normals, torque_reference, torque_scale);
+  if (!(normal_margin_deg >= 0 && std::isfinite(normal_margin_deg))) {
+    throw py::value_error("normal_margin_deg: must be finite and >= 0, got " +
+                          std::to_string(normal_margin_deg));
+  }
+  options.normal_margin = normal_margin_deg * 3.14159265358979323846 / 180;
+  const ObjectModel object = ModelFromArrays(points, normals, torque_reference, torque_scale,
+                                             normal_error_deg, orientation_confidence);
   options.region = IndexList(region, "region", object.size());
   SynthesisResult result;
   std::vector<WrenchMatrix> wrenches;
@@ -153,6 +161,8 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   out.stats["rejected_closing"] = s.rejected_closing;
   out.stats["candidates_tested"] = s.candidates_tested;
   out.stats["rejected_by_confirmation"] = s.rejected_by_confirmation;
+  out.stats["excluded_orientation"] = s.excluded_orientation;
+  out.stats["excluded_normal_error"] = s.excluded_normal_error;
   out.stats["elapsed_ms"] = s.elapsed_ms;
   if (result.stop_reason == StopReason::kOneSidedForces) {
     out.one_sided_direction = VectorArray(result.one_sided.direction);
@@ -195,8 +205,9 @@ void DefinePlan(py::module_& m) {
                     "K: smallest friction coefficient at which each grasp is force closure")
       .def_readonly("tests", &PlanResult::tests, "K: the test that accepted each grasp")
       .def_readonly("stop_reason", &PlanResult::stop_reason,
-                    "found_all, iteration_limit, time_limit or one_sided_forces (no grasp "
-                    "exists: every friction cone lies in one open half-space)")
+                    "found_all, iteration_limit, time_limit, one_sided_forces (no grasp "
+                    "exists: every friction cone lies in one open half-space) or "
+                    "too_few_contacts (the uncertain normals excluded)")
       .def_readonly("message", &PlanResult::message, "the stop reason as one line")
       .def_readonly("stats", &PlanResult::stats,
                     "counters of the loop (iterations, rejections, candidates_tested) and "
@@ -222,6 +233,8 @@ void DefinePlan(py::module_& m) {
         py::arg("allow_closing_first") = false, py::arg("deepest") = false,
         py::arg("region") = py::none(), py::arg("torque_reference") = py::none(),
         py::arg("torque_scale") = py::none(), py::arg("verify") = false,
+        py::arg("normal_error_deg") = py::none(), py::arg("orientation_confidence") = py::none(),
+        py::arg("normal_margin_deg") = 0.0,
         R"doc(Plan n-finger force-closure grasps on points with outward normals.
 
 The randomised loop of section VI: draw n-1 non-aligned contacts, keep them when the best basis
@@ -235,7 +248,11 @@ The options are those of `fcgrasp plan`: the same seed and options give the same
 bit, whatever `threads` is. torque_reference and torque_scale default to the centroid of the
 points and their largest distance from it; pass those of load()'s report to plan on a file as
 the command-line tool does. region: point indices contacts may use. verify: re-check every
-grasp with the exact checker and fill `epsilon`.
+grasp with the exact checker and fill `epsilon`. normal_error_deg, orientation_confidence: the
+normals' uncertainty per point, as load()'s report gives it (each contact's cone is narrowed by
+its own bound; points whose orientation confidence is below 0.99 are not contacts);
+normal_margin_deg narrows every cone by that much more (`--normal-error`). Each grasp's
+normal_tolerance_deg and min_mu are in the result.
 Raises ValueError on bad input (shapes, NaN, mu <= 0, fewer points than fingers).)doc");
 }
 

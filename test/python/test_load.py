@@ -1,5 +1,6 @@
 """fcgrasp.load prepares a file as `fcgrasp plan FILE` does."""
 import numpy as np
+import pytest
 
 import fcgrasp
 
@@ -44,3 +45,30 @@ def test_estimated_normals_of_a_point_cloud(tmp_path):
     result = fcgrasp.plan(points, normals, grasps=3, torque_reference=report["torque_reference"],
                           torque_scale=report["torque_scale"])
     assert len(result) == 3
+
+
+def test_the_normals_uncertainty_reaches_plan_as_the_tool_uses_it(tmp_path):
+    # A noisy cube as bare points: the report bounds each estimated normal; plan() narrows each
+    # contact's cone by its own bound, leaves out the edges, and gives each grasp's figures.
+    rng = np.random.default_rng(4)
+    face = rng.integers(0, 6, size=20000)
+    p = rng.uniform(-0.03, 0.03, size=(20000, 3))
+    p[np.arange(20000), face // 2] = np.where(face % 2, 0.03, -0.03)
+    p += rng.normal(scale=0.001, size=p.shape)
+    path = tmp_path / "cube.xyz"
+    np.savetxt(path, p)
+    points, normals, report = fcgrasp.load(path)
+    error = report["normal_error_deg"]
+    assert error.shape == report["orientation_confidence"].shape == (len(points),)
+    assert 0 < np.median(error) < 26.57 and np.max(error) >= 26.57  # the edges reach atan(0.5)
+    assert 0.0005 < report["noise"] < 0.002
+    frame = dict(torque_reference=report["torque_reference"], torque_scale=report["torque_scale"])
+    result = fcgrasp.plan(points, normals, grasps=4, normal_error_deg=error,
+                          orientation_confidence=report["orientation_confidence"], **frame)
+    assert len(result) == 4
+    assert result.stats["excluded_normal_error"] == int(np.sum(error >= np.degrees(np.arctan(0.5))))
+    assert np.all(error[result.contacts] < 26.57)
+    assert np.allclose(result.normal_tolerance_deg,
+                       np.degrees(np.arctan(0.5) - np.arctan(result.min_mu)))
+    with pytest.raises(ValueError, match="normal_error_deg"):
+        fcgrasp.plan(points, normals, normal_error_deg=error[:5], **frame)
