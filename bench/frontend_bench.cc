@@ -430,10 +430,10 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
       const frontend::Surface mesh = frontend::LoadSurface(path.string());
       const frontend::SurfaceSamples clean =
           frontend::SampleSurface(mesh.points, mesh.triangles, samples, seed);
-      frontend::Surface oriented;
-      oriented.points = clean.points;
-      oriented.normals = clean.normals;
-      frontend::Surface coin = oriented;
+      frontend::Surface oriented_copy;
+      oriented_copy.points = clean.points;
+      oriented_copy.normals = clean.normals;
+      frontend::Surface coin = oriented_copy;
       std::mt19937_64 gen(seed ^ 0x5bd1e995ULL);
       for (Eigen::Index i = 0; i < coin.normals.cols(); ++i) {
         if (gen() & 1) coin.normals.col(i) *= -1.0;
@@ -444,7 +444,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
       for (int variant = 0; variant < 2; ++variant) {
         frontend::PipelineOptions po;
         po.threads = 2;
-        const frontend::PreparedObject obj = frontend::PrepareObject(variant ? coin : oriented, po);
+        const frontend::PreparedObject obj = frontend::PrepareObject(variant ? coin : oriented_copy, po);
         ObjectModelOptions mo;
         mo.torque_reference = obj.torque_reference;
         mo.torque_scale = obj.torque_scale;
@@ -490,7 +490,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     const double b = requested ? 1.0 * ok_unoriented / requested : 0.0;
     out << "success (grasps that hold with the true normals, of those requested): oriented "
         << F(100 * a, 1) << " %, unoriented " << F(100 * b, 1) << " % (target within 2 points: "
-        << Met(std::abs(a - b) <= 0.02) << "); time limit reached: " << (any_limit ? "yes" : "no")
+        << Met(std::abs(a - b) <= 0.02 + 1e-9) << "); time limit reached: " << (any_limit ? "yes" : "no")
         << " (target no: " << Met(!any_limit) << ")\n\n";
     json["unoriented_files"] = {{"objects", rows},
                                 {"success_oriented", a},

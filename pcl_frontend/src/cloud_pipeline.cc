@@ -336,7 +336,6 @@ std::vector<int> Downsample(const Eigen::Matrix3Xd& pts, int target, double* lea
 struct NormalEvidence {
   bool estimated = false;            // PCA normals: bounds from their neighbourhoods
   std::vector<char> file_disagrees;  // a file's normals that the front end would flip
-  bool reoriented = false;           // a file's normals, re-oriented by the front end
 };
 
 PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
@@ -413,13 +412,13 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   report.output_points = static_cast<int>(picked.size());
   out.uncertainty.error = Eigen::VectorXd::Zero(picked.size());
   out.uncertainty.orientation_confidence = Eigen::VectorXd::Ones(picked.size());
-  if (o.normal_confidence && (evidence.estimated || evidence.reoriented)) {
+  if (o.normal_confidence && evidence.estimated) {
     Step(o, "estimating the normals' confidence");
     std::vector<int> queries(picked.size());
     for (size_t k = 0; k < picked.size(); ++k) queries[k] = region[picked[k]];
     const internal::NormalConfidence c =
         internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours, o.normal_radius,
-                                           o.noise, !evidence.estimated);
+                                           o.noise);
     out.uncertainty.error = c.error;
     out.uncertainty.orientation_confidence = c.orientation;
     report.noise = c.noise;
@@ -580,7 +579,6 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
           report.file_normals_disagreeing > kReorientFraction * static_cast<double>(idx.size());
       if (report.file_normals_reoriented) {
         evidence.file_disagrees.clear();
-        evidence.reoriented = true;
         report.normals = "file, re-oriented";
       }
       report.normals_ms = MsSince(tn);

@@ -27,8 +27,9 @@
 // surface's other side, or a normal flipped by the orientation), sigma the noise. Noise puts a
 // point past the mid-plane of a wall of thickness t with probability Phi(-t / 2 sigma), where no
 // estimator can tell its side; the same quantity is the bench's ceiling, there with the true
-// normals. A file's normals that the front end re-oriented get the orientation confidence only
-// (their directions are the file's, their signs ours).
+// normals. (A file's normals that the front end re-oriented do not get it: on clean samples of
+// the bowl the orientation errs in whole patches, where no neighbour disagrees, and leaving out
+// the points it doubts made 9 of 20 grasps hold instead of 18 of 20.)
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -60,7 +61,7 @@ double Median(std::vector<double> v) {
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
-                                          double radius, double noise, bool orientation_only) {
+                                          double radius, double noise) {
   const int n = static_cast<int>(points.cols());
   const int q = static_cast<int>(queries.size());
   NormalConfidence out;
@@ -126,7 +127,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   }
   const double width = std::max(out.noise, 0.5 * Median(nearest));
   for (int r = 0; r < q; ++r) {
-    out.error(r) = orientation_only ? 0.0 : std::min(M_PI, kNoiseSigmas * standard_error[r] + spread[r]);
+    out.error(r) = std::min(M_PI, kNoiseSigmas * standard_error[r] + spread[r]);
     if (std::isfinite(opposite[r])) {
       const double z = width > 0 ? opposite[r] / (2.0 * width)
                                  : std::numeric_limits<double>::infinity();

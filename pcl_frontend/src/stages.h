@@ -37,11 +37,10 @@ struct NormalConfidence {
 
 /// The confidence of the estimated normals at `queries` (columns of `points`), from the
 /// neighbourhoods the estimator used (k nearest, or `radius` when > 0) over the whole object
-/// `points` with its normals; `noise` <= 0 is estimated. `orientation_only`: the directions are
-/// exact (a file's, re-oriented by the front end): every error bound is 0.
+/// `points` with its normals; `noise` <= 0 is estimated.
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
-                                          double radius, double noise, bool orientation_only);
+                                          double radius, double noise);
 
 }  // namespace fcgrasp::frontend::internal

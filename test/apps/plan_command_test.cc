@@ -394,4 +394,82 @@ TEST(PlanCommandTest, HelpListsEveryOption) {
 }
 
 }  // namespace
+// The builtin box as a .xyz file with normals, every other one flipped when `flip`.
+std::string WriteBoxFile(const std::string& name, bool flip) {
+  const ObjectModel box = MakeBox();
+  const std::string path = TempPath(name);
+  std::ofstream f(path);
+  f.precision(17);
+  for (int i = 0; i < box.size(); ++i) {
+    const double sign = flip && i % 2 ? -1.0 : 1.0;
+    f << box.points()(0, i) << ' ' << box.points()(1, i) << ' ' << box.points()(2, i) << ' '
+      << sign * box.normals()(0, i) << ' ' << sign * box.normals()(1, i) << ' '
+      << sign * box.normals()(2, i) << '\n';
+  }
+  return path;
+}
+
+// A file whose normals point either way is re-oriented and said so in one line, and plans the
+// grasps of its oriented copy; --orientation keep keeps them as they are.
+TEST(PlanCommandTest, UnorientedFileNormalsAreReorientedInOneLine) {
+  const PlanRun oriented = Plan({WriteBoxFile("box_oriented.xyz", false), "--grasps", "4",
+                                 "--json", "-"});
+  ASSERT_EQ(oriented.code, 0) << oriented.err;
+  EXPECT_THAT(oriented.err, ::testing::Not(HasSubstr("re-oriented")));
+  const std::string flipped = WriteBoxFile("box_flipped.xyz", true);
+  const PlanRun r = Plan({flipped, "--grasps", "4", "--json", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("fcgrasp plan: " + flipped + ": the file's normals disagree with "
+                               "the outward orientation at 496 of 992 points (50.0%): "
+                               "re-oriented (--orientation keep keeps them)\n"));
+  const json j = ParseJson(r.out);
+  EXPECT_TRUE(j.at("pipeline").at("file_normals_reoriented").get<bool>());
+  EXPECT_EQ(j.at("pipeline").at("file_normals_disagreeing").get<int>(), 496);
+  EXPECT_EQ(CheckPlanJson(r.out, 4, 0.5, 3), CheckPlanJson(oriented.out, 4, 0.5, 3));
+  const PlanRun kept = Plan({flipped, "--orientation", "keep", "--time-limit", "0.5"});
+  EXPECT_THAT(kept.err, ::testing::Not(HasSubstr("re-oriented")));
+  EXPECT_THAT(kept.out, HasSubstr("normals file;"));
+}
+
+// --rank orders the grasps by the figure, largest first; the figures are the JSON's.
+TEST(PlanCommandTest, RankOrdersByToleranceOrEpsilon) {
+  for (const std::string rank : {"tolerance", "epsilon"}) {
+    const PlanRun r = Plan({"--object", "box", "--grasps", "8", "--rank", rank, "--json", "-"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json j = ParseJson(r.out);
+    const std::string key = rank == "tolerance" ? "normal_tolerance_deg" : "epsilon";
+    ASSERT_EQ(j.at("grasps").size(), 8u);
+    for (size_t g = 1; g < 8; ++g) {
+      EXPECT_GE(j.at("grasps")[g - 1].at(key).get<double>(), j.at("grasps")[g].at(key).get<double>())
+          << rank << " " << g;
+    }
+    // The same set of grasps as found, in another order.
+    const PlanRun found = Plan({"--object", "box", "--grasps", "8", "--json", "-"});
+    auto a = CheckPlanJson(r.out, 4, 0.5, 3), b = CheckPlanJson(found.out, 4, 0.5, 3);
+    EXPECT_NE(a, b);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b);
+  }
+  const PlanRun bad = Plan({"--rank", "quality"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "fcgrasp plan: --rank: unknown order 'quality' (known: found, epsilon, "
+                     "tolerance) (see fcgrasp plan --help)\n");
+  EXPECT_EQ(Plan({"--normal-confidence", "maybe"}).code, 2);
+  EXPECT_EQ(Plan({"--noise", "-1"}).code, 2);
+}
+
+// --verify confirms each grasp's tolerance with the exact checker and says so.
+TEST(PlanCommandTest, VerifyConfirmsTheRobustnessFigures) {
+  const PlanRun r = Plan({"--object", "cylinder", "--grasps", "3", "--verify"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  size_t confirmed = 0;
+  for (size_t at = r.out.find("tolerance confirmed"); at != std::string::npos;
+       at = r.out.find("tolerance confirmed", at + 1)) {
+    ++confirmed;
+  }
+  EXPECT_EQ(confirmed, 3u) << r.out;
+  EXPECT_THAT(r.out, HasSubstr(" deg  min mu 0."));
+}
+
 }  // namespace fcgrasp::apps
