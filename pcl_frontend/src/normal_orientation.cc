@@ -38,7 +38,7 @@ std::int64_t Cell(double x) {
 //    along a maximum spanning tree of the k-nearest-neighbour graph weighted by |n_i . n_j|
 //    (Hoppe et al. 1992).
 void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
-                   Eigen::Matrix3Xd* normals) {
+                   Eigen::Matrix3Xd* normals, bool accurate_axes) {
   const int n = static_cast<int>(points.cols());
   if (n == 0) return;
   Cloud::Ptr cloud(new Cloud);
@@ -77,6 +77,27 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
     gap = std::max(1e-12, (pts.rowwise().maxCoeff() - pts.rowwise().minCoeff()).norm() * 1e-3);
     cell = 6.0 * gap;
   }
+  // A point that lies this far behind the front-most of its image cell is hidden. Estimated
+  // normals come from noisy points: three spacings. Accurate axes (a file's) say how far the
+  // points stray from their surface, sigma from the neighbours' offsets along the normal (median
+  // absolute offset / 0.6745): three sigmas, at least half a spacing. On clean samples of the
+  // bowl (a 1.1 mm wall, 1.15 mm spacing) the three spacings let the inner sheet vote with the
+  // outer one and 7.6% of the points were oriented inward.
+  double hidden = 3.0 * gap;
+  if (accurate_axes) {
+    std::vector<double> offsets;
+    offsets.reserve(static_cast<size_t>(n) * kGraph);
+    for (int i = 0; i < n; ++i) {
+      if (!normals->col(i).allFinite()) continue;
+      for (int j : adj[i]) offsets.push_back(std::abs(normals->col(i).dot(pts.col(j) - pts.col(i))));
+    }
+    double sigma = 0.0;
+    if (!offsets.empty()) {
+      std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+      sigma = offsets[offsets.size() / 2] / 0.6745;
+    }
+    hidden = std::max(0.5 * gap, 3.0 * sigma);
+  }
 
   // Stage 1: votes from kViews orthographic views (a Fibonacci lattice of directions).
   constexpr int kViews = 64;
@@ -109,7 +130,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
       while (e < n && keys[e].first == keys[s].first) front = std::max(front, depth[keys[e++].second]);
       for (int t = s; t < e; ++t) {
         const int i = keys[t].second;
-        if (depth[i] < front - 3.0 * gap) continue;
+        if (depth[i] < front - hidden) continue;
         const double facing = normals->col(i).dot(view);
         if (facing >= kMinFacing) {
           vote[i] += facing;
@@ -154,9 +175,17 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
   // normal points away from the centroid.
   using Edge = std::pair<double, std::pair<int, int>>;
   std::priority_queue<Edge> heap;
+  // With accurate axes an edge that leaves the tangent plane by more than the hidden depth
+  // crosses to another sheet (a thin wall's other side, where |n_i . n_j| is 1 too): such
+  // edges go last, so that each sheet is oriented from its own voted points.
   auto push = [&](int i) {
     for (int j : adj[i]) {
-      if (!done[j]) heap.push({std::abs(normals->col(i).dot(normals->col(j))), {i, j}});
+      if (done[j]) continue;
+      double weight = std::abs(normals->col(i).dot(normals->col(j)));
+      if (accurate_axes && std::abs(normals->col(i).dot(pts.col(j) - pts.col(i))) > hidden) {
+        weight -= 2.0;
+      }
+      heap.push({weight, {i, j}});
     }
   };
   auto grow = [&] {
@@ -218,7 +247,7 @@ int OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
       if (ours.col(i).dot(*sensor - points.col(i)) < 0) ours.col(i) *= -1.0;
     }
   } else {
-    OrientOutward(points, local_neighbours, &ours);
+    OrientOutward(points, local_neighbours, &ours, true);
   }
   disagrees->assign(n, 0);
   int count = 0;

@@ -14,9 +14,11 @@ namespace fcgrasp::frontend::internal {
 
 /// Outward orientation of a complete object's normals (visibility votes from 64 directions, then
 /// propagation over the neighbour graph, Hoppe et al. 1992); `local_neighbours` is the
-/// neighbourhood that decides walls seen from both sides. Zero or NaN normals stay zero.
-void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
-                   Eigen::Matrix3Xd* normals);
+/// neighbourhood that decides walls seen from both sides. `accurate_axes`: the normals' lines are
+/// exact (a file's), so the visibility test can be as fine as the points' own scatter. Zero or
+/// NaN normals stay zero.
+void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours, Eigen::Matrix3Xd* normals,
+                   bool accurate_axes = false);
 
 /// A file's normals checked against the front end's own orientation of the same lines: towards
 /// `sensor` when there is one, outward otherwise. Marks each normal that disagrees and returns
