@@ -573,14 +573,11 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
       const auto tn = Clock::now();
       Eigen::Matrix3Xd sub(3, idx.size());
       for (size_t k = 0; k < idx.size(); ++k) sub.col(k) = p.col(idx[k]);
-      report.file_normals_disagreeing = internal::OrientLikeTheFrontEnd(
+      const internal::FileOrientation check = internal::OrientLikeTheFrontEnd(
           sub, SensorFor(surface, o, p, idx), o.normal_neighbours, &nrm, &evidence.file_disagrees);
-      report.file_normals_reoriented =
-          report.file_normals_disagreeing > kReorientFraction * static_cast<double>(idx.size());
-      if (report.file_normals_reoriented) {
-        evidence.file_disagrees.clear();
-        report.normals = "file, re-oriented";
-      }
+      report.file_normals_disagreeing = check.disagreeing;
+      report.file_normals_reoriented = check.reoriented;
+      if (report.file_normals_reoriented) report.normals = "file, re-oriented";
       report.normals_ms = MsSince(tn);
     }
   } else {

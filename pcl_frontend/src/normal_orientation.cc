@@ -237,10 +237,14 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
 }
 
 
-int OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
-                          const std::optional<Eigen::Vector3d>& sensor, int local_neighbours,
-                          Eigen::Matrix3Xd* normals, std::vector<char>* disagrees) {
+FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
+                                      const std::optional<Eigen::Vector3d>& sensor,
+                                      int local_neighbours, Eigen::Matrix3Xd* normals,
+                                      std::vector<char>* disagrees) {
   const int n = static_cast<int>(points.cols());
+  FileOrientation out;
+  disagrees->assign(n, 0);
+  if (n == 0) return out;
   Eigen::Matrix3Xd ours = *normals;
   if (sensor) {
     for (int i = 0; i < n; ++i) {
@@ -249,14 +253,45 @@ int OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
   } else {
     OrientOutward(points, local_neighbours, &ours, true);
   }
-  disagrees->assign(n, 0);
-  int count = 0;
+  // How often neighbours on one sheet point to opposite sides, in the file and in ours: the
+  // nearest neighbours whose offset along the normal is under a quarter of their distance (so
+  // not across a thin wall). A file whose signs were never oriented is inconsistent at about
+  // half its pairs; a one-sided sheet (a face, seen from both sides) is where our orientation
+  // is the inconsistent one, and it must not overrule the file there.
+  Cloud::Ptr cloud(new Cloud);
+  cloud->resize(n);
+  for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  constexpr int kPairs = 8;
+  pcl::Indices nb;
+  std::vector<float> d2;
+  long pairs = 0, file_opposite = 0, ours_opposite = 0;
+  for (int i = 0; i < n; ++i) {
+    tree.nearestKSearch((*cloud)[i], std::min(kPairs + 1, n), nb, d2);
+    for (auto j : nb) {
+      if (static_cast<int>(j) == i) continue;
+      const Eigen::Vector3d d = points.col(j) - points.col(i);
+      if (std::abs(normals->col(i).dot(d)) > 0.25 * d.norm()) continue;
+      ++pairs;
+      file_opposite += normals->col(i).dot(normals->col(j)) < 0;
+      ours_opposite += ours.col(i).dot(ours.col(j)) < 0;
+    }
+  }
   for (int i = 0; i < n; ++i) {
     (*disagrees)[i] = ours.col(i).dot(normals->col(i)) < 0;
-    count += (*disagrees)[i];
+    out.disagreeing += (*disagrees)[i];
   }
-  if (count > kReorientFraction * n) *normals = std::move(ours);
-  return count;
+  if (pairs > 0 && ours_opposite > file_opposite + 0.02 * static_cast<double>(pairs)) {
+    disagrees->assign(n, 0);  // ours is the less consistent: the file's normals stand
+    return out;
+  }
+  if (out.disagreeing > kReorientFraction * n) {
+    *normals = std::move(ours);
+    out.reoriented = true;
+    disagrees->assign(n, 0);
+  }
+  return out;
 }
 
 }  // namespace fcgrasp::frontend::internal

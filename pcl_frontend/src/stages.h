@@ -20,13 +20,22 @@ namespace fcgrasp::frontend::internal {
 void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours, Eigen::Matrix3Xd* normals,
                    bool accurate_axes = false);
 
+/// What OrientLikeTheFrontEnd found.
+struct FileOrientation {
+  int disagreeing = 0;      ///< the file's normals that the front end would orient the other way
+  bool reoriented = false;  ///< all replaced by the front end's orientation
+};
+
 /// A file's normals checked against the front end's own orientation of the same lines: towards
-/// `sensor` when there is one, outward otherwise. Marks each normal that disagrees and returns
-/// how many do; when more than kReorientFraction of them disagree, every normal is replaced by
-/// the front end's orientation of it.
-int OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
-                          const std::optional<Eigen::Vector3d>& sensor, int local_neighbours,
-                          Eigen::Matrix3Xd* normals, std::vector<char>* disagrees);
+/// `sensor` when there is one, outward otherwise. When more than kReorientFraction of them
+/// disagree, every normal is replaced by the front end's orientation of it; otherwise each one
+/// that disagrees is marked in `disagrees`. Neither happens where the front end's orientation
+/// is the less consistent of the two between neighbours (a one-sided sheet, which is seen from
+/// both sides): the file's normals then stand, unmarked.
+FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
+                                      const std::optional<Eigen::Vector3d>& sensor,
+                                      int local_neighbours, Eigen::Matrix3Xd* normals,
+                                      std::vector<char>* disagrees);
 
 // normal_confidence.cc
 
