@@ -1,22 +1,14 @@
-// The point-cloud pipeline: the one translation unit of the front end that includes PCL.
+// The point-cloud pipeline: its stages in order (each in a file of its own, stages.h), the grasp
+// region and the torque reference. No PCL here: the stages that search neighbours include it.
 #include "fcgrasp/frontend/cloud_pipeline.h"
 
-#include <pcl/features/normal_3d_omp.h>
-#include <pcl/filters/statistical_outlier_removal.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
-#include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "fcgrasp/frontend/mesh.h"
 #include "stages.h"
@@ -25,17 +17,10 @@ namespace fcgrasp::frontend {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using internal::Fail;
 
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-template <typename... Args>
-[[noreturn]] void Fail(const Args&... args) {
-  std::ostringstream s;
-  (s << ... << args);
-  throw std::invalid_argument(s.str());
 }
 
 void Step(const PipelineOptions& o, const char* name) {
@@ -64,270 +49,6 @@ double Diagonal(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
 bool UsableNormal(const Eigen::Vector3d& v, double min_norm) {
   const double norm = v.stableNorm();
   return std::isfinite(norm) && norm > min_norm;
-}
-
-Cloud::Ptr ToCloud(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
-  Cloud::Ptr cloud(new Cloud);
-  cloud->resize(idx.size());
-  for (size_t k = 0; k < idx.size(); ++k) {
-    const Eigen::Vector3d& q = p.col(idx[k]);
-    (*cloud)[k] = pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                static_cast<float>(q.z()));
-  }
-  return cloud;
-}
-
-// Median distance from a point to its nearest neighbour, over a regular subsample of at most
-// 2,000 points: the scan's resolution, which a cluster tolerance should be a few times of.
-double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
-  if (idx.size() < 2) return 0.0;
-  Cloud::Ptr cloud = ToCloud(p, idx);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
-  const size_t stride = std::max<size_t>(1, idx.size() / 2000);
-  std::vector<double> d;
-  pcl::Indices nb;
-  std::vector<float> d2;
-  for (size_t k = 0; k < idx.size(); k += stride) {
-    if (tree.nearestKSearch((*cloud)[k], 2, nb, d2) == 2) d.push_back(std::sqrt(d2[1]));
-  }
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
-}
-
-int Threads(int requested) {
-  if (requested > 0) return requested;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
-
-// Removes the largest plane (RANSAC on a subsample, then every point within `distance` of it)
-// and the points on its far side from the sensor; returns how many points went.
-int RemovePlane(const Eigen::Matrix3Xd& p, const std::optional<Eigen::Vector3d>& sensor,
-                double distance, std::vector<int>* idx) {
-  // RANSAC's cost is iterations x points: a regular subsample of at most 50,000 points finds the
-  // same plane, and PCL's deterministic generator makes it reproducible.
-  constexpr size_t kSample = 50000;
-  std::vector<int> sample;
-  const size_t stride = std::max<size_t>(1, idx->size() / kSample);
-  for (size_t k = 0; k < idx->size(); k += stride) sample.push_back((*idx)[k]);
-  Cloud::Ptr cloud = ToCloud(p, sample);
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(distance);
-  seg.setMaxIterations(500);
-  seg.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  seg.segment(inliers, coefficients);
-  if (inliers.indices.size() < 3 || coefficients.values.size() != 4) {
-    Fail("no plane found to remove (RANSAC distance ", distance, ")");
-  }
-  Eigen::Vector3d n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-  double d = coefficients.values[3];
-  const double scale = n.norm();
-  n /= scale;
-  d /= scale;
-  // The objects are on the sensor's side; without a sensor, on the side with more points.
-  double side = 0.0;
-  if (sensor) {
-    side = n.dot(*sensor) + d >= 0 ? 1.0 : -1.0;
-  } else {
-    long above = 0;
-    for (int i : *idx) above += (n.dot(p.col(i)) + d > distance) ? 1 : 0;
-    long below = 0;
-    for (int i : *idx) below += (n.dot(p.col(i)) + d < -distance) ? 1 : 0;
-    side = above >= below ? 1.0 : -1.0;
-  }
-  std::vector<int> kept;
-  for (int i : *idx) {
-    if (side * (n.dot(p.col(i)) + d) > distance) kept.push_back(i);
-  }
-  const int removed = static_cast<int>(idx->size() - kept.size());
-  *idx = std::move(kept);
-  return removed;
-}
-
-// Euclidean clustering; keeps one cluster. Returns the number of clusters found.
-int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tolerance,
-                std::vector<int>* idx) {
-  Cloud::Ptr cloud = ToCloud(p, *idx);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(tolerance);
-  ec.setMinClusterSize(std::max(1, o.min_cluster_points));
-  ec.setMaxClusterSize(std::numeric_limits<int>::max());
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(cloud);
-  ec.extract(clusters);
-  if (clusters.empty()) {
-    Fail("clustering found no cluster of at least ", o.min_cluster_points, " points among ",
-         idx->size(), " (tolerance ", tolerance, "): raise --cluster-tolerance");
-  }
-  size_t best = 0;
-  double best_score = -std::numeric_limits<double>::infinity();
-  for (size_t c = 0; c < clusters.size(); ++c) {
-    double score = 0.0;
-    if (o.cluster == ClusterChoice::kLargest) {
-      score = static_cast<double>(clusters[c].indices.size());
-    } else {
-      double nearest = std::numeric_limits<double>::infinity();
-      for (int k : clusters[c].indices) {
-        nearest = std::min(nearest, (p.col((*idx)[k]) - o.cluster_near).squaredNorm());
-      }
-      score = -nearest;
-    }
-    if (score > best_score) {
-      best_score = score;
-      best = c;
-    }
-  }
-  std::vector<int> kept;
-  kept.reserve(clusters[best].indices.size());
-  for (int k : clusters[best].indices) kept.push_back((*idx)[k]);
-  std::sort(kept.begin(), kept.end());
-  *idx = std::move(kept);
-  return static_cast<int>(clusters.size());
-}
-
-int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vector<int>* idx) {
-  if (static_cast<int>(idx->size()) <= o.outlier_neighbours) return 0;
-  Cloud::Ptr cloud = ToCloud(p, *idx);
-  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-  sor.setInputCloud(cloud);
-  sor.setMeanK(o.outlier_neighbours);
-  sor.setStddevMulThresh(o.outlier_stddev);
-  pcl::Indices inliers;
-  sor.filter(inliers);
-  std::vector<int> kept;
-  kept.reserve(inliers.size());
-  for (auto k : inliers) kept.push_back((*idx)[k]);
-  const int removed = static_cast<int>(idx->size() - kept.size());
-  *idx = std::move(kept);
-  return removed;
-}
-
-// Normal estimation (PCA of the neighbours, PCL, OpenMP) and orientation. Points whose normal
-// cannot be estimated (too few neighbours) are dropped from idx.
-void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
-                     const std::optional<Eigen::Vector3d>& sensor, std::vector<int>* idx,
-                     Eigen::Matrix3Xd* normals, Eigen::VectorXd* curvature) {
-  Cloud::Ptr cloud = ToCloud(p, *idx);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(cloud);
-  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne(Threads(o.threads));
-  ne.setInputCloud(cloud);
-  ne.setSearchMethod(tree);
-  if (o.normal_radius > 0) {
-    ne.setRadiusSearch(o.normal_radius);
-  } else {
-    ne.setKSearch(std::min<int>(o.normal_neighbours, static_cast<int>(cloud->size())));
-  }
-  if (sensor) {
-    ne.setViewPoint(static_cast<float>(sensor->x()), static_cast<float>(sensor->y()),
-                    static_cast<float>(sensor->z()));
-  }
-  pcl::PointCloud<pcl::Normal> out;
-  ne.compute(out);
-  const int n = static_cast<int>(cloud->size());
-  Eigen::Matrix3Xd nrm(3, n);
-  Eigen::VectorXd curv(n);
-  for (int i = 0; i < n; ++i) {
-    nrm.col(i) = out[i].getNormalVector3fMap().cast<double>();
-    curv(i) = out[i].curvature;
-  }
-  if (!sensor) {
-    Eigen::Matrix3Xd sub(3, n);
-    for (int i = 0; i < n; ++i) sub.col(i) = p.col((*idx)[i]);
-    internal::OrientOutward(sub, o.normal_neighbours, &nrm);
-  }
-  std::vector<int> kept;
-  std::vector<int> rows;
-  for (int i = 0; i < n; ++i) {
-    if (nrm.col(i).allFinite() && nrm.col(i).norm() > 0.5) {
-      kept.push_back((*idx)[i]);
-      rows.push_back(i);
-    }
-  }
-  normals->resize(3, static_cast<Eigen::Index>(rows.size()));
-  curvature->resize(static_cast<Eigen::Index>(rows.size()));
-  for (size_t r = 0; r < rows.size(); ++r) {
-    normals->col(r) = nrm.col(rows[r]).normalized();
-    (*curvature)(r) = std::isfinite(curv(rows[r])) ? curv(rows[r]) : 1.0;
-  }
-  *idx = std::move(kept);
-}
-
-// One real point per occupied voxel (the one nearest the voxel's centre), with the voxel size
-// searched for so that about `target` points remain. Returns positions into `rows`.
-std::vector<int> Downsample(const Eigen::Matrix3Xd& pts, int target, double* leaf_out) {
-  const int n = static_cast<int>(pts.cols());
-  *leaf_out = 0.0;
-  std::vector<int> all(n);
-  for (int i = 0; i < n; ++i) all[i] = i;
-  if (target <= 0 || n <= target) return all;
-  const Eigen::Vector3d lo = pts.rowwise().minCoeff();
-  const double diag = (pts.rowwise().maxCoeff() - lo).norm();
-  if (!(diag > 0)) return {0};  // all region points coincide: one is as good as all
-  std::vector<std::pair<std::uint64_t, int>> keys(n);
-  auto key_of = [&](int i, double leaf) {
-    const Eigen::Vector3d q = (pts.col(i) - lo) / leaf;
-    const auto c = [](double v) {
-      return static_cast<std::uint64_t>(std::min(v, 2097151.0)) & 0x1fffff;
-    };
-    return (c(q.x()) << 42) | (c(q.y()) << 21) | c(q.z());
-  };
-  auto occupied = [&](double leaf) {
-    for (int i = 0; i < n; ++i) keys[i] = {key_of(i, leaf), i};
-    std::sort(keys.begin(), keys.end());
-    int count = 0;
-    for (int i = 0; i < n; ++i) count += (i == 0 || keys[i].first != keys[i - 1].first) ? 1 : 0;
-    return count;
-  };
-  // A surface of extent `diag` holds about (diag / leaf)^2 voxels: bracket around that guess,
-  // then bisect on a log scale for the largest count not above the target.
-  double small = diag / std::sqrt(static_cast<double>(target)) / 16.0;
-  double large = small * 256.0;
-  small = std::max(small, diag / 2.0e6);
-  double best = large;
-  for (int it = 0; it < 30; ++it) {
-    const double mid = std::sqrt(small * large);
-    const int count = occupied(mid);
-    if (count > target) {
-      small = mid;
-    } else {
-      large = mid;
-      best = mid;
-      if (count >= target * 0.97) break;
-    }
-  }
-  occupied(best);
-  std::vector<int> chosen;
-  for (int a = 0; a < n;) {
-    int b = a;
-    double best_d = std::numeric_limits<double>::infinity();
-    int pick = keys[a].second;
-    while (b < n && keys[b].first == keys[a].first) {
-      const int i = keys[b].second;
-      const Eigen::Vector3d q = (pts.col(i) - lo) / best;
-      const Eigen::Vector3d centre = q.array().floor() + 0.5;
-      const double d = (q - centre).squaredNorm();
-      if (d < best_d || (d == best_d && i < pick)) {
-        best_d = d;
-        pick = i;
-      }
-      ++b;
-    }
-    chosen.push_back(pick);
-    a = b;
-  }
-  std::sort(chosen.begin(), chosen.end());
-  *leaf_out = best;
-  return chosen;
 }
 
 // Crop, curvature filter, downsampling and the torque reference: the common tail of both entry
@@ -397,7 +118,7 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   for (size_t k = 0; k < region.size(); ++k) rp.col(k) = pts.col(region[k]);
 
   Step(o, "downsampling");
-  const std::vector<int> picked = Downsample(rp, o.target_points, &report.downsample_leaf);
+  const std::vector<int> picked = internal::Downsample(rp, o.target_points, &report.downsample_leaf);
   out.points.resize(3, picked.size());
   out.normals.resize(3, picked.size());
   out.curvature.resize(picked.size());
@@ -585,26 +306,26 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     if (o.remove_plane) {
       Step(o, "removing the table plane");
       const double distance = o.plane_distance > 0 ? o.plane_distance : 0.004 * diag;
-      report.plane_inliers = RemovePlane(p, sensor, distance, &idx);
+      report.plane_inliers = internal::RemovePlane(p, sensor, distance, &idx);
       if (idx.empty()) Fail("nothing is left once the plane is removed (distance ", distance, ")");
     }
     if (o.cluster != ClusterChoice::kNone) {
       Step(o, "clustering");
       const double tolerance =
-          o.cluster_tolerance > 0 ? o.cluster_tolerance : 4.0 * MedianSpacing(p, idx);
+          o.cluster_tolerance > 0 ? o.cluster_tolerance : 4.0 * internal::MedianSpacing(p, idx);
       if (!(tolerance > 0)) Fail("cannot cluster ", idx.size(), " coincident points");
-      report.clusters = KeepCluster(p, o, tolerance, &idx);
+      report.clusters = internal::KeepCluster(p, o, tolerance, &idx);
     }
     const auto tn = Clock::now();
     if (o.remove_outliers) {
       Step(o, "removing outliers");
-      report.outliers = RemoveOutliers(p, o, &idx);
+      report.outliers = internal::RemoveOutliers(p, o, &idx);
     }
     if (static_cast<int>(idx.size()) < 3) {
       Fail("only ", idx.size(), " points are left to estimate normals from");
     }
     Step(o, "estimating normals");
-    EstimateNormals(p, o, sensor, &idx, &nrm, &curv);
+    internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv);
     evidence.estimated = true;
     report.normals_ms = MsSince(tn);
     report.single_view = sensor.has_value();

@@ -1,14 +1,65 @@
-// The point-cloud pipeline's stages that live in files of their own (cloud_pipeline.cc runs
-// them in order). Eigen types only: each stage that searches neighbours builds its own PCL tree.
+// The point-cloud pipeline's stages, one file each (cloud_pipeline.cc runs them in order).
+// Eigen types only: each stage that needs PCL converts the points itself (pcl_cloud.h), so that
+// PCL's headers stay in the stages' files.
 #pragma once
 
 #include <Eigen/Core>
 #include <optional>
+#include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "fcgrasp/frontend/cloud_pipeline.h"
 
 namespace fcgrasp::frontend::internal {
+
+/// Throws std::invalid_argument with the arguments written one after another.
+template <typename... Args>
+[[noreturn]] void Fail(const Args&... args) {
+  std::ostringstream s;
+  (s << ... << args);
+  throw std::invalid_argument(s.str());
+}
+
+// plane_removal.cc
+
+/// Removes the largest plane (RANSAC on a subsample of at most 50,000 points, then every point
+/// within `distance` of it) and the points on its far side from the sensor (without one, the
+/// side with fewer points); returns how many points went. Fails when no plane is found.
+int RemovePlane(const Eigen::Matrix3Xd& p, const std::optional<Eigen::Vector3d>& sensor,
+                double distance, std::vector<int>* idx);
+
+// clustering.cc
+
+/// Median distance from a point to its nearest neighbour over a subsample of at most 2,000 of
+/// the points `idx`: the scan's resolution.
+double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx);
+
+/// Euclidean clustering with `tolerance`; keeps the cluster `o.cluster` chooses in `idx` and
+/// returns the number of clusters found. Fails when there is none of o.min_cluster_points.
+int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tolerance,
+                std::vector<int>* idx);
+
+// outlier_removal.cc
+
+/// Statistical outlier removal (o.outlier_neighbours, o.outlier_stddev); returns how many went.
+int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vector<int>* idx);
+
+// normal_estimation.cc
+
+/// PCA normals of the points `idx` (k nearest or a radius, on o.threads cores) oriented towards
+/// `sensor` when there is one, outward otherwise; the surface variation in `curvature`. Points
+/// whose normal cannot be estimated are dropped from `idx`.
+void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
+                     const std::optional<Eigen::Vector3d>& sensor, std::vector<int>* idx,
+                     Eigen::Matrix3Xd* normals, Eigen::VectorXd* curvature);
+
+// downsampling.cc
+
+/// One real point per occupied voxel (the one nearest the voxel's centre), the voxel size
+/// searched for so that about `target` points remain (all when target <= 0 or fewer points).
+/// Returns column indices of `pts`, sorted; the voxel size in `leaf_out` (0 when none).
+std::vector<int> Downsample(const Eigen::Matrix3Xd& pts, int target, double* leaf_out);
 
 // normal_orientation.cc
 
