@@ -29,16 +29,28 @@ WrenchMatrix UniformConeWrenches(const ObjectModel& object, const std::vector<in
 }
 
 GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vector<int>& contacts,
-                                       double mu, int cone_edges) {
+                                       double mu, int cone_edges, bool closes_at_mu) {
   const FrictionCone validated(mu, cone_edges);
+  const Eigen::Index columns = static_cast<Eigen::Index>(contacts.size()) * cone_edges;
+  // Edge j of a contact is -n + s d_j, so its wrench is w(-n) + s w(d_j): the wrenches at any
+  // coefficient s are base + s tangent, computed once.
+  const WrenchMatrix base = UniformConeWrenches(object, contacts, 0.0, cone_edges);
+  const WrenchMatrix tangent = UniformConeWrenches(object, contacts, 1.0, cone_edges) - base;
+  WrenchMatrix w(6, columns);
   GraspRobustness out;
   const double top = std::atan(mu);
   // For every coefficient > 0 the edges of a contact span its normal and both tangents, so the
   // rank is the same at every angle: decided once.
-  const ClosureVerdict at_mu = LpClosureTest(UniformConeWrenches(object, contacts, mu, cone_edges));
+  ClosureVerdict at_mu;
+  at_mu.rank = 6;
+  at_mu.force_closure = true;
+  if (!closes_at_mu) {
+    w = base + mu * tangent;
+    at_mu = LpClosureTest(w);
+  }
   auto closes = [&](double angle) {
-    return LpClosureTest(UniformConeWrenches(object, contacts, std::tan(angle), cone_edges), true)
-        .force_closure;
+    w = base + std::tan(angle) * tangent;
+    return LpClosureTest(w, true).force_closure;
   };
   double lo = 0.0, hi = top;  // not force closure at lo (no friction), force closure at hi
   if (at_mu.rank < 6) {
@@ -53,6 +65,11 @@ GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vec
     out.normal_tolerance = -std::numeric_limits<double>::infinity();
     return out;
   }
+  // Contacts whose normals meet in one point (all of a sphere's) close with any friction at
+  // all: one LP at the resolution settles them. The others are bisected. (The LP's margin is no
+  // guide to the threshold: it measures the weights of a positive combination, and stays near
+  // its value at mu until the threshold, where it drops to 0.)
+  if (lo == 0.0 && closes(kRobustnessResolution)) hi = kRobustnessResolution;
   while (hi - lo > kRobustnessResolution) {
     const double mid = 0.5 * (lo + hi);
     (closes(mid) ? hi : lo) = mid;

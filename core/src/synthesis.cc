@@ -543,7 +543,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
   }
   if (out.found && options.measure_robustness) {
     const GraspRobustness r =
-        MeasureGraspRobustness(object, out.grasp.contacts, options.mu, options.cone_edges);
+        MeasureGraspRobustness(object, out.grasp.contacts, options.mu, options.cone_edges, true);
     out.grasp.min_mu = r.min_mu;
     out.grasp.normal_tolerance = r.normal_tolerance;
   }

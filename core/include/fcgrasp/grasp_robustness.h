@@ -23,21 +23,24 @@ struct GraspRobustness {
   double normal_tolerance = 0.0;
 };
 
-/// Angular resolution of MeasureGraspRobustness, radians (absolute): the bisection stops when
-/// its bracket is this narrow, 6e-6 degrees, well inside the 0.01 degrees that the tests check
+/// Angular resolution of MeasureGraspRobustness, radians (absolute): the search stops when its
+/// bracket is this narrow, 6e-5 degrees, well inside the 0.01 degrees that the tests check
 /// on each side with the exact checker.
-inline constexpr double kRobustnessResolution = 1e-7;
+inline constexpr double kRobustnessResolution = 1e-6;
 
 /// The primitive wrenches of `contacts`, each with the cone of coefficient `mu` (>= 0) and
 /// `cone_edges` edges around its model normal, contact after contact.
 WrenchMatrix UniformConeWrenches(const ObjectModel& object, const std::vector<int>& contacts,
                                  double mu, int cone_edges);
 
-/// Both figures, by bisection on the cone's half-angle with the complete LP (LpClosureTest)
-/// as the decision: about 22 LPs. `mu` is the user's coefficient the tolerance is measured
-/// from. Throws std::invalid_argument on an index outside the object, mu or cone_edges that
-/// FrictionCone rejects.
+/// Both figures, by bisection on the cone's half-angle with the complete LP (LpClosureTest) as
+/// the decision: 2 LPs for contacts that close with any friction (a sphere's), about 20 for
+/// the others. `mu` is the user's coefficient the tolerance is measured
+/// from. `closes_at_mu`: the caller knows the contacts are force closure at mu (the planner's
+/// grasps are, with cones no wider), which saves the rank and one LP. Throws
+/// std::invalid_argument on an index outside the object, mu or cone_edges that FrictionCone
+/// rejects.
 GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vector<int>& contacts,
-                                       double mu, int cone_edges);
+                                       double mu, int cone_edges, bool closes_at_mu = false);
 
 }  // namespace fcgrasp
