@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
 #include "fcgrasp/object_model.h"
 #include "fcgrasp/synthesis.h"
 
@@ -62,6 +63,22 @@ inline void CheckGrasps(const ObjectModel& object, const SynthesisOptions& optio
       if (grasp.edges[c].cols() != options.cone_edges) Violated(name + ": wrong edge count");
       for (size_t d = 0; d < c; ++d) {
         if (grasp.contacts[d] == i) Violated(name + ": repeated contact");
+      }
+      // An uncertain point is never a contact, and a contact's edges stay in its own narrowed
+      // cone (the per-contact rule of SynthesisOptions::normal_margin).
+      if (object.orientation_confidence()(i) < options.min_orientation_confidence) {
+        Violated(name + ": a contact whose orientation is unsure");
+      }
+      const double narrowed =
+          NarrowedMu(options.mu, object.normal_error()(i) + options.normal_margin);
+      if (!(narrowed > 0)) Violated(name + ": a contact whose error bound reaches atan(mu)");
+      const Eigen::Vector3d normal = object.normals().col(i);
+      for (Eigen::Index e = 0; e < grasp.edges[c].cols(); ++e) {
+        const Eigen::Vector3d f = grasp.edges[c].col(e);
+        const double along = -f.dot(normal);
+        if (!(along > 0) || (f + along * normal).norm() > narrowed * along * (1 + 1e-9) + 1e-12) {
+          Violated(name + ": an edge outside its contact's narrowed cone");
+        }
       }
     }
     WrenchMatrix wrenches = GraspWrenches(object, grasp);

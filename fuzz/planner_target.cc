@@ -181,8 +181,23 @@ int PlannerTarget(const uint8_t* data, size_t size) {
     if (flags & 16) o.region.push_back(static_cast<int>(points.size()));
   }
 
+  // Every other seed plans with uncertain normals: bounds of 0 to 39 degrees (some past
+  // atan(mu)), every fourth point unsure of its side, and a global margin every fourth seed.
+  NormalUncertainty uncertainty;
+  if (o.seed & 1) {
+    constexpr double kDeg = 3.14159265358979323846 / 180;
+    const Eigen::Index count = p.cols();
+    uncertainty.error.resize(count);
+    uncertainty.orientation_confidence.resize(count);
+    for (Eigen::Index i = 0; i < count; ++i) {
+      uncertainty.error(i) = static_cast<double>((i * 37 + o.seed) % 40) * kDeg;
+      uncertainty.orientation_confidence(i) = (i * 11 + o.seed) % 4 == 0 ? 0.5 : 1.0;
+    }
+    if (o.seed & 2) o.normal_margin = 2 * kDeg;
+  }
+
   try {
-    const ObjectModel object(p, n);
+    const ObjectModel object(p, n, {}, uncertainty);
     const SynthesisResult result = PlanGrasps(object, o);
     CheckGrasps(object, o, result);
   } catch (const std::invalid_argument&) {
