@@ -701,8 +701,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     const Eigen::Vector3d d = (result.one_sided.direction * 1000).array().round() / 1000 + 0.0;
     summary << "no force-closure grasp exists: every "
             << (result.one_sided.coulomb_one_sided ? "friction cone" : "linearised friction cone")
-            << " of the " << object->size()
-            << " points lies in one open half-space (all contact forces push along d = ("
+            << " of the " << object->size() - excluded
+            << (excluded > 0 ? " points that can be contacts" : " points")
+            << " lies in one open half-space (all contact forces push along d = ("
             << Fixed(d.x(), 3) << ", " << Fixed(d.y(), 3) << ", " << Fixed(d.z(), 3)
             << ") by at least " << Fixed(std::asin(std::min(1.0, result.one_sided.margin)) * 180 / kPi, 1)
             << " deg), so "
@@ -769,8 +770,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << "no force-closure grasp found: " << Describe(result.stop_reason, options) << "\n";
     if (result.stop_reason == StopReason::kTooFewContacts) {
       summary << "the normals of " << excluded << " of the " << object->size()
-              << " points are too uncertain to plan on: give the noise (--noise), use more "
-                 "neighbours (--normal-k), a larger --mu, or plan without the bounds "
+              << " points are too uncertain to plan on: give the noise (--noise), another "
+                 "neighbourhood (--normal-k), a larger --mu, or plan without the bounds "
                  "(--normal-confidence off)\n";
     } else if (s.rejected_closing > 0) {
       summary << "in " << s.rejected_closing << " of " << s.iterations
