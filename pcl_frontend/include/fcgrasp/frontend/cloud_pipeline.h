@@ -27,9 +27,10 @@ enum class NormalOrientation {
 };
 
 /// Share of a file's normals that must disagree with the front end's own orientation for all of
-/// them to be re-oriented. A correctly oriented file disagrees only where the orientation itself
-/// fails (thin walls under noise: at most 22% of a noisy bowl's points in the bench); a file whose
-/// normals were never oriented (PCA normals, each sign a coin toss) disagrees at about half.
+/// them to be re-oriented. A correctly oriented file disagrees only where that orientation fails
+/// (thin walls: 2.8% of the points of clean samples of the YCB bowl, 2.3% of the mug's); a file
+/// whose normals were never oriented (PCA normals, each sign a coin toss) disagrees at about
+/// half, and one whose normals all point inward at nearly all.
 inline constexpr double kReorientFraction = 0.25;
 
 /// Where the normals of the prepared points come from.
