@@ -574,19 +574,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   SynthesisResult result;
   try {
     progress.Step("planning grasps");
-    if (normal_error_deg > 0) {
-      // The necessary check with the user's cones: the narrowed planning cones being one-sided
-      // would not prove that no grasp exists.
-      options.check_one_sided = false;
-      result.one_sided = OneSidedForces(*object, report.mu, options.cone_edges, options.region);
-    }
-    if (result.one_sided.one_sided) {
-      result.stop_reason = StopReason::kOneSidedForces;
-    } else {
-      const OneSidedForcesResult checked = result.one_sided;
-      result = PlanGrasps(*object, options);
-      if (normal_error_deg > 0) result.one_sided = checked;
-    }
+    // The planner's necessary check uses the user's cones, not the narrowed ones, so that its
+    // "no grasp exists" is about the object.
+    result = PlanGrasps(*object, options);
   } catch (const std::invalid_argument& e) {
     progress.Step("");
     err << "fcgrasp plan: " << e.what() << "\n";
@@ -672,8 +662,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   summary << "fcgrasp plan: " << input << " (" << object->size() << " points), " << options.fingers
           << " fingers, mu " << report.mu;
   if (normal_error_deg > 0) {
-    summary << " (planned with " << Fixed(options.mu, 4) << " for normal errors up to "
-            << normal_error_deg << " deg)";
+    summary << " (planned with " << Fixed(NarrowedMu(options.mu, options.normal_margin), 4)
+            << " for normal errors up to " << normal_error_deg << " deg beyond each bound)";
   }
   summary << ", " << options.cone_edges << " cone edges, seed " << options.seed << "\n";
   const long excluded = s.excluded_orientation + s.excluded_normal_error;
@@ -693,8 +683,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << "contacts: " << excluded << " of " << object->size() << " points excluded, "
             << s.excluded_orientation << " whose normals may point inward (the surface's other "
             << "side within a few noise widths) and " << s.excluded_normal_error
-            << " whose error bound reaches the friction angle ("
-            << Fixed(std::atan(report.mu) * 180 / kPi, 1) << " deg)\n";
+            << " whose error bound" << (normal_error_deg > 0 ? " plus --normal-error" : "")
+            << " reaches the friction angle (" << Fixed(std::atan(report.mu) * 180 / kPi, 1)
+            << " deg)\n";
   }
   if (result.stop_reason == StopReason::kOneSidedForces) {
     // Rounded to the printed digits first, so that no "-0.000" appears.
@@ -770,8 +761,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << "no force-closure grasp found: " << Describe(result.stop_reason, options) << "\n";
     if (result.stop_reason == StopReason::kTooFewContacts) {
       summary << "the normals of " << excluded << " of the " << object->size()
-              << " points are too uncertain to plan on: give the noise (--noise), another "
-                 "neighbourhood (--normal-k), a larger --mu, or plan without the bounds "
+              << " points are too uncertain to plan on: try "
+              << (s.excluded_orientation > 0 ? "the sensor's noise (--noise), " : "")
+              << "another neighbourhood (--normal-k), a larger --mu, or no bounds "
                  "(--normal-confidence off)\n";
     } else if (s.rejected_closing > 0) {
       summary << "in " << s.rejected_closing << " of " << s.iterations

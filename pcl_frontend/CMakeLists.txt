@@ -1,5 +1,5 @@
 # fcgrasp::pcl, the front end: file loading (no PCL), mesh normals and sampling, pictures, and the
-# point-cloud pipeline (PCL only in cloud_pipeline.cc and the stages of stages.h).
+# point-cloud pipeline (cloud_pipeline.cc runs the stages of src/stages.h; PCL only in those).
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search features filters sample_consensus
   segmentation)
 

@@ -1,6 +1,7 @@
 #include "fcgrasp/friction_cone.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "format.h"
@@ -62,7 +63,8 @@ void FrictionCone::Edges(const Eigen::Vector3d& n, double mu, Eigen::Matrix3Xd* 
 double NarrowedMu(double mu, double angle) {
   if (angle == 0.0) return mu;
   const double half_angle = std::atan(mu) - angle;
-  return half_angle > 0.0 ? std::tan(half_angle) : 0.0;
+  // At most mu: tan(atan(mu) - tiny) may round an ulp above it.
+  return half_angle > 0.0 ? std::min(mu, std::tan(half_angle)) : 0.0;
 }
 
 }  // namespace fcgrasp

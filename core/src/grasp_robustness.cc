@@ -1,5 +1,6 @@
 #include "fcgrasp/grasp_robustness.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,7 +53,9 @@ GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vec
     w = base + std::tan(angle) * tangent;
     return LpClosureTest(w, true).force_closure;
   };
-  double lo = 0.0, hi = top;  // not force closure at lo (no friction), force closure at hi
+  // Force closure at hi; not at lo, or only within the resolution (without friction, 7 or more
+  // fingers can close: their threshold is then reported as the resolution).
+  double lo = 0.0, hi = top;
   if (at_mu.rank < 6) {
     hi = std::numeric_limits<double>::infinity();
   } else if (!at_mu.force_closure) {
@@ -69,7 +72,8 @@ GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vec
   // all: one LP at the resolution settles them. The others are bisected. (The LP's margin is no
   // guide to the threshold: it measures the weights of a positive combination, and stays near
   // its value at mu until the threshold, where it drops to 0.)
-  if (lo == 0.0 && closes(kRobustnessResolution)) hi = kRobustnessResolution;
+  const double tiny = std::min(kRobustnessResolution, top);
+  if (lo == 0.0 && closes(tiny)) hi = tiny;
   while (hi - lo > kRobustnessResolution) {
     const double mid = 0.5 * (lo + hi);
     (closes(mid) ? hi : lo) = mid;

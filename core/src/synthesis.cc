@@ -645,10 +645,10 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
     return result;
   }
   if (options.check_one_sided) {
-    // On the contacts, with the widest cone any of them plans with: one-sided there, one-sided
-    // with every narrower cone.
-    result.one_sided = OneSidedForces(object, NarrowedMu(options.mu, options.normal_margin),
-                                      options.cone_edges, ctx.region);
+    // On the points that can be contacts, with the user's cones: one-sided there, one-sided with
+    // every narrower cone the contacts plan with, and the verdict is about the true cones of mu
+    // (not the narrowed ones, which would prove nothing about the object).
+    result.one_sided = OneSidedForces(object, options.mu, options.cone_edges, ctx.region);
     if (result.one_sided.one_sided) {
       result.stop_reason = StopReason::kOneSidedForces;
       result.stats.elapsed_ms =

@@ -51,14 +51,15 @@ bool UsableNormal(const Eigen::Vector3d& v, double min_norm) {
   return std::isfinite(norm) && norm > min_norm;
 }
 
-// Crop, curvature filter, downsampling and the torque reference: the common tail of both entry
-// points. `object` holds the full-resolution object with its normals.
 // Where the object's normals came from, for their confidence.
 struct NormalEvidence {
   bool estimated = false;            // PCA normals: bounds from their neighbourhoods
   std::vector<char> file_disagrees;  // a file's normals that the front end would flip
+  NormalUncertainty given;           // already known for every column (merged views)
 };
 
+// Crop, curvature filter, downsampling, the normals' confidence and the torque reference: the
+// common tail of both entry points. `pts` and `nrm` hold the full-resolution object.
 PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
                       const Eigen::VectorXd& curv, const std::vector<int>& source,
                       const PipelineOptions& o, PipelineReport report, Clock::time_point t0,
@@ -133,7 +134,13 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   report.output_points = static_cast<int>(picked.size());
   out.uncertainty.error = Eigen::VectorXd::Zero(picked.size());
   out.uncertainty.orientation_confidence = Eigen::VectorXd::Ones(picked.size());
-  if (o.normal_confidence && evidence.estimated) {
+  if (evidence.given.error.size() == pts.cols()) {
+    for (size_t k = 0; k < picked.size(); ++k) {
+      out.uncertainty.error(k) = evidence.given.error(region[picked[k]]);
+      out.uncertainty.orientation_confidence(k) =
+          evidence.given.orientation_confidence(region[picked[k]]);
+    }
+  } else if (o.normal_confidence && evidence.estimated) {
     Step(o, "estimating the normals' confidence");
     std::vector<int> queries(picked.size());
     for (size_t k = 0; k < picked.size(); ++k) queries[k] = region[picked[k]];
@@ -355,25 +362,28 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
   per_view.crop_sphere.reset();
   per_view.crop_indices.clear();
   per_view.flat_fraction = 1.0;
-  per_view.target_points = 0;
-  per_view.normal_confidence = false;  // on the merged object, where the views overlap
+  per_view.target_points = 0;  // the confidence too is each view's: its normals come from it
   std::vector<PreparedObject> parts;
   PipelineReport report;
-  int estimated_views = 0;
   Eigen::Index total = 0;
   for (size_t v = 0; v < views.size(); ++v) {
     try {
       PipelineOptions vo = per_view;
       if (views[v].normals.cols() > 0 && o.normals != NormalSource::kEstimate) {
-        vo.orientation =
-            o.orientation == NormalOrientation::kKeep ? o.orientation : NormalOrientation::kAuto;
+        vo.orientation = NormalOrientation::kAuto;
       }
+      if (o.orientation == NormalOrientation::kKeep) vo.orientation = o.orientation;
       parts.push_back(PrepareObject(views[v], vo));
     } catch (const std::invalid_argument& e) {
       Fail("view ", v + 1, ": ", e.what());
     }
     const PipelineReport& r = parts.back().report;
-    estimated_views += r.normals.rfind("estimated", 0) == 0 ? 1 : 0;
+    if (r.file_normals_disagreeing >= 0) {
+      report.file_normals_disagreeing = std::max(0, report.file_normals_disagreeing) +
+                                        r.file_normals_disagreeing;
+    }
+    report.file_normals_reoriented = report.file_normals_reoriented || r.file_normals_reoriented;
+    report.noise = std::max(report.noise, r.noise);
     report.input_points += r.input_points;
     report.finite_points += r.finite_points;
     report.plane_inliers += r.plane_inliers;
@@ -386,6 +396,9 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
   report.single_view = false;
   Eigen::Matrix3Xd pts(3, total), nrm(3, total);
   Eigen::VectorXd curv(total);
+  NormalEvidence evidence;
+  evidence.given.error.resize(total);
+  evidence.given.orientation_confidence.resize(total);
   std::vector<int> source;
   Eigen::Index col = 0;
   int offset = 0;
@@ -394,12 +407,13 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
     pts.middleCols(col, c) = parts[v].points;
     nrm.middleCols(col, c) = parts[v].normals;
     curv.segment(col, c) = parts[v].curvature;
+    evidence.given.error.segment(col, c) = parts[v].uncertainty.error;
+    evidence.given.orientation_confidence.segment(col, c) =
+        parts[v].uncertainty.orientation_confidence;
     for (int s : parts[v].source_index) source.push_back(s < 0 ? -1 : s + offset);
     col += c;
     offset += static_cast<int>(views[v].points.cols());
   }
-  NormalEvidence evidence;
-  evidence.estimated = estimated_views > 0;
   return Finish(pts, nrm, curv, source, o, report, t0, evidence);
 }
 

@@ -11,7 +11,7 @@
 namespace fcgrasp::frontend::internal {
 
 // One real point per occupied voxel (the one nearest the voxel's centre), with the voxel size
-// searched for so that about `target` points remain. Returns positions into `rows`.
+// searched for so that about `target` points remain. Returns column indices of `pts`.
 std::vector<int> Downsample(const Eigen::Matrix3Xd& pts, int target, double* leaf_out) {
   const int n = static_cast<int>(pts.cols());
   *leaf_out = 0.0;

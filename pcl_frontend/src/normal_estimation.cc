@@ -1,4 +1,4 @@
-// PCA normals of the neighbours (PCL's NormalEstimationOMP, on all cores), then oriented.
+// PCA normals of the neighbours (PCL's NormalEstimationOMP, on o.threads cores, 0 for all), then oriented.
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/search/kdtree.h>
 

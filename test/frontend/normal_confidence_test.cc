@@ -213,5 +213,42 @@ TEST(NormalConfidence, KeepIsForFileNormals) {
   }
 }
 
+// Merged views keep each view's own confidence: a view with exact file normals has bounds of 0,
+// a view whose normals were estimated has its own bounds, and `keep` still needs file normals.
+TEST(NormalConfidence, MergedViewsKeepEachViewsConfidence) {
+  const Samples a = BoxSurface(Eigen::Vector3d(0.06, 0.06, 0.06), 6000, 0.0, 8);
+  Surface with_normals = a.cloud;
+  with_normals.normals = a.truth;
+  Samples b = BoxSurface(Eigen::Vector3d(0.06, 0.06, 0.06), 12000, kNoise, 9);
+  b.cloud.viewpoint = Eigen::Vector3d(0.5, 0.2, 0.3);
+  b.cloud.viewpoint_is_default = false;
+  // The second view sees only the faces that face its sensor.
+  Surface seen;
+  std::vector<Eigen::Vector3d> kept;
+  for (Eigen::Index i = 0; i < b.cloud.points.cols(); ++i) {
+    if (b.truth.col(i).dot(*b.cloud.viewpoint - b.cloud.points.col(i)) > 0) {
+      kept.push_back(b.cloud.points.col(i));
+    }
+  }
+  seen.points.resize(3, static_cast<Eigen::Index>(kept.size()));
+  for (size_t i = 0; i < kept.size(); ++i) seen.points.col(i) = kept[i];
+  seen.viewpoint = b.cloud.viewpoint;
+  seen.viewpoint_is_default = false;
+  PipelineOptions o;
+  o.threads = 2;
+  o.target_points = 0;
+  const PreparedObject p = PrepareViews({with_normals, seen}, o);
+  double file_max = 0.0, estimated_max = 0.0;
+  for (Eigen::Index k = 0; k < p.points.cols(); ++k) {
+    const bool from_file = p.source_index[k] < with_normals.points.cols();
+    (from_file ? file_max : estimated_max) =
+        std::max(from_file ? file_max : estimated_max, p.uncertainty.error(k));
+  }
+  EXPECT_EQ(file_max, 0.0);
+  EXPECT_GT(estimated_max, 0.1);
+  o.orientation = NormalOrientation::kKeep;
+  EXPECT_THROW(PrepareViews({with_normals, seen}, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace fcgrasp::frontend

@@ -89,8 +89,9 @@ struct SynthesisOptions {
   /// grasp_robustness.h): about 20 complete LPs per grasp, in the search threads.
   bool measure_robustness = true;
   /// Before searching, run the necessary check OneSidedForces (force_half_space.h) on the
-  /// region: when every friction cone lies in one open half-space no grasp exists, and the call
-  /// returns at once with StopReason::kOneSidedForces instead of searching until a limit.
+  /// region's points that can be contacts, with the cones of mu (not narrowed): when every
+  /// friction cone lies in one open half-space no grasp exists, and the call returns at once
+  /// with StopReason::kOneSidedForces instead of searching until a limit.
   bool check_one_sided = true;
 };
 

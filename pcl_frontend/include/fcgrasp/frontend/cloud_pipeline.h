@@ -100,7 +100,8 @@ struct PipelineOptions {
   /// a grid whose size is searched for, so every kept point has its full-resolution normal.
   int target_points = 3000;
   /// Estimate each estimated normal's error bound and orientation confidence
-  /// (PreparedObject::normal_error, orientation_confidence; normal_confidence.h explains how), so
+  /// (PreparedObject::uncertainty; pcl_frontend/src/normal_confidence.cc explains how), and mark
+  /// a file's normals that disagree with the front end's orientation as unsure, so
   /// that the planner narrows each contact's cone by its own bound and leaves out the points
   /// that may point inward. Off: every normal counts as exact, as before there were bounds.
   bool normal_confidence = true;
