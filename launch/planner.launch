@@ -13,6 +13,10 @@
   <arg name="test" default="basis"/>
   <!-- Keep the deepest completion of a scan instead of the first (with test cone or cone-full). -->
   <arg name="deepest" default="false"/>
+  <!-- Bound each estimated normal's error and narrow each contact's cone by it (README, "Normal
+       confidence"); noise: the sensor's depth noise in metres, 0 to estimate it. -->
+  <arg name="normal_confidence" default="true"/>
+  <arg name="noise" default="0.0"/>
 
   <arg name="own_manager" value="$(eval manager == '')"/>
   <arg name="manager_name" value="$(eval (name + '_manager') if manager == '' else manager)"/>
@@ -28,5 +32,7 @@
     <param name="cluster" value="$(arg cluster)"/>
     <param name="test" value="$(arg test)"/>
     <param name="deepest" value="$(arg deepest)"/>
+    <param name="normal_confidence" value="$(arg normal_confidence)"/>
+    <param name="noise" value="$(arg noise)"/>
   </node>
 </launch>
