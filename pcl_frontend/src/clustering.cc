@@ -1,4 +1,5 @@
 // Euclidean clustering (PCL), and the scan's resolution that its default tolerance follows.
+#include <pcl/memory.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
@@ -35,7 +36,7 @@ double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
 int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tolerance,
                 std::vector<int>* idx) {
   Cloud::Ptr cloud = ToCloud(p, *idx);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
   tree->setInputCloud(cloud);
   std::vector<pcl::PointIndices> clusters;
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;

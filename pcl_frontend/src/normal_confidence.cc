@@ -30,6 +30,7 @@
 // normals. (A file's normals that the front end re-oriented do not get it: on clean samples of
 // the bowl the orientation errs in whole patches, where no neighbour disagrees, and leaving out
 // the points it doubts made 9 of 20 grasps hold instead of 18 of 20.)
+#include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -68,7 +69,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   out.error = Eigen::VectorXd::Zero(q);
   out.orientation = Eigen::VectorXd::Ones(q);
   if (n < 3 || q == 0) return out;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  const auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->resize(n);
   for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
   pcl::search::KdTree<pcl::PointXYZ> tree;

@@ -1,4 +1,5 @@
 // PCA normals of the neighbours (PCL's NormalEstimationOMP, on o.threads cores, 0 for all), then oriented.
+#include <pcl/memory.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/search/kdtree.h>
 
@@ -27,7 +28,7 @@ void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
                      const std::optional<Eigen::Vector3d>& sensor, std::vector<int>* idx,
                      Eigen::Matrix3Xd* normals, Eigen::VectorXd* curvature) {
   Cloud::Ptr cloud = ToCloud(p, *idx);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
   tree->setInputCloud(cloud);
   pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne(Threads(o.threads));
   ne.setInputCloud(cloud);

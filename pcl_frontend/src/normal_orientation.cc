@@ -1,5 +1,6 @@
 // Orientation of normals: outward for a complete object (visibility votes, then propagation),
 // and the check of a file's normals against it.
+#include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -41,7 +42,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
                    Eigen::Matrix3Xd* normals, bool accurate_axes) {
   const int n = static_cast<int>(points.cols());
   if (n == 0) return;
-  Cloud::Ptr cloud(new Cloud);
+  const auto cloud = pcl::make_shared<Cloud>();
   cloud->resize(n);
   for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
   pcl::search::KdTree<pcl::PointXYZ> tree;
@@ -258,7 +259,7 @@ FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
   // not across a thin wall). A file whose signs were never oriented is inconsistent at about
   // half its pairs; a one-sided sheet (a face, seen from both sides) is where our orientation
   // is the inconsistent one, and it must not overrule the file there.
-  Cloud::Ptr cloud(new Cloud);
+  const auto cloud = pcl::make_shared<Cloud>();
   cloud->resize(n);
   for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
   pcl::search::KdTree<pcl::PointXYZ> tree;
