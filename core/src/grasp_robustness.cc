@@ -31,13 +31,28 @@ WrenchMatrix UniformConeWrenches(const ObjectModel& object, const std::vector<in
 
 GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vector<int>& contacts,
                                        double mu, int cone_edges, bool closes_at_mu) {
-  const FrictionCone validated(mu, cone_edges);
+  const FrictionCone validated(mu, cone_edges);  // throws on a bad mu or edge count
+  const FrictionCone unit(1.0, cone_edges);
   const Eigen::Index columns = static_cast<Eigen::Index>(contacts.size()) * cone_edges;
   // Edge j of a contact is -n + s d_j, so its wrench is w(-n) + s w(d_j): the wrenches at any
   // coefficient s are base + s tangent, computed once.
-  const WrenchMatrix base = UniformConeWrenches(object, contacts, 0.0, cone_edges);
-  const WrenchMatrix tangent = UniformConeWrenches(object, contacts, 1.0, cone_edges) - base;
-  WrenchMatrix w(6, columns);
+  WrenchMatrix base(6, columns), tangent(6, columns), w(6, columns);
+  Eigen::Matrix3Xd edges(3, cone_edges);
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    const int i = contacts[c];
+    if (i < 0 || i >= object.size()) {
+      internal::ThrowInvalid("contact index ", i, " is outside the object's ", object.size(),
+                             " points");
+    }
+    const Eigen::Vector3d n = object.normals().col(i);
+    unit.Edges(n, &edges);
+    const Wrench normal = object.WrenchAt(i, -n);
+    for (int j = 0; j < cone_edges; ++j) {
+      const Eigen::Index col = static_cast<Eigen::Index>(c) * cone_edges + j;
+      base.col(col) = normal;
+      tangent.col(col) = object.WrenchAt(i, edges.col(j) + n);
+    }
+  }
   GraspRobustness out;
   const double top = std::atan(mu);
   // For every coefficient > 0 the edges of a contact span its normal and both tangents, so the
