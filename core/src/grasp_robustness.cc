@@ -9,34 +9,16 @@
 #include "format.h"
 
 namespace fcgrasp {
+namespace {
 
-WrenchMatrix UniformConeWrenches(const ObjectModel& object, const std::vector<int>& contacts,
-                                 double mu, int cone_edges) {
-  const FrictionCone cone(1.0, cone_edges);
-  WrenchMatrix w(6, static_cast<Eigen::Index>(contacts.size()) * cone_edges);
-  Eigen::Matrix3Xd edges(3, cone_edges);
-  for (size_t c = 0; c < contacts.size(); ++c) {
-    const int i = contacts[c];
-    if (i < 0 || i >= object.size()) {
-      internal::ThrowInvalid("contact index ", i, " is outside the object's ", object.size(),
-                             " points");
-    }
-    cone.Edges(object.normals().col(i), mu, &edges);
-    for (int j = 0; j < cone_edges; ++j) {
-      w.col(static_cast<Eigen::Index>(c) * cone_edges + j) = object.WrenchAt(i, edges.col(j));
-    }
-  }
-  return w;
-}
-
-GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vector<int>& contacts,
-                                       double mu, int cone_edges, bool closes_at_mu) {
-  const FrictionCone validated(mu, cone_edges);  // throws on a bad mu or edge count
+// Edge j of a contact is -n + s d_j, so its wrench is w(-n) + s w(d_j): the wrenches of
+// `contacts` at any coefficient s are base + s tangent.
+void BaseAndTangent(const ObjectModel& object, const std::vector<int>& contacts, int cone_edges,
+                    WrenchMatrix* base, WrenchMatrix* tangent) {
   const FrictionCone unit(1.0, cone_edges);
   const Eigen::Index columns = static_cast<Eigen::Index>(contacts.size()) * cone_edges;
-  // Edge j of a contact is -n + s d_j, so its wrench is w(-n) + s w(d_j): the wrenches at any
-  // coefficient s are base + s tangent, computed once.
-  WrenchMatrix base(6, columns), tangent(6, columns), w(6, columns);
+  base->resize(6, columns);
+  tangent->resize(6, columns);
   Eigen::Matrix3Xd edges(3, cone_edges);
   for (size_t c = 0; c < contacts.size(); ++c) {
     const int i = contacts[c];
@@ -49,10 +31,27 @@ GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vec
     const Wrench normal = object.WrenchAt(i, -n);
     for (int j = 0; j < cone_edges; ++j) {
       const Eigen::Index col = static_cast<Eigen::Index>(c) * cone_edges + j;
-      base.col(col) = normal;
-      tangent.col(col) = object.WrenchAt(i, edges.col(j) + n);
+      base->col(col) = normal;
+      tangent->col(col) = object.WrenchAt(i, edges.col(j) + n);
     }
   }
+}
+
+}  // namespace
+
+WrenchMatrix UniformConeWrenches(const ObjectModel& object, const std::vector<int>& contacts,
+                                 double mu, int cone_edges) {
+  WrenchMatrix base, tangent;
+  BaseAndTangent(object, contacts, cone_edges, &base, &tangent);
+  return base + mu * tangent;
+}
+
+GraspRobustness MeasureGraspRobustness(const ObjectModel& object, const std::vector<int>& contacts,
+                                       double mu, int cone_edges, bool closes_at_mu) {
+  const FrictionCone validated(mu, cone_edges);  // throws on a bad mu or edge count
+  WrenchMatrix base, tangent;
+  BaseAndTangent(object, contacts, cone_edges, &base, &tangent);
+  WrenchMatrix w(6, base.cols());
   GraspRobustness out;
   const double top = std::atan(mu);
   // For every coefficient > 0 the edges of a contact span its normal and both tangents, so the

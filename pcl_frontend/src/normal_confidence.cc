@@ -41,6 +41,7 @@
 #include <limits>
 #include <vector>
 
+#include "pcl_cloud.h"
 #include "stages.h"
 
 namespace fcgrasp::frontend::internal {
@@ -69,9 +70,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   out.error = Eigen::VectorXd::Zero(q);
   out.orientation = Eigen::VectorXd::Ones(q);
   if (n < 3 || q == 0) return out;
-  const auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->resize(n);
-  for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
+  const Cloud::Ptr cloud = ToCloud(points);
   pcl::search::KdTree<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   const int k = std::min(neighbours, n);

@@ -12,12 +12,11 @@
 #include <queue>
 #include <vector>
 
+#include "pcl_cloud.h"
 #include "stages.h"
 
 namespace fcgrasp::frontend::internal {
 namespace {
-
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 // A grid cell index, clamped to the 31 bits the keys hold: a far outlier over a tiny spacing
 // would otherwise overflow the conversion (undefined behaviour), and shares the edge cell instead.
@@ -42,9 +41,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
                    Eigen::Matrix3Xd* normals, bool accurate_axes) {
   const int n = static_cast<int>(points.cols());
   if (n == 0) return;
-  const auto cloud = pcl::make_shared<Cloud>();
-  cloud->resize(n);
-  for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
+  const Cloud::Ptr cloud = ToCloud(points);
   pcl::search::KdTree<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   constexpr int kGraph = 10;
@@ -259,9 +256,7 @@ FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
   // not across a thin wall). A file whose signs were never oriented is inconsistent at about
   // half its pairs; a one-sided sheet (a face, seen from both sides) is where our orientation
   // is the inconsistent one, and it must not overrule the file there.
-  const auto cloud = pcl::make_shared<Cloud>();
-  cloud->resize(n);
-  for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points.col(i).cast<float>();
+  const Cloud::Ptr cloud = ToCloud(points);
   pcl::search::KdTree<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   constexpr int kPairs = 8;

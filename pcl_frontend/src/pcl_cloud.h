@@ -30,4 +30,12 @@ inline Cloud::Ptr ToCloud(const Eigen::Matrix3Xd& p, const std::vector<int>& idx
   return cloud;
 }
 
+/// Every column of `p`, in single precision.
+inline Cloud::Ptr ToCloud(const Eigen::Matrix3Xd& p) {
+  Cloud::Ptr cloud = pcl::make_shared<Cloud>();
+  cloud->resize(static_cast<size_t>(p.cols()));
+  for (Eigen::Index i = 0; i < p.cols(); ++i) (*cloud)[i].getVector3fMap() = p.col(i).cast<float>();
+  return cloud;
+}
+
 }  // namespace fcgrasp::frontend::internal
