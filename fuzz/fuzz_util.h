@@ -81,6 +81,15 @@ inline void CheckGrasps(const ObjectModel& object, const SynthesisOptions& optio
         }
       }
     }
+    // The robustness figures, when measured: the grasp closes at mu, so min_mu <= mu and the
+    // tolerance is its angle to atan(mu).
+    if (options.measure_robustness &&
+        (!(grasp.min_mu <= options.mu * (1 + 1e-12)) ||
+         !(std::abs(grasp.normal_tolerance - (std::atan(options.mu) - std::atan(grasp.min_mu))) <=
+           1e-9))) {
+      Violated(name + ": robustness figures that disagree (min_mu " + std::to_string(grasp.min_mu) +
+               ", tolerance " + std::to_string(grasp.normal_tolerance) + ")");
+    }
     WrenchMatrix wrenches = GraspWrenches(object, grasp);
     const int m = options.cone_edges;
     if (wrenches.cols() > kFullCheckWrenches && grasp.test == ClosureTestKind::kBasis) {

@@ -125,6 +125,9 @@ int PlannerTarget(const uint8_t* data, size_t size) {
   o.deepest_completion = scan & 128;
   o.seed = in.Byte();
   o.threads = 1;
+  // Each grasp's robustness figures take about 20 complete LPs over all n m wrenches, the cost
+  // of the full check: kept to the same size (32 fingers x 32 edges took 10 s with ASan).
+  o.measure_robustness = o.fingers * o.cone_edges <= kFullCheckWrenches;
   o.time_limit_s = (flags & 64) ? -1.0 : 0.1;
   const double scale = std::pow(10.0, in.Byte() % 19 - 9);
   const uint8_t offset_byte = in.Byte();
