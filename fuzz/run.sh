@@ -52,7 +52,13 @@ run_one() {
   local execs rate crashes
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  crashes=$(find "$artifacts" -type f | wc -l)
+  # crash-, leak-, timeout- and oom- inputs fail the run; a slow-unit- one (over 10 s, under the
+  # timeout) is kept for a look but is not a failure.
+  crashes=$(find "$artifacts" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' \
+    -o -name 'oom-*' \) | wc -l)
+  local slow
+  slow=$(find "$artifacts" -type f -name 'slow-unit-*' | wc -l)
+  if ((slow > 0)); then echo "fuzz/run.sh: $t: $slow slow input(s) kept in $artifacts" >>"$log"; fi
   echo "${execs:-?} ${rate:-?} $crashes $rc" >"$build/fuzz-logs/$t.result"
 }
 
