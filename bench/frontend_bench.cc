@@ -140,6 +140,13 @@ struct Tally {
   double PerSecond() const { return seconds > 0 ? planned / seconds : 0.0; }
 };
 
+// The wrenches of grasp `g` at the same contacts of `real` (the true normals), each contact's
+// edges rebuilt with `cone` around its true normal.
+WrenchMatrix RebuiltWrenches(const ObjectModel& real, Grasp g, const FrictionCone& cone) {
+  for (size_t c = 0; c < g.contacts.size(); ++c) g.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
+  return GraspWrenches(real, g);
+}
+
 // Plans `grasps` grasps on `cloud` with setting `s` and judges each with the true normals.
 Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_normals,
                    frontend::PipelineOptions po, const RobustnessSetting& s, int grasps,
@@ -178,14 +185,8 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
   const FrictionCone cone(so.mu, so.cone_edges);
   const FrictionCone fine(so.mu, 32);
   for (const Grasp& g : r.grasps) {
-    Grasp rebuilt = g;
-    Grasp rebuilt_fine = g;
-    for (size_t c = 0; c < g.contacts.size(); ++c) {
-      rebuilt.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
-      rebuilt_fine.edges[c] = fine.Edges(real.normals().col(g.contacts[c]));
-    }
-    t.closing += checker.Check(GraspWrenches(real, rebuilt)).force_closure;
-    t.closing_fine += LpClosureTest(GraspWrenches(real, rebuilt_fine)).force_closure;
+    t.closing += checker.Check(RebuiltWrenches(real, g, cone)).force_closure;
+    t.closing_fine += LpClosureTest(RebuiltWrenches(real, g, fine)).force_closure;
     t.tolerance_deg.push_back(g.normal_tolerance * 180 / kPi);
   }
   t.planned = static_cast<int>(r.grasps.size());
@@ -460,11 +461,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         const ObjectModel real(obj.points, truth, mo);
         const FrictionCone cone(so.mu, so.cone_edges);
         for (const Grasp& g : r.grasps) {
-          Grasp rebuilt = g;
-          for (size_t c = 0; c < g.contacts.size(); ++c) {
-            rebuilt.edges[c] = cone.Edges(real.normals().col(g.contacts[c]));
-          }
-          holding[variant] += checker.Check(GraspWrenches(real, rebuilt)).force_closure;
+          holding[variant] += checker.Check(RebuiltWrenches(real, g, cone)).force_closure;
         }
         any_limit = any_limit || r.stop_reason == StopReason::kTimeLimit;
         if (variant) {
