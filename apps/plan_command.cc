@@ -82,6 +82,15 @@ std::string PlanUsage() {
          "  --keep-outliers      no statistical outlier removal before estimating normals\n"
          "  --remove-plane       remove the largest plane (a table), keep the sensor's side\n"
          "  --plane-distance D   its RANSAC inlier distance (default 0.4% of the diagonal)\n"
+         "  --table-clearance D  once the table is removed, points within D of it are not\n"
+         "                       contacts: no finger reaches under the object (default 0.01,\n"
+         "                       a fingertip's radius in metres; 0 = none)\n"
+         "  --complete C         complete a single view's unseen side: none (default),\n"
+         "                       symmetry (mirror about the most plausible vertical plane),\n"
+         "                       primitive (a fitted cylinder, sphere or box) or auto (the\n"
+         "                       candidate the sensor's view contradicts least); needs the\n"
+         "                       sensor origin and --remove-plane or --up\n"
+         "  --up X,Y,Z           the up direction, for --complete without a table\n"
          "  --cluster C          Euclidean clustering: largest, or nearest (to --cluster-near)\n"
          "  --cluster-near X,Y,Z the point the nearest cluster is chosen by\n"
          "  --cluster-tolerance D  largest gap inside a cluster (default 4x the point spacing)\n"
@@ -109,6 +118,8 @@ std::string PlanUsage() {
          "  --threads N          threads, 0 = all cores (default 1); the grasps do not depend\n"
          "                       on it (normal estimation uses all cores unless N > 0)\n"
          "  --min-distance D     minimum distance between contacts, input units (default 0)\n"
+         "  --max-predicted K    at most K contacts of a grasp on points that --complete\n"
+         "                       predicted, -1 = any (default 2)\n"
          "  --max-iterations N   first-finger sets to draw per grasp at most (default 1000000)\n"
          "  --time-limit S       seconds before giving up (default 10)\n"
          "  --allow-closing-first  do not reject first n-1 fingers that already close\n"
@@ -147,6 +158,7 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
   j.Member("torque_reference", Vector3Json(object.torque_reference()));
   j.Member("torque_scale", object.torque_scale());
   j.Member("seed", r.options.seed);
+  j.Member("max_predicted", r.options.max_predicted);
   // Points that could not be contacts: their normals may point inward, or their error bound
   // reaches the friction angle (synthesis.h).
   j.Member("excluded", {{"orientation", r.result->stats.excluded_orientation},
@@ -189,6 +201,7 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
         text.append(",\"source_index\":");
         cli::AppendJsonNumber(&text, static_cast<long long>(r.source_index[i]));
       }
+      text.append(object.observed()[i] ? ",\"observed\":true" : ",\"observed\":false");
       const Eigen::Matrix3Xd& edges = grasp.edges[c];
       if (!cached_edges[i]) {
         cached_edges[i] = &edges;
@@ -223,8 +236,10 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
     j.RawElement(text);
   }
   j.EndArray();
-  j.Member("timing_ms",
-           {{"load", r.load_ms}, {"normals", r.normals_ms}, {"plan", r.result->stats.elapsed_ms}});
+  j.Member("timing_ms", {{"load", r.load_ms},
+                         {"normals", r.normals_ms},
+                         {"completion", r.pipeline ? r.pipeline->completion_ms : 0.0},
+                         {"plan", r.result->stats.elapsed_ms}});
   if (r.pipeline) {
     const frontend::PipelineReport& p = *r.pipeline;
     j.Member("pipeline", {{"input_points", p.input_points},
@@ -240,7 +255,11 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
                           {"downsample_leaf", p.downsample_leaf},
                           {"noise", p.noise},
                           {"file_normals_disagreeing", p.file_normals_disagreeing},
-                          {"file_normals_reoriented", p.file_normals_reoriented}});
+                          {"file_normals_reoriented", p.file_normals_reoriented},
+                          {"completion", p.completion},
+                          {"predicted_points", p.predicted_points},
+                          {"completion_free_space", p.completion_free_space},
+                          {"table_clearance_excluded", p.table_clearance_excluded}});
   }
   j.Member("stop_reason", Describe(r.result->stop_reason, r.options));
   j.Finish();
@@ -285,6 +304,8 @@ void ValidatePlanOptions(const SynthesisOptions& o, const frontend::PipelineOpti
   Require(o.alpha >= 0 && o.alpha <= 1, "--alpha", "in [0, 1]", o.alpha);
   Require(o.nbpoints >= 1, "--nbpoints", ">= 1", o.nbpoints);
   Require(o.threads >= 0, "--threads", ">= 0", o.threads);
+  Require(o.max_predicted <= o.fingers, "--max-predicted",
+          "at most --fingers (" + std::to_string(o.fingers) + "), or -1 for any", o.max_predicted);
   Require(o.min_contact_distance >= 0 && std::isfinite(o.min_contact_distance),
           "--min-distance", "finite and >= 0", o.min_contact_distance);
   Require(o.max_iterations >= 1, "--max-iterations", ">= 1", o.max_iterations);
@@ -422,6 +443,29 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         front.remove_outliers = false;
       } else if (arg == "--remove-plane") {
         front.remove_plane = true;
+      } else if (arg == "--table-clearance") {
+        front.table_clearance = cursor.Number<double>();
+        Require(front.table_clearance >= 0 && std::isfinite(front.table_clearance), arg,
+                "finite and >= 0", front.table_clearance);
+      } else if (arg == "--complete") {
+        const std::string& v = cursor.Value();
+        if (v == "none") {
+          front.complete = frontend::Completion::kNone;
+        } else if (v == "symmetry") {
+          front.complete = frontend::Completion::kSymmetry;
+        } else if (v == "primitive") {
+          front.complete = frontend::Completion::kPrimitive;
+        } else if (v == "auto") {
+          front.complete = frontend::Completion::kAuto;
+        } else {
+          throw UsageError("--complete: unknown completion '" + v +
+                           "' (known: none, symmetry, primitive, auto)");
+        }
+      } else if (arg == "--up") {
+        front.up = ParseVector3(arg, cursor.Value());
+        if (!(front.up->norm() > 0)) throw UsageError("--up: the direction must not be zero");
+      } else if (arg == "--max-predicted") {
+        options.max_predicted = cursor.Number<int>();
       } else if (arg == "--plane-distance") {
         front.plane_distance = cursor.Number<double>();
         Require(front.plane_distance > 0 && std::isfinite(front.plane_distance), arg,
@@ -537,8 +581,14 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         prepared = Pipeline().prepare_views(views, front);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(input + ": " + e.what());
+      } catch (const frontend::CompletionFailed& e) {
+        // A valid view that no shape explains: like "no grasp exists", not bad input.
+        progress.Step("");
+        err << "fcgrasp plan: " << input << ": " << e.what() << "\n";
+        return 1;
       }
       ObjectModelOptions mo;
+      mo.observed = prepared.observed;
       mo.torque_reference = prepared.torque_reference;
       mo.torque_scale = prepared.torque_scale;
       const frontend::PipelineReport& pr = prepared.report;
@@ -678,6 +728,17 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (p.region_points != p.object_points) summary << ", " << p.region_points << " in the region";
     if (p.output_points != p.region_points) summary << ", downsampled to " << p.output_points;
     summary << " (" << Fixed(load_ms + p.total_ms, 1) << " ms)\n";
+    if (p.completion != "none") {
+      summary << "completion: " << p.completion << ", " << p.predicted_points
+              << " predicted points added (" << Fixed(100.0 * p.completion_free_space, 1)
+              << "% of them where the sensor saw empty space); " << object->predicted_points()
+              << " of the " << object->size() << " planner points are predicted\n"
+              << "  candidates: " << p.completion_candidates << "\n";
+    }
+    if (p.table_clearance_excluded > 0) {
+      summary << "table: " << p.table_clearance_excluded << " points within "
+              << NumberText(front.table_clearance) << " of it are not contacts\n";
+    }
   }
   if (excluded > 0) {
     summary << "contacts: " << excluded << " of " << object->size() << " points excluded, "
@@ -704,8 +765,10 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                     : "with these cones nothing can hold the object against a push along -d (the "
                       "true Coulomb cones reach past that plane: more --edges may find a grasp).\n")
             << (report.pipeline && report.pipeline->single_view
-                    ? "The cloud is a single view of the object: merge registered views from "
-                      "around it (fcgrasp plan view1.pcd view2.pcd ...) or plan on a mesh.\n"
+                    ? "The cloud is a single view of the object: complete its unseen side "
+                      "(--complete auto, with --remove-plane or --up), merge registered views "
+                      "from around it (fcgrasp plan view1.pcd view2.pcd ...) or plan on a "
+                      "mesh.\n"
                     : "The points cover one side of the object only: add points from the other "
                       "sides (merge views, or widen the crop).\n");
     if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
@@ -718,6 +781,18 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << " (" << Describe(result.stop_reason, options) << ")";
   }
   summary << "\n";
+  if (object->predicted_points() > 0 && !result.grasps.empty()) {
+    long predicted = 0, contacts = 0;
+    for (const Grasp& g : result.grasps) {
+      for (bool seen : g.observed) predicted += seen ? 0 : 1;
+      contacts += static_cast<long>(g.contacts.size());
+    }
+    summary << "completed shape: " << predicted << " of the " << contacts
+            << " contacts are on predicted points (at most "
+            << (options.max_predicted < 0 ? std::string("any") : std::to_string(options.max_predicted))
+            <<  " per grasp, marked *); each grasp is force closure on the completed shape, which is the "
+               "seen points plus a guess of the unseen side\n";
+  }
   // A terminal gets the first grasps; all of them go to the JSON.
   constexpr size_t kShown = 20;
   for (size_t g = 0; g < result.grasps.size(); ++g) {
@@ -728,7 +803,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     }
     const Grasp& grasp = result.grasps[g];
     summary << "  grasp " << g + 1 << ": contacts";
-    for (int c : grasp.contacts) summary << ' ' << c;
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      summary << ' ' << grasp.contacts[c] << (grasp.observed[c] ? "" : "*");
+    }
     summary << "  basis quality " << Fixed(grasp.basis_quality, 4) << "  tolerance "
             << Fixed(grasp.normal_tolerance * 180 / kPi, 2) << " deg  min mu "
             << Fixed(grasp.min_mu, 4) << "  test " << ToString(grasp.test);

@@ -6,12 +6,16 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search features filters 
 add_library(fcgrasp_pcl STATIC
   src/cloud_pipeline.cc
   src/clustering.cc
+  src/completion.cc
+  src/completion_primitive.cc
+  src/completion_symmetry.cc
   src/downsampling.cc
   src/normal_estimation.cc
   src/normal_confidence.cc
   src/normal_orientation.cc
   src/outlier_removal.cc
   src/plane_removal.cc
+  src/sensor_view.cc
   src/export.cc
   src/load_surface.cc
   src/mesh.cc

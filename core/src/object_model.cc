@@ -90,6 +90,11 @@ ObjectModel::ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
                    orientation_confidence_(i));
     }
   }
+  observed_ = options.observed.empty() ? std::vector<bool>(n, true) : options.observed;
+  if (static_cast<Eigen::Index>(observed_.size()) != n) {
+    ThrowInvalid("object has ", n, " points but ", observed_.size(), " observed flags");
+  }
+  predicted_points_ = static_cast<int>(std::count(observed_.begin(), observed_.end(), false));
   WrenchMatrix normal_forces(6, points_.cols());
   for (Eigen::Index i = 0; i < points_.cols(); ++i) {
     normal_forces.col(i) = WrenchAt(static_cast<int>(i), -normals_.col(i));

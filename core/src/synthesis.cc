@@ -70,6 +70,10 @@ std::string Describe(StopReason reason, const SynthesisOptions& options) {
     case StopReason::kTooFewContacts:
       out << "fewer than " << options.fingers
           << " points can be contacts once the uncertain normals are excluded";
+      if (options.max_predicted >= 0 && options.max_predicted < options.fingers) {
+        out << ", or fewer than " << options.fingers - options.max_predicted
+            << " seen points (at most " << options.max_predicted << " predicted contacts)";
+      }
       break;
   }
   return out.str();
@@ -102,6 +106,10 @@ void ValidateOptions(const SynthesisOptions& o, int points) {
                  o.min_orientation_confidence);
   }
   if (o.threads < 0) ThrowInvalid("threads must be >= 0, got ", o.threads);
+  if (o.max_predicted > o.fingers) {
+    ThrowInvalid("max predicted contacts must be <= the ", o.fingers, " fingers (or < 0: no limit), got ",
+                 o.max_predicted);
+  }
   if (o.test == ClosureTestKind::kClassic && o.fingers * o.cone_edges > kMaxHullWrenches) {
     ThrowInvalid(
         "the classic test builds a hull of fingers x cone edges = ", o.fingers * o.cone_edges,
@@ -158,6 +166,9 @@ struct SearchContext {
   std::vector<double> contact_mu;
   long excluded_normal_error = 0;
   long excluded_orientation = 0;
+  // Seen points among `region`, and the predicted contacts a grasp may have (fingers: any).
+  int observed_in_region = 0;
+  int max_predicted = 0;
   // The nth finger is tested with its normal force -n (paper section VI), whose wrench is the
   // same for every first-contact set: the object's candidate_wrenches(), of unit length (the
   // verdicts and margins of the basis and cone tests do not depend on the length).
@@ -207,6 +218,8 @@ struct SearchContext {
       usable.push_back(i);
     }
     region = std::move(usable);
+    for (int i : region) observed_in_region += o.observed()[i] ? 1 : 0;
+    max_predicted = opt.max_predicted < 0 ? opt.fingers : opt.max_predicted;
     if (opt.test == ClosureTestKind::kConeFull) {
       for (int i : region) {
         const double lever = (o.points().col(i) - o.torque_reference()).norm() / o.torque_scale();
@@ -315,6 +328,14 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       ++stats.rejected_spacing;
       continue;
     }
+    int predicted = 0;
+    for (int a = 0; a < first_count; ++a) predicted += object.observed()[first[a]] ? 0 : 1;
+    if (predicted > ctx.max_predicted) {
+      ++stats.rejected_predicted;
+      continue;
+    }
+    // With the limit reached by the first contacts, the nth must be a seen point.
+    const bool nth_must_be_seen = predicted == ctx.max_predicted;
     if (Aligned(object, first.data(), first_count)) {
       ++stats.rejected_aligned;
       continue;
@@ -428,6 +449,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       grasp.contacts = first;
       grasp.contacts.push_back(candidate);
       for (int c : grasp.contacts) {
+        grasp.observed.push_back(object.observed()[c]);
         grasp.edges.emplace_back(3, m);
         ctx.cone.Edges(object.normals().col(c), ctx.contact_mu[c], &grasp.edges.back());
       }
@@ -456,6 +478,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
         block[b] = ctx.region[pool[slot]];
         bool far = true;
         for (int a = 0; a < first_count && far; ++a) far = ctx.FarEnough(first[a], block[b]);
+        if (nth_must_be_seen && !object.observed()[block[b]]) far = false;
         far_mask |= static_cast<std::uint32_t>(far) << b;
       }
       // cone-full: once the facets are there, the block kernel filters out the candidates no
@@ -558,6 +581,7 @@ void Accumulate(const SynthesisStats& s, SynthesisStats* total) {
   total->rejected_aligned += s.rejected_aligned;
   total->rejected_quality += s.rejected_quality;
   total->rejected_closing += s.rejected_closing;
+  total->rejected_predicted += s.rejected_predicted;
   total->candidates_tested += s.candidates_tested;
   total->rejected_by_confirmation += s.rejected_by_confirmation;
 }
@@ -638,7 +662,8 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   SynthesisResult result;
   result.stats.excluded_normal_error = ctx.excluded_normal_error;
   result.stats.excluded_orientation = ctx.excluded_orientation;
-  if (static_cast<int>(ctx.region.size()) < options.fingers) {
+  if (static_cast<int>(ctx.region.size()) < options.fingers ||
+      ctx.observed_in_region < options.fingers - ctx.max_predicted) {
     result.stop_reason = StopReason::kTooFewContacts;
     result.stats.elapsed_ms =
         std::chrono::duration<double, std::milli>(Clock::now() - start).count();

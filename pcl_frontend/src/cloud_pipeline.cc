@@ -56,7 +56,17 @@ struct NormalEvidence {
   bool estimated = false;            // PCA normals: bounds from their neighbourhoods
   std::vector<char> file_disagrees;  // a file's normals that the front end would flip
   NormalUncertainty given;           // already known for every column (merged views)
+  // A completed view: the first `seen` columns are the sensor's, the rest predicted; each
+  // predicted column takes the confidence of the seen column it mirrors (origin >= 0) or
+  // `predicted_error` with full orientation confidence.
+  Eigen::Index seen = -1;  // -1: every column is seen
+  std::vector<int> origin;
+  double predicted_error = 0.0;
+  std::optional<Eigen::Vector4d> table;  // a removed table: heights n . x + d above it
 };
+
+// Fewest object points a completion works from.
+constexpr int kMinCompletionPoints = 30;
 
 // Crop, curvature filter, downsampling, the normals' confidence and the torque reference: the
 // common tail of both entry points. `pts` and `nrm` hold the full-resolution object.
@@ -92,6 +102,11 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     }
     if (o.crop_sphere && (q - o.crop_sphere->first).norm() > o.crop_sphere->second) continue;
     if (!wanted.empty() && (source[i] < 0 || !wanted[source[i]])) continue;
+    if (evidence.table && o.table_clearance > 0 &&
+        evidence.table->head<3>().dot(q) + (*evidence.table)(3) < o.table_clearance) {
+      ++report.table_clearance_excluded;
+      continue;
+    }
     region.push_back(i);
   }
   if (region.empty()) {
@@ -102,6 +117,11 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
         Fail("the grasp region holds 0 of the object's ", n, " points: crop index ", i,
              " is outside the input's ", report.input_points, " points");
       }
+    }
+    if (report.table_clearance_excluded > 0) {
+      Fail("the grasp region holds 0 of the object's ", n, " points: ",
+           report.table_clearance_excluded, " lie within the table clearance ", o.table_clearance,
+           " of the table");
     }
     Fail("the grasp region holds 0 of the object's ", n, " points: check the crop");
   }
@@ -124,12 +144,15 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   out.normals.resize(3, picked.size());
   out.curvature.resize(picked.size());
   out.source_index.resize(picked.size());
+  out.observed.assign(picked.size(), true);
+  const Eigen::Index seen = evidence.seen < 0 ? pts.cols() : evidence.seen;
   for (size_t k = 0; k < picked.size(); ++k) {
     const int i = region[picked[k]];
     out.points.col(k) = pts.col(i);
     out.normals.col(k) = nrm.col(i);
     out.curvature(k) = curv(i);
     out.source_index[k] = source[i];
+    out.observed[k] = i < seen;
   }
   report.output_points = static_cast<int>(picked.size());
   out.uncertainty.error = Eigen::VectorXd::Zero(picked.size());
@@ -142,13 +165,30 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     }
   } else if (o.normal_confidence && evidence.estimated) {
     Step(o, "estimating the normals' confidence");
-    std::vector<int> queries(picked.size());
-    for (size_t k = 0; k < picked.size(); ++k) queries[k] = region[picked[k]];
+    // On the seen points alone: a predicted point takes the confidence of the one it mirrors.
+    std::vector<int> queries;
+    std::vector<int> query_of(picked.size(), -1);
+    for (size_t k = 0; k < picked.size(); ++k) {
+      const int i = region[picked[k]];
+      const int q = i < seen ? i : evidence.origin[i - seen];
+      if (q < 0) continue;
+      query_of[k] = static_cast<int>(queries.size());
+      queries.push_back(q);
+    }
     const internal::NormalConfidence c =
-        internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours, o.normal_radius,
-                                           o.noise);
-    out.uncertainty.error = c.error;
-    out.uncertainty.orientation_confidence = c.orientation;
+        seen == pts.cols()
+            ? internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours,
+                                                 o.normal_radius, o.noise)
+            : internal::EstimateNormalConfidence(pts.leftCols(seen), nrm.leftCols(seen), queries,
+                                                 o.normal_neighbours, o.normal_radius, o.noise);
+    for (size_t k = 0; k < picked.size(); ++k) {
+      if (query_of[k] < 0) {
+        out.uncertainty.error(k) = evidence.predicted_error;
+        continue;
+      }
+      out.uncertainty.error(k) = c.error(query_of[k]);
+      out.uncertainty.orientation_confidence(k) = c.orientation(query_of[k]);
+    }
     report.noise = c.noise;
   } else if (o.normal_confidence && !evidence.file_disagrees.empty()) {
     // A file's normal that the front end would orient the other way: either may be wrong.
@@ -184,6 +224,73 @@ void Validate(const PipelineOptions& o) {
     Fail("crop box minimum must not exceed its maximum");
   }
   if (o.viewpoint && !o.viewpoint->allFinite()) Fail("viewpoint must be finite");
+  if (o.up && !(o.up->allFinite() && o.up->norm() > 0)) {
+    Fail("the up direction must be finite and non-zero, got (", o.up->x(), ", ", o.up->y(), ", ",
+         o.up->z(), ")");
+  }
+  if (!(std::isfinite(o.table_clearance) && o.table_clearance >= 0)) {
+    Fail("table clearance must be finite and >= 0, got ", o.table_clearance);
+  }
+}
+
+const char* SourceName(NormalSource s) {
+  switch (s) {
+    case NormalSource::kFile:
+      return "the file";
+    case NormalSource::kFaces:
+      return "the mesh's faces";
+    default:
+      return "estimation";
+  }
+}
+
+// The view completed (PipelineOptions::complete): the predicted points appended to `pts`, `nrm`,
+// `curv` and `source` (as -1), and what the confidence needs in `evidence`.
+void Complete(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
+              const Eigen::Vector3d& sensor, const PipelineOptions& o, Eigen::Matrix3Xd* pts,
+              Eigen::Matrix3Xd* nrm, Eigen::VectorXd* curv, std::vector<int>* source,
+              NormalEvidence* evidence, PipelineReport* report) {
+  const auto tc = Clock::now();
+  const Eigen::Index seen = pts->cols();
+  if (seen < kMinCompletionPoints) {
+    Fail("completion needs at least ", kMinCompletionPoints, " points of the object, got ", seen);
+  }
+  internal::Support support;
+  if (evidence->table) {
+    support.up = evidence->table->head<3>();
+    support.offset = (*evidence->table)(3);
+    support.table = true;
+  } else {
+    support.up = o.up->normalized();
+    support.offset = -(support.up.transpose() * *pts).minCoeff();
+  }
+  std::vector<int> all(seen);
+  for (Eigen::Index i = 0; i < seen; ++i) all[i] = static_cast<int>(i);
+  const double spacing = internal::MedianSpacing(*pts, all);
+  if (!(spacing > 0)) Fail("cannot complete ", seen, " coincident points");
+  const Eigen::Vector3d centre = pts->rowwise().mean();
+  const double extent = Diagonal(*pts, all);
+  const internal::SensorView view(p, finite, sensor, centre,
+                                  spacing / (centre - sensor).norm(), extent);
+  internal::ViewToComplete v{*pts, *nrm, view, support, spacing,
+                             std::max(2.0 * spacing, 3.0 * std::max(0.0, o.noise))};
+  const internal::CompletedShape shape =
+      internal::CompleteView(v, o.complete, &report->completion_candidates);
+  const Eigen::Index added = shape.points.cols();
+  pts->conservativeResize(3, seen + added);
+  nrm->conservativeResize(3, seen + added);
+  curv->conservativeResize(seen + added);
+  pts->rightCols(added) = shape.points;
+  nrm->rightCols(added) = shape.normals;
+  curv->tail(added).setZero();
+  source->resize(seen + added, -1);
+  evidence->seen = seen;
+  evidence->origin = shape.origin;
+  evidence->predicted_error = shape.normal_error;
+  report->completion = shape.name;
+  report->predicted_points = static_cast<int>(added);
+  report->completion_free_space = shape.free_space;
+  report->completion_ms = MsSince(tc);
 }
 
 // Single view or complete object (DESIGN.md conventions).
@@ -231,6 +338,14 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   }
   if (source == NormalSource::kFaces && surface.triangles.empty()) {
     Fail("the input has no faces to take normals from");
+  }
+  if (o.complete != Completion::kNone && source != NormalSource::kEstimate) {
+    Fail("completion works on a single view's points with estimated normals; this input's "
+         "normals come from ", SourceName(source), " (use estimated normals, or no completion)");
+  }
+  if (o.complete != Completion::kNone && !o.remove_plane && !o.up) {
+    Fail("completion needs the up direction: remove the table plane (--remove-plane) or give "
+         "--up X,Y,Z");
   }
   if (source == NormalSource::kEstimate && o.orientation == NormalOrientation::kKeep) {
     Fail("orientation 'keep' applies to a file's normals; estimated normals need auto, viewpoint "
@@ -310,10 +425,17 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
   } else {
     const std::optional<Eigen::Vector3d> sensor = SensorFor(surface, o, p, idx);
+    if (o.complete != Completion::kNone && !sensor) {
+      Fail("completion needs the sensor origin: the input has no VIEWPOINT outside its points "
+           "(give --viewpoint X,Y,Z)");
+    }
+    const std::vector<int> finite = idx;  // everything the sensor returned
     if (o.remove_plane) {
       Step(o, "removing the table plane");
       const double distance = o.plane_distance > 0 ? o.plane_distance : 0.004 * diag;
-      report.plane_inliers = internal::RemovePlane(p, sensor, distance, &idx);
+      Eigen::Vector4d plane;
+      report.plane_inliers = internal::RemovePlane(p, sensor, distance, &idx, &plane);
+      evidence.table = plane;
       if (idx.empty()) Fail("nothing is left once the plane is removed (distance ", distance, ")");
     }
     if (o.cluster != ClusterChoice::kNone) {
@@ -345,6 +467,13 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
     what << (sensor ? ", towards the sensor" : ", outward") << ")";
     report.normals = what.str();
+    if (o.complete != Completion::kNone) {
+      Step(o, "completing the unseen side");
+      Eigen::Matrix3Xd pts(3, idx.size());
+      for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
+      Complete(p, finite, *sensor, o, &pts, &nrm, &curv, &idx, &evidence, &report);
+      return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
+    }
   }
   Eigen::Matrix3Xd pts(3, idx.size());
   for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
@@ -354,6 +483,10 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
 PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOptions& o) {
   if (views.empty()) Fail("no views to merge");
   if (views.size() == 1) return PrepareObject(views[0], o);
+  if (o.complete != Completion::kNone) {
+    Fail("completion works on one view; ", views.size(),
+         " views are merged (plan them without completion)");
+  }
   const auto t0 = Clock::now();
   // Each view alone: its normals towards its own sensor, no downsampling or crop yet.
   PipelineOptions per_view = o;

@@ -11,7 +11,7 @@ namespace fcgrasp::frontend::internal {
 // Removes the largest plane (RANSAC on a subsample, then every point within `distance` of it)
 // and the points on its far side from the sensor; returns how many points went.
 int RemovePlane(const Eigen::Matrix3Xd& p, const std::optional<Eigen::Vector3d>& sensor,
-                double distance, std::vector<int>* idx) {
+                double distance, std::vector<int>* idx, Eigen::Vector4d* plane) {
   // RANSAC's cost is iterations x points: a regular subsample of at most 50,000 points finds the
   // same plane, and PCL's deterministic generator makes it reproducible.
   constexpr size_t kSample = 50000;
@@ -53,6 +53,7 @@ int RemovePlane(const Eigen::Matrix3Xd& p, const std::optional<Eigen::Vector3d>&
     if (side * (n.dot(p.col(i)) + d) > distance) kept.push_back(i);
   }
   const int removed = static_cast<int>(idx->size() - kept.size());
+  if (plane) *plane << side * n, side * d;
   *idx = std::move(kept);
   return removed;
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -25,9 +26,11 @@ template <typename... Args>
 
 /// Removes the largest plane (RANSAC on a subsample of at most 50,000 points, then every point
 /// within `distance` of it) and the points on its far side from the sensor (without one, the
-/// side with fewer points); returns how many points went. Fails when no plane is found.
+/// side with fewer points); returns how many points went, and the plane in `plane` when given:
+/// unit normal n towards the kept side and offset d, so that n . x + d is a height above it.
+/// Fails when no plane is found.
 int RemovePlane(const Eigen::Matrix3Xd& p, const std::optional<Eigen::Vector3d>& sensor,
-                double distance, std::vector<int>* idx);
+                double distance, std::vector<int>* idx, Eigen::Vector4d* plane = nullptr);
 
 // clustering.cc
 
@@ -104,5 +107,88 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
                                           double radius, double noise);
+
+// sensor_view.cc
+
+/// What one depth sensor saw, as a depth image around the object: per pixel of a virtual pinhole
+/// camera at the sensor origin, looking at the object, the nearest depth returned there. It
+/// tells whether a point the completion predicts could be there (DESIGN of Bohg et al. 2011: a
+/// point in front of a measured depth lies in space the sensor saw empty).
+class SensorView {
+ public:
+  /// `p` columns `idx`: every point the sensor returned (the table too); `target`: the object's
+  /// centre, which the virtual camera looks at; `pixel`: the angle of a pixel (radians), about
+  /// the scan's spacing over its distance; `extent`: the object's size, which the image covers
+  /// twice over.
+  SensorView(const Eigen::Matrix3Xd& p, const std::vector<int>& idx, const Eigen::Vector3d& sensor,
+             const Eigen::Vector3d& target, double pixel, double extent);
+
+  enum class Seen {
+    kFree,     ///< the sensor saw past it: a measured depth lies beyond it by more than tolerance
+    kSurface,  ///< within tolerance of a measured depth
+    kHidden,   ///< behind what the sensor saw
+    kUnknown,  ///< outside the image, or no depth measured near its pixel
+  };
+  /// Where `q` lies, with depth `tolerance` (input units).
+  Seen Classify(const Eigen::Vector3d& q, double tolerance) const;
+  const Eigen::Vector3d& sensor() const { return sensor_; }
+
+ private:
+  Eigen::Vector3d sensor_;
+  Eigen::Matrix3d axes_;  // rows: image x, image y, the viewing axis
+  double pixel_ = 0.0;
+  int width_ = 0, height_ = 0;
+  double u0_ = 0.0, v0_ = 0.0;  // image coordinates (tangent units) of pixel (0, 0)
+  std::vector<float> depth_;    // nearest depth per pixel; +inf where none
+};
+
+// completion.cc, completion_symmetry.cc, completion_primitive.cc
+
+/// Where an object stands: heights are up . x + offset (a removed table's plane), or along
+/// `up` alone when there is no table (offset from the lowest seen point).
+struct Support {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double offset = 0.0;
+  bool table = false;  ///< the offset is a table's: nothing lies below height 0
+  double Height(const Eigen::Vector3d& q) const { return up.dot(q) + offset; }
+};
+
+/// What every completion candidate works from.
+struct ViewToComplete {
+  const Eigen::Matrix3Xd& points;   ///< the seen object, full resolution
+  const Eigen::Matrix3Xd& normals;  ///< towards the sensor
+  const SensorView& view;
+  Support support;
+  double spacing = 0.0;    ///< the scan's resolution (median neighbour distance)
+  double tolerance = 0.0;  ///< depth tolerance of the visibility test and of the fits
+};
+
+/// One candidate completion: the points it adds and how well it explains the view.
+struct CompletedShape {
+  std::string name;                ///< "symmetry", "cylinder", "sphere", "box"
+  Eigen::Matrix3Xd points;         ///< the added (predicted) points
+  Eigen::Matrix3Xd normals;        ///< their outward normals
+  std::vector<int> origin;         ///< per added point: the seen point it mirrors, or -1
+  double normal_error = 0.0;       ///< error bound (radians) of the added points without origin
+  double free_space = 1.0;         ///< share of the added points in space the sensor saw empty
+  double fit = 0.0;                ///< share of the seen points the shape explains
+  std::string failure;             ///< why it does not explain the view; empty when it does
+};
+
+/// The mirror image of the view about the plane, among those that contain the up direction,
+/// that the visibility test finds most plausible and that adds the most hidden surface.
+CompletedShape CompleteBySymmetry(const ViewToComplete& v);
+
+/// A cylinder, a sphere and a box fitted to the view (PCL's RANSAC models), each with its
+/// unseen surface sampled at the spacing.
+std::vector<CompletedShape> CompleteByPrimitives(const ViewToComplete& v);
+
+/// The candidates of `how` (not kNone), the best one chosen; throws CompletionFailed naming each
+/// candidate's figures when none explains the view.
+CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates);
+
+/// The share of `points` in space the sensor saw empty, and the points that are not, in `kept`.
+double FreeSpaceShare(const ViewToComplete& v, const Eigen::Matrix3Xd& points,
+                      std::vector<int>* kept);
 
 }  // namespace fcgrasp::frontend::internal

@@ -2,18 +2,23 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "fcgrasp/candidate_kernel.h"
 #include "fcgrasp/wrench.h"
 
 namespace fcgrasp {
 
-/// Overrides of the torque reference and scale of an ObjectModel.
+/// Overrides of the torque reference and scale of an ObjectModel, and which points were seen.
 struct ObjectModelOptions {
   /// Torque reference c; default: the centroid of the points.
   std::optional<Eigen::Vector3d> torque_reference;
   /// Torque scale rho > 0; default: the largest distance of a point from c.
   std::optional<double> torque_scale;
+  /// Which points a sensor saw (true) and which a shape completion predicted (false), one per
+  /// point (the front end's PreparedObject::observed); empty: every point was seen.
+  /// SynthesisOptions::max_predicted limits the predicted contacts of a grasp.
+  std::vector<bool> observed;
 };
 
 /// How far each normal can be trusted (the front end's PreparedObject has both).
@@ -50,6 +55,10 @@ class ObjectModel {
   const Eigen::VectorXd& normal_error() const { return normal_error_; }
   /// Probability that each normal points outward (all 1 unless given).
   const Eigen::VectorXd& orientation_confidence() const { return orientation_confidence_; }
+  /// Whether each point was seen (true) or predicted by a shape completion (false).
+  const std::vector<bool>& observed() const { return observed_; }
+  /// Number of predicted points (observed() false).
+  int predicted_points() const { return predicted_points_; }
 
   /// The normal-force wrench w_i(-n_i) of every point, of unit length, as structure of arrays:
   /// the nth-finger candidates of the synthesis loop (section VI), computed once here.
@@ -67,6 +76,8 @@ class ObjectModel {
   double torque_scale_ = 1.0;
   Eigen::VectorXd normal_error_;
   Eigen::VectorXd orientation_confidence_;
+  std::vector<bool> observed_;
+  int predicted_points_ = 0;
   CandidateWrenches candidates_;
 };
 

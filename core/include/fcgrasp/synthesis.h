@@ -88,6 +88,13 @@ struct SynthesisOptions {
   /// Measure each grasp's robustness (Grasp::min_mu, Grasp::normal_tolerance,
   /// grasp_robustness.h): about 20 complete LPs per grasp, in the search threads.
   bool measure_robustness = true;
+  /// Largest number of a grasp's contacts on predicted points (ObjectModel::observed false,
+  /// which a shape completion added), in [0, fingers]; a negative value means no limit. A
+  /// predicted point is where the completion guessed the surface to be, so every predicted
+  /// contact is a finger placed on a guess. The default is what `fcgrasp bench singleview`
+  /// found best on the true YCB meshes (README, "Single views"). No effect without predicted
+  /// points.
+  int max_predicted = 2;
   /// Before searching, run the necessary check OneSidedForces (force_half_space.h) on the
   /// region's points that can be contacts, with the cones of mu (not narrowed): when every
   /// friction cone lies in one open half-space no grasp exists, and the call returns at once
@@ -122,6 +129,10 @@ struct Grasp {
   /// the grasp still force closure: the normal errors it withstands at every contact at once,
   /// atan(mu) - atan(min_mu); 0 when not measured.
   double normal_tolerance = 0.0;
+  /// Per contact: whether its point was seen (ObjectModel::observed) rather than predicted by
+  /// a shape completion. The grasp is force closure on the model it was planned on; on the real
+  /// object only as far as the predicted points are right.
+  std::vector<bool> observed;
   /// Wall-clock time the search for this grasp took, in milliseconds.
   double search_ms = 0.0;
 };
@@ -133,7 +144,8 @@ enum class StopReason {
   kTimeLimit,       ///< time_limit_s elapsed.
   kOneSidedForces,  ///< Every friction cone lies in one open half-space: no grasp exists.
   /// Fewer region points than fingers can be contacts once the points whose normals are too
-  /// uncertain (SynthesisOptions::normal_margin, min_orientation_confidence) are excluded.
+  /// uncertain (SynthesisOptions::normal_margin, min_orientation_confidence) are excluded, or
+  /// fewer seen ones than fingers - max_predicted.
   kTooFewContacts,
 };
 
@@ -155,6 +167,8 @@ struct SynthesisStats {
   /// SufficientClosureTest::Certify; the cone tests' facets), otherwise by the LP when a
   /// candidate is first accepted for the set. So this count is not comparable across tests.
   long rejected_closing = 0;
+  /// Sets redrawn because more than max_predicted of their contacts were predicted points.
+  long rejected_predicted = 0;
   /// nth-finger candidates tested (by whichever test).
   long candidates_tested = 0;
   /// Candidates the test accepted but its confirmation did not (expected 0: the confirmation

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,25 @@ enum class NormalOrientation {
 /// whose normals were never oriented (PCA normals, each sign a coin toss) disagrees at about
 /// half, and one whose normals all point inward at nearly all.
 inline constexpr double kReorientFraction = 0.25;
+
+/// How the unseen side of a single view is completed (pcl_frontend/src/completion.cc): the
+/// established answers to a partial view (Bohg et al., ICRA 2011; Miller et al., ICRA 2003).
+/// Completion needs the sensor origin, and the up direction (a removed table's normal, or
+/// PipelineOptions::up); the added points are PreparedObject::observed false.
+enum class Completion {
+  kNone,       ///< plan on what was seen
+  kSymmetry,   ///< mirror the view about the best plane that contains the up direction
+  kPrimitive,  ///< the best of a cylinder, a sphere and a box fitted to the view (PCL's RANSAC)
+  kAuto,       ///< whichever of all those leaves the fewest points where the sensor saw nothing
+};
+
+/// A view that no completion explains: every candidate puts too many of its points where the
+/// sensor saw empty space, or fits too few of the seen points. The message names each
+/// candidate's figures. The input itself is valid (the tool exits 1, as when no grasp exists).
+class CompletionFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Where the normals of the prepared points come from.
 enum class NormalSource {
@@ -108,6 +128,15 @@ struct PipelineOptions {
   /// Standard deviation of the sensor's depth noise, input units; <= 0: estimated from the
   /// points (the median residual of the neighbourhoods' plane fits).
   double noise = 0.0;
+  /// Completion of a single view's unseen side (estimated normals only; one view).
+  Completion complete = Completion::kNone;
+  /// The up direction, for completion when no table is removed (a removed table's normal, on
+  /// the sensor's side, is used instead when there is one).
+  std::optional<Eigen::Vector3d> up;
+  /// Once a table is removed, the points within this height of it are not contacts: a finger
+  /// cannot reach under an object that stands on the table. Input units, >= 0 (0: none); the
+  /// default is a fingertip's radius in metres.
+  double table_clearance = 0.01;
   /// Seed of the mesh sampling.
   std::uint64_t seed = 1;
   /// Called at the start of each step with its name ("estimating normals"), for progress lines.
@@ -132,6 +161,17 @@ struct PipelineReport {
   /// re-oriented for it (more than kReorientFraction disagreed); -1 when not checked.
   int file_normals_disagreeing = -1;
   bool file_normals_reoriented = false;
+  /// The completion used: "none", "symmetry", "cylinder", "sphere" or "box".
+  std::string completion = "none";
+  int predicted_points = 0;   ///< points the completion added, at full resolution
+  /// Share of the added points that lie where the sensor saw empty space (the visibility score
+  /// the completion was chosen by); -1 without completion.
+  double completion_free_space = -1;
+  /// Each completion candidate tried, with its figures, for the summary.
+  std::string completion_candidates;
+  /// Points left out as contacts because they lie within table_clearance of the table.
+  int table_clearance_excluded = 0;
+  double completion_ms = 0;   ///< time spent completing the view
   double normals_ms = 0;      ///< time spent estimating and orienting normals
   double total_ms = 0;        ///< time of the whole pipeline
 };
@@ -147,7 +187,10 @@ struct PreparedObject {
   /// surface's other side lies within a few noise widths, or where a file's normal disagrees
   /// with the front end's orientation.
   NormalUncertainty uncertainty;
-  std::vector<int> source_index; ///< index of each point in the input (file) order
+  std::vector<int> source_index; ///< index of each point in the input (file) order (-1: added)
+  /// Per point: seen by the sensor (true) or predicted by the completion (false), for
+  /// ObjectModelOptions::observed.
+  std::vector<bool> observed;
   /// Centroid and largest centroid distance of the whole object at full resolution, so that the
   /// torque reference does not move when the region is cropped (DESIGN.md conventions).
   Eigen::Vector3d torque_reference = Eigen::Vector3d::Zero();

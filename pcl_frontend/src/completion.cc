@@ -1,0 +1,97 @@
+// Completion of a single view: the candidates (completion_symmetry.cc, completion_primitive.cc),
+// judged by the same visibility test, and the choice between them.
+#include <algorithm>
+#include <cstdio>
+
+#include "stages.h"
+
+namespace fcgrasp::frontend::internal {
+
+namespace {
+
+// A candidate whose added points lie in seen-empty space more often than this contradicts the
+// view. Edges of a correct shape fall there at a few percent (the depth image's pixels are the
+// spacing wide, and a silhouette's pixels mix object and background).
+constexpr double kMaxFreeSpace = 0.15;
+// A primitive must explain at least this share of the seen points (within the tolerance).
+constexpr double kMinFit = 0.7;
+// A candidate must add at least this many points per seen point: less completes nothing.
+constexpr double kMinAdded = 0.1;
+// Free-space shares within this of each other tie; a primitive then wins over the mirror image
+// (its surface is closed and its normals exact), and the better fit among primitives.
+constexpr double kTie = 0.02;
+
+std::string Percent(double share) {
+  char text[16];
+  std::snprintf(text, sizeof text, "%.0f%%", 100.0 * share);
+  return text;
+}
+
+}  // namespace
+
+double FreeSpaceShare(const ViewToComplete& v, const Eigen::Matrix3Xd& points,
+                      std::vector<int>* kept) {
+  kept->clear();
+  long free = 0, judged = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    const Eigen::Vector3d q = points.col(i);
+    // Under the table is solid: nothing there, and nothing seen either.
+    if (v.support.table && v.support.Height(q) < -v.tolerance) continue;
+    const SensorView::Seen seen = v.view.Classify(q, v.tolerance);
+    if (seen == SensorView::Seen::kSurface) continue;  // on the seen surface: not new
+    ++judged;
+    if (seen == SensorView::Seen::kFree) {
+      ++free;
+      continue;
+    }
+    kept->push_back(static_cast<int>(i));
+  }
+  return judged ? static_cast<double>(free) / static_cast<double>(judged) : 0.0;
+}
+
+CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates) {
+  std::vector<CompletedShape> shapes;
+  if (how == Completion::kSymmetry || how == Completion::kAuto) {
+    shapes.push_back(CompleteBySymmetry(v));
+  }
+  if (how == Completion::kPrimitive || how == Completion::kAuto) {
+    for (CompletedShape& s : CompleteByPrimitives(v)) shapes.push_back(std::move(s));
+  }
+  const double seen = static_cast<double>(v.points.cols());
+  int best = -1;
+  candidates->clear();
+  for (size_t k = 0; k < shapes.size(); ++k) {
+    CompletedShape& s = shapes[k];
+    if (s.failure.empty() && s.fit < kMinFit) {
+      s.failure = "fits " + Percent(s.fit) + " of the seen points";
+    }
+    if (s.failure.empty() && s.free_space > kMaxFreeSpace) {
+      s.failure = Percent(s.free_space) + " of its points where the sensor saw empty space";
+    }
+    if (s.failure.empty() && s.points.cols() < kMinAdded * seen) {
+      s.failure = "adds " + std::to_string(s.points.cols()) + " unseen points";
+    }
+    if (!candidates->empty()) candidates->append("; ");
+    candidates->append(s.name + ": ");
+    if (s.failure.empty()) {
+      candidates->append(Percent(s.free_space) + " in empty space, fits " + Percent(s.fit));
+    } else {
+      candidates->append(s.failure);
+    }
+    if (!s.failure.empty()) continue;
+    if (best < 0) {
+      best = static_cast<int>(k);
+      continue;
+    }
+    const CompletedShape& b = shapes[best];
+    const bool tie = std::abs(s.free_space - b.free_space) <= kTie;
+    const bool primitive_over_mirror = b.name == "symmetry";
+    if ((!tie && s.free_space < b.free_space) || (tie && (primitive_over_mirror || s.fit > b.fit))) {
+      best = static_cast<int>(k);
+    }
+  }
+  if (best < 0) throw CompletionFailed("no completion explains the view (" + *candidates + ")");
+  return std::move(shapes[best]);
+}
+
+}  // namespace fcgrasp::frontend::internal

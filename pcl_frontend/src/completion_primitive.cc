@@ -1,0 +1,332 @@
+// Completion by shape primitives (Miller et al., ICRA 2003): a cylinder, a sphere and a box
+// fitted to the view with PCL's sample consensus models, each with the unseen part of its surface
+// sampled at the scan's spacing. The box is built from planes: its sides from the largest
+// vertical plane (SACMODEL_PARALLEL_PLANE about the up direction), its extent from the seen
+// points, its bottom on the table.
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pcl_cloud.h"
+#include "stages.h"
+
+namespace fcgrasp::frontend::internal {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Points of the view the models are fitted to (a regular subsample).
+constexpr int kFitPoints = 1000;
+// Most points a primitive's surface is sampled with: a coarser grid beyond.
+constexpr double kMaxSamples = 200000;
+// A cylinder's axis within this of the up direction stands on the table.
+constexpr double kUprightCos = 0.906;  // cos 25 deg
+
+// Subsample of the view's columns that the models are fitted to.
+std::vector<int> FitSubset(const ViewToComplete& v) {
+  const Eigen::Index n = v.points.cols();
+  const Eigen::Index stride = std::max<Eigen::Index>(1, n / kFitPoints);
+  std::vector<int> sub;
+  for (Eigen::Index i = 0; i < n; i += stride) sub.push_back(static_cast<int>(i));
+  return sub;
+}
+
+pcl::PointCloud<pcl::Normal>::Ptr ToNormals(const Eigen::Matrix3Xd& nrm,
+                                             const std::vector<int>& idx) {
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
+  cloud->resize(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3f f = nrm.col(idx[k]).cast<float>();
+    (*cloud)[k] = pcl::Normal(f.x(), f.y(), f.z());
+  }
+  return cloud;
+}
+
+// The surface's error bound: the 90th percentile of the angles between the seen normals of the
+// points the shape explains and the shape's own normals there.
+double NormalBound(std::vector<double> angles) {
+  if (angles.empty()) return 0.0;
+  const size_t k = std::min(angles.size() - 1, static_cast<size_t>(0.9 * angles.size()));
+  std::nth_element(angles.begin(), angles.begin() + static_cast<long>(k), angles.end());
+  return angles[k];
+}
+
+double Angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// The unseen part of sampled surface points: those that neither fall on the seen surface nor
+// lie where the sensor saw empty space (whose share is the shape's free space), and nothing
+// under the table.
+void KeepUnseen(const ViewToComplete& v, const Eigen::Matrix3Xd& samples,
+                const Eigen::Matrix3Xd& normals, CompletedShape* shape) {
+  std::vector<int> kept;
+  shape->free_space = FreeSpaceShare(v, samples, &kept);
+  shape->points.resize(3, kept.size());
+  shape->normals.resize(3, kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) {
+    shape->points.col(k) = samples.col(kept[k]);
+    shape->normals.col(k) = normals.col(kept[k]);
+  }
+  shape->origin.assign(kept.size(), -1);
+}
+
+CompletedShape FitCylinder(const ViewToComplete& v, const std::vector<int>& sub, double extent) {
+  CompletedShape out;
+  out.name = "cylinder";
+  pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_CYLINDER);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setNormalDistanceWeight(0.1);
+  seg.setMaxIterations(400);
+  seg.setDistanceThreshold(v.tolerance);
+  seg.setRadiusLimits(2.0 * v.spacing, extent);
+  seg.setInputCloud(ToCloud(v.points, sub));
+  seg.setInputNormals(ToNormals(v.normals, sub));
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients c;
+  seg.segment(inliers, c);
+  if (c.values.size() != 7 || inliers.indices.size() < 10) {
+    out.failure = "no cylinder found";
+    return out;
+  }
+  const Eigen::Vector3d p0(c.values[0], c.values[1], c.values[2]);
+  Eigen::Vector3d axis(c.values[3], c.values[4], c.values[5]);
+  const double r = c.values[6];
+  if (!(axis.norm() > 0) || !(r > 0) || !p0.allFinite()) {
+    out.failure = "no cylinder found";
+    return out;
+  }
+  axis.normalize();
+  // Stand it on the table (axis up), or keep the seen extent along the axis.
+  const bool upright = v.support.table && std::abs(axis.dot(v.support.up)) > kUprightCos;
+  if (upright && axis.dot(v.support.up) < 0) axis = -axis;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::vector<double> angles;
+  int explained = 0;
+  for (int i : sub) {
+    const Eigen::Vector3d q = v.points.col(i) - p0;
+    const double s = axis.dot(q);
+    const Eigen::Vector3d radial = q - s * axis;
+    if (std::abs(radial.norm() - r) > v.tolerance) continue;
+    ++explained;
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+    angles.push_back(Angle(v.normals.col(i), radial.normalized()));
+  }
+  out.fit = static_cast<double>(explained) / static_cast<double>(sub.size());
+  if (upright) lo = -v.support.Height(p0) / v.support.up.dot(axis);
+  if (!(hi - lo > 2.0 * v.spacing)) {
+    out.failure = "the cylinder has no length";
+    return out;
+  }
+  out.normal_error = NormalBound(std::move(angles));
+  const Eigen::Vector3d x = axis.unitOrthogonal(), y = axis.cross(x);
+  double h = v.spacing;
+  const double area = 2 * kPi * r * (hi - lo) + 2 * kPi * r * r;
+  if (area / (h * h) > kMaxSamples) h = std::sqrt(area / kMaxSamples);
+  const int around = std::max(8, static_cast<int>(std::ceil(2 * kPi * r / h)));
+  const int rows = std::max(2, static_cast<int>(std::ceil((hi - lo) / h)));
+  std::vector<Eigen::Vector3d> pts, nrm;
+  for (int j = 0; j <= rows; ++j) {
+    const double s = lo + (hi - lo) * j / rows;
+    for (int a = 0; a < around; ++a) {
+      const double phi = 2 * kPi * a / around;
+      const Eigen::Vector3d radial = std::cos(phi) * x + std::sin(phi) * y;
+      pts.push_back(p0 + s * axis + r * radial);
+      nrm.push_back(radial);
+    }
+  }
+  // Caps: both ends, but the one on the table.
+  for (int end = 0; end < 2; ++end) {
+    if (upright && end == 0) continue;
+    const double s = end == 0 ? lo : hi;
+    const Eigen::Vector3d n = end == 0 ? -axis : axis;
+    for (double rr = h; rr < r; rr += h) {
+      const int count = std::max(6, static_cast<int>(std::ceil(2 * kPi * rr / h)));
+      for (int a = 0; a < count; ++a) {
+        const double phi = 2 * kPi * a / count;
+        pts.push_back(p0 + s * axis + rr * (std::cos(phi) * x + std::sin(phi) * y));
+        nrm.push_back(n);
+      }
+    }
+    pts.push_back(p0 + s * axis);
+    nrm.push_back(n);
+  }
+  Eigen::Matrix3Xd samples(3, pts.size()), normals(3, pts.size());
+  for (size_t k = 0; k < pts.size(); ++k) {
+    samples.col(k) = pts[k];
+    normals.col(k) = nrm[k];
+  }
+  KeepUnseen(v, samples, normals, &out);
+  return out;
+}
+
+CompletedShape FitSphere(const ViewToComplete& v, const std::vector<int>& sub, double extent) {
+  CompletedShape out;
+  out.name = "sphere";
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_SPHERE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setMaxIterations(400);
+  seg.setDistanceThreshold(v.tolerance);
+  seg.setRadiusLimits(2.0 * v.spacing, extent);
+  seg.setInputCloud(ToCloud(v.points, sub));
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients c;
+  seg.segment(inliers, c);
+  if (c.values.size() != 4 || inliers.indices.size() < 10) {
+    out.failure = "no sphere found";
+    return out;
+  }
+  const Eigen::Vector3d centre(c.values[0], c.values[1], c.values[2]);
+  const double r = c.values[3];
+  if (!(r > 0) || !centre.allFinite()) {
+    out.failure = "no sphere found";
+    return out;
+  }
+  std::vector<double> angles;
+  int explained = 0;
+  for (int i : sub) {
+    const Eigen::Vector3d q = v.points.col(i) - centre;
+    if (std::abs(q.norm() - r) > v.tolerance) continue;
+    ++explained;
+    angles.push_back(Angle(v.normals.col(i), q.normalized()));
+  }
+  out.fit = static_cast<double>(explained) / static_cast<double>(sub.size());
+  out.normal_error = NormalBound(std::move(angles));
+  // A Fibonacci lattice at about the spacing.
+  const double area = 4 * kPi * r * r;
+  const int count =
+      static_cast<int>(std::min(kMaxSamples, std::ceil(area / (v.spacing * v.spacing))));
+  Eigen::Matrix3Xd samples(3, count), normals(3, count);
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int k = 0; k < count; ++k) {
+    const double z = 1.0 - 2.0 * (k + 0.5) / count;
+    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d u(rho * std::cos(golden * k), rho * std::sin(golden * k), z);
+    normals.col(k) = u;
+    samples.col(k) = centre + r * u;
+  }
+  KeepUnseen(v, samples, normals, &out);
+  return out;
+}
+
+CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
+  CompletedShape out;
+  out.name = "box";
+  const Eigen::Vector3d& up = v.support.up;
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_PARALLEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setMaxIterations(500);
+  seg.setDistanceThreshold(v.tolerance);
+  seg.setAxis(up.cast<float>());
+  seg.setEpsAngle(15.0 * kPi / 180.0);
+  seg.setInputCloud(ToCloud(v.points, sub));
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients c;
+  seg.segment(inliers, c);
+  if (c.values.size() != 4 || inliers.indices.size() < 10) {
+    out.failure = "no vertical face found";
+    return out;
+  }
+  Eigen::Vector3d face(c.values[0], c.values[1], c.values[2]);
+  face -= up * up.dot(face);
+  if (!(face.norm() > 1e-6)) {
+    out.failure = "no vertical face found";
+    return out;
+  }
+  Eigen::Matrix3d axes;  // rows: the box's axes
+  axes.row(0) = face.normalized();
+  axes.row(1) = up.cross(face.normalized());
+  axes.row(2) = up;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (Eigen::Index i = 0; i < v.points.cols(); ++i) {
+    const Eigen::Vector3d b = axes * v.points.col(i);
+    lo = lo.cwiseMin(b);
+    hi = hi.cwiseMax(b);
+  }
+  // Heights: up . x + offset, so the table lies at up . x = -offset.
+  if (v.support.table) lo.z() = -v.support.offset;
+  const Eigen::Vector3d size = hi - lo;
+  if (!((size.array() > 2.0 * v.spacing).all())) {
+    out.failure = "the box has no depth";
+    return out;
+  }
+  std::vector<double> angles;
+  int explained = 0;
+  for (int i : sub) {
+    const Eigen::Vector3d b = axes * v.points.col(i);
+    // Distance to the box's surface and the face it is nearest.
+    int nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      for (int side = 0; side < 2; ++side) {
+        const double dist = std::abs(b(k) - (side ? hi(k) : lo(k)));
+        if (dist < best) {
+          best = dist;
+          nearest = 2 * k + side;
+        }
+      }
+    }
+    if (best > v.tolerance) continue;
+    ++explained;
+    const Eigen::Vector3d n = (nearest % 2 ? 1.0 : -1.0) * axes.row(nearest / 2).transpose();
+    angles.push_back(Angle(v.normals.col(i), n));
+  }
+  out.fit = static_cast<double>(explained) / static_cast<double>(sub.size());
+  out.normal_error = NormalBound(std::move(angles));
+  double h = v.spacing;
+  const double area = 2 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
+  if (area / (h * h) > kMaxSamples) h = std::sqrt(area / kMaxSamples);
+  std::vector<Eigen::Vector3d> pts, nrm;
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    const int na = std::max(1, static_cast<int>(std::ceil(size(a) / h)));
+    const int nb = std::max(1, static_cast<int>(std::ceil(size(b) / h)));
+    for (int side = 0; side < 2; ++side) {
+      if (k == 2 && side == 0 && v.support.table) continue;  // the bottom, on the table
+      for (int i = 0; i <= na; ++i) {
+        for (int j = 0; j <= nb; ++j) {
+          Eigen::Vector3d box;
+          box(k) = side ? hi(k) : lo(k);
+          box(a) = lo(a) + size(a) * i / na;
+          box(b) = lo(b) + size(b) * j / nb;
+          pts.push_back(axes.transpose() * box);
+          nrm.push_back((side ? 1.0 : -1.0) * axes.row(k).transpose());
+        }
+      }
+    }
+  }
+  Eigen::Matrix3Xd samples(3, pts.size()), normals(3, pts.size());
+  for (size_t k = 0; k < pts.size(); ++k) {
+    samples.col(k) = pts[k];
+    normals.col(k) = nrm[k];
+  }
+  KeepUnseen(v, samples, normals, &out);
+  return out;
+}
+
+}  // namespace
+
+std::vector<CompletedShape> CompleteByPrimitives(const ViewToComplete& v) {
+  const std::vector<int> sub = FitSubset(v);
+  Eigen::Vector3d lo = v.points.rowwise().minCoeff(), hi = v.points.rowwise().maxCoeff();
+  const double extent = (hi - lo).norm();
+  std::vector<CompletedShape> out;
+  out.push_back(FitCylinder(v, sub, extent));
+  out.push_back(FitSphere(v, sub, extent));
+  out.push_back(FitBox(v, sub));
+  return out;
+}
+
+}  // namespace fcgrasp::frontend::internal

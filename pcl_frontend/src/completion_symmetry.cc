@@ -1,0 +1,137 @@
+// Completion by mirror symmetry (Bohg et al., ICRA 2011, "Mind the gap"): most household objects
+// standing on a table are symmetric about a plane that contains the up direction. Each such
+// plane, by orientation and offset, mirrors the view; the visibility test scores it (a mirrored
+// point where the sensor saw empty space counts against the plane), and the plane nearest the
+// sensor among the plausible ones, which hides the most of its image behind the seen surface,
+// is kept: further planes are just as consistent with what was seen, but invent more.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "stages.h"
+
+namespace fcgrasp::frontend::internal {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Points of the view that score each plane (a regular subsample).
+constexpr int kScoringPoints = 600;
+// Orientations tried: 180 degrees in steps of 5.
+constexpr int kOrientations = 36;
+// Offsets tried per orientation, at most (at least the spacing apart).
+constexpr int kOffsets = 80;
+// A plane counts as plausible when its free-space share is within this of the best offset of
+// its orientation: the nearest such offset is taken.
+constexpr double kPlausible = 0.02;
+// Weight of the share of mirrored points that are not hidden behind the seen surface: a plane
+// across the view (left-right) mirrors the view onto itself and adds nothing hidden.
+constexpr double kVisibleWeight = 0.5;
+
+struct PlaneScore {
+  double free = 1.0;    // share of the mirrored points in free space
+  double hidden = 0.0;  // share behind the seen surface
+};
+
+PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pts,
+                 const std::vector<double>& along, const Eigen::Vector3d& d, double t) {
+  int free = 0, hidden = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3d q = pts[i] - 2.0 * (along[i] - t) * d;
+    switch (v.view.Classify(q, v.tolerance)) {
+      case SensorView::Seen::kFree:
+        ++free;
+        break;
+      case SensorView::Seen::kHidden:
+        ++hidden;
+        break;
+      default:
+        break;
+    }
+  }
+  const double n = static_cast<double>(pts.size());
+  return {free / n, hidden / n};
+}
+
+}  // namespace
+
+CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
+  CompletedShape out;
+  out.name = "symmetry";
+  const Eigen::Index n = v.points.cols();
+  const Eigen::Index stride = std::max<Eigen::Index>(1, n / kScoringPoints);
+  std::vector<Eigen::Vector3d> sub;
+  for (Eigen::Index i = 0; i < n; i += stride) sub.push_back(v.points.col(i));
+  const Eigen::Vector3d centre = v.points.rowwise().mean();
+  const Eigen::Vector3d& up = v.support.up;
+  // Horizontal axes: e1 along the horizontal viewing direction (any, when looking straight down).
+  Eigen::Vector3d look = centre - v.view.sensor();
+  look -= up * up.dot(look);
+  if (look.norm() < 1e-6) look = up.unitOrthogonal();
+  const Eigen::Vector3d e1 = look.normalized();
+  const Eigen::Vector3d e2 = up.cross(e1);
+  // The seen footprint's size: the furthest an offset can go behind the view.
+  double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = -lo1;
+  for (const Eigen::Vector3d& q : sub) {
+    lo1 = std::min(lo1, e1.dot(q));
+    hi1 = std::max(hi1, e1.dot(q));
+    lo2 = std::min(lo2, e2.dot(q));
+    hi2 = std::max(hi2, e2.dot(q));
+  }
+  const double span = std::max(hi1 - lo1, hi2 - lo2);
+
+  double best_cost = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_d = e1;
+  double best_t = 0.0;
+  std::vector<double> along(sub.size());
+  std::vector<PlaneScore> scores;
+  for (int k = 0; k < kOrientations; ++k) {
+    const double theta = -kPi / 2 + kPi * k / kOrientations;
+    const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (size_t i = 0; i < sub.size(); ++i) {
+      along[i] = d.dot(sub[i]);
+      lo = std::min(lo, along[i]);
+      hi = std::max(hi, along[i]);
+    }
+    const double step = std::max(v.spacing, (hi + span - lo) / kOffsets);
+    scores.clear();
+    double least_free = 1.0;
+    for (double t = lo; t <= hi + span; t += step) {
+      scores.push_back(Score(v, sub, along, d, t));
+      least_free = std::min(least_free, scores.back().free);
+    }
+    for (size_t j = 0; j < scores.size(); ++j) {
+      if (scores[j].free > least_free + kPlausible) continue;
+      const double cost = scores[j].free + kVisibleWeight * (1.0 - scores[j].hidden);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_d = d;
+        best_t = lo + step * static_cast<double>(j);
+      }
+      break;  // the nearest plausible offset of this orientation
+    }
+  }
+
+  // The whole view mirrored about the best plane; its points that fall on the seen surface
+  // (or in free space) are not new.
+  Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    mirrored.col(i) = v.points.col(i) - 2.0 * (best_d.dot(v.points.col(i)) - best_t) * best_d;
+    mirrored_normals.col(i) = v.normals.col(i) - 2.0 * best_d.dot(v.normals.col(i)) * best_d;
+  }
+  std::vector<int> kept;
+  out.free_space = FreeSpaceShare(v, mirrored, &kept);
+  out.points.resize(3, kept.size());
+  out.normals.resize(3, kept.size());
+  out.origin.resize(kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) {
+    out.points.col(k) = mirrored.col(kept[k]);
+    out.normals.col(k) = mirrored_normals.col(kept[k]);
+    out.origin[k] = kept[k];
+  }
+  out.fit = 1.0;  // a mirror image explains every seen point (itself)
+  return out;
+}
+
+}  // namespace fcgrasp::frontend::internal

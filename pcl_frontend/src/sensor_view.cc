@@ -1,0 +1,70 @@
+// What one depth sensor saw: a depth image around the object, for the completion's visibility
+// test (a predicted point in front of a measured depth lies where the sensor saw nothing).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "stages.h"
+
+namespace fcgrasp::frontend::internal {
+
+namespace {
+// Largest image side: a 640 x 480 camera's object fills far less; this bounds the memory when
+// the spacing is tiny against the extent.
+constexpr int kMaxSide = 2048;
+}  // namespace
+
+SensorView::SensorView(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
+                       const Eigen::Vector3d& sensor, const Eigen::Vector3d& target, double pixel,
+                       double extent)
+    : sensor_(sensor) {
+  Eigen::Vector3d axis = target - sensor;
+  const double distance = axis.norm();
+  if (!(distance > 0)) Fail("the sensor origin coincides with the object's centre");
+  axis /= distance;
+  // Image x and y: any orthonormal pair across the axis.
+  const Eigen::Vector3d helper =
+      std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = axis.cross(helper).normalized();
+  const Eigen::Vector3d y = axis.cross(x);
+  axes_.row(0) = x;
+  axes_.row(1) = y;
+  axes_.row(2) = axis;
+  // The image covers the object twice over, in tangent units at its distance.
+  const double half = std::min(0.95, extent / distance);
+  pixel_ = std::max(pixel, 2.0 * half / kMaxSide);
+  width_ = height_ = static_cast<int>(std::ceil(2.0 * half / pixel_));
+  u0_ = v0_ = -half;
+  depth_.assign(static_cast<size_t>(width_) * height_, std::numeric_limits<float>::infinity());
+  for (int i : idx) {
+    const Eigen::Vector3d c = axes_ * (p.col(i) - sensor_);
+    if (!(c.z() > 0)) continue;
+    const int u = static_cast<int>(std::floor((c.x() / c.z() - u0_) / pixel_));
+    const int v = static_cast<int>(std::floor((c.y() / c.z() - v0_) / pixel_));
+    if (u < 0 || v < 0 || u >= width_ || v >= height_) continue;
+    float& d = depth_[static_cast<size_t>(v) * width_ + u];
+    d = std::min(d, static_cast<float>(c.z()));
+  }
+}
+
+SensorView::Seen SensorView::Classify(const Eigen::Vector3d& q, double tolerance) const {
+  const Eigen::Vector3d c = axes_ * (q - sensor_);
+  if (!(c.z() > 0)) return Seen::kUnknown;
+  const int u = static_cast<int>(std::floor((c.x() / c.z() - u0_) / pixel_));
+  const int v = static_cast<int>(std::floor((c.y() / c.z() - v0_) / pixel_));
+  if (u < 1 || v < 1 || u >= width_ - 1 || v >= height_ - 1) return Seen::kUnknown;
+  // The nearest depth over the pixel and its 8 neighbours: a point is called free only when the
+  // sensor saw past it all around, so that a silhouette's edge does not count against it.
+  float nearest = std::numeric_limits<float>::infinity();
+  for (int dv = -1; dv <= 1; ++dv) {
+    for (int du = -1; du <= 1; ++du) {
+      nearest = std::min(nearest, depth_[static_cast<size_t>(v + dv) * width_ + (u + du)]);
+    }
+  }
+  if (!std::isfinite(nearest)) return Seen::kUnknown;
+  if (nearest > c.z() + tolerance) return Seen::kFree;
+  if (nearest >= c.z() - tolerance) return Seen::kSurface;
+  return Seen::kHidden;
+}
+
+}  // namespace fcgrasp::frontend::internal
