@@ -167,7 +167,7 @@ endif()
 # targets defined after it to the devel space (build/devel/lib/fcgrasp).
 set(FCGRASP_BUILD_ROS AUTO CACHE STRING "Build the ROS 1 nodelet: AUTO, ON or OFF")
 set(FCGRASP_ROS_COMPONENTS roscpp nodelet pluginlib sensor_msgs geometry_msgs std_msgs
-  visualization_msgs message_generation dynamic_reconfigure)
+  visualization_msgs message_generation dynamic_reconfigure tf2_ros tf2_eigen)
 if(FCGRASP_BUILD_ROS STREQUAL "ON")
   find_package(catkin REQUIRED COMPONENTS ${FCGRASP_ROS_COMPONENTS})
 elseif(FCGRASP_BUILD_ROS STREQUAL "AUTO")
@@ -180,7 +180,7 @@ if(catkin_FOUND)
   generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
   generate_dynamic_reconfigure_options(ros/cfg/Planner.cfg)
   catkin_package(CATKIN_DEPENDS message_runtime roscpp nodelet pluginlib sensor_msgs
-    geometry_msgs std_msgs visualization_msgs dynamic_reconfigure)
+    geometry_msgs std_msgs visualization_msgs dynamic_reconfigure tf2_ros tf2_eigen)
   add_subdirectory(ros)
 else()
   message(STATUS "fcgrasp: ROS 1 nodelet not built (FCGRASP_BUILD_ROS=${FCGRASP_BUILD_ROS}, catkin found: ${catkin_FOUND})")

@@ -29,6 +29,8 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   ros-message-generation python3-genmsg python3-gencpp librostest-dev python3-rostest
   python3-rosmaster python3-roslaunch python3-rostopic python3-rosnode rosbash
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  # tf2: the nodelet's views merged in ~fixed_frame.
+  libtf2-ros-dev libtf2-eigen-dev
   # The plan and check JSON.
   nlohmann-json3-dev
   # Google Highway: the candidate kernels' run-time SIMD dispatch.

@@ -27,6 +27,9 @@
   <depend>std_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>dynamic_reconfigure</depend>
+  <!-- ~fixed_frame: clouds moved into one frame and merged (ros/src/view_merging.cc) -->
+  <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>

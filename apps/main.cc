@@ -17,7 +17,8 @@ constexpr const char* kUsage =
     "  plan    compute n-finger force-closure grasps of an object (fcgrasp plan --help)\n"
     "  check   decide force closure exactly for the grasps of a JSON file (fcgrasp check --help)\n"
     "  bench   reproduce the paper's tables next to the classic method (fcgrasp bench --help),\n"
-    "          or measure the front end on ../shared/data (fcgrasp bench frontend --help)\n";
+    "          or measure the front end on ../shared/data (fcgrasp bench frontend --help)\n"
+    "          and single depth views of it (fcgrasp bench singleview --help)\n";
 
 }  // namespace
 
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
     if (verb == "bench") {
       if (!args.empty() && args[0] == "frontend") {
         return fcgrasp::apps::Pipeline().run_bench_frontend(args, std::cout, std::cerr);
+      }
+      if (!args.empty() && args[0] == "singleview") {
+        return fcgrasp::apps::Pipeline().run_bench_singleview(args, std::cout, std::cerr);
       }
       return fcgrasp::bench::RunBenchPaper(args, std::cout, std::cerr);
     }

@@ -22,6 +22,8 @@ struct PipelineFunctions {
                                             const frontend::PipelineOptions& options);
   int (*run_bench_frontend)(const std::vector<std::string>& args, std::ostream& out,
                             std::ostream& err);
+  int (*run_bench_singleview)(const std::vector<std::string>& args, std::ostream& out,
+                              std::ostream& err);
 };
 
 /// The functions, from the plugin or linked in, whichever this program was built with. Throws

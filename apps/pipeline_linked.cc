@@ -2,11 +2,13 @@
 // for the programs that link them (the tests).
 #include "apps/pipeline.h"
 #include "bench/frontend_bench.h"
+#include "bench/singleview_bench.h"
 
 namespace fcgrasp::apps {
 
 const PipelineFunctions& LinkedPipeline() {
-  static const PipelineFunctions functions{&frontend::PrepareViews, &bench::RunBenchFrontend};
+  static const PipelineFunctions functions{&frontend::PrepareViews, &bench::RunBenchFrontend,
+                                           &bench::RunBenchSingleView};
   return functions;
 }
 

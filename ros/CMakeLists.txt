@@ -10,7 +10,7 @@ target_link_libraries(fcgrasp_ros PUBLIC fcgrasp::pcl fcgrasp::core ${catkin_LIB
 add_dependencies(fcgrasp_ros ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(fcgrasp_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 fcgrasp_warnings(fcgrasp_ros)
-target_sources(fcgrasp_ros PRIVATE src/grasp_planning.cc)
+target_sources(fcgrasp_ros PRIVATE src/grasp_planning.cc src/view_merging.cc)
 
 # The nodelet plugin (fcgrasp/GraspPlannerNodelet, nodelet_plugins.xml).
 add_library(fcgrasp_nodelet SHARED src/grasp_planner_nodelet.cc)

@@ -196,6 +196,9 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
       if (evidence.file_disagrees[region[picked[k]]]) out.uncertainty.orientation_confidence(k) = 0.5;
     }
   }
+  for (size_t k = 0; k < picked.size(); ++k) {
+    if (!out.observed[k]) out.uncertainty.error(k) += o.predicted_normal_error;
+  }
   report.total_ms = MsSince(t0);
   out.report = report;
   return out;
@@ -227,6 +230,9 @@ void Validate(const PipelineOptions& o) {
   if (o.up && !(o.up->allFinite() && o.up->norm() > 0)) {
     Fail("the up direction must be finite and non-zero, got (", o.up->x(), ", ", o.up->y(), ", ",
          o.up->z(), ")");
+  }
+  if (!(std::isfinite(o.predicted_normal_error) && o.predicted_normal_error >= 0)) {
+    Fail("predicted normal error must be finite and >= 0 radians, got ", o.predicted_normal_error);
   }
   if (!(std::isfinite(o.table_clearance) && o.table_clearance >= 0)) {
     Fail("table clearance must be finite and >= 0, got ", o.table_clearance);

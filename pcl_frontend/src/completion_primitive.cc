@@ -218,45 +218,103 @@ CompletedShape FitSphere(const ViewToComplete& v, const std::vector<int>& sub, d
   return out;
 }
 
-CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
-  CompletedShape out;
-  out.name = "box";
-  const Eigen::Vector3d& up = v.support.up;
+// The largest plane of `cloud` whose normal is within `eps` of perpendicular to `axis`
+// (PCL's SACMODEL_PARALLEL_PLANE: the plane is parallel to the axis); its unit normal, or zero.
+Eigen::Vector3d PlaneAlong(const Cloud::Ptr& cloud, const Eigen::Vector3d& axis, double eps,
+                           double tolerance, int min_inliers, pcl::PointIndices* inliers) {
   pcl::SACSegmentation<pcl::PointXYZ> seg;
   seg.setOptimizeCoefficients(true);
   seg.setModelType(pcl::SACMODEL_PARALLEL_PLANE);
   seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setMaxIterations(500);
-  seg.setDistanceThreshold(v.tolerance);
-  seg.setAxis(up.cast<float>());
-  seg.setEpsAngle(15.0 * kPi / 180.0);
-  seg.setInputCloud(ToCloud(v.points, sub));
-  pcl::PointIndices inliers;
+  seg.setMaxIterations(300);
+  seg.setDistanceThreshold(tolerance);
+  seg.setAxis(axis.cast<float>());
+  seg.setEpsAngle(eps);
+  seg.setInputCloud(cloud);
   pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
-  if (c.values.size() != 4 || inliers.indices.size() < 10) {
-    out.failure = "no vertical face found";
+  seg.segment(*inliers, c);
+  if (c.values.size() != 4 || static_cast<int>(inliers->indices.size()) < min_inliers) {
+    return Eigen::Vector3d::Zero();
+  }
+  const Eigen::Vector3d n(c.values[0], c.values[1], c.values[2]);
+  return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+}
+
+CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
+  CompletedShape out;
+  out.name = "box";
+  const Eigen::Vector3d& up = v.support.up;
+  constexpr double kDegree = kPi / 180.0;
+  // A side: the largest plane along the up direction. A table's up is exact, so the side is
+  // made exactly vertical; a given --up is a user's estimate, and the side keeps its own tilt.
+  const Cloud::Ptr cloud = ToCloud(v.points, sub);
+  pcl::PointIndices first;
+  const int min_inliers = std::max(10, static_cast<int>(sub.size() / 10));
+  Eigen::Vector3d a1 = PlaneAlong(cloud, up, 15 * kDegree, v.tolerance, min_inliers, &first);
+  if (v.support.table) a1 -= up * up.dot(a1);
+  if (!(a1.norm() > 1e-6)) {
+    out.failure = "no side face found";
     return out;
   }
-  Eigen::Vector3d face(c.values[0], c.values[1], c.values[2]);
-  face -= up * up.dot(face);
-  if (!(face.norm() > 1e-6)) {
-    out.failure = "no vertical face found";
-    return out;
+  a1.normalize();
+  // A second face, perpendicular to the first (another side, or the top), among the rest.
+  std::vector<char> used(sub.size(), 0);
+  for (int i : first.indices) used[static_cast<size_t>(i)] = 1;
+  std::vector<int> rest;
+  for (size_t k = 0; k < sub.size(); ++k) {
+    if (!used[k]) rest.push_back(sub[k]);
   }
+  Eigen::Vector3d a2 = Eigen::Vector3d::Zero();
+  pcl::PointIndices second;
+  if (static_cast<int>(rest.size()) >= min_inliers) {
+    a2 = PlaneAlong(ToCloud(v.points, rest), a1, 10 * kDegree, v.tolerance, min_inliers, &second);
+  }
+  a2 -= a1 * a1.dot(a2);
+  if (!(a2.norm() > 1e-6)) a2 = up.cross(a1);  // one face seen: the up direction decides
+  a2.normalize();
   Eigen::Matrix3d axes;  // rows: the box's axes
-  axes.row(0) = face.normalized();
-  axes.row(1) = up.cross(face.normalized());
-  axes.row(2) = up;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (Eigen::Index i = 0; i < v.points.cols(); ++i) {
-    const Eigen::Vector3d b = axes * v.points.col(i);
-    lo = lo.cwiseMin(b);
-    hi = hi.cwiseMax(b);
+  axes.row(0) = a1;
+  axes.row(1) = a2;
+  axes.row(2) = a1.cross(a2);
+  // The axis nearest the up direction is the height, pointing up.
+  int vertical = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(axes.row(k).dot(up)) > std::abs(axes.row(vertical).dot(up))) vertical = k;
   }
-  // Heights: up . x + offset, so the table lies at up . x = -offset.
-  if (v.support.table) lo.z() = -v.support.offset;
+  if (axes.row(vertical).dot(up) < 0) axes.row(vertical) *= -1.0;
+  // The extent along each axis: the 0.2th to 99.8th percentile of the seen points, so that the
+  // stray points the outlier filter leaves do not inflate the box (a hidden side lies at a seen
+  // face's far edge, a few hundred points); a side that is a fitted face is that face's plane.
+  Eigen::Vector3d lo, hi;
+  {
+    std::vector<double> coordinate(static_cast<size_t>(v.points.cols()));
+    for (int k = 0; k < 3; ++k) {
+      for (Eigen::Index i = 0; i < v.points.cols(); ++i) {
+        coordinate[static_cast<size_t>(i)] = axes.row(k).dot(v.points.col(i));
+      }
+      const size_t n = coordinate.size();
+      const size_t a = n / 500, b = n - 1 - n / 500;
+      std::nth_element(coordinate.begin(), coordinate.begin() + static_cast<long>(a), coordinate.end());
+      lo(k) = coordinate[a];
+      std::nth_element(coordinate.begin(), coordinate.begin() + static_cast<long>(b), coordinate.end());
+      hi(k) = coordinate[b];
+    }
+  }
+  // The fitted faces' planes: the mean coordinate of their inliers, on the nearer side.
+  auto snap = [&](const pcl::PointIndices& face, const std::vector<int>& columns, int axis) {
+    if (face.indices.empty()) return;
+    double sum = 0.0;
+    for (int i : face.indices) sum += axes.row(axis).dot(v.points.col(columns[static_cast<size_t>(i)]));
+    const double at = sum / static_cast<double>(face.indices.size());
+    (std::abs(at - lo(axis)) < std::abs(at - hi(axis)) ? lo(axis) : hi(axis)) = at;
+  };
+  snap(first, sub, 0);
+  if (!second.indices.empty()) snap(second, rest, 1);
+  // Down to the table (height up . x + offset = 0), along the vertical axis.
+  if (v.support.table) {
+    const Eigen::Vector3d a = axes.row(vertical).transpose();
+    lo(vertical) = -v.support.offset / up.dot(a);
+  }
   const Eigen::Vector3d size = hi - lo;
   if (!((size.array() > 2.0 * v.spacing).all())) {
     out.failure = "the box has no depth";
@@ -294,7 +352,7 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
     const int na = std::max(1, static_cast<int>(std::ceil(size(a) / h)));
     const int nb = std::max(1, static_cast<int>(std::ceil(size(b) / h)));
     for (int side = 0; side < 2; ++side) {
-      if (k == 2 && side == 0 && v.support.table) continue;  // the bottom, on the table
+      if (k == vertical && side == 0 && v.support.table) continue;  // the bottom, on the table
       for (int i = 0; i <= na; ++i) {
         for (int j = 0; j <= nb; ++j) {
           Eigen::Vector3d box;

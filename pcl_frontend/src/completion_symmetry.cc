@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
+#include <cstdlib>
 
 #include "stages.h"
 
@@ -80,38 +82,77 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
   }
   const double span = std::max(hi1 - lo1, hi2 - lo2);
 
-  double best_cost = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best_d = e1;
-  double best_t = 0.0;
+  // Per orientation, the offsets t from `t0` in `step`s up to `t1`: the best offset is the middle
+  // of the plateau of least free space around its minimum. Seen from above, a plane too far
+  // back mirrors points above the object's silhouette, where the sensor saw the table behind
+  // it, and a plane too near mirrors them in front of the seen surface: the plateau brackets
+  // the true plane. Its cost adds the share of mirrored points that are not hidden: a plane
+  // across the view mirrors the view onto itself and adds nothing hidden.
   std::vector<double> along(sub.size());
-  std::vector<PlaneScore> scores;
+  struct Choice {
+    double cost = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d d;
+    double t = 0.0;
+  };
+  auto search = [&](double theta, double t0, double t1, double step, Choice* best) {
+    const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
+    for (size_t i = 0; i < sub.size(); ++i) along[i] = d.dot(sub[i]);
+    std::vector<PlaneScore> scores;
+    for (double t = t0; t <= t1; t += step) scores.push_back(Score(v, sub, along, d, t));
+    if (scores.empty()) return;
+    size_t argmin = 0;
+    for (size_t j = 1; j < scores.size(); ++j) {
+      if (scores[j].free < scores[argmin].free) argmin = j;
+    }
+    const double level = scores[argmin].free + kPlausible;
+    size_t a = argmin, b = argmin;
+    while (a > 0 && scores[a - 1].free <= level) --a;
+    while (b + 1 < scores.size() && scores[b + 1].free <= level) ++b;
+    const size_t mid = (a + b) / 2;
+    const double cost = scores[mid].free + kVisibleWeight * (1.0 - scores[mid].hidden);
+    if (std::getenv("FCGRASP_DEBUG_SYM")) std::fprintf(stderr, "theta %6.1f t %.4f plateau %zu..%zu of %zu free %.3f hidden %.3f cost %.3f\n", theta * 180 / kPi, t0 + step * mid, a, b, scores.size(), scores[mid].free, scores[mid].hidden, cost);
+    if (cost < best->cost) {
+      best->cost = cost;
+      best->d = d;
+      best->t = t0 + step * static_cast<double>(mid);
+    }
+  };
+  auto range = [&](double theta, double* lo, double* hi) {
+    const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
+    *lo = std::numeric_limits<double>::infinity();
+    *hi = -*lo;
+    for (const Eigen::Vector3d& q : sub) {
+      *lo = std::min(*lo, d.dot(q));
+      *hi = std::max(*hi, d.dot(q));
+    }
+  };
+  // Coarse: every 5 degrees, offsets from the view's front to a footprint behind its back.
+  Choice coarse;
+  double coarse_theta = 0.0, coarse_step = 0.0;
   for (int k = 0; k < kOrientations; ++k) {
     const double theta = -kPi / 2 + kPi * k / kOrientations;
-    const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (size_t i = 0; i < sub.size(); ++i) {
-      along[i] = d.dot(sub[i]);
-      lo = std::min(lo, along[i]);
-      hi = std::max(hi, along[i]);
-    }
+    double lo, hi;
+    range(theta, &lo, &hi);
     const double step = std::max(v.spacing, (hi + span - lo) / kOffsets);
-    scores.clear();
-    double least_free = 1.0;
-    for (double t = lo; t <= hi + span; t += step) {
-      scores.push_back(Score(v, sub, along, d, t));
-      least_free = std::min(least_free, scores.back().free);
-    }
-    for (size_t j = 0; j < scores.size(); ++j) {
-      if (scores[j].free > least_free + kPlausible) continue;
-      const double cost = scores[j].free + kVisibleWeight * (1.0 - scores[j].hidden);
-      if (cost < best_cost) {
-        best_cost = cost;
-        best_d = d;
-        best_t = lo + step * static_cast<double>(j);
-      }
-      break;  // the nearest plausible offset of this orientation
+    const double before = coarse.cost;
+    search(theta, lo, hi + span, step, &coarse);
+    if (coarse.cost < before) {
+      coarse_theta = theta;
+      coarse_step = step;
     }
   }
+  // Fine: 1 degree and an eighth of the coarse step around the coarse choice, each plane through
+  // the coarse plane's point nearest the view's centre.
+  const Eigen::Vector3d anchor = centre - (coarse.d.dot(centre) - coarse.t) * coarse.d;
+  Choice fine;
+  for (int k = -4; k <= 4; ++k) {
+    const double theta = coarse_theta + k * kPi / 180;
+    const double t = (std::cos(theta) * e1 + std::sin(theta) * e2).dot(anchor);
+    search(theta, t - 3 * coarse_step, t + 3 * coarse_step, coarse_step / 8, &fine);
+  }
+  const Choice& chosen = std::isfinite(fine.cost) ? fine : coarse;
+  const Eigen::Vector3d best_d = chosen.d;
+  const double best_t = chosen.t;
 
   // The whole view mirrored about the best plane; its points that fall on the seen surface
   // (or in free space) are not new.

@@ -34,6 +34,8 @@ constexpr std::array<Rgb, 8> kPalette = {{{230, 25, 75},
                                           {240, 50, 230},
                                           {128, 128, 0}}};
 constexpr Rgb kObjectGrey{160, 160, 160};
+// Points a shape completion predicted (ObjectModel::observed false).
+constexpr Rgb kPredictedBlue{90, 150, 230};
 constexpr Rgb kAxisWhite{255, 255, 255};
 // Cone segments are this fraction of the object's bounding-box diagonal by default: long enough
 // to see, short enough not to hide the neighbouring contacts.
@@ -213,7 +215,8 @@ void WriteGraspPly(const std::string& path, const ObjectModel& object,
         << ' ' << c << '\n';
   };
   for (int i = 0; i < object.size(); ++i) {
-    write_vertex(object.points().col(i), object.normals().col(i), kObjectGrey);
+    write_vertex(object.points().col(i), object.normals().col(i),
+                 object.observed()[i] ? kObjectGrey : kPredictedBlue);
   }
   for (const Vertex& v : vertices) write_vertex(v.p, v.n, v.colour);
   for (const Edge& e : edges) out << e.a << ' ' << e.b << ' ' << e.colour << '\n';
@@ -228,7 +231,7 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
   // Pixel layout: three square drawing areas of kInner px in panels of kPanel px.
   constexpr double kWidth = 1200, kPanel = 400, kInner = 360, kTop = 95, kLegendTop = 490,
                    kLegendLine = 20;
-  const double height = kLegendTop + kLegendLine * static_cast<double>(grasps.size()) + 10;
+  const double height = kLegendTop + kLegendLine * static_cast<double>(grasps.size() + (object.predicted_points() > 0 ? 1 : 0)) + 10;
 
   // One scale for the three views, from the extent of everything drawn.
   Eigen::Vector3d lo = object.points().rowwise().minCoeff();
@@ -299,8 +302,8 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
       // Evenly spaced indices, the same every time.
       const Eigen::Index i = shown == n ? s : static_cast<Eigen::Index>((s * n) / shown);
       if (!project(k, object.points().col(i), &x, &y)) continue;
-      out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"1.2\" fill=\"" << Hex(kObjectGrey)
-          << "\"/>\n";
+      out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"1.2\" fill=\""
+          << Hex(object.observed()[i] ? kObjectGrey : kPredictedBlue) << "\"/>\n";
     }
     for (size_t g = 0; g < grasps.size(); ++g) {
       const Grasp& grasp = grasps[g];
@@ -316,8 +319,11 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
           out << "<line x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << x2 << "\" y2=\"" << y2
               << "\" stroke=\"" << colour << "\" stroke-width=\"1.5\"/>\n";
         }
+        // A contact on a predicted point has a dashed ring.
+        const bool seen = object.observed()[grasp.contacts[c]];
         out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << colour
-            << "\" stroke=\"black\" stroke-width=\"0.8\"/>\n";
+            << (seen ? "\" stroke=\"black\" stroke-width=\"0.8\"/>\n"
+                     : "\" stroke=\"black\" stroke-width=\"1.2\" stroke-dasharray=\"2,1.5\"/>\n");
       }
     }
     out << "</g>\n";
@@ -330,6 +336,14 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
         << "<text x=\"40\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">grasp "
         << g + 1 << ": basis quality " << FormatQuality(grasps[g].basis_quality) << ", test "
         << ToString(grasps[g].test) << "</text>\n";
+  }
+  if (object.predicted_points() > 0) {
+    const double y = kLegendTop + kLegendLine * static_cast<double>(grasps.size());
+    out << "<circle cx=\"26\" cy=\"" << y - 5 << "\" r=\"4\" fill=\"" << Hex(kObjectGrey)
+        << "\"/>\n<circle cx=\"40\" cy=\"" << y - 5 << "\" r=\"4\" fill=\"" << Hex(kPredictedBlue)
+        << "\"/>\n<text x=\"52\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">"
+        << "grey: seen points; blue: " << object.predicted_points()
+        << " points predicted by the completion (a dashed ring: a contact on one)</text>\n";
   }
   out << "</svg>\n";
   FinishWriting(out, path);

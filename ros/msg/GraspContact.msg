@@ -4,3 +4,4 @@ int32 source_index                   # index of that point in the input cloud (r
 geometry_msgs/Point position         # in the input's frame and units
 geometry_msgs/Vector3 normal         # outward unit normal
 geometry_msgs/Vector3[] force_edges  # the m edge forces of the linearised friction cone (into the object)
+bool observed                        # seen by the sensor (true), or predicted by ~complete (false)

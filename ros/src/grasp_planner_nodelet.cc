@@ -10,14 +10,18 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "grasp_planning.h"
+#include "view_merging.h"
 
 namespace fcgrasp::ros1 {
 
@@ -45,6 +49,13 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
         std::make_unique<dynamic_reconfigure::Server<fcgrasp::PlannerConfig>>(reconfigure_mutex_, pnh);
     reconfigure_->setCallback(
         [this](fcgrasp::PlannerConfig& c, std::uint32_t) { Reconfigure(c); });
+    if (!params_.fixed_frame.empty()) {
+      // The listener spins its own thread, so lookups with a timeout never wait on the
+      // manager's callback queue.
+      tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, getNodeHandle());
+      history_ = ViewHistory(params_.views);
+    }
     grasps_pub_ = pnh.advertise<fcgrasp::ForceClosureGraspArray>("grasps", 1);
     markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1);
     service_ = pnh.advertiseService("plan", &GraspPlannerNodelet::OnPlan, this);
@@ -78,11 +89,38 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
         pending_.reset();
       }
       const PlannerParams p = Params();
-      const fcgrasp::ForceClosureGraspArray result = PlanForCloud(*cloud, p, arrival);
+      const fcgrasp::ForceClosureGraspArray result =
+          p.fixed_frame.empty() ? PlanForCloud(*cloud, p, arrival) : PlanInFixedFrame(*cloud, p, arrival);
       Report(result);
       grasps_pub_.publish(result);
       markers_pub_.publish(GraspMarkers(result, p.marker_scale));
     }
+  }
+
+  // The cloud moved into ~fixed_frame and merged with the views before it. A transform that
+  // does not arrive in time is bad input naming both frames; the view is then not kept.
+  fcgrasp::ForceClosureGraspArray PlanInFixedFrame(const sensor_msgs::PointCloud2& cloud,
+                                                   const PlannerParams& p, ros::WallTime arrival) {
+    geometry_msgs::TransformStamped transform;
+    try {
+      transform = tf_buffer_->lookupTransform(p.fixed_frame, cloud.header.frame_id,
+                                              cloud.header.stamp, ros::Duration(p.tf_timeout));
+    } catch (const tf2::TransformException& e) {
+      std::ostringstream why;
+      why << "no transform from the cloud's frame '" << cloud.header.frame_id
+          << "' to the fixed frame '" << p.fixed_frame << "' at stamp " << cloud.header.stamp
+          << " within " << p.tf_timeout << " s (~tf_timeout): " << e.what();
+      return BadInput(cloud.header, why.str(), arrival);
+    }
+    frontend::Surface view;
+    try {
+      view = SurfaceInFrame(cloud, transform);
+    } catch (const std::exception& e) {
+      return BadInput(cloud.header, e.what(), arrival);
+    }
+    std_msgs::Header header = cloud.header;
+    header.frame_id = p.fixed_frame;
+    return PlanForViews(history_.Add(std::move(view)), header, p, arrival);
   }
 
   bool OnPlan(fcgrasp::PlanForceClosureGrasps::Request& req, fcgrasp::PlanForceClosureGrasps::Response& res) {
@@ -130,6 +168,9 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
 
   std::mutex params_mutex_;
   PlannerParams params_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ViewHistory history_;  // the worker thread's alone
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<fcgrasp::PlannerConfig>> reconfigure_;
   ros::Subscriber sub_;

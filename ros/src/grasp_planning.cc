@@ -134,6 +134,54 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
   if (!(f.flat_fraction > 0 && f.flat_fraction <= 1)) {
     Bad("~flat_fraction must be in (0, 1], got ", f.flat_fraction);
   }
+  const std::string complete = Param<std::string>(nh, "complete", "none");
+  if (complete == "none") {
+    f.complete = frontend::Completion::kNone;
+  } else if (complete == "symmetry") {
+    f.complete = frontend::Completion::kSymmetry;
+  } else if (complete == "primitive") {
+    f.complete = frontend::Completion::kPrimitive;
+  } else if (complete == "auto") {
+    f.complete = frontend::Completion::kAuto;
+  } else {
+    Bad("~complete must be none, symmetry, primitive or auto, got '", complete, "'");
+  }
+  std::vector<double> up;
+  if (nh.getParam("up", up)) {
+    if (up.size() != 3 || !(Eigen::Vector3d(up[0], up[1], up[2]).norm() > 0) ||
+        !Eigen::Vector3d(up[0], up[1], up[2]).allFinite()) {
+      Bad("~up must be a non-zero list of 3 numbers, got ", up.size(), " numbers");
+    }
+    f.up = Eigen::Vector3d(up[0], up[1], up[2]);
+  }
+  f.table_clearance = Param(nh, "table_clearance", f.table_clearance);
+  if (!(f.table_clearance >= 0 && std::isfinite(f.table_clearance))) {
+    Bad("~table_clearance must be finite and >= 0, got ", f.table_clearance);
+  }
+  f.predicted_normal_error =
+      Param(nh, "predicted_normal_error", f.predicted_normal_error * 180 / kPi) * kPi / 180;
+  if (!(f.predicted_normal_error >= 0 && std::isfinite(f.predicted_normal_error))) {
+    Bad("~predicted_normal_error must be finite and >= 0 degrees, got ",
+        f.predicted_normal_error * 180 / kPi);
+  }
+  s.max_predicted = Param(nh, "max_predicted", s.max_predicted);
+  if (s.max_predicted > s.fingers) {
+    Bad("~max_predicted must be at most ~fingers (", s.fingers, "), or -1 for any, got ",
+        s.max_predicted);
+  }
+  p.fixed_frame = Param<std::string>(nh, "fixed_frame", "");
+  p.views = Param(nh, "views", 1);
+  if (p.views < 1) Bad("~views must be >= 1, got ", p.views);
+  if (p.views > 1 && p.fixed_frame.empty()) {
+    Bad("~views ", p.views, " needs ~fixed_frame: views are merged in a fixed frame");
+  }
+  if (p.views > 1 && f.complete != frontend::Completion::kNone) {
+    Bad("~complete works on one view; ~views is ", p.views, " (set one of them to none / 1)");
+  }
+  p.tf_timeout = Param(nh, "tf_timeout", p.tf_timeout);
+  if (!(p.tf_timeout >= 0 && std::isfinite(p.tf_timeout))) {
+    Bad("~tf_timeout must be finite and >= 0 seconds, got ", p.tf_timeout);
+  }
   p.compute_epsilon = Param(nh, "compute_epsilon", true);
   p.marker_scale = Param(nh, "marker_scale", 0.0);
   if (!(p.marker_scale >= 0)) Bad("~marker_scale must be >= 0, got ", p.marker_scale);
@@ -144,10 +192,37 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
   return p;
 }
 
+fcgrasp::ForceClosureGraspArray BadInput(const std_msgs::Header& header, const std::string& message,
+                                         ros::WallTime arrival) {
+  fcgrasp::ForceClosureGraspArray out;
+  out.header = header;
+  out.status = fcgrasp::ForceClosureGraspArray::BAD_INPUT;
+  out.message = message;
+  out.planning_time = (ros::WallTime::now() - arrival).toSec();
+  return out;
+}
+
 fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& cloud, const PlannerParams& params,
                                  ros::WallTime arrival) {
+  frontend::Surface surface;
+  try {
+    surface = SurfaceFromCloud(cloud);
+  } catch (const std::exception& e) {
+    return BadInput(cloud.header, e.what(), arrival);
+  }
+  // A cloud in a camera frame has its sensor at the origin (DESIGN.md's rule for PCL's
+  // default viewpoint then decides single view or complete object).
+  surface.viewpoint = Eigen::Vector3d::Zero();
+  surface.viewpoint_is_default = true;
+  return PlanForViews({surface}, cloud.header, params, arrival);
+}
+
+fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface>& views,
+                                             const std_msgs::Header& header,
+                                             const PlannerParams& params, ros::WallTime arrival) {
   fcgrasp::ForceClosureGraspArray out;
-  out.header = cloud.header;
+  out.header = header;
+  out.views = static_cast<std::uint32_t>(views.size());
   auto finish = [&](std::uint8_t status, const std::string& message) {
     out.status = status;
     out.message = message;
@@ -156,12 +231,8 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
   };
   std::optional<ObjectModel> model;
   try {
-    frontend::Surface surface = SurfaceFromCloud(cloud);
-    // A cloud in a camera frame has its sensor at the origin (DESIGN.md's rule for PCL's
-    // default viewpoint then decides single view or complete object).
-    surface.viewpoint = Eigen::Vector3d::Zero();
-    surface.viewpoint_is_default = true;
-    const frontend::PreparedObject prepared = frontend::PrepareObject(surface, params.pipeline);
+    const frontend::PreparedObject prepared = frontend::PrepareViews(views, params.pipeline);
+    out.completion = prepared.report.completion;
     if (prepared.points.cols() < params.synthesis.fingers) {
       return finish(fcgrasp::ForceClosureGraspArray::BAD_INPUT,
                     std::to_string(prepared.points.cols()) + " valid points for " +
@@ -171,8 +242,10 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
     ObjectModelOptions mo;
     mo.torque_reference = prepared.torque_reference;
     mo.torque_scale = prepared.torque_scale;
+    mo.observed = prepared.observed;
     model.emplace(prepared.points, prepared.normals, mo, prepared.uncertainty);
     out.points = static_cast<std::uint32_t>(prepared.points.cols());
+    out.predicted_points = static_cast<std::uint32_t>(model->predicted_points());
     out.mu = params.synthesis.mu;
     out.cone_edges = static_cast<std::uint32_t>(params.synthesis.cone_edges);
     out.torque_reference = Point(model->torque_reference());
@@ -190,6 +263,7 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
         contact.source_index = prepared.source_index[i];
         contact.position = Point(model->points().col(i));
         contact.normal = Vector(model->normals().col(i));
+        contact.observed = g.observed[c];
         for (Eigen::Index e = 0; e < g.edges[c].cols(); ++e) {
           contact.force_edges.push_back(Vector(g.edges[c].col(e)));
         }
@@ -209,7 +283,10 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
         why += " (linearised cones; the true Coulomb cones reach past the plane: more cone_edges "
                "may find a grasp)";
       }
-      if (prepared.report.single_view) why += "; a single view: merge views from around the object";
+      if (prepared.report.single_view) {
+        why += "; a single view: complete it (~complete auto, with ~remove_plane or ~up) or merge "
+               "views from around the object (~fixed_frame, ~views)";
+      }
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS, why);
     }
     std::string excluded;
@@ -225,9 +302,22 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
                     "no force-closure grasp found: " + Describe(r.stop_reason, params.synthesis) +
                         excluded);
     }
+    std::string completed;
+    if (out.predicted_points > 0) {
+      long predicted = 0;
+      for (const Grasp& g : r.grasps) {
+        for (bool seen : g.observed) predicted += seen ? 0 : 1;
+      }
+      completed = "; force closure on the shape completed by " + out.completion + ", " +
+                  std::to_string(predicted) + " contacts on predicted points";
+    }
     return finish(fcgrasp::ForceClosureGraspArray::OK,
                   "found " + std::to_string(r.grasps.size()) + " of " +
-                      std::to_string(params.synthesis.grasps) + " grasps" + excluded);
+                      std::to_string(params.synthesis.grasps) + " grasps" + excluded + completed);
+  } catch (const frontend::CompletionFailed& e) {
+    // A valid view that no completion explains: like "no grasp exists", not bad input.
+    out.grasps.clear();
+    return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP, e.what());
   } catch (const std::exception& e) {
     out.grasps.clear();
     return finish(fcgrasp::ForceClosureGraspArray::BAD_INPUT, e.what());

@@ -9,6 +9,9 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <string>
+#include <vector>
+
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/synthesis.h"
 
@@ -20,6 +23,11 @@ struct PlannerParams {
   frontend::PipelineOptions pipeline;  ///< ~normals ~orientation ~remove_plane ~cluster ~points ...
   bool compute_epsilon = true;         ///< ~compute_epsilon: exact checker's epsilon per grasp
   double marker_scale = 0.0;           ///< ~marker_scale: force-edge length (0: 5% of the object)
+  /// ~fixed_frame: when set, each cloud is moved into this frame with tf2 (its sensor at its own
+  /// frame's origin) and the last ~views clouds are merged; empty: each cloud alone, in its frame.
+  std::string fixed_frame;
+  int views = 1;             ///< ~views: registered clouds merged (with ~fixed_frame)
+  double tf_timeout = 0.5;   ///< ~tf_timeout: seconds to wait for a cloud's transform
 };
 
 /// Reads every parameter with its default (the tool's); throws std::invalid_argument naming the
@@ -31,6 +39,16 @@ PlannerParams ReadParams(const ros::NodeHandle& private_nh);
 /// `arrival`.
 fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& cloud, const PlannerParams& params,
                                  ros::WallTime arrival);
+
+/// Plans grasps for registered views of one object, all in the frame of `header` (each with its
+/// sensor origin as its viewpoint). Never throws, as PlanForCloud.
+fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface>& views,
+                                             const std_msgs::Header& header,
+                                             const PlannerParams& params, ros::WallTime arrival);
+
+/// The answer to a cloud that cannot be planned: status BAD_INPUT and `message`.
+fcgrasp::ForceClosureGraspArray BadInput(const std_msgs::Header& header, const std::string& message,
+                                         ros::WallTime arrival);
 
 /// RViz markers: a sphere per contact (a colour per grasp), the force edges as line segments
 /// outside the object, and a text with each grasp's quality. The first marker is DELETEALL, so

@@ -154,7 +154,7 @@ TEST(ExactClosureCheckerTest, EpsilonInvariances) {
 TEST(ExactClosureCheckerTest, EpsilonFollowsTheTorqueScale) {
   const ObjectModel sphere = MakeSphere();
   const ObjectModel wide(sphere.points(), sphere.normals(),
-                         {sphere.torque_reference(), 2.0 * sphere.torque_scale()});
+                         {sphere.torque_reference(), 2.0 * sphere.torque_scale(), {}});
   const FrictionCone cone(0.5, 3);
   std::mt19937_64 rng(4);
   int closing = 0;

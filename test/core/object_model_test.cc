@@ -44,7 +44,7 @@ TEST(ObjectModelTest, NormalisesNormalsAndComputesCentroidAndScale) {
 }
 
 TEST(ObjectModelTest, OverridesTorqueReferenceAndScale) {
-  const ObjectModel model(Square(), Up(4), {Eigen::Vector3d(1, 2, 3), 7.0});
+  const ObjectModel model(Square(), Up(4), {Eigen::Vector3d(1, 2, 3), 7.0, {}});
   EXPECT_TRUE(model.torque_reference().isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_EQ(model.torque_scale(), 7.0);
   // w = (f; (p - c) x f / rho)
@@ -74,9 +74,9 @@ TEST(ObjectModelTest, RejectsBadInputNamingTheValue) {
   // Tiny but distinct coordinates are fine: the scale is computed without overflow or underflow.
   EXPECT_EQ(ErrorOf(1e-300 * Square(), Up(4)), "");
   EXPECT_EQ(ErrorOf(1e300 * Square(), Up(4)), "");
-  EXPECT_THAT(ErrorOf(Square(), Up(4), {std::nullopt, -2.0}),
+  EXPECT_THAT(ErrorOf(Square(), Up(4), {std::nullopt, -2.0, {}}),
               HasSubstr("torque scale must be finite and > 0, got -2"));
-  EXPECT_THAT(ErrorOf(Square(), Up(4), {Eigen::Vector3d(nan, 0, 0), std::nullopt}),
+  EXPECT_THAT(ErrorOf(Square(), Up(4), {Eigen::Vector3d(nan, 0, 0), std::nullopt, {}}),
               HasSubstr("torque reference (nan, 0, 0) is not finite"));
 }
 

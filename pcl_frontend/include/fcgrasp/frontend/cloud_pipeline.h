@@ -133,6 +133,10 @@ struct PipelineOptions {
   /// The up direction, for completion when no table is removed (a removed table's normal, on
   /// the sensor's side, is used instead when there is one).
   std::optional<Eigen::Vector3d> up;
+  /// Added to the error bound of every predicted point's normal (radians, >= 0): the
+  /// completion's guess of the unseen side is itself uncertain, so the planner narrows the cones
+  /// of predicted contacts by this much more (`fcgrasp bench singleview` chose the default).
+  double predicted_normal_error = 0.0;
   /// Once a table is removed, the points within this height of it are not contacts: a finger
   /// cannot reach under an object that stands on the table. Input units, >= 0 (0: none); the
   /// default is a fingertip's radius in metres.

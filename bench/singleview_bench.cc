@@ -1,0 +1,578 @@
+// `fcgrasp bench singleview`: grasps from what one depth camera sees, judged on the true mesh.
+#include "bench/singleview_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "bench/mesh_ray_caster.h"
+#include "cli/arguments.h"
+#include "cli/json.h"
+#include "cli/output_file.h"
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
+#include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/frontend/mesh.h"
+#include "fcgrasp/frontend/surface.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::bench {
+namespace {
+
+using cli::ArgCursor;
+using cli::UsageError;
+using nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double at = q * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(at));
+  const size_t hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+double Median(std::vector<double> v) { return Quantile(std::move(v), 0.5); }
+
+std::string F(double x, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+const char* Met(bool met) { return met ? "met" : "NOT met"; }
+
+// The camera: a Kinect-like 640 x 480 pinhole (focal 525 px), 1 mm of depth noise.
+constexpr int kWidth = 640, kHeight = 480;
+constexpr double kFocal = 525.0;
+constexpr double kNoise = 0.001;
+// Distance from the camera to the object's centre, metres.
+constexpr double kDistance = 0.7;
+// Half the side of the square table the object stands on.
+constexpr double kTableHalf = 0.6;
+
+// The objects whose shape is a box, a cylinder or sphere-like, with the stricter target.
+bool PrimitiveLike(const std::string& name) {
+  return name.find("cracker_box") != std::string::npos ||
+         name.find("mustard_bottle") != std::string::npos ||
+         name.find("bleach_cleanser") != std::string::npos ||
+         name.find("apple") != std::string::npos;
+}
+
+// One YCB mesh standing on the table (its frame's z is up in a resting pose for all ten: their
+// bounding boxes are tallest along z for the standing ones, flattest for the lying ones), moved
+// so that it stands at the origin; the table is two triangles at z = 0.
+struct Scene {
+  std::string name;
+  Eigen::Matrix3Xd vertices;
+  std::vector<Eigen::Vector3i> triangles;  // outward winding (MeshVertexNormals)
+  Eigen::Matrix3Xd face_normals;           // outward, per triangle
+  Eigen::Vector3d centre;
+  double size = 0.0;
+  std::unique_ptr<MeshRayCaster> object;      // the object alone: closest points
+  std::unique_ptr<MeshRayCaster> with_table;  // the object on its table: ray casting
+};
+
+Scene LoadScene(const std::filesystem::path& path) {
+  Scene s;
+  s.name = path.stem().string();
+  const frontend::Surface mesh = frontend::LoadSurface(path.string());
+  frontend::MeshNormalsReport report;
+  frontend::MeshVertexNormals(mesh.points, mesh.triangles, &report);
+  s.vertices = mesh.points;
+  const Eigen::Vector3d lo = s.vertices.rowwise().minCoeff(), hi = s.vertices.rowwise().maxCoeff();
+  const Eigen::Vector3d shift(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -lo.z());
+  s.vertices.colwise() += shift;
+  s.centre = Eigen::Vector3d(0, 0, (hi.z() - lo.z()) / 2);
+  s.size = (hi - lo).norm();
+  s.triangles = report.oriented_triangles;
+  s.face_normals.resize(3, static_cast<Eigen::Index>(s.triangles.size()));
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    const Eigen::Vector3i& f = s.triangles[t];
+    const Eigen::Vector3d a = s.vertices.col(f(0)), b = s.vertices.col(f(1)),
+                          c = s.vertices.col(f(2));
+    s.face_normals.col(static_cast<Eigen::Index>(t)) = (b - a).cross(c - a).normalized();
+  }
+  s.object = std::make_unique<MeshRayCaster>(s.vertices, s.triangles);
+  Eigen::Matrix3Xd all(3, s.vertices.cols() + 4);
+  all.leftCols(s.vertices.cols()) = s.vertices;
+  const Eigen::Index t0 = s.vertices.cols();
+  all.col(t0) << -kTableHalf, -kTableHalf, 0;
+  all.col(t0 + 1) << kTableHalf, -kTableHalf, 0;
+  all.col(t0 + 2) << kTableHalf, kTableHalf, 0;
+  all.col(t0 + 3) << -kTableHalf, kTableHalf, 0;
+  std::vector<Eigen::Vector3i> tris = s.triangles;
+  const int v0 = static_cast<int>(t0);
+  tris.emplace_back(v0, v0 + 1, v0 + 2);
+  tris.emplace_back(v0, v0 + 2, v0 + 3);
+  s.with_table = std::make_unique<MeshRayCaster>(all, tris);
+  return s;
+}
+
+// The camera's frame: origin, and rows x (image right), y (image down), z (viewing axis).
+struct Camera {
+  Eigen::Vector3d origin;
+  Eigen::Matrix3d axes;
+};
+
+Camera LookAt(const Eigen::Vector3d& target, double azimuth_deg, double elevation_deg) {
+  const double az = azimuth_deg * kPi / 180, el = elevation_deg * kPi / 180;
+  Camera c;
+  c.origin = target + kDistance * Eigen::Vector3d(std::cos(el) * std::cos(az),
+                                                  std::cos(el) * std::sin(az), std::sin(el));
+  const Eigen::Vector3d z = (target - c.origin).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  c.axes.row(0) = x;
+  c.axes.row(1) = z.cross(x);
+  c.axes.row(2) = z;
+  return c;
+}
+
+// One depth image of the scene, as the points a driver publishes (world frame, sensor origin as
+// the viewpoint). Only the pixels near the object are cast: the rest of a 640 x 480 image sees
+// the table or nothing, and the pipeline keeps the object's cluster anyway.
+frontend::Surface Render(const Scene& s, const Camera& cam, std::uint64_t seed) {
+  int u0 = kWidth, u1 = 0, v0 = kHeight, v1 = 0;
+  const Eigen::Vector3d lo = s.vertices.rowwise().minCoeff(), hi = s.vertices.rowwise().maxCoeff();
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
+                            (corner & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3d c = cam.axes * (p - cam.origin);
+    const int u = static_cast<int>(kFocal * c.x() / c.z() + (kWidth - 1) / 2.0);
+    const int v = static_cast<int>(kFocal * c.y() / c.z() + (kHeight - 1) / 2.0);
+    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+  }
+  const int mu = (u1 - u0) / 2 + 10, mv = (v1 - v0) / 2 + 10;
+  u0 = std::max(0, u0 - mu), u1 = std::min(kWidth - 1, u1 + mu);
+  v0 = std::max(0, v0 - mv), v1 = std::min(kHeight - 1, v1 + mv);
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> noise(0.0, kNoise);
+  std::vector<Eigen::Vector3d> pts;
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      const Eigen::Vector3d ray_c((u - (kWidth - 1) / 2.0) / kFocal,
+                                  (v - (kHeight - 1) / 2.0) / kFocal, 1.0);
+      const Eigen::Vector3d dir = (cam.axes.transpose() * ray_c).normalized();
+      const std::optional<double> hit = s.with_table->FirstHit(cam.origin, dir);
+      if (!hit) continue;
+      // Depth noise along the viewing axis, as a structured-light sensor's.
+      const double cos_axis = dir.dot(cam.axes.row(2).transpose());
+      const double depth = *hit * cos_axis + noise(gen);
+      pts.push_back(cam.origin + dir * (depth / cos_axis));
+    }
+  }
+  frontend::Surface out;
+  out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
+  out.viewpoint = cam.origin;
+  out.viewpoint_is_default = false;
+  return out;
+}
+
+// Writes a view as an ASCII PCD with its sensor origin, for `fcgrasp plan` (--save-views).
+void SavePcd(const std::filesystem::path& path, const frontend::Surface& view) {
+  std::ofstream f(path);
+  const Eigen::Vector3d o = *view.viewpoint;
+  f << "# .PCD v0.7 - a single view rendered by fcgrasp bench singleview\nVERSION 0.7\n"
+    << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << view.points.cols()
+    << "\nHEIGHT 1\nVIEWPOINT " << o.x() << " " << o.y() << " " << o.z() << " 1 0 0 0\nPOINTS "
+    << view.points.cols() << "\nDATA ascii\n"
+    << std::setprecision(7);
+  for (Eigen::Index i = 0; i < view.points.cols(); ++i) {
+    f << view.points(0, i) << " " << view.points(1, i) << " " << view.points(2, i) << "\n";
+  }
+  if (!f) throw std::runtime_error("cannot write '" + path.string() + "'");
+}
+
+// What the views of one object (or all) gave.
+struct Tally {
+  int views = 0, views_with_grasps = 0, grasps = 0, holding = 0, planned_closing = 0;
+  std::vector<double> contact_error_mm, seen_error_mm, predicted_error_mm, seconds;
+  std::map<std::string, int> completions;  // "symmetry", ..., or "failed"
+  std::vector<std::string> notes;          // per view: what the completion said (--verbose)
+  void Add(const Tally& t) {
+    views += t.views;
+    views_with_grasps += t.views_with_grasps;
+    grasps += t.grasps;
+    holding += t.holding;
+    planned_closing += t.planned_closing;
+    contact_error_mm.insert(contact_error_mm.end(), t.contact_error_mm.begin(), t.contact_error_mm.end());
+    seen_error_mm.insert(seen_error_mm.end(), t.seen_error_mm.begin(), t.seen_error_mm.end());
+    predicted_error_mm.insert(predicted_error_mm.end(), t.predicted_error_mm.begin(),
+                              t.predicted_error_mm.end());
+    seconds.insert(seconds.end(), t.seconds.begin(), t.seconds.end());
+    for (const auto& [k, n] : t.completions) completions[k] += n;
+  }
+  double Hold() const { return grasps ? static_cast<double>(holding) / grasps : 0.0; }
+  double Coverage() const { return views ? static_cast<double>(views_with_grasps) / views : 0.0; }
+  ordered_json Json() const {
+    ordered_json c = ordered_json::object();
+    for (const auto& [k, n] : completions) c[k] = n;
+    return {{"views", views},
+            {"views_with_grasps", views_with_grasps},
+            {"grasps", grasps},
+            {"hold_on_true_mesh", Hold()},
+            {"force_closure_on_planned_model", grasps ? 1.0 * planned_closing / grasps : 1.0},
+            {"contact_error_mm",
+             {{"median", Median(contact_error_mm)}, {"p95", Quantile(contact_error_mm, 0.95)}}},
+            {"seen_contact_error_mm", {{"median", Median(seen_error_mm)}}},
+            {"predicted_contact_error_mm", {{"median", Median(predicted_error_mm)}}},
+            {"seconds_per_view", {{"median", Median(seconds)}, {"max", Quantile(seconds, 1.0)}}},
+            {"completions", c}};
+  }
+};
+
+// The settings a user runs a single view with: --remove-plane --cluster largest --complete auto.
+// --table-clearance of the bench's run (negative: the default).
+double g_table_clearance = -1.0;
+
+frontend::PipelineOptions UserOptions() {
+  frontend::PipelineOptions po;
+  if (g_table_clearance >= 0) po.table_clearance = g_table_clearance;
+  po.remove_plane = true;
+  po.cluster = frontend::ClusterChoice::kLargest;
+  po.complete = frontend::Completion::kAuto;
+  if (const char* e = std::getenv("FCGRASP_PREDICTED_ERROR_DEG")) po.predicted_normal_error = std::atof(e) * kPi / 180;
+  return po;
+}
+
+// Plans one view and judges its grasps on the true mesh.
+void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOptions& so,
+              const ExactClosureChecker& checker, Tally* t) {
+  ++t->views;
+  const auto t0 = Clock::now();
+  frontend::PreparedObject obj;
+  try {
+    obj = frontend::PrepareObject(view, UserOptions());
+  } catch (const frontend::CompletionFailed& e) {
+    t->seconds.push_back(SecondsSince(t0));
+    ++t->completions["failed"];
+    t->notes.push_back(e.what());
+    return;
+  } catch (const std::invalid_argument& e) {
+    t->seconds.push_back(SecondsSince(t0));
+    ++t->completions["bad view"];
+    t->notes.push_back(e.what());
+    return;
+  }
+  ++t->completions[obj.report.completion];
+  t->notes.push_back(obj.report.completion + " (" + obj.report.completion_candidates + ")");
+  ObjectModelOptions mo;
+  mo.torque_reference = obj.torque_reference;
+  mo.torque_scale = obj.torque_scale;
+  mo.observed = obj.observed;
+  const ObjectModel planned(obj.points, obj.normals, mo, obj.uncertainty);
+  const SynthesisResult r = PlanGrasps(planned, so);
+  t->seconds.push_back(SecondsSince(t0));
+  if (!r.grasps.empty()) ++t->views_with_grasps;
+  const FrictionCone cone(so.mu, so.cone_edges);
+  for (const Grasp& g : r.grasps) {
+    ++t->grasps;
+    t->planned_closing += checker.Check(GraspWrenches(planned, g)).force_closure ? 1 : 0;
+    // Each contact moved to the nearest point of the true surface, with its true normal.
+    const int n = static_cast<int>(g.contacts.size());
+    Eigen::Matrix3Xd q(3, n), normals(3, n);
+    for (int c = 0; c < n; ++c) {
+      const Eigen::Vector3d p = planned.points().col(g.contacts[c]);
+      int tri = 0;
+      q.col(c) = s.object->Closest(p, &tri);
+      normals.col(c) = s.face_normals.col(tri);
+      const double mm = 1000 * (q.col(c) - p).norm();
+      t->contact_error_mm.push_back(mm);
+      (g.observed[c] ? t->seen_error_mm : t->predicted_error_mm).push_back(mm);
+    }
+    ObjectModelOptions ro;
+    ro.torque_reference = planned.torque_reference();
+    ro.torque_scale = planned.torque_scale();
+    const ObjectModel real(q, normals, ro);
+    Grasp h;
+    for (int c = 0; c < n; ++c) {
+      h.contacts.push_back(c);
+      h.edges.push_back(cone.Edges(normals.col(c)));
+    }
+    const bool holds = checker.Check(GraspWrenches(real, h)).force_closure;
+    t->holding += holds ? 1 : 0;
+    t->notes.back() += holds ? " +" : " -";
+  }
+}
+
+// A view that no completion can explain: a loose scatter of points above the table (foliage, a
+// net), through which the camera sees the table.
+frontend::Surface ScatterView(std::uint64_t seed) {
+  Eigen::Matrix3Xd corners(3, 4);
+  corners << -kTableHalf, kTableHalf, kTableHalf, -kTableHalf, -kTableHalf, -kTableHalf, kTableHalf,
+      kTableHalf, 0, 0, 0, 0;
+  const MeshRayCaster caster(corners, {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3)});
+  const Camera cam = LookAt(Eigen::Vector3d(0, 0, 0.06), 30, 40);
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> box(-0.05, 0.05);
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k < 1500; ++k) pts.emplace_back(box(gen), box(gen), 0.06 + box(gen));
+  for (int v = 100; v < 380; ++v) {
+    for (int u = 150; u < 490; ++u) {
+      const Eigen::Vector3d ray_c((u - 319.5) / kFocal, (v - 239.5) / kFocal, 1.0);
+      const Eigen::Vector3d dir = (cam.axes.transpose() * ray_c).normalized();
+      if (const std::optional<double> hit = caster.FirstHit(cam.origin, dir)) {
+        pts.push_back(cam.origin + *hit * dir);
+      }
+    }
+  }
+  frontend::Surface out;
+  out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
+  out.viewpoint = cam.origin;
+  out.viewpoint_is_default = false;
+  return out;
+}
+
+}  // namespace
+
+int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::filesystem::path data = "../shared/data";
+  std::string json_path, save_views, only;
+  bool quick = false, verbose = false;
+  std::uint64_t seed = 1;
+  SynthesisOptions so;
+  so.grasps = 10;
+  so.time_limit_s = 5;
+  try {
+    ArgCursor cursor(args, 1);
+    while (cursor.Next()) {
+      const std::string& arg = cursor.arg();
+      if (cursor.IsHelp()) {
+        out << "usage: fcgrasp bench singleview [--data DIR] [--json FILE] [--quick] [--seed S]\n"
+               "                                [--grasps K] [--max-predicted K]\n"
+               "                                [--verbose] [--save-views DIR] [--only NAME]\n"
+               "                                [--table-clearance D]\n"
+               "Single depth views of the YCB meshes on a table (640 x 480, 1 mm noise, CGAL's\n"
+               "AABB tree), planned with --remove-plane --cluster largest --complete auto, each\n"
+               "grasp judged on the true mesh; the mug scan and milk.pcd from file to grasps.\n";
+        return 0;
+      } else if (arg == "--data") {
+        data = cursor.Value();
+      } else if (arg == "--json") {
+        json_path = cursor.Value();
+      } else if (arg == "--quick") {
+        quick = true;
+      } else if (arg == "--verbose") {
+        verbose = true;
+      } else if (arg == "--table-clearance") {
+        g_table_clearance = cursor.Number<double>();
+        cli::Require(g_table_clearance >= 0, arg, ">= 0", g_table_clearance);
+      } else if (arg == "--only") {
+        only = cursor.Value();
+      } else if (arg == "--save-views") {
+        save_views = cursor.Value();
+      } else if (arg == "--seed") {
+        seed = cursor.Number<std::uint64_t>();
+      } else if (arg == "--grasps") {
+        so.grasps = cursor.Number<int>();
+        cli::Require(so.grasps >= 1, arg, ">= 1", so.grasps);
+      } else if (arg == "--max-predicted") {
+        so.max_predicted = cursor.Number<int>();
+        cli::Require(so.max_predicted <= so.fingers, arg, "at most the fingers, or -1",
+                     so.max_predicted);
+      } else {
+        throw UsageError("unknown option '" + arg + "'");
+      }
+    }
+    if (!json_path.empty()) cli::RequireWritable("--json", json_path);
+  } catch (const UsageError& e) {
+    err << "fcgrasp bench singleview: " << e.what() << " (see fcgrasp bench singleview --help)\n";
+    return 2;
+  }
+  so.seed = seed;
+  const std::filesystem::path ycb = data / "ycb";
+  if (!std::filesystem::is_directory(ycb)) {
+    err << "fcgrasp bench singleview: no data set at '" << data.string()
+        << "' (expected ycb/ and scans/; pass --data DIR)\n";
+    return 2;
+  }
+  std::vector<std::filesystem::path> meshes;
+  for (const auto& e : std::filesystem::directory_iterator(ycb)) {
+    const std::string stem = e.path().stem().string();
+    if (e.path().extension() == ".ply" && (!quick || PrimitiveLike(stem)) &&
+        (only.empty() || stem.find(only) != std::string::npos)) {
+      meshes.push_back(e.path());
+    }
+  }
+  std::sort(meshes.begin(), meshes.end());
+  // Azimuths every 45 degrees at two elevations; --quick: one view per primitive-like object.
+  std::vector<std::pair<double, double>> views;
+  if (quick) {
+    views = {{30, 40}};
+  } else {
+    for (double el : {30.0, 55.0}) {
+      for (int a = 0; a < 8; ++a) views.emplace_back(45.0 * a + 10.0, el);
+    }
+  }
+  const ExactClosureChecker checker;
+  ordered_json json;
+  json["camera"] = {{"width", kWidth}, {"height", kHeight}, {"focal_px", kFocal},
+                    {"distance_m", kDistance}, {"noise_m", kNoise}};
+  json["max_predicted"] = so.max_predicted;
+  json["grasps_per_view"] = so.grasps;
+
+  out << "== Single views: " << views.size() << " per object (640 x 480, focal " << kFocal
+      << " px, " << kDistance << " m away, " << kNoise * 1000
+      << " mm depth noise), --remove-plane --cluster largest --complete auto, " << so.grasps
+      << " grasps per view, at most " << so.max_predicted
+      << " predicted contacts per grasp; every grasp judged on the true mesh\n"
+      << "object                 views  with grasps  grasps  hold on true mesh  contact error "
+         "mm (median / p95)  s/view  completions\n";
+  Tally all, primitive;
+  ordered_json rows = ordered_json::array();
+  for (const auto& path : meshes) {
+    const Scene scene = LoadScene(path);
+    Tally t;
+    for (size_t k = 0; k < views.size(); ++k) {
+      const Camera cam = LookAt(scene.centre, views[k].first, views[k].second);
+      const frontend::Surface view = Render(scene, cam, seed * 1000 + k);
+      if (!save_views.empty()) {
+        std::filesystem::create_directories(save_views);
+        SavePcd(std::filesystem::path(save_views) /
+                    (scene.name + "_az" + std::to_string(static_cast<int>(views[k].first)) + "_el" +
+                     std::to_string(static_cast<int>(views[k].second)) + ".pcd"),
+                view);
+      }
+      PlanView(scene, view, so, checker, &t);
+    }
+    all.Add(t);
+    if (PrimitiveLike(scene.name)) primitive.Add(t);
+    std::string used;
+    for (const auto& [name, n] : t.completions) used += (used.empty() ? "" : ", ") + name + " " + std::to_string(n);
+    out << std::left << std::setw(22) << scene.name << std::right << std::setw(7) << t.views
+        << std::setw(13) << t.views_with_grasps << std::setw(8) << t.grasps << std::setw(11)
+        << t.holding << " = " << std::setw(5) << F(100 * t.Hold(), 1) << " %" << std::setw(14)
+        << F(Median(t.contact_error_mm), 2) << " / " << std::setw(6)
+        << F(Quantile(t.contact_error_mm, 0.95), 2) << std::setw(16) << F(Median(t.seconds), 2)
+        << "  " << used << "\n";
+    if (verbose) {
+      for (size_t k = 0; k < t.notes.size(); ++k) {
+        out << "    view " << k + 1 << " (azimuth " << views[k].first << ", elevation "
+            << views[k].second << "): " << t.notes[k] << "\n";
+      }
+    }
+    ordered_json named = {{"object", scene.name}};
+    const ordered_json figures = t.Json();
+    for (const auto& [k, v] : figures.items()) named[k] = v;
+    rows.push_back(named);
+  }
+  const ordered_json totals = all.Json();
+  for (const auto& [k, v] : totals.items()) json[k] = v;
+  json["primitive_like"] = primitive.Json();
+  json["objects"] = rows;
+  const bool views_ok = all.Coverage() >= 0.90;
+  const bool hold_ok = all.Hold() >= 0.85;
+  const bool primitive_ok = primitive.Hold() >= 0.95;
+  out << "all objects: " << all.views_with_grasps << " of " << all.views << " views with grasps = "
+      << F(100 * all.Coverage(), 1) << " % (target >= 90: " << Met(views_ok) << "); "
+      << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
+      << F(100 * all.Hold(), 1) << " % (target >= 85: " << Met(hold_ok) << ")\n"
+      << "box, cylinder and sphere-like (cracker box, mustard, bleach, apple): " << primitive.holding
+      << " of " << primitive.grasps << " = " << F(100 * primitive.Hold(), 1)
+      << " % (target >= 95: " << Met(primitive_ok) << ")\n"
+      << "contacts moved to the true surface: median " << F(Median(all.contact_error_mm), 2)
+      << " mm, 95th percentile " << F(Quantile(all.contact_error_mm, 0.95), 2)
+      << " mm (seen contacts " << F(Median(all.seen_error_mm), 2) << ", predicted "
+      << F(Median(all.predicted_error_mm), 2) << "); every grasp force closure on the model it "
+      << "was planned on: " << all.planned_closing << " of " << all.grasps << "\n"
+      << "seconds per view (front end, completion and planning): median "
+      << F(Median(all.seconds), 3) << "\n\n";
+  json["targets"] = {{"views_with_grasps", views_ok}, {"hold_on_true_mesh", hold_ok},
+                     {"hold_primitive_like", primitive_ok}};
+
+  // --- The two scans, from file to grasps ---------------------------------------------------------
+  struct ScanRun {
+    std::string file;
+    frontend::PipelineOptions options;
+    std::string flags;
+  };
+  std::vector<ScanRun> scans;
+  {
+    ScanRun mug{"scans/table_scene_mug_stereo_textured.pcd", UserOptions(),
+                "--remove-plane --cluster largest --complete auto"};
+    scans.push_back(mug);
+    ScanRun milk{"scans/milk.pcd", frontend::PipelineOptions{}, "--complete auto --up 0,-0.89,-0.46"};
+    milk.options.complete = frontend::Completion::kAuto;
+    milk.options.up = Eigen::Vector3d(0, -0.89, -0.46);
+    scans.push_back(milk);
+  }
+  out << "== Scans from file to " << so.grasps << " grasps (median of 5 runs, in this process)\n";
+  ordered_json scan_rows = ordered_json::array();
+  for (const ScanRun& run : scans) {
+    const std::filesystem::path file = data / run.file;
+    if (!std::filesystem::exists(file)) {
+      out << run.file << ": not in the data set, skipped\n";
+      continue;
+    }
+    std::vector<double> seconds;
+    int found = 0;
+    std::string completion;
+    for (int rep = 0; rep < 5; ++rep) {
+      const auto t0 = Clock::now();
+      const frontend::PreparedObject obj =
+          frontend::PrepareObject(frontend::LoadSurface(file.string()), run.options);
+      ObjectModelOptions mo;
+      mo.torque_reference = obj.torque_reference;
+      mo.torque_scale = obj.torque_scale;
+      mo.observed = obj.observed;
+      const SynthesisResult r =
+          PlanGrasps(ObjectModel(obj.points, obj.normals, mo, obj.uncertainty), so);
+      seconds.push_back(SecondsSince(t0));
+      found = static_cast<int>(r.grasps.size());
+      completion = obj.report.completion;
+    }
+    const bool ok = found == so.grasps && Median(seconds) <= 1.0;
+    out << run.file << " " << run.flags << ": " << found << " grasps (" << completion << "), "
+        << F(Median(seconds), 3) << " s (target " << so.grasps << " grasps in <= 1 s: " << Met(ok)
+        << ")\n";
+    scan_rows.push_back({{"file", run.file}, {"flags", run.flags}, {"grasps", found},
+                         {"completion", completion}, {"seconds_median", Median(seconds)},
+                         {"target_met", ok}});
+  }
+  json["scans"] = scan_rows;
+
+  // --- A view no completion explains ---------------------------------------------------------------
+  {
+    const frontend::Surface scatter = ScatterView(seed);
+    const auto t0 = Clock::now();
+    std::string message = "(completed: no failure)";
+    try {
+      frontend::PrepareObject(scatter, UserOptions());
+    } catch (const std::exception& e) {
+      message = e.what();
+    }
+    const double s = SecondsSince(t0);
+    const bool ok = s <= 2.0 && message.rfind("no completion explains", 0) == 0;
+    out << "== A view no completion explains (a loose scatter of points above the table): "
+        << F(s, 3) << " s (target: says so within 2 s: " << Met(ok) << ")\n  " << message << "\n";
+    json["uncompletable_view"] = {{"seconds", s}, {"message", message}, {"target_met", ok}};
+  }
+
+  if (!json_path.empty()) {
+    std::ofstream f(json_path);
+    f << cli::DumpJson(json, 2);
+    if (!f) {
+      err << "fcgrasp bench singleview: cannot write '" << json_path << "'\n";
+      return 2;
+    }
+  }
+  return 0;
+}
+
+}  // namespace fcgrasp::bench
