@@ -2,6 +2,7 @@
 #include "bench/singleview_bench.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -204,6 +205,8 @@ struct Tally {
   std::vector<double> contact_error_mm, seen_error_mm, predicted_error_mm, seconds;
   std::map<std::string, int> completions;  // "symmetry", ..., or "failed"
   std::vector<std::string> notes;          // per view: what the completion said (--verbose)
+  // Grasps and those that hold, by their number of contacts on predicted points (0 to 4+).
+  std::array<int, 5> by_predicted{}, holding_by_predicted{};
   void Add(const Tally& t) {
     views += t.views;
     views_with_grasps += t.views_with_grasps;
@@ -216,12 +219,21 @@ struct Tally {
                               t.predicted_error_mm.end());
     seconds.insert(seconds.end(), t.seconds.begin(), t.seconds.end());
     for (const auto& [k, n] : t.completions) completions[k] += n;
+    for (size_t k = 0; k < by_predicted.size(); ++k) {
+      by_predicted[k] += t.by_predicted[k];
+      holding_by_predicted[k] += t.holding_by_predicted[k];
+    }
   }
   double Hold() const { return grasps ? static_cast<double>(holding) / grasps : 0.0; }
   double Coverage() const { return views ? static_cast<double>(views_with_grasps) / views : 0.0; }
   ordered_json Json() const {
     ordered_json c = ordered_json::object();
     for (const auto& [k, n] : completions) c[k] = n;
+    ordered_json by = ordered_json::array();
+    for (size_t k = 0; k < by_predicted.size(); ++k) {
+      by.push_back({{"predicted_contacts", k}, {"grasps", by_predicted[k]},
+                    {"hold", by_predicted[k] ? 1.0 * holding_by_predicted[k] / by_predicted[k] : 0.0}});
+    }
     return {{"views", views},
             {"views_with_grasps", views_with_grasps},
             {"grasps", grasps},
@@ -232,7 +244,8 @@ struct Tally {
             {"seen_contact_error_mm", {{"median", Median(seen_error_mm)}}},
             {"predicted_contact_error_mm", {{"median", Median(predicted_error_mm)}}},
             {"seconds_per_view", {{"median", Median(seconds)}, {"max", Quantile(seconds, 1.0)}}},
-            {"completions", c}};
+            {"completions", c},
+            {"by_predicted_contacts", by}};
   }
 };
 
@@ -306,6 +319,10 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
     }
     const bool holds = checker.Check(GraspWrenches(real, h)).force_closure;
     t->holding += holds ? 1 : 0;
+    const size_t predicted = std::min<size_t>(
+        4, static_cast<size_t>(std::count(g.observed.begin(), g.observed.end(), false)));
+    ++t->by_predicted[predicted];
+    t->holding_by_predicted[predicted] += holds ? 1 : 0;
     t->notes.back() += holds ? " +" : " -";
   }
 }
@@ -491,6 +508,12 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << " mm (seen contacts " << F(Median(all.seen_error_mm), 2) << ", predicted "
       << F(Median(all.predicted_error_mm), 2) << "); every grasp force closure on the model it "
       << "was planned on: " << all.planned_closing << " of " << all.grasps << "\n"
+      << "hold by contacts on predicted points:";
+  for (size_t k = 0; k < all.by_predicted.size(); ++k) {
+    if (all.by_predicted[k] == 0) continue;
+    out << " " << k << ": " << all.holding_by_predicted[k] << " of " << all.by_predicted[k];
+  }
+  out << "\n"
       << "seconds per view (front end, completion and planning): median "
       << F(Median(all.seconds), 3) << "\n\n";
   json["targets"] = {{"views_with_grasps", views_ok}, {"hold_on_true_mesh", hold_ok},

@@ -218,8 +218,15 @@ struct SearchContext {
       usable.push_back(i);
     }
     region = std::move(usable);
-    for (int i : region) observed_in_region += o.observed()[i] ? 1 : 0;
     max_predicted = opt.max_predicted < 0 ? opt.fingers : opt.max_predicted;
+    // No predicted contact allowed: the predicted points are not contacts at all (nor in the
+    // one-sided check).
+    if (max_predicted == 0) {
+      region.erase(std::remove_if(region.begin(), region.end(),
+                                  [&](int i) { return !o.observed()[i]; }),
+                   region.end());
+    }
+    for (int i : region) observed_in_region += o.observed()[i] ? 1 : 0;
     if (opt.test == ClosureTestKind::kConeFull) {
       for (int i : region) {
         const double lever = (o.points().col(i) - o.torque_reference()).norm() / o.torque_scale();

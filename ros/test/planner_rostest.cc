@@ -18,6 +18,7 @@
 #include <set>
 
 #include "cloud_conversion.h"
+#include "grasp_checks.h"
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
@@ -40,31 +41,6 @@ sensor_msgs::PointCloud2 SphereCloud(bool with_normals) {
   sensor_msgs::PointCloud2 cloud = CloudFromSurface(s, "camera_optical");
   cloud.header.stamp = ros::Time(1234, 5678);
   return cloud;
-}
-
-// Every grasp of the array is force closure by the exact checker, from the message's own numbers.
-::testing::AssertionResult AllForceClosure(const Array& a) {
-  const ExactClosureChecker checker;
-  const Eigen::Vector3d c(a.torque_reference.x, a.torque_reference.y, a.torque_reference.z);
-  for (size_t g = 0; g < a.grasps.size(); ++g) {
-    int columns = 0;
-    for (const auto& contact : a.grasps[g].contacts) columns += contact.force_edges.size();
-    WrenchMatrix w(6, columns);
-    int col = 0;
-    for (const auto& contact : a.grasps[g].contacts) {
-      const Eigen::Vector3d p(contact.position.x, contact.position.y, contact.position.z);
-      for (const auto& f : contact.force_edges) {
-        w.col(col++) = PrimitiveWrench(p, Eigen::Vector3d(f.x, f.y, f.z), c, a.torque_scale);
-      }
-    }
-    const ExactCheckResult r = checker.Check(w);
-    if (!r.force_closure) return ::testing::AssertionFailure() << "grasp " << g << " is not";
-    if (std::isfinite(a.grasps[g].epsilon) && std::abs(r.epsilon - a.grasps[g].epsilon) > 1e-9) {
-      return ::testing::AssertionFailure() << "grasp " << g << " epsilon " << a.grasps[g].epsilon
-                                           << " but the checker says " << r.epsilon;
-    }
-  }
-  return ::testing::AssertionSuccess();
 }
 
 // Every grasp's normal_tolerance_deg and min_mu are thresholds of the exact checker, from the
