@@ -62,6 +62,7 @@ fcgrasp_test(frontend/export_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/surface_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/cloud_pipeline_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/normal_confidence_test.cc LIBS fcgrasp::pcl)
+fcgrasp_test(frontend/completion_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/shared_data_test.cc LIBS fcgrasp::pcl LABELS slow)
 # Every committed fuzz input (seeds and the crashes found) through its fuzz target.
 fcgrasp_test(fuzz/fuzz_regression_test.cc LIBS fcgrasp_fuzz_targets)

@@ -67,6 +67,11 @@ struct NormalEvidence {
 
 // Fewest object points a completion works from.
 constexpr int kMinCompletionPoints = 30;
+// Largest median surface variation (lambda0 / (l0 + l1 + l2) of the normals' PCA) of a view that
+// is a surface: a plane's is 0, a 4 cm cylinder's about 0.01 at the default neighbourhood, and
+// a scatter of points in a volume (foliage, a net, a sensor's ghost points) 0.2 to 0.33. Nothing
+// mirrors or fits such points meaningfully.
+constexpr double kMaxSurfaceVariation = 0.15;
 
 // Crop, curvature filter, downsampling, the normals' confidence and the torque reference: the
 // common tail of both entry points. `pts` and `nrm` hold the full-resolution object.
@@ -269,6 +274,18 @@ void Complete(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
   } else {
     support.up = o.up->normalized();
     support.offset = -(support.up.transpose() * *pts).minCoeff();
+  }
+  {
+    std::vector<double> variation(curv->data(), curv->data() + seen);
+    std::nth_element(variation.begin(), variation.begin() + seen / 2, variation.end());
+    if (variation[static_cast<size_t>(seen / 2)] > kMaxSurfaceVariation) {
+      std::ostringstream why;
+      why << "no completion explains the view: its points do not form a surface (median surface "
+             "variation "
+          << variation[static_cast<size_t>(seen / 2)] << ", more than " << kMaxSurfaceVariation
+          << "; a plane's is 0, a scatter's about 0.3)";
+      throw CompletionFailed(why.str());
+    }
   }
   std::vector<int> all(seen);
   for (Eigen::Index i = 0; i < seen; ++i) all[i] = static_cast<int>(i);

@@ -1,0 +1,329 @@
+// Completion of single views (PipelineOptions::complete): synthetic depth images of a cylinder
+// and a box standing on a table, their unseen sides predicted, flagged and planned on.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+
+#include "fcgrasp/exact_checker.h"
+#include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::frontend {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A shape standing on the table z = 0: the first hit of a ray, and the distance of a point from
+// the true surface.
+struct Shape {
+  virtual ~Shape() = default;
+  virtual std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const = 0;
+  virtual double Distance(const Eigen::Vector3d& q) const = 0;
+  virtual double Height() const = 0;
+};
+
+// Upright cylinder of radius r and height h on the origin.
+struct Cylinder : Shape {
+  double r, h;
+  Cylinder(double radius, double height) : r(radius), h(height) {}
+  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    double best = std::numeric_limits<double>::infinity();
+    // The side: |(o + t d)_xy| = r.
+    const double a = d.x() * d.x() + d.y() * d.y();
+    const double b = 2 * (o.x() * d.x() + o.y() * d.y());
+    const double c = o.x() * o.x() + o.y() * o.y() - r * r;
+    const double disc = b * b - 4 * a * c;
+    if (a > 0 && disc >= 0) {
+      const double t = (-b - std::sqrt(disc)) / (2 * a);
+      const double z = o.z() + t * d.z();
+      if (t > 0 && z >= 0 && z <= h) best = t;
+    }
+    // The top cap.
+    if (d.z() != 0) {
+      const double t = (h - o.z()) / d.z();
+      const Eigen::Vector3d p = o + t * d;
+      if (t > 0 && p.head<2>().norm() <= r) best = std::min(best, t);
+    }
+    if (std::isfinite(best)) return best;
+    return std::nullopt;
+  }
+  double Distance(const Eigen::Vector3d& q) const override {
+    const double radial = q.head<2>().norm();
+    const double side = std::hypot(radial - r, std::max({0.0, q.z() - h, -q.z()}));
+    const double top = std::hypot(std::max(0.0, radial - r), q.z() - h);
+    return std::min(side, top);
+  }
+  double Height() const override { return h; }
+};
+
+// A box of the given size standing on the origin, turned by `yaw` about z.
+struct Box : Shape {
+  Eigen::Vector3d half;
+  Eigen::Matrix3d r;  // box to world
+  Box(const Eigen::Vector3d& size, double yaw) : half(size / 2) {
+    r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  Eigen::Vector3d Local(const Eigen::Vector3d& q) const {
+    return r.transpose() * q - Eigen::Vector3d(0, 0, half.z());
+  }
+  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    const Eigen::Vector3d lo = Local(o), ld = r.transpose() * d;
+    double enter = 0, leave = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      if (ld(k) == 0) {
+        if (std::abs(lo(k)) > half(k)) return std::nullopt;
+        continue;
+      }
+      double t0 = (-half(k) - lo(k)) / ld(k), t1 = (half(k) - lo(k)) / ld(k);
+      if (t0 > t1) std::swap(t0, t1);
+      enter = std::max(enter, t0);
+      leave = std::min(leave, t1);
+    }
+    if (enter > leave || enter <= 0) return std::nullopt;
+    return enter;
+  }
+  double Distance(const Eigen::Vector3d& q) const override {
+    const Eigen::Vector3d l = Local(q).cwiseAbs() - half;
+    const double outside = l.cwiseMax(0.0).norm();
+    return outside > 0 ? outside : -l.maxCoeff();
+  }
+  double Height() const override { return 2 * half.z(); }
+};
+
+// A 640 x 480 depth image (focal 525 px) from 0.7 m at the given azimuth and elevation, with
+// depth noise: the shape and the table around it, as a driver would publish it.
+Surface View(const Shape& s, double azimuth_deg, double elevation_deg, double noise,
+             std::uint64_t seed) {
+  const Eigen::Vector3d target(0, 0, s.Height() / 2);
+  const double az = azimuth_deg * kPi / 180, el = elevation_deg * kPi / 180;
+  const Eigen::Vector3d eye =
+      target + 0.7 * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                     std::sin(el));
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> gauss(0.0, noise);
+  std::vector<Eigen::Vector3d> pts;
+  for (int v = 90; v < 390; ++v) {
+    for (int u = 170; u < 470; ++u) {
+      const Eigen::Vector3d d = (x * (u - 319.5) / 525 + y * (v - 239.5) / 525 + z).normalized();
+      std::optional<double> t = s.Hit(eye, d);
+      // The table, 1 m square.
+      const double tt = -eye.z() / d.z();
+      const Eigen::Vector3d on_table = eye + tt * d;
+      if (!t && d.z() < 0 && std::abs(on_table.x()) < 0.5 && std::abs(on_table.y()) < 0.5) t = tt;
+      if (!t) continue;
+      const double depth = *t * d.dot(z) + gauss(gen);
+      pts.push_back(eye + d * (depth / d.dot(z)));
+    }
+  }
+  Surface out;
+  out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
+  out.viewpoint = eye;
+  out.viewpoint_is_default = false;
+  return out;
+}
+
+PipelineOptions SingleView(Completion how) {
+  PipelineOptions o;
+  o.remove_plane = true;
+  o.cluster = ClusterChoice::kLargest;
+  o.complete = how;
+  o.threads = 2;
+  return o;
+}
+
+// Median distance of the predicted points from the true surface, and how many there are.
+double MedianPredictedError(const PreparedObject& p, const Shape& s, int* predicted) {
+  std::vector<double> d;
+  for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+    if (!p.observed[static_cast<size_t>(i)]) d.push_back(std::abs(s.Distance(p.points.col(i))));
+  }
+  *predicted = static_cast<int>(d.size());
+  if (d.empty()) return std::numeric_limits<double>::infinity();
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+ObjectModel Model(const PreparedObject& p) {
+  ObjectModelOptions mo;
+  mo.torque_reference = p.torque_reference;
+  mo.torque_scale = p.torque_scale;
+  mo.observed = p.observed;
+  return ObjectModel(p.points, p.normals, mo, p.uncertainty);
+}
+
+struct Case {
+  const char* name;
+  const Shape* shape;
+  Completion how;
+  const char* chosen;  // the completion's choice, or nullptr for any
+};
+
+TEST(Completion, RecoversTheTrueSurfaceOfCylinderAndBoxViewsWithin2mm) {
+  const Cylinder can(0.04, 0.12);
+  const Box box(Eigen::Vector3d(0.07, 0.16, 0.21), 0.5);
+  const Case cases[] = {{"cylinder, primitive", &can, Completion::kPrimitive, "cylinder"},
+                        {"cylinder, auto", &can, Completion::kAuto, nullptr},
+                        {"cylinder, symmetry", &can, Completion::kSymmetry, "symmetry"},
+                        {"box, primitive", &box, Completion::kPrimitive, "box"},
+                        {"box, auto", &box, Completion::kAuto, nullptr},
+                        {"box, symmetry", &box, Completion::kSymmetry, "symmetry"}};
+  // Median error bound per case: 2 mm, but a box mirrored about a plane (rather than fitted)
+  // whose offset the visibility test knows to about the spacing: 6 mm.
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const PreparedObject p = PrepareObject(View(*c.shape, 30, 40, 0.001, 7), SingleView(c.how));
+    if (c.chosen) {
+      EXPECT_EQ(p.report.completion, c.chosen);
+    }
+    int predicted = 0;
+    const double error = MedianPredictedError(p, *c.shape, &predicted);
+    // The hidden side: a good share of the planner's points, near the true surface.
+    EXPECT_GT(predicted, static_cast<int>(p.points.cols() / 4));
+    const bool mirrored_box = c.shape == &box && c.how == Completion::kSymmetry;
+    EXPECT_LE(error, mirrored_box ? 0.006 : 0.002) << predicted << " predicted points";
+    EXPECT_GT(p.report.predicted_points, 0);
+    EXPECT_GE(p.report.completion_free_space, 0.0);
+    EXPECT_LE(p.report.completion_free_space, 0.15);
+    // Predicted points came from no input point.
+    for (size_t i = 0; i < p.observed.size(); ++i) {
+      if (p.observed[i]) {
+        ASSERT_GE(p.source_index[i], 0);
+      } else {
+        ASSERT_EQ(p.source_index[i], -1);
+      }
+    }
+  }
+}
+
+TEST(Completion, ContactsAreFlaggedAndAtMostMaxPredictedArePredicted) {
+  const Cylinder can(0.04, 0.12);
+  const PreparedObject p =
+      PrepareObject(View(can, 120, 35, 0.001, 3), SingleView(Completion::kAuto));
+  const ObjectModel model = Model(p);
+  ASSERT_GT(model.predicted_points(), 0);
+  const ExactClosureChecker checker;
+  for (int k : {0, 1, 2, -1}) {
+    SCOPED_TRACE(k);
+    SynthesisOptions so;
+    so.grasps = 8;
+    so.max_predicted = k;
+    so.time_limit_s = 5;
+    const SynthesisResult r = PlanGrasps(model, so);
+    if (k != 0) {
+      ASSERT_FALSE(r.grasps.empty()) << Describe(r.stop_reason, so);
+    }
+    int any_predicted = 0;
+    for (const Grasp& g : r.grasps) {
+      ASSERT_EQ(g.observed.size(), g.contacts.size());
+      int predicted = 0;
+      for (size_t c = 0; c < g.contacts.size(); ++c) {
+        EXPECT_EQ(g.observed[c], model.observed()[g.contacts[c]]);
+        predicted += g.observed[c] ? 0 : 1;
+      }
+      if (k >= 0) {
+        EXPECT_LE(predicted, k);
+      }
+      any_predicted += predicted;
+      // Force closure on the completed model it was planned on.
+      EXPECT_TRUE(checker.Check(GraspWrenches(model, g)).force_closure);
+    }
+    if (k != 0) {
+      EXPECT_GT(any_predicted, 0) << "a single view's grasps need its unseen side";
+    }
+  }
+}
+
+TEST(Completion, TableClearanceKeepsContactsOffTheTable) {
+  const Box box(Eigen::Vector3d(0.07, 0.16, 0.21), 0.5);
+  PipelineOptions o = SingleView(Completion::kPrimitive);
+  o.table_clearance = 0.02;
+  const PreparedObject p = PrepareObject(View(box, 30, 40, 0.001, 7), o);
+  EXPECT_GT(p.report.table_clearance_excluded, 0);
+  // The table is z = 0 (within its RANSAC fit): no planner point below the clearance.
+  EXPECT_GT(p.points.row(2).minCoeff(), 0.02 - 0.003);
+  o.table_clearance = 0;
+  const PreparedObject all = PrepareObject(View(box, 30, 40, 0.001, 7), o);
+  EXPECT_EQ(all.report.table_clearance_excluded, 0);
+  EXPECT_LT(all.points.row(2).minCoeff(), 0.01);
+}
+
+TEST(Completion, MissingOriginUpOrPointsIsAnErrorNamingIt) {
+  const Cylinder can(0.04, 0.12);
+  Surface no_origin = View(can, 30, 40, 0.001, 1);
+  no_origin.viewpoint.reset();
+  auto error = [](const Surface& s, const PipelineOptions& o) {
+    try {
+      PrepareObject(s, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error(no_origin, SingleView(Completion::kAuto)).find("sensor origin"),
+            std::string::npos);
+  PipelineOptions no_up = SingleView(Completion::kSymmetry);
+  no_up.remove_plane = false;
+  no_up.cluster = ClusterChoice::kNone;
+  EXPECT_NE(error(View(can, 30, 40, 0.001, 1), no_up).find("up direction"), std::string::npos);
+  // --up instead of a table is enough.
+  Surface object_only = View(can, 30, 40, 0.001, 1);
+  {
+    std::vector<Eigen::Vector3d> kept;
+    for (Eigen::Index i = 0; i < object_only.points.cols(); ++i) {
+      if (object_only.points(2, i) > 0.002) kept.push_back(object_only.points.col(i));
+    }
+    object_only.points.resize(3, static_cast<Eigen::Index>(kept.size()));
+    for (size_t k = 0; k < kept.size(); ++k) object_only.points.col(static_cast<Eigen::Index>(k)) = kept[k];
+  }
+  no_up.up = Eigen::Vector3d(0, 0, 2);
+  EXPECT_GT(PrepareObject(object_only, no_up).report.predicted_points, 0);
+  // A handful of points.
+  Surface few = object_only;
+  few.points.conservativeResize(3, 20);
+  EXPECT_NE(error(few, no_up).find("at least 30 points"), std::string::npos) << error(few, no_up);
+  // A mesh's face normals, or several views: completion is for one view's estimated normals.
+  Surface mesh;
+  mesh.points = Eigen::Matrix3Xd::Random(3, 4);
+  mesh.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3)};
+  EXPECT_NE(error(mesh, SingleView(Completion::kAuto)).find("estimated normals"),
+            std::string::npos);
+  try {
+    PrepareViews({object_only, object_only}, no_up);
+    ADD_FAILURE() << "two views completed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("one view"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Completion, AViewNothingExplainsFailsSayingSo) {
+  // A loose scatter of points over the table (foliage, a net): the camera sees the table through
+  // it, so every mirror image and every primitive puts points where it saw nothing.
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  const Cylinder table_only(0.0001, 0.0001);
+  Surface s = View(table_only, 30, 40, 0.0, 1);
+  const Eigen::Index table = s.points.cols();
+  s.points.conservativeResize(3, table + 1500);
+  for (Eigen::Index i = 0; i < 1500; ++i) {
+    s.points.col(table + i) = Eigen::Vector3d(u(gen), u(gen), 0.06 + u(gen));
+  }
+  try {
+    const PreparedObject p = PrepareObject(s, SingleView(Completion::kAuto));
+    ADD_FAILURE() << "a scatter was completed: " << p.report.completion << " ("
+                  << p.report.completion_candidates << ")";
+  } catch (const CompletionFailed& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("no completion explains the view", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("surface variation"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fcgrasp::frontend
