@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -67,12 +68,14 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
   std::vector<std::string> keys = {"input",       "points",           "mu",
                                    "planning_mu", "normal_error_deg", "cone_edges",
                                    "fingers",     "torque_reference", "torque_scale",
-                                   "seed",        "excluded",         "grasps",
-                                   "timing_ms"};
+                                   "seed",        "max_predicted",    "excluded",
+                                   "grasps",      "timing_ms"};
   if (from_file) keys.push_back("pipeline");
   keys.push_back("stop_reason");
   EXPECT_EQ(Keys(in_order), keys);
-  EXPECT_EQ(Keys(in_order.at("timing_ms")), (std::vector<std::string>{"load", "normals", "plan"}));
+  EXPECT_EQ(Keys(in_order.at("timing_ms")),
+            (std::vector<std::string>{"load", "normals", "completion", "plan"}));
+  EXPECT_TRUE(j.at("max_predicted").is_number_integer());
   EXPECT_EQ(Keys(in_order.at("excluded")),
             (std::vector<std::string>{"orientation", "normal_error"}));
   EXPECT_TRUE(j.at("excluded").at("orientation").is_number_integer());
@@ -83,7 +86,9 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
         (std::vector<std::string>{"input_points", "finite_points", "plane_removed", "clusters",
                                   "outliers", "object_points", "region_points", "output_points",
                                   "normals", "single_view", "downsample_leaf", "noise",
-                                  "file_normals_disagreeing", "file_normals_reoriented"}));
+                                  "file_normals_disagreeing", "file_normals_reoriented",
+                                  "completion", "predicted_points", "completion_free_space",
+                                  "table_clearance_excluded"}));
     for (const char* count : {"input_points", "finite_points", "plane_removed", "clusters",
                               "outliers", "object_points", "region_points", "output_points"}) {
       EXPECT_TRUE(j.at("pipeline").at(count).is_number_integer()) << count;
@@ -123,10 +128,11 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
     std::vector<int> set;
     int col = 0;
     for (const ordered_json& contact : contacts) {
-      std::vector<std::string> contact_keys = {"index", "position", "normal", "edges"};
+      std::vector<std::string> contact_keys = {"index", "observed", "position", "normal", "edges"};
       if (from_file) contact_keys.insert(contact_keys.begin() + 1, "source_index");
       EXPECT_EQ(Keys(contact), contact_keys);
       EXPECT_TRUE(contact.at("index").is_number_integer());
+      EXPECT_TRUE(contact.at("observed").is_boolean());
       if (from_file) {
         EXPECT_TRUE(contact.at("source_index").is_number_integer());
       }
@@ -472,4 +478,99 @@ TEST(PlanCommandTest, VerifyConfirmsTheRobustnessFigures) {
   EXPECT_THAT(r.out, HasSubstr(" deg  min mu 0."));
 }
 
+}  // namespace fcgrasp::apps
+
+namespace fcgrasp::apps {
+namespace {
+
+// An ASCII PCD of a table (5 mm grid, 0.5 m square at z = 0) under a loose scatter of 1,500
+// points in a 10 cm cube, seen from `VIEWPOINT 0.5 0.3 0.5`: a valid view of nothing that has a
+// surface.
+std::string WriteScatterView(const std::string& name) {
+  const std::string path = TempPath(name);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = -50; i <= 50; ++i) {
+    for (int k = -50; k <= 50; ++k) pts.emplace_back(0.005 * i, 0.005 * k, 0.0);
+  }
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (int i = 0; i < 1500; ++i) pts.emplace_back(u(gen), u(gen), 0.06 + u(gen));
+  std::ofstream f(path);
+  f << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << pts.size()
+    << "\nHEIGHT 1\nVIEWPOINT 0.5 0.3 0.5 1 0 0 0\nPOINTS " << pts.size() << "\nDATA ascii\n";
+  for (const Eigen::Vector3d& p : pts) f << p.x() << " " << p.y() << " " << p.z() << "\n";
+  return path;
+}
+
+TEST(PlanCommandTest, CompletionOptionsAreCheckedAndNameWhatIsMissing) {
+  const std::string scatter = WriteScatterView("scatter_view.pcd");
+  const PlanRun bogus = Plan({scatter, "--complete", "mirror"});
+  EXPECT_EQ(bogus.code, 2);
+  EXPECT_THAT(bogus.err, HasSubstr("--complete: unknown completion 'mirror' (known: none, "
+                                   "symmetry, primitive, auto)"));
+  const PlanRun no_up = Plan({scatter, "--complete", "auto"});
+  EXPECT_EQ(no_up.code, 2);
+  EXPECT_THAT(no_up.err, HasSubstr("completion needs the up direction: remove the table plane "
+                                   "(--remove-plane) or give --up X,Y,Z"));
+  const PlanRun zero_up = Plan({scatter, "--complete", "auto", "--up", "0,0,0"});
+  EXPECT_EQ(zero_up.code, 2);
+  EXPECT_THAT(zero_up.err, HasSubstr("--up: the direction must not be zero"));
+  const PlanRun too_many = Plan({"--max-predicted", "5"});
+  EXPECT_EQ(too_many.code, 2);
+  EXPECT_THAT(too_many.err, HasSubstr("--max-predicted"));
+  const PlanRun clearance = Plan({"--table-clearance", "-1"});
+  EXPECT_EQ(clearance.code, 2);
+  EXPECT_THAT(clearance.err, HasSubstr("--table-clearance"));
+}
+
+// A view that no completion explains ends like "no grasp exists": exit 1 and one line saying
+// so, without waiting for the planner's time limit.
+TEST(PlanCommandTest, AViewNoCompletionExplainsExitsOneInOneLine) {
+  const std::string scatter = WriteScatterView("scatter_view2.pcd");
+  const PlanRun r = Plan({scatter, "--remove-plane", "--cluster", "largest", "--complete", "auto",
+                          "--time-limit", "60"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("fcgrasp plan: " + scatter + ": no completion explains the view"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+// The tabletop mug scan completed: predicted contacts are flagged in the JSON and the summary,
+// which calls the grasps force closure on the completed shape, never on the object.
+TEST(PlanCommandTest, CompletedScanFlagsPredictedContacts) {
+  const std::string mug = std::string(FCGRASP_SHARED_DATA_DIR) +
+                          "/scans/table_scene_mug_stereo_textured.pcd";
+  if (!std::ifstream(mug)) GTEST_SKIP() << "no shared data at " << mug;
+  const std::string json_path = TempPath("mug_completed.json");
+  const PlanRun r = Plan({mug, "--remove-plane", "--cluster", "largest", "--complete", "auto",
+                          "--grasps", "10", "--json", json_path});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("completion: symmetry, "));
+  EXPECT_THAT(r.out, HasSubstr("each grasp is force closure on the completed shape"));
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("proven")));
+  const std::string text = ReadFile(json_path);
+  CheckPlanJson(text, 4, 0.5, 3);
+  const json j = ParseJson(text);
+  EXPECT_EQ(j.at("pipeline").at("completion").get<std::string>(), "symmetry");
+  EXPECT_GT(j.at("pipeline").at("predicted_points").get<int>(), 0);
+  EXPECT_EQ(j.at("max_predicted").get<int>(), 2);
+  int predicted = 0, seen = 0;
+  for (const json& g : j.at("grasps")) {
+    int in_grasp = 0;
+    for (const json& c : g.at("contacts")) {
+      const bool observed = c.at("observed").get<bool>();
+      (observed ? seen : predicted) += 1;
+      in_grasp += observed ? 0 : 1;
+      // A predicted point came from no input point.
+      EXPECT_EQ(c.at("source_index").get<int>() < 0, !observed);
+    }
+    EXPECT_LE(in_grasp, 2);
+  }
+  EXPECT_GT(predicted, 0);
+  EXPECT_GT(seen, 0);
+  EXPECT_THAT(r.out, HasSubstr("completed shape: " + std::to_string(predicted) + " of the 40 "
+                               "contacts are on predicted points"));
+}
+
+}  // namespace
 }  // namespace fcgrasp::apps
