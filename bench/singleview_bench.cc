@@ -259,7 +259,6 @@ frontend::PipelineOptions UserOptions() {
   po.remove_plane = true;
   po.cluster = frontend::ClusterChoice::kLargest;
   po.complete = frontend::Completion::kAuto;
-  if (const char* e = std::getenv("FCGRASP_PREDICTED_ERROR_DEG")) po.predicted_normal_error = std::atof(e) * kPi / 180;
   return po;
 }
 

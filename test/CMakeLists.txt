@@ -104,6 +104,11 @@ add_test(NAME bench_frontend_quick
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_frontend_quick
           -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_frontend_quick_test.cmake)
 set_tests_properties(bench_frontend_quick PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: no shared data")
+add_test(NAME bench_singleview_quick
+  COMMAND ${CMAKE_COMMAND} -DFCGRASP=$<TARGET_FILE:fcgrasp> -DDATA=${PROJECT_SOURCE_DIR}/../shared/data
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_singleview_quick
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_singleview_quick_test.cmake)
+set_tests_properties(bench_singleview_quick PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: no shared data")
 
 # The Python module's tests (pytest, Debian's python3-pytest and python3-numpy), one CTest test
 # per file, against the module in the build tree (build/python) and the tool beside it.

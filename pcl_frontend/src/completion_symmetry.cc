@@ -7,8 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 #include "stages.h"
 
@@ -110,7 +108,6 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
     while (b + 1 < scores.size() && scores[b + 1].free <= level) ++b;
     const size_t mid = (a + b) / 2;
     const double cost = scores[mid].free + kVisibleWeight * (1.0 - scores[mid].hidden);
-    if (std::getenv("FCGRASP_DEBUG_SYM")) std::fprintf(stderr, "theta %6.1f t %.4f plateau %zu..%zu of %zu free %.3f hidden %.3f cost %.3f\n", theta * 180 / kPi, t0 + step * mid, a, b, scores.size(), scores[mid].free, scores[mid].hidden, cost);
     if (cost < best->cost) {
       best->cost = cost;
       best->d = d;

@@ -23,6 +23,7 @@ class PlanResult:
     search_ms: npt.NDArray[np.float64]  # K, wall time of each grasp's search
     normal_tolerance_deg: npt.NDArray[np.float64]  # K, normal error withstood at every contact
     min_mu: npt.NDArray[np.float64]  # K, smallest mu at which the grasp is force closure
+    observed: npt.NDArray[np.bool_]  # K x n, each contact seen (not predicted by a completion)
     tests: List[str]  # K, "basis", "cone", "cone-full" or "classic"
     stop_reason: str  # found_all, iteration_limit, time_limit, one_sided_forces, too_few_contacts
     message: str  # the stop reason as one line
@@ -63,13 +64,18 @@ def load(
     threads: int = 0,
     normal_confidence: bool = True,
     noise: float = 0.0,
+    complete: str = "none",
+    up: Optional[_Vector3] = None,
+    table_clearance: float = 0.01,
 ) -> Tuple[_Float64Rows, _Float64Rows, Dict[str, Any]]:
     """Read a mesh or point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
     Returns (points, normals, report); report["torque_reference"] and report["torque_scale"]
     make plan() and check() use the tool's wrench frame, report["normal_error_deg"] and
-    report["orientation_confidence"] make plan() narrow each contact's cone as the tool does. FileNotFoundError for a missing file,
-    ValueError for a malformed one or a bad option.
+    report["orientation_confidence"] make plan() narrow each contact's cone as the tool does, and
+    with complete="symmetry"|"primitive"|"auto" report["observed"] tells plan() the predicted
+    points. FileNotFoundError for a missing file, ValueError for a malformed one or a bad option,
+    RuntimeError for a view that no completion explains.
     """
 
 def builtin_object(name: str = "sphere") -> Tuple[_Float64Rows, _Float64Rows]:
@@ -101,6 +107,8 @@ def plan(
     normal_error_deg: Optional[npt.ArrayLike] = None,
     orientation_confidence: Optional[npt.ArrayLike] = None,
     normal_margin_deg: float = 0.0,
+    observed: Optional[npt.ArrayLike] = None,
+    max_predicted: int = 2,
 ) -> PlanResult:
     """Plan n-finger force-closure grasps (section VI; prop. 7's test, eq. 4's quality).
 

@@ -94,7 +94,8 @@ Eigen::VectorXd PerPoint(const py::handle& value, const char* name, Eigen::Index
 ObjectModel ModelFromArrays(const py::handle& points, const py::handle& normals,
                             const py::handle& torque_reference, const py::handle& torque_scale,
                             const py::handle& normal_error_deg,
-                            const py::handle& orientation_confidence) {
+                            const py::handle& orientation_confidence,
+                            const py::handle& observed) {
   Eigen::Matrix3Xd p = PointColumns(points, "points");
   Eigen::Matrix3Xd n = PointColumns(normals, "normals");
   if (p.cols() != n.cols()) {
@@ -116,6 +117,14 @@ ObjectModel ModelFromArrays(const py::handle& points, const py::handle& normals,
                       (3.14159265358979323846 / 180);
   uncertainty.orientation_confidence =
       PerPoint(orientation_confidence, "orientation_confidence", p.cols());
+  if (!observed.is_none()) {
+    const auto a = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(observed);
+    if (!a || a.ndim() != 1 || a.shape(0) != p.cols()) {
+      Fail("observed", "expected " + std::to_string(p.cols()) + " booleans, one per point" +
+                           (a ? ", got shape " + Shape(a) : std::string()));
+    }
+    options.observed.assign(a.data(), a.data() + a.shape(0));
+  }
   py::gil_scoped_release release;
   return ObjectModel(std::move(p), std::move(n), options, uncertainty);
 }

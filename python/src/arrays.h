@@ -31,11 +31,13 @@ Eigen::Matrix3Xd PointColumns(const py::handle& value, const char* name);
 /// the centroid) and scale (a float or None: the largest distance from it). Built with the GIL
 /// released; the library's own checks name any NaN or zero normal.
 /// `normal_error_deg` and `orientation_confidence` (N numbers each, or None) are the normals'
-/// uncertainty (NormalUncertainty, the error in degrees here), as load()'s report gives them.
+/// uncertainty (NormalUncertainty, the error in degrees here), as load()'s report gives them;
+/// `observed` (N booleans, or None: all seen) which points a sensor saw (ObjectModelOptions).
 ObjectModel ModelFromArrays(const py::handle& points, const py::handle& normals,
                             const py::handle& torque_reference, const py::handle& torque_scale,
                             const py::handle& normal_error_deg = py::none(),
-                            const py::handle& orientation_confidence = py::none());
+                            const py::handle& orientation_confidence = py::none(),
+                            const py::handle& observed = py::none());
 
 /// A 3-vector (any sequence of 3 float64), or nullopt for None.
 std::optional<Eigen::Vector3d> OptionalVector3(const py::handle& value, const char* name);

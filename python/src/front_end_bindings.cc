@@ -65,7 +65,8 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
                const py::object& cluster_near, double cluster_tolerance, int mesh_samples,
                const py::object& crop_box, const py::object& crop_sphere,
                const py::object& crop_indices, double flat_fraction, int points, std::uint64_t seed,
-               int threads, bool normal_confidence, double noise) {
+               int threads, bool normal_confidence, double noise, const std::string& complete,
+               const py::object& up, double table_clearance) {
   using frontend::ClusterChoice;
   using frontend::NormalOrientation;
   using frontend::NormalSource;
@@ -86,6 +87,13 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   }
   o.noise = noise;
   o.viewpoint = OptionalVector3(viewpoint, "viewpoint");
+  o.complete = Choice<frontend::Completion>("complete", complete,
+                                            {{"none", frontend::Completion::kNone},
+                                             {"symmetry", frontend::Completion::kSymmetry},
+                                             {"primitive", frontend::Completion::kPrimitive},
+                                             {"auto", frontend::Completion::kAuto}});
+  o.up = OptionalVector3(up, "up");
+  o.table_clearance = table_clearance;
   o.normal_neighbours = normal_k;
   o.normal_radius = normal_radius;
   o.remove_outliers = !keep_outliers;
@@ -140,6 +148,8 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
     } catch (const std::invalid_argument& e) {
       // As the tool says it: the input, then the problem.
       throw std::invalid_argument(files[0] + ": " + e.what());
+    } catch (const frontend::CompletionFailed& e) {
+      throw frontend::CompletionFailed(files[0] + ": " + e.what());
     }
   }
   const frontend::PipelineReport& r = prepared.report;
@@ -173,6 +183,18 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   report["noise"] = r.noise;
   report["file_normals_disagreeing"] = r.file_normals_disagreeing;
   report["file_normals_reoriented"] = r.file_normals_reoriented;
+  report["completion"] = r.completion;
+  report["predicted_points"] = r.predicted_points;
+  report["completion_free_space"] = r.completion_free_space;
+  report["completion_candidates"] = r.completion_candidates;
+  report["table_clearance_excluded"] = r.table_clearance_excluded;
+  {
+    py::array_t<bool> observed(static_cast<py::ssize_t>(prepared.observed.size()));
+    for (size_t i = 0; i < prepared.observed.size(); ++i) {
+      observed.mutable_at(static_cast<py::ssize_t>(i)) = prepared.observed[i];
+    }
+    report["observed"] = observed;
+  }
   return py::make_tuple(RowsArray(prepared.points), RowsArray(prepared.normals), report);
 }
 
@@ -189,6 +211,8 @@ void DefineFrontEnd(py::module_& m) {
       py::arg("crop_sphere") = py::none(), py::arg("crop_indices") = py::none(),
       py::arg("flat_fraction") = 1.0, py::arg("points") = 3000, py::arg("seed") = 1,
       py::arg("threads") = 0, py::arg("normal_confidence") = true, py::arg("noise") = 0.0,
+      py::arg("complete") = "none", py::arg("up") = py::none(),
+      py::arg("table_clearance") = frontend::PipelineOptions{}.table_clearance,
       R"doc(Read a mesh or a point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
 path: a file (.pcd, .ply, .obj, .stl, .off, .xyz/.txt/.pts), or a list of registered views of
@@ -198,7 +222,10 @@ Returns (points, normals, report): N x 3 float64 points and outward unit normals
 what each step did, with the torque_reference and torque_scale to give plan() and check() so
 that they plan as the tool does on the same file, source_index (each point's index in the file),
 curvature, and normal_error_deg and orientation_confidence to give plan() so that it narrows
-each contact's cone as the tool does. Raises FileNotFoundError for a missing file, and ValueError naming the problem
+each contact's cone as the tool does. complete="symmetry"|"primitive"|"auto" completes a single
+view's unseen side (`--complete`, with remove_plane=True or up=(x, y, z)); the report's
+`observed` (N booleans) then tells plan() which points were predicted. A view that no completion
+explains raises RuntimeError("no completion explains the view ..."). Raises FileNotFoundError for a missing file, and ValueError naming the problem
 and the offending value on a malformed file or bad options.)doc");
 
   m.def(

@@ -30,6 +30,7 @@ struct PlanResult {
   py::array_t<double> search_ms;
   py::array_t<double> normal_tolerance_deg;
   py::array_t<double> min_mu;
+  py::array_t<bool> observed;
   py::list tests;
   std::string stop_reason;
   std::string message;
@@ -61,7 +62,8 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
                 long max_iterations, double time_limit, bool allow_closing_first, bool deepest,
                 const py::object& region, const py::object& torque_reference,
                 const py::object& torque_scale, bool verify, const py::object& normal_error_deg,
-                const py::object& orientation_confidence, double normal_margin_deg) {
+                const py::object& orientation_confidence, double normal_margin_deg,
+                const py::object& observed, int max_predicted) {
   SynthesisOptions options;
   options.fingers = fingers;
   options.mu = mu;
@@ -80,6 +82,7 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   options.time_limit_s = time_limit;
   options.reject_closing_first_contacts = !allow_closing_first;
   options.deepest_completion = deepest;
+  options.max_predicted = max_predicted;
   if (verify && fingers * edges > kMaxHullWrenches) {
     throw py::value_error(
         "verify needs the hull of fingers x edges = " + std::to_string(fingers * edges) +
@@ -92,7 +95,7 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   }
   options.normal_margin = normal_margin_deg * 3.14159265358979323846 / 180;
   const ObjectModel object = ModelFromArrays(points, normals, torque_reference, torque_scale,
-                                             normal_error_deg, orientation_confidence);
+                                             normal_error_deg, orientation_confidence, observed);
   options.region = IndexList(region, "region", object.size());
   SynthesisResult result;
   std::vector<WrenchMatrix> wrenches;
@@ -128,6 +131,8 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   out.search_ms = py::array_t<double>(k);
   out.normal_tolerance_deg = py::array_t<double>(k);
   out.min_mu = py::array_t<double>(k);
+  out.observed = py::array_t<bool>({k, n});
+  auto seen = out.observed.mutable_unchecked<2>();
   auto contacts = out.contacts.mutable_unchecked<2>();
   auto edge_values = out.edges.mutable_unchecked<4>();
   auto wrench_values = out.wrenches.mutable_unchecked<3>();
@@ -135,6 +140,7 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
     const Grasp& grasp = result.grasps[g];
     for (py::ssize_t c = 0; c < n; ++c) {
       contacts(g, c) = grasp.contacts[c];
+      seen(g, c) = grasp.observed[c];
       for (py::ssize_t e = 0; e < m; ++e) {
         for (int i = 0; i < 3; ++i) edge_values(g, c, e, i) = grasp.edges[c](i, e);
       }
@@ -203,6 +209,9 @@ void DefinePlan(py::module_& m) {
                     "K: normal error (degrees) at every contact at once that each grasp withstands")
       .def_readonly("min_mu", &PlanResult::min_mu,
                     "K: smallest friction coefficient at which each grasp is force closure")
+      .def_readonly("observed", &PlanResult::observed,
+                    "K x n: whether each contact's point was seen, not predicted by a completion "
+                    "(plan()'s observed)")
       .def_readonly("tests", &PlanResult::tests, "K: the test that accepted each grasp")
       .def_readonly("stop_reason", &PlanResult::stop_reason,
                     "found_all, iteration_limit, time_limit, one_sided_forces (no grasp "
@@ -234,7 +243,8 @@ void DefinePlan(py::module_& m) {
         py::arg("region") = py::none(), py::arg("torque_reference") = py::none(),
         py::arg("torque_scale") = py::none(), py::arg("verify") = false,
         py::arg("normal_error_deg") = py::none(), py::arg("orientation_confidence") = py::none(),
-        py::arg("normal_margin_deg") = 0.0,
+        py::arg("normal_margin_deg") = 0.0, py::arg("observed") = py::none(),
+        py::arg("max_predicted") = SynthesisOptions{}.max_predicted,
         R"doc(Plan n-finger force-closure grasps on points with outward normals.
 
 The randomised loop of section VI: draw n-1 non-aligned contacts, keep them when the best basis
@@ -252,7 +262,9 @@ grasp with the exact checker and fill `epsilon`. normal_error_deg, orientation_c
 normals' uncertainty per point, as load()'s report gives it (each contact's cone is narrowed by
 its own bound; points whose orientation confidence is below 0.99 are not contacts);
 normal_margin_deg narrows every cone by that much more (`--normal-error`). Each grasp's
-normal_tolerance_deg and min_mu are in the result.
+normal_tolerance_deg and min_mu are in the result. observed: N booleans, which points a sensor
+saw (load()'s report, with complete=...); max_predicted: at most that many contacts of a grasp on
+the others (-1: any), and the result's `observed` flags each contact.
 Raises ValueError on bad input (shapes, NaN, mu <= 0, fewer points than fingers).)doc");
 }
 

@@ -1,8 +1,13 @@
 """fcgrasp.load prepares a file as `fcgrasp plan FILE` does."""
+import os
+
 import numpy as np
 import pytest
 
 import fcgrasp
+
+# ../shared/data beside the checkout (tests that read it skip without it).
+SHARED_DATA = os.path.join(os.environ.get("FCGRASP_SOURCE_DIR", "."), "..", "shared", "data")
 
 
 def test_the_mug_as_the_tool_prepares_it(mug_path):
@@ -72,3 +77,27 @@ def test_the_normals_uncertainty_reaches_plan_as_the_tool_uses_it(tmp_path):
                        np.degrees(np.arctan(0.5) - np.arctan(result.min_mu)))
     with pytest.raises(ValueError, match="normal_error_deg"):
         fcgrasp.plan(points, normals, normal_error_deg=error[:5], **frame)
+
+
+def test_a_single_view_completed_and_its_predicted_contacts_flagged():
+    scan = os.path.join(SHARED_DATA, "scans", "table_scene_mug_stereo_textured.pcd")
+    if not os.path.exists(scan):
+        pytest.skip(f"no shared data at {scan}")
+    points, normals, report = fcgrasp.load(scan, remove_plane=True, cluster="largest",
+                                           complete="auto")
+    assert report["completion"] == "symmetry"
+    observed = report["observed"]
+    assert observed.dtype == np.bool_ and observed.shape == (len(points),)
+    assert 0 < np.count_nonzero(~observed) < len(points)
+    assert np.all(report["source_index"][~observed] == -1)
+    result = fcgrasp.plan(points, normals, grasps=10, torque_reference=report["torque_reference"],
+                          torque_scale=report["torque_scale"],
+                          normal_error_deg=report["normal_error_deg"],
+                          orientation_confidence=report["orientation_confidence"],
+                          observed=observed, max_predicted=1, verify=True)
+    assert len(result) == 10
+    assert result.observed.shape == (10, 4)
+    assert np.array_equal(result.observed, observed[result.contacts])
+    assert np.all((~result.observed).sum(axis=1) <= 1)
+    with pytest.raises(ValueError, match="completion needs the up direction"):
+        fcgrasp.load(scan, complete="auto")

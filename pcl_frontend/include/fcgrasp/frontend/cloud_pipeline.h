@@ -135,8 +135,10 @@ struct PipelineOptions {
   std::optional<Eigen::Vector3d> up;
   /// Added to the error bound of every predicted point's normal (radians, >= 0): the
   /// completion's guess of the unseen side is itself uncertain, so the planner narrows the cones
-  /// of predicted contacts by this much more (`fcgrasp bench singleview` chose the default).
-  double predicted_normal_error = 0.0;
+  /// of predicted contacts by this much more. 10 degrees: in `fcgrasp bench singleview`, 87.1% of
+  /// the grasps held on the true meshes against 86.0% with 0, and 15 degrees excluded most
+  /// predicted points of curved objects (the apple's views with grasps fell from 16 to 2).
+  double predicted_normal_error = 10.0 * 3.14159265358979323846 / 180.0;
   /// Once a table is removed, the points within this height of it are not contacts: a finger
   /// cannot reach under an object that stands on the table. Input units, >= 0 (0: none); the
   /// default is a fingertip's radius in metres.
