@@ -17,6 +17,17 @@
        confidence"); noise: the sensor's depth noise in metres, 0 to estimate it. -->
   <arg name="normal_confidence" default="true"/>
   <arg name="noise" default="0.0"/>
+  <!-- A single view's unseen side: none, symmetry, primitive or auto (README, "Single views");
+       needs remove_plane (or an ~up parameter). max_predicted: contacts per grasp on predicted
+       points; table_clearance: metres above the table that are no contact. -->
+  <arg name="complete" default="none"/>
+  <arg name="max_predicted" default="2"/>
+  <arg name="table_clearance" default="0.01"/>
+  <!-- Views merged through tf2: each cloud moved into fixed_frame, the last `views` merged;
+       empty fixed_frame: each cloud alone in its own frame. -->
+  <arg name="fixed_frame" default=""/>
+  <arg name="views" default="1"/>
+  <arg name="tf_timeout" default="0.5"/>
 
   <arg name="own_manager" value="$(eval manager == '')"/>
   <arg name="manager_name" value="$(eval (name + '_manager') if manager == '' else manager)"/>
@@ -34,5 +45,11 @@
     <param name="deepest" value="$(arg deepest)"/>
     <param name="normal_confidence" value="$(arg normal_confidence)"/>
     <param name="noise" value="$(arg noise)"/>
+    <param name="complete" value="$(arg complete)"/>
+    <param name="max_predicted" value="$(arg max_predicted)"/>
+    <param name="table_clearance" value="$(arg table_clearance)"/>
+    <param name="fixed_frame" value="$(arg fixed_frame)"/>
+    <param name="views" value="$(arg views)"/>
+    <param name="tf_timeout" value="$(arg tf_timeout)"/>
   </node>
 </launch>
