@@ -13,6 +13,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "bench/figures.h"
 #include "cli/arguments.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
@@ -35,19 +36,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t h = v.size() / 2;
-  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-}
-
-std::string F(double x, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << x;
-  return s.str();
 }
 
 // Noisy samples of a mesh and their true normals.
@@ -197,8 +185,6 @@ std::string Percent(int ok, int n) {
   return std::to_string(ok) + " / " + std::to_string(n) + " = " + F(n ? 100.0 * ok / n : 0, 1) +
          " %";
 }
-
-const char* Met(bool met) { return met ? "met" : "NOT met"; }
 
 }  // namespace
 
@@ -606,15 +592,8 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     speed["mesh_100k_grasps"] = found;
   }
   json["speed_ms"] = std::move(speed);
-  if (!json_path.empty()) {
-    std::ofstream f(json_path);
-    // The document, "normals" and "robustness" one member per line.
-    f << cli::DumpJson(json, 2);
-    if (!f) {
-      err << "fcgrasp bench frontend: cannot write '" << json_path << "'\n";
-      return 2;
-    }
-  }
+  // The document and its sections one member per line.
+  if (!WriteBenchJson(json_path, json, "frontend", err)) return 2;
   return 0;
 }
 

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "bench/mesh_ray_caster.h"
+#include "bench/figures.h"
 #include "cli/arguments.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
@@ -37,25 +38,6 @@ constexpr double kPi = 3.14159265358979323846;
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double at = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(at));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-double Median(std::vector<double> v) { return Quantile(std::move(v), 0.5); }
-
-std::string F(double x, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << x;
-  return s.str();
-}
-
-const char* Met(bool met) { return met ? "met" : "NOT met"; }
 
 // The camera: a Kinect-like 640 x 480 pinhole (focal 525 px), 1 mm of depth noise.
 constexpr int kWidth = 640, kHeight = 480;
@@ -143,6 +125,35 @@ Camera LookAt(const Eigen::Vector3d& target, double azimuth_deg, double elevatio
   return c;
 }
 
+// The pixels [u0, u1] x [v0, v1] of the camera cast into `scene`, each hit with Gaussian depth
+// noise along the viewing axis (a structured-light sensor's), appended to `pts`.
+void Cast(const MeshRayCaster& scene, const Camera& cam, int u0, int u1, int v0, int v1,
+          double noise, std::mt19937_64* gen, std::vector<Eigen::Vector3d>* pts) {
+  std::normal_distribution<double> gauss(0.0, noise);
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      const Eigen::Vector3d ray_c((u - (kWidth - 1) / 2.0) / kFocal,
+                                  (v - (kHeight - 1) / 2.0) / kFocal, 1.0);
+      const Eigen::Vector3d dir = (cam.axes.transpose() * ray_c).normalized();
+      const std::optional<double> hit = scene.FirstHit(cam.origin, dir);
+      if (!hit) continue;
+      const double cos_axis = dir.dot(cam.axes.row(2).transpose());
+      const double depth = *hit * cos_axis + (noise > 0 ? gauss(*gen) : 0.0);
+      pts->push_back(cam.origin + dir * (depth / cos_axis));
+    }
+  }
+}
+
+// The points as a view from the camera (its origin the viewpoint).
+frontend::Surface ViewOf(const std::vector<Eigen::Vector3d>& pts, const Camera& cam) {
+  frontend::Surface out;
+  out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
+  out.viewpoint = cam.origin;
+  out.viewpoint_is_default = false;
+  return out;
+}
+
 // One depth image of the scene, as the points a driver publishes (world frame, sensor origin as
 // the viewpoint). Only the pixels near the object are cast: the rest of a 640 x 480 image sees
 // the table or nothing, and the pipeline keeps the object's cluster anyway.
@@ -161,27 +172,9 @@ frontend::Surface Render(const Scene& s, const Camera& cam, std::uint64_t seed) 
   u0 = std::max(0, u0 - mu), u1 = std::min(kWidth - 1, u1 + mu);
   v0 = std::max(0, v0 - mv), v1 = std::min(kHeight - 1, v1 + mv);
   std::mt19937_64 gen(seed);
-  std::normal_distribution<double> noise(0.0, kNoise);
   std::vector<Eigen::Vector3d> pts;
-  for (int v = v0; v <= v1; ++v) {
-    for (int u = u0; u <= u1; ++u) {
-      const Eigen::Vector3d ray_c((u - (kWidth - 1) / 2.0) / kFocal,
-                                  (v - (kHeight - 1) / 2.0) / kFocal, 1.0);
-      const Eigen::Vector3d dir = (cam.axes.transpose() * ray_c).normalized();
-      const std::optional<double> hit = s.with_table->FirstHit(cam.origin, dir);
-      if (!hit) continue;
-      // Depth noise along the viewing axis, as a structured-light sensor's.
-      const double cos_axis = dir.dot(cam.axes.row(2).transpose());
-      const double depth = *hit * cos_axis + noise(gen);
-      pts.push_back(cam.origin + dir * (depth / cos_axis));
-    }
-  }
-  frontend::Surface out;
-  out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
-  for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
-  out.viewpoint = cam.origin;
-  out.viewpoint_is_default = false;
-  return out;
+  Cast(*s.with_table, cam, u0, u1, v0, v1, kNoise, &gen, &pts);
+  return ViewOf(pts, cam);
 }
 
 // Writes a view as an ASCII PCD with its sensor origin, for `fcgrasp plan` (--save-views).
@@ -338,21 +331,8 @@ frontend::Surface ScatterView(std::uint64_t seed) {
   std::uniform_real_distribution<double> box(-0.05, 0.05);
   std::vector<Eigen::Vector3d> pts;
   for (int k = 0; k < 1500; ++k) pts.emplace_back(box(gen), box(gen), 0.06 + box(gen));
-  for (int v = 100; v < 380; ++v) {
-    for (int u = 150; u < 490; ++u) {
-      const Eigen::Vector3d ray_c((u - 319.5) / kFocal, (v - 239.5) / kFocal, 1.0);
-      const Eigen::Vector3d dir = (cam.axes.transpose() * ray_c).normalized();
-      if (const std::optional<double> hit = caster.FirstHit(cam.origin, dir)) {
-        pts.push_back(cam.origin + *hit * dir);
-      }
-    }
-  }
-  frontend::Surface out;
-  out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
-  for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
-  out.viewpoint = cam.origin;
-  out.viewpoint_is_default = false;
-  return out;
+  Cast(caster, cam, 150, 489, 100, 379, 0.0, &gen, &pts);
+  return ViewOf(pts, cam);
 }
 
 }  // namespace
@@ -586,14 +566,8 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
     json["uncompletable_view"] = {{"seconds", s}, {"message", message}, {"target_met", ok}};
   }
 
-  if (!json_path.empty()) {
-    std::ofstream f(json_path);
-    f << cli::DumpJson(json, 2);
-    if (!f) {
-      err << "fcgrasp bench singleview: cannot write '" << json_path << "'\n";
-      return 2;
-    }
-  }
+  // The document and its sections one member per line.
+  if (!WriteBenchJson(json_path, json, "singleview", err)) return 2;
   return 0;
 }
 
