@@ -38,20 +38,28 @@ SensorView::SensorView(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
   depth_.assign(static_cast<size_t>(width_) * height_, std::numeric_limits<float>::infinity());
   for (int i : idx) {
     const Eigen::Vector3d c = axes_ * (p.col(i) - sensor_);
-    if (!(c.z() > 0)) continue;
-    const int u = static_cast<int>(std::floor((c.x() / c.z() - u0_) / pixel_));
-    const int v = static_cast<int>(std::floor((c.y() / c.z() - v0_) / pixel_));
-    if (u < 0 || v < 0 || u >= width_ || v >= height_) continue;
+    int u, v;
+    if (!Pixel(c, &u, &v)) continue;
     float& d = depth_[static_cast<size_t>(v) * width_ + u];
     d = std::min(d, static_cast<float>(c.z()));
   }
 }
 
+bool SensorView::Pixel(const Eigen::Vector3d& c, int* u, int* v) const {
+  if (!(c.z() > 0)) return false;
+  // In doubles first: a point nearly beside the sensor projects beyond any int.
+  const double x = std::floor((c.x() / c.z() - u0_) / pixel_);
+  const double y = std::floor((c.y() / c.z() - v0_) / pixel_);
+  if (!(x >= 0 && y >= 0 && x < width_ && y < height_)) return false;
+  *u = static_cast<int>(x);
+  *v = static_cast<int>(y);
+  return true;
+}
+
 SensorView::Seen SensorView::Classify(const Eigen::Vector3d& q, double tolerance) const {
   const Eigen::Vector3d c = axes_ * (q - sensor_);
-  if (!(c.z() > 0)) return Seen::kUnknown;
-  const int u = static_cast<int>(std::floor((c.x() / c.z() - u0_) / pixel_));
-  const int v = static_cast<int>(std::floor((c.y() / c.z() - v0_) / pixel_));
+  int u, v;
+  if (!Pixel(c, &u, &v)) return Seen::kUnknown;
   if (u < 1 || v < 1 || u >= width_ - 1 || v >= height_ - 1) return Seen::kUnknown;
   // The nearest depth over the pixel and its 8 neighbours: a point is called free only when the
   // sensor saw past it all around, so that a silhouette's edge does not count against it.

@@ -134,6 +134,9 @@ class SensorView {
   const Eigen::Vector3d& sensor() const { return sensor_; }
 
  private:
+  // The pixel of a point in camera coordinates `c`; false outside the image or behind.
+  bool Pixel(const Eigen::Vector3d& c, int* u, int* v) const;
+
   Eigen::Vector3d sensor_;
   Eigen::Matrix3d axes_;  // rows: image x, image y, the viewing axis
   double pixel_ = 0.0;
