@@ -1,4 +1,5 @@
 #include "cloud_conversion.h"
+#include "view_merging.h"
 
 #include <gtest/gtest.h>
 
@@ -604,6 +605,48 @@ TEST(SurfaceFromCloud, RandomMutationsNeverCrash) {
   EXPECT_GT(accepted, 2000);
   EXPECT_GT(rejected, 2000);
   std::printf("random mutations: %d accepted, %d rejected\n", accepted, rejected);
+}
+
+// A cloud moved into the fixed frame: its points and normals turned and moved by the transform,
+// its viewpoint the origin of its own frame there (ROS's camera-frame convention).
+TEST(ViewMerging, SurfaceInFrameMovesPointsAndTurnsNormals) {
+  frontend::Surface s;
+  s.points.resize(3, 2);
+  s.points << 1, 0, 0, 2, 0, 3;
+  s.normals.resize(3, 2);
+  s.normals << 1, 0, 0, 0, 0, 1;
+  const sensor_msgs::PointCloud2 cloud = CloudFromSurface(s, "camera");
+  geometry_msgs::TransformStamped t;  // camera in world: 90 degrees about z, then (10, 20, 30)
+  t.transform.translation.x = 10;
+  t.transform.translation.y = 20;
+  t.transform.translation.z = 30;
+  t.transform.rotation.z = std::sqrt(0.5);
+  t.transform.rotation.w = std::sqrt(0.5);
+  const frontend::Surface w = SurfaceInFrame(cloud, t);
+  ASSERT_EQ(w.points.cols(), 2);
+  // (1, 0, 0) -> (0, 1, 0) + t; (0, 2, 3) -> (-2, 0, 3) + t.
+  EXPECT_NEAR((w.points.col(0) - Eigen::Vector3d(10, 21, 30)).norm(), 0, 1e-6);
+  EXPECT_NEAR((w.points.col(1) - Eigen::Vector3d(8, 20, 33)).norm(), 0, 1e-6);
+  ASSERT_EQ(w.normals.cols(), 2);
+  EXPECT_NEAR((w.normals.col(0) - Eigen::Vector3d(0, 1, 0)).norm(), 0, 1e-6);
+  EXPECT_NEAR((w.normals.col(1) - Eigen::Vector3d(0, 0, 1)).norm(), 0, 1e-6);
+  ASSERT_TRUE(w.viewpoint.has_value());
+  EXPECT_EQ(*w.viewpoint, Eigen::Vector3d(10, 20, 30));
+  EXPECT_FALSE(w.viewpoint_is_default);
+}
+
+TEST(ViewMerging, HistoryKeepsTheLastViews) {
+  ViewHistory history(2);
+  frontend::Surface a, b, c;
+  a.points = Eigen::Matrix3Xd::Zero(3, 1);
+  b.points = Eigen::Matrix3Xd::Zero(3, 2);
+  c.points = Eigen::Matrix3Xd::Zero(3, 3);
+  EXPECT_EQ(history.Add(a).size(), 1u);
+  EXPECT_EQ(history.Add(b).size(), 2u);
+  const std::vector<frontend::Surface> last = history.Add(c);
+  ASSERT_EQ(last.size(), 2u);
+  EXPECT_EQ(last[0].points.cols(), 2);  // oldest first
+  EXPECT_EQ(last[1].points.cols(), 3);
 }
 
 }  // namespace
