@@ -65,13 +65,6 @@ struct NormalEvidence {
   std::optional<Eigen::Vector4d> table;  // a removed table: heights n . x + d above it
 };
 
-// Fewest object points a completion works from.
-constexpr int kMinCompletionPoints = 30;
-// Largest median surface variation (lambda0 / (l0 + l1 + l2) of the normals' PCA) of a view that
-// is a surface: a plane's is 0, a 4 cm cylinder's about 0.01 at the default neighbourhood, and
-// a scatter of points in a volume (foliage, a net, a sensor's ghost points) 0.2 to 0.33. Nothing
-// mirrors or fits such points meaningfully.
-constexpr double kMaxSurfaceVariation = 0.15;
 
 // Crop, curvature filter, downsampling, the normals' confidence and the torque reference: the
 // common tail of both entry points. `pts` and `nrm` hold the full-resolution object.
@@ -263,42 +256,8 @@ void Complete(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
               NormalEvidence* evidence, PipelineReport* report) {
   const auto tc = Clock::now();
   const Eigen::Index seen = pts->cols();
-  if (seen < kMinCompletionPoints) {
-    Fail("completion needs at least ", kMinCompletionPoints, " points of the object, got ", seen);
-  }
-  internal::Support support;
-  if (evidence->table) {
-    support.up = evidence->table->head<3>();
-    support.offset = (*evidence->table)(3);
-    support.table = true;
-  } else {
-    support.up = o.up->normalized();
-    support.offset = -(support.up.transpose() * *pts).minCoeff();
-  }
-  {
-    std::vector<double> variation(curv->data(), curv->data() + seen);
-    std::nth_element(variation.begin(), variation.begin() + seen / 2, variation.end());
-    if (variation[static_cast<size_t>(seen / 2)] > kMaxSurfaceVariation) {
-      std::ostringstream why;
-      why << "no completion explains the view: its points do not form a surface (median surface "
-             "variation "
-          << variation[static_cast<size_t>(seen / 2)] << ", more than " << kMaxSurfaceVariation
-          << "; a plane's is 0, a scatter's about 0.3)";
-      throw CompletionFailed(why.str());
-    }
-  }
-  std::vector<int> all(seen);
-  for (Eigen::Index i = 0; i < seen; ++i) all[i] = static_cast<int>(i);
-  const double spacing = internal::MedianSpacing(*pts, all);
-  if (!(spacing > 0)) Fail("cannot complete ", seen, " coincident points");
-  const Eigen::Vector3d centre = pts->rowwise().mean();
-  const double extent = Diagonal(*pts, all);
-  const internal::SensorView view(p, finite, sensor, centre,
-                                  spacing / (centre - sensor).norm(), extent);
-  internal::ViewToComplete v{*pts, *nrm, view, support, spacing,
-                             std::max(2.0 * spacing, 3.0 * std::max(0.0, o.noise))};
-  const internal::CompletedShape shape =
-      internal::CompleteView(v, o.complete, &report->completion_candidates);
+  const internal::CompletedShape shape = internal::CompleteSeenView(
+      p, finite, sensor, evidence->table, *pts, *nrm, *curv, o, &report->completion_candidates);
   const Eigen::Index added = shape.points.cols();
   pts->conservativeResize(3, seen + added);
   nrm->conservativeResize(3, seen + added);

@@ -2,12 +2,21 @@
 // judged by the same visibility test, and the choice between them.
 #include <algorithm>
 #include <cstdio>
+#include <sstream>
 
 #include "stages.h"
 
 namespace fcgrasp::frontend::internal {
 
 namespace {
+
+// Fewest object points a completion works from.
+constexpr int kMinCompletionPoints = 30;
+// Largest median surface variation (lambda0 / (l0 + l1 + l2) of the normals' PCA) of a view that
+// is a surface: a plane's is 0, a 4 cm cylinder's about 0.01 at the default neighbourhood, and
+// a scatter of points in a volume (foliage, a net, a sensor's ghost points) 0.2 to 0.33. Nothing
+// mirrors or fits such points meaningfully.
+constexpr double kMaxSurfaceVariation = 0.15;
 
 // A candidate whose added points lie in seen-empty space more often than this contradicts the
 // view. Edges of a correct shape fall there at a few percent (the depth image's pixels are the
@@ -47,6 +56,47 @@ double FreeSpaceShare(const ViewToComplete& v, const Eigen::Matrix3Xd& points,
     kept->push_back(static_cast<int>(i));
   }
   return judged ? static_cast<double>(free) / static_cast<double>(judged) : 0.0;
+}
+
+CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
+                                const Eigen::Vector3d& sensor,
+                                const std::optional<Eigen::Vector4d>& table,
+                                const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
+                                const Eigen::VectorXd& curvature, const PipelineOptions& o,
+                                std::string* candidates) {
+  const Eigen::Index seen = points.cols();
+  if (seen < kMinCompletionPoints) {
+    Fail("completion needs at least ", kMinCompletionPoints, " points of the object, got ", seen);
+  }
+  Support support;
+  if (table) {
+    support.up = table->head<3>();
+    support.offset = (*table)(3);
+    support.table = true;
+  } else {
+    support.up = o.up->normalized();
+    support.offset = -(support.up.transpose() * points).minCoeff();
+  }
+  std::vector<double> variation(curvature.data(), curvature.data() + seen);
+  std::nth_element(variation.begin(), variation.begin() + seen / 2, variation.end());
+  if (variation[static_cast<size_t>(seen / 2)] > kMaxSurfaceVariation) {
+    std::ostringstream why;
+    why << "no completion explains the view: its points do not form a surface (median surface "
+           "variation "
+        << variation[static_cast<size_t>(seen / 2)] << ", more than " << kMaxSurfaceVariation
+        << "; a plane's is 0, a scatter's about 0.3)";
+    throw CompletionFailed(why.str());
+  }
+  std::vector<int> all(static_cast<size_t>(seen));
+  for (Eigen::Index i = 0; i < seen; ++i) all[static_cast<size_t>(i)] = static_cast<int>(i);
+  const double spacing = MedianSpacing(points, all);
+  if (!(spacing > 0)) Fail("cannot complete ", seen, " coincident points");
+  const Eigen::Vector3d centre = points.rowwise().mean();
+  const double extent = (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm();
+  const SensorView view(p, finite, sensor, centre, spacing / (centre - sensor).norm(), extent);
+  const ViewToComplete v{points, normals, view, support, spacing,
+                         std::max(2.0 * spacing, 3.0 * std::max(0.0, o.noise))};
+  return CompleteView(v, o.complete, candidates);
 }
 
 CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates) {

@@ -190,6 +190,18 @@ std::vector<CompletedShape> CompleteByPrimitives(const ViewToComplete& v);
 /// candidate's figures when none explains the view.
 CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates);
 
+/// A single view completed as PipelineOptions `o` asks (o.complete, not kNone): `points`, its
+/// `normals` (towards `sensor`) and surface variation `curvature` are the seen object; columns
+/// `finite` of `p` are all the sensor returned (the table too), `table` a removed table plane.
+/// Throws std::invalid_argument on fewer than 30 points, CompletionFailed when the points are
+/// not a surface or no candidate explains them (CompleteView).
+CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
+                                const Eigen::Vector3d& sensor,
+                                const std::optional<Eigen::Vector4d>& table,
+                                const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
+                                const Eigen::VectorXd& curvature, const PipelineOptions& o,
+                                std::string* candidates);
+
 /// The share of `points` in space the sensor saw empty, and the points that are not, in `kept`.
 double FreeSpaceShare(const ViewToComplete& v, const Eigen::Matrix3Xd& points,
                       std::vector<int>* kept);
