@@ -336,7 +336,9 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       continue;
     }
     int predicted = 0;
-    for (int a = 0; a < first_count; ++a) predicted += object.observed()[first[a]] ? 0 : 1;
+    if (object.predicted_points() > 0) {
+      for (int a = 0; a < first_count; ++a) predicted += object.observed()[first[a]] ? 0 : 1;
+    }
     if (predicted > ctx.max_predicted) {
       ++stats.rejected_predicted;
       continue;
