@@ -147,7 +147,9 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
     Bad("~complete must be none, symmetry, primitive or auto, got '", complete, "'");
   }
   std::vector<double> up;
-  if (nh.getParam("up", up)) {
+  // A ~up that is set but is no list of numbers (a string, say) is an error, not "no ~up".
+  if (nh.hasParam("up") && !nh.getParam("up", up)) Bad("~up must be a list of 3 numbers");
+  if (nh.hasParam("up")) {
     if (up.size() != 3 || !(Eigen::Vector3d(up[0], up[1], up[2]).norm() > 0) ||
         !Eigen::Vector3d(up[0], up[1], up[2]).allFinite()) {
       Bad("~up must be a non-zero list of 3 numbers, got ", up.size(), " numbers");
