@@ -85,12 +85,15 @@ std::string PlanUsage() {
          "  --table-clearance D  once the table is removed, points within D of it are not\n"
          "                       contacts: no finger reaches under the object (default 0.01,\n"
          "                       a fingertip's radius in metres; 0 = none)\n"
-         "  --complete C         complete a single view's unseen side: none (default),\n"
-         "                       symmetry (mirror about the most plausible vertical plane),\n"
-         "                       primitive (a fitted cylinder, sphere or box) or auto (the\n"
-         "                       candidate the sensor's view contradicts least); needs the\n"
-         "                       sensor origin and --remove-plane or --up\n"
-         "  --up X,Y,Z           the up direction, for --complete without a table\n"
+         "  --complete C         complete a single view's unseen side: default (auto on a\n"
+         "                       single view with a sensor origin and --remove-plane or --up,\n"
+         "                       and nothing else; planned as seen when no shape explains it),\n"
+         "                       none, symmetry (mirror about the most plausible vertical\n"
+         "                       plane), primitive (a fitted cylinder, sphere or box) or auto\n"
+         "                       (the candidate the sensor's view contradicts least); all but\n"
+         "                       default and none need the sensor origin and --remove-plane\n"
+         "                       or --up\n"
+         "  --up X,Y,Z           the up direction, for completion without a table\n"
          "  --cluster C          Euclidean clustering: largest, or nearest (to --cluster-near)\n"
          "  --cluster-near X,Y,Z the point the nearest cluster is chosen by\n"
          "  --cluster-tolerance D  largest gap inside a cluster (default 4x the point spacing)\n"
@@ -449,7 +452,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                 "finite and >= 0", front.table_clearance);
       } else if (arg == "--complete") {
         const std::string& v = cursor.Value();
-        if (v == "none") {
+        if (v == "default") {
+          front.complete = frontend::Completion::kDefault;
+        } else if (v == "none") {
           front.complete = frontend::Completion::kNone;
         } else if (v == "symmetry") {
           front.complete = frontend::Completion::kSymmetry;
@@ -459,7 +464,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           front.complete = frontend::Completion::kAuto;
         } else {
           throw UsageError("--complete: unknown completion '" + v +
-                           "' (known: none, symmetry, primitive, auto)");
+                           "' (known: default, none, symmetry, primitive, auto)");
         }
       } else if (arg == "--up") {
         front.up = ParseVector3(arg, cursor.Value());
@@ -581,8 +586,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         prepared = Pipeline().prepare_views(views, front);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(input + ": " + e.what());
-      } catch (const frontend::CompletionFailed& e) {
-        // A valid view that no shape explains: like "no grasp exists", not bad input.
+      } catch (const frontend::UngraspableObject& e) {
+        // A valid view that no shape explains, or a flat object: like "no grasp exists".
         progress.Step("");
         err << "fcgrasp plan: " << input << ": " << e.what() << "\n";
         return 1;
@@ -728,6 +733,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (p.region_points != p.object_points) summary << ", " << p.region_points << " in the region";
     if (p.output_points != p.region_points) summary << ", downsampled to " << p.output_points;
     summary << " (" << Fixed(load_ms + p.total_ms, 1) << " ms)\n";
+    if (p.single_view || p.completion != "none") {
+      summary << "single view: " << p.completion_reason << "\n";
+    }
     if (p.completion != "none") {
       summary << "completion: " << p.completion << ", " << p.predicted_points
               << " predicted points added (" << Fixed(100.0 * p.completion_free_space, 1)
@@ -765,10 +773,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                     : "with these cones nothing can hold the object against a push along -d (the "
                       "true Coulomb cones reach past that plane: more --edges may find a grasp).\n")
             << (report.pipeline && report.pipeline->single_view
-                    ? "The cloud is a single view of the object: complete its unseen side "
-                      "(--complete auto, with --remove-plane or --up), merge registered views "
-                      "from around it (fcgrasp plan view1.pcd view2.pcd ...) or plan on a "
-                      "mesh.\n"
+                    ? frontend::SingleViewAdvice(*report.pipeline) + "\n"
                     : "The points cover one side of the object only: add points from the other "
                       "sides (merge views, or widen the crop).\n");
     if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
@@ -842,6 +847,16 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
               << (s.excluded_orientation > 0 ? "the sensor's noise (--noise), " : "")
               << "another neighbourhood (--normal-k), a larger --mu, or no bounds "
                  "(--normal-confidence off)\n";
+    } else if (result.stop_reason == StopReason::kNoClosingSet) {
+      summary << object->size() - excluded << " of the " << object->size()
+              << " points can be contacts, too few to close a grasp with their cones";
+      if (report.pipeline && report.pipeline->single_view) {
+        summary << ". " << frontend::SingleViewAdvice(*report.pipeline);
+      } else {
+        summary << ": try another neighbourhood (--normal-k), a larger --mu, or no bounds "
+                   "(--normal-confidence off)";
+      }
+      summary << "\n";
     } else if (s.rejected_closing > 0) {
       summary << "in " << s.rejected_closing << " of " << s.iterations
               << " sets drawn an nth finger was found but the first " << options.fingers - 1

@@ -263,7 +263,7 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
   frontend::PreparedObject obj;
   try {
     obj = frontend::PrepareObject(view, UserOptions());
-  } catch (const frontend::CompletionFailed& e) {
+  } catch (const frontend::UngraspableObject& e) {
     t->seconds.push_back(SecondsSince(t0));
     ++t->completions["failed"];
     t->notes.push_back(e.what());

@@ -7,8 +7,10 @@
   <arg name="fingers" default="4"/>
   <arg name="mu" default="0.5"/>
   <arg name="grasps" default="5"/>
-  <arg name="remove_plane" default="false"/>
-  <arg name="cluster" default="none"/>
+  <!-- A depth camera over a table: the table removed and the largest cluster kept by default
+       (remove_plane:=false cluster:=none for a cloud of the object alone). -->
+  <arg name="remove_plane" default="true"/>
+  <arg name="cluster" default="largest"/>
   <!-- nth-finger test: basis (the paper's), cone, cone-full (complete) or classic (qhull). -->
   <arg name="test" default="basis"/>
   <!-- Keep the deepest completion of a scan instead of the first (with test cone or cone-full). -->
@@ -17,10 +19,11 @@
        confidence"); noise: the sensor's depth noise in metres, 0 to estimate it. -->
   <arg name="normal_confidence" default="true"/>
   <arg name="noise" default="0.0"/>
-  <!-- A single view's unseen side: none, symmetry, primitive or auto (README, "Single views");
-       needs remove_plane (or an ~up parameter). max_predicted: contacts per grasp on predicted
-       points; table_clearance: metres above the table that are no contact. -->
-  <arg name="complete" default="none"/>
+  <!-- A single view's unseen side: default (auto on one view over a removed table, or with an
+       ~up parameter; nothing on merged views), none, symmetry, primitive or auto (README,
+       "Single views"). max_predicted: contacts per grasp on predicted points;
+       table_clearance: metres above the table that are no contact. -->
+  <arg name="complete" default="default"/>
   <arg name="max_predicted" default="2"/>
   <arg name="table_clearance" default="0.01"/>
   <!-- Views merged through tf2: each cloud moved into fixed_frame, the last `views` merged;

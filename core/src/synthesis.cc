@@ -67,6 +67,10 @@ std::string Describe(StopReason reason, const SynthesisOptions& options) {
       out << "every friction cone lies in one open half-space, so no grasp of these points can "
              "be force closure";
       break;
+    case StopReason::kNoClosingSet:
+      out << "the wrenches of all the points that can be contacts, with their cones, are not "
+             "force closure together, so no grasp of them is";
+      break;
     case StopReason::kTooFewContacts:
       out << "fewer than " << options.fingers
           << " points can be contacts once the uncertain normals are excluded";
@@ -656,6 +660,23 @@ void RunStreams(const SearchContext& ctx, long begin, long end, int threads,
   for (std::thread& t : pool) t.join();
 }
 
+// A necessary condition, for few contacts: every grasp's wrenches are a subset of the union of
+// all contacts' wrenches, and a subset of a set that does not positively span R^6 does not
+// either. Too many wrenches to check count as closing.
+bool UnionCloses(const SearchContext& ctx) {
+  const int m = ctx.options.cone_edges;
+  const long count = static_cast<long>(ctx.region.size()) * m;
+  if (count > kUnionCheckWrenches) return true;
+  WrenchMatrix w(6, count);
+  Eigen::Matrix3Xd edges;
+  long col = 0;
+  for (int i : ctx.region) {
+    ctx.cone.Edges(ctx.object.normals().col(i), ctx.contact_mu[i], &edges);
+    for (int j = 0; j < m; ++j) w.col(col++) = ctx.object.WrenchAt(i, edges.col(j));
+  }
+  return LpClosureTest(w).force_closure;
+}
+
 }  // namespace
 
 SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& options) {
@@ -685,6 +706,12 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
     result.one_sided = OneSidedForces(object, options.mu, options.cone_edges, ctx.region);
     if (result.one_sided.one_sided) {
       result.stop_reason = StopReason::kOneSidedForces;
+      result.stats.elapsed_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      return result;
+    }
+    if (!UnionCloses(ctx)) {
+      result.stop_reason = StopReason::kNoClosingSet;
       result.stats.elapsed_ms =
           std::chrono::duration<double, std::milli>(Clock::now() - start).count();
       return result;

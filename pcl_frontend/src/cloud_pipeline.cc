@@ -57,8 +57,9 @@ struct NormalEvidence {
   std::vector<char> file_disagrees;  // a file's normals that the front end would flip
   NormalUncertainty given;           // already known for every column (merged views)
   // A completed view: the first `seen` columns are the sensor's, the rest predicted; each
-  // predicted column takes the confidence of the seen column it mirrors (origin >= 0) or
-  // `predicted_error` with full orientation confidence.
+  // predicted column takes the confidence of the seen column it mirrors (origin >= 0) plus
+  // `predicted_error` (the mirror plane's uncertainty), or `predicted_error` alone (a
+  // primitive's fit) with full orientation confidence.
   Eigen::Index seen = -1;  // -1: every column is seen
   std::vector<int> origin;
   double predicted_error = 0.0;
@@ -180,11 +181,12 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
             : internal::EstimateNormalConfidence(pts.leftCols(seen), nrm.leftCols(seen), queries,
                                                  o.normal_neighbours, o.normal_radius, o.noise);
     for (size_t k = 0; k < picked.size(); ++k) {
+      const double added = out.observed[k] ? 0.0 : evidence.predicted_error;
       if (query_of[k] < 0) {
-        out.uncertainty.error(k) = evidence.predicted_error;
+        out.uncertainty.error(k) = added;
         continue;
       }
-      out.uncertainty.error(k) = c.error(query_of[k]);
+      out.uncertainty.error(k) = c.error(query_of[k]) + added;
       out.uncertainty.orientation_confidence(k) = c.orientation(query_of[k]);
     }
     report.noise = c.noise;
@@ -293,6 +295,47 @@ std::optional<Eigen::Vector3d> SensorFor(const Surface& s, const PipelineOptions
   return inside ? std::nullopt : v;
 }
 
+
+// The completion PipelineOptions::complete resolves to on estimated normals, and why.
+Completion ChooseCompletion(const PipelineOptions& o, bool single_view, std::string* reason) {
+  const std::string support = o.remove_plane ? "over a removed table" : "with --up";
+  if (o.complete == Completion::kNone) {
+    *reason = "completion off";
+    return o.complete;
+  }
+  if (o.complete != Completion::kDefault) {
+    *reason = "a single view " + support + ", completion asked for";
+    return o.complete;
+  }
+  if (!single_view) {
+    *reason = "a complete object (no sensor origin outside its points): not completed";
+    return Completion::kNone;
+  }
+  if (!o.remove_plane && !o.up) {
+    *reason = "a single view with no support: not completed (--remove-plane, a table under it, "
+              "or --up X,Y,Z completes its unseen side)";
+    return Completion::kNone;
+  }
+  *reason = "a single view " + support + ": completed by default (--complete none turns it off)";
+  return Completion::kAuto;
+}
+
+// An object that stands lower than twice the table clearance leaves a finger nothing to hold
+// above the clearance: refused with its height (PipelineOptions::table_clearance).
+void RefuseFlat(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
+                const Eigen::Vector4d& table, double clearance) {
+  if (!(clearance > 0) || idx.empty()) return;
+  double height = -std::numeric_limits<double>::infinity();
+  for (int i : idx) height = std::max(height, table.head<3>().dot(p.col(i)) + table(3));
+  if (height < 2.0 * clearance) {
+    std::ostringstream why;
+    why << "the object stands " << height << " above the table, less than twice the table "
+        << "clearance " << clearance << ": too flat to grasp (a finger cannot reach under it; "
+        << "--table-clearance sets the clearance)";
+    throw UngraspableObject(why.str());
+  }
+}
+
 }  // namespace
 
 PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
@@ -321,11 +364,12 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   if (source == NormalSource::kFaces && surface.triangles.empty()) {
     Fail("the input has no faces to take normals from");
   }
-  if (o.complete != Completion::kNone && source != NormalSource::kEstimate) {
+  const bool asked = o.complete != Completion::kNone && o.complete != Completion::kDefault;
+  if (asked && source != NormalSource::kEstimate) {
     Fail("completion works on a single view's points with estimated normals; this input's "
          "normals come from ", SourceName(source), " (use estimated normals, or no completion)");
   }
-  if (o.complete != Completion::kNone && !o.remove_plane && !o.up) {
+  if (asked && !o.remove_plane && !o.up) {
     Fail("completion needs the up direction: remove the table plane (--remove-plane) or give "
          "--up X,Y,Z");
   }
@@ -407,7 +451,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
   } else {
     const std::optional<Eigen::Vector3d> sensor = SensorFor(surface, o, p, idx);
-    if (o.complete != Completion::kNone && !sensor) {
+    if (asked && !sensor) {
       Fail("completion needs the sensor origin: the input has no VIEWPOINT outside its points "
            "(give --viewpoint X,Y,Z)");
     }
@@ -449,23 +493,62 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
     what << (sensor ? ", towards the sensor" : ", outward") << ")";
     report.normals = what.str();
-    if (o.complete != Completion::kNone) {
+    if (evidence.table) RefuseFlat(p, idx, *evidence.table, o.table_clearance);
+    PipelineOptions chosen = o;
+    chosen.complete = ChooseCompletion(o, sensor.has_value(), &report.completion_reason);
+    if (chosen.complete != Completion::kNone) {
       Step(o, "completing the unseen side");
       Eigen::Matrix3Xd pts(3, idx.size());
       for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
-      Complete(p, finite, *sensor, o, &pts, &nrm, &curv, &idx, &evidence, &report);
-      return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
+      bool completed = false;
+      try {
+        Complete(p, finite, *sensor, chosen, &pts, &nrm, &curv, &idx, &evidence, &report);
+        completed = true;
+      } catch (const std::exception& e) {
+        // By default a view that no candidate explains is planned as it was seen, and says so.
+        if (o.complete != Completion::kDefault) throw;
+        if (!dynamic_cast<const CompletionFailed*>(&e) &&
+            !dynamic_cast<const std::invalid_argument*>(&e)) {
+          throw;
+        }
+        report.completion_reason = std::string("not completed: ") + e.what();
+      }
+      if (completed) return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
     }
+  }
+  if (report.completion_reason.empty()) {
+    report.completion_reason = std::string("normals from ") + SourceName(source) +
+                               ": planned as given";
   }
   Eigen::Matrix3Xd pts(3, idx.size());
   for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
   return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
 }
 
+std::string SingleViewAdvice(const PipelineReport& r, const OptionNames& names) {
+  if (!r.single_view) return "";
+  if (r.completion != "none") {
+    return "The view was completed (" + r.completion + ", " + std::to_string(r.predicted_points) +
+           " predicted points), but the points that could close a grasp on the completed shape "
+           "are not contacts (the counts above say why): " + names.merge + ", or plan on a mesh.";
+  }
+  if (r.completion_reason.rfind("not completed: ", 0) == 0) {
+    return "The cloud is a single view that no completion explains (" +
+           r.completion_reason.substr(15) + "): " + names.merge + ", or plan on a mesh.";
+  }
+  if (r.completion_reason == "completion off") {
+    return "The cloud is a single view of the object: complete its unseen side (drop " +
+           names.complete + " none), " + names.merge + ", or plan on a mesh.";
+  }
+  return "The cloud is a single view of the object with no support to complete it from: remove "
+         "the table under it (" + names.remove_plane + ") or give the up direction (" + names.up +
+         "), " + names.merge + ", or plan on a mesh.";
+}
+
 PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOptions& o) {
   if (views.empty()) Fail("no views to merge");
   if (views.size() == 1) return PrepareObject(views[0], o);
-  if (o.complete != Completion::kNone) {
+  if (o.complete != Completion::kNone && o.complete != Completion::kDefault) {
     Fail("completion works on one view; ", views.size(),
          " views are merged (plan them without completion)");
   }
@@ -478,6 +561,7 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
   per_view.crop_indices.clear();
   per_view.flat_fraction = 1.0;
   per_view.target_points = 0;  // the confidence too is each view's: its normals come from it
+  per_view.complete = Completion::kNone;  // merged views see the object from around it
   std::vector<PreparedObject> parts;
   PipelineReport report;
   Eigen::Index total = 0;
@@ -509,6 +593,7 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
   }
   report.normals = parts[0].report.normals + ", " + std::to_string(views.size()) + " views merged";
   report.single_view = false;
+  report.completion_reason = std::to_string(views.size()) + " views merged: not completed";
   Eigen::Matrix3Xd pts(3, total), nrm(3, total);
   Eigen::VectorXd curv(total);
   NormalEvidence evidence;

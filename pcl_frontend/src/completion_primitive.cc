@@ -47,11 +47,18 @@ pcl::PointCloud<pcl::Normal>::Ptr ToNormals(const Eigen::Matrix3Xd& nrm,
   return cloud;
 }
 
-// The surface's error bound: the 90th percentile of the angles between the seen normals of the
-// points the shape explains and the shape's own normals there.
+// The error bound of the primitive's own normals: the median angle between the seen normals of
+// the points the shape explains and the shape's normals there. A primitive's normals are exact
+// on its surface, so what errs is its fit: a tilt delta of the fitted surface. Each seen normal
+// errs by e around the truth, symmetric about it, and |delta + e| >= |delta| whenever e . delta
+// >= 0, which has probability 1/2: the median of the angles is at least the tilt. The seen
+// normals' own errors (and their bias at edges, which points towards the neighbouring face)
+// only make it larger. The 90th percentile, taken before, measured the seen normals' error at
+// the box's edges instead (31-43 degrees on every box, whose predicted points were then all
+// excluded; their true error was 1-4 degrees).
 double NormalBound(std::vector<double> angles) {
   if (angles.empty()) return 0.0;
-  const size_t k = std::min(angles.size() - 1, static_cast<size_t>(0.9 * angles.size()));
+  const size_t k = angles.size() / 2;
   std::nth_element(angles.begin(), angles.begin() + static_cast<long>(k), angles.end());
   return angles[k];
 }

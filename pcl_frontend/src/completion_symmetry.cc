@@ -4,6 +4,13 @@
 // point where the sensor saw empty space counts against the plane), and the plane nearest the
 // sensor among the plausible ones, which hides the most of its image behind the seen surface,
 // is kept: further planes are just as consistent with what was seen, but invent more.
+//
+// A plane is evidence only where the sensor can judge its image. An image outside the depth
+// image, or over pixels with no depth, scores "no point in free space" for want of any test:
+// in single views of everyday objects 27 of 37 symmetry completions had won so, their images
+// 140 to 500 mm from the true surface. A plane whose image is judged at fewer than
+// kMinJudged of its points, or that lies behind every seen point by more than kMaxGap of the
+// view's footprint (an image detached from the view), is not a candidate.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,17 +34,30 @@ constexpr double kPlausible = 0.02;
 // Weight of the share of mirrored points that are not hidden behind the seen surface: a plane
 // across the view (left-right) mirrors the view onto itself and adds nothing hidden.
 constexpr double kVisibleWeight = 0.5;
+// Least share of a plane's mirrored points that the depth image judges (free, surface or
+// hidden); the rest fall outside it or on pixels without depth.
+constexpr double kMinJudged = 0.9;
+// Farthest a plane may lie behind the view's deepest point, as a share of its footprint: a
+// symmetric object's plane passes through it (a cylinder's axis lies at its silhouette's depth,
+// a box's middle within its seen depth), so its image adjoins the view.
+constexpr double kMaxGap = 0.25;
 
 struct PlaneScore {
-  double free = 1.0;    // share of the mirrored points in free space
-  double hidden = 0.0;  // share behind the seen surface
+  double free = 1.0;     // share of the mirrored points in free space
+  double hidden = 0.0;   // share behind the seen surface
+  double judged = 0.0;   // share the depth image judges at all
 };
 
 PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pts,
                  const std::vector<double>& along, const Eigen::Vector3d& d, double t) {
-  int free = 0, hidden = 0;
+  int free = 0, hidden = 0, unknown = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3d q = pts[i] - 2.0 * (along[i] - t) * d;
+    // Under the table is solid: a point there is judged (and wrong).
+    if (v.support.table && v.support.Height(q) < -v.tolerance) {
+      ++free;
+      continue;
+    }
     switch (v.view.Classify(q, v.tolerance)) {
       case SensorView::Seen::kFree:
         ++free;
@@ -45,12 +65,15 @@ PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pt
       case SensorView::Seen::kHidden:
         ++hidden;
         break;
+      case SensorView::Seen::kUnknown:
+        ++unknown;
+        break;
       default:
         break;
     }
   }
   const double n = static_cast<double>(pts.size());
-  return {free / n, hidden / n};
+  return {free / n, hidden / n, 1.0 - unknown / n};
 }
 
 }  // namespace
@@ -85,34 +108,40 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
   // back mirrors points above the object's silhouette, where the sensor saw the table behind
   // it, and a plane too near mirrors them in front of the seen surface: the plateau brackets
   // the true plane. Its cost adds the share of mirrored points that are not hidden: a plane
-  // across the view mirrors the view onto itself and adds nothing hidden.
+  // across the view mirrors the view onto itself and adds nothing hidden. Offsets past `limit`
+  // (detached images) and planes whose image the depth image cannot judge break the plateau.
   std::vector<double> along(sub.size());
   struct Choice {
     double cost = std::numeric_limits<double>::infinity();
     Eigen::Vector3d d;
     double t = 0.0;
   };
-  auto search = [&](double theta, double t0, double t1, double step, Choice* best) {
+  auto search = [&](double theta, double t0, double t1, double limit, double step,
+                    Choice* best) {
     const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
     for (size_t i = 0; i < sub.size(); ++i) along[i] = d.dot(sub[i]);
+    std::vector<double> free;
     std::vector<PlaneScore> scores;
-    for (double t = t0; t <= t1; t += step) scores.push_back(Score(v, sub, along, d, t));
-    if (scores.empty()) return;
-    size_t argmin = 0;
-    for (size_t j = 1; j < scores.size(); ++j) {
-      if (scores[j].free < scores[argmin].free) argmin = j;
+    for (double t = t0; t <= std::min(t1, limit); t += step) {
+      scores.push_back(Score(v, sub, along, d, t));
+      free.push_back(scores.back().judged >= kMinJudged ? scores.back().free
+                                                        : std::numeric_limits<double>::infinity());
     }
-    const double level = scores[argmin].free + kPlausible;
+    if (scores.empty()) return best->cost;
+    const size_t argmin = static_cast<size_t>(std::min_element(free.begin(), free.end()) - free.begin());
+    if (!std::isfinite(free[argmin])) return std::numeric_limits<double>::infinity();
+    const double level = free[argmin] + kPlausible;
     size_t a = argmin, b = argmin;
-    while (a > 0 && scores[a - 1].free <= level) --a;
-    while (b + 1 < scores.size() && scores[b + 1].free <= level) ++b;
+    while (a > 0 && free[a - 1] <= level) --a;
+    while (b + 1 < free.size() && free[b + 1] <= level) ++b;
     const size_t mid = (a + b) / 2;
-    const double cost = scores[mid].free + kVisibleWeight * (1.0 - scores[mid].hidden);
+    const double cost = free[mid] + kVisibleWeight * (1.0 - scores[mid].hidden);
     if (cost < best->cost) {
       best->cost = cost;
       best->d = d;
       best->t = t0 + step * static_cast<double>(mid);
     }
+    return cost;
   };
   auto range = [&](double theta, double* lo, double* hi) {
     const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
@@ -132,24 +161,43 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
     range(theta, &lo, &hi);
     const double step = std::max(v.spacing, (hi + span - lo) / kOffsets);
     const double before = coarse.cost;
-    search(theta, lo, hi + span, step, &coarse);
+    search(theta, lo, hi + span, hi + kMaxGap * span, step, &coarse);
     if (coarse.cost < before) {
       coarse_theta = theta;
       coarse_step = step;
     }
   }
+  if (!std::isfinite(coarse.cost)) {
+    out.failure = "its mirror images fall where the sensor cannot judge them";
+    return out;
+  }
   // Fine: 1 degree and an eighth of the coarse step around the coarse choice, each plane through
-  // the coarse plane's point nearest the view's centre.
+  // the coarse plane's point nearest the view's centre. The orientations whose cost stays
+  // within kPlausible of the best are the plane's uncertainty: a mirrored normal turns by twice
+  // the plane's tilt.
   const Eigen::Vector3d anchor = centre - (coarse.d.dot(centre) - coarse.t) * coarse.d;
   Choice fine;
+  std::vector<std::pair<double, double>> tried;  // (theta, cost)
   for (int k = -4; k <= 4; ++k) {
     const double theta = coarse_theta + k * kPi / 180;
+    double lo, hi;
+    range(theta, &lo, &hi);
     const double t = (std::cos(theta) * e1 + std::sin(theta) * e2).dot(anchor);
-    search(theta, t - 3 * coarse_step, t + 3 * coarse_step, coarse_step / 8, &fine);
+    Choice one;
+    const double cost = search(theta, t - 3 * coarse_step, t + 3 * coarse_step,
+                               hi + kMaxGap * span, coarse_step / 8, &one);
+    tried.emplace_back(theta, cost);
+    if (one.cost < fine.cost) fine = one;
   }
   const Choice& chosen = std::isfinite(fine.cost) ? fine : coarse;
   const Eigen::Vector3d best_d = chosen.d;
   const double best_t = chosen.t;
+  const double best_theta = std::atan2(best_d.dot(e2), best_d.dot(e1));
+  double tilt = 0.5 * kPi / 180;  // half the fine step, at least
+  for (const auto& [theta, cost] : tried) {
+    if (cost <= chosen.cost + kPlausible) tilt = std::max(tilt, std::abs(theta - best_theta));
+  }
+  out.normal_error = 2.0 * tilt;
 
   // The whole view mirrored about the best plane; its points that fall on the seen surface
   // (or in free space) are not new.

@@ -1,26 +1,27 @@
 // How far each estimated normal can be trusted, from the estimator's own neighbourhoods.
 //
-// The bound on a normal's angular error adds two terms:
-// - the noise: a plane fitted to N points whose in-plane spread is l1 (the middle eigenvalue of
-//   their covariance) and whose residual variance along the normal is l0 (the smallest) tilts
-//   by a standard error of sqrt(l0 / (N l1)) radians in its weaker direction, as a regression
-//   slope does; three standard errors are taken (a 2D Gaussian error exceeds 3 sigma with
-//   probability exp(-4.5) = 1.1%);
-// - the bias: where the surface bends within the neighbourhood (an edge, a corner, a thin
-//   part), PCA averages normals that differ, and the estimate lies between them. Its size shows
-//   in the spread of the neighbours' own normals: the largest angle between this normal and a
-//   neighbour's is taken. The noise term alone misses this: on a cube's edge the fit is tilted
-//   by up to 45 degrees while its residual says 3. The largest angle, not the 90th percentile:
-//   over the ten shared YCB objects (bench frontend, 30,000 noisy samples each) the bound then
-//   covers the true error at 92-100% of the points instead of 88-100%, and 180 of 180 grasps
-//   hold with the true normals instead of 179 (the power drill's edges); grasps per second fell
-//   from 85% to 84% of planning without bounds. On a coarse cloud whose neighbourhoods span a
-//   large part of the object (the 762-point sphere at k = 100) the bound excludes most points:
-//   fewer neighbours (--normal-k) or --normal-confidence off, which the message says.
-// Eigenvalues alone (the surface variation) measure the bending but not its direction; the
-// neighbours' spread alone misses the noise, since neighbouring estimates share most of their
-// points and so most of their error. `fcgrasp bench frontend` reports how often the true error
-// stays within the bound (the coverage).
+// A PCA normal errs for two reasons: the noise tilts the fitted plane, and the surface's own
+// bending does where the neighbourhood is not centred on the point (at a view's silhouette, a
+// hole, a cut), since the plane then takes the normal of the neighbourhood's centroid, not the
+// point's. Only the first is unknown. The bending is modelled: a quadric height field
+// h = a u^2 + b uv + c v^2 + d u + e v + f over the PCA plane, fitted to the same neighbours by
+// least squares (the osculating jet of Cazals & Pouget, CGAL's jet_estimate_normals, at degree
+// 2). The bound adds
+// - the tilt: the angle between the PCA normal and the quadric's normal at the point, which the
+//   data give exactly (both come from the same points, so their noise is shared);
+// - the quadric normal's own noise: three standard errors of its gradient at the point, from
+//   the fit's covariance sigma^2 (X^T X)^-1 with sigma the fit's own residual (a 2D Gaussian
+//   error exceeds 3 sigma with probability exp(-4.5) = 1.1%). Where the point lies at the edge
+//   of its neighbourhood, the gradient is an extrapolation and this term grows, as it should.
+// Where a quadric does not explain the neighbourhood (a box's edge, two sheets of a thin wall,
+// stray points), its residual exceeds the noise (a chi-square test against the object's median
+// residual), or the neighbours' own normals turn away from the quadric's normal field; the
+// bound is then today's conservative one: the noise term plus the largest angle between the
+// normal and any neighbour's. (That bound alone counted a smooth surface's own turning across
+// the patch as error: on single views it excluded 23-60% of the seen points of thick objects,
+// where 6-15% truly erred past the friction angle.) `fcgrasp bench frontend` reports per object
+// how often the true error stays within the bound (coverage), the median bound over the median
+// true error (tightness) and the points excluded although their true error is small.
 //
 // The orientation confidence is the chance that the normal points to its own side, Phi(t / 2
 // sigma): t is the distance to the nearest neighbour whose normal points the other way (the
@@ -47,15 +48,102 @@
 namespace fcgrasp::frontend::internal {
 namespace {
 
-// The standard errors of the noise term.
+// The standard errors of the noise terms.
 constexpr double kNoiseSigmas = 3.0;
 // Neighbours whose normals make more than 120 degrees with this one point the other way.
 constexpr double kOppositeCosine = -0.5;
+// Fewest neighbours a quadric (6 coefficients) is fitted to; fewer keep the conservative bound.
+constexpr int kMinQuadricPoints = 12;
+// The chi-square test of the fit: a residual variance more than this many standard deviations
+// (sqrt(2 / dof) of the noise variance) above the noise's is something a quadric cannot model.
+constexpr double kMisfitSigmas = 4.0;
+// The share of neighbours whose own normals may turn away from the quadric's normal field by
+// more than kModelSpread (radians, 20 degrees): more is an edge or a second sheet (a smooth
+// patch's neighbours stay within their own noise of it, a few degrees at 1 mm noise).
+constexpr double kModelSpreadShare = 0.1;
+constexpr double kModelSpread = 20.0 * 3.14159265358979323846 / 180.0;
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
+}
+
+// The quadric of one neighbourhood and what it says of the point's PCA normal.
+struct QuadricFit {
+  bool ok = false;
+  double residual = 0.0;       // rms residual along the normal (input units), dof N - 6
+  double dof = 0.0;
+  double tilt = 0.0;           // radians between the PCA normal and the quadric's at the point
+  double standard_error = 0.0; // radians: the quadric normal's at the point, per the fit
+  double model_spread = 0.0;   // share of neighbours whose normals leave the quadric's field
+};
+
+// The quadric h(u, v) over the PCA frame `axes` (columns: normal, middle, largest direction)
+// centred at `c`, fitted to the neighbours `nb`; `scale` normalises u, v, h for conditioning.
+QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
+                      const pcl::Indices& nb, int i, const Eigen::Vector3d& c,
+                      const Eigen::Matrix3d& axes, double scale) {
+  QuadricFit fit;
+  const int count = static_cast<int>(nb.size());
+  if (count < kMinQuadricPoints || !(scale > 0)) return fit;
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  auto local = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d {
+    return axes.transpose() * (x - c) / scale;  // (h, v, u)
+  };
+  auto features = [](double u, double v) {
+    Vector6d f;
+    f << u * u, u * v, v * v, u, v, 1.0;
+    return f;
+  };
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  Vector6d b = Vector6d::Zero();
+  for (auto j : nb) {
+    const Eigen::Vector3d l = local(points.col(j));
+    const Vector6d f = features(l(2), l(1));
+    a.selfadjointView<Eigen::Lower>().rankUpdate(f);
+    b += f * l(0);
+  }
+  a.triangularView<Eigen::StrictlyUpper>() = a.transpose();
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(a);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return fit;
+  const Vector6d beta = ldlt.solve(b);
+  double rss = 0.0;
+  for (auto j : nb) {
+    const Eigen::Vector3d l = local(points.col(j));
+    const double r = l(0) - features(l(2), l(1)).dot(beta);
+    rss += r * r;
+  }
+  fit.dof = count - 6;
+  const double variance = rss / fit.dof;  // normalised units
+  fit.residual = std::sqrt(variance) * scale;
+  // The gradient at (u, v) and its Jacobian in the coefficients.
+  auto gradient = [&](double u, double v) {
+    return Eigen::Vector2d(2 * beta(0) * u + beta(1) * v + beta(3),
+                           beta(1) * u + 2 * beta(2) * v + beta(4));
+  };
+  auto normal_at = [&](double u, double v) {
+    const Eigen::Vector2d g = gradient(u, v);
+    return (axes * Eigen::Vector3d(1.0, -g(1), -g(0))).normalized();
+  };
+  const Eigen::Vector3d lp = local(points.col(i));
+  const double up = lp(2), vp = lp(1);
+  Eigen::Matrix<double, 2, 6> jac = Eigen::Matrix<double, 2, 6>::Zero();
+  jac << 2 * up, vp, 0, 1, 0, 0, 0, up, 2 * vp, 0, 1, 0;
+  const Eigen::Matrix2d cov = variance * jac * ldlt.solve(jac.transpose());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov, Eigen::EigenvaluesOnly);
+  fit.standard_error = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
+  const Eigen::Vector3d nq = normal_at(up, vp);
+  fit.tilt = std::acos(std::min(1.0, std::abs(nq.dot(normals.col(i)))));
+  int away = 0;
+  for (auto j : nb) {
+    const Eigen::Vector3d l = local(points.col(j));
+    const double cosine = std::abs(normal_at(l(2), l(1)).dot(normals.col(j)));
+    away += cosine < std::cos(kModelSpread) ? 1 : 0;
+  }
+  fit.model_spread = static_cast<double>(away) / count;
+  fit.ok = std::isfinite(fit.tilt) && std::isfinite(fit.standard_error);
+  return fit;
 }
 
 }  // namespace
@@ -75,10 +163,10 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   tree.setInputCloud(cloud);
   const int k = std::min(neighbours, n);
 
-  std::vector<double> residual(q), standard_error(q), spread(q), opposite(q), nearest(q);
+  std::vector<double> plane_error(q), spread(q), opposite(q), nearest(q);
+  std::vector<QuadricFit> fits(q);
   pcl::Indices nb;
   std::vector<float> d2;
-  std::vector<double> angles;
   for (int r = 0; r < q; ++r) {
     const int i = queries[r];
     if (radius > 0) {
@@ -93,7 +181,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     const double count = static_cast<double>(nb.size());
     c /= std::max(1.0, count);
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    angles.clear();
+    double largest = 0.0;
     double t = std::numeric_limits<double>::infinity();
     nearest[r] = std::numeric_limits<double>::infinity();
     for (auto j : nb) {
@@ -102,23 +190,26 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
       if (static_cast<int>(j) == i) continue;
       nearest[r] = std::min(nearest[r], (points.col(j) - p).norm());
       const double cosine = std::clamp(ni.dot(normals.col(j)), -1.0, 1.0);
-      angles.push_back(std::acos(cosine));
+      largest = std::max(largest, std::acos(cosine));
       if (cosine < kOppositeCosine) t = std::min(t, (points.col(j) - p).norm());
     }
     cov /= std::max(1.0, count);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(cov, Eigen::EigenvaluesOnly);
+    eig.computeDirect(cov);
     const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);  // ascending
-    residual[r] = std::sqrt(l(0));
-    standard_error[r] = l(1) > 0 && count > 3 ? std::sqrt(l(0) / (count * l(1))) : M_PI;
-    if (angles.empty()) {
-      spread[r] = M_PI;
-    } else {
-      spread[r] = *std::max_element(angles.begin(), angles.end());
-    }
+    // The conservative bound: the plane's noise plus the neighbours' spread.
+    const double standard_error =
+        l(1) > 0 && count > 3 ? std::sqrt(l(0) / (count * l(1))) : M_PI;
+    plane_error[r] = kNoiseSigmas * standard_error;
+    spread[r] = nb.size() > 1 ? largest : M_PI;
     opposite[r] = t;
+    fits[r] = FitQuadric(points, normals, nb, i, c, eig.eigenvectors(), std::sqrt(l(1) + l(2)));
   }
-  out.noise = noise > 0 ? noise : Median(residual);
+  std::vector<double> residuals;
+  for (const QuadricFit& f : fits) {
+    if (f.ok) residuals.push_back(f.residual);
+  }
+  out.noise = noise > 0 ? noise : Median(residuals);
   // The orientation itself resolves no finer than the points' spacing (OrientOutward's depth
   // test and neighbourhoods): on clean samples of a wall thinner than about two spacings it
   // can err as noise makes it err, so the width used is at least half the median spacing.
@@ -127,7 +218,14 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   }
   const double width = std::max(out.noise, 0.5 * Median(nearest));
   for (int r = 0; r < q; ++r) {
-    out.error(r) = std::min(M_PI, kNoiseSigmas * standard_error[r] + spread[r]);
+    const QuadricFit& f = fits[r];
+    const double limit =
+        out.noise * out.noise * (1.0 + kMisfitSigmas * std::sqrt(2.0 / std::max(1.0, f.dof)));
+    const bool modelled =
+        f.ok && f.residual * f.residual <= limit && f.model_spread <= kModelSpreadShare;
+    const double bound = modelled ? f.tilt + kNoiseSigmas * f.standard_error
+                                  : plane_error[r] + spread[r];
+    out.error(r) = std::min(M_PI, bound);
     if (std::isfinite(opposite[r])) {
       const double z = width > 0 ? opposite[r] / (2.0 * width)
                                  : std::numeric_limits<double>::infinity();

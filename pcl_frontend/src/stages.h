@@ -172,7 +172,9 @@ struct CompletedShape {
   Eigen::Matrix3Xd points;         ///< the added (predicted) points
   Eigen::Matrix3Xd normals;        ///< their outward normals
   std::vector<int> origin;         ///< per added point: the seen point it mirrors, or -1
-  double normal_error = 0.0;       ///< error bound (radians) of the added points without origin
+  /// Error bound (radians) of the added normals: a primitive's points' own (its fit's), or what
+  /// a mirror adds to the bound of each point it mirrors (its plane's uncertainty).
+  double normal_error = 0.0;
   double free_space = 1.0;         ///< share of the added points in space the sensor saw empty
   double fit = 0.0;                ///< share of the seen points the shape explains
   std::string failure;             ///< why it does not explain the view; empty when it does

@@ -88,7 +88,8 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   o.noise = noise;
   o.viewpoint = OptionalVector3(viewpoint, "viewpoint");
   o.complete = Choice<frontend::Completion>("complete", complete,
-                                            {{"none", frontend::Completion::kNone},
+                                            {{"default", frontend::Completion::kDefault},
+                                             {"none", frontend::Completion::kNone},
                                              {"symmetry", frontend::Completion::kSymmetry},
                                              {"primitive", frontend::Completion::kPrimitive},
                                              {"auto", frontend::Completion::kAuto}});
@@ -148,8 +149,8 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
     } catch (const std::invalid_argument& e) {
       // As the tool says it: the input, then the problem.
       throw std::invalid_argument(files[0] + ": " + e.what());
-    } catch (const frontend::CompletionFailed& e) {
-      throw frontend::CompletionFailed(files[0] + ": " + e.what());
+    } catch (const frontend::UngraspableObject& e) {
+      throw frontend::UngraspableObject(files[0] + ": " + e.what());
     }
   }
   const frontend::PipelineReport& r = prepared.report;
@@ -187,6 +188,7 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   report["predicted_points"] = r.predicted_points;
   report["completion_free_space"] = r.completion_free_space;
   report["completion_candidates"] = r.completion_candidates;
+  report["completion_reason"] = r.completion_reason;
   report["table_clearance_excluded"] = r.table_clearance_excluded;
   {
     py::array_t<bool> observed(static_cast<py::ssize_t>(prepared.observed.size()));
@@ -211,7 +213,7 @@ void DefineFrontEnd(py::module_& m) {
       py::arg("crop_sphere") = py::none(), py::arg("crop_indices") = py::none(),
       py::arg("flat_fraction") = 1.0, py::arg("points") = 3000, py::arg("seed") = 1,
       py::arg("threads") = 0, py::arg("normal_confidence") = true, py::arg("noise") = 0.0,
-      py::arg("complete") = "none", py::arg("up") = py::none(),
+      py::arg("complete") = "default", py::arg("up") = py::none(),
       py::arg("table_clearance") = frontend::PipelineOptions{}.table_clearance,
       R"doc(Read a mesh or a point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
@@ -222,10 +224,13 @@ Returns (points, normals, report): N x 3 float64 points and outward unit normals
 what each step did, with the torque_reference and torque_scale to give plan() and check() so
 that they plan as the tool does on the same file, source_index (each point's index in the file),
 curvature, and normal_error_deg and orientation_confidence to give plan() so that it narrows
-each contact's cone as the tool does. complete="symmetry"|"primitive"|"auto" completes a single
-view's unseen side (`--complete`, with remove_plane=True or up=(x, y, z)); the report's
-`observed` (N booleans) then tells plan() which points were predicted. A view that no completion
-explains raises RuntimeError("no completion explains the view ..."). Raises FileNotFoundError for a missing file, and ValueError naming the problem
+each contact's cone as the tool does. complete="default" (as the tool) completes a single view
+that has a support (remove_plane=True or up=(x, y, z)) with "auto", and plans everything else as
+given; "symmetry"|"primitive"|"auto" ask for that completion (`--complete`), "none" turns it off.
+The report's `completion_reason` says which was chosen and why, and its `observed` (N booleans)
+tells plan() which points were predicted. A view that an asked-for completion cannot explain, or
+an object too flat to grasp above the table clearance, raises RuntimeError naming the figures.
+Raises FileNotFoundError for a missing file, and ValueError naming the problem
 and the offending value on a malformed file or bad options.)doc");
 
   m.def(

@@ -52,6 +52,8 @@ const char* StopReasonName(StopReason reason) {
       return "one_sided_forces";
     case StopReason::kTooFewContacts:
       return "too_few_contacts";
+    case StopReason::kNoClosingSet:
+      return "no_closing_set";
   }
   return "unknown";
 }

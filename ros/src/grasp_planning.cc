@@ -134,8 +134,10 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
   if (!(f.flat_fraction > 0 && f.flat_fraction <= 1)) {
     Bad("~flat_fraction must be in (0, 1], got ", f.flat_fraction);
   }
-  const std::string complete = Param<std::string>(nh, "complete", "none");
-  if (complete == "none") {
+  const std::string complete = Param<std::string>(nh, "complete", "default");
+  if (complete == "default") {
+    f.complete = frontend::Completion::kDefault;
+  } else if (complete == "none") {
     f.complete = frontend::Completion::kNone;
   } else if (complete == "symmetry") {
     f.complete = frontend::Completion::kSymmetry;
@@ -144,7 +146,7 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
   } else if (complete == "auto") {
     f.complete = frontend::Completion::kAuto;
   } else {
-    Bad("~complete must be none, symmetry, primitive or auto, got '", complete, "'");
+    Bad("~complete must be default, none, symmetry, primitive or auto, got '", complete, "'");
   }
   std::vector<double> up;
   // A ~up that is set but is no list of numbers (a string, say) is an error, not "no ~up".
@@ -177,7 +179,8 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
   if (p.views > 1 && p.fixed_frame.empty()) {
     Bad("~views ", p.views, " needs ~fixed_frame: views are merged in a fixed frame");
   }
-  if (p.views > 1 && f.complete != frontend::Completion::kNone) {
+  if (p.views > 1 && f.complete != frontend::Completion::kNone &&
+      f.complete != frontend::Completion::kDefault) {
     Bad("~complete works on one view; ~views is ", p.views, " (set one of them to none / 1)");
   }
   p.tf_timeout = Param(nh, "tf_timeout", p.tf_timeout);
@@ -286,8 +289,12 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
                "may find a grasp)";
       }
       if (prepared.report.single_view) {
-        why += "; a single view: complete it (~complete auto, with ~remove_plane or ~up) or merge "
-               "views from around the object (~fixed_frame, ~views)";
+        frontend::OptionNames names;
+        names.remove_plane = "~remove_plane";
+        names.up = "~up";
+        names.complete = "~complete";
+        names.merge = "merge views from around the object (~fixed_frame, ~views)";
+        why += ". " + frontend::SingleViewAdvice(prepared.report, names);
       }
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS, why);
     }
@@ -298,6 +305,10 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
                  std::to_string(out.excluded_orientation) + " may point inward, " +
                  std::to_string(out.excluded_normal_error) +
                  " with an error bound beyond the friction angle)";
+    }
+    if (r.grasps.empty() && r.stop_reason == StopReason::kNoClosingSet) {
+      return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS,
+                    Describe(r.stop_reason, params.synthesis) + excluded);
     }
     if (r.grasps.empty()) {
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP,
@@ -316,8 +327,8 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
     return finish(fcgrasp::ForceClosureGraspArray::OK,
                   "found " + std::to_string(r.grasps.size()) + " of " +
                       std::to_string(params.synthesis.grasps) + " grasps" + excluded + completed);
-  } catch (const frontend::CompletionFailed& e) {
-    // A valid view that no completion explains: like "no grasp exists", not bad input.
+  } catch (const frontend::UngraspableObject& e) {
+    // A valid view that no completion explains, or a flat object: like "no grasp exists".
     out.grasps.clear();
     return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP, e.what());
   } catch (const std::exception& e) {

@@ -98,7 +98,8 @@ struct SynthesisOptions {
   /// Before searching, run the necessary check OneSidedForces (force_half_space.h) on the
   /// region's points that can be contacts, with the cones of mu (not narrowed): when every
   /// friction cone lies in one open half-space no grasp exists, and the call returns at once
-  /// with StopReason::kOneSidedForces instead of searching until a limit.
+  /// with StopReason::kOneSidedForces instead of searching until a limit. With few contacts
+  /// (kUnionCheckWrenches) it also checks that their wrenches together close (kNoClosingSet).
   bool check_one_sided = true;
 };
 
@@ -147,7 +148,16 @@ enum class StopReason {
   /// uncertain (SynthesisOptions::normal_margin, min_orientation_confidence) are excluded, or
   /// fewer seen ones than fingers - max_predicted.
   kTooFewContacts,
+  /// The wrenches of all the points that can be contacts, each with its own (narrowed) cone,
+  /// are not force closure together, so no subset of them is (checked when they are few:
+  /// SynthesisOptions::check_one_sided, at most kUnionCheckWrenches wrenches).
+  kNoClosingSet,
 };
+
+/// Most wrenches (points that can be contacts times cone edges) whose union PlanGrasps checks
+/// for force closure before searching: an LP over 6,000 wrenches costs a few milliseconds, and a
+/// region that large almost always closes.
+inline constexpr int kUnionCheckWrenches = 6000;
 
 /// One line naming the reason ("found all requested grasps", "iteration limit (1000) reached").
 std::string Describe(StopReason reason, const SynthesisOptions& options);

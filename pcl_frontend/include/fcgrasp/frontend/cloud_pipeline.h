@@ -39,18 +39,32 @@ inline constexpr double kReorientFraction = 0.25;
 /// Completion needs the sensor origin, and the up direction (a removed table's normal, or
 /// PipelineOptions::up); the added points are PreparedObject::observed false.
 enum class Completion {
+  /// kAuto where completion applies: a single view (estimated normals, a sensor origin outside
+  /// the points) with a support (a removed table, or PipelineOptions::up). kNone otherwise (a
+  /// mesh, a file's normals, merged views, a view without a support), and kNone too when no
+  /// candidate explains the view, planning on what was seen. PipelineReport::completion_reason
+  /// says which and why.
+  kDefault,
   kNone,       ///< plan on what was seen
   kSymmetry,   ///< mirror the view about the best plane that contains the up direction
   kPrimitive,  ///< the best of a cylinder, a sphere and a box fitted to the view (PCL's RANSAC)
   kAuto,       ///< whichever of all those leaves the fewest points where the sensor saw nothing
 };
 
+/// An input that is valid but shows nothing a hand can grasp: an object standing less than
+/// twice PipelineOptions::table_clearance above its table. The message gives its height. The
+/// tool exits 1, as when no grasp exists.
+class UngraspableObject : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A view that no completion explains: every candidate puts too many of its points where the
 /// sensor saw empty space, or fits too few of the seen points. The message names each
 /// candidate's figures. The input itself is valid (the tool exits 1, as when no grasp exists).
-class CompletionFailed : public std::runtime_error {
+class CompletionFailed : public UngraspableObject {
  public:
-  using std::runtime_error::runtime_error;
+  using UngraspableObject::UngraspableObject;
 };
 
 /// Where the normals of the prepared points come from.
@@ -128,17 +142,18 @@ struct PipelineOptions {
   /// Standard deviation of the sensor's depth noise, input units; <= 0: estimated from the
   /// points (the median residual of the neighbourhoods' plane fits).
   double noise = 0.0;
-  /// Completion of a single view's unseen side (estimated normals only; one view).
-  Completion complete = Completion::kNone;
+  /// Completion of a single view's unseen side (estimated normals only; one view). kDefault
+  /// completes a single view that has a support and leaves everything else as it is.
+  Completion complete = Completion::kDefault;
   /// The up direction, for completion when no table is removed (a removed table's normal, on
   /// the sensor's side, is used instead when there is one).
   std::optional<Eigen::Vector3d> up;
-  /// Added to the error bound of every predicted point's normal (radians, >= 0): the
-  /// completion's guess of the unseen side is itself uncertain, so the planner narrows the cones
-  /// of predicted contacts by this much more. 10 degrees: in `fcgrasp bench singleview`, 87.1% of
-  /// the grasps held on the true meshes against 86.0% with 0, and 15 degrees excluded most
-  /// predicted points of curved objects (the apple's views with grasps fell from 16 to 2).
-  double predicted_normal_error = 10.0 * 3.14159265358979323846 / 180.0;
+  /// Added to the error bound of every predicted point's normal (radians, >= 0), beyond the
+  /// completion's own: a primitive's points get its fit's angular error, a mirrored point its
+  /// source's bound plus twice the mirror plane's uncertainty (pcl_frontend/src/completion*.cc).
+  /// 0: those bounds alone. (A flat 10 degrees stood here before the completions had bounds of
+  /// their own; it excluded every predicted point of a box.)
+  double predicted_normal_error = 0.0;
   /// Once a table is removed, the points within this height of it are not contacts: a finger
   /// cannot reach under an object that stands on the table. Input units, >= 0 (0: none); the
   /// default is a fingertip's radius in metres.
@@ -169,6 +184,9 @@ struct PipelineReport {
   bool file_normals_reoriented = false;
   /// The completion used: "none", "symmetry", "cylinder", "sphere" or "box".
   std::string completion = "none";
+  /// Why it was chosen, in a few words ("a single view over a removed table, --complete auto by
+  /// default"; "a single view with no support: --remove-plane or --up completes it").
+  std::string completion_reason;
   int predicted_points = 0;   ///< points the completion added, at full resolution
   /// Share of the added points that lie where the sensor saw empty space (the visibility score
   /// the completion was chosen by); -1 without completion.
@@ -181,6 +199,21 @@ struct PipelineReport {
   double normals_ms = 0;      ///< time spent estimating and orienting normals
   double total_ms = 0;        ///< time of the whole pipeline
 };
+
+/// How a front end spells its options, for the advice below: the tool's "--remove-plane", the
+/// nodelet's "~remove_plane".
+struct OptionNames {
+  std::string remove_plane = "--remove-plane";
+  std::string up = "--up X,Y,Z";
+  std::string complete = "--complete";
+  std::string merge = "merge registered views from around it (fcgrasp plan view1.pcd view2.pcd ...)";
+};
+
+/// One sentence for a single view whose contacts cannot close a grasp: after a completion, that
+/// the points which could close it were excluded (the caller's counts say by what), without
+/// suggesting the completion again; without one, the option that is missing (a support, or
+/// completion turned off) or why no shape explained the view. Empty for a complete object.
+std::string SingleViewAdvice(const PipelineReport& report, const OptionNames& names = {});
 
 /// The points the planner gets.
 struct PreparedObject {
