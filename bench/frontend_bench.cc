@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "bench/figures.h"
+#include "bench/wall_thickness.h"
 #include "cli/arguments.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
@@ -64,31 +65,9 @@ NoisySamples Sample(const frontend::Surface& mesh, int count, double noise, std:
 // Phi(-t / (2 sigma)), and no method can tell it from a point of the other sheet. The mean of
 // Phi(t_i / (2 sigma)) over the clean samples bounds the outward rate from above.
 double OrientationCeiling(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& n, double sigma) {
-  const double reach = 10 * sigma;  // farther sheets are separable: Phi(5) = 1 - 3e-7
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-  auto key = [&](const Eigen::Vector3d& q, int dx, int dy, int dz) {
-    const auto c = [&](double v, int d) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / reach)) + d +
-                                        (1 << 20)) &
-             0x1fffff;
-    };
-    return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
-  };
-  for (Eigen::Index i = 0; i < p.cols(); ++i) grid[key(p.col(i), 0, 0, 0)].push_back(static_cast<int>(i));
+  // Farther sheets are separable: Phi(5) = 1 - 3e-7.
   double sum = 0.0;
-  for (Eigen::Index i = 0; i < p.cols(); ++i) {
-    double t = reach;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          auto it = grid.find(key(p.col(i), dx, dy, dz));
-          if (it == grid.end()) continue;
-          for (int j : it->second) {
-            if (n.col(i).dot(n.col(j)) < -0.8) t = std::min(t, (p.col(i) - p.col(j)).norm());
-          }
-        }
-      }
-    }
+  for (double t : OtherSideDistance(p, n, 10 * sigma)) {
     sum += 0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0));
   }
   return sum / static_cast<double>(p.cols());
@@ -109,6 +88,10 @@ struct Tally {
   int closing_fine = 0;  // with the true normals, m = 32 (near the true cone)
   int points = 0, excluded_orientation = 0, excluded_normal_error = 0;
   long covered = 0, bounded = 0;  // points whose true error is within the bound
+  // Points excluded (either reason) although their true error is below the friction angle
+  // less the margin; the bounds and true errors (degrees) for the tightness.
+  long false_excluded = 0;
+  std::vector<double> bound_deg, error_deg;
   double seconds = 0.0;           // prepare + plan, wall
   std::vector<double> tolerance_deg;
   void Add(const Tally& t) {
@@ -120,12 +103,22 @@ struct Tally {
     excluded_normal_error += t.excluded_normal_error;
     covered += t.covered;
     bounded += t.bounded;
+    false_excluded += t.false_excluded;
+    bound_deg.insert(bound_deg.end(), t.bound_deg.begin(), t.bound_deg.end());
+    error_deg.insert(error_deg.end(), t.error_deg.begin(), t.error_deg.end());
     seconds += t.seconds;
     tolerance_deg.insert(tolerance_deg.end(), t.tolerance_deg.begin(), t.tolerance_deg.end());
   }
   double Rate() const { return planned ? static_cast<double>(closing) / planned : 0.0; }
   double RateFine() const { return planned ? static_cast<double>(closing_fine) / planned : 0.0; }
   double PerSecond() const { return seconds > 0 ? planned / seconds : 0.0; }
+  double Coverage() const { return bounded ? 1.0 * covered / bounded : 0.0; }
+  // The median bound over the median true error.
+  double Tightness() const {
+    const double e = Median(error_deg);
+    return e > 0 ? Median(bound_deg) / e : 0.0;
+  }
+  double FalseExclusions() const { return bounded ? 1.0 * false_excluded / bounded : 0.0; }
 };
 
 // The wrenches of grasp `g` at the same contacts of `real` (the true normals), each contact's
@@ -164,11 +157,19 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
   t.points = static_cast<int>(obj.points.cols());
   t.excluded_orientation = static_cast<int>(r.stats.excluded_orientation);
   t.excluded_normal_error = static_cast<int>(r.stats.excluded_normal_error);
+  const double usable = std::atan(so.mu) - so.normal_margin;  // the friction angle less the margin
   for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
     if (!s.confidence) break;
     const double angle = std::acos(std::clamp(obj.normals.col(k).dot(truth.col(k)), -1.0, 1.0));
-    t.covered += angle <= obj.uncertainty.error(k) ? 1 : 0;
+    const double bound = obj.uncertainty.error(k);
+    t.covered += angle <= bound ? 1 : 0;
     ++t.bounded;
+    t.bound_deg.push_back(bound * 180 / kPi);
+    t.error_deg.push_back(angle * 180 / kPi);
+    const bool excluded = obj.uncertainty.orientation_confidence(k) < so.min_orientation_confidence ||
+                          !(NarrowedMu(so.mu, bound + so.normal_margin) > 0);
+    t.false_excluded += excluded && angle < usable ? 1 : 0;
+    if (std::getenv("FCGRASP_DEBUG_BOUNDS")) std::fprintf(stderr, "TRUTH %ld %g %g\n", (long)k, angle, bound);
   }
   const FrictionCone cone(so.mu, so.cone_edges);
   const FrictionCone fine(so.mu, 32);
@@ -347,14 +348,15 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
       << " grasps per object planned on estimated normals (4 fingers, mu 0.5, m 3), rebuilt with"
          " the TRUE normals at the same contacts and checked exactly\n"
       << "object                  holds (m 3)           m 32      excluded: inward? / error"
-         "   median tolerance  bound covers\n";
+         "   median tolerance  bound covers  tightness  false excl.\n";
   for (const auto& [name, t] : per_object) {
     out << std::left << std::setw(22) << name << std::right << std::setw(20)
         << Percent(t.closing, t.planned) << std::setw(9) << F(100 * t.RateFine(), 1) << " %"
         << std::setw(10) << t.excluded_orientation << " / " << std::setw(4)
         << t.excluded_normal_error << " of " << std::setw(4) << t.points << std::setw(12)
         << F(Median(t.tolerance_deg), 2) << " deg" << std::setw(10)
-        << F(t.bounded ? 100.0 * t.covered / t.bounded : 0, 1) << " %\n";
+        << F(100.0 * t.Coverage(), 1) << " %" << std::setw(11) << F(t.Tightness(), 2)
+        << std::setw(11) << F(100.0 * t.FalseExclusions(), 1) << " %\n";
     json["robustness_objects"].push_back(
         {{"object", name},
          {"planned", t.planned},
@@ -365,7 +367,28 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
          {"excluded_orientation", t.excluded_orientation},
          {"excluded_normal_error", t.excluded_normal_error},
          {"median_tolerance_deg", Median(t.tolerance_deg)},
-         {"bound_coverage", t.bounded ? 1.0 * t.covered / t.bounded : 0.0}});
+         {"bound_coverage", t.Coverage()},
+         {"bound_tightness", t.Tightness()},
+         {"false_exclusions", t.FalseExclusions()}});
+  }
+  {
+    // The bounds' targets, object by object: coverage >= 95 %, tightness <= 3, false
+    // exclusions <= 10 % of the points.
+    double worst_coverage = 1.0, worst_tightness = 0.0, worst_false = 0.0;
+    for (const auto& [name, t] : per_object) {
+      worst_coverage = std::min(worst_coverage, t.Coverage());
+      worst_tightness = std::max(worst_tightness, t.Tightness());
+      worst_false = std::max(worst_false, t.FalseExclusions());
+    }
+    out << "bounds, worst object: coverage " << F(100 * worst_coverage, 1) << " % (target >= 95: "
+        << Met(worst_coverage >= 0.95) << "), tightness " << F(worst_tightness, 2)
+        << " (target <= 3: " << Met(worst_tightness <= 3) << "), false exclusions "
+        << F(100 * worst_false, 1) << " % (target <= 10: " << Met(worst_false <= 0.10) << ")\n"
+        << "(tightness: the median bound over the median true error; false exclusions: points"
+           " left out as contacts whose true error is below the friction angle)\n";
+    json["bound_targets"] = {{"worst_coverage", worst_coverage},
+                             {"worst_tightness", worst_tightness},
+                             {"worst_false_exclusions", worst_false}};
   }
   out << "\nsetting                        all objects (m 3)    m 32     without thin walls"
          "   median tolerance  grasps/s\n";

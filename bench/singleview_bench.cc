@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <sstream>
 
 #include "bench/mesh_ray_caster.h"
+#include "bench/wall_thickness.h"
 #include "bench/figures.h"
 #include "cli/arguments.h"
 #include "cli/json.h"
@@ -47,6 +49,12 @@ constexpr double kNoise = 0.001;
 constexpr double kDistance = 0.7;
 // Half the side of the square table the object stands on.
 constexpr double kTableHalf = 0.6;
+// The views-with-grasps target covers the objects at least kMinHeight tall whose walls are
+// thicker than three noise widths: at most kMaxThinShare of their surface has its other side
+// within kThinWall (3 mm). A thinner wall's two sides are one sheet to the sensor.
+constexpr double kMinHeight = 0.03;
+constexpr double kThinWall = 3 * kNoise;
+constexpr double kMaxThinShare = 0.05;
 
 // The objects whose shape is a box, a cylinder or sphere-like, with the stricter target.
 bool PrimitiveLike(const std::string& name) {
@@ -66,6 +74,8 @@ struct Scene {
   Eigen::Matrix3Xd face_normals;           // outward, per triangle
   Eigen::Vector3d centre;
   double size = 0.0;
+  double height = 0.0;      // above the table
+  double thin_share = 0.0;  // share of its surface whose other side is within kThinWall
   std::unique_ptr<MeshRayCaster> object;      // the object alone: closest points
   std::unique_ptr<MeshRayCaster> with_table;  // the object on its table: ray casting
 };
@@ -82,6 +92,7 @@ Scene LoadScene(const std::filesystem::path& path) {
   s.vertices.colwise() += shift;
   s.centre = Eigen::Vector3d(0, 0, (hi.z() - lo.z()) / 2);
   s.size = (hi - lo).norm();
+  s.height = hi.z() - lo.z();
   s.triangles = report.oriented_triangles;
   s.face_normals.resize(3, static_cast<Eigen::Index>(s.triangles.size()));
   for (size_t t = 0; t < s.triangles.size(); ++t) {
@@ -91,6 +102,13 @@ Scene LoadScene(const std::filesystem::path& path) {
     s.face_normals.col(static_cast<Eigen::Index>(t)) = (b - a).cross(c - a).normalized();
   }
   s.object = std::make_unique<MeshRayCaster>(s.vertices, s.triangles);
+  {
+    const frontend::SurfaceSamples samples = frontend::SampleSurface(s.vertices, s.triangles, 30000, 1);
+    const std::vector<double> t = OtherSideDistance(samples.points, samples.normals, 2 * kThinWall);
+    s.thin_share = static_cast<double>(std::count_if(t.begin(), t.end(),
+                                                     [](double d) { return d < kThinWall; })) /
+                   static_cast<double>(t.size());
+  }
   Eigen::Matrix3Xd all(3, s.vertices.cols() + 4);
   all.leftCols(s.vertices.cols()) = s.vertices;
   const Eigen::Index t0 = s.vertices.cols();
@@ -196,6 +214,9 @@ void SavePcd(const std::filesystem::path& path, const frontend::Surface& view) {
 struct Tally {
   int views = 0, views_with_grasps = 0, grasps = 0, holding = 0, planned_closing = 0;
   std::vector<double> contact_error_mm, seen_error_mm, predicted_error_mm, seconds;
+  // Every planner point the completion predicted, in every view that completed (not only the
+  // views with grasps): its distance to the true mesh and its normal's angle to the true face's.
+  std::vector<double> predicted_distance_mm, predicted_normal_deg;
   std::map<std::string, int> completions;  // "symmetry", ..., or "failed"
   std::vector<std::string> notes;          // per view: what the completion said (--verbose)
   // Grasps and those that hold, by their number of contacts on predicted points (0 to 4+).
@@ -211,6 +232,10 @@ struct Tally {
     predicted_error_mm.insert(predicted_error_mm.end(), t.predicted_error_mm.begin(),
                               t.predicted_error_mm.end());
     seconds.insert(seconds.end(), t.seconds.begin(), t.seconds.end());
+    predicted_distance_mm.insert(predicted_distance_mm.end(), t.predicted_distance_mm.begin(),
+                                 t.predicted_distance_mm.end());
+    predicted_normal_deg.insert(predicted_normal_deg.end(), t.predicted_normal_deg.begin(),
+                                t.predicted_normal_deg.end());
     for (const auto& [k, n] : t.completions) completions[k] += n;
     for (size_t k = 0; k < by_predicted.size(); ++k) {
       by_predicted[k] += t.by_predicted[k];
@@ -236,13 +261,19 @@ struct Tally {
              {{"median", Median(contact_error_mm)}, {"p95", Quantile(contact_error_mm, 0.95)}}},
             {"seen_contact_error_mm", {{"median", Median(seen_error_mm)}}},
             {"predicted_contact_error_mm", {{"median", Median(predicted_error_mm)}}},
+            {"predicted_surface_distance_mm",
+             {{"median", Median(predicted_distance_mm)},
+              {"p95", Quantile(predicted_distance_mm, 0.95)}}},
+            {"predicted_normal_error_deg",
+             {{"median", Median(predicted_normal_deg)}, {"p95", Quantile(predicted_normal_deg, 0.95)}}},
             {"seconds_per_view", {{"median", Median(seconds)}, {"max", Quantile(seconds, 1.0)}}},
             {"completions", c},
             {"by_predicted_contacts", by}};
   }
 };
 
-// The settings a user runs a single view with: --remove-plane --cluster largest --complete auto.
+// The settings a user runs a single view with: --remove-plane --cluster largest, and the default
+// completion (auto, since a table is removed).
 // --table-clearance of the bench's run (negative: the default).
 double g_table_clearance = -1.0;
 
@@ -251,7 +282,6 @@ frontend::PipelineOptions UserOptions() {
   if (g_table_clearance >= 0) po.table_clearance = g_table_clearance;
   po.remove_plane = true;
   po.cluster = frontend::ClusterChoice::kLargest;
-  po.complete = frontend::Completion::kAuto;
   return po;
 }
 
@@ -275,6 +305,14 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
     return;
   }
   ++t->completions[obj.report.completion];
+  for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
+    if (obj.observed[static_cast<size_t>(k)]) continue;
+    int tri = 0;
+    const Eigen::Vector3d q = s.object->Closest(obj.points.col(k), &tri);
+    t->predicted_distance_mm.push_back(1000 * (q - obj.points.col(k)).norm());
+    t->predicted_normal_deg.push_back(
+        std::acos(std::clamp(obj.normals.col(k).dot(s.face_normals.col(tri)), -1.0, 1.0)) * 180 / kPi);
+  }
   t->notes.push_back(obj.report.completion + " (" + obj.report.completion_candidates + ")");
   ObjectModelOptions mo;
   mo.torque_reference = obj.torque_reference;
@@ -316,6 +354,17 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
     ++t->by_predicted[predicted];
     t->holding_by_predicted[predicted] += holds ? 1 : 0;
     t->notes.back() += holds ? " +" : " -";
+    if (std::getenv("FCGRASP_DEBUG_HOLD")) {
+      std::ostringstream d;
+      d << "HOLD " << s.name << " " << holds;
+      for (int c = 0; c < n; ++c) {
+        const int i = g.contacts[c];
+        const double e = std::acos(std::clamp(planned.normals().col(i).dot(normals.col(c)), -1.0, 1.0));
+        d << " [" << (g.observed[c] ? "s" : "p") << " b=" << F(planned.normal_error()(i) * 180 / kPi, 1)
+          << " e=" << F(e * 180 / kPi, 1) << " d=" << F(1000 * (q.col(c) - planned.points().col(i)).norm(), 1) << "]";
+      }
+      std::cerr << d.str() << " " << obj.report.completion << "\n";
+    }
   }
 }
 
@@ -355,7 +404,7 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
                "                                [--verbose] [--save-views DIR] [--only NAME]\n"
                "                                [--table-clearance D]\n"
                "Single depth views of the YCB meshes on a table (640 x 480, 1 mm noise, CGAL's\n"
-               "AABB tree), planned with --remove-plane --cluster largest --complete auto, each\n"
+               "AABB tree), planned with --remove-plane --cluster largest (completed by default), each\n"
                "grasp judged on the true mesh; the mug scan and milk.pcd from file to grasps.\n";
         return 0;
       } else if (arg == "--data") {
@@ -425,12 +474,14 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
 
   out << "== Single views: " << views.size() << " per object (640 x 480, focal " << kFocal
       << " px, " << kDistance << " m away, " << kNoise * 1000
-      << " mm depth noise), --remove-plane --cluster largest --complete auto, " << so.grasps
+      << " mm depth noise), --remove-plane --cluster largest (completed by default), " << so.grasps
       << " grasps per view, at most " << so.max_predicted
       << " predicted contacts per grasp; every grasp judged on the true mesh\n"
       << "object                 views  with grasps  grasps  hold on true mesh  contact error "
-         "mm (median / p95)  s/view  completions\n";
-  Tally all, primitive;
+         "mm (median / p95)  predicted: mm (median / p95)  deg (median / p95)  s/view  "
+         "completions\n";
+  Tally all, primitive, eligible;
+  std::string eligible_names, other_names;
   ordered_json rows = ordered_json::array();
   for (const auto& path : meshes) {
     const Scene scene = LoadScene(path);
@@ -449,13 +500,24 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
     }
     all.Add(t);
     if (PrimitiveLike(scene.name)) primitive.Add(t);
+    const bool graspable = scene.height >= kMinHeight && scene.thin_share <= kMaxThinShare;
+    if (graspable) eligible.Add(t);
+    std::ostringstream named_figures;
+    named_figures << scene.name << " (" << F(100 * scene.height, 1) << " cm, "
+                  << F(100 * scene.thin_share, 1) << " % thin)";
+    std::string& names = graspable ? eligible_names : other_names;
+    names += (names.empty() ? "" : ", ") + named_figures.str();
     std::string used;
     for (const auto& [name, n] : t.completions) used += (used.empty() ? "" : ", ") + name + " " + std::to_string(n);
     out << std::left << std::setw(22) << scene.name << std::right << std::setw(7) << t.views
         << std::setw(13) << t.views_with_grasps << std::setw(8) << t.grasps << std::setw(11)
         << t.holding << " = " << std::setw(5) << F(100 * t.Hold(), 1) << " %" << std::setw(14)
         << F(Median(t.contact_error_mm), 2) << " / " << std::setw(6)
-        << F(Quantile(t.contact_error_mm, 0.95), 2) << std::setw(16) << F(Median(t.seconds), 2)
+        << F(Quantile(t.contact_error_mm, 0.95), 2) << std::setw(18)
+        << F(Median(t.predicted_distance_mm), 1) << " / " << std::setw(6)
+        << F(Quantile(t.predicted_distance_mm, 0.95), 1) << std::setw(10)
+        << F(Median(t.predicted_normal_deg), 1) << " / " << std::setw(5)
+        << F(Quantile(t.predicted_normal_deg, 0.95), 1) << std::setw(9) << F(Median(t.seconds), 2)
         << "  " << used << "\n";
     if (verbose) {
       for (size_t k = 0; k < t.notes.size(); ++k) {
@@ -463,7 +525,8 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
             << views[k].second << "): " << t.notes[k] << "\n";
       }
     }
-    ordered_json named = {{"object", scene.name}};
+    ordered_json named = {{"object", scene.name}, {"height_m", scene.height},
+                         {"thin_wall_share", scene.thin_share}, {"eligible", graspable}};
     const ordered_json figures = t.Json();
     for (const auto& [k, v] : figures.items()) named[k] = v;
     rows.push_back(named);
@@ -472,16 +535,29 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
   for (const auto& [k, v] : totals.items()) json[k] = v;
   json["primitive_like"] = primitive.Json();
   json["objects"] = rows;
-  const bool views_ok = all.Coverage() >= 0.90;
-  const bool hold_ok = all.Hold() >= 0.85;
-  const bool primitive_ok = primitive.Hold() >= 0.95;
-  out << "all objects: " << all.views_with_grasps << " of " << all.views << " views with grasps = "
-      << F(100 * all.Coverage(), 1) << " % (target >= 90: " << Met(views_ok) << "); "
-      << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
-      << F(100 * all.Hold(), 1) << " % (target >= 85: " << Met(hold_ok) << ")\n"
+  json["eligible"] = eligible.Json();
+  const bool views_ok = eligible.Coverage() >= 0.90;
+  const bool hold_ok = all.Hold() >= 0.95;
+  const bool primitive_ok = primitive.Hold() >= 0.97;
+  const double median_s = Median(all.seconds), max_s = Quantile(all.seconds, 1.0);
+  const bool time_ok = median_s <= 1.0 && max_s <= 5.0;
+  out << "objects at least " << 100 * kMinHeight << " cm tall with walls thicker than 3 noise "
+      << "widths: " << eligible_names << "; the others: " << (other_names.empty() ? "none" : other_names)
+      << "\n"
+      << "those objects: " << eligible.views_with_grasps << " of " << eligible.views
+      << " views with grasps = " << F(100 * eligible.Coverage(), 1) << " % (target >= 90: "
+      << Met(views_ok) << "); all objects: " << all.views_with_grasps << " of " << all.views
+      << " = " << F(100 * all.Coverage(), 1) << " %\n"
+      << "all objects: " << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
+      << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << ")\n"
       << "box, cylinder and sphere-like (cracker box, mustard, bleach, apple): " << primitive.holding
       << " of " << primitive.grasps << " = " << F(100 * primitive.Hold(), 1)
-      << " % (target >= 95: " << Met(primitive_ok) << ")\n"
+      << " % (target >= 97: " << Met(primitive_ok) << ")\n"
+      << "predicted points of every completed view, on the true mesh: median "
+      << F(Median(all.predicted_distance_mm), 1) << " mm, 95th percentile "
+      << F(Quantile(all.predicted_distance_mm, 0.95), 1) << " mm away; normals "
+      << F(Median(all.predicted_normal_deg), 1) << " deg off (median), "
+      << F(Quantile(all.predicted_normal_deg, 0.95), 1) << " deg (95th percentile)\n"
       << "contacts moved to the true surface: median " << F(Median(all.contact_error_mm), 2)
       << " mm, 95th percentile " << F(Quantile(all.contact_error_mm, 0.95), 2)
       << " mm (seen contacts " << F(Median(all.seen_error_mm), 2) << ", predicted "
@@ -493,10 +569,11 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
     out << " " << k << ": " << all.holding_by_predicted[k] << " of " << all.by_predicted[k];
   }
   out << "\n"
-      << "seconds per view (front end, completion and planning): median "
-      << F(Median(all.seconds), 3) << "\n\n";
+      << "seconds per view (front end, completion and planning): median " << F(median_s, 3)
+      << ", maximum " << F(max_s, 3) << " (target median <= 1, maximum <= 5: " << Met(time_ok)
+      << ")\n\n";
   json["targets"] = {{"views_with_grasps", views_ok}, {"hold_on_true_mesh", hold_ok},
-                     {"hold_primitive_like", primitive_ok}};
+                     {"hold_primitive_like", primitive_ok}, {"seconds_per_view", time_ok}};
 
   // --- The two scans, from file to grasps ---------------------------------------------------------
   struct ScanRun {
@@ -507,10 +584,9 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
   std::vector<ScanRun> scans;
   {
     ScanRun mug{"scans/table_scene_mug_stereo_textured.pcd", UserOptions(),
-                "--remove-plane --cluster largest --complete auto"};
+                "--remove-plane --cluster largest"};
     scans.push_back(mug);
-    ScanRun milk{"scans/milk.pcd", frontend::PipelineOptions{}, "--complete auto --up 0,-0.89,-0.46"};
-    milk.options.complete = frontend::Completion::kAuto;
+    ScanRun milk{"scans/milk.pcd", frontend::PipelineOptions{}, "--up 0,-0.89,-0.46"};
     milk.options.up = Eigen::Vector3d(0, -0.89, -0.46);
     scans.push_back(milk);
   }

@@ -533,8 +533,8 @@ std::string SingleViewAdvice(const PipelineReport& r, const OptionNames& names) 
            "are not contacts (the counts above say why): " + names.merge + ", or plan on a mesh.";
   }
   if (r.completion_reason.rfind("not completed: ", 0) == 0) {
-    return "The cloud is a single view that no completion explains (" +
-           r.completion_reason.substr(15) + "): " + names.merge + ", or plan on a mesh.";
+    return "The cloud is a single view, and " + r.completion_reason.substr(15) + ": " +
+           names.merge + ", or plan on a mesh.";
   }
   if (r.completion_reason == "completion off") {
     return "The cloud is a single view of the object: complete its unseen side (drop " +

@@ -39,15 +39,19 @@ std::string Percent(double share) {
 }  // namespace
 
 double FreeSpaceShare(const ViewToComplete& v, const Eigen::Matrix3Xd& points,
-                      std::vector<int>* kept) {
+                      std::vector<int>* kept, std::vector<int>* on_surface) {
   kept->clear();
+  if (on_surface) on_surface->clear();
   long free = 0, judged = 0;
   for (Eigen::Index i = 0; i < points.cols(); ++i) {
     const Eigen::Vector3d q = points.col(i);
     // Under the table is solid: nothing there, and nothing seen either.
     if (v.support.table && v.support.Height(q) < -v.tolerance) continue;
     const SensorView::Seen seen = v.view.Classify(q, v.tolerance);
-    if (seen == SensorView::Seen::kSurface) continue;  // on the seen surface: not new
+    if (seen == SensorView::Seen::kSurface) {  // on the seen surface: not new
+      if (on_surface) on_surface->push_back(static_cast<int>(i));
+      continue;
+    }
     ++judged;
     if (seen == SensorView::Seen::kFree) {
       ++free;
@@ -94,8 +98,15 @@ CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int
   const Eigen::Vector3d centre = points.rowwise().mean();
   const double extent = (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm();
   const SensorView view(p, finite, sensor, centre, spacing / (centre - sensor).norm(), extent);
-  const ViewToComplete v{points, normals, view, support, spacing,
-                         std::max(2.0 * spacing, 3.0 * std::max(0.0, o.noise))};
+  const ViewToComplete v{points,
+                         normals,
+                         view,
+                         support,
+                         spacing,
+                         std::max(2.0 * spacing, 3.0 * std::max(0.0, o.noise)),
+                         o.normal_neighbours,
+                         o.normal_radius,
+                         o.noise};
   return CompleteView(v, o.complete, candidates);
 }
 

@@ -13,7 +13,12 @@
 // view's footprint (an image detached from the view), is not a candidate.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <unordered_map>
+#include <vector>
 
 #include "stages.h"
 
@@ -41,6 +46,82 @@ constexpr double kMinJudged = 0.9;
 // symmetric object's plane passes through it (a cylinder's axis lies at its silhouette's depth,
 // a box's middle within its seen depth), so its image adjoins the view.
 constexpr double kMaxGap = 0.25;
+
+// Fewest mirrored points on the seen surface that check the image's normals, and the quantile of
+// their disagreement with the seen normals there taken as the mirrored normals' error.
+constexpr int kMinOverlap = 20;
+constexpr double kOverlapQuantile = 0.9;
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// Where the mirror image falls on the seen surface, its normals must be the seen ones: the
+// angle between each such mirrored normal and the normal of the nearest seen point within the
+// depth tolerance (a hash grid of the seen points, cells of the tolerance), less what the two
+// seen normals' own bounds allow (EstimateNormalConfidence): what is left is the mirror's.
+std::vector<double> OverlapAngles(const ViewToComplete& v, const Eigen::Matrix3Xd& mirrored,
+                                  const Eigen::Matrix3Xd& mirrored_normals,
+                                  const std::vector<int>& overlap) {
+  const double cell = std::max(v.tolerance, 1e-12);
+  auto key = [cell](const Eigen::Vector3d& q, int dx, int dy, int dz) {
+    const auto c = [cell](double x, int d) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + d +
+                                        (1 << 20)) & 0x1fffff;
+    };
+    return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
+  };
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  for (Eigen::Index j = 0; j < v.points.cols(); ++j) {
+    grid[key(v.points.col(j), 0, 0, 0)].push_back(static_cast<int>(j));
+  }
+  std::vector<double> angles;
+  std::vector<std::pair<int, int>> pairs;  // (source, nearest seen point)
+  for (int i : overlap) {
+    const Eigen::Vector3d q = mirrored.col(i);
+    int nearest = -1;
+    double best = cell * cell;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(key(q, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (int j : it->second) {
+            // A seen normal facing the other way is the other side of a thin wall, not this
+            // surface: it checks nothing.
+            if (mirrored_normals.col(i).dot(v.normals.col(j)) <= 0) continue;
+            const double d2 = (v.points.col(j) - q).squaredNorm();
+            if (d2 <= best) {
+              best = d2;
+              nearest = j;
+            }
+          }
+        }
+      }
+    }
+    if (nearest < 0) continue;
+    const double cosine = std::clamp(mirrored_normals.col(i).dot(v.normals.col(nearest)), -1.0, 1.0);
+    angles.push_back(std::acos(cosine));
+    pairs.emplace_back(i, nearest);
+  }
+  std::vector<int> queries;
+  std::unordered_map<int, int> row;
+  for (const auto& [a, b] : pairs) {
+    for (int j : {a, b}) {
+      if (row.emplace(j, static_cast<int>(queries.size())).second) queries.push_back(j);
+    }
+  }
+  const NormalConfidence c =
+      EstimateNormalConfidence(v.points, v.normals, queries, v.neighbours, v.radius, v.noise);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const double allowed = c.error(row[pairs[k].first]) + c.error(row[pairs[k].second]);
+    angles[k] = std::max(0.0, angles[k] - allowed);
+  }
+  return angles;
+}
 
 struct PlaneScore {
   double free = 1.0;     // share of the mirrored points in free space
@@ -206,8 +287,20 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
     mirrored.col(i) = v.points.col(i) - 2.0 * (best_d.dot(v.points.col(i)) - best_t) * best_d;
     mirrored_normals.col(i) = v.normals.col(i) - 2.0 * best_d.dot(v.normals.col(i)) * best_d;
   }
-  std::vector<int> kept;
-  out.free_space = FreeSpaceShare(v, mirrored, &kept);
+  std::vector<int> kept, overlap;
+  out.free_space = FreeSpaceShare(v, mirrored, &kept, &overlap);
+  const std::vector<double> disagreement = OverlapAngles(v, mirrored, mirrored_normals, overlap);
+  if (static_cast<int>(disagreement.size()) < kMinOverlap) {
+    out.failure = "its mirror image meets the seen surface at " +
+                  std::to_string(disagreement.size()) + " points, too few to check it";
+    return out;
+  }
+  out.normal_error = std::max(out.normal_error, Quantile(disagreement, std::getenv("FCGRASP_Q") ? std::atof(std::getenv("FCGRASP_Q")) : kOverlapQuantile));
+  if (std::getenv("FCGRASP_DEBUG_MIRROR")) {
+    std::fprintf(stderr, "MIRROR overlap %zu q50 %.1f q90 %.1f tilt %.1f\n", disagreement.size(),
+                 Quantile(disagreement, 0.5) * 180 / kPi, Quantile(disagreement, 0.9) * 180 / kPi,
+                 2 * tilt * 180 / kPi);
+  }
   out.points.resize(3, kept.size());
   out.normals.resize(3, kept.size());
   out.origin.resize(kept.size());

@@ -41,6 +41,8 @@
 #include <cmath>
 #include <limits>
 #include <vector>
+#include <cstdio>
+#include <cstdlib>
 
 #include "pcl_cloud.h"
 #include "stages.h"
@@ -77,6 +79,8 @@ struct QuadricFit {
   double tilt = 0.0;           // radians between the PCA normal and the quadric's at the point
   double standard_error = 0.0; // radians: the quadric normal's at the point, per the fit
   double model_spread = 0.0;   // share of neighbours whose normals leave the quadric's field
+  double model_rms = 0.0;      // rms angle between the neighbours' normals and the field
+  double model_p90 = 0.0;
 };
 
 // The quadric h(u, v) over the PCA frame `axes` (columns: normal, middle, largest direction)
@@ -136,11 +140,19 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
   const Eigen::Vector3d nq = normal_at(up, vp);
   fit.tilt = std::acos(std::min(1.0, std::abs(nq.dot(normals.col(i)))));
   int away = 0;
+  std::vector<double> dev;
+  double sum2 = 0.0;
   for (auto j : nb) {
     const Eigen::Vector3d l = local(points.col(j));
     const double cosine = std::abs(normal_at(l(2), l(1)).dot(normals.col(j)));
     away += cosine < std::cos(kModelSpread) ? 1 : 0;
+    const double a = std::acos(std::min(1.0, cosine));
+    dev.push_back(a);
+    sum2 += a * a;
   }
+  fit.model_rms = std::sqrt(sum2 / count);
+  std::nth_element(dev.begin(), dev.begin() + static_cast<long>(0.9 * count), dev.end());
+  fit.model_p90 = dev[static_cast<size_t>(0.9 * count)];
   fit.model_spread = static_cast<double>(away) / count;
   fit.ok = std::isfinite(fit.tilt) && std::isfinite(fit.standard_error);
   return fit;
@@ -223,9 +235,13 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
         out.noise * out.noise * (1.0 + kMisfitSigmas * std::sqrt(2.0 / std::max(1.0, f.dof)));
     const bool modelled =
         f.ok && f.residual * f.residual <= limit && f.model_spread <= kModelSpreadShare;
-    const double bound = modelled ? f.tilt + kNoiseSigmas * f.standard_error
+    const double bound = modelled ? f.tilt + kNoiseSigmas * f.standard_error + f.model_rms
                                   : plane_error[r] + spread[r];
     out.error(r) = std::min(M_PI, bound);
+    if (std::getenv("FCGRASP_DEBUG_BOUNDS")) {
+      std::fprintf(stderr, "DBG %d %d %g %g %g %g %g %g %g %g %g\n", r, modelled ? 1 : 0, f.tilt, f.standard_error,
+                   f.residual / out.noise, f.model_spread, plane_error[r], spread[r], f.dof, f.model_rms, f.model_p90);
+    }
     if (std::isfinite(opposite[r])) {
       const double z = width > 0 ? opposite[r] / (2.0 * width)
                                  : std::numeric_limits<double>::infinity();

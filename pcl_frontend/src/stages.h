@@ -164,6 +164,11 @@ struct ViewToComplete {
   Support support;
   double spacing = 0.0;    ///< the scan's resolution (median neighbour distance)
   double tolerance = 0.0;  ///< depth tolerance of the visibility test and of the fits
+  /// The normal estimation's neighbourhood (k nearest, or a radius when > 0) and the noise
+  /// (<= 0: estimated), for the seen normals' bounds (EstimateNormalConfidence).
+  int neighbours = 100;
+  double radius = 0.0;
+  double noise = 0.0;
 };
 
 /// One candidate completion: the points it adds and how well it explains the view.
@@ -204,8 +209,9 @@ CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int
                                 const Eigen::VectorXd& curvature, const PipelineOptions& o,
                                 std::string* candidates);
 
-/// The share of `points` in space the sensor saw empty, and the points that are not, in `kept`.
+/// The share of `points` in space the sensor saw empty, and the points that are not, in `kept`
+/// (those on the seen surface, when `on_surface` is given, there instead).
 double FreeSpaceShare(const ViewToComplete& v, const Eigen::Matrix3Xd& points,
-                      std::vector<int>* kept);
+                      std::vector<int>* kept, std::vector<int>* on_surface = nullptr);
 
 }  // namespace fcgrasp::frontend::internal

@@ -155,9 +155,9 @@ enum class StopReason {
 };
 
 /// Most wrenches (points that can be contacts times cone edges) whose union PlanGrasps checks
-/// for force closure before searching: an LP over 6,000 wrenches costs a few milliseconds, and a
+/// for force closure before searching: an LP over 30,000 wrenches costs (measured below), and a
 /// region that large almost always closes.
-inline constexpr int kUnionCheckWrenches = 6000;
+inline constexpr int kUnionCheckWrenches = 30000;
 
 /// One line naming the reason ("found all requested grasps", "iteration limit (1000) reached").
 std::string Describe(StopReason reason, const SynthesisOptions& options);
