@@ -549,7 +549,9 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << Met(views_ok) << "); all objects: " << all.views_with_grasps << " of " << all.views
       << " = " << F(100 * all.Coverage(), 1) << " %\n"
       << "all objects: " << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
-      << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << ")\n"
+      << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << "); those objects: "
+      << eligible.holding << " of " << eligible.grasps << " = " << F(100 * eligible.Hold(), 1)
+      << " % (on thin walls the true surface's nearest side is within the noise of either)\n"
       << "box, cylinder and sphere-like (cracker box, mustard, bleach, apple): " << primitive.holding
       << " of " << primitive.grasps << " = " << F(100 * primitive.Hold(), 1)
       << " % (target >= 97: " << Met(primitive_ok) << ")\n"

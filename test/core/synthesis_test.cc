@@ -406,9 +406,17 @@ TEST(SynthesisTest, CollinearAndCoplanarObjectsGiveNoGraspAndNoCrash) {
   }
   SynthesisOptions o;
   o.max_iterations = 2000;
+  // The union of their wrenches cannot close: refused before any set is drawn.
   SynthesisResult r = PlanGrasps(ObjectModel(p, n), o);
   EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.stop_reason, StopReason::kNoClosingSet);
+  EXPECT_EQ(r.stats.iterations, 0);
+  // Without the necessary checks, the loop itself rejects every set as aligned.
+  o.check_one_sided = false;
+  r = PlanGrasps(ObjectModel(p, n), o);
+  EXPECT_TRUE(r.grasps.empty());
   EXPECT_EQ(r.stats.rejected_aligned, 2000);
+  o.check_one_sided = true;
   // Coplanar contacts (a flat ring with normals in its plane): whatever the planner reports
   // must be sound.
   Eigen::Matrix3Xd q(3, 60), m(3, 60);
@@ -485,6 +493,80 @@ TEST(SynthesisRobustCones, EachContactIsNarrowedByItsOwnBound) {
       }
     }
   }
+}
+
+// The wrenches of all the contacts together decide the few-contact case at once: a pinch on the
+// top and bottom centres of a box resists no torque about the vertical axis (no lever arm
+// across it), though its forces point both ways (not one-sided).
+TEST(SynthesisTest, ContactsThatCannotCloseTogetherStopAtOnce) {
+  Eigen::Matrix3Xd p(3, 8), n(3, 8);
+  for (int i = 0; i < 4; ++i) {
+    const double dz = 0.001 * i;
+    p.col(i) << 0, 0, 0.05 + dz;
+    n.col(i) << 0, 0, 1;
+    p.col(4 + i) << 0, 0, -0.05 - dz;
+    n.col(4 + i) << 0, 0, -1;
+  }
+  const ObjectModel pinch(p, n);
+  SynthesisOptions o;
+  o.time_limit_s = 30;
+  const SynthesisResult r = PlanGrasps(pinch, o);
+  EXPECT_EQ(r.stop_reason, StopReason::kNoClosingSet);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.stats.iterations, 0);
+  EXPECT_LT(r.stats.elapsed_ms, 1000.0);
+  EXPECT_THAT(Describe(r.stop_reason, o), HasSubstr("not force closure together"));
+  // The exact checker agrees about the union.
+  const FrictionCone cone(o.mu, o.cone_edges);
+  WrenchMatrix all(6, 8 * o.cone_edges);
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Matrix3Xd e = cone.Edges(n.col(i));
+    for (int j = 0; j < o.cone_edges; ++j) all.col(i * o.cone_edges + j) = pinch.WrenchAt(i, e.col(j));
+  }
+  EXPECT_FALSE(ExactClosureChecker().Check(all).force_closure);
+}
+
+// The union check never refuses contacts that can close: on random small regions of the
+// sphere, a region it refuses is one whose union the exact checker rejects too, and a region it
+// passes is searched.
+TEST(SynthesisTest, TheUnionCheckRefusesOnlyWhatTheExactCheckerRejects) {
+  const ObjectModel sphere = MakeSphere();
+  std::mt19937_64 gen(7);
+  std::uniform_int_distribution<int> pick(0, sphere.size() - 1);
+  const FrictionCone cone(0.5, 3);
+  int refused = 0, searched = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    SynthesisOptions o;
+    o.max_iterations = 50;
+    o.seed = static_cast<std::uint64_t>(trial);
+    const int count = 5 + trial % 20;
+    std::set<int> region;
+    // Half the trials draw from one cap (often not closing), half from the whole sphere.
+    while (static_cast<int>(region.size()) < count) {
+      const int i = pick(gen);
+      if (trial % 2 == 0 && sphere.normals()(2, i) < 0.3) continue;
+      region.insert(i);
+    }
+    o.region.assign(region.begin(), region.end());
+    const SynthesisResult r = PlanGrasps(sphere, o);
+    if (r.stop_reason == StopReason::kOneSidedForces) continue;
+    WrenchMatrix all(6, count * 3);
+    int col = 0;
+    for (int i : o.region) {
+      const Eigen::Matrix3Xd e = cone.Edges(sphere.normals().col(i));
+      for (int j = 0; j < 3; ++j) all.col(col++) = sphere.WrenchAt(i, e.col(j));
+    }
+    const bool closes = ExactClosureChecker().Check(all).force_closure;
+    if (r.stop_reason == StopReason::kNoClosingSet) {
+      ++refused;
+      EXPECT_FALSE(closes) << "trial " << trial;
+    } else {
+      ++searched;
+      if (!r.grasps.empty()) EXPECT_TRUE(closes);
+    }
+  }
+  EXPECT_GT(refused, 0);
+  EXPECT_GT(searched, 0);
 }
 
 // With every point excluded, the call says so at once instead of searching until a limit.

@@ -155,9 +155,10 @@ enum class StopReason {
 };
 
 /// Most wrenches (points that can be contacts times cone edges) whose union PlanGrasps checks
-/// for force closure before searching: an LP over 30,000 wrenches costs (measured below), and a
-/// region that large almost always closes.
-inline constexpr int kUnionCheckWrenches = 30000;
+/// for force closure before searching (LpClosureTest): the dense simplex's pivots grow with the
+/// wrenches, and over the 762-point sphere's 2,286 it took 80 s and lost its way; 300 cost
+/// about a millisecond. A region of more than 100 points almost always closes.
+inline constexpr int kUnionCheckWrenches = 300;
 
 /// One line naming the reason ("found all requested grasps", "iteration limit (1000) reached").
 std::string Describe(StopReason reason, const SynthesisOptions& options);
