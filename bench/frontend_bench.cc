@@ -169,7 +169,6 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
     const bool excluded = obj.uncertainty.orientation_confidence(k) < so.min_orientation_confidence ||
                           !(NarrowedMu(so.mu, bound + so.normal_margin) > 0);
     t.false_excluded += excluded && angle < usable ? 1 : 0;
-    if (std::getenv("FCGRASP_DEBUG_BOUNDS")) std::fprintf(stderr, "TRUTH %ld %g %g\n", (long)k, angle, bound);
   }
   const FrictionCone cone(so.mu, so.cone_edges);
   const FrictionCone fine(so.mu, 32);

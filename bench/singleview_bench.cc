@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -354,17 +353,6 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
     ++t->by_predicted[predicted];
     t->holding_by_predicted[predicted] += holds ? 1 : 0;
     t->notes.back() += holds ? " +" : " -";
-    if (std::getenv("FCGRASP_DEBUG_HOLD")) {
-      std::ostringstream d;
-      d << "HOLD " << s.name << " " << holds;
-      for (int c = 0; c < n; ++c) {
-        const int i = g.contacts[c];
-        const double e = std::acos(std::clamp(planned.normals().col(i).dot(normals.col(c)), -1.0, 1.0));
-        d << " [" << (g.observed[c] ? "s" : "p") << " b=" << F(planned.normal_error()(i) * 180 / kPi, 1)
-          << " e=" << F(e * 180 / kPi, 1) << " d=" << F(1000 * (q.col(c) - planned.points().col(i)).norm(), 1) << "]";
-      }
-      std::cerr << d.str() << " " << obj.report.completion << "\n";
-    }
   }
 }
 

@@ -14,8 +14,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <unordered_map>
 #include <vector>
@@ -48,9 +46,13 @@ constexpr double kMinJudged = 0.9;
 constexpr double kMaxGap = 0.25;
 
 // Fewest mirrored points on the seen surface that check the image's normals, and the quantile of
-// their disagreement with the seen normals there taken as the mirrored normals' error.
+// their disagreement with the seen normals there taken as the mirrored normals' error: the
+// median, as for a primitive's fit (a tilt the mirror gives every point shows at no less than
+// half of them). The 90th percentile measured the asymmetric parts instead (a mug's handle
+// mirrored onto its body: 59 degrees, every predicted point of the mug scan excluded), and in
+// `fcgrasp bench singleview` held 86.7% of the grasps against 86.2% with the median.
 constexpr int kMinOverlap = 20;
-constexpr double kOverlapQuantile = 0.9;
+constexpr double kOverlapQuantile = 0.5;
 
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -295,12 +297,7 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
                   std::to_string(disagreement.size()) + " points, too few to check it";
     return out;
   }
-  out.normal_error = std::max(out.normal_error, Quantile(disagreement, std::getenv("FCGRASP_Q") ? std::atof(std::getenv("FCGRASP_Q")) : kOverlapQuantile));
-  if (std::getenv("FCGRASP_DEBUG_MIRROR")) {
-    std::fprintf(stderr, "MIRROR overlap %zu q50 %.1f q90 %.1f tilt %.1f\n", disagreement.size(),
-                 Quantile(disagreement, 0.5) * 180 / kPi, Quantile(disagreement, 0.9) * 180 / kPi,
-                 2 * tilt * 180 / kPi);
-  }
+  out.normal_error = std::max(out.normal_error, Quantile(disagreement, kOverlapQuantile));
   out.points.resize(3, kept.size());
   out.normals.resize(3, kept.size());
   out.origin.resize(kept.size());

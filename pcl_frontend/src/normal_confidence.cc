@@ -12,16 +12,22 @@
 // - the quadric normal's own noise: three standard errors of its gradient at the point, from
 //   the fit's covariance sigma^2 (X^T X)^-1 with sigma the fit's own residual (a 2D Gaussian
 //   error exceeds 3 sigma with probability exp(-4.5) = 1.1%). Where the point lies at the edge
-//   of its neighbourhood, the gradient is an extrapolation and this term grows, as it should.
+//   of its neighbourhood, the gradient is an extrapolation and this term grows, as it should;
+// - what the quadric leaves of the surface's turning: the rms angle between the neighbours' own
+//   normals and the quadric's normal field at their positions. The first two alone covered the
+//   true error at only 50-87% of the points of `fcgrasp bench frontend` (the YCB meshes' facets
+//   turn by 2-3 degrees from one to the next, below what 1 mm of noise lets any fit resolve);
+//   with it, 93-99% on the objects without thin walls (the power drill, whose facets are the
+//   roughest, 76%).
 // Where a quadric does not explain the neighbourhood (a box's edge, two sheets of a thin wall,
 // stray points), its residual exceeds the noise (a chi-square test against the object's median
-// residual), or the neighbours' own normals turn away from the quadric's normal field; the
-// bound is then today's conservative one: the noise term plus the largest angle between the
-// normal and any neighbour's. (That bound alone counted a smooth surface's own turning across
-// the patch as error: on single views it excluded 23-60% of the seen points of thick objects,
-// where 6-15% truly erred past the friction angle.) `fcgrasp bench frontend` reports per object
-// how often the true error stays within the bound (coverage), the median bound over the median
-// true error (tightness) and the points excluded although their true error is small.
+// residual), or more than a tenth of the neighbours' normals turn away from the quadric's field
+// by 20 degrees; the bound is then the conservative one that stood alone before: the plane's
+// noise plus the largest angle between the normal and any neighbour's. That bound alone counted
+// a smooth surface's own turning as error: it left out 23-80% of the points whose true error
+// was below the friction angle (bench frontend), where this one leaves out 6-22%. The bench
+// reports per object how often the true error stays within the bound (coverage), the median
+// bound over the median true error (tightness) and those false exclusions.
 //
 // The orientation confidence is the chance that the normal points to its own side, Phi(t / 2
 // sigma): t is the distance to the nearest neighbour whose normal points the other way (the
@@ -41,8 +47,6 @@
 #include <cmath>
 #include <limits>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 #include "pcl_cloud.h"
 #include "stages.h"
@@ -80,7 +84,6 @@ struct QuadricFit {
   double standard_error = 0.0; // radians: the quadric normal's at the point, per the fit
   double model_spread = 0.0;   // share of neighbours whose normals leave the quadric's field
   double model_rms = 0.0;      // rms angle between the neighbours' normals and the field
-  double model_p90 = 0.0;
 };
 
 // The quadric h(u, v) over the PCA frame `axes` (columns: normal, middle, largest direction)
@@ -140,19 +143,15 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
   const Eigen::Vector3d nq = normal_at(up, vp);
   fit.tilt = std::acos(std::min(1.0, std::abs(nq.dot(normals.col(i)))));
   int away = 0;
-  std::vector<double> dev;
   double sum2 = 0.0;
   for (auto j : nb) {
     const Eigen::Vector3d l = local(points.col(j));
     const double cosine = std::abs(normal_at(l(2), l(1)).dot(normals.col(j)));
     away += cosine < std::cos(kModelSpread) ? 1 : 0;
-    const double a = std::acos(std::min(1.0, cosine));
-    dev.push_back(a);
-    sum2 += a * a;
+    const double angle = std::acos(std::min(1.0, cosine));
+    sum2 += angle * angle;
   }
   fit.model_rms = std::sqrt(sum2 / count);
-  std::nth_element(dev.begin(), dev.begin() + static_cast<long>(0.9 * count), dev.end());
-  fit.model_p90 = dev[static_cast<size_t>(0.9 * count)];
   fit.model_spread = static_cast<double>(away) / count;
   fit.ok = std::isfinite(fit.tilt) && std::isfinite(fit.standard_error);
   return fit;
@@ -238,10 +237,6 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     const double bound = modelled ? f.tilt + kNoiseSigmas * f.standard_error + f.model_rms
                                   : plane_error[r] + spread[r];
     out.error(r) = std::min(M_PI, bound);
-    if (std::getenv("FCGRASP_DEBUG_BOUNDS")) {
-      std::fprintf(stderr, "DBG %d %d %g %g %g %g %g %g %g %g %g\n", r, modelled ? 1 : 0, f.tilt, f.standard_error,
-                   f.residual / out.noise, f.model_spread, plane_error[r], spread[r], f.dof, f.model_rms, f.model_p90);
-    }
     if (std::isfinite(opposite[r])) {
       const double z = width > 0 ? opposite[r] / (2.0 * width)
                                  : std::numeric_limits<double>::infinity();
