@@ -262,7 +262,8 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
                           {"completion", p.completion},
                           {"predicted_points", p.predicted_points},
                           {"completion_free_space", p.completion_free_space},
-                          {"table_clearance_excluded", p.table_clearance_excluded}});
+                          {"table_clearance_excluded", p.table_clearance_excluded},
+                          {"completion_reason", p.completion_reason}});
   }
   j.Member("stop_reason", Describe(r.result->stop_reason, r.options));
   j.Finish();

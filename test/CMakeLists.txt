@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 
 # Tests that read ../shared/data skip with a message when it is absent.
-add_compile_definitions(FCGRASP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_compile_definitions(FCGRASP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+                        FCGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_library(fcgrasp_test_utilities STATIC test_utilities/closure_oracle.cc)
 target_include_directories(fcgrasp_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -88,7 +88,7 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
                                   "normals", "single_view", "downsample_leaf", "noise",
                                   "file_normals_disagreeing", "file_normals_reoriented",
                                   "completion", "predicted_points", "completion_free_space",
-                                  "table_clearance_excluded"}));
+                                  "table_clearance_excluded", "completion_reason"}));
     for (const char* count : {"input_points", "finite_points", "plane_removed", "clusters",
                               "outliers", "object_points", "region_points", "output_points"}) {
       EXPECT_TRUE(j.at("pipeline").at(count).is_number_integer()) << count;
@@ -506,8 +506,8 @@ TEST(PlanCommandTest, CompletionOptionsAreCheckedAndNameWhatIsMissing) {
   const std::string scatter = WriteScatterView("scatter_view.pcd");
   const PlanRun bogus = Plan({scatter, "--complete", "mirror"});
   EXPECT_EQ(bogus.code, 2);
-  EXPECT_THAT(bogus.err, HasSubstr("--complete: unknown completion 'mirror' (known: none, "
-                                   "symmetry, primitive, auto)"));
+  EXPECT_THAT(bogus.err, HasSubstr("--complete: unknown completion 'mirror' (known: default, "
+                                   "none, symmetry, primitive, auto)"));
   const PlanRun no_up = Plan({scatter, "--complete", "auto"});
   EXPECT_EQ(no_up.code, 2);
   EXPECT_THAT(no_up.err, HasSubstr("completion needs the up direction: remove the table plane "
@@ -570,6 +570,125 @@ TEST(PlanCommandTest, CompletedScanFlagsPredictedContacts) {
   EXPECT_GT(seen, 0);
   EXPECT_THAT(r.out, HasSubstr("completed shape: " + std::to_string(predicted) + " of the 40 "
                                "contacts are on predicted points"));
+}
+
+// An ASCII PCD of the points with a sensor origin.
+std::string WriteView(const std::string& name, const std::vector<Eigen::Vector3d>& pts,
+                      const Eigen::Vector3d& sensor) {
+  const std::string path = TempPath(name);
+  std::ofstream f(path);
+  f << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << pts.size()
+    << "\nHEIGHT 1\nVIEWPOINT " << sensor.x() << " " << sensor.y() << " " << sensor.z()
+    << " 1 0 0 0\nPOINTS " << pts.size() << "\nDATA ascii\n";
+  for (const Eigen::Vector3d& p : pts) f << p.x() << " " << p.y() << " " << p.z() << "\n";
+  return path;
+}
+
+// What a camera at `sensor` sees of a table (z = 0, 0.4 m square) with an upright cylinder of
+// radius r and height h on it (0 for none), 0.5 mm of noise: the table on a 3 mm grid, the
+// cylinder's side and top where they face the sensor.
+std::vector<Eigen::Vector3d> TabletopView(double r, double h, const Eigen::Vector3d& sensor,
+                                          bool table = true) {
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> noise(0.0, 0.0005);
+  std::vector<Eigen::Vector3d> pts;
+  auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+    if (n.dot(sensor - p) <= 0) return;
+    pts.push_back(p + Eigen::Vector3d(noise(gen), noise(gen), noise(gen)));
+  };
+  if (table) {
+    for (double x = -0.2; x <= 0.2; x += 0.003) {
+      for (double y = -0.2; y <= 0.2; y += 0.003) {
+        if (std::hypot(x, y) > r) add({x, y, 0.0}, Eigen::Vector3d::UnitZ());
+      }
+    }
+  }
+  if (h > 0) {
+    const int around = static_cast<int>(2 * M_PI * r / 0.0015);
+    for (int k = 0; k < around; ++k) {
+      const double a = 2 * M_PI * k / around;
+      const Eigen::Vector3d n(std::cos(a), std::sin(a), 0.0);
+      for (double z = 0.0015; z < h; z += 0.0015) add(Eigen::Vector3d(r * n.x(), r * n.y(), z), n);
+    }
+    for (double x = -r; x <= r; x += 0.0015) {
+      for (double y = -r; y <= r; y += 0.0015) {
+        if (std::hypot(x, y) < r) add({x, y, h}, Eigen::Vector3d::UnitZ());
+      }
+    }
+  }
+  return pts;
+}
+
+// A single view over a table is completed by default: the summary says so and why, the JSON's
+// pipeline names the completion and its reason, and the grasps are planned on the completed
+// shape. --complete none turns it off.
+TEST(PlanCommandTest, ASingleViewOverATableIsCompletedByDefault) {
+  const Eigen::Vector3d sensor(0.45, 0.1, 0.35);
+  const std::string view = WriteView("cylinder_view.pcd", TabletopView(0.03, 0.1, sensor), sensor);
+  const std::string json_path = TempPath("cylinder_view.json");
+  const PlanRun r = Plan({view, "--remove-plane", "--cluster", "largest", "--json", json_path});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("single view: a single view over a removed table: completed by "
+                               "default (--complete none turns it off)"));
+  EXPECT_THAT(r.out, HasSubstr("each grasp is force closure on the completed shape"));
+  const json j = ParseJson(ReadFile(json_path));
+  EXPECT_NE(j.at("pipeline").at("completion").get<std::string>(), "none");
+  EXPECT_THAT(j.at("pipeline").at("completion_reason").get<std::string>(),
+              HasSubstr("completed by default"));
+  EXPECT_GT(j.at("pipeline").at("predicted_points").get<int>(), 0);
+
+  const PlanRun off = Plan({view, "--remove-plane", "--cluster", "largest", "--complete", "none",
+                            "--time-limit", "2"});
+  EXPECT_THAT(off.out, HasSubstr("single view: completion off"));
+  EXPECT_THAT(off.out, ::testing::Not(HasSubstr("completion: ")));
+}
+
+// A mesh is a complete object: nothing is completed, and the summary has no single-view line.
+TEST(PlanCommandTest, AMeshIsNotCompleted) {
+  const std::string json_path = TempPath("mesh_plan.json");
+  const PlanRun r =
+      Plan({std::string(FCGRASP_SOURCE_DIR) + "/data/025_mug.ply", "--json", json_path});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("single view")));
+  const json j = ParseJson(ReadFile(json_path));
+  EXPECT_EQ(j.at("pipeline").at("completion").get<std::string>(), "none");
+  EXPECT_EQ(j.at("pipeline").at("predicted_points").get<int>(), 0);
+  EXPECT_THAT(j.at("pipeline").at("completion_reason").get<std::string>(),
+              HasSubstr("planned as given"));
+}
+
+// A one-sided view with no support: the message names the options that would complete it, and
+// the refusal is at once (the necessary check), not after the time limit.
+TEST(PlanCommandTest, AOneSidedViewWithoutSupportNamesTheMissingOption) {
+  std::vector<Eigen::Vector3d> disc;
+  for (double x = -0.03; x <= 0.03; x += 0.001) {
+    for (double y = -0.03; y <= 0.03; y += 0.001) {
+      if (std::hypot(x, y) < 0.03) disc.emplace_back(x, y, 0.0);
+    }
+  }
+  const std::string view = WriteView("disc_view.pcd", disc, Eigen::Vector3d(0, 0, 0.5));
+  const PlanRun r = Plan({view, "--time-limit", "60"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("single view: a single view with no support: not completed"));
+  EXPECT_THAT(r.out, HasSubstr("no support to complete it from: remove the table under it "
+                               "(--remove-plane) or give the up direction (--up X,Y,Z)"));
+  EXPECT_THAT(r.out, HasSubstr("no force-closure grasp exists: every friction cone"));
+}
+
+// An object lower than twice the table clearance is refused with its height, at once.
+TEST(PlanCommandTest, AnObjectTooFlatToGraspIsRefusedWithItsHeight) {
+  const Eigen::Vector3d sensor(0.4, 0.0, 0.4);
+  const std::string view =
+      WriteView("coaster_view.pcd", TabletopView(0.04, 0.012, sensor), sensor);
+  const PlanRun r = Plan({view, "--remove-plane", "--cluster", "largest", "--time-limit", "60"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("above the table, less than twice the table clearance 0.01: too "
+                               "flat to grasp"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // A lower clearance lets the same object through to the planner.
+  const PlanRun lower = Plan({view, "--remove-plane", "--cluster", "largest", "--table-clearance",
+                              "0.002", "--time-limit", "2"});
+  EXPECT_THAT(lower.err, ::testing::Not(HasSubstr("too flat")));
 }
 
 }  // namespace
