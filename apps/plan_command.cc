@@ -25,6 +25,7 @@
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/grasp_robustness.h"
 #include "fcgrasp/frontend/export.h"
+#include "fcgrasp/frontend/single_view_advice.h"
 #include "fcgrasp/frontend/surface.h"
 
 namespace fcgrasp::apps {

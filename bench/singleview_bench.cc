@@ -621,13 +621,16 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
     const auto t0 = Clock::now();
     std::string message = "(completed: no failure)";
     try {
-      frontend::PrepareObject(scatter, UserOptions());
+      // Asked for: by default such a view is planned as seen, and the summary says why.
+      frontend::PipelineOptions asked = UserOptions();
+      asked.complete = frontend::Completion::kAuto;
+      frontend::PrepareObject(scatter, asked);
     } catch (const std::exception& e) {
       message = e.what();
     }
     const double s = SecondsSince(t0);
     const bool ok = s <= 2.0 && message.rfind("no completion explains", 0) == 0;
-    out << "== A view no completion explains (a loose scatter of points above the table): "
+    out << "== A view no completion explains (a loose scatter of points above the table), --complete auto: "
         << F(s, 3) << " s (target: says so within 2 s: " << Met(ok) << ")\n  " << message << "\n";
     json["uncompletable_view"] = {{"seconds", s}, {"message", message}, {"target_met", ok}};
   }

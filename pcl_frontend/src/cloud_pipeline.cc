@@ -525,26 +525,6 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
 }
 
-std::string SingleViewAdvice(const PipelineReport& r, const OptionNames& names) {
-  if (!r.single_view) return "";
-  if (r.completion != "none") {
-    return "The view was completed (" + r.completion + ", " + std::to_string(r.predicted_points) +
-           " predicted points), but the points that could close a grasp on the completed shape "
-           "are not contacts (the counts above say why): " + names.merge + ", or plan on a mesh.";
-  }
-  if (r.completion_reason.rfind("not completed: ", 0) == 0) {
-    return "The cloud is a single view, and " + r.completion_reason.substr(15) + ": " +
-           names.merge + ", or plan on a mesh.";
-  }
-  if (r.completion_reason == "completion off") {
-    return "The cloud is a single view of the object: complete its unseen side (drop " +
-           names.complete + " none), " + names.merge + ", or plan on a mesh.";
-  }
-  return "The cloud is a single view of the object with no support to complete it from: remove "
-         "the table under it (" + names.remove_plane + ") or give the up direction (" + names.up +
-         "), " + names.merge + ", or plan on a mesh.";
-}
-
 PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOptions& o) {
   if (views.empty()) Fail("no views to merge");
   if (views.size() == 1) return PrepareObject(views[0], o);

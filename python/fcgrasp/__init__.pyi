@@ -64,7 +64,7 @@ def load(
     threads: int = 0,
     normal_confidence: bool = True,
     noise: float = 0.0,
-    complete: str = "none",
+    complete: str = "default",
     up: Optional[_Vector3] = None,
     table_clearance: float = 0.01,
 ) -> Tuple[_Float64Rows, _Float64Rows, Dict[str, Any]]:
@@ -72,10 +72,12 @@ def load(
 
     Returns (points, normals, report); report["torque_reference"] and report["torque_scale"]
     make plan() and check() use the tool's wrench frame, report["normal_error_deg"] and
-    report["orientation_confidence"] make plan() narrow each contact's cone as the tool does, and
-    with complete="symmetry"|"primitive"|"auto" report["observed"] tells plan() the predicted
-    points. FileNotFoundError for a missing file, ValueError for a malformed one or a bad option,
-    RuntimeError for a view that no completion explains.
+    report["orientation_confidence"] make plan() narrow each contact's cone as the tool does.
+    complete="default" completes a single view that has a support (remove_plane=True or up)
+    and nothing else, as the tool does; report["completion_reason"] says which and why, and
+    report["observed"] tells plan() the predicted points. FileNotFoundError for a missing file,
+    ValueError for a malformed one or a bad option, RuntimeError for a view that an asked-for
+    completion cannot explain or an object too flat to grasp.
     """
 
 def builtin_object(name: str = "sphere") -> Tuple[_Float64Rows, _Float64Rows]:

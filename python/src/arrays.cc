@@ -1,5 +1,6 @@
 #include "arrays.h"
 
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -205,6 +206,14 @@ WrenchSets WrenchArrays(const py::handle& value, const char* name) {
     for (py::ssize_t j = 0; j < k; ++j) {
       for (int i = 0; i < 6; ++i) {
         w(i, j) = *reinterpret_cast<const double*>(set + i * a.strides(d) + j * a.strides(d + 1));
+        // A NaN or infinite wrench decides nothing (it gave 0.0 and False before).
+        if (!std::isfinite(w(i, j))) {
+          std::ostringstream where;
+          where << "entry [";
+          if (out.batch) where << b << ", ";
+          where << i << ", " << j << "] is " << w(i, j) << ": wrenches must be finite";
+          Fail(name, where.str());
+        }
       }
     }
   }

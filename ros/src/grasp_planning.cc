@@ -9,6 +9,7 @@
 #include "cloud_conversion.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
+#include "fcgrasp/frontend/single_view_advice.h"
 
 namespace fcgrasp::ros1 {
 namespace {

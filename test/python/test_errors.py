@@ -68,6 +68,12 @@ BAD = [
     (lambda: fcgrasp.epsilon(np.zeros((6, 200))), ValueError, "200 wrenches, more than the 128"),
     (lambda: fcgrasp.is_force_closure(W.astype(np.float32)), ValueError, "dtype float32"),
     (lambda: fcgrasp.is_force_closure(np.zeros(6)), ValueError, "6 x k wrench matrix"),
+    (lambda: fcgrasp.epsilon(np.where(np.arange(72).reshape(6, 12) == 13, np.nan, W)), ValueError,
+     "wrenches: entry [1, 1] is nan: wrenches must be finite"),
+    (lambda: fcgrasp.is_force_closure(np.where(np.arange(72).reshape(6, 12) == 0, np.inf, W)),
+     ValueError, "wrenches: entry [0, 0] is inf"),
+    (lambda: fcgrasp.is_force_closure(np.stack([W, np.full((6, 12), -np.inf)])), ValueError,
+     "wrenches: entry [1, 0, 0] is -inf"),
     (lambda: fcgrasp.builtin_object("teapot"), ValueError, "teapot"),
     (lambda: fcgrasp.load("/nonexistent/mug.ply"), FileNotFoundError, "/nonexistent/mug.ply"),
     (lambda: fcgrasp.load([]), ValueError, "empty list of files"),
@@ -88,13 +94,6 @@ def test_bad_input_raises_with_a_clear_message(call, error, words):
 def test_coincident_points_are_a_result_not_an_error():
     result = fcgrasp.plan(np.tile(P[:1], (10, 1)), N[:10])
     assert len(result) == 0 and result.stop_reason == "one_sided_forces"
-
-
-def test_non_finite_wrenches_are_a_verdict_not_an_error():
-    w = W.copy()
-    w[2, 3] = np.inf
-    assert fcgrasp.is_force_closure(w) is False
-    assert fcgrasp.epsilon(w) == 0.0
 
 
 def test_a_malformed_file_names_the_file_and_the_problem(tmp_path):

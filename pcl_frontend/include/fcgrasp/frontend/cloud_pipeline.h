@@ -200,21 +200,6 @@ struct PipelineReport {
   double total_ms = 0;        ///< time of the whole pipeline
 };
 
-/// How a front end spells its options, for the advice below: the tool's "--remove-plane", the
-/// nodelet's "~remove_plane".
-struct OptionNames {
-  std::string remove_plane = "--remove-plane";
-  std::string up = "--up X,Y,Z";
-  std::string complete = "--complete";
-  std::string merge = "merge registered views from around it (fcgrasp plan view1.pcd view2.pcd ...)";
-};
-
-/// One sentence for a single view whose contacts cannot close a grasp: after a completion, that
-/// the points which could close it were excluded (the caller's counts say by what), without
-/// suggesting the completion again; without one, the option that is missing (a support, or
-/// completion turned off) or why no shape explained the view. Empty for a complete object.
-std::string SingleViewAdvice(const PipelineReport& report, const OptionNames& names = {});
-
 /// The points the planner gets.
 struct PreparedObject {
   Eigen::Matrix3Xd points;       ///< the region, downsampled
