@@ -9,8 +9,11 @@
     <param name="frame_id" value="object"/>
     <param name="rate" value="1.0"/>
   </node>
+  <!-- The sample is the object alone, not a camera over a table. -->
   <include file="$(find fcgrasp)/launch/planner.launch">
     <arg name="input" value="/sample_cloud/output"/>
+    <arg name="remove_plane" value="false"/>
+    <arg name="cluster" value="none"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find fcgrasp)/launch/demo.rviz"/>

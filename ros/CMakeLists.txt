@@ -63,6 +63,10 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   target_link_libraries(views_rostest PRIVATE fcgrasp_ros ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(views_rostest fcgrasp_nodelet)
   add_rostest(test/views.test DEPENDENCIES views_rostest fcgrasp_nodelet)
+  add_executable(single_view_rostest test/single_view_rostest.cc)
+  target_link_libraries(single_view_rostest PRIVATE fcgrasp_ros ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(single_view_rostest fcgrasp_nodelet)
+  add_rostest(test/single_view.test DEPENDENCIES single_view_rostest fcgrasp_nodelet)
   add_executable(demo_rostest test/demo_rostest.cc)
   target_link_libraries(demo_rostest PRIVATE fcgrasp::core ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
@@ -75,7 +79,7 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
     # report the Python interpreter's and roscpp's deliberate at-exit leaks, and fail the
     # launch. Our own executables (gtests, the node, the publisher) keep it everywhere else.
     # FCGRASP_ASAN_RUNTIME: the top-level CMakeLists.txt finds it.
-    foreach(test planner planner_node demo views)
+    foreach(test planner planner_node demo views single_view)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_ros_test_${test}.test PROPERTIES
         ENVIRONMENT "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0")
     endforeach()

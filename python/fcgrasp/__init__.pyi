@@ -140,9 +140,13 @@ def check(
 def epsilon(
     wrenches: npt.NDArray[np.float64], *, threads: int = 1, exact: bool = False
 ) -> Union[float, npt.NDArray[np.float64]]:
-    """Exact Ferrari-Canny epsilon of a 6 x k wrench matrix (a float) or a B x 6 x k batch."""
+    """Exact Ferrari-Canny epsilon of a 6 x k wrench matrix (a float) or a B x 6 x k batch.
+
+    ValueError names a NaN or infinite entry."""
 
 def is_force_closure(
     wrenches: npt.NDArray[np.float64], *, exact: bool = True, threads: int = 1
 ) -> Union[bool, npt.NDArray[np.bool_]]:
-    """Do the wrenches positively span R^6? A bool for 6 x k, an array for B x 6 x k."""
+    """Do the wrenches positively span R^6? A bool for 6 x k, an array for B x 6 x k.
+
+    ValueError names a NaN or infinite entry."""

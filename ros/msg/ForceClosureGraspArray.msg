@@ -1,7 +1,7 @@
 # The grasps planned for one cloud.
 uint8 OK = 0               # grasps found
 uint8 NO_GRASP = 1         # none found within the planner's limits (message says which)
-uint8 NO_GRASP_EXISTS = 2  # every friction cone lies in one open half-space (a single view)
+uint8 NO_GRASP_EXISTS = 2  # every friction cone in one open half-space, or all the contacts' wrenches together not force closure
 uint8 BAD_INPUT = 3        # the cloud or the request is invalid (message names the problem)
 
 std_msgs/Header header              # frame_id and stamp of the input cloud
@@ -14,7 +14,7 @@ uint32 cone_edges                   # edges of each linearised friction cone
 uint32 excluded_orientation         # points left out: their normals may point inward
 uint32 excluded_normal_error        # points left out: their normal's error bound reaches atan(mu)
 uint32 views                        # registered views merged (~views, through tf2 into ~fixed_frame)
-string completion                   # ~complete's choice: none, symmetry, cylinder, sphere or box
+string completion                   # the completion used: none, symmetry, cylinder, sphere or box
 uint32 predicted_points             # of `points`, those the completion predicted (not seen)
 float64 planning_time               # seconds from the cloud's arrival to this result
 uint8 status
