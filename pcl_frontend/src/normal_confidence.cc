@@ -62,7 +62,7 @@ constexpr double kOppositeCosine = -0.5;
 constexpr int kMinQuadricPoints = 12;
 // The chi-square test of the fit: a residual variance more than this many standard deviations
 // (sqrt(2 / dof) of the noise variance) above the noise's is something a quadric cannot model.
-constexpr double kMisfitSigmas = 4.0;
+constexpr double kMisfitSigmas = 3.0;
 // The share of neighbours whose own normals may turn away from the quadric's normal field by
 // more than kModelSpread (radians, 20 degrees): more is an edge or a second sheet (a smooth
 // patch's neighbours stay within their own noise of it, a few degrees at 1 mm noise).
@@ -135,13 +135,20 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
   };
   const Eigen::Vector3d lp = local(points.col(i));
   const double up = lp(2), vp = lp(1);
-  Eigen::Matrix<double, 2, 6> jac = Eigen::Matrix<double, 2, 6>::Zero();
-  jac << 2 * up, vp, 0, 1, 0, 0, 0, up, 2 * vp, 0, 1, 0;
-  const Eigen::Matrix2d cov = variance * jac * ldlt.solve(jac.transpose());
+  // The gradient's Jacobian in the coefficients at (u, v): its covariance is variance J A^-1 J^T.
+  const Eigen::Matrix<double, 6, 6> inverse = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  auto jacobian = [](double u, double v) {
+    Eigen::Matrix<double, 2, 6> jac;
+    jac << 2 * u, v, 0, 1, 0, 0, 0, u, 2 * v, 0, 1, 0;
+    return jac;
+  };
+  const Eigen::Matrix<double, 2, 6> jac = jacobian(up, vp);
+  const Eigen::Matrix2d cov = variance * jac * inverse * jac.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov, Eigen::EigenvaluesOnly);
   fit.standard_error = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
   const Eigen::Vector3d nq = normal_at(up, vp);
   fit.tilt = std::acos(std::min(1.0, std::abs(nq.dot(normals.col(i)))));
+  // The neighbours' normals against the quadric's field at their positions.
   int away = 0;
   double sum2 = 0.0;
   for (auto j : nb) {
@@ -234,6 +241,14 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
         out.noise * out.noise * (1.0 + kMisfitSigmas * std::sqrt(2.0 / std::max(1.0, f.dof)));
     const bool modelled =
         f.ok && f.residual * f.residual <= limit && f.model_spread <= kModelSpreadShare;
+    // The neighbours' normals vary about the quadric's field by model_rms: partly their own
+    // noise and the field's uncertainty away from the point, partly the surface turning below
+    // the neighbourhood's scale, which no fit resolves. All of it is added. Its excess over
+    // what the noise explains (the neighbours' plane-fit variance and the field's covariance)
+    // was measured too: on the YCB meshes, whose facets turn by 2-3 degrees from one to the
+    // next, it covered 66-93% of the points, held 177 of 180 grasps in bench frontend and 90%
+    // instead of 97.5% of the cracker box's single-view grasps; all of it covers 93-99% (the
+    // drill 76%), at the cost of bounds about 4.5 times the typical error on a noisy sphere.
     const double bound = modelled ? f.tilt + kNoiseSigmas * f.standard_error + f.model_rms
                                   : plane_error[r] + spread[r];
     out.error(r) = std::min(M_PI, bound);

@@ -110,6 +110,126 @@ TEST(NormalConfidence, OnACubeTheEdgesAreExcludedAndTheFacesKept) {
   ASSERT_EQ(r.grasps.size(), 5u);
 }
 
+// Uniform samples of a closed cylinder (radius r, height h, axis z, centred) or of a sphere
+// (radius r), with their true normals and Gaussian noise.
+Samples CylinderSurface(double r, double h, int count, double noise, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, noise);
+  const double side = 2 * M_PI * r * h, cap = M_PI * r * r;
+  Samples s;
+  s.cloud.points.resize(3, count);
+  s.truth.resize(3, count);
+  for (int i = 0; i < count; ++i) {
+    Eigen::Vector3d p, n;
+    const double pick = unit(gen) * (side + 2 * cap);
+    if (pick < side) {
+      const double a = 2 * M_PI * unit(gen);
+      n << std::cos(a), std::sin(a), 0.0;
+      p << r * n.x(), r * n.y(), (unit(gen) - 0.5) * h;
+    } else {
+      const double rho = r * std::sqrt(unit(gen)), a = 2 * M_PI * unit(gen);
+      const double top = pick < side + cap ? 1.0 : -1.0;
+      n << 0.0, 0.0, top;
+      p << rho * std::cos(a), rho * std::sin(a), top * 0.5 * h;
+    }
+    for (int k = 0; k < 3; ++k) p(k) += gauss(gen);
+    s.cloud.points.col(i) = p;
+    s.truth.col(i) = n;
+  }
+  return s;
+}
+
+Samples SphereSurface(double r, int count, double noise, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Samples s;
+  s.cloud.points.resize(3, count);
+  s.truth.resize(3, count);
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d n = Eigen::Vector3d(gauss(gen), gauss(gen), gauss(gen)).normalized();
+    s.truth.col(i) = n;
+    s.cloud.points.col(i) = r * n + noise * Eigen::Vector3d(gauss(gen), gauss(gen), gauss(gen));
+  }
+  return s;
+}
+
+// How the bounds of `p` compare with the true errors, over the points `which` selects.
+struct BoundFigures {
+  double coverage = 0, tightness = 0, false_exclusions = 0;
+  long points = 0;
+};
+
+template <typename Select>
+BoundFigures Figures(const PreparedObject& p, const Samples& s, Select which) {
+  std::vector<double> bounds, errors;
+  long covered = 0, false_excluded = 0;
+  for (Eigen::Index k = 0; k < p.points.cols(); ++k) {
+    if (!which(p.points.col(k))) continue;
+    const double angle = std::acos(std::clamp(
+        p.normals.col(k).dot(s.truth.col(p.source_index[k])), -1.0, 1.0));
+    bounds.push_back(p.uncertainty.error(k));
+    errors.push_back(angle);
+    covered += angle <= p.uncertainty.error(k);
+    false_excluded += p.uncertainty.error(k) >= std::atan(0.5) && angle < std::atan(0.5);
+  }
+  BoundFigures f;
+  f.points = static_cast<long>(bounds.size());
+  if (bounds.empty()) return f;
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  f.coverage = static_cast<double>(covered) / f.points;
+  f.tightness = median(bounds) / median(errors);
+  f.false_exclusions = static_cast<double>(false_excluded) / f.points;
+  return f;
+}
+
+// On smooth analytic surfaces with 1 mm of noise the bound covers the true error (a quadric
+// models the bending, so the curvature is not counted as error) and excludes almost no point.
+// Its median is about 4.5 times the median true error (measured 4.47 on the cylinder's side,
+// 4.56 on the sphere): the neighbours' spread about the quadric's field is added whole, noise
+// included (normal_confidence.cc says why), so the 3 is not reached here.
+TEST(NormalConfidence, OnACylinderAndASphereTheBoundCoversTheErrorAndStaysTight) {
+  const Samples cylinder = CylinderSurface(0.04, 0.12, 30000, kNoise, 4);
+  const PreparedObject pc = PrepareObject(cylinder.cloud, Estimated());
+  // The side away from the rims: a curved surface, no edge within the neighbourhoods.
+  const BoundFigures side = Figures(pc, cylinder, [](const Eigen::Vector3d& q) {
+    return std::abs(q.z()) < 0.04;
+  });
+  EXPECT_GT(side.points, 500);
+  EXPECT_GE(side.coverage, 0.95);
+  EXPECT_LE(side.tightness, 5.0);
+  EXPECT_LE(side.false_exclusions, 0.01);
+  const Samples sphere = SphereSurface(0.05, 30000, kNoise, 5);
+  const PreparedObject ps = PrepareObject(sphere.cloud, Estimated());
+  const BoundFigures all = Figures(ps, sphere, [](const Eigen::Vector3d&) { return true; });
+  EXPECT_GE(all.coverage, 0.95);
+  EXPECT_LE(all.tightness, 5.0);
+  EXPECT_LE(all.false_exclusions, 0.01);
+  EXPECT_EQ(Plan(ps).grasps.size(), 5u);
+}
+
+// Across a box's edge a quadric cannot follow the fold: there the conservative bound takes
+// over, and it still covers the true error; the faces' middles keep every point (their true
+// errors are a fraction of a degree, and the bound about 5 times that: measured 5.2).
+TEST(NormalConfidence, AcrossABoxEdgeTheBoundCoversTheErrorAndTheFacesStayTight) {
+  const Eigen::Vector3d size(0.08, 0.08, 0.08);
+  const Samples s = BoxSurface(size, 30000, kNoise, 6);
+  const PreparedObject p = PrepareObject(s.cloud, Estimated());
+  const BoundFigures edges =
+      Figures(p, s, [&](const Eigen::Vector3d& q) { return EdgeDistance(q, size) < 0.008; });
+  const BoundFigures faces =
+      Figures(p, s, [&](const Eigen::Vector3d& q) { return EdgeDistance(q, size) > 0.02; });
+  EXPECT_GT(edges.points, 200);
+  EXPECT_GT(faces.points, 200);
+  EXPECT_GE(edges.coverage, 0.95);
+  EXPECT_GE(faces.coverage, 0.95);
+  EXPECT_LE(faces.tightness, 6.0);
+  EXPECT_EQ(faces.false_exclusions, 0.0);
+}
+
 // A plate 1.2 mm thick (its two sides closer than the noise can separate): nearly every point
 // may point inward and is excluded, and the planner says so at once.
 TEST(NormalConfidence, OnAThinWallThePointsMayPointInward) {
