@@ -24,6 +24,8 @@ struct Shape {
   virtual std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const = 0;
   virtual double Distance(const Eigen::Vector3d& q) const = 0;
   virtual double Height() const = 0;
+  /// The outward normal of the surface nearest `q`.
+  virtual Eigen::Vector3d Normal(const Eigen::Vector3d& q) const = 0;
 };
 
 // Upright cylinder of radius r and height h on the origin.
@@ -58,6 +60,11 @@ struct Cylinder : Shape {
     return std::min(side, top);
   }
   double Height() const override { return h; }
+  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override {
+    const double radial = q.head<2>().norm();
+    if (std::abs(q.z() - h) < std::abs(radial - r)) return Eigen::Vector3d::UnitZ();
+    return Eigen::Vector3d(q.x(), q.y(), 0.0).normalized();
+  }
 };
 
 // A box of the given size standing on the origin, turned by `yaw` about z.
@@ -92,6 +99,21 @@ struct Box : Shape {
     return outside > 0 ? outside : -l.maxCoeff();
   }
   double Height() const override { return 2 * half.z(); }
+  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override {
+    const Eigen::Vector3d l = Local(q);
+    int face = 0;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      const double gap = std::abs(half(k) - std::abs(l(k)));
+      if (gap < nearest) {
+        nearest = gap;
+        face = k;
+      }
+    }
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    n(face) = l(face) < 0 ? -1.0 : 1.0;
+    return r * n;
+  }
 };
 
 // A 640 x 480 depth image (focal 525 px) from 0.7 m at the given azimuth and elevation, with
@@ -199,6 +221,43 @@ TEST(Completion, RecoversTheTrueSurfaceOfCylinderAndBoxViewsWithin2mm) {
       } else {
         ASSERT_EQ(p.source_index[i], -1);
       }
+    }
+  }
+}
+
+// The predicted points' bounds come from the completion: a fitted cylinder's or box's points get
+// its fit's angular error (a few degrees: its normals are exact on its own surface), not the
+// seen normals' edges; a mirrored point its source's bound and more. Either way the bound
+// covers the true error at the predicted points, and no predicted point of a primitive is
+// excluded.
+TEST(Completion, PredictedPointsGetTheCompletionsOwnBounds) {
+  const Cylinder can(0.04, 0.12);
+  const Box box(Eigen::Vector3d(0.07, 0.16, 0.21), 0.5);
+  const Case cases[] = {{"cylinder, primitive", &can, Completion::kPrimitive, "cylinder"},
+                        {"box, primitive", &box, Completion::kPrimitive, "box"},
+                        {"cylinder, symmetry", &can, Completion::kSymmetry, "symmetry"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const PreparedObject p = PrepareObject(View(*c.shape, 30, 40, 0.001, 7), SingleView(c.how));
+    ASSERT_EQ(p.report.completion, c.chosen);
+    long predicted = 0, covered = 0, excluded = 0;
+    double largest = 0.0;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      if (p.observed[static_cast<size_t>(i)]) continue;
+      ++predicted;
+      const double bound = p.uncertainty.error(i);
+      const double error = std::acos(
+          std::clamp(p.normals.col(i).dot(c.shape->Normal(p.points.col(i))), -1.0, 1.0));
+      covered += error <= bound;
+      excluded += bound >= std::atan(0.5);
+      largest = std::max(largest, bound);
+    }
+    ASSERT_GT(predicted, 100);
+    EXPECT_GE(covered, 0.95 * predicted);
+    if (c.how == Completion::kPrimitive) {
+      // One bound for the whole fitted surface, a few degrees.
+      EXPECT_EQ(excluded, 0);
+      EXPECT_LT(largest, 6.0 * kPi / 180) << largest * 180 / kPi << " deg";
     }
   }
 }
