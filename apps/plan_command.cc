@@ -697,7 +697,10 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   try {
     if (!ply_path.empty()) frontend::WriteGraspPly(ply_path, *object, result.grasps);
-    if (!svg_path.empty()) frontend::WriteGraspSvg(svg_path, *object, result.grasps, input);
+    if (!svg_path.empty()) {
+      frontend::WriteGraspSvg(svg_path, *object, result.grasps, input,
+                              report.pipeline ? report.pipeline->up : Eigen::Vector3d::Zero());
+    }
   } catch (const std::exception& e) {
     err << "fcgrasp plan: " << e.what() << "\n";
     return 2;

@@ -378,6 +378,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
          "or outward");
   }
 
+  if (o.up) report.up = o.up->normalized();
   Step(o, "removing invalid points");
   std::vector<int> idx;
   idx.reserve(n);
@@ -462,6 +463,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
       Eigen::Vector4d plane;
       report.plane_inliers = internal::RemovePlane(p, sensor, distance, &idx, &plane);
       evidence.table = plane;
+      report.up = plane.head<3>();
       if (idx.empty()) Fail("nothing is left once the plane is removed (distance ", distance, ")");
     }
     if (o.cluster != ClusterChoice::kNone) {

@@ -224,9 +224,23 @@ void WriteGraspPly(const std::string& path, const ObjectModel& object,
 }
 
 void WriteGraspSvg(const std::string& path, const ObjectModel& object,
-                   const std::vector<Grasp>& grasps, const std::string& title) {
+                   const std::vector<Grasp>& grasps, const std::string& title,
+                   const Eigen::Vector3d& up) {
   CheckGrasps(object, grasps);
   const double length = DefaultEdgeLength(object);
+  // The drawing's frame: the input's, or the table's (rows x, y, z with z up).
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+  const bool table = up.allFinite() && up.norm() > 0;
+  if (table) {
+    const Eigen::Vector3d z = up.normalized();
+    Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
+    if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - z.y() * z;
+    x.normalize();
+    frame.row(0) = x;
+    frame.row(1) = z.cross(x);
+    frame.row(2) = z;
+  }
+  const Eigen::Matrix3Xd drawn = frame * object.points();
 
   // Pixel layout: three square drawing areas of kInner px in panels of kPanel px.
   constexpr double kWidth = 1200, kPanel = 400, kInner = 360, kTop = 95, kLegendTop = 490,
@@ -234,14 +248,14 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
   const double height = kLegendTop + kLegendLine * static_cast<double>(grasps.size() + (object.predicted_points() > 0 ? 1 : 0)) + 10;
 
   // One scale for the three views, from the extent of everything drawn.
-  Eigen::Vector3d lo = object.points().rowwise().minCoeff();
-  Eigen::Vector3d hi = object.points().rowwise().maxCoeff();
+  Eigen::Vector3d lo = drawn.rowwise().minCoeff();
+  Eigen::Vector3d hi = drawn.rowwise().maxCoeff();
   for (const Grasp& grasp : grasps) {
     for (size_t c = 0; c < grasp.contacts.size(); ++c) {
       for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
         Eigen::Vector3d d;
         if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
-        const Eigen::Vector3d tip = object.points().col(grasp.contacts[c]) + length * d;
+        const Eigen::Vector3d tip = drawn.col(grasp.contacts[c]) + length * frame * d;
         lo = lo.cwiseMin(tip);
         hi = hi.cwiseMax(tip);
       }
@@ -255,12 +269,17 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
     const char* name;
     int u, v;  // object axes drawn right and up
   };
-  constexpr std::array<View, 3> kViews = {{{"front (x right, z up)", 0, 2},
+  constexpr std::array<View, 3> kInput = {{{"front (x right, z up)", 0, 2},
                                            {"side (y right, z up)", 1, 2},
                                            {"top (x right, y up)", 0, 1}}};
-  // Pixel position of p in view k; false when not finite.
-  auto project = [&](int k, const Eigen::Vector3d& p, double* x, double* y) {
-    const View& view = kViews[k];
+  constexpr std::array<View, 3> kTable = {{{"front (the table's up is up)", 0, 2},
+                                           {"side (the table's up is up)", 1, 2},
+                                           {"top (looking down on the table)", 0, 1}}};
+  const std::array<View, 3>& views = table ? kTable : kInput;
+  // Pixel position of p (input frame) in view k; false when not finite.
+  auto project = [&](int k, const Eigen::Vector3d& input, double* x, double* y) {
+    const Eigen::Vector3d p = frame * input;
+    const View& view = views[k];
     *x = k * kPanel + kPanel / 2 + (p(view.u) - mid(view.u)) * scale;
     *y = kTop + kInner / 2 - (p(view.v) - mid(view.v)) * scale;
     return std::isfinite(*x) && std::isfinite(*y);
@@ -296,7 +315,7 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
         << "\" fill=\"none\" stroke=\"#cccccc\"/>\n"
         << "<text x=\"" << left + kPanel / 2 << "\" y=\"" << kTop - 18
         << "\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"14\">"
-        << kViews[k].name << "</text>\n";
+        << views[k].name << "</text>\n";
     double x, y;
     for (Eigen::Index s = 0; s < shown; ++s) {
       // Evenly spaced indices, the same every time.

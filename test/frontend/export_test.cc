@@ -385,6 +385,42 @@ TEST(ExportSubsetTest, SvgDrawsAtMost20000ObjectPoints) {
   EXPECT_EQ(Slurp(path + "2"), text) << "the subset is not deterministic";
 }
 
+// With the table's up direction, the views are drawn in the table's frame: a pole standing
+// along the input's y (a camera frame's "down", say) stands tall in the front view.
+TEST(ExportSubsetTest, SvgInTheTablesFrameStandsAStandingObjectUp) {
+  constexpr int kPoints = 400;
+  Eigen::Matrix3Xd p(3, kPoints), n(3, kPoints);
+  for (int i = 0; i < kPoints; ++i) {
+    const double a = 0.7 * i;
+    n.col(i) = Eigen::Vector3d(std::cos(a), 0.0, std::sin(a));
+    p.col(i) = 0.02 * n.col(i) + Eigen::Vector3d(0.0, 0.5 * i / kPoints, 0.0);
+  }
+  const ObjectModel pole(p, n);
+  // The circles of the first panel (the front view): their extents across and up.
+  auto front_extent = [](const std::string& text, double* across, double* along) {
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (size_t at = 0; (at = text.find("<circle cx=\"", at)) != std::string::npos; ++at) {
+      const double x = std::strtod(text.c_str() + at + 12, nullptr);
+      const size_t cy = text.find("cy=\"", at);
+      const double y = std::strtod(text.c_str() + cy + 4, nullptr);
+      if (x >= 400) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    *across = x1 - x0;
+    *along = y1 - y0;
+  };
+  double across = 0, along = 0;
+  const std::string input = TempPath("pole.svg"), table = TempPath("pole_table.svg");
+  WriteGraspSvg(input, pole, {}, "pole");
+  front_extent(Slurp(input), &across, &along);
+  EXPECT_LT(along, across + 1.0) << "in the input's frame the pole points out of the front view";
+  WriteGraspSvg(table, pole, {}, "pole", Eigen::Vector3d(0.0, -2.0, 0.0));
+  const std::string text = Slurp(table);
+  EXPECT_THAT(text, HasSubstr("front (the table's up is up)"));
+  front_extent(text, &across, &along);
+  EXPECT_GT(along, 10 * across) << "the pole stands in the table's frame";
+}
+
 TEST_F(ExportTest, NonFiniteEdgesAreSkippedNotWritten) {
   std::vector<Grasp> grasps = result_.grasps;
   grasps[0].edges[1].col(0).setConstant(NAN);

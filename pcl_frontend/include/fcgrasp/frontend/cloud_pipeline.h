@@ -193,6 +193,9 @@ struct PipelineReport {
   double completion_free_space = -1;
   /// Each completion candidate tried, with its figures, for the summary.
   std::string completion_candidates;
+  /// The support's up direction: a removed table's normal (towards the sensor's side), or
+  /// PipelineOptions::up; zero when there is neither. Pictures are drawn in its frame.
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
   /// Points left out as contacts because they lie within table_clearance of the table.
   int table_clearance_excluded = 0;
   double completion_ms = 0;   ///< time spent completing the view

@@ -39,10 +39,14 @@ void WriteGraspPly(const std::string& path, const ObjectModel& object,
 /// colour square: "grasp k: basis quality q, test t" (k from 1, q with 6 significant digits,
 /// t as ToString(ClosureTestKind)). Coordinates have 2 decimals and stay inside the viewBox; a
 /// non-finite value is never written (the element is skipped; a non-finite quality reads "n/a").
+/// A non-zero `up` (a removed table's normal, PipelineReport::up) draws the views in the table's
+/// frame instead: z along `up`, x the horizontal direction nearest the input's x, y = z x x, so
+/// that a standing object stands in the front and side views.
 /// Throws std::invalid_argument on a contact index outside the object or a grasp whose edges do
 /// not match its contacts; std::runtime_error "<path>: cannot write ..." when the file cannot be
 /// written.
 void WriteGraspSvg(const std::string& path, const ObjectModel& object,
-                   const std::vector<Grasp>& grasps, const std::string& title);
+                   const std::vector<Grasp>& grasps, const std::string& title,
+                   const Eigen::Vector3d& up = Eigen::Vector3d::Zero());
 
 }  // namespace fcgrasp::frontend
