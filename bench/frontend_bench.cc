@@ -536,7 +536,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     }
     out << "== Speed, 2 threads, median of " << runs << " runs\n"
         << "mug scan (307,200 points, organised): load + table removal + clustering ("
-        << cluster_points << " points kept) + normals: " << F(Median(prep_times), 1)
+        << cluster_points << " points kept) + normals + completion (the default): " << F(Median(prep_times), 1)
         << " ms; planning " << found << " of 10 grasps: " << F(Median(plan_times), 1)
         << " ms; total " << F(Median(times), 1) << " ms (target <= 1000)\n";
     speed["mug_scene_total"] = Median(times);

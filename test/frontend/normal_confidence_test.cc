@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/frontend/cloud_pipeline.h"
@@ -228,6 +229,32 @@ TEST(NormalConfidence, AcrossABoxEdgeTheBoundCoversTheErrorAndTheFacesStayTight)
   EXPECT_GE(faces.coverage, 0.95);
   EXPECT_LE(faces.tightness, 6.0);
   EXPECT_EQ(faces.false_exclusions, 0.0);
+}
+
+// The paper's 762-point sphere without its normals: each neighbourhood of 100 spans 40 degrees
+// of it, which the quadric models; at the defaults it gives grasps (every point was excluded
+// when the bound counted the sphere's own turning), and they hold with the true normals.
+TEST(NormalConfidence, TheCoarseSphereWithEstimatedNormalsGivesGraspsThatHold) {
+  const ObjectModel sphere = MakeSphere();
+  Surface cloud;
+  cloud.points = sphere.points();
+  const PreparedObject p = PrepareObject(cloud, Estimated());
+  const SynthesisResult r = Plan(p);
+  ASSERT_EQ(r.grasps.size(), 5u) << Describe(r.stop_reason, SynthesisOptions{});
+  ObjectModelOptions mo;
+  mo.torque_reference = p.torque_reference;
+  mo.torque_scale = p.torque_scale;
+  Eigen::Matrix3Xd truth(3, p.points.cols());
+  for (Eigen::Index k = 0; k < p.points.cols(); ++k) {
+    truth.col(k) = sphere.normals().col(p.source_index[k]);
+  }
+  const ObjectModel real(p.points, truth, mo);
+  const FrictionCone cone(0.5, 3);
+  const ExactClosureChecker checker;
+  for (Grasp g : r.grasps) {
+    for (size_t c = 0; c < g.contacts.size(); ++c) g.edges[c] = cone.Edges(truth.col(g.contacts[c]));
+    EXPECT_TRUE(checker.Check(GraspWrenches(real, g)).force_closure);
+  }
 }
 
 // A plate 1.2 mm thick (its two sides closer than the noise can separate): nearly every point
