@@ -5,49 +5,24 @@
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 
-#include <cmath>
 #include <mutex>
-#include <random>
 #include <vector>
 
 #include "cloud_conversion.h"
+#include "test_utilities/tabletop_view.h"
 
 namespace fcgrasp::ros1 {
 namespace {
 
 using Array = fcgrasp::ForceClosureGraspArray;
 
-// A table (z = 0, 0.4 m square, a 3 mm grid) and an upright cylinder (radius 3 cm, 10 cm tall)
-// seen from `sensor`, 0.5 mm of noise, in the sensor's frame (no rotation: the planner finds the
-// table's up direction itself).
-frontend::Surface TabletopView(const Eigen::Vector3d& sensor) {
-  std::mt19937_64 gen(5);
-  std::normal_distribution<double> noise(0.0, 0.0005);
-  std::vector<Eigen::Vector3d> pts;
-  auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-    if (n.dot(sensor - p) <= 0) return;
-    pts.push_back(p - sensor + Eigen::Vector3d(noise(gen), noise(gen), noise(gen)));
-  };
-  const double r = 0.03, h = 0.1;
-  for (double x = -0.2; x <= 0.2; x += 0.003) {
-    for (double y = -0.2; y <= 0.2; y += 0.003) {
-      if (std::hypot(x, y) > r) add({x, y, 0.0}, Eigen::Vector3d::UnitZ());
-    }
-  }
-  const int around = static_cast<int>(2 * M_PI * r / 0.0015);
-  for (int k = 0; k < around; ++k) {
-    const double a = 2 * M_PI * k / around;
-    const Eigen::Vector3d n(std::cos(a), std::sin(a), 0.0);
-    for (double z = 0.0015; z < h; z += 0.0015) add(Eigen::Vector3d(r * n.x(), r * n.y(), z), n);
-  }
-  for (double x = -r; x <= r; x += 0.0015) {
-    for (double y = -r; y <= r; y += 0.0015) {
-      if (std::hypot(x, y) < r) add({x, y, h}, Eigen::Vector3d::UnitZ());
-    }
-  }
+// The view of a can (radius 3 cm, 10 cm tall) on a table, in the sensor's frame (no rotation:
+// the planner finds the table's up direction itself).
+frontend::Surface CameraView(const Eigen::Vector3d& sensor) {
+  const std::vector<Eigen::Vector3d> pts = fcgrasp::test::TabletopView(0.03, 0.1, sensor);
   frontend::Surface s;
   s.points.resize(3, static_cast<Eigen::Index>(pts.size()));
-  for (size_t i = 0; i < pts.size(); ++i) s.points.col(static_cast<Eigen::Index>(i)) = pts[i];
+  for (size_t i = 0; i < pts.size(); ++i) s.points.col(static_cast<Eigen::Index>(i)) = pts[i] - sensor;
   return s;
 }
 
@@ -66,7 +41,7 @@ TEST(SingleView, PlannerLaunchDefaultsCompleteAViewOverATableAndGiveGrasps) {
     ros::WallDuration(0.05).sleep();
   }
   ASSERT_GT(pub.getNumSubscribers(), 0u) << "planner.launch does not subscribe its input";
-  sensor_msgs::PointCloud2 cloud = CloudFromSurface(TabletopView({0.45, 0.1, 0.35}), "camera");
+  sensor_msgs::PointCloud2 cloud = CloudFromSurface(CameraView({0.45, 0.1, 0.35}), "camera");
   cloud.header.stamp = ros::Time(100, 0);
   pub.publish(cloud);
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60);

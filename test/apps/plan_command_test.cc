@@ -15,10 +15,12 @@
 #include "cli/json.h"
 #include "fcgrasp/builtin_objects.h"
 #include "test_utilities/closure_oracle.h"
+#include "test_utilities/tabletop_view.h"
 
 namespace fcgrasp::apps {
 namespace {
 
+using fcgrasp::test::TabletopView;
 using cli::ParseJson;
 using nlohmann::json;
 using nlohmann::ordered_json;
@@ -582,41 +584,6 @@ std::string WriteView(const std::string& name, const std::vector<Eigen::Vector3d
     << " 1 0 0 0\nPOINTS " << pts.size() << "\nDATA ascii\n";
   for (const Eigen::Vector3d& p : pts) f << p.x() << " " << p.y() << " " << p.z() << "\n";
   return path;
-}
-
-// What a camera at `sensor` sees of a table (z = 0, 0.4 m square) with an upright cylinder of
-// radius r and height h on it (0 for none), 0.5 mm of noise: the table on a 3 mm grid, the
-// cylinder's side and top where they face the sensor.
-std::vector<Eigen::Vector3d> TabletopView(double r, double h, const Eigen::Vector3d& sensor,
-                                          bool table = true) {
-  std::mt19937_64 gen(11);
-  std::normal_distribution<double> noise(0.0, 0.0005);
-  std::vector<Eigen::Vector3d> pts;
-  auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-    if (n.dot(sensor - p) <= 0) return;
-    pts.push_back(p + Eigen::Vector3d(noise(gen), noise(gen), noise(gen)));
-  };
-  if (table) {
-    for (double x = -0.2; x <= 0.2; x += 0.003) {
-      for (double y = -0.2; y <= 0.2; y += 0.003) {
-        if (std::hypot(x, y) > r) add({x, y, 0.0}, Eigen::Vector3d::UnitZ());
-      }
-    }
-  }
-  if (h > 0) {
-    const int around = static_cast<int>(2 * M_PI * r / 0.0015);
-    for (int k = 0; k < around; ++k) {
-      const double a = 2 * M_PI * k / around;
-      const Eigen::Vector3d n(std::cos(a), std::sin(a), 0.0);
-      for (double z = 0.0015; z < h; z += 0.0015) add(Eigen::Vector3d(r * n.x(), r * n.y(), z), n);
-    }
-    for (double x = -r; x <= r; x += 0.0015) {
-      for (double y = -r; y <= r; y += 0.0015) {
-        if (std::hypot(x, y) < r) add({x, y, h}, Eigen::Vector3d::UnitZ());
-      }
-    }
-  }
-  return pts;
 }
 
 // A single view over a table is completed by default: the summary says so and why, the JSON's
