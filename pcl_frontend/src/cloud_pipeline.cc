@@ -19,6 +19,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using internal::Fail;
 
+// A table extends past the object it carries: at least kMinTableBeyond of its inliers lie
+// further than kTableMargin of the object's footprint diagonal outside the footprint's box.
+constexpr double kMinTableBeyond = 0.1;
+constexpr double kTableMargin = 0.1;
+
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -295,6 +300,35 @@ std::optional<Eigen::Vector3d> SensorFor(const Surface& s, const PipelineOptions
   return inside ? std::nullopt : v;
 }
 
+// A removed plane that is a face of the object itself (a scan with no table): its inliers lie
+// within the object's own outline, where a table extends past it on every side. Fails naming
+// the share, rather than planning on what the plane left.
+void RefuseFaceAsTable(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
+                       const std::vector<int>& object, const Eigen::Vector4d& plane,
+                       double distance) {
+  const Eigen::Vector3d n = plane.head<3>();
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (int i : object) {
+    const Eigen::Vector2d q(e1.dot(p.col(i)), e2.dot(p.col(i)));
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const double margin = kTableMargin * (hi - lo).norm();
+  long inliers = 0, beyond = 0;
+  for (int i : finite) {
+    if (std::abs(n.dot(p.col(i)) + plane(3)) > distance) continue;
+    ++inliers;
+    const Eigen::Vector2d q(e1.dot(p.col(i)), e2.dot(p.col(i)));
+    beyond += ((q.array() < lo.array() - margin) || (q.array() > hi.array() + margin)).any();
+  }
+  if (inliers > 0 && beyond < kMinTableBeyond * static_cast<double>(inliers)) {
+    Fail("the removed plane is not under the object: ", inliers - beyond, " of its ", inliers,
+         " points lie within the object's own outline (a face of the object, not a table); plan "
+         "without --remove-plane");
+  }
+}
 
 // The completion PipelineOptions::complete resolves to on estimated normals, and why.
 Completion ChooseCompletion(const PipelineOptions& o, bool single_view, std::string* reason) {
@@ -495,7 +529,11 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
     what << (sensor ? ", towards the sensor" : ", outward") << ")";
     report.normals = what.str();
-    if (evidence.table) RefuseFlat(p, idx, *evidence.table, o.table_clearance);
+    if (evidence.table) {
+      RefuseFaceAsTable(p, finite, idx, *evidence.table,
+                        o.plane_distance > 0 ? o.plane_distance : 0.004 * diag);
+      RefuseFlat(p, idx, *evidence.table, o.table_clearance);
+    }
     PipelineOptions chosen = o;
     chosen.complete = ChooseCompletion(o, sensor.has_value(), &report.completion_reason);
     if (chosen.complete != Completion::kNone) {

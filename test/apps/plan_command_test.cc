@@ -642,6 +642,22 @@ TEST(PlanCommandTest, AOneSidedViewWithoutSupportNamesTheMissingOption) {
   EXPECT_THAT(r.out, HasSubstr("no force-closure grasp exists: every friction cone"));
 }
 
+// A removed "table" that is a face of the object itself (the mug alone, its bottom the largest
+// plane) is said to be so, instead of planning on what it left.
+TEST(PlanCommandTest, APlaneThatIsAFaceOfTheObjectIsNotTakenForATable) {
+  const std::string mug = std::string(FCGRASP_SOURCE_DIR) + "/data/025_mug.ply";
+  const PlanRun r = Plan({mug, "--normals", "estimate", "--remove-plane"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("the removed plane is not under the object"));
+  EXPECT_THAT(r.err, HasSubstr("plan without --remove-plane"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // Over a real table the same check lets the scene through.
+  const Eigen::Vector3d sensor(0.45, 0.1, 0.35);
+  const std::string view = WriteView("can_on_table.pcd", TabletopView(0.03, 0.1, sensor), sensor);
+  const PlanRun table = Plan({view, "--remove-plane", "--cluster", "largest"});
+  EXPECT_THAT(table.err, ::testing::Not(HasSubstr("not under the object")));
+}
+
 // An object lower than twice the table clearance is refused with its height, at once.
 TEST(PlanCommandTest, AnObjectTooFlatToGraspIsRefusedWithItsHeight) {
   const Eigen::Vector3d sensor(0.4, 0.0, 0.4);

@@ -562,7 +562,9 @@ TEST(SynthesisTest, TheUnionCheckRefusesOnlyWhatTheExactCheckerRejects) {
       EXPECT_FALSE(closes) << "trial " << trial;
     } else {
       ++searched;
-      if (!r.grasps.empty()) EXPECT_TRUE(closes);
+      if (!r.grasps.empty()) {
+        EXPECT_TRUE(closes);
+      }
     }
   }
   EXPECT_GT(refused, 0);
