@@ -853,8 +853,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
               << "another neighbourhood (--normal-k), a larger --mu, or no bounds "
                  "(--normal-confidence off)\n";
     } else if (result.stop_reason == StopReason::kNoClosingSet) {
-      summary << object->size() - excluded << " of the " << object->size()
-              << " points can be contacts, too few to close a grasp with their cones";
+      summary << "the points that can be contacts (" << excluded << " of the " << object->size()
+              << " excluded) are too few to close a grasp with their cones";
       if (report.pipeline && report.pipeline->single_view) {
         summary << ". " << frontend::SingleViewAdvice(*report.pipeline);
       } else {

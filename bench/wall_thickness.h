@@ -21,13 +21,15 @@ inline std::vector<double> OtherSideDistance(const Eigen::Matrix3Xd& p, const Ei
   std::unordered_map<std::uint64_t, std::vector<int>> grid;
   auto key = [&](const Eigen::Vector3d& q, int dx, int dy, int dz) {
     const auto c = [&](double v, int d) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / reach)) + d +
-                                        (1 << 20)) &
+      return static_cast<std::uint64_t>(
+                 static_cast<std::int64_t>(std::clamp(std::floor(v / reach), -1e15, 1e15)) + d +
+                 (1 << 20)) &
              0x1fffff;
     };
     return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
   };
-  for (Eigen::Index i = 0; i < p.cols(); ++i) grid[key(p.col(i), 0, 0, 0)].push_back(static_cast<int>(i));
+  for (Eigen::Index i = 0; i < p.cols(); ++i)
+    grid[key(p.col(i), 0, 0, 0)].push_back(static_cast<int>(i));
   std::vector<double> out(static_cast<size_t>(p.cols()), reach);
   for (Eigen::Index i = 0; i < p.cols(); ++i) {
     double& t = out[static_cast<size_t>(i)];

@@ -111,6 +111,7 @@ int CloudTarget(const uint8_t* data, size_t size) {
     const SynthesisResult result = PlanGrasps(object, synthesis);
     CheckGrasps(object, synthesis, result);
   } catch (const std::invalid_argument&) {
+  } catch (const frontend::UngraspableObject&) {
   } catch (const std::exception& e) {
     Unexpected("the planning of a cloud", e);
   }

@@ -47,6 +47,9 @@ inline void CheckGrasps(const ObjectModel& object, const SynthesisOptions& optio
   if (!result.grasps.empty() && result.stop_reason == StopReason::kOneSidedForces) {
     Violated("grasps reported with the one-sided verdict");
   }
+  if (!result.grasps.empty() && result.stop_reason == StopReason::kNoClosingSet) {
+    Violated("grasps reported with the no-closing-set verdict");
+  }
   ExactCheckOptions exact;
   exact.compute_epsilon = false;  // the verdict is the invariant; epsilon costs a full hull
   const ExactClosureChecker checker(exact);

@@ -43,6 +43,8 @@ void Prepare(const frontend::Surface& surface, const frontend::PipelineOptions& 
     prepared = frontend::PrepareViews({surface}, options);
   } catch (const std::invalid_argument&) {
     return;
+  } catch (const frontend::UngraspableObject&) {
+    return;  // a valid input with nothing to grasp (too flat, no completion explains it)
   } catch (const std::exception& e) {
     Unexpected("PrepareViews", e);
   }

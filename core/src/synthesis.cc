@@ -664,7 +664,7 @@ void RunStreams(const SearchContext& ctx, long begin, long end, int threads,
 // all contacts' wrenches, and a subset of a set that does not positively span R^6 does not
 // either. Too many wrenches to check count as closing.
 bool UnionCloses(const SearchContext& ctx) {
-  const int m = ctx.options.cone_edges;
+  const int m = ctx.m;
   const long count = static_cast<long>(ctx.region.size()) * m;
   if (count > kUnionCheckWrenches) return true;
   WrenchMatrix w(6, count);

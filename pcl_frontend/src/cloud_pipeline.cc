@@ -308,12 +308,20 @@ void RefuseFaceAsTable(const Eigen::Matrix3Xd& p, const std::vector<int>& finite
                        double distance) {
   const Eigen::Vector3d n = plane.head<3>();
   const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector2d hi = -lo;
-  for (int i : object) {
-    const Eigen::Vector2d q(e1.dot(p.col(i)), e2.dot(p.col(i)));
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
+  if (object.empty()) return;
+  // The outline's box from the 5th to the 95th percentile along each axis: clutter left on the
+  // table beside the object (no clustering) must not make the object as wide as the table.
+  Eigen::Vector2d lo, hi;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d e = axis == 0 ? e1 : e2;
+    std::vector<double> along;
+    along.reserve(object.size());
+    for (int i : object) along.push_back(e.dot(p.col(i)));
+    const size_t a = along.size() / 20, b = along.size() - 1 - along.size() / 20;
+    std::nth_element(along.begin(), along.begin() + static_cast<long>(a), along.end());
+    lo(axis) = along[a];
+    std::nth_element(along.begin(), along.begin() + static_cast<long>(b), along.end());
+    hi(axis) = along[b];
   }
   const double margin = kTableMargin * (hi - lo).norm();
   long inliers = 0, beyond = 0;

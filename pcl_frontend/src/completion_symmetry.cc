@@ -71,8 +71,10 @@ std::vector<double> OverlapAngles(const ViewToComplete& v, const Eigen::Matrix3X
   const double cell = std::max(v.tolerance, 1e-12);
   auto key = [cell](const Eigen::Vector3d& q, int dx, int dy, int dz) {
     const auto c = [cell](double x, int d) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + d +
-                                        (1 << 20)) & 0x1fffff;
+      return static_cast<std::uint64_t>(
+                 static_cast<std::int64_t>(std::clamp(std::floor(x / cell), -1e15, 1e15)) + d +
+                 (1 << 20)) &
+             0x1fffff;
     };
     return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
   };
@@ -105,7 +107,8 @@ std::vector<double> OverlapAngles(const ViewToComplete& v, const Eigen::Matrix3X
       }
     }
     if (nearest < 0) continue;
-    const double cosine = std::clamp(mirrored_normals.col(i).dot(v.normals.col(nearest)), -1.0, 1.0);
+    const double cosine =
+        std::clamp(mirrored_normals.col(i).dot(v.normals.col(nearest)), -1.0, 1.0);
     angles.push_back(std::acos(cosine));
     pairs.emplace_back(i, nearest);
   }
@@ -126,9 +129,9 @@ std::vector<double> OverlapAngles(const ViewToComplete& v, const Eigen::Matrix3X
 }
 
 struct PlaneScore {
-  double free = 1.0;     // share of the mirrored points in free space
-  double hidden = 0.0;   // share behind the seen surface
-  double judged = 0.0;   // share the depth image judges at all
+  double free = 1.0;    // share of the mirrored points in free space
+  double hidden = 0.0;  // share behind the seen surface
+  double judged = 0.0;  // share the depth image judges at all
 };
 
 PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pts,
@@ -199,8 +202,7 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
     Eigen::Vector3d d;
     double t = 0.0;
   };
-  auto search = [&](double theta, double t0, double t1, double limit, double step,
-                    Choice* best) {
+  auto search = [&](double theta, double t0, double t1, double limit, double step, Choice* best) {
     const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
     for (size_t i = 0; i < sub.size(); ++i) along[i] = d.dot(sub[i]);
     std::vector<double> free;
@@ -211,7 +213,8 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
                                                         : std::numeric_limits<double>::infinity());
     }
     if (scores.empty()) return best->cost;
-    const size_t argmin = static_cast<size_t>(std::min_element(free.begin(), free.end()) - free.begin());
+    const size_t argmin =
+        static_cast<size_t>(std::min_element(free.begin(), free.end()) - free.begin());
     if (!std::isfinite(free[argmin])) return std::numeric_limits<double>::infinity();
     const double level = free[argmin] + kPlausible;
     size_t a = argmin, b = argmin;
@@ -267,8 +270,8 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
     range(theta, &lo, &hi);
     const double t = (std::cos(theta) * e1 + std::sin(theta) * e2).dot(anchor);
     Choice one;
-    const double cost = search(theta, t - 3 * coarse_step, t + 3 * coarse_step,
-                               hi + kMaxGap * span, coarse_step / 8, &one);
+    const double cost = search(theta, t - 3 * coarse_step, t + 3 * coarse_step, hi + kMaxGap * span,
+                               coarse_step / 8, &one);
     tried.emplace_back(theta, cost);
     if (one.cost < fine.cost) fine = one;
   }

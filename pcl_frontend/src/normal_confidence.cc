@@ -181,7 +181,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   tree.setInputCloud(cloud);
   const int k = std::min(neighbours, n);
 
-  std::vector<double> plane_error(q), spread(q), opposite(q), nearest(q);
+  std::vector<double> plane_error(q), spread(q), opposite(q), nearest(q), plane_residual(q);
   std::vector<QuadricFit> fits(q);
   pcl::Indices nb;
   std::vector<float> d2;
@@ -219,14 +219,19 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     const double standard_error =
         l(1) > 0 && count > 3 ? std::sqrt(l(0) / (count * l(1))) : M_PI;
     plane_error[r] = kNoiseSigmas * standard_error;
+    plane_residual[r] = std::sqrt(l(0));
     spread[r] = nb.size() > 1 ? largest : M_PI;
     opposite[r] = t;
     fits[r] = FitQuadric(points, normals, nb, i, c, eig.eigenvectors(), std::sqrt(l(1) + l(2)));
   }
+  // The noise: the quadrics' median residual, which the surface's bending does not inflate as
+  // it does a plane's; the planes' where no quadric could be fitted (fewer than
+  // kMinQuadricPoints neighbours).
   std::vector<double> residuals;
   for (const QuadricFit& f : fits) {
     if (f.ok) residuals.push_back(f.residual);
   }
+  if (residuals.empty()) residuals = plane_residual;
   out.noise = noise > 0 ? noise : Median(residuals);
   // The orientation itself resolves no finer than the points' spacing (OrientOutward's depth
   // test and neighbourhoods): on clean samples of a wall thinner than about two spacings it

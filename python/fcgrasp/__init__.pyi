@@ -25,7 +25,8 @@ class PlanResult:
     min_mu: npt.NDArray[np.float64]  # K, smallest mu at which the grasp is force closure
     observed: npt.NDArray[np.bool_]  # K x n, each contact seen (not predicted by a completion)
     tests: List[str]  # K, "basis", "cone", "cone-full" or "classic"
-    stop_reason: str  # found_all, iteration_limit, time_limit, one_sided_forces, too_few_contacts
+    stop_reason: str  # found_all, iteration_limit, time_limit, one_sided_forces, too_few_contacts,
+    # no_closing_set
     message: str  # the stop reason as one line
     stats: Dict[str, Union[int, float]]  # iterations, rejections, candidates_tested, elapsed_ms
     one_sided_direction: Optional[npt.NDArray[np.float64]]

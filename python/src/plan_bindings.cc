@@ -217,8 +217,10 @@ void DefinePlan(py::module_& m) {
       .def_readonly("tests", &PlanResult::tests, "K: the test that accepted each grasp")
       .def_readonly("stop_reason", &PlanResult::stop_reason,
                     "found_all, iteration_limit, time_limit, one_sided_forces (no grasp "
-                    "exists: every friction cone lies in one open half-space) or "
-                    "too_few_contacts (the uncertain normals excluded)")
+                    "exists: every friction cone lies in one open half-space), "
+                    "too_few_contacts (the uncertain normals excluded) or no_closing_set (the "
+                    "wrenches of all the points that can be contacts, with their cones, do "
+                    "not close together)")
       .def_readonly("message", &PlanResult::message, "the stop reason as one line")
       .def_readonly("stats", &PlanResult::stats,
                     "counters of the loop (iterations, rejections, candidates_tested) and "

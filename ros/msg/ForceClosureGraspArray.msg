@@ -1,7 +1,7 @@
 # The grasps planned for one cloud.
 uint8 OK = 0               # grasps found
 uint8 NO_GRASP = 1         # none found within the planner's limits (message says which)
-uint8 NO_GRASP_EXISTS = 2  # every friction cone in one open half-space, or all the contacts' wrenches together not force closure
+uint8 NO_GRASP_EXISTS = 2  # every friction cone in one open half-space, or all the contacts' wrenches (cones narrowed by their bounds) together not force closure
 uint8 BAD_INPUT = 3        # the cloud or the request is invalid (message names the problem)
 
 std_msgs/Header header              # frame_id and stamp of the input cloud

@@ -180,8 +180,12 @@ PlannerParams ReadParams(const ros::NodeHandle& nh) {
   if (p.views > 1 && p.fixed_frame.empty()) {
     Bad("~views ", p.views, " needs ~fixed_frame: views are merged in a fixed frame");
   }
-  if (p.views > 1 && f.complete != frontend::Completion::kNone &&
-      f.complete != frontend::Completion::kDefault) {
+  // Merged views see the object from around it: the default completes nothing there, not even
+  // the first view while the others are still to come.
+  if (p.views > 1 && f.complete == frontend::Completion::kDefault) {
+    f.complete = frontend::Completion::kNone;
+  }
+  if (p.views > 1 && f.complete != frontend::Completion::kNone) {
     Bad("~complete works on one view; ~views is ", p.views, " (set one of them to none / 1)");
   }
   p.tf_timeout = Param(nh, "tf_timeout", p.tf_timeout);
@@ -306,6 +310,11 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
                  std::to_string(out.excluded_orientation) + " may point inward, " +
                  std::to_string(out.excluded_normal_error) +
                  " with an error bound beyond the friction angle)";
+    }
+    // A single view's completion, chosen or not, and why (the message has no field for it).
+    const frontend::PipelineReport& pr = prepared.report;
+    if (pr.single_view && !pr.completion_reason.empty()) {
+      excluded += "; single view: " + pr.completion_reason;
     }
     if (r.grasps.empty() && r.stop_reason == StopReason::kNoClosingSet) {
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS,

@@ -184,8 +184,9 @@ struct PipelineReport {
   bool file_normals_reoriented = false;
   /// The completion used: "none", "symmetry", "cylinder", "sphere" or "box".
   std::string completion = "none";
-  /// Why it was chosen, in a few words ("a single view over a removed table, --complete auto by
-  /// default"; "a single view with no support: --remove-plane or --up completes it").
+  /// Why it was chosen, in a few words ("a single view over a removed table: completed by
+  /// default (--complete none turns it off)", "a single view with no support: not completed
+  /// (...)", "not completed: no completion explains the view (...)").
   std::string completion_reason;
   int predicted_points = 0;   ///< points the completion added, at full resolution
   /// Share of the added points that lie where the sensor saw empty space (the visibility score
