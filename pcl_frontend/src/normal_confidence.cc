@@ -135,15 +135,11 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
   };
   const Eigen::Vector3d lp = local(points.col(i));
   const double up = lp(2), vp = lp(1);
-  // The gradient's Jacobian in the coefficients at (u, v): its covariance is variance J A^-1 J^T.
-  const Eigen::Matrix<double, 6, 6> inverse = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
-  auto jacobian = [](double u, double v) {
-    Eigen::Matrix<double, 2, 6> jac;
-    jac << 2 * u, v, 0, 1, 0, 0, 0, u, 2 * v, 0, 1, 0;
-    return jac;
-  };
-  const Eigen::Matrix<double, 2, 6> jac = jacobian(up, vp);
-  const Eigen::Matrix2d cov = variance * jac * inverse * jac.transpose();
+  // The gradient's Jacobian in the coefficients at the point: its covariance is
+  // variance J A^-1 J^T.
+  Eigen::Matrix<double, 2, 6> jac;
+  jac << 2 * up, vp, 0, 1, 0, 0, 0, up, 2 * vp, 0, 1, 0;
+  const Eigen::Matrix2d cov = variance * jac * ldlt.solve(jac.transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov, Eigen::EigenvaluesOnly);
   fit.standard_error = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
   const Eigen::Vector3d nq = normal_at(up, vp);

@@ -29,7 +29,8 @@ Samples BoxSurface(const Eigen::Vector3d& size, int count, double noise, std::ui
   std::uniform_real_distribution<double> unit(-0.5, 0.5);
   std::normal_distribution<double> gauss(0.0, noise);
   const double areas[3] = {size.y() * size.z(), size.x() * size.z(), size.x() * size.y()};
-  std::discrete_distribution<int> face({areas[0], areas[0], areas[1], areas[1], areas[2], areas[2]});
+  std::discrete_distribution<int> face(
+      {areas[0], areas[0], areas[1], areas[1], areas[2], areas[2]});
   Samples s;
   s.cloud.points.resize(3, count);
   s.truth.resize(3, count);
@@ -66,6 +67,26 @@ SynthesisResult Plan(const PreparedObject& p, int grasps = 5) {
   return PlanGrasps(ObjectModel(p.points, p.normals, mo, p.uncertainty), so);
 }
 
+// Every grasp of `p` holds with the true normals (`truth`, by input index) at its contacts, each
+// contact's cone rebuilt around its true normal and decided by the exact checker.
+void ExpectHoldWithTrueNormals(const PreparedObject& p, const Eigen::Matrix3Xd& truth_by_source,
+                               const std::vector<Grasp>& grasps) {
+  ObjectModelOptions mo;
+  mo.torque_reference = p.torque_reference;
+  mo.torque_scale = p.torque_scale;
+  Eigen::Matrix3Xd truth(3, p.points.cols());
+  for (Eigen::Index k = 0; k < p.points.cols(); ++k)
+    truth.col(k) = truth_by_source.col(p.source_index[k]);
+  const ObjectModel real(p.points, truth, mo);
+  const FrictionCone cone(0.5, 3);
+  const ExactClosureChecker checker;
+  for (Grasp g : grasps) {
+    for (size_t c = 0; c < g.contacts.size(); ++c)
+      g.edges[c] = cone.Edges(truth.col(g.contacts[c]));
+    EXPECT_TRUE(checker.Check(GraspWrenches(real, g)).force_closure);
+  }
+}
+
 // The distance from a point to the nearest edge of the box (the lines where two faces meet).
 double EdgeDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& size) {
   const Eigen::Vector3d gap = (0.5 * size - p.cwiseAbs()).cwiseAbs();  // to each face's plane
@@ -99,8 +120,8 @@ TEST(NormalConfidence, OnACubeTheEdgesAreExcludedAndTheFacesKept) {
       ++centres;
       centres_kept += !out;
     }
-    const double angle = std::acos(std::clamp(
-        p.normals.col(k).dot(s.truth.col(p.source_index[k])), -1.0, 1.0));
+    const double angle =
+        std::acos(std::clamp(p.normals.col(k).dot(s.truth.col(p.source_index[k])), -1.0, 1.0));
     covered += angle <= p.uncertainty.error(k);
   }
   EXPECT_EQ(excluded, r.stats.excluded_normal_error);
@@ -171,8 +192,8 @@ BoundFigures Figures(const PreparedObject& p, const Samples& s, Select which) {
   long covered = 0, false_excluded = 0;
   for (Eigen::Index k = 0; k < p.points.cols(); ++k) {
     if (!which(p.points.col(k))) continue;
-    const double angle = std::acos(std::clamp(
-        p.normals.col(k).dot(s.truth.col(p.source_index[k])), -1.0, 1.0));
+    const double angle =
+        std::acos(std::clamp(p.normals.col(k).dot(s.truth.col(p.source_index[k])), -1.0, 1.0));
     bounds.push_back(p.uncertainty.error(k));
     errors.push_back(angle);
     covered += angle <= p.uncertainty.error(k);
@@ -200,9 +221,8 @@ TEST(NormalConfidence, OnACylinderAndASphereTheBoundCoversTheErrorAndStaysTight)
   const Samples cylinder = CylinderSurface(0.04, 0.12, 30000, kNoise, 4);
   const PreparedObject pc = PrepareObject(cylinder.cloud, Estimated());
   // The side away from the rims: a curved surface, no edge within the neighbourhoods.
-  const BoundFigures side = Figures(pc, cylinder, [](const Eigen::Vector3d& q) {
-    return std::abs(q.z()) < 0.04;
-  });
+  const BoundFigures side =
+      Figures(pc, cylinder, [](const Eigen::Vector3d& q) { return std::abs(q.z()) < 0.04; });
   EXPECT_GT(side.points, 500);
   EXPECT_GE(side.coverage, 0.95);
   EXPECT_LE(side.tightness, 5.0);
@@ -245,20 +265,7 @@ TEST(NormalConfidence, TheCoarseSphereWithEstimatedNormalsGivesGraspsThatHold) {
   const PreparedObject p = PrepareObject(cloud, Estimated());
   const SynthesisResult r = Plan(p);
   ASSERT_EQ(r.grasps.size(), 5u) << Describe(r.stop_reason, SynthesisOptions{});
-  ObjectModelOptions mo;
-  mo.torque_reference = p.torque_reference;
-  mo.torque_scale = p.torque_scale;
-  Eigen::Matrix3Xd truth(3, p.points.cols());
-  for (Eigen::Index k = 0; k < p.points.cols(); ++k) {
-    truth.col(k) = sphere.normals().col(p.source_index[k]);
-  }
-  const ObjectModel real(p.points, truth, mo);
-  const FrictionCone cone(0.5, 3);
-  const ExactClosureChecker checker;
-  for (Grasp g : r.grasps) {
-    for (size_t c = 0; c < g.contacts.size(); ++c) g.edges[c] = cone.Edges(truth.col(g.contacts[c]));
-    EXPECT_TRUE(checker.Check(GraspWrenches(real, g)).force_closure);
-  }
+  ExpectHoldWithTrueNormals(p, sphere.normals(), r.grasps);
 }
 
 // A plate 1.2 mm thick (its two sides closer than the noise can separate): nearly every point
@@ -330,18 +337,7 @@ TEST(NormalConfidence, AFileWithNormalsFlippedAtRandomIsReoriented) {
   EXPECT_GE(outward, b.points.cols() - 3);
   const SynthesisResult rb = Plan(b, 10);
   ASSERT_EQ(rb.grasps.size(), 10u);
-  ObjectModelOptions mo;
-  mo.torque_reference = b.torque_reference;
-  mo.torque_scale = b.torque_scale;
-  Eigen::Matrix3Xd truth(3, b.points.cols());
-  for (Eigen::Index k = 0; k < b.points.cols(); ++k) truth.col(k) = s.truth.col(b.source_index[k]);
-  const ObjectModel real(b.points, truth, mo);
-  const FrictionCone cone(0.5, 3);
-  const ExactClosureChecker checker;
-  for (Grasp g : rb.grasps) {
-    for (size_t c = 0; c < g.contacts.size(); ++c) g.edges[c] = cone.Edges(truth.col(g.contacts[c]));
-    EXPECT_TRUE(checker.Check(GraspWrenches(real, g)).force_closure);
-  }
+  ExpectHoldWithTrueNormals(b, s.truth, rb.grasps);
 
   o.orientation = NormalOrientation::kKeep;
   const PreparedObject kept = PrepareObject(flipped, o);
