@@ -216,6 +216,8 @@ struct Tally {
   // Every planner point the completion predicted, in every view that completed (not only the
   // views with grasps): its distance to the true mesh and its normal's angle to the true face's.
   std::vector<double> predicted_distance_mm, predicted_normal_deg;
+  // Of those points, how many have their true normal error within the bound they were given.
+  long predicted_points = 0, predicted_covered = 0;
   std::map<std::string, int> completions;  // "symmetry", ..., or "failed"
   std::vector<std::string> notes;          // per view: what the completion said (--verbose)
   // Grasps and those that hold, by their number of contacts on predicted points (0 to 4+).
@@ -235,6 +237,8 @@ struct Tally {
                                  t.predicted_distance_mm.end());
     predicted_normal_deg.insert(predicted_normal_deg.end(), t.predicted_normal_deg.begin(),
                                 t.predicted_normal_deg.end());
+    predicted_points += t.predicted_points;
+    predicted_covered += t.predicted_covered;
     for (const auto& [k, n] : t.completions) completions[k] += n;
     for (size_t k = 0; k < by_predicted.size(); ++k) {
       by_predicted[k] += t.by_predicted[k];
@@ -265,6 +269,8 @@ struct Tally {
               {"p95", Quantile(predicted_distance_mm, 0.95)}}},
             {"predicted_normal_error_deg",
              {{"median", Median(predicted_normal_deg)}, {"p95", Quantile(predicted_normal_deg, 0.95)}}},
+            {"predicted_within_bound",
+             predicted_points ? 1.0 * predicted_covered / predicted_points : 0.0},
             {"seconds_per_view", {{"median", Median(seconds)}, {"max", Quantile(seconds, 1.0)}}},
             {"completions", c},
             {"by_predicted_contacts", by}};
@@ -309,8 +315,10 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
     int tri = 0;
     const Eigen::Vector3d q = s.object->Closest(obj.points.col(k), &tri);
     t->predicted_distance_mm.push_back(1000 * (q - obj.points.col(k)).norm());
-    t->predicted_normal_deg.push_back(
-        std::acos(std::clamp(obj.normals.col(k).dot(s.face_normals.col(tri)), -1.0, 1.0)) * 180 / kPi);
+    const double error = std::acos(std::clamp(obj.normals.col(k).dot(s.face_normals.col(tri)), -1.0, 1.0));
+    t->predicted_normal_deg.push_back(error * 180 / kPi);
+    ++t->predicted_points;
+    t->predicted_covered += error <= obj.uncertainty.error(k) ? 1 : 0;
   }
   t->notes.push_back(obj.report.completion + " (" + obj.report.completion_candidates + ")");
   ObjectModelOptions mo;
@@ -466,8 +474,8 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << " grasps per view, at most " << so.max_predicted
       << " predicted contacts per grasp; every grasp judged on the true mesh\n"
       << "object                 views  with grasps  grasps  hold on true mesh  contact error "
-         "mm (median / p95)  predicted: mm (median / p95)  deg (median / p95)  s/view  "
-         "completions\n";
+         "mm (median / p95)  predicted: mm (median / p95)  deg (median / p95)  in bound  "
+         "s/view  completions\n";
   Tally all, primitive, eligible;
   std::string eligible_names, other_names;
   ordered_json rows = ordered_json::array();
@@ -505,7 +513,9 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
         << F(Median(t.predicted_distance_mm), 1) << " / " << std::setw(6)
         << F(Quantile(t.predicted_distance_mm, 0.95), 1) << std::setw(10)
         << F(Median(t.predicted_normal_deg), 1) << " / " << std::setw(5)
-        << F(Quantile(t.predicted_normal_deg, 0.95), 1) << std::setw(9) << F(Median(t.seconds), 2)
+        << F(Quantile(t.predicted_normal_deg, 0.95), 1) << std::setw(8)
+        << F(t.predicted_points ? 100.0 * t.predicted_covered / t.predicted_points : 0.0, 1) << " %"
+        << std::setw(8) << F(Median(t.seconds), 2)
         << "  " << used << "\n";
     if (verbose) {
       for (size_t k = 0; k < t.notes.size(); ++k) {
@@ -547,7 +557,9 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << F(Median(all.predicted_distance_mm), 1) << " mm, 95th percentile "
       << F(Quantile(all.predicted_distance_mm, 0.95), 1) << " mm away; normals "
       << F(Median(all.predicted_normal_deg), 1) << " deg off (median), "
-      << F(Quantile(all.predicted_normal_deg, 0.95), 1) << " deg (95th percentile)\n"
+      << F(Quantile(all.predicted_normal_deg, 0.95), 1) << " deg (95th percentile), within their "
+      << "bound at " << F(all.predicted_points ? 100.0 * all.predicted_covered / all.predicted_points : 0.0, 1)
+      << " % of " << all.predicted_points << " points\n"
       << "contacts moved to the true surface: median " << F(Median(all.contact_error_mm), 2)
       << " mm, 95th percentile " << F(Quantile(all.contact_error_mm, 0.95), 2)
       << " mm (seen contacts " << F(Median(all.seen_error_mm), 2) << ", predicted "

@@ -26,8 +26,7 @@ constexpr double kMaxFreeSpace = 0.15;
 constexpr double kMinFit = 0.7;
 // A candidate must add at least this many points per seen point: less completes nothing.
 constexpr double kMinAdded = 0.1;
-// Free-space shares within this of each other tie; a primitive then wins over the mirror image
-// (its surface is closed and its normals exact), and the better fit among primitives.
+// Free-space shares within this of each other tie (Rank decides).
 constexpr double kTie = 0.02;
 
 std::string Percent(double share) {
@@ -110,49 +109,71 @@ CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int
   return CompleteView(v, o.complete, candidates);
 }
 
-CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates) {
-  std::vector<CompletedShape> shapes;
-  if (how == Completion::kSymmetry || how == Completion::kAuto) {
-    shapes.push_back(CompleteBySymmetry(v));
+namespace {
+
+// Marks `s` failed when it contradicts the view, and appends its figures to `candidates`.
+void Judge(CompletedShape* s, double seen, std::string* candidates) {
+  if (s->failure.empty() && s->fit < kMinFit) s->failure = "fits " + Percent(s->fit) + " of the seen points";
+  if (s->failure.empty() && s->free_space > kMaxFreeSpace) {
+    s->failure = Percent(s->free_space) + " of its points where the sensor saw empty space";
   }
-  if (how == Completion::kPrimitive || how == Completion::kAuto) {
-    for (CompletedShape& s : CompleteByPrimitives(v)) shapes.push_back(std::move(s));
+  if (s->failure.empty() && s->points.cols() < kMinAdded * seen) {
+    s->failure = "adds " + std::to_string(s->points.cols()) + " unseen points";
   }
-  const double seen = static_cast<double>(v.points.cols());
+  if (!candidates->empty()) candidates->append("; ");
+  candidates->append(s->name + ": ");
+  candidates->append(s->failure.empty()
+                         ? Percent(s->free_space) + " in empty space, fits " + Percent(s->fit)
+                         : s->failure);
+}
+
+// On a tie, a primitive goes before a mirror image (its surface is closed and its normals
+// exact), and a vertical mirror before the horizontal one: most standing objects are symmetric
+// about a vertical plane (Bohg et al.), and a standing apple or box about both, where the
+// vertical mirror's image, the back, is what grasps need.
+int Rank(const CompletedShape& s) {
+  if (s.name == "horizontal symmetry") return 0;
+  return s.name == "symmetry" ? 1 : 2;
+}
+
+// The best of the candidates that explain the view, or -1: the least free space; on a tie the
+// higher Rank, then the better fit.
+int Best(const std::vector<CompletedShape>& shapes) {
   int best = -1;
-  candidates->clear();
   for (size_t k = 0; k < shapes.size(); ++k) {
-    CompletedShape& s = shapes[k];
-    if (s.failure.empty() && s.fit < kMinFit) {
-      s.failure = "fits " + Percent(s.fit) + " of the seen points";
-    }
-    if (s.failure.empty() && s.free_space > kMaxFreeSpace) {
-      s.failure = Percent(s.free_space) + " of its points where the sensor saw empty space";
-    }
-    if (s.failure.empty() && s.points.cols() < kMinAdded * seen) {
-      s.failure = "adds " + std::to_string(s.points.cols()) + " unseen points";
-    }
-    if (!candidates->empty()) candidates->append("; ");
-    candidates->append(s.name + ": ");
-    if (s.failure.empty()) {
-      candidates->append(Percent(s.free_space) + " in empty space, fits " + Percent(s.fit));
-    } else {
-      candidates->append(s.failure);
-    }
+    const CompletedShape& s = shapes[k];
     if (!s.failure.empty()) continue;
     if (best < 0) {
       best = static_cast<int>(k);
       continue;
     }
-    const CompletedShape& b = shapes[best];
+    const CompletedShape& b = shapes[static_cast<size_t>(best)];
     const bool tie = std::abs(s.free_space - b.free_space) <= kTie;
-    const bool primitive_over_mirror = b.name == "symmetry";
-    if ((!tie && s.free_space < b.free_space) || (tie && (primitive_over_mirror || s.fit > b.fit))) {
-      best = static_cast<int>(k);
-    }
+    const bool better = tie ? (Rank(s) != Rank(b) ? Rank(s) > Rank(b) : s.fit > b.fit)
+                            : s.free_space < b.free_space;
+    if (better) best = static_cast<int>(k);
   }
+  return best;
+}
+
+}  // namespace
+
+CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates) {
+  const bool mirror = how == Completion::kSymmetry || how == Completion::kAuto;
+  std::vector<CompletedShape> shapes;
+  if (mirror) {
+    shapes.push_back(CompleteBySymmetry(v));
+    shapes.push_back(CompleteByHorizontalSymmetry(v));
+  }
+  if (how == Completion::kPrimitive || how == Completion::kAuto) {
+    for (CompletedShape& s : CompleteByPrimitives(v)) shapes.push_back(std::move(s));
+  }
+  const double seen = static_cast<double>(v.points.cols());
+  candidates->clear();
+  for (CompletedShape& s : shapes) Judge(&s, seen, candidates);
+  const int best = Best(shapes);
   if (best < 0) throw CompletionFailed("no completion explains the view (" + *candidates + ")");
-  return std::move(shapes[best]);
+  return std::move(shapes[static_cast<size_t>(best)]);
 }
 
 }  // namespace fcgrasp::frontend::internal

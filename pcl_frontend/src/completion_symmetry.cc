@@ -5,6 +5,13 @@
 // sensor among the plausible ones, which hides the most of its image behind the seen surface,
 // is kept: further planes are just as consistent with what was seen, but invent more.
 //
+// An object lying on its side (a drill, a hammer, a banana) is rarely symmetric about a vertical
+// plane, but is about the horizontal plane halfway up: the lower half, which a camera above
+// never sees, is the upper half's mirror image. That plane is searched by offset between the
+// support and the view's top, with the same score. In `fcgrasp bench singleview` it took the
+// power drill from 1 to 16 views of 16 with grasps, the hammer from 5 to 13, the banana from
+// 1 to 9 (CompleteView prefers a vertical plane on a tie).
+//
 // A plane is evidence only where the sensor can judge its image. An image outside the depth
 // image, or over pixels with no depth, scores "no point in free space" for want of any test:
 // in single views of everyday objects 27 of 37 symmetry completions had won so, their images
@@ -162,135 +169,71 @@ PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pt
   return {free / n, hidden / n, 1.0 - unknown / n};
 }
 
-}  // namespace
+// A plane: unit normal d, offset t (the plane d.q = t), and the cost of the search that chose it.
+struct Choice {
+  double cost = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d d = Eigen::Vector3d::UnitX();
+  double t = 0.0;
+};
 
-CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
-  CompletedShape out;
-  out.name = "symmetry";
-  const Eigen::Index n = v.points.cols();
+// The planes d.q = t for t from `t0` in `step`s up to min(t1, limit), scored on the subsample
+// `sub`: the best offset is the middle of the plateau of least free space around its minimum.
+// Seen from above, a plane too far back mirrors points above the object's silhouette, where the
+// sensor saw the table behind it, and a plane too near mirrors them in front of the seen
+// surface: the plateau brackets the true plane. Its cost adds the share of mirrored points that
+// are not hidden: a plane across the view mirrors the view onto itself and adds nothing hidden.
+// Offsets past `limit` (detached images) and planes whose image the depth image cannot judge
+// break the plateau. Returns the cost at d (infinite when nothing is judged), and keeps the
+// cheaper plane in `best`.
+double SearchOffsets(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& sub,
+                     const Eigen::Vector3d& d, double t0, double t1, double limit, double step,
+                     Choice* best) {
+  std::vector<double> along(sub.size());
+  for (size_t i = 0; i < sub.size(); ++i) along[i] = d.dot(sub[i]);
+  std::vector<double> free;
+  std::vector<PlaneScore> scores;
+  for (double t = t0; t <= std::min(t1, limit); t += step) {
+    scores.push_back(Score(v, sub, along, d, t));
+    free.push_back(scores.back().judged >= kMinJudged ? scores.back().free
+                                                      : std::numeric_limits<double>::infinity());
+  }
+  if (scores.empty()) return std::numeric_limits<double>::infinity();
+  const size_t argmin =
+      static_cast<size_t>(std::min_element(free.begin(), free.end()) - free.begin());
+  if (!std::isfinite(free[argmin])) return std::numeric_limits<double>::infinity();
+  const double level = free[argmin] + kPlausible;
+  size_t a = argmin, b = argmin;
+  while (a > 0 && free[a - 1] <= level) --a;
+  while (b + 1 < free.size() && free[b + 1] <= level) ++b;
+  const size_t mid = (a + b) / 2;
+  const double cost = free[mid] + kVisibleWeight * (1.0 - scores[mid].hidden);
+  if (cost < best->cost) {
+    best->cost = cost;
+    best->d = d;
+    best->t = t0 + step * static_cast<double>(mid);
+  }
+  return cost;
+}
+
+std::vector<Eigen::Vector3d> ScoringSubsample(const Eigen::Matrix3Xd& points) {
+  const Eigen::Index n = points.cols();
   const Eigen::Index stride = std::max<Eigen::Index>(1, n / kScoringPoints);
   std::vector<Eigen::Vector3d> sub;
-  for (Eigen::Index i = 0; i < n; i += stride) sub.push_back(v.points.col(i));
-  const Eigen::Vector3d centre = v.points.rowwise().mean();
-  const Eigen::Vector3d& up = v.support.up;
-  // Horizontal axes: e1 along the horizontal viewing direction (any, when looking straight down).
-  Eigen::Vector3d look = centre - v.view.sensor();
-  look -= up * up.dot(look);
-  if (look.norm() < 1e-6) look = up.unitOrthogonal();
-  const Eigen::Vector3d e1 = look.normalized();
-  const Eigen::Vector3d e2 = up.cross(e1);
-  // The seen footprint's size: the furthest an offset can go behind the view.
-  double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = -lo1;
-  for (const Eigen::Vector3d& q : sub) {
-    lo1 = std::min(lo1, e1.dot(q));
-    hi1 = std::max(hi1, e1.dot(q));
-    lo2 = std::min(lo2, e2.dot(q));
-    hi2 = std::max(hi2, e2.dot(q));
-  }
-  const double span = std::max(hi1 - lo1, hi2 - lo2);
+  for (Eigen::Index i = 0; i < n; i += stride) sub.push_back(points.col(i));
+  return sub;
+}
 
-  // Per orientation, the offsets t from `t0` in `step`s up to `t1`: the best offset is the middle
-  // of the plateau of least free space around its minimum. Seen from above, a plane too far
-  // back mirrors points above the object's silhouette, where the sensor saw the table behind
-  // it, and a plane too near mirrors them in front of the seen surface: the plateau brackets
-  // the true plane. Its cost adds the share of mirrored points that are not hidden: a plane
-  // across the view mirrors the view onto itself and adds nothing hidden. Offsets past `limit`
-  // (detached images) and planes whose image the depth image cannot judge break the plateau.
-  std::vector<double> along(sub.size());
-  struct Choice {
-    double cost = std::numeric_limits<double>::infinity();
-    Eigen::Vector3d d;
-    double t = 0.0;
-  };
-  auto search = [&](double theta, double t0, double t1, double limit, double step, Choice* best) {
-    const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
-    for (size_t i = 0; i < sub.size(); ++i) along[i] = d.dot(sub[i]);
-    std::vector<double> free;
-    std::vector<PlaneScore> scores;
-    for (double t = t0; t <= std::min(t1, limit); t += step) {
-      scores.push_back(Score(v, sub, along, d, t));
-      free.push_back(scores.back().judged >= kMinJudged ? scores.back().free
-                                                        : std::numeric_limits<double>::infinity());
-    }
-    if (scores.empty()) return best->cost;
-    const size_t argmin =
-        static_cast<size_t>(std::min_element(free.begin(), free.end()) - free.begin());
-    if (!std::isfinite(free[argmin])) return std::numeric_limits<double>::infinity();
-    const double level = free[argmin] + kPlausible;
-    size_t a = argmin, b = argmin;
-    while (a > 0 && free[a - 1] <= level) --a;
-    while (b + 1 < free.size() && free[b + 1] <= level) ++b;
-    const size_t mid = (a + b) / 2;
-    const double cost = free[mid] + kVisibleWeight * (1.0 - scores[mid].hidden);
-    if (cost < best->cost) {
-      best->cost = cost;
-      best->d = d;
-      best->t = t0 + step * static_cast<double>(mid);
-    }
-    return cost;
-  };
-  auto range = [&](double theta, double* lo, double* hi) {
-    const Eigen::Vector3d d = std::cos(theta) * e1 + std::sin(theta) * e2;
-    *lo = std::numeric_limits<double>::infinity();
-    *hi = -*lo;
-    for (const Eigen::Vector3d& q : sub) {
-      *lo = std::min(*lo, d.dot(q));
-      *hi = std::max(*hi, d.dot(q));
-    }
-  };
-  // Coarse: every 5 degrees, offsets from the view's front to a footprint behind its back.
-  Choice coarse;
-  double coarse_theta = 0.0, coarse_step = 0.0;
-  for (int k = 0; k < kOrientations; ++k) {
-    const double theta = -kPi / 2 + kPi * k / kOrientations;
-    double lo, hi;
-    range(theta, &lo, &hi);
-    const double step = std::max(v.spacing, (hi + span - lo) / kOffsets);
-    const double before = coarse.cost;
-    search(theta, lo, hi + span, hi + kMaxGap * span, step, &coarse);
-    if (coarse.cost < before) {
-      coarse_theta = theta;
-      coarse_step = step;
-    }
-  }
-  if (!std::isfinite(coarse.cost)) {
-    out.failure = "its mirror images fall where the sensor cannot judge them";
-    return out;
-  }
-  // Fine: 1 degree and an eighth of the coarse step around the coarse choice, each plane through
-  // the coarse plane's point nearest the view's centre. The orientations whose cost stays
-  // within kPlausible of the best are the plane's uncertainty: a mirrored normal turns by twice
-  // the plane's tilt.
-  const Eigen::Vector3d anchor = centre - (coarse.d.dot(centre) - coarse.t) * coarse.d;
-  Choice fine;
-  std::vector<std::pair<double, double>> tried;  // (theta, cost)
-  for (int k = -4; k <= 4; ++k) {
-    const double theta = coarse_theta + k * kPi / 180;
-    double lo, hi;
-    range(theta, &lo, &hi);
-    const double t = (std::cos(theta) * e1 + std::sin(theta) * e2).dot(anchor);
-    Choice one;
-    const double cost = search(theta, t - 3 * coarse_step, t + 3 * coarse_step, hi + kMaxGap * span,
-                               coarse_step / 8, &one);
-    tried.emplace_back(theta, cost);
-    if (one.cost < fine.cost) fine = one;
-  }
-  const Choice& chosen = std::isfinite(fine.cost) ? fine : coarse;
-  const Eigen::Vector3d best_d = chosen.d;
-  const double best_t = chosen.t;
-  const double best_theta = std::atan2(best_d.dot(e2), best_d.dot(e1));
-  double tilt = 0.5 * kPi / 180;  // half the fine step, at least
-  for (const auto& [theta, cost] : tried) {
-    if (cost <= chosen.cost + kPlausible) tilt = std::max(tilt, std::abs(theta - best_theta));
-  }
-  out.normal_error = 2.0 * tilt;
-
-  // The whole view mirrored about the best plane; its points that fall on the seen surface
-  // (or in free space) are not new.
+// The whole view mirrored about the plane; its points that fall on the seen surface (or in free
+// space) are not new. `plane_error` is what the plane's own uncertainty turns a mirrored normal
+// by; the image's disagreement with the seen normals where it meets them raises it.
+CompletedShape MirrorAbout(const ViewToComplete& v, const Choice& plane, double plane_error,
+                           CompletedShape out) {
+  const Eigen::Index n = v.points.cols();
+  const Eigen::Vector3d& d = plane.d;
   Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    mirrored.col(i) = v.points.col(i) - 2.0 * (best_d.dot(v.points.col(i)) - best_t) * best_d;
-    mirrored_normals.col(i) = v.normals.col(i) - 2.0 * best_d.dot(v.normals.col(i)) * best_d;
+    mirrored.col(i) = v.points.col(i) - 2.0 * (d.dot(v.points.col(i)) - plane.t) * d;
+    mirrored_normals.col(i) = v.normals.col(i) - 2.0 * d.dot(v.normals.col(i)) * d;
   }
   std::vector<int> kept, overlap;
   out.free_space = FreeSpaceShare(v, mirrored, &kept, &overlap);
@@ -300,7 +243,7 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
                   std::to_string(disagreement.size()) + " points, too few to check it";
     return out;
   }
-  out.normal_error = std::max(out.normal_error, Quantile(disagreement, kOverlapQuantile));
+  out.normal_error = std::max(plane_error, Quantile(disagreement, kOverlapQuantile));
   out.points.resize(3, kept.size());
   out.normals.resize(3, kept.size());
   out.origin.resize(kept.size());
@@ -311,6 +254,120 @@ CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
   }
   out.fit = 1.0;  // a mirror image explains every seen point (itself)
   return out;
+}
+
+// The vertical planes: orientations every 5 degrees, then every degree around the best. Sets
+// `error` to what the plane's uncertainty turns a mirrored normal by.
+Choice SearchVerticalPlanes(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& sub,
+                            double* error) {
+  const Eigen::Vector3d centre = v.points.rowwise().mean();
+  const Eigen::Vector3d& up = v.support.up;
+  // Horizontal axes: e1 along the horizontal viewing direction (any, when looking straight down).
+  Eigen::Vector3d look = centre - v.view.sensor();
+  look -= up * up.dot(look);
+  if (look.norm() < 1e-6) look = up.unitOrthogonal();
+  const Eigen::Vector3d e1 = look.normalized();
+  const Eigen::Vector3d e2 = up.cross(e1);
+  const auto direction = [&](double theta) -> Eigen::Vector3d {
+    return std::cos(theta) * e1 + std::sin(theta) * e2;
+  };
+  auto range = [&](const Eigen::Vector3d& d, double* lo, double* hi) {
+    *lo = std::numeric_limits<double>::infinity();
+    *hi = -*lo;
+    for (const Eigen::Vector3d& q : sub) {
+      *lo = std::min(*lo, d.dot(q));
+      *hi = std::max(*hi, d.dot(q));
+    }
+  };
+  // The seen footprint's size: the furthest an offset can go behind the view.
+  double lo1, hi1, lo2, hi2;
+  range(e1, &lo1, &hi1);
+  range(e2, &lo2, &hi2);
+  const double span = std::max(hi1 - lo1, hi2 - lo2);
+
+  // Coarse: every 5 degrees, offsets from the view's front to a footprint behind its back.
+  Choice coarse;
+  double coarse_theta = 0.0, coarse_step = 0.0;
+  for (int k = 0; k < kOrientations; ++k) {
+    const double theta = -kPi / 2 + kPi * k / kOrientations;
+    double lo, hi;
+    range(direction(theta), &lo, &hi);
+    const double step = std::max(v.spacing, (hi + span - lo) / kOffsets);
+    const double before = coarse.cost;
+    SearchOffsets(v, sub, direction(theta), lo, hi + span, hi + kMaxGap * span, step, &coarse);
+    if (coarse.cost < before) {
+      coarse_theta = theta;
+      coarse_step = step;
+    }
+  }
+  if (!std::isfinite(coarse.cost)) return coarse;
+  // Fine: 1 degree and an eighth of the coarse step around the coarse choice, each plane through
+  // the coarse plane's point nearest the view's centre. The orientations whose cost stays
+  // within kPlausible of the best are the plane's uncertainty: a mirrored normal turns by twice
+  // the plane's tilt.
+  const Eigen::Vector3d anchor = centre - (coarse.d.dot(centre) - coarse.t) * coarse.d;
+  Choice fine;
+  std::vector<std::pair<double, double>> tried;  // (theta, cost)
+  for (int k = -4; k <= 4; ++k) {
+    const double theta = coarse_theta + k * kPi / 180;
+    double lo, hi;
+    range(direction(theta), &lo, &hi);
+    const double t = direction(theta).dot(anchor);
+    const double cost = SearchOffsets(v, sub, direction(theta), t - 3 * coarse_step,
+                                      t + 3 * coarse_step, hi + kMaxGap * span, coarse_step / 8,
+                                      &fine);
+    tried.emplace_back(theta, cost);
+  }
+  const Choice chosen = std::isfinite(fine.cost) ? fine : coarse;
+  const double best_theta = std::atan2(chosen.d.dot(e2), chosen.d.dot(e1));
+  double tilt = 0.5 * kPi / 180;  // half the fine step, at least
+  for (const auto& [theta, cost] : tried) {
+    if (cost <= chosen.cost + kPlausible) tilt = std::max(tilt, std::abs(theta - best_theta));
+  }
+  *error = 2.0 * tilt;
+  return chosen;
+}
+
+// The horizontal planes, from the support to the view's top.
+Choice SearchHorizontalPlanes(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& sub) {
+  const Eigen::Vector3d& d = v.support.up;
+  // Offsets from the support (height 0) to the view's top: a plane above the top mirrors
+  // nothing under it.
+  double top = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& q : sub) top = std::max(top, v.support.Height(q));
+  Choice chosen;
+  if (!(top > 2.0 * v.tolerance)) return chosen;  // too flat to mirror
+  const double t0 = -v.support.offset;             // height 0 in d.q
+  const double step = std::max(v.spacing / 4, top / kOffsets);
+  SearchOffsets(v, sub, d, t0, t0 + top, t0 + top, step, &chosen);
+  return chosen;
+}
+
+}  // namespace
+
+CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
+  CompletedShape out;
+  out.name = "symmetry";
+  double error = 0.0;
+  const Choice plane = SearchVerticalPlanes(v, ScoringSubsample(v.points), &error);
+  if (!std::isfinite(plane.cost)) {
+    out.failure = "its mirror images fall where the sensor cannot judge them";
+    return out;
+  }
+  return MirrorAbout(v, plane, error, std::move(out));
+}
+
+CompletedShape CompleteByHorizontalSymmetry(const ViewToComplete& v) {
+  CompletedShape out;
+  out.name = "horizontal symmetry";
+  const Choice plane = SearchHorizontalPlanes(v, ScoringSubsample(v.points));
+  if (!std::isfinite(plane.cost)) {
+    out.failure = "its mirror images fall where the sensor cannot judge them";
+    return out;
+  }
+  // The plane is the support's own orientation: a mirrored normal turns only by the support's
+  // error, taken as the vertical search's finest step.
+  return MirrorAbout(v, plane, kPi / 180, std::move(out));
 }
 
 }  // namespace fcgrasp::frontend::internal

@@ -189,6 +189,11 @@ struct CompletedShape {
 /// that the visibility test finds most plausible and that adds the most hidden surface.
 CompletedShape CompleteBySymmetry(const ViewToComplete& v);
 
+/// The mirror image of the view about the horizontal plane, between the support and the view's
+/// top, that the visibility test finds most plausible: an object lying on its side (a drill, a
+/// hammer, a banana) is symmetric about the plane halfway up.
+CompletedShape CompleteByHorizontalSymmetry(const ViewToComplete& v);
+
 /// A cylinder, a sphere and a box fitted to the view (PCL's RANSAC models), each with its
 /// unseen surface sampled at the spacing.
 std::vector<CompletedShape> CompleteByPrimitives(const ViewToComplete& v);

@@ -71,11 +71,13 @@ struct Cylinder : Shape {
 struct Box : Shape {
   Eigen::Vector3d half;
   Eigen::Matrix3d r;  // box to world
-  Box(const Eigen::Vector3d& size, double yaw) : half(size / 2) {
+  Eigen::Vector3d at;  // the centre of its base, in the box's frame
+  Box(const Eigen::Vector3d& size, double yaw, const Eigen::Vector2d& shift = {0, 0})
+      : half(size / 2), at(shift.x(), shift.y(), 0.0) {
     r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   }
   Eigen::Vector3d Local(const Eigen::Vector3d& q) const {
-    return r.transpose() * q - Eigen::Vector3d(0, 0, half.z());
+    return r.transpose() * q - at - Eigen::Vector3d(0, 0, half.z());
   }
   std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
     const Eigen::Vector3d lo = Local(o), ld = r.transpose() * d;
@@ -113,6 +115,24 @@ struct Box : Shape {
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
     n(face) = l(face) < 0 ? -1.0 : 1.0;
     return r * n;
+  }
+};
+
+// Two shapes as one: the nearer hit, the nearer surface.
+struct Union : Shape {
+  const Shape &a, &b;
+  Union(const Shape& first, const Shape& second) : a(first), b(second) {}
+  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    const std::optional<double> s = a.Hit(o, d), t = b.Hit(o, d);
+    if (s && t) return std::min(*s, *t);
+    return s ? s : t;
+  }
+  double Distance(const Eigen::Vector3d& q) const override {
+    return std::min(a.Distance(q), b.Distance(q));
+  }
+  double Height() const override { return std::max(a.Height(), b.Height()); }
+  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override {
+    return a.Distance(q) < b.Distance(q) ? a.Normal(q) : b.Normal(q);
   }
 };
 
@@ -259,6 +279,37 @@ TEST(Completion, PredictedPointsGetTheCompletionsOwnBounds) {
       EXPECT_EQ(excluded, 0);
       EXPECT_LT(largest, 6.0 * kPi / 180) << largest * 180 / kPi << " deg";
     }
+  }
+}
+
+// An object lying on its side (a drill, a hammer, a banana) has no vertical plane of symmetry,
+// but is symmetric about the horizontal plane halfway up: an L-shaped slab with unequal arms,
+// 4 cm thick. Its mirror image is chosen over every vertical plane's (the best of which leaves
+// 14% of its image in seen-empty space, just under the limit), and lies within a few mm of the
+// true surface, under its top, with normals within their bounds.
+TEST(Completion, ALyingObjectIsMirroredAboutTheHorizontalPlaneHalfwayUp) {
+  const Box long_arm(Eigen::Vector3d(0.16, 0.04, 0.04), 0.3, {0.0, 0.0});
+  const Box short_arm(Eigen::Vector3d(0.04, 0.07, 0.04), 0.3, {0.06, 0.055});
+  const Union slab(long_arm, short_arm);
+  for (const double azimuth : {20.0, 200.0}) {
+    SCOPED_TRACE(azimuth);
+    const PreparedObject p =
+        PrepareObject(View(slab, azimuth, 40, 0.001, 5), SingleView(Completion::kAuto));
+    ASSERT_EQ(p.report.completion, "horizontal symmetry") << p.report.completion_candidates;
+    int predicted = 0;
+    EXPECT_LE(MedianPredictedError(p, slab, &predicted), 0.003);
+    // The straight sides are seen whole, and the bottom is within the table clearance: what is
+    // left is where the seen sides were shadowed.
+    EXPECT_GT(predicted, 50);
+    long covered = 0;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      if (p.observed[static_cast<size_t>(i)]) continue;
+      EXPECT_LT(p.points(2, i), 0.045);
+      const double error = std::acos(
+          std::clamp(p.normals.col(i).dot(slab.Normal(p.points.col(i))), -1.0, 1.0));
+      covered += error <= p.uncertainty.error(i) ? 1 : 0;
+    }
+    EXPECT_GE(covered, 0.9 * predicted);
   }
 }
 
