@@ -51,6 +51,14 @@ constexpr double kMinJudged = 0.9;
 // symmetric object's plane passes through it (a cylinder's axis lies at its silhouette's depth,
 // a box's middle within its seen depth), so its image adjoins the view.
 constexpr double kMaxGap = 0.25;
+// Weight, per radian, of the median disagreement between the mirrored and the seen normals where
+// the image meets the seen surface, in a vertical plane's cost; the offset within the plateau is
+// the one of least cost. The free space alone left the planes of the singleview bench's oval
+// bottles (mustard, bleach) 10 to 20 degrees off, their predicted normals 18-20 degrees off
+// (median); with this term, 7-10 degrees, and the box, cylinder and sphere-like objects' grasps
+// held at 97.2% against 91.3%. A weight of 0.5 chose worse planes on thin walls (the mug's
+// grasps held at 55% against 71%).
+constexpr double kAgreementWeight = 0.25;
 
 // Fewest mirrored points on the seen surface that check the image's normals, and the quantile of
 // their disagreement with the seen normals there taken as the mirrored normals' error: the
@@ -68,43 +76,30 @@ double Quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
-// Where the mirror image falls on the seen surface, its normals must be the seen ones: the
-// angle between each such mirrored normal and the normal of the nearest seen point within the
-// depth tolerance (a hash grid of the seen points, cells of the tolerance), less what the two
-// seen normals' own bounds allow (EstimateNormalConfidence): what is left is the mirror's.
-std::vector<double> OverlapAngles(const ViewToComplete& v, const Eigen::Matrix3Xd& mirrored,
-                                  const Eigen::Matrix3Xd& mirrored_normals,
-                                  const std::vector<int>& overlap) {
-  const double cell = std::max(v.tolerance, 1e-12);
-  auto key = [cell](const Eigen::Vector3d& q, int dx, int dy, int dz) {
-    const auto c = [cell](double x, int d) {
-      return static_cast<std::uint64_t>(
-                 static_cast<std::int64_t>(std::clamp(std::floor(x / cell), -1e15, 1e15)) + d +
-                 (1 << 20)) &
-             0x1fffff;
-    };
-    return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
-  };
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-  for (Eigen::Index j = 0; j < v.points.cols(); ++j) {
-    grid[key(v.points.col(j), 0, 0, 0)].push_back(static_cast<int>(j));
+// The seen points in a hash grid of cells the depth tolerance wide: the nearest seen point to a
+// mirrored one, on the same side of the surface.
+class SeenGrid {
+ public:
+  explicit SeenGrid(const ViewToComplete& v) : v_(v), cell_(std::max(v.tolerance, 1e-12)) {
+    for (Eigen::Index j = 0; j < v.points.cols(); ++j) {
+      grid_[Key(v.points.col(j), 0, 0, 0)].push_back(static_cast<int>(j));
+    }
   }
-  std::vector<double> angles;
-  std::vector<std::pair<int, int>> pairs;  // (source, nearest seen point)
-  for (int i : overlap) {
-    const Eigen::Vector3d q = mirrored.col(i);
+
+  // The nearest seen point within the tolerance of `q` whose normal faces the same side as `n`,
+  // or -1. A seen normal facing the other way is the other side of a thin wall, not this
+  // surface: it checks nothing.
+  int Nearest(const Eigen::Vector3d& q, const Eigen::Vector3d& n) const {
     int nearest = -1;
-    double best = cell * cell;
+    double best = cell_ * cell_;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(key(q, dx, dy, dz));
-          if (it == grid.end()) continue;
+          const auto it = grid_.find(Key(q, dx, dy, dz));
+          if (it == grid_.end()) continue;
           for (int j : it->second) {
-            // A seen normal facing the other way is the other side of a thin wall, not this
-            // surface: it checks nothing.
-            if (mirrored_normals.col(i).dot(v.normals.col(j)) <= 0) continue;
-            const double d2 = (v.points.col(j) - q).squaredNorm();
+            if (n.dot(v_.normals.col(j)) <= 0) continue;
+            const double d2 = (v_.points.col(j) - q).squaredNorm();
             if (d2 <= best) {
               best = d2;
               nearest = j;
@@ -113,6 +108,37 @@ std::vector<double> OverlapAngles(const ViewToComplete& v, const Eigen::Matrix3X
         }
       }
     }
+    return nearest;
+  }
+
+ private:
+  std::uint64_t Key(const Eigen::Vector3d& q, int dx, int dy, int dz) const {
+    const auto c = [this](double x, int d) {
+      return static_cast<std::uint64_t>(
+                 static_cast<std::int64_t>(std::clamp(std::floor(x / cell_), -1e15, 1e15)) + d +
+                 (1 << 20)) &
+             0x1fffff;
+    };
+    return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
+  }
+
+  const ViewToComplete& v_;
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<int>> grid_;
+};
+
+// Where the mirror image falls on the seen surface, its normals must be the seen ones: the
+// angle between each such mirrored normal and the normal of the nearest seen point within the
+// depth tolerance, less what the two seen normals' own bounds allow (EstimateNormalConfidence):
+// what is left is the mirror's.
+std::vector<double> OverlapAngles(const ViewToComplete& v, const SeenGrid& grid,
+                                  const Eigen::Matrix3Xd& mirrored,
+                                  const Eigen::Matrix3Xd& mirrored_normals,
+                                  const std::vector<int>& overlap) {
+  std::vector<double> angles;
+  std::vector<std::pair<int, int>> pairs;  // (source, nearest seen point)
+  for (int i : overlap) {
+    const int nearest = grid.Nearest(mirrored.col(i), mirrored_normals.col(i));
     if (nearest < 0) continue;
     const double cosine =
         std::clamp(mirrored_normals.col(i).dot(v.normals.col(nearest)), -1.0, 1.0);
@@ -169,6 +195,37 @@ PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pt
   return {free / n, hidden / n, 1.0 - unknown / n};
 }
 
+// The points of the view that score each plane (a regular subsample), their normals, and the
+// seen points to compare mirrored normals with.
+struct Subsample {
+  explicit Subsample(const ViewToComplete& v) : grid(v) {
+    const Eigen::Index n = v.points.cols();
+    const Eigen::Index stride = std::max<Eigen::Index>(1, n / kScoringPoints);
+    for (Eigen::Index i = 0; i < n; i += stride) {
+      points.push_back(v.points.col(i));
+      normals.push_back(v.normals.col(i));
+    }
+  }
+  std::vector<Eigen::Vector3d> points, normals;
+  SeenGrid grid;
+};
+
+// The median angle between the subsample's mirrored normals and the seen normals where the
+// image meets the seen surface (pi when it meets none): a plane that the free space cannot tell
+// from the true one (a bottle's plane turned by 30 degrees still hides its image behind the
+// seen surface) turns the normals where its image lands on what was seen.
+double MedianDisagreement(const Subsample& sub, const ViewToComplete& v, const Eigen::Vector3d& d,
+                          double t) {
+  std::vector<double> angles;
+  for (size_t i = 0; i < sub.points.size(); ++i) {
+    const Eigen::Vector3d q = sub.points[i] - 2.0 * (d.dot(sub.points[i]) - t) * d;
+    const Eigen::Vector3d n = sub.normals[i] - 2.0 * d.dot(sub.normals[i]) * d;
+    const int j = sub.grid.Nearest(q, n);
+    if (j >= 0) angles.push_back(std::acos(std::clamp(n.dot(v.normals.col(j)), -1.0, 1.0)));
+  }
+  return angles.empty() ? kPi : Quantile(angles, 0.5);
+}
+
 // A plane: unit normal d, offset t (the plane d.q = t), and the cost of the search that chose it.
 struct Choice {
   double cost = std::numeric_limits<double>::infinity();
@@ -185,9 +242,10 @@ struct Choice {
 // Offsets past `limit` (detached images) and planes whose image the depth image cannot judge
 // break the plateau. Returns the cost at d (infinite when nothing is judged), and keeps the
 // cheaper plane in `best`.
-double SearchOffsets(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& sub,
-                     const Eigen::Vector3d& d, double t0, double t1, double limit, double step,
+double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eigen::Vector3d& d,
+                     double t0, double t1, double limit, double step, bool by_normals,
                      Choice* best) {
+  const std::vector<Eigen::Vector3d>& sub = sample.points;
   std::vector<double> along(sub.size());
   for (size_t i = 0; i < sub.size(); ++i) along[i] = d.dot(sub[i]);
   std::vector<double> free;
@@ -205,29 +263,36 @@ double SearchOffsets(const ViewToComplete& v, const std::vector<Eigen::Vector3d>
   size_t a = argmin, b = argmin;
   while (a > 0 && free[a - 1] <= level) --a;
   while (b + 1 < free.size() && free[b + 1] <= level) ++b;
-  const size_t mid = (a + b) / 2;
-  const double cost = free[mid] + kVisibleWeight * (1.0 - scores[mid].hidden);
+  // Within the plateau, the offset whose image's normals agree best with the seen ones where it
+  // meets them (`by_normals`): the free space brackets the plane, the normals place it (an image
+  // shifted by a few mm along a bottle's narrow end turns its normals there by tens of
+  // degrees). Otherwise the plateau's middle.
+  size_t first = a, last = b;
+  if (!by_normals) first = last = (a + b) / 2;
+  double cost = std::numeric_limits<double>::infinity(), t = t0;
+  for (size_t k = first; k <= last; ++k) {
+    const double tk = t0 + step * static_cast<double>(k);
+    const double ck = free[k] + kVisibleWeight * (1.0 - scores[k].hidden) +
+                      (by_normals ? kAgreementWeight * MedianDisagreement(sample, v, d, tk) : 0.0);
+    if (ck < cost) {
+      cost = ck;
+      t = tk;
+    }
+  }
   if (cost < best->cost) {
     best->cost = cost;
     best->d = d;
-    best->t = t0 + step * static_cast<double>(mid);
+    best->t = t;
   }
   return cost;
 }
 
-std::vector<Eigen::Vector3d> ScoringSubsample(const Eigen::Matrix3Xd& points) {
-  const Eigen::Index n = points.cols();
-  const Eigen::Index stride = std::max<Eigen::Index>(1, n / kScoringPoints);
-  std::vector<Eigen::Vector3d> sub;
-  for (Eigen::Index i = 0; i < n; i += stride) sub.push_back(points.col(i));
-  return sub;
-}
 
 // The whole view mirrored about the plane; its points that fall on the seen surface (or in free
 // space) are not new. `plane_error` is what the plane's own uncertainty turns a mirrored normal
 // by; the image's disagreement with the seen normals where it meets them raises it.
-CompletedShape MirrorAbout(const ViewToComplete& v, const Choice& plane, double plane_error,
-                           CompletedShape out) {
+CompletedShape MirrorAbout(const ViewToComplete& v, const SeenGrid& grid, const Choice& plane,
+                           double plane_error, CompletedShape out) {
   const Eigen::Index n = v.points.cols();
   const Eigen::Vector3d& d = plane.d;
   Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
@@ -237,7 +302,7 @@ CompletedShape MirrorAbout(const ViewToComplete& v, const Choice& plane, double 
   }
   std::vector<int> kept, overlap;
   out.free_space = FreeSpaceShare(v, mirrored, &kept, &overlap);
-  const std::vector<double> disagreement = OverlapAngles(v, mirrored, mirrored_normals, overlap);
+  const std::vector<double> disagreement = OverlapAngles(v, grid, mirrored, mirrored_normals, overlap);
   if (static_cast<int>(disagreement.size()) < kMinOverlap) {
     out.failure = "its mirror image meets the seen surface at " +
                   std::to_string(disagreement.size()) + " points, too few to check it";
@@ -258,8 +323,8 @@ CompletedShape MirrorAbout(const ViewToComplete& v, const Choice& plane, double 
 
 // The vertical planes: orientations every 5 degrees, then every degree around the best. Sets
 // `error` to what the plane's uncertainty turns a mirrored normal by.
-Choice SearchVerticalPlanes(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& sub,
-                            double* error) {
+Choice SearchVerticalPlanes(const ViewToComplete& v, const Subsample& sample, double* error) {
+  const std::vector<Eigen::Vector3d>& sub = sample.points;
   const Eigen::Vector3d centre = v.points.rowwise().mean();
   const Eigen::Vector3d& up = v.support.up;
   // Horizontal axes: e1 along the horizontal viewing direction (any, when looking straight down).
@@ -294,7 +359,8 @@ Choice SearchVerticalPlanes(const ViewToComplete& v, const std::vector<Eigen::Ve
     range(direction(theta), &lo, &hi);
     const double step = std::max(v.spacing, (hi + span - lo) / kOffsets);
     const double before = coarse.cost;
-    SearchOffsets(v, sub, direction(theta), lo, hi + span, hi + kMaxGap * span, step, &coarse);
+    SearchOffsets(v, sample, direction(theta), lo, hi + span, hi + kMaxGap * span, step, true,
+                  &coarse);
     if (coarse.cost < before) {
       coarse_theta = theta;
       coarse_step = step;
@@ -313,9 +379,9 @@ Choice SearchVerticalPlanes(const ViewToComplete& v, const std::vector<Eigen::Ve
     double lo, hi;
     range(direction(theta), &lo, &hi);
     const double t = direction(theta).dot(anchor);
-    const double cost = SearchOffsets(v, sub, direction(theta), t - 3 * coarse_step,
+    const double cost = SearchOffsets(v, sample, direction(theta), t - 3 * coarse_step,
                                       t + 3 * coarse_step, hi + kMaxGap * span, coarse_step / 8,
-                                      &fine);
+                                      true, &fine);
     tried.emplace_back(theta, cost);
   }
   const Choice chosen = std::isfinite(fine.cost) ? fine : coarse;
@@ -329,7 +395,8 @@ Choice SearchVerticalPlanes(const ViewToComplete& v, const std::vector<Eigen::Ve
 }
 
 // The horizontal planes, from the support to the view's top.
-Choice SearchHorizontalPlanes(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& sub) {
+Choice SearchHorizontalPlanes(const ViewToComplete& v, const Subsample& sample) {
+  const std::vector<Eigen::Vector3d>& sub = sample.points;
   const Eigen::Vector3d& d = v.support.up;
   // Offsets from the support (height 0) to the view's top: a plane above the top mirrors
   // nothing under it.
@@ -339,7 +406,7 @@ Choice SearchHorizontalPlanes(const ViewToComplete& v, const std::vector<Eigen::
   if (!(top > 2.0 * v.tolerance)) return chosen;  // too flat to mirror
   const double t0 = -v.support.offset;             // height 0 in d.q
   const double step = std::max(v.spacing / 4, top / kOffsets);
-  SearchOffsets(v, sub, d, t0, t0 + top, t0 + top, step, &chosen);
+  SearchOffsets(v, sample, d, t0, t0 + top, t0 + top, step, false, &chosen);
   return chosen;
 }
 
@@ -348,26 +415,28 @@ Choice SearchHorizontalPlanes(const ViewToComplete& v, const std::vector<Eigen::
 CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
   CompletedShape out;
   out.name = "symmetry";
+  const Subsample sample(v);
   double error = 0.0;
-  const Choice plane = SearchVerticalPlanes(v, ScoringSubsample(v.points), &error);
+  const Choice plane = SearchVerticalPlanes(v, sample, &error);
   if (!std::isfinite(plane.cost)) {
     out.failure = "its mirror images fall where the sensor cannot judge them";
     return out;
   }
-  return MirrorAbout(v, plane, error, std::move(out));
+  return MirrorAbout(v, sample.grid, plane, error, std::move(out));
 }
 
 CompletedShape CompleteByHorizontalSymmetry(const ViewToComplete& v) {
   CompletedShape out;
   out.name = "horizontal symmetry";
-  const Choice plane = SearchHorizontalPlanes(v, ScoringSubsample(v.points));
+  const Subsample sample(v);
+  const Choice plane = SearchHorizontalPlanes(v, sample);
   if (!std::isfinite(plane.cost)) {
     out.failure = "its mirror images fall where the sensor cannot judge them";
     return out;
   }
   // The plane is the support's own orientation: a mirrored normal turns only by the support's
   // error, taken as the vertical search's finest step.
-  return MirrorAbout(v, plane, kPi / 180, std::move(out));
+  return MirrorAbout(v, sample.grid, plane, kPi / 180, std::move(out));
 }
 
 }  // namespace fcgrasp::frontend::internal

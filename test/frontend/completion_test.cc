@@ -118,6 +118,39 @@ struct Box : Shape {
   }
 };
 
+// Upright cylinder of elliptic section (semi-axes a along x, b along y) and height h on the
+// origin: a bottle's body, with two vertical planes of symmetry.
+struct EllipticCylinder : Shape {
+  double a, b, h;
+  EllipticCylinder(double ax, double by, double height) : a(ax), b(by), h(height) {}
+  // In coordinates scaled to the unit circle.
+  static Eigen::Vector3d Scale(const Eigen::Vector3d& q, double sx, double sy) {
+    return {q.x() * sx, q.y() * sy, q.z()};
+  }
+  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    return Cylinder(1.0, h).Hit(Scale(o, 1 / a, 1 / b), Scale(d, 1 / a, 1 / b));
+  }
+  double Distance(const Eigen::Vector3d& q) const override {
+    // The nearest point of the section, by its angle (fine steps), and of the top cap.
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3600; ++k) {
+      const double t = 2 * kPi * k / 3600;
+      const Eigen::Vector2d e(a * std::cos(t), b * std::sin(t));
+      best = std::min(best, std::hypot((q.head<2>() - e).norm(),
+                                       std::max({0.0, q.z() - h, -q.z()})));
+    }
+    const Eigen::Vector2d s(q.x() / a, q.y() / b);
+    if (s.norm() <= 1) best = std::min(best, std::abs(q.z() - h));
+    return best;
+  }
+  double Height() const override { return h; }
+  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override {
+    const Eigen::Vector2d s(q.x() / a, q.y() / b);
+    if (std::abs(q.z() - h) < std::abs(s.norm() - 1) * std::min(a, b)) return Eigen::Vector3d::UnitZ();
+    return Eigen::Vector3d(q.x() / (a * a), q.y() / (b * b), 0.0).normalized();
+  }
+};
+
 // Two shapes as one: the nearer hit, the nearer surface.
 struct Union : Shape {
   const Shape &a, &b;
@@ -231,6 +264,19 @@ TEST(Completion, RecoversTheTrueSurfaceOfCylinderAndBoxViewsWithin2mm) {
     EXPECT_GT(predicted, static_cast<int>(p.points.cols() / 4));
     const bool mirrored_box = c.shape == &box && c.how == Completion::kSymmetry;
     EXPECT_LE(error, mirrored_box ? 0.006 : 0.002) << predicted << " predicted points";
+    // The predicted normals are the true surface's: a mirror plane turned from the true one
+    // still hides its image, but turns the normals where its image meets the seen surface.
+    std::vector<double> turned;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      if (p.observed[static_cast<size_t>(i)]) continue;
+      turned.push_back(std::acos(std::clamp(
+          p.normals.col(i).dot(c.shape->Normal(p.points.col(i))), -1.0, 1.0)));
+    }
+    std::nth_element(turned.begin(), turned.begin() + static_cast<long>(turned.size() / 2),
+                     turned.end());
+    // A mirror plane is found to the fine search's degree or two: a box's turned normals show it.
+    EXPECT_LE(turned[turned.size() / 2], (mirrored_box ? 6.0 : 3.0) * kPi / 180)
+        << turned[turned.size() / 2] * 180 / kPi << " deg";
     EXPECT_GT(p.report.predicted_points, 0);
     EXPECT_GE(p.report.completion_free_space, 0.0);
     EXPECT_LE(p.report.completion_free_space, 0.15);
@@ -279,6 +325,31 @@ TEST(Completion, PredictedPointsGetTheCompletionsOwnBounds) {
       EXPECT_EQ(excluded, 0);
       EXPECT_LT(largest, 6.0 * kPi / 180) << largest * 180 / kPi << " deg";
     }
+  }
+}
+
+// An oval bottle seen obliquely: a vertical plane turned from either of its planes of symmetry
+// can hide its image behind the seen surface as well as the true plane does, but turns the
+// normals where its image meets the seen side. The mirror image's normals are the true ones.
+TEST(Completion, AnOvalBottlesMirrorKeepsItsNormals) {
+  const EllipticCylinder bottle(0.03, 0.05, 0.19);
+  for (const double azimuth : {30.0, 60.0, 120.0}) {
+    SCOPED_TRACE(azimuth);
+    const PreparedObject p =
+        PrepareObject(View(bottle, azimuth, 35, 0.001, 9), SingleView(Completion::kSymmetry));
+    ASSERT_EQ(p.report.completion, "symmetry") << p.report.completion_candidates;
+    std::vector<double> turned;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      if (p.observed[static_cast<size_t>(i)]) continue;
+      turned.push_back(std::acos(std::clamp(
+          p.normals.col(i).dot(bottle.Normal(p.points.col(i))), -1.0, 1.0)));
+    }
+    ASSERT_GT(turned.size(), 100u);
+    std::sort(turned.begin(), turned.end());
+    EXPECT_LE(turned[turned.size() / 2], 5.0 * kPi / 180)
+        << turned[turned.size() / 2] * 180 / kPi << " deg";
+    EXPECT_LE(turned[turned.size() * 9 / 10], 15.0 * kPi / 180)
+        << turned[turned.size() * 9 / 10] * 180 / kPi << " deg";
   }
 }
 
