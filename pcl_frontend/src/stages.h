@@ -173,7 +173,7 @@ struct ViewToComplete {
 
 /// One candidate completion: the points it adds and how well it explains the view.
 struct CompletedShape {
-  std::string name;                ///< "symmetry", "cylinder", "sphere", "box"
+  std::string name;  ///< "symmetry", "horizontal symmetry", "cylinder", "sphere", "box"
   Eigen::Matrix3Xd points;         ///< the added (predicted) points
   Eigen::Matrix3Xd normals;        ///< their outward normals
   std::vector<int> origin;         ///< per added point: the seen point it mirrors, or -1

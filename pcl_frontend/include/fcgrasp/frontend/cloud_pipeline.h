@@ -182,7 +182,8 @@ struct PipelineReport {
   /// re-oriented for it (more than kReorientFraction disagreed); -1 when not checked.
   int file_normals_disagreeing = -1;
   bool file_normals_reoriented = false;
-  /// The completion used: "none", "symmetry", "cylinder", "sphere" or "box".
+  /// The completion used: "none", "symmetry", "horizontal symmetry", "cylinder", "sphere" or
+  /// "box".
   std::string completion = "none";
   /// Why it was chosen, in a few words ("a single view over a removed table: completed by
   /// default (--complete none turns it off)", "a single view with no support: not completed
