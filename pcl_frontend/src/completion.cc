@@ -113,7 +113,9 @@ namespace {
 
 // Marks `s` failed when it contradicts the view, and appends its figures to `candidates`.
 void Judge(CompletedShape* s, double seen, std::string* candidates) {
-  if (s->failure.empty() && s->fit < kMinFit) s->failure = "fits " + Percent(s->fit) + " of the seen points";
+  if (s->failure.empty() && s->fit < kMinFit) {
+    s->failure = "fits " + Percent(s->fit) + " of the seen points";
+  }
   if (s->failure.empty() && s->free_space > kMaxFreeSpace) {
     s->failure = Percent(s->free_space) + " of its points where the sensor saw empty space";
   }

@@ -233,15 +233,14 @@ struct Choice {
   double t = 0.0;
 };
 
-// The planes d.q = t for t from `t0` in `step`s up to min(t1, limit), scored on the subsample
-// `sub`: the best offset is the middle of the plateau of least free space around its minimum.
-// Seen from above, a plane too far back mirrors points above the object's silhouette, where the
-// sensor saw the table behind it, and a plane too near mirrors them in front of the seen
-// surface: the plateau brackets the true plane. Its cost adds the share of mirrored points that
-// are not hidden: a plane across the view mirrors the view onto itself and adds nothing hidden.
-// Offsets past `limit` (detached images) and planes whose image the depth image cannot judge
-// break the plateau. Returns the cost at d (infinite when nothing is judged), and keeps the
-// cheaper plane in `best`.
+// The planes d.q = t for t from `t0` in `step`s up to min(t1, limit), scored on the subsample:
+// the plateau of least free space around its minimum brackets the plane. Seen from above, a plane
+// too far back mirrors points above the object's silhouette, where the sensor saw the table behind
+// it, and a plane too near mirrors them in front of the seen surface: the plateau brackets the true
+// plane. Its cost adds the share of mirrored points that are not hidden: a plane across the view
+// mirrors the view onto itself and adds nothing hidden. Offsets past `limit` (detached images) and
+// planes whose image the depth image cannot judge break the plateau. Returns the cost at d
+// (infinite when nothing is judged), and keeps the cheaper plane in `best`.
 double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eigen::Vector3d& d,
                      double t0, double t1, double limit, double step, bool by_normals,
                      Choice* best) {
@@ -287,7 +286,6 @@ double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eig
   return cost;
 }
 
-
 // The whole view mirrored about the plane; its points that fall on the seen surface (or in free
 // space) are not new. `plane_error` is what the plane's own uncertainty turns a mirrored normal
 // by; the image's disagreement with the seen normals where it meets them raises it.
@@ -302,7 +300,8 @@ CompletedShape MirrorAbout(const ViewToComplete& v, const SeenGrid& grid, const 
   }
   std::vector<int> kept, overlap;
   out.free_space = FreeSpaceShare(v, mirrored, &kept, &overlap);
-  const std::vector<double> disagreement = OverlapAngles(v, grid, mirrored, mirrored_normals, overlap);
+  const std::vector<double> disagreement =
+      OverlapAngles(v, grid, mirrored, mirrored_normals, overlap);
   if (static_cast<int>(disagreement.size()) < kMinOverlap) {
     out.failure = "its mirror image meets the seen surface at " +
                   std::to_string(disagreement.size()) + " points, too few to check it";
@@ -379,9 +378,9 @@ Choice SearchVerticalPlanes(const ViewToComplete& v, const Subsample& sample, do
     double lo, hi;
     range(direction(theta), &lo, &hi);
     const double t = direction(theta).dot(anchor);
-    const double cost = SearchOffsets(v, sample, direction(theta), t - 3 * coarse_step,
-                                      t + 3 * coarse_step, hi + kMaxGap * span, coarse_step / 8,
-                                      true, &fine);
+    const double cost =
+        SearchOffsets(v, sample, direction(theta), t - 3 * coarse_step, t + 3 * coarse_step,
+                      hi + kMaxGap * span, coarse_step / 8, true, &fine);
     tried.emplace_back(theta, cost);
   }
   const Choice chosen = std::isfinite(fine.cost) ? fine : coarse;
@@ -404,7 +403,7 @@ Choice SearchHorizontalPlanes(const ViewToComplete& v, const Subsample& sample) 
   for (const Eigen::Vector3d& q : sub) top = std::max(top, v.support.Height(q));
   Choice chosen;
   if (!(top > 2.0 * v.tolerance)) return chosen;  // too flat to mirror
-  const double t0 = -v.support.offset;             // height 0 in d.q
+  const double t0 = -v.support.offset;            // height 0 in d.q
   const double step = std::max(v.spacing / 4, top / kOffsets);
   SearchOffsets(v, sample, d, t0, t0 + top, t0 + top, step, false, &chosen);
   return chosen;

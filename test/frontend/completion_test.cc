@@ -146,7 +146,9 @@ struct EllipticCylinder : Shape {
   double Height() const override { return h; }
   Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override {
     const Eigen::Vector2d s(q.x() / a, q.y() / b);
-    if (std::abs(q.z() - h) < std::abs(s.norm() - 1) * std::min(a, b)) return Eigen::Vector3d::UnitZ();
+    if (std::abs(q.z() - h) < std::abs(s.norm() - 1) * std::min(a, b)) {
+      return Eigen::Vector3d::UnitZ();
+    }
     return Eigen::Vector3d(q.x() / (a * a), q.y() / (b * b), 0.0).normalized();
   }
 };
