@@ -20,11 +20,11 @@
 // view's footprint (an image detached from the view), is not a candidate.
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <unordered_map>
 #include <vector>
 
+#include "fcgrasp/frontend/point_grid.h"
 #include "stages.h"
 
 namespace fcgrasp::frontend::internal {
@@ -80,11 +80,8 @@ double Quantile(std::vector<double> v, double q) {
 // mirrored one, on the same side of the surface.
 class SeenGrid {
  public:
-  explicit SeenGrid(const ViewToComplete& v) : v_(v), cell_(std::max(v.tolerance, 1e-12)) {
-    for (Eigen::Index j = 0; j < v.points.cols(); ++j) {
-      grid_[Key(v.points.col(j), 0, 0, 0)].push_back(static_cast<int>(j));
-    }
-  }
+  explicit SeenGrid(const ViewToComplete& v)
+      : v_(v), cell_(std::max(v.tolerance, 1e-12)), grid_(v.points, cell_) {}
 
   // The nearest seen point within the tolerance of `q` whose normal faces the same side as `n`,
   // or -1. A seen normal facing the other way is the other side of a thin wall, not this
@@ -92,39 +89,21 @@ class SeenGrid {
   int Nearest(const Eigen::Vector3d& q, const Eigen::Vector3d& n) const {
     int nearest = -1;
     double best = cell_ * cell_;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid_.find(Key(q, dx, dy, dz));
-          if (it == grid_.end()) continue;
-          for (int j : it->second) {
-            if (n.dot(v_.normals.col(j)) <= 0) continue;
-            const double d2 = (v_.points.col(j) - q).squaredNorm();
-            if (d2 <= best) {
-              best = d2;
-              nearest = j;
-            }
-          }
-        }
+    grid_.ForEachNear(q, [&](int j) {
+      if (n.dot(v_.normals.col(j)) <= 0) return;
+      const double d2 = (v_.points.col(j) - q).squaredNorm();
+      if (d2 <= best) {
+        best = d2;
+        nearest = j;
       }
-    }
+    });
     return nearest;
   }
 
  private:
-  std::uint64_t Key(const Eigen::Vector3d& q, int dx, int dy, int dz) const {
-    const auto c = [this](double x, int d) {
-      return static_cast<std::uint64_t>(
-                 static_cast<std::int64_t>(std::clamp(std::floor(x / cell_), -1e15, 1e15)) + d +
-                 (1 << 20)) &
-             0x1fffff;
-    };
-    return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
-  }
-
   const ViewToComplete& v_;
   double cell_;
-  std::unordered_map<std::uint64_t, std::vector<int>> grid_;
+  PointGrid grid_;
 };
 
 // Where the mirror image falls on the seen surface, its normals must be the seen ones: the
