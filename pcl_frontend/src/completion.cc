@@ -164,8 +164,7 @@ CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string
   const bool mirror = how == Completion::kSymmetry || how == Completion::kAuto;
   std::vector<CompletedShape> shapes;
   if (mirror) {
-    shapes.push_back(CompleteBySymmetry(v));
-    shapes.push_back(CompleteByHorizontalSymmetry(v));
+    for (CompletedShape& s : CompleteByMirrors(v)) shapes.push_back(std::move(s));
   }
   if (how == Completion::kPrimitive || how == Completion::kAuto) {
     for (CompletedShape& s : CompleteByPrimitives(v)) shapes.push_back(std::move(s));

@@ -388,33 +388,31 @@ Choice SearchHorizontalPlanes(const ViewToComplete& v, const Subsample& sample) 
   return chosen;
 }
 
-}  // namespace
-
-CompletedShape CompleteBySymmetry(const ViewToComplete& v) {
+// The view mirrored about `plane`, or why not (an infinite cost: nothing the sensor judges).
+CompletedShape Mirror(const ViewToComplete& v, const Subsample& sample, const Choice& plane,
+                      double plane_error, const char* name) {
   CompletedShape out;
-  out.name = "symmetry";
-  const Subsample sample(v);
-  double error = 0.0;
-  const Choice plane = SearchVerticalPlanes(v, sample, &error);
+  out.name = name;
   if (!std::isfinite(plane.cost)) {
     out.failure = "its mirror images fall where the sensor cannot judge them";
     return out;
   }
-  return MirrorAbout(v, sample.grid, plane, error, std::move(out));
+  return MirrorAbout(v, sample.grid, plane, plane_error, std::move(out));
 }
 
-CompletedShape CompleteByHorizontalSymmetry(const ViewToComplete& v) {
-  CompletedShape out;
-  out.name = "horizontal symmetry";
+}  // namespace
+
+std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v) {
   const Subsample sample(v);
-  const Choice plane = SearchHorizontalPlanes(v, sample);
-  if (!std::isfinite(plane.cost)) {
-    out.failure = "its mirror images fall where the sensor cannot judge them";
-    return out;
-  }
-  // The plane is the support's own orientation: a mirrored normal turns only by the support's
-  // error, taken as the vertical search's finest step.
-  return MirrorAbout(v, sample.grid, plane, kPi / 180, std::move(out));
+  double vertical_error = 0.0;
+  const Choice vertical = SearchVerticalPlanes(v, sample, &vertical_error);
+  // The horizontal plane is the support's own orientation: a mirrored normal turns only by the
+  // support's error, taken as the vertical search's finest step.
+  const Choice horizontal = SearchHorizontalPlanes(v, sample);
+  std::vector<CompletedShape> out;
+  out.push_back(Mirror(v, sample, vertical, vertical_error, "symmetry"));
+  out.push_back(Mirror(v, sample, horizontal, kPi / 180, "horizontal symmetry"));
+  return out;
 }
 
 }  // namespace fcgrasp::frontend::internal

@@ -185,14 +185,12 @@ struct CompletedShape {
   std::string failure;             ///< why it does not explain the view; empty when it does
 };
 
-/// The mirror image of the view about the plane, among those that contain the up direction,
-/// that the visibility test finds most plausible and that adds the most hidden surface.
-CompletedShape CompleteBySymmetry(const ViewToComplete& v);
-
-/// The mirror image of the view about the horizontal plane, between the support and the view's
-/// top, that the visibility test finds most plausible: an object lying on its side (a drill, a
-/// hammer, a banana) is symmetric about the plane halfway up.
-CompletedShape CompleteByHorizontalSymmetry(const ViewToComplete& v);
+/// The view's mirror images: about the plane, among those that contain the up direction, that
+/// the visibility test finds most plausible and that adds the most hidden surface ("symmetry"),
+/// and about the horizontal plane, between the support and the view's top, that it finds most
+/// plausible ("horizontal symmetry": an object lying on its side, a drill, a hammer, a banana,
+/// is symmetric about the plane halfway up).
+std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v);
 
 /// A cylinder, a sphere and a box fitted to the view (PCL's RANSAC models), each with its
 /// unseen surface sampled at the spacing.
