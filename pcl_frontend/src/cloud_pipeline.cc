@@ -499,14 +499,16 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
            "(give --viewpoint X,Y,Z)");
     }
     const std::vector<int> finite = idx;  // everything the sensor returned
+    const double plane_distance = o.plane_distance > 0 ? o.plane_distance : 0.004 * diag;
     if (o.remove_plane) {
       Step(o, "removing the table plane");
-      const double distance = o.plane_distance > 0 ? o.plane_distance : 0.004 * diag;
       Eigen::Vector4d plane;
-      report.plane_inliers = internal::RemovePlane(p, sensor, distance, &idx, &plane);
+      report.plane_inliers = internal::RemovePlane(p, sensor, plane_distance, &idx, &plane);
       evidence.table = plane;
       report.up = plane.head<3>();
-      if (idx.empty()) Fail("nothing is left once the plane is removed (distance ", distance, ")");
+      if (idx.empty()) {
+        Fail("nothing is left once the plane is removed (distance ", plane_distance, ")");
+      }
     }
     if (o.cluster != ClusterChoice::kNone) {
       Step(o, "clustering");
@@ -538,8 +540,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     what << (sensor ? ", towards the sensor" : ", outward") << ")";
     report.normals = what.str();
     if (evidence.table) {
-      RefuseFaceAsTable(p, finite, idx, *evidence.table,
-                        o.plane_distance > 0 ? o.plane_distance : 0.004 * diag);
+      RefuseFaceAsTable(p, finite, idx, *evidence.table, plane_distance);
       RefuseFlat(p, idx, *evidence.table, o.table_clearance);
     }
     PipelineOptions chosen = o;
