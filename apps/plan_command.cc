@@ -240,10 +240,18 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
     j.RawElement(text);
   }
   j.EndArray();
-  j.Member("timing_ms", {{"load", r.load_ms},
-                         {"normals", r.normals_ms},
-                         {"completion", r.pipeline ? r.pipeline->completion_ms : 0.0},
-                         {"plan", r.result->stats.elapsed_ms}});
+  // The totals users already read, then each front-end step's own time (`stages`).
+  nlohmann::ordered_json timing = {{"load", r.load_ms},
+                                   {"normals", r.normals_ms},
+                                   {"completion", r.pipeline ? r.pipeline->completion_ms : 0.0},
+                                   {"plan", r.result->stats.elapsed_ms}};
+  if (r.pipeline) {
+    timing["front_end"] = r.pipeline->total_ms;
+    nlohmann::ordered_json stages = nlohmann::ordered_json::object();
+    for (const auto& s : r.pipeline->stages) stages[s.name] = s.ms;
+    timing["stages"] = std::move(stages);
+  }
+  j.Member("timing_ms", timing);
   if (r.pipeline) {
     const frontend::PipelineReport& p = *r.pipeline;
     j.Member("pipeline", {{"input_points", p.input_points},

@@ -28,8 +28,48 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-void Step(const PipelineOptions& o, const char* name) {
-  if (o.on_step) o.on_step(name);
+// Each step's wall time, in order, for PipelineReport::stages. Begin closes the step before and
+// announces the new one (PipelineOptions::on_step).
+class StageClock {
+ public:
+  explicit StageClock(const PipelineOptions& o) : options_(o) {}
+  void Begin(const char* key, const char* label) {
+    Close();
+    stages_.push_back({key, 0.0});
+    start_ = Clock::now();
+    open_ = true;
+    if (options_.on_step) options_.on_step(label);
+  }
+  // The steps so far, the last one closed.
+  std::vector<PipelineReport::StageTime> Stages() {
+    Close();
+    return stages_;
+  }
+
+ private:
+  void Close() {
+    if (open_) stages_.back().ms = MsSince(start_);
+    open_ = false;
+  }
+  const PipelineOptions& options_;
+  std::vector<PipelineReport::StageTime> stages_;
+  Clock::time_point start_;
+  bool open_ = false;
+};
+
+// Adds each of `add`'s step times to the step of that name in `to` (merged views: each view's
+// steps, summed).
+void AddStages(const std::vector<PipelineReport::StageTime>& add,
+               std::vector<PipelineReport::StageTime>* to) {
+  for (const PipelineReport::StageTime& a : add) {
+    auto it = std::find_if(to->begin(), to->end(),
+                           [&](const PipelineReport::StageTime& t) { return t.name == a.name; });
+    if (it == to->end()) {
+      to->push_back(a);
+    } else {
+      it->ms += a.ms;
+    }
+  }
 }
 
 // Bounding box of the given columns.
@@ -77,7 +117,7 @@ struct NormalEvidence {
 PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
                       const Eigen::VectorXd& curv, const std::vector<int>& source,
                       const PipelineOptions& o, PipelineReport report, Clock::time_point t0,
-                      const NormalEvidence& evidence = {}) {
+                      StageClock& stages, const NormalEvidence& evidence = {}) {
   PreparedObject out;
   const int n = static_cast<int>(pts.cols());
   report.object_points = n;
@@ -86,7 +126,7 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   out.torque_scale = (pts.colwise() - out.torque_reference).colwise().norm().maxCoeff();
   if (!(out.torque_scale > 0)) Fail("all ", n, " points coincide: an object needs extent");
 
-  Step(o, "cropping the grasp region");
+  stages.Begin("crop", "cropping the grasp region");
   std::vector<char> wanted;
   if (!o.crop_indices.empty()) {
     int largest = 0;
@@ -142,7 +182,7 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   Eigen::Matrix3Xd rp(3, region.size());
   for (size_t k = 0; k < region.size(); ++k) rp.col(k) = pts.col(region[k]);
 
-  Step(o, "downsampling");
+  stages.Begin("downsampling", "downsampling");
   const std::vector<int> picked = internal::Downsample(rp, o.target_points, &report.downsample_leaf);
   out.points.resize(3, picked.size());
   out.normals.resize(3, picked.size());
@@ -168,7 +208,7 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
           evidence.given.orientation_confidence(region[picked[k]]);
     }
   } else if (o.normal_confidence && evidence.estimated) {
-    Step(o, "estimating the normals' confidence");
+    stages.Begin("confidence", "estimating the normals' confidence");
     // On the seen points alone: a predicted point takes the confidence of the one it mirrors.
     std::vector<int> queries;
     std::vector<int> query_of(picked.size(), -1);
@@ -204,6 +244,7 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   for (size_t k = 0; k < picked.size(); ++k) {
     if (!out.observed[k]) out.uncertainty.error(k) += o.predicted_normal_error;
   }
+  AddStages(stages.Stages(), &report.stages);
   report.total_ms = MsSince(t0);
   out.report = report;
   return out;
@@ -383,6 +424,7 @@ void RefuseFlat(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
 PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   const auto t0 = Clock::now();
   Validate(o);
+  StageClock stages(o);
   PipelineReport report;
   const Eigen::Matrix3Xd& p = surface.points;
   const int n = static_cast<int>(p.cols());
@@ -421,7 +463,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   }
 
   if (o.up) report.up = o.up->normalized();
-  Step(o, "removing invalid points");
+  stages.Begin("finite", "removing invalid points");
   std::vector<int> idx;
   idx.reserve(n);
   for (int i = 0; i < n; ++i) {
@@ -445,16 +487,16 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   Eigen::VectorXd curv;
   NormalEvidence evidence;
   if (source == NormalSource::kFaces && o.mesh_samples > 0) {
-    Step(o, "sampling the mesh surface");
+    stages.Begin("mesh_samples", "sampling the mesh surface");
     const auto tn = Clock::now();
     SurfaceSamples s = SampleSurface(p, surface.triangles, o.mesh_samples, o.seed);
     report.normals = "samples";
     report.normals_ms = MsSince(tn);
     std::vector<int> src(s.points.cols(), -1);
-    return Finish(s.points, s.normals, Eigen::VectorXd::Zero(s.points.cols()), src, o, report, t0);
+    return Finish(s.points, s.normals, Eigen::VectorXd::Zero(s.points.cols()), src, o, report, t0, stages);
   }
   if (source == NormalSource::kFaces) {
-    Step(o, "computing normals from the faces");
+    stages.Begin("face_normals", "computing normals from the faces");
     const auto tn = Clock::now();
     const Eigen::Matrix3Xd vn = MeshVertexNormals(p, surface.triangles);
     std::vector<int> kept;
@@ -481,7 +523,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     curv = Eigen::VectorXd::Zero(idx.size());
     report.normals = "file";
     if (o.orientation != NormalOrientation::kKeep && !idx.empty()) {
-      Step(o, "checking the file's normal orientation");
+      stages.Begin("orientation_check", "checking the file's normal orientation");
       const auto tn = Clock::now();
       Eigen::Matrix3Xd sub(3, idx.size());
       for (size_t k = 0; k < idx.size(); ++k) sub.col(k) = p.col(idx[k]);
@@ -501,7 +543,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     const std::vector<int> finite = idx;  // everything the sensor returned
     const double plane_distance = o.plane_distance > 0 ? o.plane_distance : 0.004 * diag;
     if (o.remove_plane) {
-      Step(o, "removing the table plane");
+      stages.Begin("plane", "removing the table plane");
       Eigen::Vector4d plane;
       report.plane_inliers = internal::RemovePlane(p, sensor, plane_distance, &idx, &plane);
       evidence.table = plane;
@@ -511,7 +553,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
       }
     }
     if (o.cluster != ClusterChoice::kNone) {
-      Step(o, "clustering");
+      stages.Begin("cluster", "clustering");
       const double tolerance =
           o.cluster_tolerance > 0 ? o.cluster_tolerance : 4.0 * internal::MedianSpacing(p, idx);
       if (!(tolerance > 0)) Fail("cannot cluster ", idx.size(), " coincident points");
@@ -519,13 +561,13 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     }
     const auto tn = Clock::now();
     if (o.remove_outliers) {
-      Step(o, "removing outliers");
+      stages.Begin("outliers", "removing outliers");
       report.outliers = internal::RemoveOutliers(p, o, &idx);
     }
     if (static_cast<int>(idx.size()) < 3) {
       Fail("only ", idx.size(), " points are left to estimate normals from");
     }
-    Step(o, "estimating normals");
+    stages.Begin("normals", "estimating normals");
     internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv);
     evidence.estimated = true;
     report.normals_ms = MsSince(tn);
@@ -546,7 +588,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     PipelineOptions chosen = o;
     chosen.complete = ChooseCompletion(o, sensor.has_value(), &report.completion_reason);
     if (chosen.complete != Completion::kNone) {
-      Step(o, "completing the unseen side");
+      stages.Begin("completion", "completing the unseen side");
       Eigen::Matrix3Xd pts(3, idx.size());
       for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
       bool completed = false;
@@ -562,7 +604,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
         }
         report.completion_reason = std::string("not completed: ") + e.what();
       }
-      if (completed) return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
+      if (completed) return Finish(pts, nrm, curv, idx, o, report, t0, stages, evidence);
     }
   }
   if (report.completion_reason.empty()) {
@@ -571,7 +613,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   }
   Eigen::Matrix3Xd pts(3, idx.size());
   for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
-  return Finish(pts, nrm, curv, idx, o, report, t0, evidence);
+  return Finish(pts, nrm, curv, idx, o, report, t0, stages, evidence);
 }
 
 PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOptions& o) {
@@ -593,6 +635,7 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
   per_view.complete = Completion::kNone;  // merged views see the object from around it
   std::vector<PreparedObject> parts;
   PipelineReport report;
+  StageClock stages(o);
   Eigen::Index total = 0;
   for (size_t v = 0; v < views.size(); ++v) {
     try {
@@ -618,6 +661,7 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
     report.clusters += r.clusters;
     report.outliers += r.outliers;
     report.normals_ms += r.normals_ms;
+    AddStages(r.stages, &report.stages);
     total += parts.back().points.cols();
   }
   report.normals = parts[0].report.normals + ", " + std::to_string(views.size()) + " views merged";
@@ -643,7 +687,7 @@ PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOpt
     col += c;
     offset += static_cast<int>(views[v].points.cols());
   }
-  return Finish(pts, nrm, curv, source, o, report, t0, evidence);
+  return Finish(pts, nrm, curv, source, o, report, t0, stages, evidence);
 }
 
 }  // namespace fcgrasp::frontend

@@ -76,7 +76,8 @@ def load(
     report["orientation_confidence"] make plan() narrow each contact's cone as the tool does.
     complete="default" completes a single view that has a support (remove_plane=True or up)
     and nothing else, as the tool does; report["completion_reason"] says which and why, and
-    report["observed"] tells plan() the predicted points. FileNotFoundError for a missing file,
+    report["observed"] tells plan() the predicted points, report["stage_ms"] each step's time
+    in milliseconds (in the order they ran). FileNotFoundError for a missing file,
     ValueError for a malformed one or a bad option, RuntimeError for a view that an asked-for
     completion cannot explain or an object too flat to grasp.
     """

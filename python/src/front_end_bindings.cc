@@ -168,6 +168,9 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   report["downsample_leaf"] = r.downsample_leaf;
   report["normals_ms"] = r.normals_ms;
   report["total_ms"] = r.total_ms;
+  py::dict stages;  // each step's time, in the order they ran (dicts keep it)
+  for (const frontend::PipelineReport::StageTime& t : r.stages) stages[t.name.c_str()] = t.ms;
+  report["stage_ms"] = stages;
   report["torque_reference"] = VectorArray(prepared.torque_reference);
   report["torque_scale"] = prepared.torque_scale;
   report["source_index"] = py::array_t<std::int64_t>(

@@ -35,13 +35,28 @@ struct Latency {
   std::mutex mutex;
   std::map<std::uint64_t, ros::WallTime> sent;  // stamp (ns) -> wall time published
   std::vector<double> ms;
+  std::vector<double> grasps;                              // per answer
+  std::vector<std::pair<std::string, std::vector<double>>> stages;  // ms per answer, in order
   std::atomic<int> received{0};
+  void Clear() {
+    std::lock_guard<std::mutex> lock(mutex);
+    ms.clear();
+    grasps.clear();
+    stages.clear();
+  }
   void OnGrasps(const fcgrasp::ForceClosureGraspArray::ConstPtr& a) {
     const ros::WallTime now = ros::WallTime::now();
     std::lock_guard<std::mutex> lock(mutex);
     auto it = sent.find(a->header.stamp.toNSec());
     if (it != sent.end()) {
       ms.push_back((now - it->second).toSec() * 1e3);
+      grasps.push_back(static_cast<double>(a->grasps.size()));
+      for (size_t k = 0; k < a->stage_names.size() && k < a->stage_times.size(); ++k) {
+        auto s = std::find_if(stages.begin(), stages.end(),
+                              [&](const auto& e) { return e.first == a->stage_names[k]; });
+        if (s == stages.end()) s = stages.insert(stages.end(), {a->stage_names[k], {}});
+        s->second.push_back(a->stage_times[k] * 1e3);
+      }
       sent.erase(it);
     }
     ++received;
@@ -57,7 +72,7 @@ double Quantile(std::vector<double> v, double q) {
 // Sends `count` clouds one after the other (each waits for its answer, so none is dropped).
 void Measure(const std::string& name, sensor_msgs::PointCloud2 cloud, int count,
              ros::Publisher& pub, Latency& lat) {
-  lat.ms.clear();
+  lat.Clear();
   for (int i = 0; i < count && ros::ok(); ++i) {
     const int before = lat.received;
     cloud.header.stamp = ros::Time(1000 + i, 0);
@@ -71,8 +86,14 @@ void Measure(const std::string& name, sensor_msgs::PointCloud2 cloud, int count,
       ros::WallDuration(0.0005).sleep();
     }
   }
-  std::printf("%-48s %3zu clouds: median %8.1f ms, 95th percentile %8.1f ms\n", name.c_str(),
-              lat.ms.size(), Quantile(lat.ms, 0.5), Quantile(lat.ms, 0.95));
+  std::lock_guard<std::mutex> lock(lat.mutex);
+  std::printf("%-48s %3zu clouds: median %8.1f ms, 95th percentile %8.1f ms, %.1f grasps per "
+              "answer (median)\n",
+              name.c_str(), lat.ms.size(), Quantile(lat.ms, 0.5), Quantile(lat.ms, 0.95),
+              Quantile(lat.grasps, 0.5));
+  std::printf("  stages (median ms):");
+  for (const auto& [stage, times] : lat.stages) std::printf(" %s %.2f", stage.c_str(), Quantile(times, 0.5));
+  std::printf("\n");
 }
 
 }  // namespace

@@ -17,5 +17,7 @@ uint32 views                        # registered views merged (~views, through t
 string completion                   # the completion used: none, symmetry, horizontal symmetry, cylinder, sphere or box
 uint32 predicted_points             # of `points`, those the completion predicted (not seen)
 float64 planning_time               # seconds from the cloud's arrival to this result
+string[] stage_names                # where that time went, step by step: convert, the front end's steps (finite, plane, cluster, outliers, normals, orientation_check, completion, crop, downsampling, confidence), plan, epsilon
+float64[] stage_times               # seconds, one per stage_names
 uint8 status
 string message                      # one line: what happened

@@ -215,16 +215,21 @@ fcgrasp::ForceClosureGraspArray BadInput(const std_msgs::Header& header, const s
 fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& cloud, const PlannerParams& params,
                                  ros::WallTime arrival) {
   frontend::Surface surface;
+  const ros::WallTime start = ros::WallTime::now();
   try {
     surface = SurfaceFromCloud(cloud);
   } catch (const std::exception& e) {
     return BadInput(cloud.header, e.what(), arrival);
   }
+  const double convert = (ros::WallTime::now() - start).toSec();
   // A cloud in a camera frame has its sensor at the origin (DESIGN.md's rule for PCL's
   // default viewpoint then decides single view or complete object).
   surface.viewpoint = Eigen::Vector3d::Zero();
   surface.viewpoint_is_default = true;
-  return PlanForViews({surface}, cloud.header, params, arrival);
+  fcgrasp::ForceClosureGraspArray out = PlanForViews({surface}, cloud.header, params, arrival);
+  out.stage_names.insert(out.stage_names.begin(), "convert");
+  out.stage_times.insert(out.stage_times.begin(), convert);
+  return out;
 }
 
 fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface>& views,
@@ -242,6 +247,10 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
   std::optional<ObjectModel> model;
   try {
     const frontend::PreparedObject prepared = frontend::PrepareViews(views, params.pipeline);
+    for (const frontend::PipelineReport::StageTime& t : prepared.report.stages) {
+      out.stage_names.push_back(t.name);
+      out.stage_times.push_back(t.ms / 1e3);
+    }
     out.completion = prepared.report.completion;
     if (prepared.points.cols() < params.synthesis.fingers) {
       return finish(fcgrasp::ForceClosureGraspArray::BAD_INPUT,
@@ -260,7 +269,11 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
     out.cone_edges = static_cast<std::uint32_t>(params.synthesis.cone_edges);
     out.torque_reference = Point(model->torque_reference());
     out.torque_scale = model->torque_scale();
+    const ros::WallTime planning = ros::WallTime::now();
     const SynthesisResult r = PlanGrasps(*model, params.synthesis);
+    const ros::WallTime planned = ros::WallTime::now();
+    out.stage_names.push_back("plan");
+    out.stage_times.push_back((planned - planning).toSec());
     out.excluded_orientation = static_cast<std::uint32_t>(r.stats.excluded_orientation);
     out.excluded_normal_error = static_cast<std::uint32_t>(r.stats.excluded_normal_error);
     const ExactClosureChecker checker;
@@ -287,6 +300,8 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
       msg.min_mu = g.min_mu;
       out.grasps.push_back(msg);
     }
+    out.stage_names.push_back("epsilon");
+    out.stage_times.push_back((ros::WallTime::now() - planned).toSec());
     if (r.stop_reason == StopReason::kOneSidedForces) {
       std::string why = Describe(r.stop_reason, params.synthesis);
       if (!r.one_sided.coulomb_one_sided) {

@@ -155,6 +155,19 @@ TEST_F(PlannerTest, CloudInGraspsOutAllForceClosure) {
     EXPECT_EQ(a.header.frame_id, "camera_optical");
     EXPECT_EQ(a.header.stamp, ros::Time(1234, 5678));
     EXPECT_GT(a.planning_time, 0.0);
+    // Where the time went: one time per stage, from the conversion to the grasps' epsilon,
+    // adding up to no more than the whole.
+    ASSERT_EQ(a.stage_names.size(), a.stage_times.size());
+    ASSERT_GE(a.stage_names.size(), 4u);
+    EXPECT_EQ(a.stage_names.front(), "convert");
+    EXPECT_EQ(a.stage_names.end()[-2], "plan");
+    EXPECT_EQ(a.stage_names.back(), "epsilon");
+    const bool estimated = std::find(a.stage_names.begin(), a.stage_names.end(), "normals") !=
+                           a.stage_names.end();
+    EXPECT_EQ(estimated, !normals);
+    double sum = 0;
+    for (double t : a.stage_times) sum += t;
+    EXPECT_LE(sum, a.planning_time + 1e-6);
     EXPECT_TRUE(AllForceClosure(a));
     EXPECT_TRUE(RobustnessFiguresHold(a));
     EXPECT_EQ(a.mu, 0.5);

@@ -75,8 +75,22 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
   if (from_file) keys.push_back("pipeline");
   keys.push_back("stop_reason");
   EXPECT_EQ(Keys(in_order), keys);
-  EXPECT_EQ(Keys(in_order.at("timing_ms")),
-            (std::vector<std::string>{"load", "normals", "completion", "plan"}));
+  std::vector<std::string> timing = {"load", "normals", "completion", "plan"};
+  if (from_file) {
+    timing.push_back("front_end");
+    timing.push_back("stages");
+  }
+  EXPECT_EQ(Keys(in_order.at("timing_ms")), timing);
+  if (from_file) {
+    // Every front-end step has its time, and they add up to no more than the front end's.
+    double sum = 0;
+    for (const auto& [stage, ms] : j.at("timing_ms").at("stages").items()) {
+      EXPECT_TRUE(ms.is_number() && ms.get<double>() >= 0) << stage;
+      sum += ms.get<double>();
+    }
+    EXPECT_LE(sum, j.at("timing_ms").at("front_end").get<double>() + 1e-6);
+    EXPECT_TRUE(j.at("timing_ms").at("stages").contains("downsampling"));
+  }
   EXPECT_TRUE(j.at("max_predicted").is_number_integer());
   EXPECT_EQ(Keys(in_order.at("excluded")),
             (std::vector<std::string>{"orientation", "normal_error"}));

@@ -148,6 +148,18 @@ TEST(PrepareObject, RemovesTheTableAndKeepsTheChosenCluster) {
   for (Eigen::Index i = 0; i < small.points.cols(); ++i) {
     ASSERT_LT((small.points.col(i) - Eigen::Vector3d(0.3, 0.3, 0.04)).norm(), 0.031);
   }
+  // Each step that ran has its time, in order, and they add up to at most the whole.
+  std::vector<std::string> names;
+  double sum = 0;
+  for (const PipelineReport::StageTime& t : big.report.stages) {
+    names.push_back(t.name);
+    EXPECT_GE(t.ms, 0) << t.name;
+    sum += t.ms;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"finite", "plane", "cluster", "outliers", "normals",
+                                             "crop", "downsampling", "confidence"}));
+  EXPECT_LE(sum, big.report.total_ms);
+  EXPECT_GT(sum, 0.5 * big.report.total_ms);
   // Too small a tolerance leaves no cluster of the minimum size: the message says what to do.
   o.cluster_tolerance = 1e-5;
   EXPECT_THAT(ErrorOf(s, o), HasSubstr("cluster"));

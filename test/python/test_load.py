@@ -19,6 +19,9 @@ def test_the_mug_as_the_tool_prepares_it(mug_path):
     assert report["input_points"] >= report["object_points"] >= report["output_points"] > 1000
     assert report["source_index"].shape == (len(points),)
     assert report["torque_scale"] > 0 and report["torque_reference"].shape == (3,)
+    # Each front-end step's time, in the order they ran, within the whole.
+    assert list(report["stage_ms"]) == ["finite", "face_normals", "crop", "downsampling"]
+    assert 0 <= sum(report["stage_ms"].values()) <= report["total_ms"]
 
 
 def test_front_end_options_take_effect(mug_path):

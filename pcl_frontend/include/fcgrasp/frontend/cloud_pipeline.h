@@ -203,6 +203,15 @@ struct PipelineReport {
   double completion_ms = 0;   ///< time spent completing the view
   double normals_ms = 0;      ///< time spent estimating and orienting normals
   double total_ms = 0;        ///< time of the whole pipeline
+  /// One step's wall time.
+  struct StageTime {
+    std::string name;  ///< "finite", "plane", "cluster", "outliers", "normals", "completion", ...
+    double ms = 0;
+  };
+  /// Each step's wall time, in the order they ran ("finite", "orientation_check", "plane",
+  /// "cluster", "outliers", "normals", "completion", "crop", "downsampling", "confidence"; merged
+  /// views sum each step over the views). Their sum is total_ms but for the checks between steps.
+  std::vector<StageTime> stages;
 };
 
 /// The points the planner gets.
