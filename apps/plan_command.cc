@@ -268,6 +268,7 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
                           {"noise", p.noise},
                           {"file_normals_disagreeing", p.file_normals_disagreeing},
                           {"file_normals_reoriented", p.file_normals_reoriented},
+                          {"file_normals_checked", p.file_normals_checked},
                           {"completion", p.completion},
                           {"predicted_points", p.predicted_points},
                           {"completion_free_space", p.completion_free_space},

@@ -531,6 +531,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
           sub, SensorFor(surface, o, p, idx), o.normal_neighbours, &nrm, &evidence.file_disagrees);
       report.file_normals_disagreeing = check.disagreeing;
       report.file_normals_reoriented = check.reoriented;
+      report.file_normals_checked = check.sampled > 0 ? check.sampled : static_cast<int>(idx.size());
       if (report.file_normals_reoriented) report.normals = "file, re-oriented";
       report.normals_ms = MsSince(tn);
     }

@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <queue>
+#include <random>
 #include <vector>
 
+#include "fcgrasp/frontend/point_grid.h"
 #include "pcl_cloud.h"
 #include "stages.h"
 
@@ -235,10 +238,13 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
 }
 
 
-FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
-                                      const std::optional<Eigen::Vector3d>& sensor,
-                                      int local_neighbours, Eigen::Matrix3Xd* normals,
-                                      std::vector<char>* disagrees) {
+namespace {
+
+// The whole check, on every point.
+FileOrientation CheckEveryPoint(const Eigen::Matrix3Xd& points,
+                                const std::optional<Eigen::Vector3d>& sensor,
+                                int local_neighbours, Eigen::Matrix3Xd* normals,
+                                std::vector<char>* disagrees) {
   const int n = static_cast<int>(points.cols());
   FileOrientation out;
   disagrees->assign(n, 0);
@@ -288,6 +294,139 @@ FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
     disagrees->assign(n, 0);
   }
   return out;
+}
+
+// `count` columns drawn without replacement, always the same for the same number of columns.
+std::vector<int> Draw(Eigen::Index columns, int count) {
+  std::vector<int> all(columns);
+  std::iota(all.begin(), all.end(), 0);
+  std::mt19937_64 rng(1);
+  for (int k = 0; k < count; ++k) {
+    std::uniform_int_distribution<Eigen::Index> pick(k, columns - 1);
+    std::swap(all[k], all[pick(rng)]);
+  }
+  all.resize(count);
+  return all;
+}
+
+// The median distance from each point to its nearest other point, and the noise of its
+// neighbours' offsets along its normal (median absolute offset / 0.6745), through a grid of
+// cells twice the spacing that `m` points would have on the box's faces.
+std::pair<double, double> SpacingAndNoise(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& n) {
+  const Eigen::Vector3d e = p.rowwise().maxCoeff() - p.rowwise().minCoeff();
+  const double area = 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x());
+  const double cell = 2 * std::sqrt(area / static_cast<double>(p.cols()));
+  if (!(cell > 0)) return {0.0, 0.0};
+  const PointGrid grid(p, cell);
+  std::vector<double> nearest, offsets;
+  for (Eigen::Index i = 0; i < p.cols(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    grid.ForEachNear(p.col(i), [&](int j) {
+      if (j == i) return;
+      const Eigen::Vector3d d = p.col(j) - p.col(i);
+      best = std::min(best, d.norm());
+      if (d.norm() <= cell) offsets.push_back(std::abs(n.col(i).dot(d)));
+    });
+    if (std::isfinite(best)) nearest.push_back(best);
+  }
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return {median(nearest), median(offsets) / 0.6745};
+}
+
+// Stage 1 of OrientOutward alone, on a sample, with the file's normals: whether they face the
+// views that see their points. Each view's image is binned into an array (few points, so a
+// small image) instead of sorted. The votes decide a point when they do in OrientOutward
+// (|sum| >= 0.5, not seen from both sides); the sample agrees when none of the decided points
+// faces away from its viewers and at least half of the points are decided.
+bool SampleFacesItsViewers(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm) {
+  const int m = static_cast<int>(pts.cols());
+  const auto [gap, sigma] = SpacingAndNoise(pts, nrm);
+  if (!(gap > 0)) return false;
+  const double cell = 6.0 * gap, hidden = std::max(0.5 * gap, 3.0 * sigma);
+  constexpr int kViews = 64, kMaxSide = 1024;
+  std::vector<double> vote(m, 0.0), against(m, 0.0), depth(m), front;
+  std::vector<int> bin(m);
+  for (int v = 0; v < kViews; ++v) {
+    const double z = 1.0 - 2.0 * (v + 0.5) / kViews;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = 3.14159265358979323846 * (3.0 - std::sqrt(5.0)) * v;
+    const Eigen::Vector3d view(r * std::cos(phi), r * std::sin(phi), z);
+    const Eigen::Vector3d a = view.unitOrthogonal(), b = view.cross(a);
+    const Eigen::VectorXd u = (a.transpose() * pts).transpose(), w = (b.transpose() * pts).transpose();
+    const double u0 = u.minCoeff(), w0 = w.minCoeff();
+    const int nu = std::min(kMaxSide, static_cast<int>((u.maxCoeff() - u0) / cell) + 1);
+    const int nw = std::min(kMaxSide, static_cast<int>((w.maxCoeff() - w0) / cell) + 1);
+    front.assign(static_cast<size_t>(nu) * nw, -std::numeric_limits<double>::infinity());
+    for (int i = 0; i < m; ++i) {
+      const int cu = std::min(nu - 1, static_cast<int>((u(i) - u0) / cell));
+      const int cw = std::min(nw - 1, static_cast<int>((w(i) - w0) / cell));
+      bin[i] = cu * nw + cw;
+      depth[i] = view.dot(pts.col(i));
+      front[bin[i]] = std::max(front[bin[i]], depth[i]);
+    }
+    for (int i = 0; i < m; ++i) {
+      if (depth[i] < front[bin[i]] - hidden) continue;
+      const double facing = nrm.col(i).dot(view);
+      if (facing >= 0.2) vote[i] += facing;
+      if (facing <= -0.2) against[i] += facing;
+    }
+  }
+  int decided = 0, away = 0;
+  for (int i = 0; i < m; ++i) {
+    const double pos = vote[i], neg = -against[i];
+    if (std::min(pos, neg) > 0.3 * std::max(pos, neg) || std::abs(pos - neg) < 0.5) continue;
+    ++decided;
+    away += pos < neg;
+  }
+  return decided >= m / 2 && away == 0;
+}
+
+}  // namespace
+
+// The check costs what its neighbour searches and the orientation cost on every point: 120 ms
+// on a 10,002-point sphere, where planning takes 0.7 ms. It changes something only where the
+// file and the front end disagree, so it looks first where that is cheap to see:
+// - towards a sensor, the disagreements are one dot product per point; where there are none, the
+//   neighbour search that decides between the two has nothing to decide;
+// - outward, the visibility votes of OrientOutward run on a sample of kOrientationSample points
+//   (drawn with a fixed seed, so the same file gives the same result) with the file's own
+//   normals. When every sampled normal faces the views that see it (SampleFacesItsViewers), the
+//   file's normals stand, unmarked: 2.7 ms in the nodelet on that sphere. Otherwise every point
+//   is checked as before: a file whose signs are unoriented faces away at about half of them,
+//   an inward one at nearly all, one wrong at 1 point in 200 (the test's) at 5 of the 1,000.
+//   What the sample can miss: a file wrong at a share r of its points passes unmarked with
+//   probability (1 - r)^1000, 37% at 1 in 1,000, 0.7% at 1 in 200.
+FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
+                                      const std::optional<Eigen::Vector3d>& sensor,
+                                      int local_neighbours, Eigen::Matrix3Xd* normals,
+                                      std::vector<char>* disagrees) {
+  const int n = static_cast<int>(points.cols());
+  if (sensor) {
+    bool any = false;
+    for (int i = 0; i < n && !any; ++i) any = normals->col(i).dot(*sensor - points.col(i)) < 0;
+    if (!any) {
+      disagrees->assign(n, 0);
+      return {};
+    }
+  } else if (n > 2 * kOrientationSample) {
+    const std::vector<int> sample = Draw(n, kOrientationSample);
+    Eigen::Matrix3Xd sp(3, sample.size()), sn(3, sample.size());
+    for (size_t k = 0; k < sample.size(); ++k) {
+      sp.col(k) = points.col(sample[k]);
+      sn.col(k) = normals->col(sample[k]);
+    }
+    if (SampleFacesItsViewers(sp, sn)) {
+      disagrees->assign(n, 0);
+      FileOrientation out;
+      out.sampled = kOrientationSample;
+      return out;
+    }
+  }
+  return CheckEveryPoint(points, sensor, local_neighbours, normals, disagrees);
 }
 
 }  // namespace fcgrasp::frontend::internal

@@ -78,7 +78,12 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours, Eigen::
 struct FileOrientation {
   int disagreeing = 0;      ///< the file's normals that the front end would orient the other way
   bool reoriented = false;  ///< all replaced by the front end's orientation
+  int sampled = 0;          ///< > 0: only a sample of this many was checked, and it agreed
 };
+
+/// The outward orientation of a file's normals is checked on a sample of this many points first;
+/// it stands when none of them faces away from the views that see it (normal_orientation.cc).
+constexpr int kOrientationSample = 1000;
 
 /// A file's normals checked against the front end's own orientation of the same lines: towards
 /// `sensor` when there is one, outward otherwise. When more than kReorientFraction of them

@@ -187,6 +187,7 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   report["noise"] = r.noise;
   report["file_normals_disagreeing"] = r.file_normals_disagreeing;
   report["file_normals_reoriented"] = r.file_normals_reoriented;
+  report["file_normals_checked"] = r.file_normals_checked;
   report["completion"] = r.completion;
   report["predicted_points"] = r.predicted_points;
   report["completion_free_space"] = r.completion_free_space;

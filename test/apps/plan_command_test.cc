@@ -103,6 +103,7 @@ std::vector<std::vector<int>> CheckPlanJson(const std::string& text, int fingers
                                   "outliers", "object_points", "region_points", "output_points",
                                   "normals", "single_view", "downsample_leaf", "noise",
                                   "file_normals_disagreeing", "file_normals_reoriented",
+                                  "file_normals_checked",
                                   "completion", "predicted_points", "completion_free_space",
                                   "table_clearance_excluded", "completion_reason"}));
     for (const char* count : {"input_points", "finite_points", "plane_removed", "clusters",

@@ -326,8 +326,12 @@ TEST(NormalConfidence, AFileWithNormalsFlippedAtRandomIsReoriented) {
   EXPECT_FALSE(a.report.file_normals_reoriented);
   EXPECT_LE(a.report.file_normals_disagreeing, 6);
   EXPECT_GE(a.report.file_normals_disagreeing, 0);
+  // The oriented copy agrees on the sample, so the rest is not looked at; the flipped one is
+  // checked at every point.
+  EXPECT_EQ(a.report.file_normals_checked, 1000);
   const PreparedObject b = PrepareObject(flipped, o);
   EXPECT_TRUE(b.report.file_normals_reoriented);
+  EXPECT_EQ(b.report.file_normals_checked, b.report.object_points);
   EXPECT_NEAR(b.report.file_normals_disagreeing, flips, 0.01 * flips);
   EXPECT_EQ(b.report.normals, "file, re-oriented");
   long outward = 0;
@@ -350,21 +354,28 @@ TEST(NormalConfidence, AFileWithNormalsFlippedAtRandomIsReoriented) {
   EXPECT_GT(inward, kept.points.cols() / 3);
 }
 
-// A file with a few wrong normals keeps its own but leaves those points out of the contacts.
+// A file with a few wrong normals keeps its own but leaves those points out of the contacts:
+// one in 20, and one in 200, which the check's sample of 1,000 still sees, so that every point
+// is checked.
 TEST(NormalConfidence, AFewDisagreeingFileNormalsAreNotContacts) {
-  Samples s = BoxSurface(Eigen::Vector3d(0.06, 0.04, 0.03), 6000, 0.0, 6);
-  Surface file = s.cloud;
-  file.normals = s.truth;
-  for (Eigen::Index i = 0; i < file.normals.cols(); i += 20) file.normals.col(i) *= -1.0;
-  PipelineOptions o;
-  o.target_points = 0;
-  const PreparedObject p = PrepareObject(file, o);
-  EXPECT_FALSE(p.report.file_normals_reoriented);
-  EXPECT_EQ(p.report.file_normals_disagreeing, 300);
-  const SynthesisResult r = Plan(p);
-  EXPECT_EQ(r.stats.excluded_orientation, 300);
-  for (const Grasp& g : r.grasps) {
-    for (int c : g.contacts) EXPECT_NE(p.source_index[c] % 20, 0) << "contact " << c;
+  for (int every : {20, 200}) {
+    SCOPED_TRACE("one normal in " + std::to_string(every) + " flipped");
+    Samples s = BoxSurface(Eigen::Vector3d(0.06, 0.04, 0.03), 6000, 0.0, 6);
+    Surface file = s.cloud;
+    file.normals = s.truth;
+    for (Eigen::Index i = 0; i < file.normals.cols(); i += every) file.normals.col(i) *= -1.0;
+    PipelineOptions o;
+    o.target_points = 0;
+    const PreparedObject p = PrepareObject(file, o);
+    const int flipped = 6000 / every;
+    EXPECT_FALSE(p.report.file_normals_reoriented);
+    EXPECT_EQ(p.report.file_normals_checked, p.report.object_points);
+    EXPECT_EQ(p.report.file_normals_disagreeing, flipped);
+    const SynthesisResult r = Plan(p);
+    EXPECT_EQ(r.stats.excluded_orientation, flipped);
+    for (const Grasp& g : r.grasps) {
+      for (int c : g.contacts) EXPECT_NE(p.source_index[c] % every, 0) << "contact " << c;
+    }
   }
 }
 

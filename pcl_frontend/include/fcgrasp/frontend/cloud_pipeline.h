@@ -182,6 +182,10 @@ struct PipelineReport {
   /// re-oriented for it (more than kReorientFraction disagreed); -1 when not checked.
   int file_normals_disagreeing = -1;
   bool file_normals_reoriented = false;
+  /// The points that check looked at: all of them, or a sample of 1,000 that agreed with the
+  /// front end's outward orientation at every point (then the rest were not checked); -1 when
+  /// not checked.
+  int file_normals_checked = -1;
   /// The completion used: "none", "symmetry", "horizontal symmetry", "cylinder", "sphere" or
   /// "box".
   std::string completion = "none";
