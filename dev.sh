@@ -9,14 +9,18 @@
 #                   FCGRASP_HARDENING=0 runs the normal build's tests alone. It prints each stage's
 #                   time at the end.
 #   ./dev.sh build  only set up and build
+#   ./dev.sh bench [--quick]  every figure the README quotes, measured again in one run
+#                   (bench/figures.py: the paper, front-end, single-view, Python and latency
+#                   benches and the whole-process timings; about 15 minutes) into docs/figures.md;
+#                   --quick (about 2 minutes, rough figures) writes build/figures/figures.md
 # ccache (installed with the rest) caches every compilation when it is there: a rerun on the same
 # machine, from any clone, recompiles only what changed. FCGRASP_CCACHE=0 turns it off.
 set -euo pipefail
 cd "$(dirname "$0")"
 
 what=${1:-demo}
-case "$what" in demo | test | build) ;; *)
-  echo "usage: ./dev.sh demo|test|build" >&2
+case "$what" in demo | test | build | bench) ;; *)
+  echo "usage: ./dev.sh demo|test|build|bench [--quick]" >&2
   exit 2
   ;;
 esac
@@ -100,6 +104,9 @@ case "$what" in
       --svg "$build/mug_grasps.svg" --export-ply "$build/mug_grasps.ply"
     echo "--- first grasp of $build/mug_plan.json ---"
     sed -n '/"grasps"/,/"test"/p' "$build/mug_plan.json"
+    ;;
+  bench)
+    /usr/bin/python3 bench/figures.py --build "$build" "${@:2}"
     ;;
   test)
     ctest --test-dir "$build" --output-on-failure -j2

@@ -93,6 +93,23 @@ if(FCGRASP_BUILD_TOOLS)
   target_link_libraries(fcgrasp_latency_bench PRIVATE fcgrasp_ros ${catkin_LIBRARIES})
   add_dependencies(fcgrasp_latency_bench fcgrasp_nodelet)
   fcgrasp_warnings(fcgrasp_latency_bench)
+  # Its quick run: every answer holds grasps (the figures are printed, not asserted). The scan
+  # is the shared data's; without it only the 10k cloud is sent.
+  if(BUILD_TESTING AND FCGRASP_BUILD_TESTS AND NOT FCGRASP_SANITIZE)
+    add_test(NAME latency_bench_quick
+      COMMAND bash ${PROJECT_SOURCE_DIR}/ros/bench/run_latency_bench.sh ${PROJECT_BINARY_DIR}
+              ${PROJECT_SOURCE_DIR}/../shared/data/scans/table_scene_mug_stereo_textured.pcd
+              --quick --json ${PROJECT_BINARY_DIR}/latency_bench_quick.json)
+    set_tests_properties(latency_bench_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    # `./dev.sh bench --quick`'s script: every bench in its quick mode into build/figures/
+    # (never over docs/figures.md), so that the figures' script cannot rot. Figures are not
+    # asserted. Here because it runs the latency bench too.
+    add_test(NAME figures_quick
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/figures.py --quick
+              --build ${PROJECT_BINARY_DIR})
+    set_tests_properties(figures_quick PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1"
+      TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "figures: wrote")
+  endif()
 endif()
 
 if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)

@@ -1,7 +1,12 @@
 // Latency of the planner nodelet, from a cloud published to its grasp array received, and memory
 // under a 30 Hz stream. The nodelet runs in this process (nodelet::Loader), as in a manager.
 // Needs a ROS master: ros/bench/run_latency_bench.sh starts one.
-//   latency_bench [SCAN.pcd]   (default: ../shared/data/scans/table_scene_mug_stereo_textured.pcd)
+//   latency_bench [SCAN.pcd] [--quick] [--json FILE]
+//     SCAN.pcd  default: ../shared/data/scans/table_scene_mug_stereo_textured.pcd
+//     --quick   10 clouds of each kind and a 5 s stream (for CTest: the figures are rough)
+//     --json    the figures as JSON
+// Prints each of the latency issue's targets, met or not. Exits 1 when an answer holds no grasp
+// (every cloud here has grasps), so a quick run checks that the nodelet still answers.
 #include <fcgrasp/ForceClosureGraspArray.h>
 #include <nodelet/loader.h>
 #include <ros/ros.h>
@@ -12,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <mutex>
 #include <random>
 #include <string>
@@ -69,9 +75,10 @@ double Quantile(std::vector<double> v, double q) {
   return v[static_cast<size_t>(q * (v.size() - 1))];
 }
 
-// Sends `count` clouds one after the other (each waits for its answer, so none is dropped).
-void Measure(const std::string& name, sensor_msgs::PointCloud2 cloud, int count,
-             ros::Publisher& pub, Latency& lat) {
+// Sends `count` clouds one after the other (each waits for its answer, so none is dropped), and
+// returns the figures: latency median and p95, grasps per answer, each stage's median.
+nlohmann::ordered_json Measure(const std::string& name, sensor_msgs::PointCloud2 cloud, int count,
+                               ros::Publisher& pub, Latency& lat) {
   lat.Clear();
   for (int i = 0; i < count && ros::ok(); ++i) {
     const int before = lat.received;
@@ -92,14 +99,50 @@ void Measure(const std::string& name, sensor_msgs::PointCloud2 cloud, int count,
               name.c_str(), lat.ms.size(), Quantile(lat.ms, 0.5), Quantile(lat.ms, 0.95),
               Quantile(lat.grasps, 0.5));
   std::printf("  stages (median ms):");
-  for (const auto& [stage, times] : lat.stages) std::printf(" %s %.2f", stage.c_str(), Quantile(times, 0.5));
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
+  for (const auto& [stage, times] : lat.stages) {
+    std::printf(" %s %.2f", stage.c_str(), Quantile(times, 0.5));
+    stages[stage] = Quantile(times, 0.5);
+  }
   std::printf("\n");
+  const double fewest = lat.grasps.empty() ? 0.0 : *std::min_element(lat.grasps.begin(), lat.grasps.end());
+  return {{"clouds", lat.ms.size()},
+          {"median_ms", Quantile(lat.ms, 0.5)},
+          {"p95_ms", Quantile(lat.ms, 0.95)},
+          {"grasps_per_answer", Quantile(lat.grasps, 0.5)},
+          {"fewest_grasps", fewest},
+          {"stage_median_ms", stages}};
 }
+
+const char* Met(bool ok) { return ok ? "met" : "NOT met"; }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "fcgrasp_latency_bench");
+  std::string scan = "../shared/data/scans/table_scene_mug_stereo_textured.pcd", json_path;
+  bool quick = false;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--quick") {
+      quick = true;
+    } else if (arg == "--json" && a + 1 < argc) {
+      json_path = argv[++a];
+    } else if (!arg.empty() && arg[0] != '-') {
+      scan = arg;
+    } else {
+      std::fprintf(stderr, "usage: latency_bench [SCAN.pcd] [--quick] [--json FILE]\n");
+      return 2;
+    }
+  }
+  const int count = quick ? 10 : 100;
+  const double stream_s = quick ? 5.0 : 60.0;
+  nlohmann::ordered_json figures;
+  bool all_answered = true;
+  auto write = [&] {
+    if (json_path.empty()) return;
+    std::ofstream(json_path) << figures.dump(2) << "\n";
+  };
   ros::NodeHandle nh;
   ros::AsyncSpinner spinner(2);
   spinner.start();
@@ -124,22 +167,31 @@ int main(int argc, char** argv) {
   fcgrasp::frontend::Surface s;
   s.points = sphere.points();
   s.normals = sphere.normals();
-  Measure("10k-point cloud with normals (" + std::to_string(sphere.size()) + " points)",
-          fcgrasp::ros1::CloudFromSurface(s, "camera"), 100, pub, lat);
+  figures["cloud_10k"] =
+      Measure("10k-point cloud with normals (" + std::to_string(sphere.size()) + " points)",
+              fcgrasp::ros1::CloudFromSurface(s, "camera"), count, pub, lat);
+  const auto& small = figures["cloud_10k"];
+  all_answered = all_answered && small["clouds"] == count && small["fewest_grasps"] > 0;
+  std::printf("target: 10k cloud median <= 10 ms (%s), p95 <= 15 ms (%s)\n",
+              Met(small["median_ms"] <= 10.0), Met(small["p95_ms"] <= 15.0));
 
   // A 300k-point organised scan without normals.
-  const std::string scan =
-      argc > 1 ? argv[1] : "../shared/data/scans/table_scene_mug_stereo_textured.pcd";
   sensor_msgs::PointCloud2 big;
   try {
     big = fcgrasp::ros1::CloudFromSurface(fcgrasp::frontend::LoadSurface(scan), "camera");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "latency_bench: %s (skipping the scan)\n", e.what());
-    return 0;
+    write();
+    return all_answered ? 0 : 1;
   }
-  Measure("300k organised scan: table removed, object clustered, normals estimated (" +
-              std::to_string(big.width * big.height) + " points)",
-          big, 100, pub, lat);
+  figures["scan_300k"] =
+      Measure("300k organised scan at planner.launch's defaults: table, cluster, completion (" +
+                  std::to_string(big.width * big.height) + " points)",
+              big, count, pub, lat);
+  const auto& scene = figures["scan_300k"];
+  all_answered = all_answered && scene["clouds"] == count && scene["fewest_grasps"] > 0;
+  std::printf("target: 300k scan median <= 150 ms (%s), p95 <= 200 ms (%s)\n",
+              Met(scene["median_ms"] <= 150.0), Met(scene["p95_ms"] <= 200.0));
 
   // Memory while 300k-point clouds arrive at 30 Hz for a minute (the queue of one drops the
   // clouds that arrive while a plan runs).
@@ -149,7 +201,7 @@ int main(int argc, char** argv) {
   const ros::WallTime start = ros::WallTime::now();
   int sent = 0;
   const int answered0 = lat.received;
-  while (ros::ok() && (ros::WallTime::now() - start).toSec() < 60) {
+  while (ros::ok() && (ros::WallTime::now() - start).toSec() < stream_s) {
     big.header.stamp = ros::Time(5000 + sent, 0);
     pub.publish(big);
     ++sent;
@@ -157,9 +209,21 @@ int main(int argc, char** argv) {
     rate.sleep();
   }
   ros::WallDuration(3).sleep();
-  std::printf("30 Hz stream of 300k-point clouds for 60 s: %d sent, %d answered; RSS %ld MB at "
-              "start, %ld MB after 10 s, %ld MB after 60 s\n",
-              sent, lat.received - answered0, rss0 / 1024, rss10 / 1024, RssKb() / 1024);
+  const long rss_end = RssKb();
+  const int answered = lat.received - answered0;
+  std::printf("30 Hz stream of 300k-point clouds for %.0f s: %d sent, %d answered; RSS %ld MB at "
+              "start, %ld MB after 10 s, %ld MB at the end\n",
+              stream_s, sent, answered, rss0 / 1024, rss10 / 1024, rss_end / 1024);
+  figures["stream"] = {{"seconds", stream_s}, {"sent", sent}, {"answered", answered},
+                       {"rss_start_mb", rss0 / 1024.0}, {"rss_10s_mb", rss10 / 1024.0},
+                       {"rss_end_mb", rss_end / 1024.0}};
+  if (!quick) {
+    std::printf("target: >= 400 of 1,800 answered (%s); RSS at 60 s within 10%% of RSS at 10 s "
+                "(%s)\n",
+                Met(answered >= 400), Met(rss10 > 0 && std::abs(rss_end - rss10) <= 0.1 * rss10));
+  }
+  write();
   spinner.stop();
-  return 0;
+  if (!all_answered) std::fprintf(stderr, "latency_bench: an answer held no grasp\n");
+  return all_answered ? 0 : 1;
 }
