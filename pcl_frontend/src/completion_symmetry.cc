@@ -68,6 +68,8 @@ constexpr double kAgreementWeight = 0.25;
 // `fcgrasp bench singleview` held 86.7% of the grasps against 86.2% with the median.
 constexpr int kMinOverlap = 20;
 constexpr double kOverlapQuantile = 0.5;
+// The most overlap pairs whose bounds are estimated for that quantile.
+constexpr int kMaxOverlapPairs = 500;
 
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -123,6 +125,21 @@ std::vector<double> OverlapAngles(const ViewToComplete& v, const SeenGrid& grid,
         std::clamp(mirrored_normals.col(i).dot(v.normals.col(nearest)), -1.0, 1.0);
     angles.push_back(std::acos(cosine));
     pairs.emplace_back(i, nearest);
+  }
+  // Their median is all that is used: kMaxOverlapPairs of them, evenly spaced in the view's
+  // order, give it within a few ranks (the horizontal mirror of the mug scan meets the seen
+  // surface at 4,102 points, whose bounds took 100 of the scan's 560 ms).
+  if (pairs.size() > static_cast<size_t>(kMaxOverlapPairs)) {
+    std::vector<double> some_angles;
+    std::vector<std::pair<int, int>> some_pairs;
+    const double stride = static_cast<double>(pairs.size()) / kMaxOverlapPairs;
+    for (int k = 0; k < kMaxOverlapPairs; ++k) {
+      const size_t at = static_cast<size_t>(k * stride);
+      some_angles.push_back(angles[at]);
+      some_pairs.push_back(pairs[at]);
+    }
+    angles = std::move(some_angles);
+    pairs = std::move(some_pairs);
   }
   std::vector<int> queries;
   std::unordered_map<int, int> row;
