@@ -222,9 +222,10 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     const internal::NormalConfidence c =
         seen == pts.cols()
             ? internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours,
-                                                 o.normal_radius, o.noise)
+                                                 o.normal_radius, o.noise, o.threads)
             : internal::EstimateNormalConfidence(pts.leftCols(seen), nrm.leftCols(seen), queries,
-                                                 o.normal_neighbours, o.normal_radius, o.noise);
+                                                 o.normal_neighbours, o.normal_radius, o.noise,
+                                                 o.threads);
     for (size_t k = 0; k < picked.size(); ++k) {
       const double added = out.observed[k] ? 0.0 : evidence.predicted_error;
       if (query_of[k] < 0) {

@@ -1,13 +1,14 @@
-// Euclidean clustering (PCL), and the scan's resolution that its default tolerance follows.
+// Euclidean clustering (as PCL's, through a hash grid), and the scan's resolution that its
+// default tolerance follows (PCL's k-d tree).
 #include <pcl/memory.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "fcgrasp/frontend/point_grid.h"
 #include "pcl_cloud.h"
 #include "stages.h"
 
@@ -32,20 +33,52 @@ double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   return d[d.size() / 2];
 }
 
+namespace {
+
+// The clusters of PCL's EuclideanClusterExtraction: the connected components of "closer than
+// `tolerance`", those of at least `min_points`, largest first. Each point's neighbours are
+// found in a hash grid of cells `tolerance` wide (27 cells hold every point within it), where
+// PCL's k-d tree radius searches took 94 ms on the 16,000 points the mug scan keeps off its
+// table (the grid: about 20). Distances are compared in double, PCL's in float: a pair at the
+// tolerance to within float rounding may be joined by one and not the other.
+std::vector<std::vector<int>> EuclideanClusters(const Eigen::Matrix3Xd& p,
+                                                const std::vector<int>& idx, double tolerance,
+                                                int min_points) {
+  const int n = static_cast<int>(idx.size());
+  Eigen::Matrix3Xd q(3, n);
+  for (int k = 0; k < n; ++k) q.col(k) = p.col(idx[k]);
+  const PointGrid grid(q, tolerance);
+  const double t2 = tolerance * tolerance;
+  std::vector<char> taken(n, 0);
+  std::vector<std::vector<int>> clusters;
+  std::vector<int> members;
+  for (int seed = 0; seed < n; ++seed) {
+    if (taken[seed]) continue;
+    members.assign(1, seed);
+    taken[seed] = 1;
+    for (size_t h = 0; h < members.size(); ++h) {
+      const Eigen::Vector3d at = q.col(members[h]);
+      grid.ForEachNear(at, [&](int j) {
+        if (!taken[j] && (q.col(j) - at).squaredNorm() <= t2) {
+          taken[j] = 1;
+          members.push_back(j);
+        }
+      });
+    }
+    if (static_cast<int>(members.size()) >= min_points) clusters.push_back(members);
+  }
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+}  // namespace
+
 // Euclidean clustering; keeps one cluster. Returns the number of clusters found.
 int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tolerance,
                 std::vector<int>* idx) {
-  Cloud::Ptr cloud = ToCloud(p, *idx);
-  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(tolerance);
-  ec.setMinClusterSize(std::max(1, o.min_cluster_points));
-  ec.setMaxClusterSize(std::numeric_limits<int>::max());
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(cloud);
-  ec.extract(clusters);
+  const std::vector<std::vector<int>> clusters =
+      EuclideanClusters(p, *idx, tolerance, std::max(1, o.min_cluster_points));
   if (clusters.empty()) {
     Fail("clustering found no cluster of at least ", o.min_cluster_points, " points among ",
          idx->size(), " (tolerance ", tolerance, "): raise --cluster-tolerance");
@@ -55,10 +88,10 @@ int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tole
   for (size_t c = 0; c < clusters.size(); ++c) {
     double score = 0.0;
     if (o.cluster == ClusterChoice::kLargest) {
-      score = static_cast<double>(clusters[c].indices.size());
+      score = static_cast<double>(clusters[c].size());
     } else {
       double nearest = std::numeric_limits<double>::infinity();
-      for (int k : clusters[c].indices) {
+      for (int k : clusters[c]) {
         nearest = std::min(nearest, (p.col((*idx)[k]) - o.cluster_near).squaredNorm());
       }
       score = -nearest;
@@ -69,8 +102,8 @@ int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tole
     }
   }
   std::vector<int> kept;
-  kept.reserve(clusters[best].indices.size());
-  for (int k : clusters[best].indices) kept.push_back((*idx)[k]);
+  kept.reserve(clusters[best].size());
+  for (int k : clusters[best]) kept.push_back((*idx)[k]);
   std::sort(kept.begin(), kept.end());
   *idx = std::move(kept);
   return static_cast<int>(clusters.size());

@@ -105,7 +105,8 @@ CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int
                          std::max(2.0 * spacing, 3.0 * std::max(0.0, o.noise)),
                          o.normal_neighbours,
                          o.normal_radius,
-                         o.noise};
+                         o.noise,
+                         o.threads};
   return CompleteView(v, o.complete, candidates);
 }
 

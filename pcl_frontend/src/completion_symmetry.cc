@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "fcgrasp/frontend/point_grid.h"
+#include "parallel_for.h"
 #include "stages.h"
 
 namespace fcgrasp::frontend::internal {
@@ -149,7 +150,8 @@ std::vector<double> OverlapAngles(const ViewToComplete& v, const SeenGrid& grid,
     }
   }
   const NormalConfidence c =
-      EstimateNormalConfidence(v.points, v.normals, queries, v.neighbours, v.radius, v.noise);
+      EstimateNormalConfidence(v.points, v.normals, queries, v.neighbours, v.radius, v.noise,
+                               v.threads);
   for (size_t k = 0; k < pairs.size(); ++k) {
     const double allowed = c.error(row[pairs[k].first]) + c.error(row[pairs[k].second]);
     angles[k] = std::max(0.0, angles[k] - allowed);
@@ -346,19 +348,30 @@ Choice SearchVerticalPlanes(const ViewToComplete& v, const Subsample& sample, do
   const double span = std::max(hi1 - lo1, hi2 - lo2);
 
   // Coarse: every 5 degrees, offsets from the view's front to a footprint behind its back.
+  // Each orientation is searched on its own (the threads split them), then the cheapest is
+  // taken in the orientations' order, as one loop over them would.
+  std::vector<Choice> each(kOrientations);
+  std::vector<double> steps(kOrientations);
+  ParallelFor(
+      kOrientations, v.threads,
+      [&](int begin, int end) {
+        for (int k = begin; k < end; ++k) {
+          const double theta = -kPi / 2 + kPi * k / kOrientations;
+          double lo, hi;
+          range(direction(theta), &lo, &hi);
+          steps[k] = std::max(v.spacing, (hi + span - lo) / kOffsets);
+          SearchOffsets(v, sample, direction(theta), lo, hi + span, hi + kMaxGap * span,
+                        steps[k], true, &each[k]);
+        }
+      },
+      1);
   Choice coarse;
   double coarse_theta = 0.0, coarse_step = 0.0;
   for (int k = 0; k < kOrientations; ++k) {
-    const double theta = -kPi / 2 + kPi * k / kOrientations;
-    double lo, hi;
-    range(direction(theta), &lo, &hi);
-    const double step = std::max(v.spacing, (hi + span - lo) / kOffsets);
-    const double before = coarse.cost;
-    SearchOffsets(v, sample, direction(theta), lo, hi + span, hi + kMaxGap * span, step, true,
-                  &coarse);
-    if (coarse.cost < before) {
-      coarse_theta = theta;
-      coarse_step = step;
+    if (each[k].cost < coarse.cost) {
+      coarse = each[k];
+      coarse_theta = -kPi / 2 + kPi * k / kOrientations;
+      coarse_step = steps[k];
     }
   }
   if (!std::isfinite(coarse.cost)) return coarse;
@@ -367,17 +380,26 @@ Choice SearchVerticalPlanes(const ViewToComplete& v, const Subsample& sample, do
   // within kPlausible of the best are the plane's uncertainty: a mirrored normal turns by twice
   // the plane's tilt.
   const Eigen::Vector3d anchor = centre - (coarse.d.dot(centre) - coarse.t) * coarse.d;
+  constexpr int kFine = 9;  // -4 .. 4 degrees
+  std::vector<Choice> near(kFine);
+  std::vector<std::pair<double, double>> tried(kFine);  // (theta, cost)
+  ParallelFor(
+      kFine, v.threads,
+      [&](int begin, int end) {
+        for (int k = begin; k < end; ++k) {
+          const double theta = coarse_theta + (k - kFine / 2) * kPi / 180;
+          double lo, hi;
+          range(direction(theta), &lo, &hi);
+          const double t = direction(theta).dot(anchor);
+          tried[k] = {theta, SearchOffsets(v, sample, direction(theta), t - 3 * coarse_step,
+                                           t + 3 * coarse_step, hi + kMaxGap * span,
+                                           coarse_step / 8, true, &near[k])};
+        }
+      },
+      1);
   Choice fine;
-  std::vector<std::pair<double, double>> tried;  // (theta, cost)
-  for (int k = -4; k <= 4; ++k) {
-    const double theta = coarse_theta + k * kPi / 180;
-    double lo, hi;
-    range(direction(theta), &lo, &hi);
-    const double t = direction(theta).dot(anchor);
-    const double cost =
-        SearchOffsets(v, sample, direction(theta), t - 3 * coarse_step, t + 3 * coarse_step,
-                      hi + kMaxGap * span, coarse_step / 8, true, &fine);
-    tried.emplace_back(theta, cost);
+  for (const Choice& c : near) {
+    if (c.cost < fine.cost) fine = c;
   }
   const Choice chosen = std::isfinite(fine.cost) ? fine : coarse;
   const double best_theta = std::atan2(chosen.d.dot(e2), chosen.d.dot(e1));

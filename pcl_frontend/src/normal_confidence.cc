@@ -48,6 +48,7 @@
 #include <limits>
 #include <vector>
 
+#include "parallel_for.h"
 #include "pcl_cloud.h"
 #include "stages.h"
 
@@ -165,7 +166,7 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
-                                          double radius, double noise) {
+                                          double radius, double noise, int threads) {
   const int n = static_cast<int>(points.cols());
   const int q = static_cast<int>(queries.size());
   NormalConfidence out;
@@ -179,9 +180,11 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
 
   std::vector<double> plane_error(q), spread(q), opposite(q), nearest(q), plane_residual(q);
   std::vector<QuadricFit> fits(q);
+  // Each query's figures are its own: the queries are split between the threads.
+  ParallelFor(q, threads, [&](int begin, int end) {
   pcl::Indices nb;
   std::vector<float> d2;
-  for (int r = 0; r < q; ++r) {
+  for (int r = begin; r < end; ++r) {
     const int i = queries[r];
     if (radius > 0) {
       tree.radiusSearch((*cloud)[i], radius, nb, d2);
@@ -220,6 +223,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     opposite[r] = t;
     fits[r] = FitQuadric(points, normals, nb, i, c, eig.eigenvectors(), std::sqrt(l(1) + l(2)));
   }
+  });
   // The noise: the quadrics' median residual, which the surface's bending does not inflate as
   // it does a plane's; the planes' where no quadric could be fitted (fewer than
   // kMinQuadricPoints neighbours).

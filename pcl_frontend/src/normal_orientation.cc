@@ -358,12 +358,17 @@ bool SampleFacesItsViewers(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& 
     const Eigen::Vector3d a = view.unitOrthogonal(), b = view.cross(a);
     const Eigen::VectorXd u = (a.transpose() * pts).transpose(), w = (b.transpose() * pts).transpose();
     const double u0 = u.minCoeff(), w0 = w.minCoeff();
-    const int nu = std::min(kMaxSide, static_cast<int>((u.maxCoeff() - u0) / cell) + 1);
-    const int nw = std::min(kMaxSide, static_cast<int>((w.maxCoeff() - w0) / cell) + 1);
+    // Cells counted in double and clamped before the conversion (a tiny spacing over a wide
+    // view would overflow an int).
+    auto cells = [&](double extent, int most) {
+      return static_cast<int>(std::min(static_cast<double>(most), extent / cell));
+    };
+    const int nu = cells(u.maxCoeff() - u0, kMaxSide - 1) + 1;
+    const int nw = cells(w.maxCoeff() - w0, kMaxSide - 1) + 1;
     front.assign(static_cast<size_t>(nu) * nw, -std::numeric_limits<double>::infinity());
     for (int i = 0; i < m; ++i) {
-      const int cu = std::min(nu - 1, static_cast<int>((u(i) - u0) / cell));
-      const int cw = std::min(nw - 1, static_cast<int>((w(i) - w0) / cell));
+      const int cu = cells(u(i) - u0, nu - 1);
+      const int cw = cells(w(i) - w0, nw - 1);
       bin[i] = cu * nw + cw;
       depth[i] = view.dot(pts.col(i));
       front[bin[i]] = std::max(front[bin[i]], depth[i]);

@@ -111,7 +111,7 @@ struct NormalConfidence {
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
-                                          double radius, double noise);
+                                          double radius, double noise, int threads);
 
 // sensor_view.cc
 
@@ -174,6 +174,7 @@ struct ViewToComplete {
   int neighbours = 100;
   double radius = 0.0;
   double noise = 0.0;
+  int threads = 0;  ///< for the bounds' neighbourhoods (0: one per core)
 };
 
 /// One candidate completion: the points it adds and how well it explains the view.

@@ -181,6 +181,29 @@ TEST(PrepareObject, DropsNaNAndRefusesAllNaN) {
   EXPECT_THAT(ErrorOf(Cloud(Eigen::Matrix3Xd(3, 0)), o), HasSubstr("no points"));
 }
 
+// The statistical filter takes out stray points (here 40 scattered a few cm off a sphere)
+// and almost nothing of the surface.
+TEST(PrepareObject, OutlierRemovalTakesOutStrayPoints) {
+  const int surface = 4000;
+  Eigen::Matrix3Xd p = SpherePoints(surface, 0.05, Eigen::Vector3d::Zero());
+  p.conservativeResize(3, surface + 40);
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> u(-0.12, 0.12);
+  for (int k = 0; k < 40; ++k) {
+    Eigen::Vector3d q;
+    do {
+      q = Eigen::Vector3d(u(gen), u(gen), u(gen));
+    } while (q.norm() < 0.07);
+    p.col(surface + k) = q;
+  }
+  PipelineOptions o;
+  o.target_points = 0;
+  const PreparedObject r = PrepareObject(Cloud(p), o);
+  EXPECT_GE(r.report.outliers, 40);
+  EXPECT_LE(r.report.outliers, 40 + surface / 100);
+  for (int s : r.source_index) EXPECT_LT(s, surface) << "stray point " << s << " kept";
+}
+
 // Found by fuzz_load_xyz/pcd/obj (fuzz/regressions/): a finite double beyond float's range
 // became Inf in PCL's cloud, and PCL's k-d tree aborted the process.
 TEST(PrepareObject, RefusesCoordinatesBeyondSinglePrecisionNamingThePoint) {

@@ -508,5 +508,42 @@ TEST(Completion, AViewNothingExplainsFailsSayingSo) {
   }
 }
 
+// The threads split what parallelises (the normals, the bounds' neighbourhoods, the
+// mirror planes' orientations) by item, so one thread and several give the same object, bit for
+// bit, and the same grasps for a seed: a standing can and a lying slab.
+TEST(Completion, OneThreadAndSeveralGiveTheSameObjectAndGrasps) {
+  const Cylinder can(0.035, 0.11);
+  const Box slab(Eigen::Vector3d(0.16, 0.07, 0.04), 0.3);
+  for (const Shape* shape : {static_cast<const Shape*>(&can), static_cast<const Shape*>(&slab)}) {
+    const Surface view = View(*shape, 60, 40, 0.001, 3);
+    std::vector<PreparedObject> runs;
+    std::vector<std::vector<std::vector<int>>> grasps;
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      PipelineOptions o = SingleView(Completion::kAuto);
+      o.threads = threads;
+      runs.push_back(PrepareObject(view, o));
+      SynthesisOptions so;
+      so.grasps = 5;
+      so.seed = 4;
+      so.time_limit_s = 10;
+      const SynthesisResult r = PlanGrasps(Model(runs.back()), so);
+      grasps.emplace_back();
+      for (const Grasp& g : r.grasps) grasps.back().push_back(g.contacts);
+    }
+    ASSERT_NE(runs[0].report.completion, "none") << runs[0].report.completion_reason;
+    for (size_t k = 1; k < runs.size(); ++k) {
+      EXPECT_EQ(runs[k].report.completion, runs[0].report.completion);
+      EXPECT_EQ(runs[k].points, runs[0].points);
+      EXPECT_EQ(runs[k].normals, runs[0].normals);
+      EXPECT_EQ(runs[k].uncertainty.error, runs[0].uncertainty.error);
+      EXPECT_EQ(runs[k].uncertainty.orientation_confidence,
+                runs[0].uncertainty.orientation_confidence);
+      EXPECT_EQ(grasps[k], grasps[0]);
+    }
+    EXPECT_FALSE(grasps[0].empty());
+  }
+}
+
 }  // namespace
 }  // namespace fcgrasp::frontend
