@@ -120,7 +120,7 @@ std::string PlanUsage() {
          "  --nbpoints N         nth-finger candidates scanned per first-finger set (default 100)\n"
          "  --seed S             random seed (default 1): same seed, same grasps\n"
          "  --threads N          threads, 0 = all cores (default 1); the grasps do not depend\n"
-         "                       on it (normal estimation uses all cores unless N > 0)\n"
+         "                       on it (the front end uses all cores unless it is given)\n"
          "  --min-distance D     minimum distance between contacts, input units (default 0)\n"
          "  --max-predicted K    at most K contacts of a grasp on points that --complete\n"
          "                       predicted, -1 = any (default 2)\n"
@@ -381,6 +381,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         options.seed = cursor.Number<std::uint64_t>();
       } else if (arg == "--threads") {
         options.threads = cursor.Number<int>();
+        front.threads = options.threads;  // the front end too; without it, all cores
       } else if (arg == "--min-distance") {
         options.min_contact_distance = cursor.Number<double>();
       } else if (arg == "--max-iterations") {
@@ -577,7 +578,6 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                                                " more views");
   ProgressLine progress(err, ProgressLine::StderrIsTerminal());
   front.on_step = [&progress](const std::string& step) { progress.Step(step); };
-  if (options.threads > 0) front.threads = options.threads;
   const auto t_load = Clock::now();
   std::optional<ObjectModel> object;
   frontend::PreparedObject prepared;

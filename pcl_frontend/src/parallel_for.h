@@ -5,6 +5,8 @@
 // the same for any number of threads.
 
 #include <algorithm>
+#include <exception>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -21,10 +23,29 @@ void ParallelFor(int count, int threads, Body&& body, int grain = 64) {
     return;
   }
   std::vector<std::thread> pool;
+  // A block's exception is the caller's, after every thread has joined (one escaping a thread
+  // would end the process).
+  std::vector<std::exception_ptr> failed(t);
   const auto block = [&](int k) { return static_cast<int>(static_cast<long>(count) * k / t); };
-  for (int k = 1; k < t; ++k) pool.emplace_back([&, k] { body(block(k), block(k + 1)); });
-  body(0, block(1));
+  const auto run = [&](int k) {
+    try {
+      body(block(k), block(k + 1));
+    } catch (...) {
+      failed[k] = std::current_exception();
+    }
+  };
+  for (int k = 1; k < t; ++k) {
+    try {
+      pool.emplace_back(run, k);
+    } catch (const std::system_error&) {
+      run(k);  // no thread to be had: this block on the caller's
+    }
+  }
+  run(0);
   for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : failed) {
+    if (e) std::rethrow_exception(e);
+  }
 }
 
 }  // namespace fcgrasp::frontend::internal
