@@ -28,9 +28,7 @@ double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   for (size_t k = 0; k < idx.size(); k += stride) {
     if (tree.nearestKSearch((*cloud)[k], 2, nb, d2) == 2) d.push_back(std::sqrt(d2[1]));
   }
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
+  return Median(std::move(d));
 }
 
 namespace {

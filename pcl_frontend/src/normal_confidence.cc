@@ -70,11 +70,6 @@ constexpr double kMisfitSigmas = 3.0;
 constexpr double kModelSpreadShare = 0.1;
 constexpr double kModelSpread = 20.0 * 3.14159265358979323846 / 180.0;
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // The quadric of one neighbourhood and what it says of the point's PCA normal.
 struct QuadricFit {
@@ -162,6 +157,12 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
 }
 
 }  // namespace
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
 
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,

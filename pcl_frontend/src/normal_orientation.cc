@@ -28,6 +28,35 @@ std::int64_t Cell(double x) {
   return static_cast<std::int64_t>(std::clamp(std::floor(x), -kLimit, kLimit));
 }
 
+// The visibility votes' views: kViews orthographic views spread over the sphere (a Fibonacci
+// lattice). Views that see a surface at a grazing angle (|n . v| < kMinFacing) say little about
+// its side; a point is seen from both sides when its smaller side's votes exceed kBothSides of
+// the larger's, and decided when the votes' sum reaches kDecisive.
+constexpr int kViews = 64;
+constexpr double kMinFacing = 0.2;
+constexpr double kBothSides = 0.3;
+constexpr double kDecisive = 0.5;
+
+Eigen::Vector3d ViewDirection(int v) {
+  const double z = 1.0 - 2.0 * (v + 0.5) / kViews;
+  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  const double phi = 3.14159265358979323846 * (3.0 - std::sqrt(5.0)) * v;
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// A visible point's vote from a view it faces (`facing` = n . v): for its side or against it.
+void Vote(double facing, double* vote, double* against) {
+  if (facing >= kMinFacing) {
+    *vote += facing;
+  } else if (facing <= -kMinFacing) {
+    *against += facing;
+  }
+}
+
+bool SeenFromBothSides(double pos, double neg) {
+  return std::min(pos, neg) > kBothSides * std::max(pos, neg);
+}
+
 }  // namespace
 
 // Outward orientation of a complete object's normals, in two stages.
@@ -101,20 +130,13 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
   }
 
   // Stage 1: votes from kViews orthographic views (a Fibonacci lattice of directions).
-  constexpr int kViews = 64;
-  constexpr double kPiLocal = 3.14159265358979323846;
-  // Views that see a surface at a grazing angle say little about its side.
-  constexpr double kMinFacing = 0.2;
   std::vector<double> vote(n, 0.0);
   std::vector<double> against(n, 0.0);  // the smaller side's votes, for ambiguity
   std::vector<std::pair<std::uint64_t, int>> keys(n);
   std::vector<double> depth(n);
   const Eigen::Vector3d lo = pts.rowwise().minCoeff();
   for (int v = 0; v < kViews; ++v) {
-    const double z = 1.0 - 2.0 * (v + 0.5) / kViews;
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const double phi = kPiLocal * (3.0 - std::sqrt(5.0)) * v;
-    const Eigen::Vector3d view(r * std::cos(phi), r * std::sin(phi), z);
+    const Eigen::Vector3d view = ViewDirection(v);
     Eigen::Vector3d a = view.unitOrthogonal();
     Eigen::Vector3d b = view.cross(a);
     for (int i = 0; i < n; ++i) {
@@ -132,12 +154,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
       for (int t = s; t < e; ++t) {
         const int i = keys[t].second;
         if (depth[i] < front - hidden) continue;
-        const double facing = normals->col(i).dot(view);
-        if (facing >= kMinFacing) {
-          vote[i] += facing;
-        } else if (facing <= -kMinFacing) {
-          against[i] += facing;
-        }
+        Vote(normals->col(i).dot(view), &vote[i], &against[i]);
       }
       s = e;
     }
@@ -155,7 +172,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
       continue;
     }
     const double pos = vote[i], neg = -against[i];
-    if (std::min(pos, neg) > 0.3 * std::max(pos, neg)) {
+    if (SeenFromBothSides(pos, neg)) {
       tree.nearestKSearch((*cloud)[i], kl, nb, d2);
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (auto j : nb) c += pts.col(j);
@@ -168,7 +185,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
       continue;
     }
     if (pos + against[i] < 0) normals->col(i) *= -1.0;
-    if (std::abs(pos + against[i]) >= 0.5) done[i] = 1;
+    if (std::abs(pos + against[i]) >= kDecisive) done[i] = 1;
   }
 
   // Stage 2: propagation from the voted points (Prim's algorithm, largest |n_i . n_j| first). A
@@ -313,9 +330,7 @@ std::vector<int> Draw(Eigen::Index columns, int count) {
 // neighbours' offsets along its normal (median absolute offset / 0.6745), through a grid of
 // cells twice the spacing that `m` points would have on the box's faces.
 std::pair<double, double> SpacingAndNoise(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& n) {
-  const Eigen::Vector3d e = p.rowwise().maxCoeff() - p.rowwise().minCoeff();
-  const double area = 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x());
-  const double cell = 2 * std::sqrt(area / static_cast<double>(p.cols()));
+  const double cell = 2 * BoxFaceSpacing(p);
   if (!(cell > 0)) return {0.0, 0.0};
   const PointGrid grid(p, cell);
   std::vector<double> nearest, offsets;
@@ -329,12 +344,7 @@ std::pair<double, double> SpacingAndNoise(const Eigen::Matrix3Xd& p, const Eigen
     });
     if (std::isfinite(best)) nearest.push_back(best);
   }
-  auto median = [](std::vector<double>& v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  return {median(nearest), median(offsets) / 0.6745};
+  return {Median(std::move(nearest)), Median(std::move(offsets)) / 0.6745};
 }
 
 // Stage 1 of OrientOutward alone, on a sample, with the file's normals: whether they face the
@@ -347,14 +357,11 @@ bool SampleFacesItsViewers(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& 
   const auto [gap, sigma] = SpacingAndNoise(pts, nrm);
   if (!(gap > 0)) return false;
   const double cell = 6.0 * gap, hidden = std::max(0.5 * gap, 3.0 * sigma);
-  constexpr int kViews = 64, kMaxSide = 1024;
+  constexpr int kMaxSide = 1024;
   std::vector<double> vote(m, 0.0), against(m, 0.0), depth(m), front;
   std::vector<int> bin(m);
   for (int v = 0; v < kViews; ++v) {
-    const double z = 1.0 - 2.0 * (v + 0.5) / kViews;
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const double phi = 3.14159265358979323846 * (3.0 - std::sqrt(5.0)) * v;
-    const Eigen::Vector3d view(r * std::cos(phi), r * std::sin(phi), z);
+    const Eigen::Vector3d view = ViewDirection(v);
     const Eigen::Vector3d a = view.unitOrthogonal(), b = view.cross(a);
     const Eigen::VectorXd u = (a.transpose() * pts).transpose(), w = (b.transpose() * pts).transpose();
     const double u0 = u.minCoeff(), w0 = w.minCoeff();
@@ -375,15 +382,13 @@ bool SampleFacesItsViewers(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& 
     }
     for (int i = 0; i < m; ++i) {
       if (depth[i] < front[bin[i]] - hidden) continue;
-      const double facing = nrm.col(i).dot(view);
-      if (facing >= 0.2) vote[i] += facing;
-      if (facing <= -0.2) against[i] += facing;
+      Vote(nrm.col(i).dot(view), &vote[i], &against[i]);
     }
   }
   int decided = 0, away = 0;
   for (int i = 0; i < m; ++i) {
     const double pos = vote[i], neg = -against[i];
-    if (std::min(pos, neg) > 0.3 * std::max(pos, neg) || std::abs(pos - neg) < 0.5) continue;
+    if (SeenFromBothSides(pos, neg) || std::abs(pos - neg) < kDecisive) continue;
     ++decided;
     away += pos < neg;
   }

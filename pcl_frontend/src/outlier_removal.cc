@@ -27,9 +27,8 @@ std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k) {
   // Cells sized so that the 27 around a point hold about 6 (k + 1) points of a surface: first
   // three spacings of the points spread on their box's faces, then scaled by how many a sample
   // of points finds (a surface's count grows with the cell's area).
-  const Eigen::Vector3d e = q.rowwise().maxCoeff() - q.rowwise().minCoeff();
-  const double area = 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x());
-  double cell = std::max(3.0 * std::sqrt(area / n), 1e-12 * std::max(1.0, e.norm()));
+  const double extent = (q.rowwise().maxCoeff() - q.rowwise().minCoeff()).norm();
+  double cell = std::max(3.0 * BoxFaceSpacing(q), 1e-12 * std::max(1.0, extent));
   {
     const PointGrid coarse(q, cell);
     long found = 0;

@@ -98,6 +98,9 @@ FileOrientation OrientLikeTheFrontEnd(const Eigen::Matrix3Xd& points,
 
 // normal_confidence.cc
 
+/// The upper median of `v` (its element at size / 2 in order), 0 when empty.
+double Median(std::vector<double> v);
+
 /// Each normal's error bound and orientation confidence (PreparedObject).
 struct NormalConfidence {
   Eigen::VectorXd error;        ///< radians

@@ -13,6 +13,23 @@
 
 namespace fcgrasp::frontend {
 
+/// The spacing that the columns of `points` would have spread evenly over the faces of their
+/// bounding box: a first guess of a grid's cell for a surface's points (0 for fewer than one).
+inline double BoxFaceSpacing(const Eigen::Matrix3Xd& points) {
+  if (points.cols() == 0) return 0.0;
+  double e[3];  // the box's extent per axis (scalar loops: GCC 12 misreads Eigen's reductions here)
+  for (int a = 0; a < 3; ++a) {
+    double lo = points(a, 0), hi = lo;
+    for (Eigen::Index i = 1; i < points.cols(); ++i) {
+      lo = std::min(lo, points(a, i));
+      hi = std::max(hi, points(a, i));
+    }
+    e[a] = hi - lo;
+  }
+  const double area = 2 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]);
+  return std::sqrt(area / static_cast<double>(points.cols()));
+}
+
 class PointGrid {
  public:
   /// The columns of `points` in cells `cell` (> 0) wide.
