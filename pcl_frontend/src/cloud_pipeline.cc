@@ -109,6 +109,7 @@ struct NormalEvidence {
   std::vector<int> origin;
   double predicted_error = 0.0;
   std::optional<Eigen::Vector4d> table;  // a removed table: heights n . x + d above it
+  internal::Neighbourhoods neighbourhoods;  // the normal estimation's, of the seen columns
 };
 
 
@@ -222,10 +223,11 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     const internal::NormalConfidence c =
         seen == pts.cols()
             ? internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours,
-                                                 o.normal_radius, o.noise, o.threads)
+                                                 o.normal_radius, o.noise, o.threads,
+                                                 &evidence.neighbourhoods)
             : internal::EstimateNormalConfidence(pts.leftCols(seen), nrm.leftCols(seen), queries,
                                                  o.normal_neighbours, o.normal_radius, o.noise,
-                                                 o.threads);
+                                                 o.threads, &evidence.neighbourhoods);
     for (size_t k = 0; k < picked.size(); ++k) {
       const double added = out.observed[k] ? 0.0 : evidence.predicted_error;
       if (query_of[k] < 0) {
@@ -306,7 +308,8 @@ void Complete(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
   const auto tc = Clock::now();
   const Eigen::Index seen = pts->cols();
   const internal::CompletedShape shape = internal::CompleteSeenView(
-      p, finite, sensor, evidence->table, *pts, *nrm, *curv, o, &report->completion_candidates);
+      p, finite, sensor, evidence->table, *pts, *nrm, *curv, o, &report->completion_candidates,
+      &evidence->neighbourhoods);
   const Eigen::Index added = shape.points.cols();
   pts->conservativeResize(3, seen + added);
   nrm->conservativeResize(3, seen + added);
@@ -570,7 +573,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
       Fail("only ", idx.size(), " points are left to estimate normals from");
     }
     stages.Begin("normals", "estimating normals");
-    internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv);
+    internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv, &evidence.neighbourhoods);
     evidence.estimated = true;
     report.normals_ms = MsSince(tn);
     report.single_view = sensor.has_value();

@@ -2,7 +2,10 @@
 // judged by the same visibility test, and the choice between them.
 #include <algorithm>
 #include <cstdio>
+#include <future>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 #include "stages.h"
 
@@ -66,7 +69,7 @@ CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int
                                 const std::optional<Eigen::Vector4d>& table,
                                 const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
                                 const Eigen::VectorXd& curvature, const PipelineOptions& o,
-                                std::string* candidates) {
+                                std::string* candidates, const Neighbourhoods* neighbourhoods) {
   const Eigen::Index seen = points.cols();
   if (seen < kMinCompletionPoints) {
     Fail("completion needs at least ", kMinCompletionPoints, " points of the object, got ", seen);
@@ -106,7 +109,8 @@ CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int
                          o.normal_neighbours,
                          o.normal_radius,
                          o.noise,
-                         o.threads};
+                         o.threads,
+                         neighbourhoods};
   return CompleteView(v, o.complete, candidates);
 }
 
@@ -163,11 +167,33 @@ int Best(const std::vector<CompletedShape>& shapes) {
 
 CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates) {
   const bool mirror = how == Completion::kSymmetry || how == Completion::kAuto;
+  const bool primitive = how == Completion::kPrimitive || how == Completion::kAuto;
+  const QuietPcl quiet;
+  // The primitives' fits and the mirrors' searches share nothing but the view: with more than
+  // one thread, the fits run beside the mirrors (the mug scan: 52 ms of fits beside the
+  // mirrors' 90). Each is deterministic, so the candidates are the same either way.
+  std::future<std::vector<CompletedShape>> fits;
+  const int threads =
+      v.threads > 0 ? v.threads : static_cast<int>(std::thread::hardware_concurrency());
+  if (primitive && mirror && threads > 1) {
+    try {
+      fits = std::async(std::launch::async, [&v] { return CompleteByPrimitives(v); });
+    } catch (const std::system_error&) {
+      // no thread to be had: the fits run after the mirrors, on this one
+    }
+  }
   std::vector<CompletedShape> shapes;
   if (mirror) {
-    for (CompletedShape& s : CompleteByMirrors(v)) shapes.push_back(std::move(s));
+    try {
+      for (CompletedShape& s : CompleteByMirrors(v)) shapes.push_back(std::move(s));
+    } catch (...) {
+      if (fits.valid()) fits.wait();  // the fits read `v`: they end before it goes
+      throw;
+    }
   }
-  if (how == Completion::kPrimitive || how == Completion::kAuto) {
+  if (fits.valid()) {
+    for (CompletedShape& s : fits.get()) shapes.push_back(std::move(s));
+  } else if (primitive) {
     for (CompletedShape& s : CompleteByPrimitives(v)) shapes.push_back(std::move(s));
   }
   const double seen = static_cast<double>(v.points.cols());

@@ -384,14 +384,15 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
 
 }  // namespace
 
+QuietPcl::QuietPcl() : before_(pcl::console::getVerbosityLevel()) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+}
+
+QuietPcl::~QuietPcl() {
+  pcl::console::setVerbosityLevel(static_cast<pcl::console::VERBOSITY_LEVEL>(before_));
+}
+
 std::vector<CompletedShape> CompleteByPrimitives(const ViewToComplete& v) {
-  // RANSAC's degenerate samples are expected here (a box's face often has collinear triples);
-  // PCL prints each one as an error. Quiet for the fits, as it was before.
-  struct Quiet {
-    pcl::console::VERBOSITY_LEVEL before = pcl::console::getVerbosityLevel();
-    Quiet() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
-    ~Quiet() { pcl::console::setVerbosityLevel(before); }
-  } quiet;
   const std::vector<int> sub = FitSubset(v);
   Eigen::Vector3d lo = v.points.rowwise().minCoeff(), hi = v.points.rowwise().maxCoeff();
   const double extent = (hi - lo).norm();

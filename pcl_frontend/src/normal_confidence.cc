@@ -167,17 +167,19 @@ double Median(std::vector<double> v) {
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
-                                          double radius, double noise, int threads) {
+                                          double radius, double noise, int threads,
+                                          const Neighbourhoods* searched) {
   const int n = static_cast<int>(points.cols());
   const int q = static_cast<int>(queries.size());
   NormalConfidence out;
   out.error = Eigen::VectorXd::Zero(q);
   out.orientation = Eigen::VectorXd::Ones(q);
   if (n < 3 || q == 0) return out;
-  const Cloud::Ptr cloud = ToCloud(points);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
   const int k = std::min(neighbours, n);
+  const bool known = searched && searched->Cover(n, k, radius);
+  const Cloud::Ptr cloud = known ? nullptr : ToCloud(points);
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  if (!known) tree.setInputCloud(cloud);
 
   std::vector<double> plane_error(q), spread(q), opposite(q), nearest(q), plane_residual(q);
   std::vector<QuadricFit> fits(q);
@@ -187,7 +189,10 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   std::vector<float> d2;
   for (int r = begin; r < end; ++r) {
     const int i = queries[r];
-    if (radius > 0) {
+    if (known) {
+      const auto first = searched->index.begin() + searched->offset[i];
+      nb.assign(first, first + searched->count[i]);
+    } else if (radius > 0) {
       tree.radiusSearch((*cloud)[i], radius, nb, d2);
     } else {
       tree.nearestKSearch((*cloud)[i], k, nb, d2);

@@ -50,12 +50,31 @@ int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vec
 
 // normal_estimation.cc
 
+/// The neighbourhoods that normal estimation searched on a set of points (its k nearest, or its
+/// radius when > 0), each as PCL's search returned it: point i's are count[i] indices from
+/// index[offset[i]]. The normals' bounds search the same points with the same parameters, and
+/// take these instead. Empty: none kept.
+struct Neighbourhoods {
+  int k = 0;
+  double radius = 0.0;
+  std::vector<long> offset;
+  std::vector<int> count;
+  std::vector<int> index;
+  /// Whether these are the neighbourhoods of `points` points searched with k / radius.
+  bool Cover(Eigen::Index points, int k_asked, double radius_asked) const {
+    return static_cast<Eigen::Index>(count.size()) == points && points > 0 &&
+           radius == radius_asked && (radius_asked > 0 || k == k_asked);
+  }
+};
+
 /// PCA normals of the points `idx` (k nearest or a radius, on o.threads cores) oriented towards
 /// `sensor` when there is one, outward otherwise; the surface variation in `curvature`. Points
-/// whose normal cannot be estimated are dropped from `idx`.
+/// whose normal cannot be estimated are dropped from `idx`. The neighbourhoods searched go to
+/// `neighbourhoods` when given, when no point was dropped (their indices are the kept points').
 void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
                      const std::optional<Eigen::Vector3d>& sensor, std::vector<int>* idx,
-                     Eigen::Matrix3Xd* normals, Eigen::VectorXd* curvature);
+                     Eigen::Matrix3Xd* normals, Eigen::VectorXd* curvature,
+                     Neighbourhoods* neighbourhoods = nullptr);
 
 // downsampling.cc
 
@@ -110,11 +129,13 @@ struct NormalConfidence {
 
 /// The confidence of the estimated normals at `queries` (columns of `points`), from the
 /// neighbourhoods the estimator used (k nearest, or `radius` when > 0) over the whole object
-/// `points` with its normals; `noise` <= 0 is estimated.
+/// `points` with its normals; `noise` <= 0 is estimated. `searched`: the normal estimation's
+/// neighbourhoods, used instead of a search when they Cover these points and parameters.
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
-                                          double radius, double noise, int threads);
+                                          double radius, double noise, int threads,
+                                          const Neighbourhoods* searched = nullptr);
 
 // sensor_view.cc
 
@@ -178,6 +199,8 @@ struct ViewToComplete {
   double radius = 0.0;
   double noise = 0.0;
   int threads = 0;  ///< for the bounds' neighbourhoods (0: one per core)
+  /// The normal estimation's neighbourhoods of `points` (null or empty: searched again).
+  const Neighbourhoods* neighbourhoods = nullptr;
 };
 
 /// One candidate completion: the points it adds and how well it explains the view.
@@ -205,6 +228,21 @@ std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v);
 /// unseen surface sampled at the spacing.
 std::vector<CompletedShape> CompleteByPrimitives(const ViewToComplete& v);
 
+/// PCL's console silenced while it lives: RANSAC's degenerate samples are expected in the
+/// primitives' fits (a box's face often has collinear triples), and PCL prints each one as an
+/// error. It is set and restored by the thread that runs the completion, around every thread it
+/// starts, since the level is one global.
+class QuietPcl {
+ public:
+  QuietPcl();
+  ~QuietPcl();
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  int before_;
+};
+
 /// The candidates of `how` (not kNone), the best one chosen; throws CompletionFailed naming each
 /// candidate's figures when none explains the view.
 CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string* candidates);
@@ -219,7 +257,8 @@ CompletedShape CompleteSeenView(const Eigen::Matrix3Xd& p, const std::vector<int
                                 const std::optional<Eigen::Vector4d>& table,
                                 const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
                                 const Eigen::VectorXd& curvature, const PipelineOptions& o,
-                                std::string* candidates);
+                                std::string* candidates,
+                                const Neighbourhoods* neighbourhoods = nullptr);
 
 /// The share of `points` in space the sensor saw empty, and the points that are not, in `kept`
 /// (those on the seen surface, when `on_surface` is given, there instead).

@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -90,6 +93,62 @@ TEST(PrepareObject, SingleViewNormalsPointToTheSensor) {
     agree += outward.normals.col(i).dot((outward.points.col(i) - c)) > 0;
   }
   EXPECT_GT(agree, 0.99 * outward.points.cols());
+}
+
+// Each estimated normal is the PCA normal of the point's k nearest (or radius) neighbours,
+// turned towards the sensor, and the same on one thread as on two: checked against a brute-force
+// search and a double-precision PCA (the front end's is PCL's, in single precision).
+TEST(PrepareObject, EstimatedNormalsAreThePcaOfTheNeighbours) {
+  const Eigen::Vector3d c(0.02, -0.01, 0.6);
+  const Eigen::Matrix3Xd all = SpherePoints(3000, 0.05, c, 0.001, 3);
+  std::vector<int> front;
+  for (int i = 0; i < all.cols(); ++i) {
+    if (all(2, i) < c.z() + 0.01) front.push_back(i);
+  }
+  Surface s;
+  s.points.resize(3, front.size());
+  for (size_t k = 0; k < front.size(); ++k) s.points.col(k) = all.col(front[k]);
+  s.viewpoint = Eigen::Vector3d::Zero();
+  const Eigen::Index n = s.points.cols();
+  for (const double radius : {0.0, 0.008}) {
+    PreparedObject first;
+    for (const int threads : {1, 2}) {
+      PipelineOptions o;
+      o.target_points = 0;
+      o.remove_outliers = false;
+      o.normal_radius = radius;
+      o.threads = threads;
+      const PreparedObject r = PrepareObject(s, o);
+      ASSERT_EQ(r.points.cols(), n) << "radius " << radius;
+      if (threads == 1) {
+        first = r;
+        continue;
+      }
+      EXPECT_EQ(r.normals, first.normals) << "radius " << radius;
+      EXPECT_EQ(r.uncertainty.error, first.uncertainty.error) << "radius " << radius;
+    }
+    for (Eigen::Index i = 0; i < n; i += 7) {
+      std::vector<std::pair<double, Eigen::Index>> d;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        d.emplace_back((first.points.col(j) - first.points.col(i)).norm(), j);
+      }
+      std::sort(d.begin(), d.end());
+      if (radius == 0) d.resize(100);
+      while (radius > 0 && d.back().first > radius) d.pop_back();
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& [dist, j] : d) mean += first.points.col(j);
+      mean /= static_cast<double>(d.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const auto& [dist, j] : d) {
+        cov += (first.points.col(j) - mean) * (first.points.col(j) - mean).transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      Eigen::Vector3d expected = eig.eigenvectors().col(0);
+      if (expected.dot(-first.points.col(i)) < 0) expected = -expected;
+      ASSERT_GT(first.normals.col(i).dot(expected), std::cos(0.05 * kPi / 180))
+          << "point " << i << ", radius " << radius;
+    }
+  }
 }
 
 TEST(PrepareObject, DefaultViewpointInsideTheBoxMeansCompleteObject) {
