@@ -14,6 +14,7 @@ add_library(fcgrasp_pcl STATIC
   src/normal_confidence.cc
   src/normal_orientation.cc
   src/outlier_removal.cc
+  src/pixel_neighbours.cc
   src/plane_removal.cc
   src/sensor_view.cc
   src/export.cc

@@ -573,7 +573,10 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
       Fail("only ", idx.size(), " points are left to estimate normals from");
     }
     stages.Begin("normals", "estimating normals");
-    internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv, &evidence.neighbourhoods);
+    int pixel_searches = 0;
+    const size_t searched = idx.size();
+    internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv, &evidence.neighbourhoods,
+                              surface.width, surface.height, &pixel_searches);
     evidence.estimated = true;
     report.normals_ms = MsSince(tn);
     report.single_view = sensor.has_value();
@@ -584,7 +587,12 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     } else {
       what << "k = " << o.normal_neighbours;
     }
-    what << (sensor ? ", towards the sensor" : ", outward") << ")";
+    what << (sensor ? ", towards the sensor" : ", outward");
+    if (pixel_searches > 0) {
+      what << "; neighbours from the pixel grid at " << pixel_searches << " of "
+           << searched << " points";
+    }
+    what << ")";
     report.normals = what.str();
     if (evidence.table) {
       RefuseFaceAsTable(p, finite, idx, *evidence.table, plane_distance);

@@ -10,11 +10,14 @@
 #include <pcl/search/kdtree.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "parallel_for.h"
+#include "pixel_neighbours.h"
 #include "pcl_cloud.h"
 #include "stages.h"
 
@@ -38,6 +41,18 @@ void NormalOf(const Cloud& cloud, int i, const pcl::Indices& nb, const Eigen::Ve
   *curvature = c;
 }
 
+// Neighbours at equal distances in index order, as the pixel grid returns them: a k-d tree
+// returns them in the order it visits them, and the sums over a neighbourhood (its PCA, its
+// quadric) then differ in their last bits between the two searches.
+void OrderTies(pcl::Indices* nb, const std::vector<float>& d2) {
+  for (size_t a = 0; a < nb->size();) {
+    size_t b = a + 1;
+    while (b < nb->size() && d2[b] == d2[a]) ++b;
+    if (b - a > 1) std::sort(nb->begin() + static_cast<long>(a), nb->begin() + static_cast<long>(b));
+    a = b;
+  }
+}
+
 }  // namespace
 
 // Normal estimation (PCA of the neighbours, on o.threads cores) and orientation. Points whose
@@ -45,10 +60,15 @@ void NormalOf(const Cloud& cloud, int i, const pcl::Indices& nb, const Eigen::Ve
 void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
                      const std::optional<Eigen::Vector3d>& sensor, std::vector<int>* idx,
                      Eigen::Matrix3Xd* normals, Eigen::VectorXd* curvature,
-                     Neighbourhoods* neighbourhoods) {
+                     Neighbourhoods* neighbourhoods, int width, int height,
+                     int* pixel_searches) {
   const Cloud::Ptr cloud = ToCloud(p, *idx);
+  const std::optional<PixelNeighbours> pixels = PixelNeighbours::Make(p, width, height, *idx);
+  // The k-d tree answers what the pixel grid cannot; without a grid, every search.
   pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
+  std::once_flag built;
+  const auto tree_ready = [&] { std::call_once(built, [&] { tree.setInputCloud(cloud); }); };
+  std::atomic<int> from_pixels{0};
   const int n = static_cast<int>(cloud->size());
   const int k = std::min<int>(o.normal_neighbours, n);
   const bool radius = o.normal_radius > 0;
@@ -65,12 +85,23 @@ void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
   ParallelFor(n, o.threads, [&](int begin, int end) {
     pcl::Indices nb;
     std::vector<float> d2;
+    int found_in_pixels = 0;
     for (int i = begin; i < end; ++i) {
+      const bool in_pixels = pixels && (radius ? pixels->Within(i, o.normal_radius, &nb, &d2)
+                                               : pixels->Nearest(i, k, &nb, &d2));
+      found_in_pixels += in_pixels ? 1 : 0;
+      if (!in_pixels) tree_ready();
       if (radius) {
-        tree.radiusSearch((*cloud)[i], o.normal_radius, nb, d2);
+        if (!in_pixels) {
+          tree.radiusSearch((*cloud)[i], o.normal_radius, nb, d2);
+          OrderTies(&nb, d2);
+        }
         lists[static_cast<size_t>(i)] = nb;
       } else {
-        tree.nearestKSearch((*cloud)[i], k, nb, d2);
+        if (!in_pixels) {
+          tree.nearestKSearch((*cloud)[i], k, nb, d2);
+          OrderTies(&nb, d2);
+        }
         std::copy(nb.begin(), nb.end(),
                   kept_nb.index.begin() + static_cast<long>(i) * static_cast<long>(k));
       }
@@ -81,7 +112,9 @@ void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
       nrm.col(i) = normal;
       curv(i) = c;
     }
+    from_pixels += found_in_pixels;
   });
+  if (pixel_searches) *pixel_searches = from_pixels;
   if (!sensor) {
     Eigen::Matrix3Xd sub(3, n);
     for (int i = 0; i < n; ++i) sub.col(i) = p.col((*idx)[i]);

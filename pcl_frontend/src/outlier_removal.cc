@@ -7,10 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "fcgrasp/frontend/point_grid.h"
+#include "parallel_for.h"
 #include "pcl_cloud.h"
 #include "stages.h"
 
@@ -22,7 +23,7 @@ namespace {
 // cell's width (every point that near is among the candidates). Where it does not, PCL's k-d
 // tree answers instead (486 of the 15,619 points of the mug scan's object). There PCL's filter
 // took 70 ms, in its k-d tree searches, and this takes about 40, with the same 688 outliers.
-std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k) {
+std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int threads) {
   const int n = static_cast<int>(q.cols());
   // Cells sized so that the 27 around a point hold about 6 (k + 1) points of a surface: first
   // three spacings of the points spread on their box's faces, then scaled by how many a sample
@@ -41,12 +42,17 @@ std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k) {
     cell *= std::clamp(std::sqrt(6.0 * (k + 1) / std::max(1.0, average)), 0.25, 4.0);
   }
   const PointGrid grid(q, cell);
-  std::unique_ptr<pcl::search::KdTree<pcl::PointXYZ>> tree;  // built when first needed
+  // Built when first needed, by whichever thread needs it first.
+  pcl::search::KdTree<pcl::PointXYZ> tree;
   Cloud::Ptr cloud;
-  std::vector<double> mean(n), d2;
+  std::once_flag built;
+  std::vector<double> mean(n);
+  // Each point's figure is its own: the points are split between the threads.
+  ParallelFor(n, threads, [&](int begin, int end) {
+  std::vector<double> d2;
   pcl::Indices nb;
   std::vector<float> f2;
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     d2.clear();
     grid.ForEachNear(q.col(i), [&](int j) {
       if (j != i) d2.push_back((q.col(j) - q.col(i)).squaredNorm());
@@ -60,16 +66,16 @@ std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k) {
         continue;
       }
     }
-    if (!tree) {
+    std::call_once(built, [&] {
       cloud = ToCloud(q);
-      tree = std::make_unique<pcl::search::KdTree<pcl::PointXYZ>>();
-      tree->setInputCloud(cloud);
-    }
-    tree->nearestKSearch((*cloud)[i], k + 1, nb, f2);
+      tree.setInputCloud(cloud);
+    });
+    tree.nearestKSearch((*cloud)[i], k + 1, nb, f2);
     double sum = 0;
     for (size_t m = 1; m < f2.size(); ++m) sum += std::sqrt(static_cast<double>(f2[m]));
     mean[i] = f2.size() > 1 ? sum / static_cast<double>(f2.size() - 1) : 0.0;
   }
+  });
   return mean;
 }
 
@@ -83,7 +89,7 @@ int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vec
   if (n <= k) return 0;
   Eigen::Matrix3Xd q(3, n);
   for (int i = 0; i < n; ++i) q.col(i) = p.col((*idx)[i]);
-  const std::vector<double> mean = MeanNeighbourDistances(q, k);
+  const std::vector<double> mean = MeanNeighbourDistances(q, k, o.threads);
   double sum = 0, sum2 = 0;
   for (double m : mean) {
     sum += m;

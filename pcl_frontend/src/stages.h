@@ -71,10 +71,14 @@ struct Neighbourhoods {
 /// `sensor` when there is one, outward otherwise; the surface variation in `curvature`. Points
 /// whose normal cannot be estimated are dropped from `idx`. The neighbourhoods searched go to
 /// `neighbourhoods` when given, when no point was dropped (their indices are the kept points').
+/// When `p` is an organised cloud (`width` x `height` > 1) in its sensor's frame, the neighbours
+/// come from its pixel grid (PixelNeighbours, exact), a k-d tree's only where it cannot
+/// guarantee them; `pixel_searches` counts the former.
 void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
                      const std::optional<Eigen::Vector3d>& sensor, std::vector<int>* idx,
                      Eigen::Matrix3Xd* normals, Eigen::VectorXd* curvature,
-                     Neighbourhoods* neighbourhoods = nullptr);
+                     Neighbourhoods* neighbourhoods = nullptr, int width = 0, int height = 0,
+                     int* pixel_searches = nullptr);
 
 // downsampling.cc
 

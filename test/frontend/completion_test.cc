@@ -2,6 +2,8 @@
 // and a box standing on a table, their unseen sides predicted, flagged and planned on.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -203,6 +205,43 @@ Surface View(const Shape& s, double azimuth_deg, double elevation_deg, double no
   out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
   for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
   out.viewpoint = eye;
+  out.viewpoint_is_default = false;
+  return out;
+}
+
+// The same view as a depth camera's organised cloud: 300 x 300 pixels in the camera's own
+// optical frame (x right, y down, z forward), NaN where the ray hits nothing.
+Surface OrganisedView(const Shape& s, double azimuth_deg, double elevation_deg, double noise,
+                      std::uint64_t seed) {
+  const Eigen::Vector3d target(0, 0, s.Height() / 2);
+  const double az = azimuth_deg * kPi / 180, el = elevation_deg * kPi / 180;
+  const Eigen::Vector3d eye =
+      target + 0.7 * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                     std::sin(el));
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d camera;
+  camera << x, y, z;
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> gauss(0.0, noise);
+  Surface out;
+  out.width = 300;
+  out.height = 300;
+  out.points.setConstant(3, 300 * 300, std::numeric_limits<double>::quiet_NaN());
+  for (int v = 90; v < 390; ++v) {
+    for (int u = 170; u < 470; ++u) {
+      const Eigen::Vector3d d = (x * (u - 319.5) / 525 + y * (v - 239.5) / 525 + z).normalized();
+      std::optional<double> t = s.Hit(eye, d);
+      const double tt = -eye.z() / d.z();
+      const Eigen::Vector3d on_table = eye + tt * d;
+      if (!t && d.z() < 0 && std::abs(on_table.x()) < 0.5 && std::abs(on_table.y()) < 0.5) t = tt;
+      if (!t) continue;
+      const double depth = *t * d.dot(z) + gauss(gen);
+      out.points.col((v - 90) * 300 + (u - 170)) = camera.transpose() * (d * (depth / d.dot(z)));
+    }
+  }
+  out.viewpoint = Eigen::Vector3d::Zero();
   out.viewpoint_is_default = false;
   return out;
 }
@@ -542,6 +581,50 @@ TEST(Completion, OneThreadAndSeveralGiveTheSameObjectAndGrasps) {
       EXPECT_EQ(grasps[k], grasps[0]);
     }
     EXPECT_FALSE(grasps[0].empty());
+  }
+}
+
+// An organised cloud's neighbours come from its pixel grid, exactly the k-d tree's: the same
+// cloud with and without its organisation gives the same object, bit for bit, and the same
+// grasps for a seed. The same cloud moved out of the camera's frame has no pinhole at its
+// origin, and is searched by the tree.
+TEST(Completion, OrganisedAndPlainCloudsGiveTheSameObjectAndGrasps) {
+  const Cylinder can(0.035, 0.11);
+  const Box slab(Eigen::Vector3d(0.16, 0.07, 0.04), 0.3);
+  for (const Shape* shape : {static_cast<const Shape*>(&can), static_cast<const Shape*>(&slab)}) {
+    const Surface organised = OrganisedView(*shape, 60, 40, 0.001, 3);
+    Surface plain = organised;
+    plain.width = plain.height = 0;
+    Surface moved = organised;
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    moved.points = turn * organised.points;
+    std::vector<PreparedObject> runs;
+    std::vector<std::vector<std::vector<int>>> grasps;
+    for (const Surface* view : {&organised, static_cast<const Surface*>(&plain)}) {
+      runs.push_back(PrepareObject(*view, SingleView(Completion::kAuto)));
+      SynthesisOptions so;
+      so.grasps = 5;
+      so.seed = 4;
+      so.time_limit_s = 10;
+      const SynthesisResult r = PlanGrasps(Model(runs.back()), so);
+      grasps.emplace_back();
+      for (const Grasp& g : r.grasps) grasps.back().push_back(g.contacts);
+    }
+    EXPECT_NE(runs[0].report.normals.find("pixel grid"), std::string::npos) << runs[0].report.normals;
+    EXPECT_EQ(runs[1].report.normals.find("pixel grid"), std::string::npos) << runs[1].report.normals;
+    ASSERT_NE(runs[0].report.completion, "none") << runs[0].report.completion_reason;
+    EXPECT_EQ(runs[1].report.completion, runs[0].report.completion);
+    EXPECT_EQ(runs[1].points, runs[0].points);
+    EXPECT_EQ(runs[1].normals, runs[0].normals);
+    EXPECT_EQ(runs[1].uncertainty.error, runs[0].uncertainty.error);
+    EXPECT_EQ(runs[1].uncertainty.orientation_confidence,
+              runs[0].uncertainty.orientation_confidence);
+    EXPECT_EQ(grasps[1], grasps[0]);
+    EXPECT_FALSE(grasps[0].empty());
+    const PreparedObject m = PrepareObject(moved, SingleView(Completion::kAuto));
+    EXPECT_EQ(m.report.normals.find("pixel grid"), std::string::npos) << m.report.normals;
+    EXPECT_EQ(m.report.completion, runs[0].report.completion) << m.report.completion_reason;
   }
 }
 
