@@ -8,6 +8,7 @@
 #include "apps/pipeline.h"
 #include "apps/plan_command.h"
 #include "bench/paper_bench.h"
+#include "fcgrasp/process_memory.h"
 
 namespace {
 
@@ -34,6 +35,9 @@ int main(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
+  // One cloud's buffers after another, and the benches' hundreds: freed memory is reused
+  // rather than mapped again (process_memory.h has the measurement).
+  fcgrasp::KeepFreedMemory();
   try {
     if (verb == "plan") return fcgrasp::apps::RunPlan(args, std::cout, std::cerr);
     if (verb == "check") return fcgrasp::apps::RunCheck(args, std::cout, std::cerr);

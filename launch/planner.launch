@@ -31,6 +31,8 @@
   <arg name="fixed_frame" default=""/>
   <arg name="views" default="1"/>
   <arg name="tf_timeout" default="0.5"/>
+  <!-- The manager's process keeps freed memory for the next cloud (process-wide; README). -->
+  <arg name="keep_memory" default="true"/>
 
   <arg name="own_manager" value="$(eval manager == '')"/>
   <arg name="manager_name" value="$(eval (name + '_manager') if manager == '' else manager)"/>
@@ -54,5 +56,6 @@
     <param name="fixed_frame" value="$(arg fixed_frame)"/>
     <param name="views" value="$(arg views)"/>
     <param name="tf_timeout" value="$(arg tf_timeout)"/>
+    <param name="keep_memory" value="$(arg keep_memory)"/>
   </node>
 </launch>

@@ -43,6 +43,21 @@ SensorView::SensorView(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
     float& d = depth_[static_cast<size_t>(v) * width_ + u];
     d = std::min(d, static_cast<float>(c.z()));
   }
+  // Classify asks for the nearest depth over a pixel and its 8 neighbours, for every predicted
+  // point of every plane the completion tries: that minimum is taken once here, per pixel (a
+  // 3 x 3 minimum, rows then columns).
+  std::vector<float> rows(depth_.size(), std::numeric_limits<float>::infinity());
+  for (int v = 0; v < height_; ++v) {
+    const float* in = depth_.data() + static_cast<size_t>(v) * width_;
+    float* out = rows.data() + static_cast<size_t>(v) * width_;
+    for (int u = 1; u + 1 < width_; ++u) out[u] = std::min({in[u - 1], in[u], in[u + 1]});
+  }
+  for (int v = 1; v + 1 < height_; ++v) {
+    for (int u = 0; u < width_; ++u) {
+      const size_t at = static_cast<size_t>(v) * width_ + u;
+      depth_[at] = std::min({rows[at - width_], rows[at], rows[at + width_]});
+    }
+  }
 }
 
 bool SensorView::Pixel(const Eigen::Vector3d& c, int* u, int* v) const {
@@ -63,12 +78,7 @@ SensorView::Seen SensorView::Classify(const Eigen::Vector3d& q, double tolerance
   if (u < 1 || v < 1 || u >= width_ - 1 || v >= height_ - 1) return Seen::kUnknown;
   // The nearest depth over the pixel and its 8 neighbours: a point is called free only when the
   // sensor saw past it all around, so that a silhouette's edge does not count against it.
-  float nearest = std::numeric_limits<float>::infinity();
-  for (int dv = -1; dv <= 1; ++dv) {
-    for (int du = -1; du <= 1; ++du) {
-      nearest = std::min(nearest, depth_[static_cast<size_t>(v + dv) * width_ + (u + du)]);
-    }
-  }
+  const float nearest = depth_[static_cast<size_t>(v) * width_ + u];
   if (!std::isfinite(nearest)) return Seen::kUnknown;
   if (nearest > c.z() + tolerance) return Seen::kFree;
   if (nearest >= c.z() - tolerance) return Seen::kSurface;

@@ -175,7 +175,9 @@ class SensorView {
   double pixel_ = 0.0;
   int width_ = 0, height_ = 0;
   double u0_ = 0.0, v0_ = 0.0;  // image coordinates (tangent units) of pixel (0, 0)
-  std::vector<float> depth_;    // nearest depth per pixel; +inf where none
+  // Per pixel away from the border, the nearest depth over it and its 8 neighbours; +inf where
+  // none.
+  std::vector<float> depth_;
 };
 
 // completion.cc, completion_symmetry.cc, completion_primitive.cc

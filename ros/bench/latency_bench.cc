@@ -12,6 +12,8 @@
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include <boost/make_shared.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -42,12 +44,14 @@ struct Latency {
   std::map<std::uint64_t, ros::WallTime> sent;  // stamp (ns) -> wall time published
   std::vector<double> ms;
   std::vector<double> grasps;                              // per answer
+  std::vector<double> in_nodelet;  // ms from the cloud's arrival in the nodelet to its answer
   std::vector<std::pair<std::string, std::vector<double>>> stages;  // ms per answer, in order
   std::atomic<int> received{0};
   void Clear() {
     std::lock_guard<std::mutex> lock(mutex);
     ms.clear();
     grasps.clear();
+    in_nodelet.clear();
     stages.clear();
   }
   void OnGrasps(const fcgrasp::ForceClosureGraspArray::ConstPtr& a) {
@@ -57,6 +61,7 @@ struct Latency {
     if (it != sent.end()) {
       ms.push_back((now - it->second).toSec() * 1e3);
       grasps.push_back(static_cast<double>(a->grasps.size()));
+      in_nodelet.push_back(a->planning_time * 1e3);
       for (size_t k = 0; k < a->stage_names.size() && k < a->stage_times.size(); ++k) {
         auto s = std::find_if(stages.begin(), stages.end(),
                               [&](const auto& e) { return e.first == a->stage_names[k]; });
@@ -82,12 +87,17 @@ nlohmann::ordered_json Measure(const std::string& name, sensor_msgs::PointCloud2
   lat.Clear();
   for (int i = 0; i < count && ros::ok(); ++i) {
     const int before = lat.received;
-    cloud.header.stamp = ros::Time(1000 + i, 0);
+    // As a driver in the same manager publishes: a shared message, which the nodelet receives
+    // without a copy (a message published by value is serialised and read back, 45 ms for the
+    // 300k scan, which no nodelet pipeline pays). Each message is a new one: a published
+    // message must not change.
+    const auto msg = boost::make_shared<sensor_msgs::PointCloud2>(cloud);
+    msg->header.stamp = ros::Time(1000 + i, 0);
     {
       std::lock_guard<std::mutex> lock(lat.mutex);
-      lat.sent[cloud.header.stamp.toNSec()] = ros::WallTime::now();
+      lat.sent[msg->header.stamp.toNSec()] = ros::WallTime::now();
     }
-    pub.publish(cloud);
+    pub.publish(msg);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(30);
     while (lat.received == before && ros::WallTime::now() < deadline) {
       ros::WallDuration(0.0005).sleep();
@@ -98,6 +108,8 @@ nlohmann::ordered_json Measure(const std::string& name, sensor_msgs::PointCloud2
               "answer (median)\n",
               name.c_str(), lat.ms.size(), Quantile(lat.ms, 0.5), Quantile(lat.ms, 0.95),
               Quantile(lat.grasps, 0.5));
+  std::printf("  in the nodelet, from the cloud's arrival to its answer: median %.1f ms\n",
+              Quantile(lat.in_nodelet, 0.5));
   std::printf("  stages (median ms):");
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [stage, times] : lat.stages) {
@@ -108,6 +120,7 @@ nlohmann::ordered_json Measure(const std::string& name, sensor_msgs::PointCloud2
   const double fewest = lat.grasps.empty() ? 0.0 : *std::min_element(lat.grasps.begin(), lat.grasps.end());
   return {{"clouds", lat.ms.size()},
           {"median_ms", Quantile(lat.ms, 0.5)},
+          {"in_nodelet_median_ms", Quantile(lat.in_nodelet, 0.5)},
           {"p95_ms", Quantile(lat.ms, 0.95)},
           {"grasps_per_answer", Quantile(lat.grasps, 0.5)},
           {"fewest_grasps", fewest},
@@ -202,8 +215,9 @@ int main(int argc, char** argv) {
   int sent = 0;
   const int answered0 = lat.received;
   while (ros::ok() && (ros::WallTime::now() - start).toSec() < stream_s) {
-    big.header.stamp = ros::Time(5000 + sent, 0);
-    pub.publish(big);
+    const auto msg = boost::make_shared<sensor_msgs::PointCloud2>(big);
+    msg->header.stamp = ros::Time(5000 + sent, 0);
+    pub.publish(msg);
     ++sent;
     if (rss10 == 0 && (ros::WallTime::now() - start).toSec() >= 10) rss10 = RssKb();
     rate.sleep();

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fcgrasp/process_memory.h"
 #include "grasp_planning.h"
 #include "view_merging.h"
 
@@ -55,6 +56,12 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
       tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
       tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, getNodeHandle());
       history_ = ViewHistory(params_.views);
+    }
+    // Each cloud's buffers reuse the last one's memory instead of faulting in new pages
+    // (process_memory.h: 306 -> 232 ms on the 300k scan); a process-wide policy, which a
+    // manager shared with memory-tight nodelets may turn off.
+    if (pnh.param("keep_memory", true) && !KeepFreedMemory()) {
+      NODELET_WARN("fcgrasp planner: ~keep_memory: the C library keeps no such setting");
     }
     grasps_pub_ = pnh.advertise<fcgrasp::ForceClosureGraspArray>("grasps", 1);
     markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1);

@@ -226,7 +226,9 @@ fcgrasp::ForceClosureGraspArray PlanForCloud(const sensor_msgs::PointCloud2& clo
   // default viewpoint then decides single view or complete object).
   surface.viewpoint = Eigen::Vector3d::Zero();
   surface.viewpoint_is_default = true;
-  fcgrasp::ForceClosureGraspArray out = PlanForViews({surface}, cloud.header, params, arrival);
+  std::vector<frontend::Surface> views;
+  views.push_back(std::move(surface));  // a 300k cloud's points are 7 MB: moved, not copied
+  fcgrasp::ForceClosureGraspArray out = PlanForViews(views, cloud.header, params, arrival);
   out.stage_names.insert(out.stage_names.begin(), "convert");
   out.stage_times.insert(out.stage_times.begin(), convert);
   return out;

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace fcgrasp::frontend {
@@ -34,9 +33,36 @@ class PointGrid {
  public:
   /// The columns of `points` in cells `cell` (> 0) wide.
   PointGrid(const Eigen::Matrix3Xd& points, double cell) : cell_(cell) {
-    for (Eigen::Index j = 0; j < points.cols(); ++j) {
-      cells_[Key(points.col(j), 0, 0, 0)].push_back(static_cast<int>(j));
+    const auto n = static_cast<size_t>(points.cols());
+    std::vector<std::uint64_t> keys(n);
+    for (size_t j = 0; j < n; ++j) keys[j] = Key(points.col(static_cast<Eigen::Index>(j)), 0, 0, 0);
+    // A table of at least twice as many slots as points, a power of two: open addressing with
+    // linear probing finds a cell in one or two probes (a std::unordered_map's buckets took a
+    // division and a pointer per probe, and a vector per cell).
+    size_t slots = 16;
+    while (slots < 2 * n) slots *= 2;
+    mask_ = slots - 1;
+    slot_key_.assign(slots, kEmpty);
+    slot_cell_.assign(slots, 0);
+    std::vector<int> cell_of(n);
+    std::vector<int> count;
+    for (size_t j = 0; j < n; ++j) {
+      size_t s = Slot(keys[j]);
+      while (slot_key_[s] != kEmpty && slot_key_[s] != keys[j]) s = (s + 1) & mask_;
+      if (slot_key_[s] == kEmpty) {
+        slot_key_[s] = keys[j];
+        slot_cell_[s] = static_cast<int>(count.size());
+        count.push_back(0);
+      }
+      cell_of[j] = slot_cell_[s];
+      ++count[static_cast<size_t>(cell_of[j])];
     }
+    // Each cell's points, in their order in the input.
+    start_.assign(count.size() + 1, 0);
+    for (size_t c = 0; c < count.size(); ++c) start_[c + 1] = start_[c] + count[c];
+    std::vector<int> at(start_.begin(), start_.end() - 1);
+    members_.resize(n);
+    for (size_t j = 0; j < n; ++j) members_[static_cast<size_t>(at[static_cast<size_t>(cell_of[j])]++)] = static_cast<int>(j);
   }
 
   /// Calls f(j) for each point j in the 27 cells around `q`, cell by cell, each cell's points in
@@ -46,15 +72,20 @@ class PointGrid {
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(Key(q, dx, dy, dz));
-          if (it == cells_.end()) continue;
-          for (int j : it->second) f(j);
+          const int c = Find(Key(q, dx, dy, dz));
+          if (c < 0) continue;
+          for (int m = start_[static_cast<size_t>(c)]; m < start_[static_cast<size_t>(c) + 1]; ++m) {
+            f(members_[static_cast<size_t>(m)]);
+          }
         }
       }
     }
   }
 
  private:
+  // No cell has this key: its 21-bit fields would be all ones in the unused top bit too.
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
   // 21 bits per axis; a far coordinate is clamped before the integer conversion (whose overflow
   // would be undefined) and wraps onto some cell, which only adds candidates.
   std::uint64_t Key(const Eigen::Vector3d& q, int dx, int dy, int dz) const {
@@ -66,9 +97,23 @@ class PointGrid {
     };
     return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
   }
+  size_t Slot(std::uint64_t key) const {
+    return static_cast<size_t>((key * 0x9e3779b97f4a7c15ull) >> 20) & mask_;
+  }
+  // The cell of `key`, or -1.
+  int Find(std::uint64_t key) const {
+    for (size_t s = Slot(key);; s = (s + 1) & mask_) {
+      if (slot_key_[s] == key) return slot_cell_[s];
+      if (slot_key_[s] == kEmpty) return -1;
+    }
+  }
 
   double cell_;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+  size_t mask_ = 0;
+  std::vector<std::uint64_t> slot_key_;
+  std::vector<int> slot_cell_;
+  std::vector<int> start_;    // per cell, its first member; one past the last at the end
+  std::vector<int> members_;  // the points, cell by cell
 };
 
 }  // namespace fcgrasp::frontend
