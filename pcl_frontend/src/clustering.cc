@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "fcgrasp/frontend/point_grid.h"
@@ -15,18 +16,42 @@
 namespace fcgrasp::frontend::internal {
 
 // Median distance from a point to its nearest neighbour, over a regular subsample of at most
-// 2,000 points: the scan's resolution, which a cluster tolerance should be a few times of.
+// 2,000 points: the scan's resolution, which a cluster tolerance should be a few times of. Each
+// nearest neighbour comes from a hash grid of cells as wide as the points would be spaced on
+// their box's faces (a surface's are nearer), exact when it lies within a cell's width; PCL's
+// k-d tree answers the others (a tree over all the points took 5 ms of the mug scan's 7).
+// Distances are PCL's, in single precision.
 double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   if (idx.size() < 2) return 0.0;
   Cloud::Ptr cloud = ToCloud(p, idx);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
+  Eigen::Matrix3Xd q(3, idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) q.col(static_cast<Eigen::Index>(k)) = (*cloud)[k].getVector3fMap().cast<double>();
+  const double extent = (q.rowwise().maxCoeff() - q.rowwise().minCoeff()).norm();
+  const double cell = std::max(BoxFaceSpacing(q), 1e-12 * std::max(1.0, extent));
+  const PointGrid grid(q, cell);
+  std::unique_ptr<pcl::search::KdTree<pcl::PointXYZ>> tree;  // built when first needed
   const size_t stride = std::max<size_t>(1, idx.size() / 2000);
   std::vector<double> d;
   pcl::Indices nb;
   std::vector<float> d2;
   for (size_t k = 0; k < idx.size(); k += stride) {
-    if (tree.nearestKSearch((*cloud)[k], 2, nb, d2) == 2) d.push_back(std::sqrt(d2[1]));
+    const Eigen::Vector3f a = (*cloud)[k].getVector3fMap();
+    float nearest = std::numeric_limits<float>::infinity();
+    grid.ForEachNear(q.col(static_cast<Eigen::Index>(k)), [&](int j) {
+      if (j == static_cast<int>(k)) return;
+      const Eigen::Vector3f b = (*cloud)[static_cast<size_t>(j)].getVector3fMap();
+      const float dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
+      nearest = std::min(nearest, dx * dx + dy * dy + dz * dz);
+    });
+    if (std::sqrt(static_cast<double>(nearest)) <= cell) {
+      d.push_back(std::sqrt(nearest));
+      continue;
+    }
+    if (!tree) {
+      tree = std::make_unique<pcl::search::KdTree<pcl::PointXYZ>>();
+      tree->setInputCloud(cloud);
+    }
+    if (tree->nearestKSearch((*cloud)[k], 2, nb, d2) == 2) d.push_back(std::sqrt(d2[1]));
   }
   return Median(std::move(d));
 }

@@ -99,10 +99,13 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
     f << u * u, u * v, v * v, u, v, 1.0;
     return f;
   };
+  // Each neighbour's local coordinates, once for the three passes below.
+  thread_local std::vector<Eigen::Vector3d> locals;
+  locals.resize(nb.size());
+  for (size_t m = 0; m < nb.size(); ++m) locals[m] = local(points.col(nb[m]));
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
   Vector6d b = Vector6d::Zero();
-  for (auto j : nb) {
-    const Eigen::Vector3d l = local(points.col(j));
+  for (const Eigen::Vector3d& l : locals) {
     const Vector6d f = features(l(2), l(1));
     a.selfadjointView<Eigen::Lower>().rankUpdate(f);
     b += f * l(0);
@@ -112,8 +115,7 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return fit;
   const Vector6d beta = ldlt.solve(b);
   double rss = 0.0;
-  for (auto j : nb) {
-    const Eigen::Vector3d l = local(points.col(j));
+  for (const Eigen::Vector3d& l : locals) {
     const double r = l(0) - features(l(2), l(1)).dot(beta);
     rss += r * r;
   }
@@ -143,9 +145,9 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
   // The neighbours' normals against the quadric's field at their positions.
   int away = 0;
   double sum2 = 0.0;
-  for (auto j : nb) {
-    const Eigen::Vector3d l = local(points.col(j));
-    const double cosine = std::abs(normal_at(l(2), l(1)).dot(normals.col(j)));
+  for (size_t m = 0; m < nb.size(); ++m) {
+    const Eigen::Vector3d& l = locals[m];
+    const double cosine = std::abs(normal_at(l(2), l(1)).dot(normals.col(nb[m])));
     away += cosine < std::cos(kModelSpread) ? 1 : 0;
     const double angle = std::acos(std::min(1.0, cosine));
     sum2 += angle * angle;
@@ -204,7 +206,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
     const double count = static_cast<double>(nb.size());
     c /= std::max(1.0, count);
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    double largest = 0.0;
+    double smallest_cosine = 1.0;  // the largest angle is its acos (acos decreases)
     double t = std::numeric_limits<double>::infinity();
     nearest[r] = std::numeric_limits<double>::infinity();
     for (auto j : nb) {
@@ -213,7 +215,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
       if (static_cast<int>(j) == i) continue;
       nearest[r] = std::min(nearest[r], (points.col(j) - p).norm());
       const double cosine = std::clamp(ni.dot(normals.col(j)), -1.0, 1.0);
-      largest = std::max(largest, std::acos(cosine));
+      smallest_cosine = std::min(smallest_cosine, cosine);
       if (cosine < kOppositeCosine) t = std::min(t, (points.col(j) - p).norm());
     }
     cov /= std::max(1.0, count);
@@ -225,7 +227,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
         l(1) > 0 && count > 3 ? std::sqrt(l(0) / (count * l(1))) : M_PI;
     plane_error[r] = kNoiseSigmas * standard_error;
     plane_residual[r] = std::sqrt(l(0));
-    spread[r] = nb.size() > 1 ? largest : M_PI;
+    spread[r] = nb.size() > 1 ? std::acos(smallest_cosine) : M_PI;
     opposite[r] = t;
     fits[r] = FitQuadric(points, normals, nb, i, c, eig.eigenvectors(), std::sqrt(l(1) + l(2)));
   }
