@@ -5,8 +5,10 @@
 //     SCAN.pcd  default: ../shared/data/scans/table_scene_mug_stereo_textured.pcd
 //     --quick   10 clouds of each kind and a 5 s stream (for CTest: the figures are rough)
 //     --json    the figures as JSON
-// Prints each of the latency issue's targets, met or not. Exits 1 when an answer holds no grasp
-// (every cloud here has grasps), so a quick run checks that the nodelet still answers.
+// Prints each of the latency issue's targets, met or not. Exits 1 when a cloud goes unanswered,
+// or an answer at planner.launch's defaults holds no grasp (every such cloud here has grasps; the
+// scan with complete:=none, one view as seen, has none), so a quick run checks that the nodelet
+// still answers.
 #include <fcgrasp/ForceClosureGraspArray.h>
 #include <nodelet/loader.h>
 #include <ros/ros.h>
@@ -165,15 +167,29 @@ int main(int argc, char** argv) {
   // normals, such as the first one, skip both).
   nh.setParam("/bench_planner/remove_plane", true);
   nh.setParam("/bench_planner/cluster", std::string("largest"));
-  nodelet::Loader loader(false);
-  if (!loader.load("/bench_planner", "fcgrasp/GraspPlannerNodelet", {}, {})) {
-    std::fprintf(stderr, "latency_bench: cannot load fcgrasp/GraspPlannerNodelet\n");
-    return 1;
+  // The same with complete:=none, for the scan as seen.
+  for (const char* key : {"grasps", "time_limit", "remove_plane", "cluster"}) {
+    XmlRpc::XmlRpcValue value;
+    nh.getParam(std::string("/bench_planner/") + key, value);
+    nh.setParam(std::string("/bench_seen/") + key, value);
   }
-  Latency lat;
+  nh.setParam("/bench_seen/complete", std::string("none"));
+  nodelet::Loader loader(false);
+  for (const char* name : {"/bench_planner", "/bench_seen"}) {
+    if (!loader.load(name, "fcgrasp/GraspPlannerNodelet", {}, {})) {
+      std::fprintf(stderr, "latency_bench: cannot load fcgrasp/GraspPlannerNodelet\n");
+      return 1;
+    }
+  }
+  Latency lat, lat_seen;
   ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/bench_planner/input", 2);
   ros::Subscriber sub = nh.subscribe("/bench_planner/grasps", 10, &Latency::OnGrasps, &lat);
-  while (pub.getNumSubscribers() == 0 && ros::ok()) ros::WallDuration(0.01).sleep();
+  ros::Publisher pub_seen = nh.advertise<sensor_msgs::PointCloud2>("/bench_seen/input", 2);
+  ros::Subscriber sub_seen =
+      nh.subscribe("/bench_seen/grasps", 10, &Latency::OnGrasps, &lat_seen);
+  while ((pub.getNumSubscribers() == 0 || pub_seen.getNumSubscribers() == 0) && ros::ok()) {
+    ros::WallDuration(0.01).sleep();
+  }
 
   // A 10k-point cloud with normals: the sphere sampled densely.
   const fcgrasp::ObjectModel sphere = fcgrasp::MakeSphere(0.05, 100, 100);
@@ -205,6 +221,14 @@ int main(int argc, char** argv) {
   all_answered = all_answered && scene["clouds"] == count && scene["fewest_grasps"] > 0;
   std::printf("target: 300k scan median <= 150 ms (%s), p95 <= 200 ms (%s)\n",
               Met(scene["median_ms"] <= 150.0), Met(scene["p95_ms"] <= 200.0));
+  figures["scan_300k_seen"] =
+      Measure("the same with complete:=none (table, cluster)", big, count, pub_seen, lat_seen);
+  const auto& seen = figures["scan_300k_seen"];
+  // One view as seen holds no force-closure grasp (its cones all face the camera): every cloud
+  // must be answered, with none.
+  all_answered = all_answered && seen["clouds"] == count;
+  std::printf("target: 300k scan with complete:=none median <= 100 ms (%s)\n",
+              Met(seen["median_ms"] <= 100.0));
 
   // Memory while 300k-point clouds arrive at 30 Hz for a minute (the queue of one drops the
   // clouds that arrive while a plan runs).
