@@ -173,74 +173,74 @@ struct Union : Shape {
   }
 };
 
-// A 640 x 480 depth image (focal 525 px) from 0.7 m at the given azimuth and elevation, with
-// depth noise: the shape and the table around it, as a driver would publish it.
-Surface View(const Shape& s, double azimuth_deg, double elevation_deg, double noise,
-             std::uint64_t seed) {
+// A 640 x 480 camera (focal 525 px) 0.7 m from the shape's middle at the given azimuth and
+// elevation: its eye and its optical axes (x right, y down, z forward).
+struct Camera {
+  Eigen::Vector3d eye, x, y, z;
+};
+
+Camera LookingAt(const Shape& s, double azimuth_deg, double elevation_deg) {
   const Eigen::Vector3d target(0, 0, s.Height() / 2);
   const double az = azimuth_deg * kPi / 180, el = elevation_deg * kPi / 180;
-  const Eigen::Vector3d eye =
-      target + 0.7 * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                     std::sin(el));
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
+  Camera c;
+  c.eye = target + 0.7 * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                         std::sin(el));
+  c.z = (target - c.eye).normalized();
+  c.x = c.z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  c.y = c.z.cross(c.x);
+  return c;
+}
+
+// Calls hit(u, v, q) for each pixel of the image's middle 300 x 300 whose ray meets the shape or
+// the 1 m table around it, q the point seen there with `noise` on its depth.
+template <class Hit>
+void Cast(const Shape& s, const Camera& c, double noise, std::uint64_t seed, Hit&& hit) {
   std::mt19937_64 gen(seed);
   std::normal_distribution<double> gauss(0.0, noise);
-  std::vector<Eigen::Vector3d> pts;
   for (int v = 90; v < 390; ++v) {
     for (int u = 170; u < 470; ++u) {
-      const Eigen::Vector3d d = (x * (u - 319.5) / 525 + y * (v - 239.5) / 525 + z).normalized();
-      std::optional<double> t = s.Hit(eye, d);
-      // The table, 1 m square.
-      const double tt = -eye.z() / d.z();
-      const Eigen::Vector3d on_table = eye + tt * d;
+      const Eigen::Vector3d d =
+          (c.x * (u - 319.5) / 525 + c.y * (v - 239.5) / 525 + c.z).normalized();
+      std::optional<double> t = s.Hit(c.eye, d);
+      const double tt = -c.eye.z() / d.z();
+      const Eigen::Vector3d on_table = c.eye + tt * d;
       if (!t && d.z() < 0 && std::abs(on_table.x()) < 0.5 && std::abs(on_table.y()) < 0.5) t = tt;
       if (!t) continue;
-      const double depth = *t * d.dot(z) + gauss(gen);
-      pts.push_back(eye + d * (depth / d.dot(z)));
+      const double depth = *t * d.dot(c.z) + gauss(gen);
+      hit(u, v, Eigen::Vector3d(c.eye + d * (depth / d.dot(c.z))));
     }
   }
+}
+
+// That camera's depth image with depth noise, the shape and the table around it, as a list of
+// points in the world's frame.
+Surface View(const Shape& s, double azimuth_deg, double elevation_deg, double noise,
+             std::uint64_t seed) {
+  const Camera c = LookingAt(s, azimuth_deg, elevation_deg);
+  std::vector<Eigen::Vector3d> pts;
+  Cast(s, c, noise, seed, [&](int, int, const Eigen::Vector3d& q) { pts.push_back(q); });
   Surface out;
   out.points.resize(3, static_cast<Eigen::Index>(pts.size()));
   for (size_t k = 0; k < pts.size(); ++k) out.points.col(static_cast<Eigen::Index>(k)) = pts[k];
-  out.viewpoint = eye;
+  out.viewpoint = c.eye;
   out.viewpoint_is_default = false;
   return out;
 }
 
-// The same view as a depth camera's organised cloud: 300 x 300 pixels in the camera's own
-// optical frame (x right, y down, z forward), NaN where the ray hits nothing.
+// The same as a depth camera's organised cloud, as a driver publishes it: 300 x 300 pixels in
+// the camera's own optical frame, NaN where the ray meets nothing.
 Surface OrganisedView(const Shape& s, double azimuth_deg, double elevation_deg, double noise,
                       std::uint64_t seed) {
-  const Eigen::Vector3d target(0, 0, s.Height() / 2);
-  const double az = azimuth_deg * kPi / 180, el = elevation_deg * kPi / 180;
-  const Eigen::Vector3d eye =
-      target + 0.7 * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                     std::sin(el));
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
+  const Camera c = LookingAt(s, azimuth_deg, elevation_deg);
   Eigen::Matrix3d camera;
-  camera << x, y, z;
-  std::mt19937_64 gen(seed);
-  std::normal_distribution<double> gauss(0.0, noise);
+  camera << c.x, c.y, c.z;
   Surface out;
   out.width = 300;
   out.height = 300;
   out.points.setConstant(3, 300 * 300, std::numeric_limits<double>::quiet_NaN());
-  for (int v = 90; v < 390; ++v) {
-    for (int u = 170; u < 470; ++u) {
-      const Eigen::Vector3d d = (x * (u - 319.5) / 525 + y * (v - 239.5) / 525 + z).normalized();
-      std::optional<double> t = s.Hit(eye, d);
-      const double tt = -eye.z() / d.z();
-      const Eigen::Vector3d on_table = eye + tt * d;
-      if (!t && d.z() < 0 && std::abs(on_table.x()) < 0.5 && std::abs(on_table.y()) < 0.5) t = tt;
-      if (!t) continue;
-      const double depth = *t * d.dot(z) + gauss(gen);
-      out.points.col((v - 90) * 300 + (u - 170)) = camera.transpose() * (d * (depth / d.dot(z)));
-    }
-  }
+  Cast(s, c, noise, seed, [&](int u, int v, const Eigen::Vector3d& q) {
+    out.points.col((v - 90) * 300 + (u - 170)) = camera.transpose() * (q - c.eye);
+  });
   out.viewpoint = Eigen::Vector3d::Zero();
   out.viewpoint_is_default = false;
   return out;
@@ -547,6 +547,26 @@ TEST(Completion, AViewNothingExplainsFailsSayingSo) {
   }
 }
 
+// The contacts of 5 grasps planned with seed 4 on the object.
+std::vector<std::vector<int>> GraspsOf(const PreparedObject& object) {
+  SynthesisOptions so;
+  so.grasps = 5;
+  so.seed = 4;
+  so.time_limit_s = 10;
+  std::vector<std::vector<int>> out;
+  for (const Grasp& g : PlanGrasps(Model(object), so).grasps) out.push_back(g.contacts);
+  return out;
+}
+
+// The same object, bit for bit: its completion, points, normals and bounds.
+void ExpectSameObject(const PreparedObject& a, const PreparedObject& b) {
+  EXPECT_EQ(a.report.completion, b.report.completion);
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.normals, b.normals);
+  EXPECT_EQ(a.uncertainty.error, b.uncertainty.error);
+  EXPECT_EQ(a.uncertainty.orientation_confidence, b.uncertainty.orientation_confidence);
+}
+
 // The threads split what parallelises (the normals, the bounds' neighbourhoods, the
 // mirror planes' orientations) by item, so one thread and several give the same object, bit for
 // bit, and the same grasps for a seed: a standing can and a lying slab.
@@ -562,22 +582,11 @@ TEST(Completion, OneThreadAndSeveralGiveTheSameObjectAndGrasps) {
       PipelineOptions o = SingleView(Completion::kAuto);
       o.threads = threads;
       runs.push_back(PrepareObject(view, o));
-      SynthesisOptions so;
-      so.grasps = 5;
-      so.seed = 4;
-      so.time_limit_s = 10;
-      const SynthesisResult r = PlanGrasps(Model(runs.back()), so);
-      grasps.emplace_back();
-      for (const Grasp& g : r.grasps) grasps.back().push_back(g.contacts);
+      grasps.push_back(GraspsOf(runs.back()));
     }
     ASSERT_NE(runs[0].report.completion, "none") << runs[0].report.completion_reason;
     for (size_t k = 1; k < runs.size(); ++k) {
-      EXPECT_EQ(runs[k].report.completion, runs[0].report.completion);
-      EXPECT_EQ(runs[k].points, runs[0].points);
-      EXPECT_EQ(runs[k].normals, runs[0].normals);
-      EXPECT_EQ(runs[k].uncertainty.error, runs[0].uncertainty.error);
-      EXPECT_EQ(runs[k].uncertainty.orientation_confidence,
-                runs[0].uncertainty.orientation_confidence);
+      ExpectSameObject(runs[k], runs[0]);
       EXPECT_EQ(grasps[k], grasps[0]);
     }
     EXPECT_FALSE(grasps[0].empty());
@@ -603,23 +612,12 @@ TEST(Completion, OrganisedAndPlainCloudsGiveTheSameObjectAndGrasps) {
     std::vector<std::vector<std::vector<int>>> grasps;
     for (const Surface* view : {&organised, static_cast<const Surface*>(&plain)}) {
       runs.push_back(PrepareObject(*view, SingleView(Completion::kAuto)));
-      SynthesisOptions so;
-      so.grasps = 5;
-      so.seed = 4;
-      so.time_limit_s = 10;
-      const SynthesisResult r = PlanGrasps(Model(runs.back()), so);
-      grasps.emplace_back();
-      for (const Grasp& g : r.grasps) grasps.back().push_back(g.contacts);
+      grasps.push_back(GraspsOf(runs.back()));
     }
     EXPECT_NE(runs[0].report.normals.find("pixel grid"), std::string::npos) << runs[0].report.normals;
     EXPECT_EQ(runs[1].report.normals.find("pixel grid"), std::string::npos) << runs[1].report.normals;
     ASSERT_NE(runs[0].report.completion, "none") << runs[0].report.completion_reason;
-    EXPECT_EQ(runs[1].report.completion, runs[0].report.completion);
-    EXPECT_EQ(runs[1].points, runs[0].points);
-    EXPECT_EQ(runs[1].normals, runs[0].normals);
-    EXPECT_EQ(runs[1].uncertainty.error, runs[0].uncertainty.error);
-    EXPECT_EQ(runs[1].uncertainty.orientation_confidence,
-              runs[0].uncertainty.orientation_confidence);
+    ExpectSameObject(runs[1], runs[0]);
     EXPECT_EQ(grasps[1], grasps[0]);
     EXPECT_FALSE(grasps[0].empty());
     const PreparedObject m = PrepareObject(moved, SingleView(Completion::kAuto));
