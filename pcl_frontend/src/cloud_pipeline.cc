@@ -567,7 +567,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     const auto tn = Clock::now();
     if (o.remove_outliers) {
       stages.Begin("outliers", "removing outliers");
-      report.outliers = internal::RemoveOutliers(p, o, &idx);
+      report.outliers = internal::RemoveOutliers(p, o, &idx, surface.width, surface.height);
     }
     if (static_cast<int>(idx.size()) < 3) {
       Fail("only ", idx.size(), " points are left to estimate normals from");

@@ -7,11 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <atomic>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "fcgrasp/frontend/point_grid.h"
 #include "parallel_for.h"
+#include "pixel_neighbours.h"
 #include "pcl_cloud.h"
 #include "stages.h"
 
@@ -79,17 +82,60 @@ std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int
   return mean;
 }
 
+// The same through an organised cloud's pixel grid (PixelNeighbours: the exact k nearest, about
+// half the candidates of the grid's cells), the distances in double as above; false when `p`
+// is not an organised cloud in its sensor's frame. A point the grid cannot answer asks the
+// other search.
+bool MeanNeighbourDistancesInPixels(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
+                                    const Eigen::Matrix3Xd& q, int k, int width, int height,
+                                    int threads, std::vector<double>* mean) {
+  const std::optional<PixelNeighbours> pixels = PixelNeighbours::Make(p, width, height, idx);
+  if (!pixels) return false;
+  const int n = static_cast<int>(q.cols());
+  mean->assign(static_cast<size_t>(n), -1.0);
+  std::atomic<int> missed{0};
+  ParallelFor(n, threads, [&](int begin, int end) {
+    std::vector<int> nb;
+    std::vector<float> d2;
+    for (int i = begin; i < end; ++i) {
+      if (!pixels->Nearest(i, k + 1, &nb, &d2)) {
+        ++missed;
+        continue;
+      }
+      double sum = 0;
+      int c = 0;
+      for (const int j : nb) {
+        if (j == i || c == k) continue;
+        sum += (q.col(j) - q.col(i)).norm();
+        ++c;
+      }
+      (*mean)[static_cast<size_t>(i)] = c > 0 ? sum / c : 0.0;
+    }
+  });
+  if (missed > 0) {
+    const std::vector<double> rest = MeanNeighbourDistances(q, k, threads);
+    for (int i = 0; i < n; ++i) {
+      if ((*mean)[static_cast<size_t>(i)] < 0) (*mean)[static_cast<size_t>(i)] = rest[static_cast<size_t>(i)];
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 // PCL's rule: a point is an outlier when its mean distance to its k nearest neighbours exceeds
 // the mean of those distances by more than `outlier_stddev` of their standard deviations.
-int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vector<int>* idx) {
+int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vector<int>* idx,
+                   int width, int height) {
   const int n = static_cast<int>(idx->size());
   const int k = o.outlier_neighbours;
   if (n <= k) return 0;
   Eigen::Matrix3Xd q(3, n);
   for (int i = 0; i < n; ++i) q.col(i) = p.col((*idx)[i]);
-  const std::vector<double> mean = MeanNeighbourDistances(q, k, o.threads);
+  std::vector<double> mean;
+  if (!MeanNeighbourDistancesInPixels(p, *idx, q, k, width, height, o.threads, &mean)) {
+    mean = MeanNeighbourDistances(q, k, o.threads);
+  }
   double sum = 0, sum2 = 0;
   for (double m : mean) {
     sum += m;

@@ -72,6 +72,7 @@ std::optional<PixelNeighbours> PixelNeighbours::Make(const Eigen::Matrix3Xd& p, 
     v.push_back(i / width);
   }
   PixelNeighbours out;
+  out.slack_ = 1e-3;  // at least: the bound's own rounding
   double cx = 0, cy = 0;
   if (!FitLine(xz, u, &out.fx_, &cx) || !FitLine(yz, v, &out.fy_, &cy)) return std::nullopt;
   if (!(out.fx_ > 0 && out.fy_ > 0)) return std::nullopt;
@@ -91,10 +92,10 @@ std::optional<PixelNeighbours> PixelNeighbours::Make(const Eigen::Matrix3Xd& p, 
     // Every member is checked, not only the sample: one behind the camera, or off its pixel,
     // would break the bound.
     if (!(p(2, i) > 0)) return std::nullopt;
-    if (std::abs(out.fx_ * p(0, i) / p(2, i) + cx - i % width) > kPixelSlack ||
-        std::abs(out.fy_ * p(1, i) / p(2, i) + cy - i / width) > kPixelSlack) {
-      return std::nullopt;
-    }
+    const double off = std::max(std::abs(out.fx_ * p(0, i) / p(2, i) + cx - i % width),
+                                std::abs(out.fy_ * p(1, i) / p(2, i) + cy - i / width));
+    if (!(off <= kPixelSlack)) return std::nullopt;
+    out.slack_ = std::max(out.slack_, off);
     out.member_at_[static_cast<size_t>(i)] = static_cast<int>(m);
     out.pixel_[m] = i;
     out.points_[m] = p.col(i).cast<float>();
@@ -108,8 +109,8 @@ double PixelNeighbours::Reach(int m, double r) const {
   const double scale = r / (q.z() * (q.z() - r));
   const double du = fx_ * scale * std::hypot(q.x(), q.z());
   const double dv = fy_ * scale * std::hypot(q.y(), q.z());
-  // Both pixels lie within kPixelSlack of their projections.
-  return std::max(du, dv) + 2 * kPixelSlack;
+  // Both pixels lie within slack_ of their projections (a driver's cloud: 1e-4 pixels).
+  return std::max(du, dv) + 2 * slack_;
 }
 
 void PixelNeighbours::Gather(int m, int w, std::vector<std::uint64_t>* found) const {

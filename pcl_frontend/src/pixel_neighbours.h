@@ -4,7 +4,8 @@
 //
 // A point's near neighbours in space are near it in the image, and how near follows from the
 // projection: a pinhole u = fx x / z + cx, v = fy y / z + cy, fitted to the cloud's own pixels
-// (Make checks that it explains every sampled pixel to within kPixelSlack). For any point q
+// (Make checks that it puts every member within half a pixel of its own, and keeps the farthest
+// as the slack of the bound below). For any point q
 // within r of p (both in front of the camera), |u_q - u_p| <= fx r sqrt(x_p^2 + z_p^2) /
 // (z_p (z_p - r)), and likewise for v. A search gathers the members in a window of pixels
 // around p, takes its k nearest there, and accepts them when the window covers that bound for
@@ -48,6 +49,7 @@ class PixelNeighbours {
 
   int width_ = 0, height_ = 0;
   double fx_ = 0, fy_ = 0;
+  double slack_ = 0;  // the farthest any member lies from its pixel, in pixels
   std::vector<int> member_at_;           // per pixel: its member, or -1
   std::vector<int> pixel_;               // per member: its pixel
   std::vector<Eigen::Vector3f> points_;  // per member, in single precision

@@ -46,7 +46,10 @@ int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tole
 // outlier_removal.cc
 
 /// Statistical outlier removal (o.outlier_neighbours, o.outlier_stddev); returns how many went.
-int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vector<int>* idx);
+/// An organised cloud (`width` x `height` > 1, in its sensor's frame) finds the neighbours
+/// through its pixel grid.
+int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vector<int>* idx,
+                   int width = 0, int height = 0);
 
 // normal_estimation.cc
 
