@@ -214,14 +214,22 @@ struct Subsample {
 // seen surface) turns the normals where its image lands on what was seen.
 double MedianDisagreement(const Subsample& sub, const ViewToComplete& v, const Eigen::Vector3d& d,
                           double t) {
-  std::vector<double> angles;
+  // The cosines, whose order is the angles' reversed: the median angle is the acos of the
+  // cosine at the mirrored rank, one acos instead of one per point.
+  thread_local std::vector<double> cosines;
+  cosines.clear();
   for (size_t i = 0; i < sub.points.size(); ++i) {
     const Eigen::Vector3d q = sub.points[i] - 2.0 * (d.dot(sub.points[i]) - t) * d;
     const Eigen::Vector3d n = sub.normals[i] - 2.0 * d.dot(sub.normals[i]) * d;
     const int j = sub.grid.Nearest(q, n);
-    if (j >= 0) angles.push_back(std::acos(std::clamp(n.dot(v.normals.col(j)), -1.0, 1.0)));
+    if (j >= 0) cosines.push_back(std::clamp(n.dot(v.normals.col(j)), -1.0, 1.0));
   }
-  return angles.empty() ? kPi : Quantile(angles, 0.5);
+  if (cosines.empty()) return kPi;
+  // Quantile(angles, 0.5) takes rank k of the angles ascending: rank size - 1 - k of these.
+  const size_t k = std::min(cosines.size() - 1, cosines.size() / 2);
+  const size_t rank = cosines.size() - 1 - k;
+  std::nth_element(cosines.begin(), cosines.begin() + static_cast<long>(rank), cosines.end());
+  return std::acos(cosines[rank]);
 }
 
 // A plane: unit normal d, offset t (the plane d.q = t), and the cost of the search that chose it.
