@@ -149,9 +149,10 @@ bool PixelNeighbours::Nearest(int m, int k, std::vector<int>* out, std::vector<f
       // The k-th distance, a little over, for the single precision.
       const double r = std::sqrt(static_cast<double>(Distance(found[k - 1]))) * (1 + 1e-5) + 1e-12;
       reach = Reach(m, r);
-      if (reach < 0) return false;
+      // Negative: the ball reaches the camera's plane; past the widest window (or not a number):
+      // the grid cannot say.
+      if (!(reach >= 0 && reach <= kMaxHalfWindow)) return false;
       if (reach <= w) break;
-      if (reach > kMaxHalfWindow) return false;
       w = static_cast<int>(std::ceil(reach));  // a wider window: its k-th can only be nearer
     } else {
       if (w >= kMaxHalfWindow) return false;
@@ -172,7 +173,7 @@ bool PixelNeighbours::Nearest(int m, int k, std::vector<int>* out, std::vector<f
 bool PixelNeighbours::Within(int m, double radius, std::vector<int>* out,
                              std::vector<float>* d2) const {
   const double reach = Reach(m, radius * (1 + 1e-5));
-  if (reach < 0 || reach > kMaxHalfWindow) return false;
+  if (!(reach >= 0 && reach <= kMaxHalfWindow)) return false;
   thread_local std::vector<std::uint64_t> found;
   Gather(m, static_cast<int>(std::ceil(reach)), &found);
   const float r2 = static_cast<float>(radius * radius);
