@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <atomic>
 #include <mutex>
 #include <optional>
 #include <vector>
@@ -26,7 +25,9 @@ namespace {
 // cell's width (every point that near is among the candidates). Where it does not, PCL's k-d
 // tree answers instead (486 of the 15,619 points of the mug scan's object). There PCL's filter
 // took 70 ms, in its k-d tree searches, and this takes about 40, with the same 688 outliers.
-std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int threads) {
+// `only`: those points alone (the others' figures are left as they are in `mean`).
+void MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int threads,
+                            std::vector<double>* mean, const std::vector<char>* only = nullptr) {
   const int n = static_cast<int>(q.cols());
   // Cells sized so that the 27 around a point hold about 6 (k + 1) points of a surface: first
   // three spacings of the points spread on their box's faces, then scaled by how many a sample
@@ -49,13 +50,14 @@ std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int
   pcl::search::KdTree<pcl::PointXYZ> tree;
   Cloud::Ptr cloud;
   std::once_flag built;
-  std::vector<double> mean(n);
+  mean->resize(static_cast<size_t>(n));
   // Each point's figure is its own: the points are split between the threads.
   ParallelFor(n, threads, [&](int begin, int end) {
   std::vector<double> d2;
   pcl::Indices nb;
   std::vector<float> f2;
   for (int i = begin; i < end; ++i) {
+    if (only && !(*only)[static_cast<size_t>(i)]) continue;
     d2.clear();
     grid.ForEachNear(q.col(i), [&](int j) {
       if (j != i) d2.push_back((q.col(j) - q.col(i)).squaredNorm());
@@ -65,7 +67,7 @@ std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int
       if (d2[k - 1] <= cell * cell) {
         double sum = 0;
         for (int m = 0; m < k; ++m) sum += std::sqrt(d2[m]);
-        mean[i] = sum / k;
+        (*mean)[static_cast<size_t>(i)] = sum / k;
         continue;
       }
     }
@@ -76,10 +78,10 @@ std::vector<double> MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int
     tree.nearestKSearch((*cloud)[i], k + 1, nb, f2);
     double sum = 0;
     for (size_t m = 1; m < f2.size(); ++m) sum += std::sqrt(static_cast<double>(f2[m]));
-    mean[i] = f2.size() > 1 ? sum / static_cast<double>(f2.size() - 1) : 0.0;
+    (*mean)[static_cast<size_t>(i)] = f2.size() > 1 ? sum / static_cast<double>(f2.size() - 1) : 0.0;
   }
   });
-  return mean;
+
 }
 
 // The same through an organised cloud's pixel grid (PixelNeighbours: the exact k nearest, about
@@ -92,14 +94,14 @@ bool MeanNeighbourDistancesInPixels(const Eigen::Matrix3Xd& p, const std::vector
   const std::optional<PixelNeighbours> pixels = PixelNeighbours::Make(p, width, height, idx);
   if (!pixels) return false;
   const int n = static_cast<int>(q.cols());
-  mean->assign(static_cast<size_t>(n), -1.0);
-  std::atomic<int> missed{0};
+  mean->assign(static_cast<size_t>(n), 0.0);
+  std::vector<char> missed(static_cast<size_t>(n), 0);  // points the grid cannot answer
   ParallelFor(n, threads, [&](int begin, int end) {
     std::vector<int> nb;
     std::vector<float> d2;
     for (int i = begin; i < end; ++i) {
       if (!pixels->Nearest(i, k + 1, &nb, &d2)) {
-        ++missed;
+        missed[static_cast<size_t>(i)] = 1;
         continue;
       }
       double sum = 0;
@@ -112,11 +114,9 @@ bool MeanNeighbourDistancesInPixels(const Eigen::Matrix3Xd& p, const std::vector
       (*mean)[static_cast<size_t>(i)] = c > 0 ? sum / c : 0.0;
     }
   });
-  if (missed > 0) {
-    const std::vector<double> rest = MeanNeighbourDistances(q, k, threads);
-    for (int i = 0; i < n; ++i) {
-      if ((*mean)[static_cast<size_t>(i)] < 0) (*mean)[static_cast<size_t>(i)] = rest[static_cast<size_t>(i)];
-    }
+  // Those alone through the cell grid and the tree.
+  if (std::find(missed.begin(), missed.end(), 1) != missed.end()) {
+    MeanNeighbourDistances(q, k, threads, mean, &missed);
   }
   return true;
 }
@@ -134,7 +134,7 @@ int RemoveOutliers(const Eigen::Matrix3Xd& p, const PipelineOptions& o, std::vec
   for (int i = 0; i < n; ++i) q.col(i) = p.col((*idx)[i]);
   std::vector<double> mean;
   if (!MeanNeighbourDistancesInPixels(p, *idx, q, k, width, height, o.threads, &mean)) {
-    mean = MeanNeighbourDistances(q, k, o.threads);
+    MeanNeighbourDistances(q, k, o.threads, &mean);
   }
   double sum = 0, sum2 = 0;
   for (double m : mean) {
