@@ -22,7 +22,16 @@ ClosureVerdict LpClosureTest(const WrenchMatrix& wrenches, bool known_full_rank)
   if (verdict.rank < 6 || k < 7) return verdict;
 
   // Substitute l_i = t + s_i (s_i >= 0, t >= 0): W s + t W 1 = 0 and 1^T s + k t = 1.
-  Eigen::MatrixXd a(7, k + 1);
+  // Each thread keeps its problem's storage: the robustness figures solve one LP of the same size
+  // per grasp, and their allocations were a fifth of its time.
+  struct Workspace {
+    Eigen::MatrixXd a;
+    Eigen::VectorXd b, c;
+    internal::Simplex simplex;
+  };
+  thread_local Workspace ws;
+  Eigen::MatrixXd& a = ws.a;
+  a.resize(7, k + 1);
   a.topLeftCorner(6, k) = wrenches;
   // Through an aligned temporary: Eigen 3.4's packet path asserts ("data is not aligned") when a
   // row-wise sum is written straight into a column at an odd offset (builds without NDEBUG).
@@ -30,13 +39,14 @@ ClosureVerdict LpClosureTest(const WrenchMatrix& wrenches, bool known_full_rank)
   a.block(0, k, 6, 1) = total;
   a.row(6).head(k).setOnes();
   a(6, k) = static_cast<double>(k);
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(7);
-  b(6) = 1.0;
-  Eigen::VectorXd c = Eigen::VectorXd::Zero(k + 1);
-  c(k) = 1.0;
-  internal::Simplex simplex(a, b);
+  ws.b.setZero(7);
+  ws.b(6) = 1.0;
+  ws.c.setZero(k + 1);
+  ws.c(k) = 1.0;
+  internal::Simplex& simplex = ws.simplex;
+  simplex.Reset(a, ws.b);
   double t = 0.0;
-  if (!simplex.Solve(c, &t)) return verdict;
+  if (!simplex.Solve(ws.c, &t)) return verdict;
   verdict.margin = t;
   verdict.force_closure = t > kLpMarginAbsolute;
   return verdict;

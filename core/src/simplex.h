@@ -48,10 +48,19 @@ inline void PivotTableau(Tableau* t, int row, int col, std::vector<int>* basis) 
 // when infeasible; the problems solved here are never unbounded.
 class Simplex {
  public:
-  Simplex(const Eigen::MatrixXd& a, const Eigen::VectorXd& b)
-      : rows_(static_cast<int>(a.rows())), vars_(static_cast<int>(a.cols())), a_(a), b_(b) {
+  Simplex() = default;
+  Simplex(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) { Reset(a, b); }
+
+  // A new problem on the same storage: a run of LPs of one size allocates nothing after the
+  // first. `a` and `b` must outlive the Solve that follows (the answer is checked against them).
+  void Reset(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+    rows_ = static_cast<int>(a.rows());
+    vars_ = static_cast<int>(a.cols());
+    a_ = &a;
+    b_ = &b;
     // Columns: structural, artificial, right-hand side. Last row: objective (z_j - c_j).
-    t_ = Tableau::Zero(rows_ + 1, vars_ + rows_ + 1);
+    t_.resize(rows_ + 1, vars_ + rows_ + 1);
+    t_.setZero();
     t_.topLeftCorner(rows_, vars_) = a;
     t_.block(0, vars_, rows_, rows_).setIdentity();
     t_.col(vars_ + rows_).head(rows_) = b;
@@ -90,12 +99,13 @@ class Simplex {
     // Certify the answer: the primal point read off the final basis must satisfy A x = b and
     // x >= 0 (to 1e-9, on O(1) data). Round-off on degenerate problems can otherwise leave an
     // artificial variable basic and the point infeasible; such a run reports no solution.
-    x_ = Eigen::VectorXd::Zero(vars_);
+    x_.setZero(vars_);
     for (int i = 0; i < rows_; ++i) {
       if (basis_[i] < vars_) x_(basis_[i]) = t_(i, rhs);
     }
-    if (x_.minCoeff() < -kFeasibility || (a_ * x_ - b_).cwiseAbs().maxCoeff() > kFeasibility) {
-      return false;
+    if (x_.minCoeff() < -kFeasibility) return false;
+    for (int i = 0; i < rows_; ++i) {
+      if (std::abs(a_->row(i).dot(x_) - (*b_)(i)) > kFeasibility) return false;
     }
     *optimum = c.dot(x_);
     return true;
@@ -130,10 +140,10 @@ class Simplex {
 
   void Pivot(int row, int col) { PivotTableau(&t_, row, col, &basis_); }
 
-  int rows_;
-  int vars_;
-  Eigen::MatrixXd a_;
-  Eigen::VectorXd b_;
+  int rows_ = 0;
+  int vars_ = 0;
+  const Eigen::MatrixXd* a_ = nullptr;
+  const Eigen::VectorXd* b_ = nullptr;
   Eigen::VectorXd x_;
   Tableau t_;
   std::vector<int> basis_;
