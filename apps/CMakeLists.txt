@@ -17,7 +17,8 @@ target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp_apps fcgrasp_bench)
 fcgrasp_warnings(fcgrasp_pipeline_linked)
 
 # The same stages as a plugin that the fcgrasp executable loads on first use, so that it starts
-# without PCL's libraries (0.1 s of relocations at every start). It sits at the same path
+# without PCL's libraries (0.1 s of relocations at every start; the plugin's own few PCL
+# libraries take about 20 ms to load, pcl_frontend/src/ransac_fit.h). It sits at the same path
 # relative to the executable in the build tree and in the install tree.
 set(FCGRASP_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/fcgrasp)
 add_library(fcgrasp_pipeline MODULE pipeline_plugin_entry.cc pipeline_linked.cc)

@@ -1,7 +1,9 @@
 # fcgrasp::pcl, the front end: file loading (no PCL), mesh normals and sampling, pictures, and the
 # point-cloud pipeline (cloud_pipeline.cc runs the stages of src/stages.h; PCL only in those).
-find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search features filters sample_consensus
-  segmentation)
+# Only the libraries the stages call: libpcl_segmentation, search and features would load
+# libpcl_features, filters, octree and ml with them, 80-120 ms of symbol relocations at every start
+# of the tool (src/ransac_fit.h). pcl::computePointNormal is a header template.
+find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree sample_consensus)
 
 add_library(fcgrasp_pcl STATIC
   src/cloud_pipeline.cc
@@ -16,6 +18,7 @@ add_library(fcgrasp_pcl STATIC
   src/outlier_removal.cc
   src/pixel_neighbours.cc
   src/plane_removal.cc
+  src/ransac_fit.cc
   src/sensor_view.cc
   src/export.cc
   src/load_surface.cc

@@ -1,7 +1,7 @@
 // Euclidean clustering (as PCL's, through a hash grid), and the scan's resolution that its
 // default tolerance follows (PCL's k-d tree).
 #include <pcl/memory.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +29,7 @@ double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   const double extent = (q.rowwise().maxCoeff() - q.rowwise().minCoeff()).norm();
   const double cell = std::max(BoxFaceSpacing(q), 1e-12 * std::max(1.0, extent));
   const PointGrid grid(q, cell);
-  std::unique_ptr<pcl::search::KdTree<pcl::PointXYZ>> tree;  // built when first needed
+  std::unique_ptr<pcl::KdTreeFLANN<pcl::PointXYZ>> tree;  // built when first needed
   const size_t stride = std::max<size_t>(1, idx.size() / 2000);
   std::vector<double> d;
   pcl::Indices nb;
@@ -48,7 +48,7 @@ double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
       continue;
     }
     if (!tree) {
-      tree = std::make_unique<pcl::search::KdTree<pcl::PointXYZ>>();
+      tree = std::make_unique<pcl::KdTreeFLANN<pcl::PointXYZ>>();
       tree->setInputCloud(cloud);
     }
     if (tree->nearestKSearch((*cloud)[k], 2, nb, d2) == 2) d.push_back(std::sqrt(d2[1]));

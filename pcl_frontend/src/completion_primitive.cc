@@ -3,16 +3,19 @@
 // sampled at the scan's spacing. The box is built from planes: its sides from the largest
 // vertical plane (SACMODEL_PARALLEL_PLANE about the up direction), its extent from the seen
 // points, its bottom on the table.
-#include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/console/print.h>
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/sac_model_cylinder.h>
+#include <pcl/sample_consensus/sac_model_parallel_plane.h>
+#include <pcl/sample_consensus/sac_model_sphere.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "pcl_cloud.h"
+#include "ransac_fit.h"
 #include "stages.h"
 
 namespace fcgrasp::frontend::internal {
@@ -86,26 +89,20 @@ void KeepUnseen(const ViewToComplete& v, const Eigen::Matrix3Xd& samples,
 CompletedShape FitCylinder(const ViewToComplete& v, const std::vector<int>& sub, double extent) {
   CompletedShape out;
   out.name = "cylinder";
-  pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_CYLINDER);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setNormalDistanceWeight(0.1);
-  seg.setMaxIterations(400);
-  seg.setDistanceThreshold(v.tolerance);
-  seg.setRadiusLimits(2.0 * v.spacing, extent);
-  seg.setInputCloud(ToCloud(v.points, sub));
-  seg.setInputNormals(ToNormals(v.normals, sub));
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
-  if (c.values.size() != 7 || inliers.indices.size() < 10) {
+  auto model = pcl::make_shared<pcl::SampleConsensusModelCylinder<pcl::PointXYZ, pcl::Normal>>(
+      ToCloud(v.points, sub));
+  model->setInputNormals(ToNormals(v.normals, sub));
+  model->setNormalDistanceWeight(0.1);
+  model->setRadiusLimits(2.0 * v.spacing, extent);
+  const std::optional<RansacFit> fit = FitModel(model, v.tolerance, 400);
+  if (!fit || fit->coefficients.size() != 7 || fit->inliers.size() < 10) {
     out.failure = "no cylinder found";
     return out;
   }
-  const Eigen::Vector3d p0(c.values[0], c.values[1], c.values[2]);
-  Eigen::Vector3d axis(c.values[3], c.values[4], c.values[5]);
-  const double r = c.values[6];
+  const Eigen::VectorXf& c = fit->coefficients;
+  const Eigen::Vector3d p0(c[0], c[1], c[2]);
+  Eigen::Vector3d axis(c[3], c[4], c[5]);
+  const double r = c[6];
   if (!(axis.norm() > 0) || !(r > 0) || !p0.allFinite()) {
     out.failure = "no cylinder found";
     return out;
@@ -178,23 +175,17 @@ CompletedShape FitCylinder(const ViewToComplete& v, const std::vector<int>& sub,
 CompletedShape FitSphere(const ViewToComplete& v, const std::vector<int>& sub, double extent) {
   CompletedShape out;
   out.name = "sphere";
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_SPHERE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setMaxIterations(400);
-  seg.setDistanceThreshold(v.tolerance);
-  seg.setRadiusLimits(2.0 * v.spacing, extent);
-  seg.setInputCloud(ToCloud(v.points, sub));
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
-  if (c.values.size() != 4 || inliers.indices.size() < 10) {
+  auto model = pcl::make_shared<pcl::SampleConsensusModelSphere<pcl::PointXYZ>>(
+      ToCloud(v.points, sub));
+  model->setRadiusLimits(2.0 * v.spacing, extent);
+  const std::optional<RansacFit> fit = FitModel(model, v.tolerance, 400);
+  if (!fit || fit->coefficients.size() != 4 || fit->inliers.size() < 10) {
     out.failure = "no sphere found";
     return out;
   }
-  const Eigen::Vector3d centre(c.values[0], c.values[1], c.values[2]);
-  const double r = c.values[3];
+  const Eigen::VectorXf& c = fit->coefficients;
+  const Eigen::Vector3d centre(c[0], c[1], c[2]);
+  const double r = c[3];
   if (!(r > 0) || !centre.allFinite()) {
     out.failure = "no sphere found";
     return out;
@@ -230,21 +221,18 @@ CompletedShape FitSphere(const ViewToComplete& v, const std::vector<int>& sub, d
 // (PCL's SACMODEL_PARALLEL_PLANE: the plane is parallel to the axis); its unit normal, or zero.
 Eigen::Vector3d PlaneAlong(const Cloud::Ptr& cloud, const Eigen::Vector3d& axis, double eps,
                            double tolerance, int min_inliers, pcl::PointIndices* inliers) {
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PARALLEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setMaxIterations(300);
-  seg.setDistanceThreshold(tolerance);
-  seg.setAxis(axis.cast<float>());
-  seg.setEpsAngle(eps);
-  seg.setInputCloud(cloud);
-  pcl::ModelCoefficients c;
-  seg.segment(*inliers, c);
-  if (c.values.size() != 4 || static_cast<int>(inliers->indices.size()) < min_inliers) {
+  auto model = pcl::make_shared<pcl::SampleConsensusModelParallelPlane<pcl::PointXYZ>>(cloud);
+  model->setAxis(axis.cast<float>());
+  model->setEpsAngle(eps);
+  const std::optional<RansacFit> fit = FitModel(model, tolerance, 300);
+  inliers->indices.clear();
+  if (fit) inliers->indices.assign(fit->inliers.begin(), fit->inliers.end());
+  if (!fit || fit->coefficients.size() != 4 ||
+      static_cast<int>(inliers->indices.size()) < min_inliers) {
     return Eigen::Vector3d::Zero();
   }
-  const Eigen::Vector3d n(c.values[0], c.values[1], c.values[2]);
+  const Eigen::VectorXf& c = fit->coefficients;
+  const Eigen::Vector3d n(c[0], c[1], c[2]);
   return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
 }
 

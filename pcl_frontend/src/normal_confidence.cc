@@ -40,7 +40,7 @@
 #include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -180,7 +180,7 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   const int k = std::min(neighbours, n);
   const bool known = searched && searched->Cover(n, k, radius);
   const Cloud::Ptr cloud = known ? nullptr : ToCloud(points);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   if (!known) tree.setInputCloud(cloud);
 
   std::vector<double> plane_error(q), spread(q), opposite(q), nearest(q), plane_residual(q);

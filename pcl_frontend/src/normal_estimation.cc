@@ -7,7 +7,7 @@
 // again on the same points. Kept, they are searched once.
 #include <pcl/memory.h>
 #include <pcl/features/normal_3d.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include <algorithm>
 #include <atomic>
@@ -65,7 +65,7 @@ void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
   const Cloud::Ptr cloud = ToCloud(p, *idx);
   const std::optional<PixelNeighbours> pixels = PixelNeighbours::Make(p, width, height, *idx);
   // The k-d tree answers what the pixel grid cannot; without a grid, every search.
-  pcl::search::KdTree<pcl::PointXYZ> tree;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   std::once_flag built;
   const auto tree_ready = [&] { std::call_once(built, [&] { tree.setInputCloud(cloud); }); };
   std::atomic<int> from_pixels{0};

@@ -3,7 +3,7 @@
 #include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,7 +74,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
   const int n = static_cast<int>(points.cols());
   if (n == 0) return;
   const Cloud::Ptr cloud = ToCloud(points);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   constexpr int kGraph = 10;
   const int k = std::min(kGraph + 1, n);
@@ -280,7 +280,7 @@ FileOrientation CheckEveryPoint(const Eigen::Matrix3Xd& points,
   // half its pairs; a one-sided sheet (a face, seen from both sides) is where our orientation
   // is the inconsistent one, and it must not overrule the file there.
   const Cloud::Ptr cloud = ToCloud(points);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   constexpr int kPairs = 8;
   pcl::Indices nb;

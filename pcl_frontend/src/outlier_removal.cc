@@ -3,7 +3,7 @@
 #include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +47,7 @@ void MeanNeighbourDistances(const Eigen::Matrix3Xd& q, int k, int threads,
   }
   const PointGrid grid(q, cell);
   // Built when first needed, by whichever thread needs it first.
-  pcl::search::KdTree<pcl::PointXYZ> tree;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   Cloud::Ptr cloud;
   std::once_flag built;
   mean->resize(static_cast<size_t>(n));

@@ -1,9 +1,11 @@
 // Removal of the table plane (PCL's RANSAC plane model).
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 
+#include <optional>
 #include <vector>
 
 #include "pcl_cloud.h"
+#include "ransac_fit.h"
 #include "stages.h"
 
 namespace fcgrasp::frontend::internal {
@@ -19,21 +21,14 @@ int RemovePlane(const Eigen::Matrix3Xd& p, const std::optional<Eigen::Vector3d>&
   const size_t stride = std::max<size_t>(1, idx->size() / kSample);
   for (size_t k = 0; k < idx->size(); k += stride) sample.push_back((*idx)[k]);
   Cloud::Ptr cloud = ToCloud(p, sample);
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(distance);
-  seg.setMaxIterations(500);
-  seg.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  seg.segment(inliers, coefficients);
-  if (inliers.indices.size() < 3 || coefficients.values.size() != 4) {
+  const std::optional<RansacFit> fit = FitModel(
+      pcl::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud), distance, 500);
+  if (!fit || fit->inliers.size() < 3 || fit->coefficients.size() != 4) {
     Fail("no plane found to remove (RANSAC distance ", distance, ")");
   }
-  Eigen::Vector3d n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-  double d = coefficients.values[3];
+  const Eigen::VectorXf& coefficients = fit->coefficients;
+  Eigen::Vector3d n(coefficients[0], coefficients[1], coefficients[2]);
+  double d = coefficients[3];
   const double scale = n.norm();
   n /= scale;
   d /= scale;
