@@ -2,7 +2,7 @@
 // optimised coefficients (the same model, seeds and refinement: the same answers), through
 // libpcl_sample_consensus alone. pcl::SACSegmentation lives in libpcl_segmentation, which loads
 // libpcl_features, filters, search, octree and ml with it: their 130,000 symbol relocations
-// (Debian links PCL with -z now) took 80-120 ms of every `fcgrasp plan` on a cloud before it read
+// (Debian links PCL with -z now) took 95-135 ms of every `fcgrasp plan` on a cloud before it read
 // a file.
 #pragma once
 
