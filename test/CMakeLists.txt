@@ -64,6 +64,12 @@ fcgrasp_test(frontend/surface_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/cloud_pipeline_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/normal_confidence_test.cc LIBS fcgrasp::pcl)
 fcgrasp_test(frontend/completion_test.cc LIBS fcgrasp::pcl)
+# FitModel against pcl::SACSegmentation, which the front end itself no longer links.
+find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree sample_consensus segmentation)
+fcgrasp_test(frontend/ransac_fit_test.cc LIBS fcgrasp::pcl ${PCL_LIBRARIES})
+target_include_directories(ransac_fit_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(ransac_fit_test PRIVATE ${PROJECT_SOURCE_DIR}/pcl_frontend/src)
+target_compile_definitions(ransac_fit_test PRIVATE ${PCL_DEFINITIONS})
 fcgrasp_test(frontend/shared_data_test.cc LIBS fcgrasp::pcl LABELS slow)
 # Every committed fuzz input (seeds and the crashes found) through its fuzz target.
 fcgrasp_test(fuzz/fuzz_regression_test.cc LIBS fcgrasp_fuzz_targets)
