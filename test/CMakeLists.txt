@@ -70,6 +70,13 @@ fcgrasp_test(frontend/ransac_fit_test.cc LIBS fcgrasp::pcl ${PCL_LIBRARIES})
 target_include_directories(ransac_fit_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_include_directories(ransac_fit_test PRIVATE ${PROJECT_SOURCE_DIR}/pcl_frontend/src)
 target_compile_definitions(ransac_fit_test PRIVATE ${PCL_DEFINITIONS})
+if(FCGRASP_SANITIZE)
+  # The reference pcl::SACSegmentation builds its model inside libpcl_segmentation (C++14: Eigen's
+  # aligned operator new, which is malloc on glibc) and its destructor, inlined here in C++17,
+  # frees it with the global delete: AddressSanitizer names the pair, not a fault of FitModel,
+  # whose models are made and freed here (pcl::make_shared) and checked by every other test.
+  set_tests_properties(ransac_fit_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+endif()
 fcgrasp_test(frontend/shared_data_test.cc LIBS fcgrasp::pcl LABELS slow)
 # Every committed fuzz input (seeds and the crashes found) through its fuzz target.
 fcgrasp_test(fuzz/fuzz_regression_test.cc LIBS fcgrasp_fuzz_targets)
