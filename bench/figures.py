@@ -82,6 +82,24 @@ def whole_process(fcgrasp, out_dir, grasps, runs, threads):
             "grasps_per_s_from_median": found / statistics.median(times)}
 
 
+def scan_process(fcgrasp, out_dir, scan, runs):
+    """Wall times of `plan` on a scan from file, the pipeline plugin's load included."""
+    json_path = os.path.join(out_dir, "scan_process.json")
+    times = []
+    for _ in range(runs):
+        t0 = time.monotonic()
+        p = subprocess.run([fcgrasp, "plan", scan, "--remove-plane", "--cluster", "largest",
+                            "--grasps", "10", "--json", json_path],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        times.append(time.monotonic() - t0)
+        if p.returncode != 0:
+            sys.exit("figures: fcgrasp plan %s failed: %s" % (scan, p.stderr))
+    with open(json_path) as f:
+        found = len(json.load(f)["grasps"])
+    return {"input": os.path.relpath(scan, ROOT), "runs": runs, "grasps": found,
+            "mean_s": statistics.mean(times), "median_s": statistics.median(times)}
+
+
 def met(ok):
     return "met" if ok else "NOT met"
 
@@ -170,6 +188,9 @@ def main():
     grasps, runs = (2000, 2) if args.quick else (20000, 8)
     t0 = time.monotonic()
     whole = [whole_process(fcgrasp, out_dir, grasps, runs, t) for t in (1, 2)]
+    # The tool on the scan from file: what a user waits for, the plugin's load included.
+    scan_whole = (scan_process(fcgrasp, out_dir, os.path.join(ROOT, scan), 2 if args.quick else 5)
+                  if have_data else None)
     stage_seconds.append(("whole process", time.monotonic() - t0))
 
     m = machine(papers[0].get("simd_target", "unknown"))
@@ -196,6 +217,9 @@ def main():
              "JSON to a file on disk in build/figures/) runs %d times per thread count; grasps "
              "per second divide the grasps by the mean wall time, the median beside it." %
              (grasps, runs),
+             "- `fcgrasp plan SCAN --remove-plane --cluster largest --grasps 10 --json FILE` on "
+             "the mug scan runs %d times as a whole process (the pipeline plugin's load "
+             "included); mean and median wall time." % (2 if args.quick else 5),
              "- Each bench's JSON and full output are in build/figures/; the outputs are copied "
              "below.", "",
              "## Targets", "",
@@ -215,6 +239,12 @@ def main():
              ""]
     lines.append("Per grasp on the paper's sphere (median of the runs' means): ours %.2f us, "
                  "the classic method %.1f us." % (new_us, classic_us))
+    if scan_whole:
+        lines.append("")
+        lines.append("`fcgrasp plan` on %s, from file to %d grasps as a whole process: %.3f s "
+                     "mean, %.3f s median (%d runs)." %
+                     (scan_whole["input"], scan_whole["grasps"], scan_whole["mean_s"],
+                      scan_whole["median_s"], scan_whole["runs"]))
     lines.append("")
     lines.append("What each bench prints of its own targets:")
     lines.append("")
@@ -229,7 +259,8 @@ def main():
     sections.append(block("fcgrasp bench singleview", texts["singleview"]))
     sections.append(block("Python bench", texts["python"]))
     sections.append(block("latency bench (ros/bench/run_latency_bench.sh)", texts["latency"]))
-    sections.append(block("whole process", json.dumps(whole, indent=2)))
+    sections.append(block("whole process", json.dumps(whole + ([scan_whole] if scan_whole else []),
+                                                      indent=2)))
     sections.append(block("time of each step of this run",
                           "\n".join("%-22s %6.0f s" % (n, s) for n, s in stage_seconds)))
     text = "\n".join(lines) + "\n" + "\n".join(sections)
