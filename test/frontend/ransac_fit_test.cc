@@ -39,8 +39,22 @@ void Sample(Surface surface, int count, Cloud* cloud, Normals* normals) {
   }
 }
 
-void ExpectSame(const std::optional<RansacFit>& fit, const pcl::PointIndices& inliers,
-                const pcl::ModelCoefficients& c) {
+// Runs `seg` (its model's own settings already made) with the settings the front end gives every
+// fit, and expects FitModel on `model` with the same threshold and iterations to give its answer.
+template <typename Segmentation>
+void ExpectAsSegmentation(Segmentation* seg, int model_type, const Cloud::Ptr& cloud,
+                          double threshold, int iterations,
+                          const pcl::SampleConsensusModel<pcl::PointXYZ>::Ptr& model) {
+  seg->setOptimizeCoefficients(true);
+  seg->setModelType(model_type);
+  seg->setMethodType(pcl::SAC_RANSAC);
+  seg->setDistanceThreshold(threshold);
+  seg->setMaxIterations(iterations);
+  seg->setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients c;
+  seg->segment(inliers, c);
+  const std::optional<RansacFit> fit = FitModel(model, threshold, iterations);
   ASSERT_TRUE(fit.has_value());
   ASSERT_FALSE(c.values.empty());
   ASSERT_EQ(fit->coefficients.size(), static_cast<Eigen::Index>(c.values.size()));
@@ -57,18 +71,8 @@ TEST(RansacFitTest, PlaneAsSacSegmentation) {
     *n = Eigen::Vector3f(-0.1f, 0.f, 1.f).normalized();
   }, 2000, cloud.get(), &normals);
   pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(0.004);
-  seg.setMaxIterations(500);
-  seg.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
-  ExpectSame(FitModel(pcl::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud),
-                      0.004, 500),
-             inliers, c);
+  ExpectAsSegmentation(&seg, pcl::SACMODEL_PLANE, cloud, 0.004, 500,
+                       pcl::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud));
 }
 
 TEST(RansacFitTest, ParallelPlaneAsSacSegmentation) {
@@ -80,21 +84,12 @@ TEST(RansacFitTest, ParallelPlaneAsSacSegmentation) {
   }, 2000, cloud.get(), &normals);
   const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
   pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PARALLEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setMaxIterations(300);
-  seg.setDistanceThreshold(0.003);
   seg.setAxis(up);
   seg.setEpsAngle(0.26);
-  seg.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
   auto model = pcl::make_shared<pcl::SampleConsensusModelParallelPlane<pcl::PointXYZ>>(cloud);
   model->setAxis(up);
   model->setEpsAngle(0.26);
-  ExpectSame(FitModel(model, 0.003, 300), inliers, c);
+  ExpectAsSegmentation(&seg, pcl::SACMODEL_PARALLEL_PLANE, cloud, 0.003, 300, model);
 }
 
 TEST(RansacFitTest, SphereAsSacSegmentation) {
@@ -107,19 +102,10 @@ TEST(RansacFitTest, SphereAsSacSegmentation) {
     *p = Eigen::Vector3f(0.1f, 0.f, 0.3f) + 0.04f * *n;
   }, 2000, cloud.get(), &normals);
   pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_SPHERE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setMaxIterations(400);
-  seg.setDistanceThreshold(0.003);
   seg.setRadiusLimits(0.004, 0.2);
-  seg.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
   auto model = pcl::make_shared<pcl::SampleConsensusModelSphere<pcl::PointXYZ>>(cloud);
   model->setRadiusLimits(0.004, 0.2);
-  ExpectSame(FitModel(model, 0.003, 400), inliers, c);
+  ExpectAsSegmentation(&seg, pcl::SACMODEL_SPHERE, cloud, 0.003, 400, model);
 }
 
 TEST(RansacFitTest, CylinderFromNormalsAsSacSegmentation) {
@@ -131,24 +117,15 @@ TEST(RansacFitTest, CylinderFromNormalsAsSacSegmentation) {
     *p = Eigen::Vector3f(0.f, 0.1f, 0.2f * b) + 0.035f * *n;
   }, 2000, cloud.get(), normals.get());
   pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_CYLINDER);
-  seg.setMethodType(pcl::SAC_RANSAC);
   seg.setNormalDistanceWeight(0.1);
-  seg.setMaxIterations(400);
-  seg.setDistanceThreshold(0.003);
   seg.setRadiusLimits(0.004, 0.3);
-  seg.setInputCloud(cloud);
   seg.setInputNormals(normals);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
   auto model =
       pcl::make_shared<pcl::SampleConsensusModelCylinder<pcl::PointXYZ, pcl::Normal>>(cloud);
   model->setInputNormals(normals);
   model->setNormalDistanceWeight(0.1);
   model->setRadiusLimits(0.004, 0.3);
-  ExpectSame(FitModel(model, 0.003, 400), inliers, c);
+  ExpectAsSegmentation(&seg, pcl::SACMODEL_CYLINDER, cloud, 0.003, 400, model);
 }
 
 TEST(RansacFitTest, NothingOnAnEmptyOrTooSmallCloud) {
