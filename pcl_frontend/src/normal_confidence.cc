@@ -29,6 +29,23 @@
 // reports per object how often the true error stays within the bound (coverage), the median
 // bound over the median true error (tightness) and those false exclusions.
 //
+// Measured and not taken (bench frontend; coverage / tightness / false exclusions on the seven
+// objects without thin walls, then bench singleview):
+// - Weighting the terms differently only slides along one frontier. Adding the noise and the
+//   turning in quadrature (tilt + sqrt((3 se)^2 + rms^2)) gave tightness 1.2-2.8 but coverage
+//   68-98%; 2.45 sqrt(se^2 + rms^2 / 2) + tilt gave 79-99% at 1.8-4.0. The true error's tail is
+//   heavier than any scale of these terms: its 95th percentile over sqrt(se^2 + rms^2 / 2) is
+//   1.7 on the apple and 3.6 on the cracker box (a Rayleigh error's is 2.45), so no one factor
+//   gives both 95% coverage and tightness 3 on both.
+// - Dropping the neighbours' turning test (a misfit alone marks what the quadric cannot model):
+//   false exclusions 2.3-17%, coverage 0.1-1.8 points lower, but 174 of 180 grasps held against
+//   178 (the drill 16 of 20): the points it marks err in a heavy tail.
+// - A quadric grown from the 20 nearest over the neighbours within 3 noise of it, for the points
+//   left out: false exclusions 1.0-5.4%, 178 of 180 held, single views 88.8% holding against
+//   88.1%, but coverage 1.5-3.7 points lower, and the grown sheet held 93-100% of the
+//   neighbourhood (median): at the YCB objects' rounded edges it does not separate the faces,
+//   it only fits the quadric's normal without the turning test.
+//
 // The orientation confidence is the chance that the normal points to its own side, Phi(t / 2
 // sigma): t is the distance to the nearest neighbour whose normal points the other way (the
 // surface's other side, or a normal flipped by the orientation), sigma the noise. Noise puts a
