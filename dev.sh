@@ -44,7 +44,9 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   # clang's libFuzzer and sanitizer runtimes: the instrumented build and the fuzzers.
   clang libclang-rt-14-dev
   # Compiler cache: reruns on the same machine recompile only what changed.
-  ccache)
+  ccache
+  # The hand library (hand/): URDF parsing and kinematic chains.
+  liburdfdom-dev liborocos-kdl-dev)
 # Each stage's time, printed at the end (and when a stage fails, up to it).
 stages=()
 stage_start=$SECONDS

@@ -77,6 +77,9 @@ if(FCGRASP_SANITIZE)
   # whose models are made and freed here (pcl::make_shared) and checked by every other test.
   set_tests_properties(ransac_fit_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
 endif()
+if(TARGET fcgrasp::hand)
+  fcgrasp_test(hand/hand_model_test.cc LIBS fcgrasp::hand)
+endif()
 fcgrasp_test(frontend/shared_data_test.cc LIBS fcgrasp::pcl LABELS slow)
 # Every committed fuzz input (seeds and the crashes found) through its fuzz target.
 fcgrasp_test(fuzz/fuzz_regression_test.cc LIBS fcgrasp_fuzz_targets)

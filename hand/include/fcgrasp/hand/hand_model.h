@@ -1,0 +1,67 @@
+#pragma once
+// A multi-finger hand from its URDF: one kinematic chain per fingertip, from the URDF's root link
+// (the palm) to the tip link, with each joint's limits and each fingertip's sphere.
+//
+// The URDF is parsed with urdfdom and each chain is built as an orocos KDL chain, the way ROS's
+// kdl_parser builds its tree (a joint's axis and origin in its parent link, a segment per child
+// link), but from urdfdom's model directly: kdl_parser pulls in roscpp and rosconsole, which the
+// library and the tool do not otherwise need. KDL stays out of this header.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fcgrasp::hand {
+
+/// Which links are the fingertips, and their radii.
+struct HandOptions {
+  /// The fingertip links, one per finger; empty: every leaf link of the URDF (a link that is no
+  /// joint's parent), by name in natural order (digits as numbers: link_3_tip, link_7_tip,
+  /// link_11_tip, link_15_tip).
+  std::vector<std::string> tips;
+  /// Each tip's sphere radius (input units, > 0), in the order of `tips`; empty: each tip link's
+  /// own collision sphere.
+  std::vector<double> tip_radii;
+};
+
+/// One finger: the joints from the root to its tip, their limits and the tip's sphere.
+struct Finger {
+  std::string tip_link;
+  std::vector<std::string> joints;  ///< moving joints, root to tip
+  Eigen::VectorXd lower, upper;     ///< each joint's limits (radians, or metres when prismatic)
+  double tip_radius = 0.0;
+};
+
+class HandModel {
+ public:
+  /// The hand of the URDF file at `path`. Throws std::invalid_argument with one line naming the
+  /// problem: an unreadable file, a document urdfdom cannot parse, no tips, a tip that is not a
+  /// link or not a leaf, a continuous, floating, planar or mimic joint on a finger (the chains
+  /// need bounded, independent joints), a joint two fingers share, a tip without a sphere, or
+  /// fewer than 4 fingers (the method needs n >= 4 contacts).
+  static HandModel FromUrdfFile(const std::string& path, const HandOptions& options = {});
+  /// The same from the URDF document itself (a `robot_description` string).
+  static HandModel FromUrdfString(const std::string& urdf, const HandOptions& options = {});
+
+  const std::string& name() const;
+  /// The URDF's root link: every pose is in its frame.
+  const std::string& root_link() const;
+  const std::vector<Finger>& fingers() const;
+  /// The moving joints of all fingers.
+  int joint_count() const;
+
+  /// The centre of finger `f`'s tip sphere, in the root link's frame, at joint values `q` (one
+  /// per joint of the finger; not clamped to the limits). Throws std::invalid_argument on a bad
+  /// finger index or a `q` of the wrong size.
+  Eigen::Vector3d TipCentre(int f, const Eigen::VectorXd& q) const;
+
+ private:
+  struct Chains;
+  HandModel() = default;
+  std::string name_, root_;
+  std::vector<Finger> fingers_;
+  std::shared_ptr<const Chains> chains_;
+};
+
+}  // namespace fcgrasp::hand

@@ -1,0 +1,152 @@
+// The hand model from URDF: the reference hand's chains against HANDS.md's published geometry,
+// worked out here by hand, and one line for each kind of URDF it cannot use.
+#include "fcgrasp/hand/hand_model.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace fcgrasp::hand {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kReferenceHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+TEST(HandModel, ReferenceHandHasFourFingersOfFourJoints) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  EXPECT_EQ(hand.root_link(), "palm_link");
+  ASSERT_EQ(hand.fingers().size(), 4u);
+  EXPECT_EQ(hand.joint_count(), 16);
+  // Leaf links by name in natural order: fingers 0, 1, 2, then the thumb.
+  const char* tips[] = {"link_3_tip", "link_7_tip", "link_11_tip", "link_15_tip"};
+  for (size_t f = 0; f < 4; ++f) {
+    EXPECT_EQ(hand.fingers()[f].tip_link, tips[f]);
+    EXPECT_EQ(hand.fingers()[f].joints.size(), 4u);
+    EXPECT_DOUBLE_EQ(hand.fingers()[f].tip_radius, 0.012);
+  }
+  const Finger& index = hand.fingers()[0];
+  EXPECT_EQ(index.joints.front(), "joint_0");
+  EXPECT_EQ(index.joints.back(), "joint_3");
+  EXPECT_DOUBLE_EQ(index.lower(1), -0.196);
+  EXPECT_DOUBLE_EQ(index.upper(2), 1.709);
+  const Finger& thumb = hand.fingers()[3];
+  EXPECT_EQ(thumb.joints.front(), "joint_12");
+  EXPECT_DOUBLE_EQ(thumb.lower(0), 0.263);
+  EXPECT_DOUBLE_EQ(thumb.upper(0), 1.396);
+}
+
+// At zero, a finger is straight: its tip sphere's centre lies 0.1355 m along its base's z axis,
+// which the base's roll (+5 degrees for finger 0) turns about x.
+TEST(HandModel, StraightFingerReachesAlongItsRolledBase) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const double length = 0.0164 + 0.0540 + 0.0384 + 0.0267;
+  const Eigen::Vector3d tip = hand.TipCentre(0, Eigen::VectorXd::Zero(4));  // link_3_tip
+  EXPECT_NEAR(tip.x(), 0.0, 1e-12);
+  EXPECT_NEAR(tip.y(), -0.0435 - length * std::sin(5 * kDeg), 1e-12);
+  EXPECT_NEAR(tip.z(), -0.001542 + length * std::cos(5 * kDeg), 1e-12);
+  const Eigen::Vector3d middle = hand.TipCentre(1, Eigen::VectorXd::Zero(4));  // link_7_tip
+  EXPECT_NEAR((middle - Eigen::Vector3d(0, 0, 0.0007 + length)).norm(), 0.0, 1e-12);
+}
+
+// Bending joint 1 (about y) by 90 degrees lays the rest of the middle finger along +x: the tip
+// moves to (0.0540 + 0.0384 + 0.0267, 0, 0.0007 + 0.0164).
+TEST(HandModel, BentFingerFollowsItsJointAxis) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(4);
+  q(1) = 90 * kDeg;
+  const Eigen::Vector3d tip = hand.TipCentre(1, q);
+  EXPECT_NEAR((tip - Eigen::Vector3d(0.0540 + 0.0384 + 0.0267, 0, 0.0007 + 0.0164)).norm(), 0.0, 1e-12);
+}
+
+// The thumb's tip at zero lies |(-0.027, -0.005, 0.0399 + 0.0177 + 0.0514 + 0.0423)| from its
+// base joint (its chain's offsets, all in one frame while the joints are at zero).
+TEST(HandModel, ThumbReachAtZero) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const Eigen::Vector3d base(-0.0182, -0.019333, -0.045987);
+  const double reach = Eigen::Vector3d(-0.027, -0.005, 0.0399 + 0.0177 + 0.0514 + 0.0423).norm();
+  EXPECT_NEAR((hand.TipCentre(3, Eigen::VectorXd::Zero(4)) - base).norm(), reach, 1e-12);
+}
+
+TEST(HandModel, TipsAndRadiiCanBeNamed) {
+  HandOptions o;
+  o.tips = {"link_3_tip", "link_7_tip", "link_11_tip", "link_15_tip"};
+  o.tip_radii = {0.01, 0.01, 0.01, 0.014};
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand, o);
+  EXPECT_EQ(hand.fingers()[3].tip_link, "link_15_tip");
+  EXPECT_DOUBLE_EQ(hand.fingers()[3].tip_radius, 0.014);
+}
+
+std::string ErrorOf(const std::string& urdf, const HandOptions& o = {}) {
+  try {
+    HandModel::FromUrdfString(urdf, o);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A hand of `fingers` one-joint fingers, each joint of type `type`.
+std::string SmallHand(int fingers, const std::string& type = "revolute", const std::string& extra = "") {
+  std::string u = "<robot name='h'><link name='palm'/>";
+  for (int f = 0; f < fingers; ++f) {
+    const std::string n = std::to_string(f);
+    u += "<link name='tip" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>";
+    u += "<joint name='j" + n + "' type='" + (f == 0 ? type : "revolute") + "'><parent link='palm'/><child link='tip" + n +
+         "'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/>" + (f == 0 ? extra : "") + "</joint>";
+  }
+  return u + "</robot>";
+}
+
+TEST(HandModel, BadUrdfsGetOneLineNamingTheProblem) {
+  EXPECT_EQ(ErrorOf(SmallHand(4)), "");
+  EXPECT_THAT(ErrorOf("<robot"), HasSubstr("not a URDF"));
+  EXPECT_THAT(ErrorOf(SmallHand(3)), HasSubstr("3 fingertips; the method needs at least 4"));
+  EXPECT_THAT(ErrorOf(SmallHand(4, "continuous")), HasSubstr("joint 'j0' is continuous"));
+  EXPECT_THAT(ErrorOf(SmallHand(4, "floating")), HasSubstr("joint 'j0' is floating or planar"));
+  EXPECT_THAT(ErrorOf(SmallHand(5, "revolute", "<mimic joint='j1'/>")), HasSubstr("joint 'j0' mimics 'j1'"));
+  HandOptions o;
+  o.tips = {"tip0", "tip1", "tip2", "palm"};
+  EXPECT_THAT(ErrorOf(SmallHand(4), o), HasSubstr("fingertip link 'palm' is not a leaf"));
+  o.tips = {"tip0", "tip1", "tip2", "nail"};
+  EXPECT_THAT(ErrorOf(SmallHand(4), o), HasSubstr("no link 'nail'"));
+  o.tips = {"tip0", "tip1", "tip2", "tip3"};
+  o.tip_radii = {0.01, 0.01, 0.01, -1};
+  EXPECT_THAT(ErrorOf(SmallHand(4), o), HasSubstr("tip radius of 'tip3' must be > 0"));
+  std::string no_sphere = SmallHand(4);
+  no_sphere.replace(no_sphere.find("<sphere radius='0.01'/>"), 23, "<box size='0.01 0.01 0.01'/>");
+  EXPECT_THAT(ErrorOf(no_sphere), HasSubstr("'tip0' has no collision sphere"));
+  EXPECT_THAT(ErrorOf(SmallHand(4), HandOptions{{}, {0.01}}), HasSubstr("1 tip radii for 4 tips"));
+  try {
+    HandModel::FromUrdfFile("/nonexistent/hand.urdf");
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot read '/nonexistent/hand.urdf'"));
+  }
+}
+
+// Two fingertips under one moving joint: a finger's joints would move another's tip.
+TEST(HandModel, SharedJointIsRefused) {
+  std::string u = "<robot name='h'><link name='palm'/><link name='knuckle'/>"
+                  "<joint name='shared' type='revolute'><parent link='palm'/><child link='knuckle'/>"
+                  "<axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
+  for (int f = 0; f < 4; ++f) {
+    const std::string n = std::to_string(f);
+    u += "<link name='tip" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>"
+         "<joint name='j" + n + "' type='revolute'><parent link='knuckle'/><child link='tip" + n +
+         "'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
+  }
+  EXPECT_THAT(ErrorOf(u + "</robot>"), HasSubstr("joint 'shared' moves two fingertips"));
+}
+
+TEST(HandModel, TipCentreChecksItsArguments) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  EXPECT_THROW(hand.TipCentre(4, Eigen::VectorXd::Zero(4)), std::invalid_argument);
+  EXPECT_THROW(hand.TipCentre(0, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fcgrasp::hand
