@@ -1,5 +1,7 @@
 #include "fcgrasp/hand/hand_model.h"
 
+#include "chains.h"
+
 #include <console_bridge/console.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -14,11 +16,6 @@
 #include <stdexcept>
 
 namespace fcgrasp::hand {
-
-// One KDL chain per finger, root link to the tip sphere's centre.
-struct HandModel::Chains {
-  std::vector<KDL::Chain> chain;
-};
 
 namespace {
 
@@ -127,6 +124,26 @@ std::vector<urdf::JointConstSharedPtr> JointsTo(const urdf::ModelInterface& mode
   return {joints.rbegin(), joints.rend()};
 }
 
+Eigen::Isometry3d ToEigen(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+// The link's collision boxes, in its frame.
+std::vector<LinkBox> BoxesOf(const urdf::Link& link, int finger) {
+  std::vector<LinkBox> out;
+  std::vector<urdf::CollisionSharedPtr> all = link.collision_array;
+  if (all.empty() && link.collision) all.push_back(link.collision);
+  for (const urdf::CollisionSharedPtr& c : all) {
+    if (!c || !c->geometry || c->geometry->type != urdf::Geometry::BOX) continue;
+    const urdf::Vector3& d = static_cast<const urdf::Box&>(*c->geometry).dim;
+    out.push_back({link.name, Eigen::Vector3d(d.x, d.y, d.z), ToEigen(c->origin), finger, false});
+  }
+  return out;
+}
+
 // The tip link's collision sphere: its radius and its centre in the link's frame.
 bool TipSphere(const urdf::Link& link, double* radius, KDL::Frame* centre) {
   for (const urdf::CollisionSharedPtr& c : link.collision_array) {
@@ -181,9 +198,14 @@ HandModel HandModel::FromUrdfString(const std::string& urdf, const HandOptions& 
     f.tip_link = tips[t];
     KDL::Chain chain;
     std::vector<double> lower, upper;
+    std::vector<std::vector<LinkBox>> boxes;
+    const int finger = static_cast<int>(t);
+    int distal = -1;
     for (const urdf::JointConstSharedPtr& j : JointsTo(*model, tips[t])) {
       chain.addSegment(KDL::Segment(j->child_link_name, ToKdl(*j), ToKdl(j->parent_to_joint_origin_transform)));
+      boxes.push_back(BoxesOf(*model->getLink(j->child_link_name), finger));
       if (j->type == urdf::Joint::FIXED) continue;
+      distal = static_cast<int>(boxes.size()) - 1;
       const auto [at, fresh] = finger_of_joint.emplace(j->name, tips[t]);
       if (!fresh) Fail("joint '" + j->name + "' moves two fingertips, '" + at->second + "' and '" + tips[t] + "'");
       f.joints.push_back(j->name);
@@ -201,12 +223,18 @@ HandModel HandModel::FromUrdfString(const std::string& urdf, const HandOptions& 
       Fail("fingertip link '" + tips[t] + "' has no collision sphere: give its radius");
     }
     chain.addSegment(KDL::Segment(tips[t] + "/sphere", KDL::Joint(KDL::Joint::None), centre));
+    boxes.emplace_back();
+    for (size_t b = static_cast<size_t>(std::max(distal, 0)); b < boxes.size(); ++b) {
+      for (LinkBox& box : boxes[b]) box.distal = true;
+    }
+    chains->boxes.push_back(std::move(boxes));
     f.tip_radius = radius;
     f.lower = Eigen::Map<const Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size()));
     f.upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size()));
     hand.fingers_.push_back(std::move(f));
     chains->chain.push_back(std::move(chain));
   }
+  chains->root_boxes = BoxesOf(*model->getRoot(), -1);
   hand.chains_ = std::move(chains);
   return hand;
 }
@@ -235,6 +263,43 @@ Eigen::Vector3d HandModel::TipCentre(int f, const Eigen::VectorXd& q) const {
   KDL::Frame tip;
   KDL::ChainFkSolverPos_recursive(chain).JntToCart(joints, tip);
   return Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
+}
+
+}  // namespace fcgrasp::hand
+
+namespace fcgrasp::hand {
+
+std::vector<LinkBox> HandModel::Boxes(const std::vector<Eigen::VectorXd>& q) const {
+  if (q.size() != fingers_.size()) {
+    throw std::invalid_argument(std::to_string(fingers_.size()) + " fingers, got joint values for " +
+                                std::to_string(q.size()));
+  }
+  std::vector<LinkBox> out = chains_->root_boxes;
+  for (size_t f = 0; f < fingers_.size(); ++f) {
+    const KDL::Chain& chain = chains_->chain[f];
+    if (q[f].size() != static_cast<Eigen::Index>(chain.getNrOfJoints())) {
+      throw std::invalid_argument("finger " + std::to_string(f) + " has " + std::to_string(chain.getNrOfJoints()) +
+                                  " joints, got " + std::to_string(q[f].size()) + " values");
+    }
+    KDL::JntArray joints(chain.getNrOfJoints());
+    joints.data = q[f];
+    KDL::ChainFkSolverPos_recursive fk(chain);
+    for (size_t s = 0; s < chains_->boxes[f].size(); ++s) {
+      if (chains_->boxes[f][s].empty()) continue;
+      KDL::Frame frame;
+      fk.JntToCart(joints, frame, static_cast<int>(s) + 1);
+      Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) link.linear()(r, c) = frame.M(r, c);
+        link.translation()(r) = frame.p(r);
+      }
+      for (LinkBox box : chains_->boxes[f][s]) {
+        box.pose = link * box.pose;
+        out.push_back(std::move(box));
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace fcgrasp::hand

@@ -33,6 +33,15 @@ struct Finger {
   double tip_radius = 0.0;
 };
 
+/// A collision box of the hand, in the root link's frame.
+struct LinkBox {
+  std::string link;
+  Eigen::Vector3d size;     ///< full edge lengths
+  Eigen::Isometry3d pose;   ///< the box's centre and axes
+  int finger = -1;          ///< -1: the root link's (the palm)
+  bool distal = false;      ///< the link of the finger's last moving joint
+};
+
 class HandModel {
  public:
   /// The hand of the URDF file at `path`. Throws std::invalid_argument with one line naming the
@@ -55,6 +64,17 @@ class HandModel {
   /// per joint of the finger; not clamped to the limits). Throws std::invalid_argument on a bad
   /// finger index or a `q` of the wrong size.
   Eigen::Vector3d TipCentre(int f, const Eigen::VectorXd& q) const;
+
+  /// Joint values of finger `f`, within its limits, that bring its tip sphere's centre to
+  /// `target` (root link's frame), by damped least squares on the tip's position from `*q` (and,
+  /// with `restart`, also from the middle of the limits when `*q` does not reach). Returns the
+  /// distance left between the centre and the target; `*q` holds the values that reach closest.
+  double ReachTip(int f, const Eigen::Vector3d& target, Eigen::VectorXd* q,
+                  bool restart = true) const;
+
+  /// Every collision box of the URDF's links (boxes only; the tips are spheres) at joint values
+  /// `q`, one vector per finger, in the root link's frame.
+  std::vector<LinkBox> Boxes(const std::vector<Eigen::VectorXd>& q) const;
 
  private:
   struct Chains;

@@ -1,0 +1,27 @@
+#pragma once
+// Whether a placed hand collides: with the object's points, with the table, or with itself.
+//
+// - The palm and every link but the distal ones keep `clearance` from every object point; a
+//   distal link (the last moving joint's) may come as close as its contact allows, but no point
+//   may lie inside it. Its box is wider than the tip sphere on the reference hand (27.5 mm
+//   against 24 mm), so a contact far off the pad is not taken.
+// - No object point lies inside a tip sphere by more than `penetration`: the sphere touches its
+//   contact, it does not sink into the surface around it.
+// - No box corner lies below the table plane, when there is one.
+// - No two fingers' links intersect (FCL's box-box test).
+// A point against a box is an exact test in the box's frame (three comparisons); FCL decides
+// the boxes against each other.
+#include <Eigen/Core>
+#include <string>
+
+#include "fcgrasp/hand/hand_model.h"
+#include "fcgrasp/hand/hand_placement.h"
+
+namespace fcgrasp::hand {
+
+/// What the hand at `placement` collides with (one line naming the links), or "" when nothing.
+/// `object`: the object's points, completed ones included, in the placement's frame.
+std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
+                          const Eigen::Matrix3Xd& object, const CollisionOptions& options = {});
+
+}  // namespace fcgrasp::hand

@@ -1,0 +1,55 @@
+#pragma once
+// Where the hand goes for a set of contacts: a palm pose, which finger takes which contact, and
+// each finger's joint values, so that every fingertip sphere touches its contact from outside
+// (its centre at p + r n, the contact normal the sphere's).
+//
+// Every assignment of contacts to fingers is tried (n! of them: 24 for four fingers). For each,
+// the palm is placed by alternating two least-squares steps until the tips meet their targets:
+// each finger's inverse kinematics towards its target in the palm's frame (HandModel::ReachTip),
+// then the rigid motion that best carries the tips the fingers reached onto the targets (Kabsch's
+// SVD solution). The start is the rigid motion that carries the fingers' tips at the middle of
+// their joint limits onto the targets. Of the assignments that reach, the first whose hand is
+// free of collisions (FindCollision) is kept.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fcgrasp/hand/hand_model.h"
+
+namespace fcgrasp::hand {
+
+struct HandPlacement {
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();  ///< the root link's frame, object frame
+  std::vector<int> finger;                ///< per contact: the finger that touches it
+  std::vector<Eigen::VectorXd> joints;    ///< per finger: its joint values, within its limits
+  double tip_error = 0.0;                 ///< largest distance of a tip's centre from its target
+};
+
+/// What a placement must keep clear of (hand_collision.h).
+struct CollisionOptions {
+  double clearance = 0.002;    ///< palm and proximal links from the object (input units)
+  double penetration = 0.001;  ///< deepest an object point may lie inside a tip sphere
+  /// A table n . x + d = 0 (n unit, the object above it): nothing of the hand below it.
+  std::optional<Eigen::Vector4d> table;
+};
+
+struct PlacementOptions {
+  double tolerance = 1e-3;  ///< largest tip error accepted (input units: 1 mm in metres)
+  int rounds = 60;          ///< alternations of the two steps per assignment, at most
+  CollisionOptions collision;
+};
+
+/// The placement of `hand` on contacts `points` with outward unit `normals` (one column per
+/// finger), or nullopt when no assignment brings every tip within `options.tolerance` of its
+/// target, free of collisions with `object` (its points, when given; FindCollision) and the
+/// table. `why`, when given, says why none was found. Throws std::invalid_argument when the
+/// counts differ from the hand's fingers or a value is not finite.
+std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matrix3Xd& points,
+                                       const Eigen::Matrix3Xd& normals,
+                                       const PlacementOptions& options = {},
+                                       const Eigen::Matrix3Xd* object = nullptr,
+                                       std::string* why = nullptr);
+
+}  // namespace fcgrasp::hand

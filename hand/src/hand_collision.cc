@@ -1,0 +1,88 @@
+#include "fcgrasp/hand/hand_collision.h"
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/geometry/shape/box.h>
+
+#include <memory>
+#include <sstream>
+
+namespace fcgrasp::hand {
+namespace {
+
+// The object points within `margin` of the box (its frame's half sizes grown by the margin).
+int PointsIn(const LinkBox& box, const Eigen::Isometry3d& pose, const Eigen::Matrix3Xd& points,
+             double margin) {
+  const Eigen::Isometry3d to_box = pose.inverse();
+  const Eigen::Array3d half = 0.5 * box.size.array() + margin;
+  int inside = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    inside += ((to_box * points.col(i)).array().abs() <= half).all() ? 1 : 0;
+  }
+  return inside;
+}
+
+bool BelowTable(const LinkBox& box, const Eigen::Isometry3d& pose, const Eigen::Vector4d& table) {
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d local(((corner & 1) ? 0.5 : -0.5) * box.size.x(),
+                                ((corner & 2) ? 0.5 : -0.5) * box.size.y(),
+                                ((corner & 4) ? 0.5 : -0.5) * box.size.z());
+    if (table.head<3>().dot(pose * local) + table(3) < 0) return true;
+  }
+  return false;
+}
+
+bool Intersect(const LinkBox& a, const Eigen::Isometry3d& pa, const LinkBox& b,
+               const Eigen::Isometry3d& pb) {
+  const fcl::CollisionObjectd oa(std::make_shared<fcl::Boxd>(a.size), pa);
+  const fcl::CollisionObjectd ob(std::make_shared<fcl::Boxd>(b.size), pb);
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  return fcl::collide(&oa, &ob, request, result) > 0;
+}
+
+}  // namespace
+
+std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
+                          const Eigen::Matrix3Xd& object, const CollisionOptions& o) {
+  const std::vector<LinkBox> boxes = hand.Boxes(placement.joints);
+  std::vector<Eigen::Isometry3d> pose(boxes.size());
+  for (size_t b = 0; b < boxes.size(); ++b) pose[b] = placement.palm * boxes[b].pose;
+  std::ostringstream why;
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    const double margin = boxes[b].distal ? 0.0 : o.clearance;
+    const int inside = PointsIn(boxes[b], pose[b], object, margin);
+    if (inside > 0) {
+      why << "link '" << boxes[b].link << "' " << (boxes[b].distal ? "meets" : "comes within the clearance of")
+          << " the object (" << inside << " points)";
+      return why.str();
+    }
+    if (o.table && BelowTable(boxes[b], pose[b], *o.table)) {
+      return "link '" + boxes[b].link + "' goes below the table";
+    }
+  }
+  for (size_t f = 0; f < hand.fingers().size(); ++f) {
+    const Finger& finger = hand.fingers()[f];
+    const Eigen::Vector3d centre = placement.palm * hand.TipCentre(static_cast<int>(f), placement.joints[f]);
+    const double inner = finger.tip_radius - o.penetration;
+    int inside = 0;
+    for (Eigen::Index i = 0; i < object.cols(); ++i) inside += (object.col(i) - centre).norm() < inner ? 1 : 0;
+    if (inside > 0) {
+      why << "fingertip '" << finger.tip_link << "' sinks into the object (" << inside << " points)";
+      return why.str();
+    }
+    if (o.table && o.table->head<3>().dot(centre) + (*o.table)(3) < finger.tip_radius) {
+      return "fingertip '" + finger.tip_link + "' goes below the table";
+    }
+  }
+  for (size_t a = 0; a < boxes.size(); ++a) {
+    for (size_t b = a + 1; b < boxes.size(); ++b) {
+      if (boxes[a].finger < 0 || boxes[b].finger < 0 || boxes[a].finger == boxes[b].finger) continue;
+      if (Intersect(boxes[a], pose[a], boxes[b], pose[b])) {
+        return "links '" + boxes[a].link + "' and '" + boxes[b].link + "' of two fingers intersect";
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace fcgrasp::hand

@@ -1,0 +1,226 @@
+#include "fcgrasp/hand/hand_placement.h"
+
+#include "fcgrasp/hand/hand_collision.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace fcgrasp::hand {
+namespace {
+
+// Rounds of a placement from an approach start, at most: a start that has not reached by then
+// is left for the next.
+constexpr int kApproachRounds = 15;
+
+// The rigid motion T minimising sum |T a_i - b_i|^2 (Kabsch 1976; Umeyama 1991 without scale).
+Eigen::Isometry3d Kabsch(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
+  const Eigen::Vector3d ca = a.rowwise().mean(), cb = b.rowwise().mean();
+  const Eigen::Matrix3d h = (a.colwise() - ca) * (b.colwise() - cb).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = svd.matrixV() * d * svd.matrixU().transpose();
+  t.translation() = cb - t.linear() * ca;
+  return t;
+}
+
+struct Attempt {
+  HandPlacement placement;
+  bool done = false;
+};
+
+// One assignment: finger f takes target column `order[f]`, from the palm pose `start` (none: the
+// one that carries the mid-limit tips onto the targets).
+Attempt Place(const HandModel& hand, const Eigen::Matrix3Xd& targets, const std::vector<int>& order,
+              const PlacementOptions& o, const std::optional<Eigen::Isometry3d>& start) {
+  const int n = static_cast<int>(order.size());
+  Eigen::Matrix3Xd goal(3, n), reached(3, n);
+  for (int f = 0; f < n; ++f) goal.col(f) = targets.col(order[static_cast<size_t>(f)]);
+  Attempt out;
+  HandPlacement& p = out.placement;
+  p.joints.resize(static_cast<size_t>(n));
+  for (int f = 0; f < n; ++f) {
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    p.joints[static_cast<size_t>(f)] = 0.5 * (finger.lower + finger.upper);
+    reached.col(f) = hand.TipCentre(f, p.joints[static_cast<size_t>(f)]);
+  }
+  p.palm = start ? *start : Kabsch(reached, goal);
+  p.tip_error = std::numeric_limits<double>::infinity();
+  int stalled = 0;
+  for (int round = 0; round < o.rounds; ++round) {
+    double worst = 0.0;
+    for (int f = 0; f < n; ++f) {
+      // From the last round's values: the palm moves little from one round to the next.
+      hand.ReachTip(f, p.palm.inverse() * goal.col(f), &p.joints[static_cast<size_t>(f)], false);
+      reached.col(f) = hand.TipCentre(f, p.joints[static_cast<size_t>(f)]);
+      worst = std::max(worst, (p.palm * reached.col(f) - goal.col(f)).norm());
+    }
+    // Stalled: five rounds without a tenth of a tolerance's gain.
+    if (worst < p.tip_error - 0.1 * o.tolerance) {
+      stalled = 0;
+    } else if (++stalled >= 5) {
+      p.tip_error = std::min(p.tip_error, worst);
+      break;
+    }
+    p.tip_error = std::min(p.tip_error, worst);
+    if (worst <= o.tolerance) break;
+    p.palm = Kabsch(reached, goal);
+  }
+  p.finger.assign(static_cast<size_t>(n), -1);
+  for (int f = 0; f < n; ++f) p.finger[static_cast<size_t>(order[static_cast<size_t>(f)])] = f;
+  out.done = p.tip_error <= o.tolerance;
+  return out;
+}
+
+// The hand's mid-limit tips, in its root frame.
+Eigen::Matrix3Xd MidTips(const HandModel& hand) {
+  const int n = static_cast<int>(hand.fingers().size());
+  Eigen::Matrix3Xd tips(3, n);
+  for (int f = 0; f < n; ++f) {
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    tips.col(f) = hand.TipCentre(f, 0.5 * (finger.lower + finger.upper));
+  }
+  return tips;
+}
+
+// The assignment (finger f on contact order[f]) whose mid-limit tips, with the palm at `palm`,
+// lie nearest the contacts (least sum of squared distances over all n! of them).
+std::vector<int> NearestAssignment(const HandModel& hand, const Eigen::Isometry3d& palm,
+                                   const Eigen::Matrix3Xd& points) {
+  const Eigen::Matrix3Xd tips = MidTips(hand);
+  const int n = static_cast<int>(tips.cols());
+  std::vector<int> order(static_cast<size_t>(n)), best;
+  std::iota(order.begin(), order.end(), 0);
+  double least = std::numeric_limits<double>::infinity();
+  do {
+    double sum = 0.0;
+    for (int f = 0; f < n; ++f) sum += (palm * tips.col(f) - points.col(order[static_cast<size_t>(f)])).squaredNorm();
+    if (sum < least) {
+      least = sum;
+      best = order;
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  return best;
+}
+
+// Palm poses outside the object, facing the contacts: along each of 26 directions a (a cube's
+// faces, edges and corners; the contacts' mean outward normal first), the palm's +z face, which
+// the fingers leave, looks along -a from beyond the object's furthest point in direction a, at
+// kRolls turns about a, and its mid-limit tips' centre on the line through the contacts' centre.
+std::vector<Eigen::Isometry3d> ApproachStarts(const HandModel& hand, const Eigen::Matrix3Xd& points,
+                                              const Eigen::Matrix3Xd& normals,
+                                              const Eigen::Matrix3Xd& object,
+                                              const PlacementOptions& o) {
+  constexpr int kRolls = 8;
+  const Eigen::Vector3d centre = points.rowwise().mean();
+  std::vector<Eigen::Vector3d> directions;
+  const Eigen::Vector3d mean_normal = normals.rowwise().mean();
+  if (mean_normal.norm() > 1e-6) directions.push_back(mean_normal.normalized());
+  for (int x = -1; x <= 1; ++x) {
+    for (int y = -1; y <= 1; ++y) {
+      for (int z = -1; z <= 1; ++z) {
+        if (x || y || z) directions.push_back(Eigen::Vector3d(x, y, z).normalized());
+      }
+    }
+  }
+  const Eigen::Matrix3Xd tips = MidTips(hand);
+  const Eigen::Vector3d tips_centre = tips.rowwise().mean();
+  std::vector<Eigen::Isometry3d> starts;
+  for (const Eigen::Vector3d& a : directions) {
+    double reach = 0.0;  // the object's extent beyond the centre along a
+    for (Eigen::Index i = 0; i < object.cols(); ++i) reach = std::max(reach, a.dot(object.col(i) - centre));
+    const Eigen::Vector3d z = -a, x = a.unitOrthogonal(), y = z.cross(x);
+    for (int k = 0; k < kRolls; ++k) {
+      const double roll = 2 * 3.14159265358979323846 * k / kRolls;
+      Eigen::Matrix3d r;
+      r.col(0) = std::cos(roll) * x + std::sin(roll) * y;
+      r.col(1) = z.cross(r.col(0));
+      r.col(2) = z;
+      Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+      palm.linear() = r;
+      // The palm's face just beyond the object along a, the tips' centre over the contacts'.
+      const Eigen::Vector3d lateral = r * tips_centre - a * a.dot(r * tips_centre);
+      palm.translation() = centre + a * (reach + o.collision.clearance) - lateral;
+      starts.push_back(palm);
+    }
+  }
+  return starts;
+}
+
+}  // namespace
+
+std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matrix3Xd& points,
+                                       const Eigen::Matrix3Xd& normals, const PlacementOptions& o,
+                                       const Eigen::Matrix3Xd* object, std::string* why) {
+  const int n = static_cast<int>(hand.fingers().size());
+  if (points.cols() != n || normals.cols() != n) {
+    throw std::invalid_argument("the hand has " + std::to_string(n) + " fingers, got " +
+                                std::to_string(points.cols()) + " contacts and " +
+                                std::to_string(normals.cols()) + " normals");
+  }
+  if (!points.allFinite() || !normals.allFinite()) {
+    throw std::invalid_argument("contacts and normals must be finite");
+  }
+  if (!(o.tolerance > 0) || o.rounds < 1) {
+    throw std::invalid_argument("placement tolerance must be > 0 and rounds >= 1");
+  }
+  Eigen::Matrix3Xd unit(3, n);
+  for (int c = 0; c < n; ++c) {
+    const double length = normals.col(c).norm();
+    if (!(length > 0)) throw std::invalid_argument("contact " + std::to_string(c) + " has a zero normal");
+    unit.col(c) = normals.col(c) / length;
+  }
+  // Each finger's own radius: a contact's target moves with the finger it is given.
+  auto targets_for = [&](const std::vector<int>& order) {
+    Eigen::Matrix3Xd targets(3, n);
+    for (int f = 0; f < n; ++f) {
+      const int c = order[static_cast<size_t>(f)];
+      targets.col(c) = points.col(c) + hand.fingers()[static_cast<size_t>(f)].tip_radius * unit.col(c);
+    }
+    return targets;
+  };
+  const Eigen::Matrix3Xd none(3, 0);
+  const Eigen::Matrix3Xd& obstacles = object ? *object : none;
+  int reached = 0;
+  std::string last_collision;
+  auto accept = [&](Attempt a) -> std::optional<HandPlacement> {
+    if (!a.done) return std::nullopt;
+    ++reached;
+    const std::string collision = FindCollision(hand, a.placement, obstacles, o.collision);
+    if (collision.empty()) return std::move(a.placement);
+    last_collision = collision;
+    return std::nullopt;
+  };
+  // First every assignment from the palm that carries the mid-limit tips onto the targets, in
+  // the permutations' order: the identity first (finger f on contact f), so that contacts
+  // already ordered for the hand keep their fingers.
+  std::vector<int> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  do {
+    if (auto p = accept(Place(hand, targets_for(order), order, o, std::nullopt))) return p;
+  } while (std::next_permutation(order.begin(), order.end()));
+  // Then palms that start outside the object (ApproachStarts), each with the assignment that
+  // puts the mid-limit tips nearest the targets.
+  if (object && object->cols() > 0) {
+    PlacementOptions local = o;
+    local.rounds = std::min(o.rounds, kApproachRounds);
+    for (const Eigen::Isometry3d& start : ApproachStarts(hand, points, unit, *object, o)) {
+      const std::vector<int> nearest = NearestAssignment(hand, start, points);
+      if (auto p = accept(Place(hand, targets_for(nearest), nearest, local, start))) return p;
+    }
+  }
+  if (why) {
+    *why = reached == 0 ? "no assignment of the contacts to the fingers brings every fingertip "
+                          "within " + std::to_string(o.tolerance) + " of its contact"
+                        : std::to_string(reached) + " placements reach the contacts, none "
+                          "without a collision (the last: " + last_collision + ")";
+  }
+  return std::nullopt;
+}
+
+}  // namespace fcgrasp::hand

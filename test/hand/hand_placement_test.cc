@@ -1,0 +1,147 @@
+// Placing the reference hand on contacts: postures the hand itself produced are found again (any
+// assignment, checked through the forward kinematics), contacts no hand spans are refused,
+// planned grasps on the 10 cm sphere are within reach, and collisions are named.
+#include "fcgrasp/hand/hand_placement.h"
+
+#include "fcgrasp/hand/hand_collision.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include "fcgrasp/builtin_objects.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::hand {
+namespace {
+
+const std::string kReferenceHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
+
+// Every tip sphere's centre at p + r n within the tolerance, every joint within its limits, each
+// contact on its own finger: checked through the public kinematics, not the placement's figures.
+void ExpectTouches(const HandModel& hand, const HandPlacement& p, const Eigen::Matrix3Xd& points,
+                   const Eigen::Matrix3Xd& normals, double tolerance) {
+  const int n = static_cast<int>(hand.fingers().size());
+  ASSERT_EQ(p.finger.size(), static_cast<size_t>(n));
+  std::vector<int> fingers = p.finger;
+  std::sort(fingers.begin(), fingers.end());
+  for (int f = 0; f < n; ++f) ASSERT_EQ(fingers[static_cast<size_t>(f)], f);
+  for (int c = 0; c < n; ++c) {
+    const int f = p.finger[static_cast<size_t>(c)];
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    const Eigen::VectorXd& q = p.joints[static_cast<size_t>(f)];
+    EXPECT_TRUE((q.array() >= finger.lower.array()).all() && (q.array() <= finger.upper.array()).all())
+        << "finger " << f;
+    const Eigen::Vector3d target = points.col(c) + finger.tip_radius * normals.col(c).normalized();
+    EXPECT_LE((p.palm * hand.TipCentre(f, q) - target).norm(), tolerance) << "contact " << c;
+  }
+}
+
+TEST(PlaceHand, FindsAPostureTheHandCanTake) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  palm.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  palm.translation() = Eigen::Vector3d(0.3, -0.1, 0.5);
+  Eigen::Matrix3Xd points(3, 4), normals(3, 4);
+  for (int f = 0; f < 4; ++f) {
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    const Eigen::VectorXd q = finger.lower + 0.35 * (finger.upper - finger.lower);
+    const Eigen::Vector3d centre = palm * hand.TipCentre(f, q);
+    const Eigen::Vector3d n = Eigen::Vector3d(std::cos(f), std::sin(f), 0.5).normalized();
+    // The contacts in reverse order: the placement must find the assignment.
+    points.col(3 - f) = centre - finger.tip_radius * n;
+    normals.col(3 - f) = n;
+  }
+  const std::optional<HandPlacement> p = PlaceHand(hand, points, normals);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_LE(p->tip_error, 1e-3);
+  ExpectTouches(hand, *p, points, normals, 1e-3);
+}
+
+TEST(PlaceHand, RefusesContactsNoHandSpans) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  Eigen::Matrix3Xd points(3, 4), normals(3, 4);
+  points << 0, 0.4, 0.4, 0, 0, 0, 0.4, 0.4, 0, 0, 0, 0;
+  normals << -1, 1, 1, -1, -1, -1, 1, 1, 0, 0, 0, 0;
+  EXPECT_FALSE(PlaceHand(hand, points, normals).has_value());
+}
+
+TEST(PlaceHand, ChecksItsInput) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  EXPECT_THROW(PlaceHand(hand, Eigen::Matrix3Xd::Zero(3, 3), Eigen::Matrix3Xd::Ones(3, 3)),
+               std::invalid_argument);
+  Eigen::Matrix3Xd points = Eigen::Matrix3Xd::Zero(3, 4), normals = Eigen::Matrix3Xd::Ones(3, 4);
+  normals(0, 2) = std::nan("");
+  EXPECT_THROW(PlaceHand(hand, points, normals), std::invalid_argument);
+  normals.col(2).setZero();
+  EXPECT_THROW(PlaceHand(hand, points, normals), std::invalid_argument);
+}
+
+// The planner's 4-finger grasps on the 10 cm sphere: every one within the hand's reach and
+// joint limits (each placement verified through the kinematics). With the sphere's points as
+// obstacles, some are placed free of collisions (verified again; the count is printed), and
+// each refusal says that every reaching placement collided.
+TEST(PlaceHand, ReachesPlannedGraspsOnTheSphere) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions so;
+  so.grasps = 10;
+  so.seed = 1;
+  const SynthesisResult r = PlanGrasps(sphere, so);
+  ASSERT_EQ(r.grasps.size(), 10u);
+  int reached = 0, free = 0;
+  for (const Grasp& g : r.grasps) {
+    Eigen::Matrix3Xd points(3, 4), normals(3, 4);
+    for (int c = 0; c < 4; ++c) {
+      points.col(c) = sphere.points().col(g.contacts[static_cast<size_t>(c)]);
+      normals.col(c) = sphere.normals().col(g.contacts[static_cast<size_t>(c)]);
+    }
+    const std::optional<HandPlacement> p = PlaceHand(hand, points, normals);
+    if (!p) continue;
+    ++reached;
+    ExpectTouches(hand, *p, points, normals, 1e-3);
+    std::string why;
+    const std::optional<HandPlacement> clear = PlaceHand(hand, points, normals, {}, &sphere.points(), &why);
+    if (clear) {
+      ++free;
+      ExpectTouches(hand, *clear, points, normals, 1e-3);
+      EXPECT_EQ(FindCollision(hand, *clear, sphere.points()), "");
+    } else {
+      EXPECT_THAT(why, ::testing::HasSubstr("without a collision")) << why;
+    }
+  }
+  std::cout << "of 10 planned grasps on the sphere: " << reached << " within reach, " << free
+            << " of them free of collisions\n";
+  EXPECT_EQ(reached, 10);
+  EXPECT_GE(free, 1);
+}
+
+// A hand whose palm stands in the object, a table over the hand, and a clear hand.
+TEST(FindCollision, NamesWhatTheHandMeets) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  HandPlacement p;
+  for (const Finger& f : hand.fingers()) p.joints.push_back(Eigen::VectorXd::Zero(f.lower.size()));
+  p.finger = {0, 1, 2, 3};
+  Eigen::Matrix3Xd far(3, 1);
+  far << 1.0, 1.0, 1.0;
+  EXPECT_EQ(FindCollision(hand, p, far), "");
+  Eigen::Matrix3Xd in_palm(3, 1);
+  in_palm << -0.0093, 0.0, -0.0475;  // the palm box's centre
+  EXPECT_THAT(FindCollision(hand, p, in_palm), ::testing::HasSubstr("link 'palm_link'"));
+  CollisionOptions o;
+  o.table = Eigen::Vector4d(0, 0, 1, 0.0);  // z = 0: the palm's box reaches down to -0.095
+  EXPECT_THAT(FindCollision(hand, p, far, o), ::testing::HasSubstr("below the table"));
+  // Fingers 0 and 1 bent flat at their second joint and turned towards each other at their
+  // first: their links cross about 4 cm in front of the palm.
+  p.joints[0] << hand.fingers()[0].upper(0), 1.57, 0, 0;
+  p.joints[1] << hand.fingers()[1].lower(0), 1.57, 0, 0;
+  EXPECT_THAT(FindCollision(hand, p, far), ::testing::HasSubstr("of two fingers intersect"));
+}
+
+}  // namespace
+}  // namespace fcgrasp::hand
