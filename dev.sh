@@ -45,8 +45,8 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   clang libclang-rt-14-dev
   # Compiler cache: reruns on the same machine recompile only what changed.
   ccache
-  # The hand library (hand/): URDF parsing and kinematic chains.
-  liburdfdom-dev liborocos-kdl-dev)
+  # The hand library (hand/): URDF parsing, kinematic chains and collision tests.
+  liburdfdom-dev liborocos-kdl-dev libfcl-dev)
 # Each stage's time, printed at the end (and when a stage fails, up to it).
 stages=()
 stage_start=$SECONDS
