@@ -42,8 +42,8 @@ bool Intersect(const LinkBox& a, const Eigen::Isometry3d& pa, const LinkBox& b,
 
 }  // namespace
 
-std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
-                          const Eigen::Matrix3Xd& object, const CollisionOptions& o) {
+std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlacement& placement,
+                                        const Eigen::Matrix3Xd& object, const CollisionOptions& o) {
   const std::vector<LinkBox> boxes = hand.Boxes(placement.joints);
   std::vector<Eigen::Isometry3d> pose(boxes.size());
   for (size_t b = 0; b < boxes.size(); ++b) pose[b] = placement.palm * boxes[b].pose;
@@ -54,10 +54,10 @@ std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
     if (inside > 0) {
       why << "link '" << boxes[b].link << "' " << (boxes[b].distal ? "meets" : "comes within the clearance of")
           << " the object (" << inside << " points)";
-      return why.str();
+      return Collision{why.str(), boxes[b].finger};
     }
     if (o.table && BelowTable(boxes[b], pose[b], *o.table)) {
-      return "link '" + boxes[b].link + "' goes below the table";
+      return Collision{"link '" + boxes[b].link + "' goes below the table", boxes[b].finger};
     }
   }
   for (size_t f = 0; f < hand.fingers().size(); ++f) {
@@ -68,21 +68,28 @@ std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
     for (Eigen::Index i = 0; i < object.cols(); ++i) inside += (object.col(i) - centre).norm() < inner ? 1 : 0;
     if (inside > 0) {
       why << "fingertip '" << finger.tip_link << "' sinks into the object (" << inside << " points)";
-      return why.str();
+      return Collision{why.str(), static_cast<int>(f)};
     }
     if (o.table && o.table->head<3>().dot(centre) + (*o.table)(3) < finger.tip_radius) {
-      return "fingertip '" + finger.tip_link + "' goes below the table";
+      return Collision{"fingertip '" + finger.tip_link + "' goes below the table", static_cast<int>(f)};
     }
   }
   for (size_t a = 0; a < boxes.size(); ++a) {
     for (size_t b = a + 1; b < boxes.size(); ++b) {
       if (boxes[a].finger < 0 || boxes[b].finger < 0 || boxes[a].finger == boxes[b].finger) continue;
       if (Intersect(boxes[a], pose[a], boxes[b], pose[b])) {
-        return "links '" + boxes[a].link + "' and '" + boxes[b].link + "' of two fingers intersect";
+        return Collision{"links '" + boxes[a].link + "' and '" + boxes[b].link + "' of two fingers intersect",
+                         boxes[b].finger};
       }
     }
   }
-  return "";
+  return std::nullopt;
+}
+
+std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
+                          const Eigen::Matrix3Xd& object, const CollisionOptions& o) {
+  const std::optional<Collision> c = FirstCollision(hand, placement, object, o);
+  return c ? c->what : "";
 }
 
 }  // namespace fcgrasp::hand

@@ -152,6 +152,50 @@ std::vector<Eigen::Isometry3d> ApproachStarts(const HandModel& hand, const Eigen
   return starts;
 }
 
+// A finger whose link collides takes another of its postures that reach the same target from
+// the same palm (each finger has a joint to spare for a tip's position): its IK from kSeeds
+// postures spread over its limits, the first that ends within the tolerance and clears that
+// finger. Returns the collision that remains, if any.
+// `goal`: per finger, its tip centre's target.
+std::optional<Collision> Unfold(const HandModel& hand, const Eigen::Matrix3Xd& goal,
+                                const Eigen::Matrix3Xd& obstacles, const PlacementOptions& o,
+                                HandPlacement* p) {
+  constexpr int kSeeds = 6;
+  std::optional<Collision> c = FirstCollision(hand, *p, obstacles, o.collision);
+  std::vector<char> tried(hand.fingers().size(), 0);
+  while (c && c->finger >= 0 && !tried[static_cast<size_t>(c->finger)]) {
+    const int f = c->finger;
+    tried[static_cast<size_t>(f)] = 1;
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    const Eigen::VectorXd kept = p->joints[static_cast<size_t>(f)];
+    const Eigen::Vector3d target = goal.col(f);
+    bool cleared = false;
+    for (int s = 0; s < kSeeds && !cleared; ++s) {
+      // Seeds from near the lower limits to near the upper ones, the joints alternating.
+      Eigen::VectorXd q(finger.lower.size());
+      for (Eigen::Index j = 0; j < q.size(); ++j) {
+        const double t = (s + 0.5) / kSeeds;
+        q(j) = finger.lower(j) + ((j % 2) ? 1.0 - t : t) * (finger.upper(j) - finger.lower(j));
+      }
+      if (hand.ReachTip(f, p->palm.inverse() * target, &q, false) > o.tolerance) continue;
+      p->joints[static_cast<size_t>(f)] = q;
+      const std::optional<Collision> next = FirstCollision(hand, *p, obstacles, o.collision);
+      if (!next || next->finger != f) {
+        c = next;
+        cleared = true;
+      }
+    }
+    if (!cleared) p->joints[static_cast<size_t>(f)] = kept;
+  }
+  if (c) return c;
+  p->tip_error = 0.0;
+  for (int f = 0; f < static_cast<int>(hand.fingers().size()); ++f) {
+    const Eigen::Vector3d tip = p->palm * hand.TipCentre(f, p->joints[static_cast<size_t>(f)]);
+    p->tip_error = std::max(p->tip_error, (tip - goal.col(f)).norm());
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matrix3Xd& points,
@@ -188,13 +232,16 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
   const Eigen::Matrix3Xd& obstacles = object ? *object : none;
   int reached = 0;
   std::string last_collision;
-  auto accept = [&](Attempt a) -> std::optional<HandPlacement> {
+  auto accept = [&](Attempt a, const Eigen::Matrix3Xd& targets) -> std::optional<HandPlacement> {
     if (!a.done) return std::nullopt;
     ++reached;
-    const std::string collision = FindCollision(hand, a.placement, obstacles, o.collision);
-    if (collision.empty()) return std::move(a.placement);
-    last_collision = collision;
-    return std::nullopt;
+    Eigen::Matrix3Xd goal(3, n);
+    for (int c = 0; c < n; ++c) goal.col(a.placement.finger[static_cast<size_t>(c)]) = targets.col(c);
+    if (const std::optional<Collision> c = Unfold(hand, goal, obstacles, o, &a.placement)) {
+      last_collision = c->what;
+      return std::nullopt;
+    }
+    return std::move(a.placement);
   };
   // First every assignment from the palm that carries the mid-limit tips onto the targets, in
   // the permutations' order: the identity first (finger f on contact f), so that contacts
@@ -202,7 +249,8 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
   std::vector<int> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   do {
-    if (auto p = accept(Place(hand, targets_for(order), order, o, std::nullopt))) return p;
+    const Eigen::Matrix3Xd targets = targets_for(order);
+    if (auto p = accept(Place(hand, targets, order, o, std::nullopt), targets)) return p;
   } while (std::next_permutation(order.begin(), order.end()));
   // Then palms that start outside the object (ApproachStarts), each with the assignment that
   // puts the mid-limit tips nearest the targets.
@@ -211,7 +259,8 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     local.rounds = std::min(o.rounds, kApproachRounds);
     for (const Eigen::Isometry3d& start : ApproachStarts(hand, points, unit, *object, o)) {
       const std::vector<int> nearest = NearestAssignment(hand, start, points);
-      if (auto p = accept(Place(hand, targets_for(nearest), nearest, local, start))) return p;
+      const Eigen::Matrix3Xd targets = targets_for(nearest);
+      if (auto p = accept(Place(hand, targets, nearest, local, start), targets)) return p;
     }
   }
   if (why) {

@@ -12,6 +12,7 @@
 // A point against a box is an exact test in the box's frame (three comparisons); FCL decides
 // the boxes against each other.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "fcgrasp/hand/hand_model.h"
@@ -19,8 +20,20 @@
 
 namespace fcgrasp::hand {
 
-/// What the hand at `placement` collides with (one line naming the links), or "" when nothing.
-/// `object`: the object's points, completed ones included, in the placement's frame.
+/// A collision: one line naming the links, and the finger whose link it is (-1: the palm; for two
+/// fingers' links, the second finger).
+struct Collision {
+  std::string what;
+  int finger = -1;
+};
+
+/// The first collision of the hand at `placement`, or nullopt. `object`: the object's points,
+/// completed ones included, in the placement's frame.
+std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlacement& placement,
+                                        const Eigen::Matrix3Xd& object,
+                                        const CollisionOptions& options = {});
+
+/// FirstCollision's line, or "" when nothing collides.
 std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
                           const Eigen::Matrix3Xd& object, const CollisionOptions& options = {});
 
