@@ -64,6 +64,7 @@ double HandModel::ReachTip(int f, const Eigen::Vector3d& target, Eigen::VectorXd
   if (f < 0 || f >= static_cast<int>(fingers_.size())) {
     throw std::invalid_argument("finger " + std::to_string(f) + " of " + std::to_string(fingers_.size()));
   }
+  if (!q) throw std::invalid_argument("ReachTip needs joint values to start from and to fill");
   const Finger& finger = fingers_[static_cast<size_t>(f)];
   const KDL::Chain& chain = chains_->chain[static_cast<size_t>(f)];
   if (q->size() != finger.lower.size()) *q = 0.5 * (finger.lower + finger.upper);

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <cmath>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -26,6 +28,9 @@ constexpr int kMinFingers = 4;
 // urdfdom reports through console_bridge, on stderr: quiet while it parses, so that a bad
 // document gives the one line of our exception.
 urdf::ModelInterfaceSharedPtr ParseQuietly(const std::string& urdf) {
+  // console_bridge's level is the process's: one parse at a time sets and restores it.
+  static std::mutex parsing;
+  const std::lock_guard<std::mutex> lock(parsing);
   const console_bridge::LogLevel level = console_bridge::getLogLevel();
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   urdf::ModelInterfaceSharedPtr model;
@@ -111,6 +116,9 @@ std::vector<urdf::JointConstSharedPtr> JointsTo(const urdf::ModelInterface& mode
         if (!j->limits || !(j->limits->lower <= j->limits->upper)) {
           Fail("joint '" + j->name + "' has no limits (lower <= upper)");
         }
+        if (!(std::sqrt(j->axis.x * j->axis.x + j->axis.y * j->axis.y + j->axis.z * j->axis.z) > 0)) {
+          Fail("joint '" + j->name + "' has a zero axis");
+        }
         break;
       case urdf::Joint::FIXED:
         break;
@@ -128,6 +136,15 @@ Eigen::Isometry3d ToEigen(const urdf::Pose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
   t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+Eigen::Isometry3d ToEigen(const KDL::Frame& f) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) t.linear()(r, c) = f.M(r, c);
+    t.translation()(r) = f.p(r);
+  }
   return t;
 }
 
@@ -193,6 +210,13 @@ HandModel HandModel::FromUrdfString(const std::string& urdf, const HandOptions& 
   hand.root_ = model->getRoot()->name;
   auto chains = std::make_shared<Chains>();
   std::map<std::string, std::string> finger_of_joint;
+  // Links on more than one finger's chain (a fixed mount between the root and the fingers) are
+  // the palm's: their boxes are added once, at their fixed pose, not to each finger.
+  std::map<std::string, int> chains_through;
+  for (const std::string& tip : tips) {
+    for (const urdf::JointConstSharedPtr& j : JointsTo(*model, tip)) ++chains_through[j->child_link_name];
+  }
+  std::set<std::string> palm_links;
   for (size_t t = 0; t < tips.size(); ++t) {
     Finger f;
     f.tip_link = tips[t];
@@ -203,7 +227,17 @@ HandModel HandModel::FromUrdfString(const std::string& urdf, const HandOptions& 
     int distal = -1;
     for (const urdf::JointConstSharedPtr& j : JointsTo(*model, tips[t])) {
       chain.addSegment(KDL::Segment(j->child_link_name, ToKdl(*j), ToKdl(j->parent_to_joint_origin_transform)));
-      boxes.push_back(BoxesOf(*model->getLink(j->child_link_name), finger));
+      const bool shared = chains_through[j->child_link_name] > 1;
+      boxes.push_back(shared ? std::vector<LinkBox>() : BoxesOf(*model->getLink(j->child_link_name), finger));
+      if (shared && palm_links.insert(j->child_link_name).second) {
+        // Above every moving joint of this finger (a shared moving joint was refused): fixed.
+        KDL::Frame at;
+        KDL::ChainFkSolverPos_recursive(chain).JntToCart(KDL::JntArray(chain.getNrOfJoints()), at);
+        for (LinkBox box : BoxesOf(*model->getLink(j->child_link_name), -1)) {
+          box.pose = ToEigen(at) * box.pose;
+          chains->root_boxes.push_back(std::move(box));
+        }
+      }
       if (j->type == urdf::Joint::FIXED) continue;
       distal = static_cast<int>(boxes.size()) - 1;
       const auto [at, fresh] = finger_of_joint.emplace(j->name, tips[t]);
@@ -234,7 +268,8 @@ HandModel HandModel::FromUrdfString(const std::string& urdf, const HandOptions& 
     hand.fingers_.push_back(std::move(f));
     chains->chain.push_back(std::move(chain));
   }
-  chains->root_boxes = BoxesOf(*model->getRoot(), -1);
+  const std::vector<LinkBox> root = BoxesOf(*model->getRoot(), -1);
+  chains->root_boxes.insert(chains->root_boxes.begin(), root.begin(), root.end());
   hand.chains_ = std::move(chains);
   return hand;
 }
@@ -288,11 +323,7 @@ std::vector<LinkBox> HandModel::Boxes(const std::vector<Eigen::VectorXd>& q) con
       if (chains_->boxes[f][s].empty()) continue;
       KDL::Frame frame;
       fk.JntToCart(joints, frame, static_cast<int>(s) + 1);
-      Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) link.linear()(r, c) = frame.M(r, c);
-        link.translation()(r) = frame.p(r);
-      }
+      const Eigen::Isometry3d link = ToEigen(frame);
       for (LinkBox box : chains_->boxes[f][s]) {
         box.pose = link * box.pose;
         out.push_back(std::move(box));

@@ -108,8 +108,8 @@ std::vector<int> NearestAssignment(const HandModel& hand, const Eigen::Isometry3
   return best;
 }
 
-// Palm poses outside the object, facing the contacts: along each of 26 directions a (a cube's
-// faces, edges and corners; the contacts' mean outward normal first), the palm's +z face, which
+// Palm poses outside the object, facing the contacts: along the contacts' mean outward normal,
+// then each of 26 directions a (a cube's faces, edges and corners), the palm's +z face, which
 // the fingers leave, looks along -a from beyond the object's furthest point in direction a, at
 // kRolls turns about a, and its mid-limit tips' centre on the line through the contacts' centre.
 std::vector<Eigen::Isometry3d> ApproachStarts(const HandModel& hand, const Eigen::Matrix3Xd& points,

@@ -62,13 +62,51 @@ TEST(HandModel, BentFingerFollowsItsJointAxis) {
   EXPECT_NEAR((tip - Eigen::Vector3d(0.0540 + 0.0384 + 0.0267, 0, 0.0007 + 0.0164)).norm(), 0.0, 1e-12);
 }
 
-// The thumb's tip at zero lies |(-0.027, -0.005, 0.0399 + 0.0177 + 0.0514 + 0.0423)| from its
-// base joint (its chain's offsets, all in one frame while the joints are at zero).
-TEST(HandModel, ThumbReachAtZero) {
+// The thumb through HANDS.md's own numbers, composed here with Eigen: its base pose (rpy 0,
+// -95, 90 degrees: Rz(90) Ry(-95)), joint 12 about +x, 13 about -z, 14 and 15 about y.
+TEST(HandModel, ThumbFollowsItsPublishedChain) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
-  const Eigen::Vector3d base(-0.0182, -0.019333, -0.045987);
-  const double reach = Eigen::Vector3d(-0.027, -0.005, 0.0399 + 0.0177 + 0.0514 + 0.0423).norm();
-  EXPECT_NEAR((hand.TipCentre(3, Eigen::VectorXd::Zero(4)) - base).norm(), reach, 1e-12);
+  using T = Eigen::Isometry3d;
+  using A = Eigen::AngleAxisd;
+  auto move = [](double x, double y, double z) { return T(Eigen::Translation3d(x, y, z)); };
+  auto turn = [](double angle, const Eigen::Vector3d& axis) { return T(A(angle, axis)); };
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  for (const Eigen::Vector4d& q : {Eigen::Vector4d(0, 0, 0, 0), Eigen::Vector4d(0.3, 0.4, 0.5, 0.6)}) {
+    const T tip = move(-0.0182, -0.019333, -0.045987) * turn(90 * kDeg, z) * turn(-95 * kDeg, y) *
+                  turn(q(0), x) * move(-0.027, -0.005, 0.0399) * turn(q(1), -z) * move(0, 0, 0.0177) *
+                  turn(q(2), y) * move(0, 0, 0.0514) * turn(q(3), y) * move(0, 0, 0.0423);
+    EXPECT_NEAR((hand.TipCentre(3, q) - tip.translation()).norm(), 0.0, 1e-9) << q.transpose();
+  }
+}
+
+// Fingers mounted on a fixed link they share: its box is the palm's, added once, so the fingers
+// do not collide with copies of it; a zero axis is refused.
+TEST(HandModel, SharedMountIsThePalms) {
+  std::string u = "<robot name='h'><link name='base'/><link name='mount'><collision><geometry>"
+                  "<box size='0.01 0.01 0.01'/></geometry></collision></link>"
+                  "<joint name='m' type='fixed'><parent link='base'/><child link='mount'/>"
+                  "<origin xyz='0 0 0.5'/></joint>";
+  for (int f = 0; f < 4; ++f) {
+    const std::string n = std::to_string(f);
+    u += "<link name='tip" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>"
+         "<joint name='j" + n + "' type='revolute'><parent link='mount'/><child link='tip" + n +
+         "'/><origin xyz='" + std::to_string(0.1 * f) + " 0 0'/><axis xyz='0 1 0'/>"
+         "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
+  }
+  const HandModel hand = HandModel::FromUrdfString(u + "</robot>");
+  const std::vector<LinkBox> boxes = hand.Boxes(std::vector<Eigen::VectorXd>(4, Eigen::VectorXd::Zero(1)));
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_EQ(boxes[0].link, "mount");
+  EXPECT_EQ(boxes[0].finger, -1);
+  EXPECT_NEAR((boxes[0].pose.translation() - Eigen::Vector3d(0, 0, 0.5)).norm(), 0.0, 1e-12);
+  std::string zero = u + "</robot>";
+  zero.replace(zero.find("<axis xyz='0 1 0'/>"), 19, "<axis xyz='0 0 0'/>");
+  try {
+    HandModel::FromUrdfString(zero);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("joint 'j0' has a zero axis"));
+  }
 }
 
 TEST(HandModel, TipsAndRadiiCanBeNamed) {
