@@ -82,18 +82,19 @@ TEST(PlaceHand, ChecksItsInput) {
   EXPECT_THROW(PlaceHand(hand, points, normals), std::invalid_argument);
 }
 
-// The planner's 4-finger grasps on the 10 cm sphere: every one within the hand's reach and
-// joint limits (each placement verified through the kinematics). With the sphere's points as
-// obstacles, some are placed free of collisions (verified again; the count is printed), and
-// each refusal says that every reaching placement collided.
+// The planner's first 5 grasps on the 10 cm sphere (10 took 68 s in the instrumented build):
+// all within the hand's reach and joint limits (each placement verified through the
+// kinematics). With the sphere's points as obstacles, some are placed free of collisions
+// (verified again; the count is printed), and each refusal says that every reaching placement
+// collided.
 TEST(PlaceHand, ReachesPlannedGraspsOnTheSphere) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   const ObjectModel sphere = MakeSphere();
   SynthesisOptions so;
-  so.grasps = 10;
+  so.grasps = 5;
   so.seed = 1;
   const SynthesisResult r = PlanGrasps(sphere, so);
-  ASSERT_EQ(r.grasps.size(), 10u);
+  ASSERT_EQ(r.grasps.size(), 5u);
   int reached = 0, free = 0;
   for (const Grasp& g : r.grasps) {
     Eigen::Matrix3Xd points(3, 4), normals(3, 4);
@@ -115,9 +116,9 @@ TEST(PlaceHand, ReachesPlannedGraspsOnTheSphere) {
       EXPECT_THAT(why, ::testing::HasSubstr("without a collision")) << why;
     }
   }
-  std::cout << "of 10 planned grasps on the sphere: " << reached << " within reach, " << free
+  std::cout << "of 5 planned grasps on the sphere: " << reached << " within reach, " << free
             << " of them free of collisions\n";
-  EXPECT_EQ(reached, 10);
+  EXPECT_EQ(reached, 5);
   EXPECT_GE(free, 1);
 }
 
