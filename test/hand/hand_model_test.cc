@@ -16,6 +16,16 @@ using ::testing::HasSubstr;
 const std::string kReferenceHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
 constexpr double kDeg = 3.14159265358979323846 / 180;
 
+// Fingertip `f` of a small test hand: a link with a 1 cm sphere on a one-axis joint of `type`
+// from `parent`, with `extra` inside the joint (an origin, a mimic).
+std::string TipOn(const std::string& parent, int f, const std::string& type = "revolute",
+                  const std::string& extra = "") {
+  const std::string n = std::to_string(f);
+  return "<link name='tip" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>"
+         "<joint name='j" + n + "' type='" + type + "'><parent link='" + parent + "'/><child link='tip" + n +
+         "'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/>" + extra + "</joint>";
+}
+
 TEST(HandModel, ReferenceHandHasFourFingersOfFourJoints) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   EXPECT_EQ(hand.root_link(), "palm_link");
@@ -86,13 +96,7 @@ TEST(HandModel, SharedMountIsThePalms) {
                   "<box size='0.01 0.01 0.01'/></geometry></collision></link>"
                   "<joint name='m' type='fixed'><parent link='base'/><child link='mount'/>"
                   "<origin xyz='0 0 0.5'/></joint>";
-  for (int f = 0; f < 4; ++f) {
-    const std::string n = std::to_string(f);
-    u += "<link name='tip" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>"
-         "<joint name='j" + n + "' type='revolute'><parent link='mount'/><child link='tip" + n +
-         "'/><origin xyz='" + std::to_string(0.1 * f) + " 0 0'/><axis xyz='0 1 0'/>"
-         "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
-  }
+  for (int f = 0; f < 4; ++f) u += TipOn("mount", f, "revolute", "<origin xyz='" + std::to_string(0.1 * f) + " 0 0'/>");
   const HandModel hand = HandModel::FromUrdfString(u + "</robot>");
   const std::vector<LinkBox> boxes = hand.Boxes(std::vector<Eigen::VectorXd>(4, Eigen::VectorXd::Zero(1)));
   ASSERT_EQ(boxes.size(), 1u);
@@ -130,12 +134,7 @@ std::string ErrorOf(const std::string& urdf, const HandOptions& o = {}) {
 // A hand of `fingers` one-joint fingers, each joint of type `type`.
 std::string SmallHand(int fingers, const std::string& type = "revolute", const std::string& extra = "") {
   std::string u = "<robot name='h'><link name='palm'/>";
-  for (int f = 0; f < fingers; ++f) {
-    const std::string n = std::to_string(f);
-    u += "<link name='tip" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>";
-    u += "<joint name='j" + n + "' type='" + (f == 0 ? type : "revolute") + "'><parent link='palm'/><child link='tip" + n +
-         "'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/>" + (f == 0 ? extra : "") + "</joint>";
-  }
+  for (int f = 0; f < fingers; ++f) u += f == 0 ? TipOn("palm", f, type, extra) : TipOn("palm", f);
   return u + "</robot>";
 }
 
@@ -171,12 +170,7 @@ TEST(HandModel, SharedJointIsRefused) {
   std::string u = "<robot name='h'><link name='palm'/><link name='knuckle'/>"
                   "<joint name='shared' type='revolute'><parent link='palm'/><child link='knuckle'/>"
                   "<axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
-  for (int f = 0; f < 4; ++f) {
-    const std::string n = std::to_string(f);
-    u += "<link name='tip" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>"
-         "<joint name='j" + n + "' type='revolute'><parent link='knuckle'/><child link='tip" + n +
-         "'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
-  }
+  for (int f = 0; f < 4; ++f) u += TipOn("knuckle", f);
   EXPECT_THAT(ErrorOf(u + "</robot>"), HasSubstr("joint 'shared' moves two fingertips"));
 }
 
