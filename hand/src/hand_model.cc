@@ -25,21 +25,39 @@ constexpr int kMinFingers = 4;
 
 [[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument("hand URDF: " + what); }
 
-// urdfdom reports through console_bridge, on stderr: quiet while it parses, so that a bad
-// document gives the one line of our exception.
-urdf::ModelInterfaceSharedPtr ParseQuietly(const std::string& urdf) {
-  // console_bridge's level is the process's: one parse at a time sets and restores it.
+// urdfdom reports through console_bridge, on stderr. While it parses, its messages are kept
+// instead (the first error is the reason a document is refused), so that a bad document gives the
+// one line of our exception. console_bridge's handler and level are the process's: one parse at a
+// time sets and restores them.
+class KeepFirstError : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first.empty()) first = text;
+  }
+  std::string first;
+};
+
+urdf::ModelInterfaceSharedPtr ParseQuietly(const std::string& urdf, std::string* error) {
   static std::mutex parsing;
   const std::lock_guard<std::mutex> lock(parsing);
+  KeepFirstError kept;
   const console_bridge::LogLevel level = console_bridge::getLogLevel();
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  console_bridge::useOutputHandler(&kept);
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
   urdf::ModelInterfaceSharedPtr model;
   try {
     model = urdf::parseURDF(urdf);
-  } catch (...) {
+  } catch (const std::exception& e) {
     model = nullptr;
+    if (kept.first.empty()) kept.first = e.what();
   }
+  console_bridge::restorePreviousOutputHandler();
   console_bridge::setLogLevel(level);
+  *error = kept.first;
+  while (!error->empty() && (error->back() == '\n' || error->back() == ' ')) error->pop_back();
+  for (char& c : *error) {
+    if (c == '\n') c = ' ';
+  }
   return model;
 }
 
@@ -195,8 +213,12 @@ HandModel HandModel::FromUrdfFile(const std::string& path, const HandOptions& op
 }
 
 HandModel HandModel::FromUrdfString(const std::string& urdf, const HandOptions& options) {
-  const urdf::ModelInterfaceSharedPtr model = ParseQuietly(urdf);
-  if (!model || !model->getRoot()) Fail("not a URDF urdfdom can read (a robot with links and joints)");
+  std::string error;
+  const urdf::ModelInterfaceSharedPtr model = ParseQuietly(urdf, &error);
+  if (!model || !model->getRoot()) {
+    Fail("not a URDF urdfdom can read" + (error.empty() ? std::string(" (a robot with links and joints)")
+                                                        : ": " + error));
+  }
   const std::vector<std::string> tips = options.tips.empty() ? LeafLinks(*model) : options.tips;
   if (tips.empty()) Fail("no fingertips: the URDF has no leaf link");
   if (!options.tip_radii.empty() && options.tip_radii.size() != tips.size()) {

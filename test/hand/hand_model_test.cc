@@ -141,6 +141,13 @@ std::string SmallHand(int fingers, const std::string& type = "revolute", const s
 TEST(HandModel, BadUrdfsGetOneLineNamingTheProblem) {
   EXPECT_EQ(ErrorOf(SmallHand(4)), "");
   EXPECT_THAT(ErrorOf("<robot"), HasSubstr("not a URDF"));
+  // urdfdom's own reason comes with it, on the same line: a revolute joint needs its limits.
+  std::string no_limits = SmallHand(4);
+  no_limits.replace(no_limits.find("<limit"), std::string("<limit lower='-1' upper='1' effort='1' velocity='1'/>").size(), "");
+  const std::string reason = ErrorOf(no_limits);
+  EXPECT_THAT(reason, HasSubstr("not a URDF urdfdom can read: "));
+  EXPECT_THAT(reason, HasSubstr("limit"));
+  EXPECT_EQ(reason.find('\n'), std::string::npos) << reason;
   EXPECT_THAT(ErrorOf(SmallHand(3)), HasSubstr("3 fingertips; the method needs at least 4"));
   EXPECT_THAT(ErrorOf(SmallHand(4, "continuous")), HasSubstr("joint 'j0' is continuous"));
   EXPECT_THAT(ErrorOf(SmallHand(4, "floating")), HasSubstr("joint 'j0' is floating or planar"));
