@@ -166,12 +166,17 @@ Eigen::Isometry3d ToEigen(const KDL::Frame& f) {
   return t;
 }
 
+// The link's collisions: its <collision> elements (urdfdom keeps the first apart as well).
+std::vector<urdf::CollisionSharedPtr> CollisionsOf(const urdf::Link& link) {
+  std::vector<urdf::CollisionSharedPtr> all = link.collision_array;
+  if (all.empty() && link.collision) all.push_back(link.collision);
+  return all;
+}
+
 // The link's collision boxes, in its frame.
 std::vector<LinkBox> BoxesOf(const urdf::Link& link, int finger) {
   std::vector<LinkBox> out;
-  std::vector<urdf::CollisionSharedPtr> all = link.collision_array;
-  if (all.empty() && link.collision) all.push_back(link.collision);
-  for (const urdf::CollisionSharedPtr& c : all) {
+  for (const urdf::CollisionSharedPtr& c : CollisionsOf(link)) {
     if (!c || !c->geometry || c->geometry->type != urdf::Geometry::BOX) continue;
     const urdf::Vector3& d = static_cast<const urdf::Box&>(*c->geometry).dim;
     out.push_back({link.name, Eigen::Vector3d(d.x, d.y, d.z), ToEigen(c->origin), finger, false});
@@ -181,20 +186,25 @@ std::vector<LinkBox> BoxesOf(const urdf::Link& link, int finger) {
 
 // The tip link's collision sphere: its radius and its centre in the link's frame.
 bool TipSphere(const urdf::Link& link, double* radius, KDL::Frame* centre) {
-  for (const urdf::CollisionSharedPtr& c : link.collision_array) {
+  for (const urdf::CollisionSharedPtr& c : CollisionsOf(link)) {
     if (c && c->geometry && c->geometry->type == urdf::Geometry::SPHERE) {
       *radius = static_cast<const urdf::Sphere&>(*c->geometry).radius;
       *centre = ToKdl(c->origin);
       return true;
     }
   }
-  if (link.collision && link.collision->geometry &&
-      link.collision->geometry->type == urdf::Geometry::SPHERE) {
-    *radius = static_cast<const urdf::Sphere&>(*link.collision->geometry).radius;
-    *centre = ToKdl(link.collision->origin);
-    return true;
-  }
   return false;
+}
+
+// Finger f's joint values `q` as KDL's, checked against its chain.
+KDL::JntArray JointsOf(const KDL::Chain& chain, size_t f, const Eigen::VectorXd& q) {
+  if (q.size() != static_cast<Eigen::Index>(chain.getNrOfJoints())) {
+    throw std::invalid_argument("finger " + std::to_string(f) + " has " + std::to_string(chain.getNrOfJoints()) +
+                                " joints, got " + std::to_string(q.size()) + " values");
+  }
+  KDL::JntArray joints(chain.getNrOfJoints());
+  joints.data = q;
+  return joints;
 }
 
 }  // namespace
@@ -311,20 +321,11 @@ Eigen::Vector3d HandModel::TipCentre(int f, const Eigen::VectorXd& q) const {
     throw std::invalid_argument("finger " + std::to_string(f) + " of " + std::to_string(fingers_.size()));
   }
   const KDL::Chain& chain = chains_->chain[static_cast<size_t>(f)];
-  if (q.size() != static_cast<Eigen::Index>(chain.getNrOfJoints())) {
-    throw std::invalid_argument("finger " + std::to_string(f) + " has " + std::to_string(chain.getNrOfJoints()) +
-                                " joints, got " + std::to_string(q.size()) + " values");
-  }
-  KDL::JntArray joints(chain.getNrOfJoints());
-  joints.data = q;
+  const KDL::JntArray joints = JointsOf(chain, static_cast<size_t>(f), q);
   KDL::Frame tip;
   KDL::ChainFkSolverPos_recursive(chain).JntToCart(joints, tip);
   return Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
 }
-
-}  // namespace fcgrasp::hand
-
-namespace fcgrasp::hand {
 
 std::vector<LinkBox> HandModel::Boxes(const std::vector<Eigen::VectorXd>& q) const {
   if (q.size() != fingers_.size()) {
@@ -334,12 +335,7 @@ std::vector<LinkBox> HandModel::Boxes(const std::vector<Eigen::VectorXd>& q) con
   std::vector<LinkBox> out = chains_->root_boxes;
   for (size_t f = 0; f < fingers_.size(); ++f) {
     const KDL::Chain& chain = chains_->chain[f];
-    if (q[f].size() != static_cast<Eigen::Index>(chain.getNrOfJoints())) {
-      throw std::invalid_argument("finger " + std::to_string(f) + " has " + std::to_string(chain.getNrOfJoints()) +
-                                  " joints, got " + std::to_string(q[f].size()) + " values");
-    }
-    KDL::JntArray joints(chain.getNrOfJoints());
-    joints.data = q[f];
+    const KDL::JntArray joints = JointsOf(chain, f, q[f]);
     KDL::ChainFkSolverPos_recursive fk(chain);
     for (size_t s = 0; s < chains_->boxes[f].size(); ++s) {
       if (chains_->boxes[f][s].empty()) continue;
