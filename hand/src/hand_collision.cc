@@ -3,7 +3,10 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/geometry/shape/box.h>
 
+#include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <sstream>
 
 namespace fcgrasp::hand {
@@ -44,6 +47,15 @@ bool Intersect(const LinkBox& a, const Eigen::Isometry3d& pa, const LinkBox& b,
 
 std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlacement& placement,
                                         const Eigen::Matrix3Xd& object, const CollisionOptions& o) {
+  if (!(o.clearance >= 0) || !(o.penetration >= 0) || !std::isfinite(o.clearance) ||
+      !std::isfinite(o.penetration)) {
+    throw std::invalid_argument("hand clearance and penetration must be finite and >= 0, got " +
+                                std::to_string(o.clearance) + " and " + std::to_string(o.penetration));
+  }
+  if (o.table && !(o.table->allFinite() && std::abs(o.table->head<3>().norm() - 1.0) < 1e-6)) {
+    throw std::invalid_argument("the table plane needs a finite unit normal");
+  }
+  if (!object.allFinite()) throw std::invalid_argument("the object's points must be finite");
   const std::vector<LinkBox> boxes = hand.Boxes(placement.joints);
   std::vector<Eigen::Isometry3d> pose(boxes.size());
   for (size_t b = 0; b < boxes.size(); ++b) pose[b] = placement.palm * boxes[b].pose;

@@ -137,6 +137,15 @@ TEST(FindCollision, NamesWhatTheHandMeets) {
   CollisionOptions o;
   o.table = Eigen::Vector4d(0, 0, 1, 0.0);  // z = 0: the palm's box reaches down to -0.095
   EXPECT_THAT(FindCollision(hand, p, far, o), ::testing::HasSubstr("below the table"));
+  o.table = Eigen::Vector4d(0, 0, 2, 0.0);
+  EXPECT_THROW(FindCollision(hand, p, far, o), std::invalid_argument);
+  o = CollisionOptions();
+  o.clearance = -1;
+  EXPECT_THROW(FindCollision(hand, p, far, o), std::invalid_argument);
+  o = CollisionOptions();
+  Eigen::Matrix3Xd nan = far;
+  nan(0, 0) = std::nan("");
+  EXPECT_THROW(FindCollision(hand, p, nan, o), std::invalid_argument);
   // Fingers 0 and 1 bent flat at their second joint and turned towards each other at their
   // first: their links cross about 4 cm in front of the palm.
   p.joints[0] << hand.fingers()[0].upper(0), 1.57, 0, 0;

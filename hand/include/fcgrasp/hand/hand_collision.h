@@ -28,7 +28,9 @@ struct Collision {
 };
 
 /// The first collision of the hand at `placement`, or nullopt. `object`: the object's points,
-/// completed ones included, in the placement's frame.
+/// completed ones included, in the placement's frame. Throws std::invalid_argument on a negative
+/// or non-finite clearance or penetration, a table without a finite unit normal, non-finite
+/// points, or joint values of the wrong sizes.
 std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlacement& placement,
                                         const Eigen::Matrix3Xd& object,
                                         const CollisionOptions& options = {});
