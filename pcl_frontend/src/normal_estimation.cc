@@ -41,18 +41,6 @@ void NormalOf(const Cloud& cloud, int i, const pcl::Indices& nb, const Eigen::Ve
   *curvature = c;
 }
 
-// Neighbours at equal distances in index order, as the pixel grid returns them: a k-d tree
-// returns them in the order it visits them, and the sums over a neighbourhood (its PCA, its
-// quadric) then differ in their last bits between the two searches.
-void OrderTies(pcl::Indices* nb, const std::vector<float>& d2) {
-  for (size_t a = 0; a < nb->size();) {
-    size_t b = a + 1;
-    while (b < nb->size() && d2[b] == d2[a]) ++b;
-    if (b - a > 1) std::sort(nb->begin() + static_cast<long>(a), nb->begin() + static_cast<long>(b));
-    a = b;
-  }
-}
-
 }  // namespace
 
 // Normal estimation (PCA of the neighbours, on o.threads cores) and orientation. Points whose
@@ -94,13 +82,13 @@ void EstimateNormals(const Eigen::Matrix3Xd& p, const PipelineOptions& o,
       if (radius) {
         if (!in_pixels) {
           tree.radiusSearch((*cloud)[i], o.normal_radius, nb, d2);
-          OrderTies(&nb, d2);
+          SortByMember(&nb, &d2);
         }
         lists[static_cast<size_t>(i)] = nb;
       } else {
         if (!in_pixels) {
           tree.nearestKSearch((*cloud)[i], k, nb, d2);
-          OrderTies(&nb, d2);
+          SortByMember(&nb, &d2);
         }
         std::copy(nb.begin(), nb.end(),
                   kept_nb.index.begin() + static_cast<long>(i) * static_cast<long>(k));

@@ -96,6 +96,7 @@ std::optional<PixelNeighbours> PixelNeighbours::Make(const Eigen::Matrix3Xd& p, 
                                 std::abs(out.fy_ * p(1, i) / p(2, i) + cy - i / width));
     if (!(off <= kPixelSlack)) return std::nullopt;
     out.slack_ = std::max(out.slack_, off);
+    if (m > 0 && i <= members[m - 1]) out.members_in_pixel_order_ = false;
     out.member_at_[static_cast<size_t>(i)] = static_cast<int>(m);
     out.pixel_[m] = i;
     out.points_[m] = p.col(i).cast<float>();
@@ -131,23 +132,36 @@ void PixelNeighbours::Gather(int m, int w, std::vector<std::uint64_t>* found) co
   }
 }
 
+void SortByMember(std::vector<int>* out, std::vector<float>* d2) {
+  thread_local std::vector<std::pair<int, float>> pairs;
+  pairs.clear();
+  for (size_t c = 0; c < out->size(); ++c) pairs.emplace_back((*out)[c], (*d2)[c]);
+  std::sort(pairs.begin(), pairs.end());
+  for (size_t c = 0; c < pairs.size(); ++c) {
+    (*out)[c] = pairs[c].first;
+    (*d2)[c] = pairs[c].second;
+  }
+}
+
 bool PixelNeighbours::Nearest(int m, int k, std::vector<int>* out, std::vector<float>* d2) const {
   if (k <= 0) return false;
-  thread_local std::vector<std::uint64_t> found;
+  thread_local std::vector<std::uint64_t> found, keys;
   // The window starts as wide as this thread's last one: neighbouring points need about the
   // same, and a window too narrow costs a second gathering.
   thread_local int last = 0;
   int w = std::max({2, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(k)))) / 2 + 1,
                     last});
   double reach = 0;
+  std::uint64_t kth = 0;
   while (true) {
     Gather(m, w, &found);
     if (static_cast<int>(found.size()) >= k) {
-      // The k-th first (linear); the k are sorted once they are known to be the nearest (a
-      // partial sort's heap took 4 times as long).
-      std::nth_element(found.begin(), found.begin() + (k - 1), found.end());
+      // The k-th key (linear, on a copy: `found` keeps the members' order).
+      keys = found;
+      std::nth_element(keys.begin(), keys.begin() + (k - 1), keys.end());
+      kth = keys[static_cast<size_t>(k - 1)];
       // The k-th distance, a little over, for the single precision.
-      const double r = std::sqrt(static_cast<double>(Distance(found[k - 1]))) * (1 + 1e-5) + 1e-12;
+      const double r = std::sqrt(static_cast<double>(Distance(kth))) * (1 + 1e-5) + 1e-12;
       reach = Reach(m, r);
       // Negative: the ball reaches the camera's plane; past the widest window (or not a number):
       // the grid cannot say.
@@ -160,13 +174,15 @@ bool PixelNeighbours::Nearest(int m, int k, std::vector<int>* out, std::vector<f
     }
   }
   last = static_cast<int>(std::ceil(reach));
-  std::sort(found.begin(), found.begin() + k);
-  out->resize(static_cast<size_t>(k));
-  d2->resize(static_cast<size_t>(k));
-  for (int c = 0; c < k; ++c) {
-    (*out)[static_cast<size_t>(c)] = Member(found[static_cast<size_t>(c)]);
-    (*d2)[static_cast<size_t>(c)] = Distance(found[static_cast<size_t>(c)]);
+  // The keys up to the k-th are the k nearest (a key holds its member, so no two are equal).
+  out->clear();
+  d2->clear();
+  for (const std::uint64_t f : found) {
+    if (f > kth) continue;
+    out->push_back(Member(f));
+    d2->push_back(Distance(f));
   }
+  InMemberOrder(out, d2);
   return true;
 }
 
@@ -177,17 +193,22 @@ bool PixelNeighbours::Within(int m, double radius, std::vector<int>* out,
   thread_local std::vector<std::uint64_t> found;
   Gather(m, static_cast<int>(std::ceil(reach)), &found);
   const float r2 = static_cast<float>(radius * radius);
-  found.erase(std::remove_if(found.begin(), found.end(),
-                             [r2](std::uint64_t f) { return Distance(f) > r2; }),
-              found.end());
-  std::sort(found.begin(), found.end());
   out->clear();
   d2->clear();
   for (const std::uint64_t f : found) {
+    if (Distance(f) > r2) continue;
     out->push_back(Member(f));
     d2->push_back(Distance(f));
   }
+  InMemberOrder(out, d2);
   return true;
+}
+
+void PixelNeighbours::InMemberOrder(std::vector<int>* out, std::vector<float>* d2) const {
+  // A window's members come row by row, in their pixels' order: the members' own order when
+  // they were given in pixel order, as the pipeline gives them.
+  if (members_in_pixel_order_) return;
+  SortByMember(out, d2);
 }
 
 }  // namespace fcgrasp::frontend::internal

@@ -12,10 +12,12 @@
 // their farthest distance; otherwise it widens the window, up to kMaxHalfWindow, and then gives
 // up (false: the caller asks its k-d tree).
 //
-// Distances are PCL's (squared, in single precision, x then y then z) and the neighbours come
-// sorted by them, as PCL's k-d tree returns them, so the normals computed from them are PCL's.
-// On the mug scan's object (28,161 points, k = 100) a k-d tree's searches took 80 ms of CPU;
-// these take about 9.
+// Distances are PCL's (squared, in single precision, x then y then z). The neighbours come in
+// the members' order, and a k-d tree's answers are put in that order too (SortByMember), so
+// the sums over a neighbourhood (its PCA, its quadric) are the same to the last bit whichever
+// searched it. Sorting them by distance instead, as PCL's tree returns them, took a fifth of
+// the normals' time on the mug scan's object (28,161 points, k = 100); a k-d tree's searches
+// took 80 ms of CPU there, these about 9.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,10 +35,10 @@ class PixelNeighbours {
   static std::optional<PixelNeighbours> Make(const Eigen::Matrix3Xd& p, int width, int height,
                                              const std::vector<int>& members);
 
-  /// The k nearest members of member `m` (positions in `members`, itself first), sorted by
-  /// distance, with their squared distances; false when the image cannot guarantee them.
+  /// The k nearest members of member `m` (positions in `members`, itself among them), in
+  /// ascending order, with their squared distances; false when the image cannot guarantee them.
   bool Nearest(int m, int k, std::vector<int>* out, std::vector<float>* d2) const;
-  /// Every member within `radius` of member `m`, sorted by distance; false as Nearest.
+  /// Every member within `radius` of member `m`, in ascending order; false as Nearest.
   bool Within(int m, double radius, std::vector<int>* out, std::vector<float>* d2) const;
 
  private:
@@ -46,13 +48,20 @@ class PixelNeighbours {
   double Reach(int m, double r) const;
   // Members in the window of half-width w around member m, with their squared distances.
   void Gather(int m, int w, std::vector<std::uint64_t>* found) const;
+  // Gathered members into ascending order (a no-op when the members are in pixel order).
+  void InMemberOrder(std::vector<int>* out, std::vector<float>* d2) const;
 
   int width_ = 0, height_ = 0;
   double fx_ = 0, fy_ = 0;
   double slack_ = 0;  // the farthest any member lies from its pixel, in pixels
+  bool members_in_pixel_order_ = true;
   std::vector<int> member_at_;           // per pixel: its member, or -1
   std::vector<int> pixel_;               // per member: its pixel
   std::vector<Eigen::Vector3f> points_;  // per member, in single precision
 };
+
+/// Neighbours `out` and their squared distances `d2` in ascending order of `out`: the order
+/// the pixel grid gives, for a k-d tree's answers.
+void SortByMember(std::vector<int>* out, std::vector<float>* d2);
 
 }  // namespace fcgrasp::frontend::internal
