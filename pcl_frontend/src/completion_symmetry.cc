@@ -165,17 +165,37 @@ struct PlaneScore {
   double judged = 0.0;  // share the depth image judges at all
 };
 
-PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pts,
-                 const std::vector<double>& along, const Eigen::Vector3d& d, double t) {
+// The subsample mirrored about the planes d.q = t of one orientation d: a point's image
+// q = p - 2 (d.p - t) d moves along d as t grows, so its place in the image's frame and its
+// height are each a start plus t times a step, computed once for all the offsets tried.
+struct MirrorLine {
+  MirrorLine(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pts,
+             const Eigen::Vector3d& d)
+      : camera_step(2.0 * v.view.DirectionToCamera(d)), height_step(2.0 * v.support.up.dot(d)) {
+    camera.resize(pts.size());
+    height.resize(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Eigen::Vector3d q0 = pts[i] - 2.0 * d.dot(pts[i]) * d;  // the image about d.q = 0
+      camera[i] = v.view.ToCamera(q0);
+      height[i] = v.support.Height(q0);
+    }
+  }
+  std::vector<Eigen::Vector3d> camera;
+  std::vector<double> height;
+  Eigen::Vector3d camera_step;
+  double height_step;
+};
+
+PlaneScore Score(const ViewToComplete& v, const MirrorLine& line, double t) {
   int free = 0, hidden = 0, unknown = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const Eigen::Vector3d q = pts[i] - 2.0 * (along[i] - t) * d;
+  const size_t n = line.camera.size();
+  for (size_t i = 0; i < n; ++i) {
     // Under the table is solid: a point there is judged (and wrong).
-    if (v.support.table && v.support.Height(q) < -v.tolerance) {
+    if (v.support.table && line.height[i] + t * line.height_step < -v.tolerance) {
       ++free;
       continue;
     }
-    switch (v.view.Classify(q, v.tolerance)) {
+    switch (v.view.ClassifyInCamera(line.camera[i] + t * line.camera_step, v.tolerance)) {
       case SensorView::Seen::kFree:
         ++free;
         break;
@@ -189,8 +209,8 @@ PlaneScore Score(const ViewToComplete& v, const std::vector<Eigen::Vector3d>& pt
         break;
     }
   }
-  const double n = static_cast<double>(pts.size());
-  return {free / n, hidden / n, 1.0 - unknown / n};
+  const double count = static_cast<double>(n);
+  return {free / count, hidden / count, 1.0 - unknown / count};
 }
 
 // The points of the view that score each plane (a regular subsample), their normals, and the
@@ -250,13 +270,11 @@ struct Choice {
 double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eigen::Vector3d& d,
                      double t0, double t1, double limit, double step, bool by_normals,
                      Choice* best) {
-  const std::vector<Eigen::Vector3d>& sub = sample.points;
-  std::vector<double> along(sub.size());
-  for (size_t i = 0; i < sub.size(); ++i) along[i] = d.dot(sub[i]);
+  const MirrorLine line(v, sample.points, d);
   std::vector<double> free;
   std::vector<PlaneScore> scores;
   for (double t = t0; t <= std::min(t1, limit); t += step) {
-    scores.push_back(Score(v, sub, along, d, t));
+    scores.push_back(Score(v, line, t));
     free.push_back(scores.back().judged >= kMinJudged ? scores.back().free
                                                       : std::numeric_limits<double>::infinity());
   }

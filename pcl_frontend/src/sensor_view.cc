@@ -71,8 +71,7 @@ bool SensorView::Pixel(const Eigen::Vector3d& c, int* u, int* v) const {
   return true;
 }
 
-SensorView::Seen SensorView::Classify(const Eigen::Vector3d& q, double tolerance) const {
-  const Eigen::Vector3d c = axes_ * (q - sensor_);
+SensorView::Seen SensorView::ClassifyInCamera(const Eigen::Vector3d& c, double tolerance) const {
   int u, v;
   if (!Pixel(c, &u, &v)) return Seen::kUnknown;
   if (u < 1 || v < 1 || u >= width_ - 1 || v >= height_ - 1) return Seen::kUnknown;

@@ -166,7 +166,16 @@ class SensorView {
     kUnknown,  ///< outside the image, or no depth measured near its pixel
   };
   /// Where `q` lies, with depth `tolerance` (input units).
-  Seen Classify(const Eigen::Vector3d& q, double tolerance) const;
+  Seen Classify(const Eigen::Vector3d& q, double tolerance) const {
+    return ClassifyInCamera(ToCamera(q), tolerance);
+  }
+  /// `q` in the image's frame: x and y across the viewing axis, z along it from the sensor.
+  Eigen::Vector3d ToCamera(const Eigen::Vector3d& q) const { return axes_ * (q - sensor_); }
+  /// Where the point at `c` in the image's frame (ToCamera) lies: a search that moves points
+  /// along a line moves them along a line in that frame too, and transforms none of them.
+  Seen ClassifyInCamera(const Eigen::Vector3d& c, double tolerance) const;
+  /// A direction in the image's frame.
+  Eigen::Vector3d DirectionToCamera(const Eigen::Vector3d& d) const { return axes_ * d; }
   const Eigen::Vector3d& sensor() const { return sensor_; }
 
  private:
