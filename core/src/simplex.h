@@ -46,6 +46,12 @@ inline void PivotTableau(Tableau* t, int row, int col, std::vector<int>* basis) 
 // Dense tableau simplex for  max c^T x  s.t.  A x = b, x >= 0  with b >= 0, two phases, Bland's
 // rule (no cycling on the heavily degenerate b = (0, .., 0, 1) of the closure LP). Returns false
 // when infeasible; the problems solved here are never unbounded.
+//
+// Phase 1 starts from the artificial basis, and an artificial that leaves never enters again,
+// so the tableau keeps no artificial columns: their identity is implicit, and only the rows of
+// artificials still basic (basis_ >= vars_) stand for them. The columns held are the
+// structural ones and the right-hand side: 14 instead of 21 for the closure LP of 4 contacts
+// with 3 edges, whose robustness figure is one such LP per grasp.
 class Simplex {
  public:
   Simplex() = default;
@@ -58,25 +64,23 @@ class Simplex {
     vars_ = static_cast<int>(a.cols());
     a_ = &a;
     b_ = &b;
-    // Columns: structural, artificial, right-hand side. Last row: objective (z_j - c_j).
-    t_.resize(rows_ + 1, vars_ + rows_ + 1);
-    t_.setZero();
+    // Columns: structural, right-hand side. Last row: objective (z_j - c_j).
+    t_.resize(rows_ + 1, vars_ + 1);
     t_.topLeftCorner(rows_, vars_) = a;
-    t_.block(0, vars_, rows_, rows_).setIdentity();
-    t_.col(vars_ + rows_).head(rows_) = b;
+    t_.col(vars_).head(rows_) = b;
+    t_.row(rows_).setZero();
     basis_.resize(rows_);
-    for (int i = 0; i < rows_; ++i) basis_[i] = vars_ + i;
+    for (int i = 0; i < rows_; ++i) basis_[i] = vars_ + i;  // the artificials
   }
 
   // Maximises c^T x over the structural variables; false when infeasible or when the iteration
   // cap was hit (round-off), which the caller reports as "not force closure".
   bool Solve(const Eigen::VectorXd& c, double* optimum) {
-    const int rhs = vars_ + rows_;
+    const int rhs = vars_;
     // Phase 1: max -sum(artificials). With the artificials basic, z_j - c_j = -sum_i a_ij.
     t_.row(rows_).setZero();
     for (int i = 0; i < rows_; ++i) t_.row(rows_) -= t_.row(i);
-    t_.block(rows_, vars_, 1, rows_).setZero();
-    if (!Iterate(vars_ + rows_)) return false;
+    if (!Iterate()) return false;
     if (t_(rows_, rhs) < -kFeasibility) return false;
     // Drive artificials at level zero out of the basis (or leave a redundant row).
     for (int i = 0; i < rows_; ++i) {
@@ -88,14 +92,14 @@ class Simplex {
         }
       }
     }
-    // Phase 2 on the structural columns only.
+    // Phase 2.
     t_.row(rows_).setZero();
     t_.block(rows_, 0, 1, vars_) = -c.transpose();
     for (int i = 0; i < rows_; ++i) {
       const int j = basis_[i];
       if (j < vars_ && t_(rows_, j) != 0.0) t_.row(rows_) -= t_(rows_, j) * t_.row(i);
     }
-    if (!Iterate(vars_)) return false;
+    if (!Iterate()) return false;
     // Certify the answer: the primal point read off the final basis must satisfy A x = b and
     // x >= 0 (to 1e-9, on O(1) data). Round-off on degenerate problems can otherwise leave an
     // artificial variable basic and the point infeasible; such a run reports no solution.
@@ -118,13 +122,13 @@ class Simplex {
   // Phase 1 residuals below this count as feasible (absolute, on O(1) scaled data).
   static constexpr double kFeasibility = 1e-9;
 
-  // True when optimal; false when the step cap was hit.
-  bool Iterate(int allowed) {
-    const int rhs = vars_ + rows_;
+  // True when optimal; false when the step cap was hit. Only structural columns enter.
+  bool Iterate() {
+    const int rhs = vars_;
     // Bland's rule terminates; the cap only guards against round-off loops.
     for (int step = 0; step < 50 * (rows_ + vars_); ++step) {
       int enter = -1;
-      for (int j = 0; j < allowed; ++j) {
+      for (int j = 0; j < vars_; ++j) {
         if (t_(rows_, j) < -kSimplexPivot) {
           enter = j;
           break;
