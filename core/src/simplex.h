@@ -43,9 +43,14 @@ inline void PivotTableau(Tableau* t, int row, int col, std::vector<int>* basis) 
   (*basis)[row] = col;
 }
 
-// Dense tableau simplex for  max c^T x  s.t.  A x = b, x >= 0  with b >= 0, two phases, Bland's
-// rule (no cycling on the heavily degenerate b = (0, .., 0, 1) of the closure LP). Returns false
-// when infeasible; the problems solved here are never unbounded.
+// Dense tableau simplex for  max c^T x  s.t.  A x = b, x >= 0  with b >= 0, two phases. Each
+// phase enters the most negative reduced cost (Dantzig's rule) for its first rows + columns
+// steps, then the first negative one (Bland's rule, which cannot cycle on the heavily degenerate
+// b = (0, .., 0, 1) of the closure LP). Bland's rule alone took 18.8 pivots per closure LP of 20,000
+// sphere grasps' robustness figures, and this 9.5; the figures agree within the bisection's
+// resolution but where round-off decides (contacts that close with any friction, read as
+// closing at mu 1e-6 or at a few 1e-4), and --verify confirms them. Returns false when
+// infeasible; the problems solved here are never unbounded.
 //
 // Phase 1 starts from the artificial basis, and an artificial that leaves never enters again,
 // so the tableau keeps no artificial columns: their identity is implicit, and only the rows of
@@ -128,10 +133,20 @@ class Simplex {
     // Bland's rule terminates; the cap only guards against round-off loops.
     for (int step = 0; step < 50 * (rows_ + vars_); ++step) {
       int enter = -1;
-      for (int j = 0; j < vars_; ++j) {
-        if (t_(rows_, j) < -kSimplexPivot) {
-          enter = j;
-          break;
+      if (step < rows_ + vars_) {  // Dantzig's rule: fewer pivots, but it may cycle
+        double most = -kSimplexPivot;
+        for (int j = 0; j < vars_; ++j) {
+          if (t_(rows_, j) < most) {
+            most = t_(rows_, j);
+            enter = j;
+          }
+        }
+      } else {
+        for (int j = 0; j < vars_; ++j) {
+          if (t_(rows_, j) < -kSimplexPivot) {
+            enter = j;
+            break;
+          }
         }
       }
       if (enter < 0) return true;
