@@ -19,9 +19,9 @@ struct ClosureVerdict {
 /// w_1..w_k positively span R^6 exactly when they have rank 6 and some combination with every
 /// weight strictly positive sums to zero (Goldman & Tucker; paper prop. 1-2). This solves
 ///   max t  s.t.  sum_i l_i w_i = 0,  sum_i l_i = 1,  l_i >= t >= 0
-/// with a dense two-phase simplex (Dantzig's rule, then Bland's), and reports force closure when rank == 6 and
-/// t* > kLpMarginAbsolute. Boundary cases (origin on the hull) are reported as not force
-/// closure. Fewer than 7 wrenches, or any non-finite entry, give "not force closure".
+/// with a dense two-phase simplex (Dantzig's rule, then Bland's), and reports force closure
+/// when rank == 6 and t* > kLpMarginAbsolute. Boundary cases (origin on the hull) are reported
+/// as not force closure. Fewer than 7 wrenches, or any non-finite entry, give "not force closure".
 /// It is the complete test the synthesis loop uses to reject first n-1 contacts that already
 /// close; a few microseconds for 9 wrenches.
 /// `known_full_rank`: the caller knows the wrenches have rank 6 (they hold a basis of quality
