@@ -46,8 +46,8 @@ inline void PivotTableau(Tableau* t, int row, int col, std::vector<int>* basis) 
 // Dense tableau simplex for  max c^T x  s.t.  A x = b, x >= 0  with b >= 0, two phases. Each
 // phase enters the most negative reduced cost (Dantzig's rule) for its first rows + columns
 // steps, then the first negative one (Bland's rule, which cannot cycle on the heavily degenerate
-// b = (0, .., 0, 1) of the closure LP). Bland's rule alone took 18.8 pivots per closure LP of 20,000
-// sphere grasps' robustness figures, and this 9.5; the figures agree within the bisection's
+// b = (0, .., 0, 1) of the closure LP). Bland's rule alone took 18.8 pivots per closure LP of
+// 20,000 sphere grasps' robustness figures, and this 9.5; the figures agree within the bisection's
 // resolution but where round-off decides (contacts that close with any friction, read as
 // closing at mu 1e-6 or at a few 1e-4), and --verify confirms them. Returns false when
 // infeasible; the problems solved here are never unbounded.
