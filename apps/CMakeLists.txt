@@ -1,6 +1,7 @@
 # The command-line tool's code, as a library so the tests can call it without a process.
 add_library(fcgrasp_apps STATIC
   check_command.cc
+  hand_search.cc
   plan_command.cc
   progress.cc)
 target_include_directories(fcgrasp_apps PUBLIC ${PROJECT_SOURCE_DIR})
@@ -12,19 +13,28 @@ fcgrasp_warnings(fcgrasp_apps)
 
 # The point-cloud stages linked in: what the tests use (objects, linked into each test, so that
 # fcgrasp_apps finds Pipeline() whatever the archive order).
-add_library(fcgrasp_pipeline_linked OBJECT pipeline_linked.cc)
+add_library(fcgrasp_pipeline_linked OBJECT pipeline_linked.cc hand_placer.cc)
 target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp_apps fcgrasp_bench)
 fcgrasp_warnings(fcgrasp_pipeline_linked)
+# The hand library where this build has it (hand/CMakeLists.txt): plan --hand.
+if(TARGET fcgrasp::hand)
+  target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp::hand)
+  target_compile_definitions(fcgrasp_pipeline_linked PRIVATE FCGRASP_WITH_HAND)
+endif()
 
 # The same stages as a plugin that the fcgrasp executable loads on first use, so that it starts
 # without PCL's libraries (0.1 s of relocations at every start; the plugin's own few PCL
 # libraries take about 20 ms to load, pcl_frontend/src/ransac_fit.h). It sits at the same path
 # relative to the executable in the build tree and in the install tree.
 set(FCGRASP_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/fcgrasp)
-add_library(fcgrasp_pipeline MODULE pipeline_plugin_entry.cc pipeline_linked.cc)
+add_library(fcgrasp_pipeline MODULE pipeline_plugin_entry.cc pipeline_linked.cc hand_placer.cc)
 set_target_properties(fcgrasp_pipeline PROPERTIES
   PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FCGRASP_PLUGIN_DIR})
 target_link_libraries(fcgrasp_pipeline PRIVATE fcgrasp_bench fcgrasp::pcl fcgrasp::core)
+if(TARGET fcgrasp::hand)
+  target_link_libraries(fcgrasp_pipeline PRIVATE fcgrasp::hand)
+  target_compile_definitions(fcgrasp_pipeline PRIVATE FCGRASP_WITH_HAND)
+endif()
 fcgrasp_warnings(fcgrasp_pipeline)
 install(TARGETS fcgrasp_pipeline LIBRARY DESTINATION ${FCGRASP_PLUGIN_DIR})
 

@@ -3,16 +3,18 @@
 // The point-cloud stages of the front end: the one part of the tool that needs PCL.
 
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "apps/hand_placer.h"
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/frontend/surface.h"
 
 namespace fcgrasp::apps {
 
 /// What the tool calls of the PCL front end: frontend::PrepareViews (plan on a file) and the
-/// frontend benchmark. PCL's libraries cost 0.1 s of dynamic relocation at every start of a
+/// frontend benchmarks; and of the hand library, LoadHandPlacer (plan --hand). PCL's libraries cost 0.1 s of dynamic relocation at every start of a
 /// program that links them, so the fcgrasp executable loads these from a plugin
 /// (fcgrasp_pipeline.so, pipeline_plugin.cc) the first time a command needs them, and
 /// `plan --object`, `check`, `bench paper` and `--help` start without PCL. The tests link them
@@ -24,6 +26,9 @@ struct PipelineFunctions {
                             std::ostream& err);
   int (*run_bench_singleview)(const std::vector<std::string>& args, std::ostream& out,
                               std::ostream& err);
+  /// LoadHandPlacer (hand_placer.h): the hand library, for `plan --hand`.
+  std::unique_ptr<HandPlacer> (*load_hand)(const std::string& path,
+                                           const std::vector<std::string>& tips);
 };
 
 /// The functions, from the plugin or linked in, whichever this program was built with. Throws

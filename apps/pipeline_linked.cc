@@ -8,7 +8,7 @@ namespace fcgrasp::apps {
 
 const PipelineFunctions& LinkedPipeline() {
   static const PipelineFunctions functions{&frontend::PrepareViews, &bench::RunBenchFrontend,
-                                           &bench::RunBenchSingleView};
+                                           &bench::RunBenchSingleView, &LoadHandPlacer};
   return functions;
 }
 

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "apps/hand_search.h"
 #include "apps/pipeline.h"
 #include "apps/progress.h"
 #include "cli/arguments.h"
@@ -51,6 +52,59 @@ std::string Fixed(double x, int digits) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << x;
   return s.str();
+}
+
+// "a,b,c" as names, none empty, or a UsageError naming the flag.
+std::vector<std::string> SplitNames(const std::string& flag, const std::string& text) {
+  std::vector<std::string> names;
+  std::string::size_type at = 0;
+  while (true) {
+    const std::string::size_type comma = text.find(',', at);
+    names.push_back(text.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    if (names.back().empty()) throw UsageError(flag + ": an empty name in '" + text + "'");
+    if (comma == std::string::npos) return names;
+    at = comma + 1;
+  }
+}
+
+// One line of the summary: which tip touches each contact, and where the palm is.
+std::string HandText(const PlacedHand& h) {
+  std::ostringstream s;
+  s << "hand: tips";
+  for (const std::string& tip : h.tips) s << ' ' << tip;
+  const Eigen::Vector3d p = h.palm.translation();
+  s << "; palm at (" << Fixed(p.x(), 4) << ", " << Fixed(p.y(), 4) << ", " << Fixed(p.z(), 4)
+    << "); tips within " << Fixed(1000 * h.tip_error, 2) << " mm of their contacts";
+  return s.str();
+}
+
+// A placed hand as one JSON object on one line: the palm's pose (position, quaternion x y z w)
+// in the object's frame, the tip on each contact, every joint's value.
+void AppendHandJson(std::string* text, const PlacedHand& h) {
+  const Eigen::Quaterniond q(h.palm.rotation());
+  text->append("{\"palm_position\":");
+  cli::AppendJsonVector3(text, h.palm.translation());
+  text->append(",\"palm_orientation_xyzw\":[");
+  const double xyzw[4] = {q.x(), q.y(), q.z(), q.w()};
+  for (int k = 0; k < 4; ++k) {
+    if (k) text->push_back(',');
+    cli::AppendJsonNumber(text, xyzw[k]);
+  }
+  text->append("],\"tips\":[");
+  for (size_t c = 0; c < h.tips.size(); ++c) {
+    if (c) text->push_back(',');
+    text->append(nlohmann::json(h.tips[c]).dump());
+  }
+  text->append("],\"joints\":{");
+  for (size_t k = 0; k < h.joints.size(); ++k) {
+    if (k) text->push_back(',');
+    text->append(nlohmann::json(h.joints[k].first).dump());
+    text->push_back(':');
+    cli::AppendJsonNumber(text, h.joints[k].second);
+  }
+  text->append("},\"tip_error\":");
+  cli::AppendJsonNumber(text, h.tip_error);
+  text->push_back('}');
 }
 
 }  // namespace
@@ -138,6 +192,12 @@ std::string PlanUsage() {
          "                       min mu at 0.01 deg either side\n"
          "  --rank R             order of the grasps: found (default), epsilon (largest first,\n"
          "                       from the exact checker) or tolerance (largest first)\n"
+         "hand:\n"
+         "  --hand URDF          only grasps this hand reaches: each planned grasp gets a palm\n"
+         "                       pose and joint values that bring a fingertip onto every contact,\n"
+         "                       free of collisions with the object and the table (--fingers is\n"
+         "                       the hand's; --time-limit covers the placements too)\n"
+         "  --hand-tips L1,L2,.. the fingertip links (default: the URDF's leaf links)\n"
          "output:\n"
          "  --json FILE          write the plan as JSON to FILE ('-' for standard output)\n"
          "  --export-ply FILE    the object with the contacts and friction-cone edges as a PLY\n"
@@ -167,6 +227,12 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
   // reaches the friction angle (synthesis.h).
   j.Member("excluded", {{"orientation", r.result->stats.excluded_orientation},
                         {"normal_error", r.result->stats.excluded_normal_error}});
+  if (!r.hand_path.empty()) {
+    j.Member("hand", {{"urdf", r.hand_path},
+                      {"name", r.hand_name},
+                      {"grasps_tried", r.hand_tried},
+                      {"summary", r.hand_summary}});
+  }
   j.BeginArray("grasps");
   // Each grasp formatted by hand into one reused buffer, in DumpJson's layout (the grasp's
   // members one per line at depth 3, each contact on one line): building nlohmann values for
@@ -236,6 +302,10 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
     cli::AppendJsonNumber(&text, grasp.normal_tolerance * 180 / 3.14159265358979323846);
     text.append(",\n      \"min_mu\": ");
     cli::AppendJsonNumber(&text, grasp.min_mu);
+    if (g < r.hands.size()) {
+      text.append(",\n      \"hand\": ");
+      AppendHandJson(&text, r.hands[g]);
+    }
     text.append("\n    }");
     j.RawElement(text);
   }
@@ -275,7 +345,10 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
                           {"table_clearance_excluded", p.table_clearance_excluded},
                           {"completion_reason", p.completion_reason}});
   }
-  j.Member("stop_reason", Describe(r.result->stop_reason, r.options));
+  // With a hand, fewer grasps than asked for are the hand's doing: its search says why.
+  const bool hand_short = !r.hand_path.empty() &&
+                          static_cast<int>(r.result->grasps.size()) < r.options.grasps;
+  j.Member("stop_reason", hand_short ? r.hand_summary : Describe(r.result->stop_reason, r.options));
   j.Finish();
 }
 
@@ -346,8 +419,9 @@ void ValidatePlanOptions(const SynthesisOptions& o, const frontend::PipelineOpti
 
 int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::vector<std::string> files;
-  std::string object_name, json_path, ply_path, svg_path;
-  bool verify = false;
+  std::string object_name, json_path, ply_path, svg_path, hand_path;
+  std::vector<std::string> hand_tips;
+  bool verify = false, fingers_given = false;
   std::string rank = "found";
   double normal_error_deg = 0.0;
   SynthesisOptions options;
@@ -363,6 +437,11 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         object_name = cursor.Value();
       } else if (arg == "--fingers") {
         options.fingers = cursor.Number<int>();
+        fingers_given = true;
+      } else if (arg == "--hand") {
+        hand_path = cursor.Value();
+      } else if (arg == "--hand-tips") {
+        hand_tips = SplitNames(arg, cursor.Value());
       } else if (arg == "--mu") {
         options.mu = cursor.Number<double>();
       } else if (arg == "--normal-error") {
@@ -554,6 +633,26 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return 2;
   }
 
+  // The hand first: a file that is no hand fails before any planning.
+  std::unique_ptr<HandPlacer> hand;
+  if (!hand_path.empty()) {
+    try {
+      hand = Pipeline().load_hand(hand_path, hand_tips);
+    } catch (const std::exception& e) {
+      err << "fcgrasp plan: --hand " << hand_path << ": " << e.what() << "\n";
+      return 2;
+    }
+    if (fingers_given && options.fingers != hand->fingers()) {
+      err << "fcgrasp plan: --fingers " << options.fingers << " but the hand " << hand->name()
+          << " (" << hand_path << ") has " << hand->fingers() << " fingertips\n";
+      return 2;
+    }
+    options.fingers = hand->fingers();
+  } else if (!hand_tips.empty()) {
+    err << "fcgrasp plan: --hand-tips needs --hand (see fcgrasp plan --help)\n";
+    return 2;
+  }
+
   PlanReport report;
   report.mu = options.mu;
   report.normal_error_deg = normal_error_deg;
@@ -642,7 +741,19 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     progress.Step("planning grasps");
     // The planner's necessary check uses the user's cones, not the narrowed ones, so that its
     // "no grasp exists" is about the object.
-    result = PlanGrasps(*object, options);
+    if (hand) {
+      progress.Step("planning grasps and placing the hand");
+      HandSearch search = PlanForHand(*object, options, *hand,
+                                      report.pipeline ? report.pipeline->table : std::nullopt);
+      report.hand_summary = DescribeHandSearch(search, options.grasps, options.time_limit_s);
+      result = std::move(search.result);
+      report.hands = std::move(search.hands);
+      report.hand_name = hand->name();
+      report.hand_path = hand_path;
+      report.hand_tried = search.tried;
+    } else {
+      result = PlanGrasps(*object, options);
+    }
   } catch (const std::invalid_argument& e) {
     progress.Step("");
     err << "fcgrasp plan: " << e.what() << "\n";
@@ -674,14 +785,17 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     std::vector<Grasp> grasps;
     std::vector<ExactCheckResult> checks;
     std::vector<double> epsilon;
+    std::vector<PlacedHand> hands;
     for (size_t g : order) {
       grasps.push_back(std::move(result.grasps[g]));
+      if (!report.hands.empty()) hands.push_back(std::move(report.hands[g]));
       if (!exact.empty()) {
         checks.push_back(exact[g]);
         epsilon.push_back(report.epsilon[g]);
       }
     }
     result.grasps = std::move(grasps);
+    report.hands = std::move(hands);
     exact = std::move(checks);
     report.epsilon = std::move(epsilon);
   }
@@ -800,6 +914,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << " (" << Describe(result.stop_reason, options) << ")";
   }
   summary << "\n";
+  if (hand) summary << "hand " << report.hand_name << ": " << report.hand_summary << "\n";
   if (object->predicted_points() > 0 && !result.grasps.empty()) {
     long predicted = 0, contacts = 0;
     for (const Grasp& g : result.grasps) {
@@ -834,6 +949,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
               << (figures_confirmed[g] ? ", tolerance confirmed" : ", TOLERANCE NOT CONFIRMED");
     }
     summary << "\n";
+    if (g < report.hands.size()) summary << "    " << HandText(report.hands[g]) << "\n";
   }
   if (!json_path.empty() && json_path != "-") summary << "JSON written to " << json_path << "\n";
   if (!ply_path.empty()) summary << "PLY written to " << ply_path << "\n";
@@ -852,6 +968,10 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           << " is not force closure by the exact checker; please report it with this command\n";
       return 3;
     }
+  }
+  if (result.grasps.empty() && hand) {
+    summary << "no grasp the hand reaches: " << report.hand_summary << "\n";
+    return 1;
   }
   if (result.grasps.empty()) {
     summary << "no force-closure grasp found: " << Describe(result.stop_reason, options) << "\n";

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/hand_placer.h"
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/object_model.h"
 #include "fcgrasp/synthesis.h"
@@ -27,6 +28,11 @@ struct PlanReport {
   double mu = 0.5;
   /// --normal-error in degrees (0: none).
   double normal_error_deg = 0.0;
+  /// --hand: its URDF, robot name, how many planned grasps it was tried on and what became of
+  /// them (DescribeHandSearch), and its placement on each grasp (one per grasp); empty without.
+  std::string hand_path, hand_name, hand_summary;
+  int hand_tried = 0;
+  std::vector<PlacedHand> hands;
 };
 
 /// Writes the plan to `out` as the stable JSON document of DESIGN.md. `epsilon` is null for

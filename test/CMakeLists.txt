@@ -80,6 +80,7 @@ endif()
 if(TARGET fcgrasp::hand)
   fcgrasp_test(hand/hand_model_test.cc LIBS fcgrasp::hand)
   fcgrasp_test(hand/hand_placement_test.cc LIBS fcgrasp::hand)
+  fcgrasp_test(apps/plan_hand_test.cc LIBS fcgrasp_pipeline_linked fcgrasp::hand)
 endif()
 fcgrasp_test(frontend/shared_data_test.cc LIBS fcgrasp::pcl LABELS slow)
 # Every committed fuzz input (seeds and the crashes found) through its fuzz target.

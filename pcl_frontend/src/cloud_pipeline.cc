@@ -553,6 +553,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
       report.plane_inliers = internal::RemovePlane(p, sensor, plane_distance, &idx, &plane);
       evidence.table = plane;
       report.up = plane.head<3>();
+      report.table = plane;
       if (idx.empty()) {
         Fail("nothing is left once the plane is removed (distance ", plane_distance, ")");
       }

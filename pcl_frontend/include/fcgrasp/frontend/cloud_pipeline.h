@@ -202,6 +202,8 @@ struct PipelineReport {
   /// The support's up direction: a removed table's normal (towards the sensor's side), or
   /// PipelineOptions::up; zero when there is neither. Pictures are drawn in its frame.
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  /// The removed table, n . x + d = 0 with unit n = up: the object lies where n . x + d > 0.
+  std::optional<Eigen::Vector4d> table;
   /// Points left out as contacts because they lie within table_clearance of the table.
   int table_clearance_excluded = 0;
   double completion_ms = 0;   ///< time spent completing the view

@@ -1,0 +1,56 @@
+#pragma once
+
+// The tool's view of the hand library (hand/): a hand loaded from its URDF, placed on each
+// planned grasp's contacts. The library needs urdfdom, KDL and FCL, whose relocations every
+// start of the executable would pay; like the point-cloud stages, it is reached through the
+// plugin (pipeline.h), loaded when `plan --hand` first needs it.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fcgrasp::apps {
+
+/// A hand placed on a grasp's contacts.
+struct PlacedHand {
+  /// The hand's root link (its palm) in the object's frame.
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  /// Per contact, in the grasp's order: the tip link that touches it.
+  std::vector<std::string> tips;
+  /// Every moving joint, finger by finger from the root: its name and value (radians, or metres
+  /// for a prismatic joint).
+  std::vector<std::pair<std::string, double>> joints;
+  /// Largest distance of a fingertip sphere's centre from its target (input units).
+  double tip_error = 0.0;
+};
+
+/// A hand, loaded once, placed on one grasp after another.
+class HandPlacer {
+ public:
+  virtual ~HandPlacer() = default;
+  /// The URDF's robot name.
+  virtual const std::string& name() const = 0;
+  /// Its fingertips, one per finger: a grasp needs as many contacts.
+  virtual int fingers() const = 0;
+  /// The hand on contacts `points` with outward unit `normals` (one column per finger), free of
+  /// collisions with `object` (every point of the planned object) and with `table` (n . x + d =
+  /// 0, the object on its positive side) when given; nullopt with the reason in `why` when no
+  /// assignment of fingers reaches them without a collision.
+  virtual std::optional<PlacedHand> Place(const Eigen::Matrix3Xd& points,
+                                          const Eigen::Matrix3Xd& normals,
+                                          const Eigen::Matrix3Xd& object,
+                                          const std::optional<Eigen::Vector4d>& table,
+                                          std::string* why) const = 0;
+};
+
+/// The hand of the URDF at `path`, with these tip links (empty: its leaf links). Throws
+/// std::invalid_argument with the file and the reason when it cannot be read or is no hand
+/// (hand_model.h), and std::runtime_error when this build has no hand library.
+std::unique_ptr<HandPlacer> LoadHandPlacer(const std::string& path,
+                                           const std::vector<std::string>& tips);
+
+}  // namespace fcgrasp::apps

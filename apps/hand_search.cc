@@ -1,0 +1,90 @@
+#include "apps/hand_search.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+#include <utility>
+
+namespace fcgrasp::apps {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// PlaceHand's reasons, by kind (their numbers differ from grasp to grasp).
+std::string KindOf(const std::string& why) {
+  return why.rfind("no assignment", 0) == 0 ? "out of the fingers' reach"
+                                            : "reached only with a link in collision";
+}
+
+}  // namespace
+
+HandSearch PlanForHand(const ObjectModel& object, SynthesisOptions options,
+                       const HandPlacer& hand, const std::optional<Eigen::Vector4d>& table) {
+  const auto start = Clock::now();
+  const double limit = options.time_limit_s;
+  const int wanted = options.grasps;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  HandSearch out;
+  std::vector<Grasp> kept;
+  // Each hand placement costs a few tenths of a second, a grasp's search microseconds: ask for
+  // a few per grasp wanted, and twice as many each time they run out.
+  int request = std::max(8, 4 * wanted);
+  while (true) {
+    options.grasps = request;
+    options.time_limit_s = std::max(1e-3, limit - elapsed());
+    SynthesisResult planned = PlanGrasps(object, options);
+    const int found = static_cast<int>(planned.grasps.size());
+    for (int g = out.tried; g < found && static_cast<int>(kept.size()) < wanted; ++g) {
+      if (elapsed() > limit) {
+        out.out_of_time = true;
+        break;
+      }
+      const Grasp& grasp = planned.grasps[static_cast<size_t>(g)];
+      Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
+      for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+        points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
+        normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
+      }
+      std::string why;
+      ++out.tried;
+      if (std::optional<PlacedHand> placed =
+              hand.Place(points, normals, object.points(), table, &why)) {
+        kept.push_back(grasp);
+        out.hands.push_back(std::move(*placed));
+      } else {
+        ++out.missed[KindOf(why)];
+      }
+    }
+    const bool enough = static_cast<int>(kept.size()) >= wanted;
+    const bool exhausted = found < request;  // the planner stopped at one of its limits
+    if (enough || exhausted || out.out_of_time || elapsed() > limit) {
+      out.out_of_time = out.out_of_time || (!enough && !exhausted && elapsed() > limit);
+      planned.grasps = std::move(kept);
+      planned.stats.elapsed_ms = 1000 * elapsed();  // the placements too: what the user waited
+      out.result = std::move(planned);
+      return out;
+    }
+    request *= 2;
+  }
+}
+
+std::string DescribeHandSearch(const HandSearch& search, int wanted, double time_limit_s) {
+  std::ostringstream s;
+  s << "the hand reached " << search.hands.size() << " of the " << search.tried
+    << " planned grasps tried";
+  if (!search.missed.empty()) {
+    s << " (the others:";
+    bool first = true;
+    for (const auto& [kind, count] : search.missed) {
+      s << (first ? " " : ", ") << count << " " << kind;
+      first = false;
+    }
+    s << ")";
+  }
+  if (search.out_of_time && static_cast<int>(search.hands.size()) < wanted) {
+    s << "; the time limit of " << time_limit_s << " s ran out (--time-limit)";
+  }
+  return s.str();
+}
+
+}  // namespace fcgrasp::apps

@@ -1,0 +1,132 @@
+// `fcgrasp plan --hand`: every grasp it returns carries a hand placement that puts a fingertip
+// on each contact, checked here from the JSON alone with the hand's own forward kinematics.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "apps/plan_command.h"
+#include "cli/json.h"
+#include "fcgrasp/hand/hand_model.h"
+
+namespace fcgrasp::apps {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+const std::string kHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
+
+struct PlanRun {
+  int code;
+  std::string out, err;
+};
+
+PlanRun Plan(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = RunPlan(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+Eigen::Vector3d Vec(const json& v) {
+  return Eigen::Vector3d(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>());
+}
+
+TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
+  const std::string path = ::testing::TempDir() + "/plan_hand.json";
+  const PlanRun r = Plan({"--object", "sphere", "--hand", kHand, "--grasps", "2", "--seed", "3",
+                          "--json", path});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_THAT(r.out, HasSubstr("hand fcgrasp_reference_hand_left: the hand reached 2 of the"));
+  EXPECT_THAT(r.out, HasSubstr("hand: tips"));
+  const json j = cli::ParseJson(ReadFile(path));
+  EXPECT_EQ(j.at("fingers").get<int>(), 4);  // the hand's, without --fingers
+  EXPECT_EQ(j.at("hand").at("urdf").get<std::string>(), kHand);
+  EXPECT_GE(j.at("hand").at("grasps_tried").get<int>(), 2);
+  ASSERT_EQ(j.at("grasps").size(), 2u);
+
+  const hand::HandModel model = hand::HandModel::FromUrdfFile(kHand);
+  for (const json& g : j.at("grasps")) {
+    const json& h = g.at("hand");
+    // The palm's pose, and each finger's joints by name, from the JSON.
+    const Eigen::Quaterniond q(h.at("palm_orientation_xyzw").at(3).get<double>(),
+                               h.at("palm_orientation_xyzw").at(0).get<double>(),
+                               h.at("palm_orientation_xyzw").at(1).get<double>(),
+                               h.at("palm_orientation_xyzw").at(2).get<double>());
+    EXPECT_NEAR(q.norm(), 1.0, 1e-9);
+    Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+    palm.linear() = q.normalized().toRotationMatrix();
+    palm.translation() = Vec(h.at("palm_position"));
+    std::map<std::string, double> joints = h.at("joints").get<std::map<std::string, double>>();
+    EXPECT_EQ(static_cast<int>(joints.size()), model.joint_count());
+    std::map<std::string, int> finger_of_tip;
+    for (size_t f = 0; f < model.fingers().size(); ++f) {
+      finger_of_tip[model.fingers()[f].tip_link] = static_cast<int>(f);
+    }
+    // Each contact's tip: a different finger each, its sphere's centre at p + r n, within
+    // joint limits.
+    std::set<std::string> used;
+    const json& contacts = g.at("contacts");
+    ASSERT_EQ(h.at("tips").size(), contacts.size());
+    for (size_t c = 0; c < contacts.size(); ++c) {
+      const std::string tip = h.at("tips").at(c).get<std::string>();
+      ASSERT_TRUE(finger_of_tip.count(tip)) << tip;
+      EXPECT_TRUE(used.insert(tip).second) << tip << " touches two contacts";
+      const hand::Finger& finger = model.fingers()[static_cast<size_t>(finger_of_tip[tip])];
+      Eigen::VectorXd values(static_cast<Eigen::Index>(finger.joints.size()));
+      for (size_t k = 0; k < finger.joints.size(); ++k) {
+        ASSERT_TRUE(joints.count(finger.joints[k])) << finger.joints[k];
+        values(static_cast<Eigen::Index>(k)) = joints[finger.joints[k]];
+        EXPECT_GE(values(static_cast<Eigen::Index>(k)), finger.lower(static_cast<Eigen::Index>(k)) - 1e-12);
+        EXPECT_LE(values(static_cast<Eigen::Index>(k)), finger.upper(static_cast<Eigen::Index>(k)) + 1e-12);
+      }
+      const Eigen::Vector3d centre = palm * model.TipCentre(finger_of_tip[tip], values);
+      const Eigen::Vector3d p = Vec(contacts.at(c).at("position"));
+      const Eigen::Vector3d n = Vec(contacts.at(c).at("normal"));
+      EXPECT_LT((centre - (p + finger.tip_radius * n)).norm(), 1e-3 + 1e-9) << tip;
+    }
+    EXPECT_LE(h.at("tip_error").get<double>(), 1e-3);
+  }
+}
+
+TEST(PlanHandTest, AFileThatIsNoHandOrTheWrongFingerCountExitsTwoNamingIt) {
+  PlanRun r = Plan({"--object", "sphere", "--hand", "/nonexistent/hand.urdf"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--hand /nonexistent/hand.urdf: "));
+  r = Plan({"--object", "sphere", "--hand", kHand, "--fingers", "5"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--fingers 5 but the hand fcgrasp_reference_hand_left"));
+  EXPECT_THAT(r.err, HasSubstr("has 4 fingertips"));
+  r = Plan({"--object", "sphere", "--hand-tips", "a,b,c,d"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--hand-tips needs --hand"));
+  r = Plan({"--object", "sphere", "--hand", kHand, "--hand-tips", "a,,c"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--hand-tips: an empty name in 'a,,c'"));
+  r = Plan({"--object", "sphere", "--hand", kHand, "--hand-tips", "no_such_link,b,c,d"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("no_such_link"));
+}
+
+// A search that runs out of time says how far the hand got, and exits 1 when it reached none.
+TEST(PlanHandTest, NoGraspReachedWithinTheTimeLimitSaysSo) {
+  const PlanRun r = Plan({"--object", "sphere", "--hand", kHand, "--grasps", "50", "--time-limit",
+                          "0.05"});
+  EXPECT_THAT(r.out, HasSubstr("the time limit of 0.05 s ran out (--time-limit)")) << r.out << r.err;
+  if (r.code == 1) {
+    EXPECT_THAT(r.out, HasSubstr("no grasp the hand reaches: "));
+  }
+}
+
+}  // namespace
+}  // namespace fcgrasp::apps
