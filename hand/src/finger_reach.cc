@@ -1,13 +1,14 @@
 // A finger's inverse kinematics for its tip's position: damped least squares (Wampler 1986;
-// Buss 2004) on the three position rows of KDL's Jacobian, each step clamped to the joint limits.
+// Buss 2004) on the tip's position Jacobian (from KDL's segment poses), each step clamped to the
+// joint limits.
 // KDL's own position solvers (ChainIkSolverPos_LMA, _NR_JL) solve for a full 6D pose; a fingertip
 // sphere touches its contact from any orientation, so only its centre's position is asked for.
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/chain.hpp>
 
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "chains.h"
 #include "fcgrasp/hand/hand_model.h"
@@ -21,22 +22,60 @@ constexpr double kConverged = 1e-6;  // metres
 constexpr double kStall = 1e-3;      // share of the distance gained per step ...
 constexpr int kStallSteps = 5;       // ... below which, this many times in a row, it stops
 
+Eigen::Vector3d ToEigen(const KDL::Vector& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// The tip's position and, when `jac` is given, its 3 x n position Jacobian, in one pass over the
+// chain's segments (KDL's Segment::pose): a revolute joint moves the tip at axis x (tip -
+// origin), a prismatic one along its axis, both taken in the root's frame where the segment
+// starts, as the joint's axis and origin are given in that frame. KDL's ChainFkSolverPos and
+// ChainJntToJacSolver each walk the chain again, and took three quarters of a placement's time
+// together.
+Eigen::Vector3d TipAndJacobian(const KDL::Chain& chain, const Eigen::VectorXd& q,
+                               Eigen::Matrix3Xd* jac) {
+  // Each joint's axis and origin in the root's frame, and whether it slides.
+  thread_local std::vector<Eigen::Vector3d> axes, origins;
+  thread_local std::vector<char> slides;
+  axes.clear();
+  origins.clear();
+  slides.clear();
+  KDL::Frame f = KDL::Frame::Identity();
+  Eigen::Index j = 0;
+  for (const KDL::Segment& segment : chain.segments) {
+    const KDL::Joint& joint = segment.getJoint();
+    if (joint.getType() == KDL::Joint::None) {
+      f = f * segment.pose(0.0);
+      continue;
+    }
+    if (jac) {
+      axes.push_back(ToEigen(f.M * joint.JointAxis()));
+      origins.push_back(ToEigen(f * joint.JointOrigin()));
+      const KDL::Joint::JointType type = joint.getType();
+      slides.push_back(type == KDL::Joint::TransAxis || type == KDL::Joint::TransX ||
+                       type == KDL::Joint::TransY || type == KDL::Joint::TransZ);
+    }
+    f = f * segment.pose(q(j++));
+  }
+  const Eigen::Vector3d tip = ToEigen(f.p);
+  if (jac) {
+    jac->resize(3, j);
+    for (Eigen::Index k = 0; k < j; ++k) {
+      const size_t at = static_cast<size_t>(k);
+      jac->col(k) = slides[at] ? axes[at] : axes[at].cross(tip - origins[at]);
+    }
+  }
+  return tip;
+}
+
 // One descent from `*q`; returns the distance left.
 double Descend(const KDL::Chain& chain, const Finger& finger, const Eigen::Vector3d& target,
                Eigen::VectorXd* q) {
-  KDL::ChainFkSolverPos_recursive fk(chain);
-  KDL::ChainJntToJacSolver jac_solver(chain);
-  const unsigned n = chain.getNrOfJoints();
-  KDL::JntArray joints(n);
-  KDL::Jacobian jac(n);
-  KDL::Frame tip;
   *q = q->cwiseMax(finger.lower).cwiseMin(finger.upper);
+  Eigen::Matrix3Xd j;
+  Eigen::VectorXd step(q->size()), next(q->size());
   double before = std::numeric_limits<double>::infinity();
   int slow = 0;
   for (int it = 0; it < kIterations; ++it) {
-    joints.data = *q;
-    fk.JntToCart(joints, tip);
-    const Eigen::Vector3d e = target - Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
+    const Eigen::Vector3d e = target - TipAndJacobian(chain, *q, &j);
     const double left = e.norm();
     if (left < kConverged) break;
     // Stalled: kStallSteps steps in a row gaining less than kStall of the distance (against a
@@ -44,17 +83,13 @@ double Descend(const KDL::Chain& chain, const Finger& finger, const Eigen::Vecto
     slow = left > before * (1.0 - kStall) ? slow + 1 : 0;
     if (slow >= kStallSteps) break;
     before = left;
-    jac_solver.JntToJac(joints, jac);
-    const Eigen::MatrixXd j = jac.data.topRows(3);
     const Eigen::Matrix3d a = j * j.transpose() + kDamping * kDamping * Eigen::Matrix3d::Identity();
-    const Eigen::VectorXd step = j.transpose() * a.ldlt().solve(e);
-    const Eigen::VectorXd next = (*q + step).cwiseMax(finger.lower).cwiseMin(finger.upper);
+    step.noalias() = j.transpose() * a.ldlt().solve(e);
+    next = (*q + step).cwiseMax(finger.lower).cwiseMin(finger.upper);
     if ((next - *q).norm() < 1e-12) break;  // pinned at the limits
     *q = next;
   }
-  joints.data = *q;
-  fk.JntToCart(joints, tip);
-  return (target - Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z())).norm();
+  return (target - TipAndJacobian(chain, *q, nullptr)).norm();
 }
 
 }  // namespace
