@@ -1,7 +1,6 @@
 # The command-line tool's code, as a library so the tests can call it without a process.
 add_library(fcgrasp_apps STATIC
   check_command.cc
-  hand_search.cc
   plan_command.cc
   progress.cc)
 target_include_directories(fcgrasp_apps PUBLIC ${PROJECT_SOURCE_DIR})

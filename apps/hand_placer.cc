@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #ifdef FCGRASP_WITH_HAND
+#include "fcgrasp/hand/hand_grasps.h"
 #include "fcgrasp/hand/hand_model.h"
 #include "fcgrasp/hand/hand_placement.h"
 #endif
@@ -21,29 +22,34 @@ class LibraryHand final : public HandPlacer {
   const std::string& name() const override { return model_.name(); }
   int fingers() const override { return static_cast<int>(model_.fingers().size()); }
 
-  std::optional<PlacedHand> Place(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
-                                  const Eigen::Matrix3Xd& object,
-                                  const std::optional<Eigen::Vector4d>& table,
-                                  std::string* why) const override {
-    hand::PlacementOptions options;
-    options.collision.table = table;
-    const std::optional<hand::HandPlacement> placed =
-        hand::PlaceHand(model_, points, normals, options, &object, why);
-    if (!placed) return std::nullopt;
+  HandSearch Search(const ObjectModel& object, const SynthesisOptions& options,
+                    const std::optional<Eigen::Vector4d>& table) const override {
+    hand::PlacementOptions placement;
+    placement.collision.table = table;
+    hand::HandGrasps found = hand::PlanHandGrasps(object, options, model_, placement);
+    HandSearch out;
+    out.summary = hand::DescribeHandGrasps(found, options.grasps, options.time_limit_s);
+    out.tried = found.tried;
+    for (const hand::HandPlacement& p : found.placements) out.hands.push_back(Describe(p));
+    out.result = std::move(found.result);
+    return out;
+  }
+
+ private:
+  PlacedHand Describe(const hand::HandPlacement& placed) const {
     PlacedHand out;
-    out.palm = placed->palm;
-    out.tip_error = placed->tip_error;
-    for (int f : placed->finger) out.tips.push_back(model_.fingers()[static_cast<size_t>(f)].tip_link);
+    out.palm = placed.palm;
+    out.tip_error = placed.tip_error;
+    for (int f : placed.finger) out.tips.push_back(model_.fingers()[static_cast<size_t>(f)].tip_link);
     for (size_t f = 0; f < model_.fingers().size(); ++f) {
       const hand::Finger& finger = model_.fingers()[f];
       for (size_t j = 0; j < finger.joints.size(); ++j) {
-        out.joints.emplace_back(finger.joints[j], placed->joints[f](static_cast<Eigen::Index>(j)));
+        out.joints.emplace_back(finger.joints[j], placed.joints[f](static_cast<Eigen::Index>(j)));
       }
     }
     return out;
   }
 
- private:
   hand::HandModel model_;
 };
 

@@ -13,6 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "fcgrasp/object_model.h"
+#include "fcgrasp/synthesis.h"
+
 namespace fcgrasp::apps {
 
 /// A hand placed on a grasp's contacts.
@@ -28,7 +31,18 @@ struct PlacedHand {
   double tip_error = 0.0;
 };
 
-/// A hand, loaded once, placed on one grasp after another.
+/// What `plan --hand` found (hand_grasps.h's PlanHandGrasps).
+struct HandSearch {
+  /// The planner's last answer, its grasps those the hand reached.
+  SynthesisResult result;
+  /// One per grasp of result.grasps.
+  std::vector<PlacedHand> hands;
+  /// Planned grasps tried, and what became of them (DescribeHandGrasps).
+  int tried = 0;
+  std::string summary;
+};
+
+/// A hand, loaded once.
 class HandPlacer {
  public:
   virtual ~HandPlacer() = default;
@@ -36,15 +50,11 @@ class HandPlacer {
   virtual const std::string& name() const = 0;
   /// Its fingertips, one per finger: a grasp needs as many contacts.
   virtual int fingers() const = 0;
-  /// The hand on contacts `points` with outward unit `normals` (one column per finger), free of
-  /// collisions with `object` (every point of the planned object) and with `table` (n . x + d =
-  /// 0, the object on its positive side) when given; nullopt with the reason in `why` when no
-  /// assignment of fingers reaches them without a collision.
-  virtual std::optional<PlacedHand> Place(const Eigen::Matrix3Xd& points,
-                                          const Eigen::Matrix3Xd& normals,
-                                          const Eigen::Matrix3Xd& object,
-                                          const std::optional<Eigen::Vector4d>& table,
-                                          std::string* why) const = 0;
+  /// Up to options.grasps grasps of `object` the hand reaches free of collisions with its
+  /// points and with `table` (n . x + d = 0, the object on its positive side) when given,
+  /// within options.time_limit_s for planning and placing together.
+  virtual HandSearch Search(const ObjectModel& object, const SynthesisOptions& options,
+                            const std::optional<Eigen::Vector4d>& table) const = 0;
 };
 
 /// The hand of the URDF at `path`, with these tip links (empty: its leaf links). Throws

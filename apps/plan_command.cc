@@ -15,7 +15,6 @@
 #include <utility>
 #include <vector>
 
-#include "apps/hand_search.h"
 #include "apps/pipeline.h"
 #include "apps/progress.h"
 #include "cli/arguments.h"
@@ -743,9 +742,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     // "no grasp exists" is about the object.
     if (hand) {
       progress.Step("planning grasps and placing the hand");
-      HandSearch search = PlanForHand(*object, options, *hand,
-                                      report.pipeline ? report.pipeline->table : std::nullopt);
-      report.hand_summary = DescribeHandSearch(search, options.grasps, options.time_limit_s);
+      HandSearch search =
+          hand->Search(*object, options, report.pipeline ? report.pipeline->table : std::nullopt);
+      report.hand_summary = search.summary;
       result = std::move(search.result);
       report.hands = std::move(search.hands);
       report.hand_name = hand->name();

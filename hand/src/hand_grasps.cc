@@ -1,11 +1,13 @@
-#include "apps/hand_search.h"
+#include "fcgrasp/hand/hand_grasps.h"
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
+#include <stdexcept>
 #include <sstream>
 #include <utility>
 
-namespace fcgrasp::apps {
+namespace fcgrasp::hand {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -18,13 +20,19 @@ std::string KindOf(const std::string& why) {
 
 }  // namespace
 
-HandSearch PlanForHand(const ObjectModel& object, SynthesisOptions options,
-                       const HandPlacer& hand, const std::optional<Eigen::Vector4d>& table) {
+HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
+                          const HandModel& hand, const PlacementOptions& placement) {
+  if (options.fingers != static_cast<int>(hand.fingers().size())) {
+    throw std::invalid_argument("the planner's " + std::to_string(options.fingers) +
+                                " fingers are not the hand's " +
+                                std::to_string(hand.fingers().size()));
+  }
   const auto start = Clock::now();
   const double limit = options.time_limit_s;
   const int wanted = options.grasps;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  HandSearch out;
+  HandGrasps out;
+  out.first_s = std::numeric_limits<double>::infinity();
   std::vector<Grasp> kept;
   // Each hand placement costs a few tenths of a second, a grasp's search microseconds: ask for
   // a few per grasp wanted, and twice as many each time they run out.
@@ -47,10 +55,11 @@ HandSearch PlanForHand(const ObjectModel& object, SynthesisOptions options,
       }
       std::string why;
       ++out.tried;
-      if (std::optional<PlacedHand> placed =
-              hand.Place(points, normals, object.points(), table, &why)) {
+      if (std::optional<HandPlacement> placed =
+              PlaceHand(hand, points, normals, placement, &object.points(), &why)) {
+        if (kept.empty()) out.first_s = elapsed();
         kept.push_back(grasp);
-        out.hands.push_back(std::move(*placed));
+        out.placements.push_back(std::move(*placed));
       } else {
         ++out.missed[KindOf(why)];
       }
@@ -68,9 +77,9 @@ HandSearch PlanForHand(const ObjectModel& object, SynthesisOptions options,
   }
 }
 
-std::string DescribeHandSearch(const HandSearch& search, int wanted, double time_limit_s) {
+std::string DescribeHandGrasps(const HandGrasps& search, int wanted, double time_limit_s) {
   std::ostringstream s;
-  s << "the hand reached " << search.hands.size() << " of the " << search.tried
+  s << "the hand reached " << search.placements.size() << " of the " << search.tried
     << " planned grasps tried";
   if (!search.missed.empty()) {
     s << " (the others:";
@@ -81,10 +90,10 @@ std::string DescribeHandSearch(const HandSearch& search, int wanted, double time
     }
     s << ")";
   }
-  if (search.out_of_time && static_cast<int>(search.hands.size()) < wanted) {
+  if (search.out_of_time && static_cast<int>(search.placements.size()) < wanted) {
     s << "; the time limit of " << time_limit_s << " s ran out (--time-limit)";
   }
   return s.str();
 }
 
-}  // namespace fcgrasp::apps
+}  // namespace fcgrasp::hand

@@ -1,0 +1,46 @@
+#pragma once
+
+// Grasps a hand reaches: the planner's grasps (PlanGrasps) come in the order of their search
+// streams (the first N of a request for 2N are the N of a request for N), so the search asks for
+// more grasps as it needs them and places each new one in that order (PlaceHand), until enough
+// are placed or the time limit is spent.
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fcgrasp/hand/hand_model.h"
+#include "fcgrasp/hand/hand_placement.h"
+#include "fcgrasp/object_model.h"
+#include "fcgrasp/synthesis.h"
+
+namespace fcgrasp::hand {
+
+struct HandGrasps {
+  /// The planner's last answer, its grasps replaced by those the hand reached, its elapsed time
+  /// the whole search's (planning and placing).
+  SynthesisResult result;
+  /// One per grasp of result.grasps.
+  std::vector<HandPlacement> placements;
+  /// Planned grasps the hand was tried on, and why it missed the others (kind -> count).
+  int tried = 0;
+  std::map<std::string, int> missed;
+  /// The time limit ran out before options.grasps were placed.
+  bool out_of_time = false;
+  /// Seconds from the call to the first placed grasp (infinite when none was placed).
+  double first_s = 0.0;
+};
+
+/// Up to options.grasps grasps of `object` that `hand` reaches free of collisions with the
+/// object's points (and placement.collision's table), within options.time_limit_s for planning
+/// and placing together. options.fingers must be the hand's (std::invalid_argument otherwise).
+HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
+                          const HandModel& hand, const PlacementOptions& placement = {});
+
+/// "the hand reached 3 of the 40 planned grasps tried (the others: 30 reached only with a link
+/// in collision, 7 out of the fingers' reach)", the time limit named when it ran out.
+std::string DescribeHandGrasps(const HandGrasps& search, int wanted, double time_limit_s);
+
+}  // namespace fcgrasp::hand
