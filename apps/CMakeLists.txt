@@ -17,7 +17,7 @@ target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp_apps fcgrasp_bench)
 fcgrasp_warnings(fcgrasp_pipeline_linked)
 # The hand library where this build has it (hand/CMakeLists.txt): plan --hand.
 if(TARGET fcgrasp::hand)
-  target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp::hand)
+  target_link_libraries(fcgrasp_pipeline_linked PUBLIC fcgrasp::hand fcgrasp_bench_hand)
   target_compile_definitions(fcgrasp_pipeline_linked PRIVATE FCGRASP_WITH_HAND)
 endif()
 
@@ -31,7 +31,7 @@ set_target_properties(fcgrasp_pipeline PROPERTIES
   PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FCGRASP_PLUGIN_DIR})
 target_link_libraries(fcgrasp_pipeline PRIVATE fcgrasp_bench fcgrasp::pcl fcgrasp::core)
 if(TARGET fcgrasp::hand)
-  target_link_libraries(fcgrasp_pipeline PRIVATE fcgrasp::hand)
+  target_link_libraries(fcgrasp_pipeline PRIVATE fcgrasp::hand fcgrasp_bench_hand)
   target_compile_definitions(fcgrasp_pipeline PRIVATE FCGRASP_WITH_HAND)
 endif()
 fcgrasp_warnings(fcgrasp_pipeline)

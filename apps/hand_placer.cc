@@ -23,10 +23,11 @@ class LibraryHand final : public HandPlacer {
   int fingers() const override { return static_cast<int>(model_.fingers().size()); }
 
   HandSearch Search(const ObjectModel& object, const SynthesisOptions& options,
+                    const Eigen::Matrix3Xd& obstacle,
                     const std::optional<Eigen::Vector4d>& table) const override {
     hand::PlacementOptions placement;
     placement.collision.table = table;
-    hand::HandGrasps found = hand::PlanHandGrasps(object, options, model_, placement);
+    hand::HandGrasps found = hand::PlanHandGrasps(object, options, model_, placement, &obstacle);
     HandSearch out;
     out.summary = hand::DescribeHandGrasps(found, options.grasps, options.time_limit_s);
     out.tried = found.tried;

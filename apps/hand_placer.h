@@ -50,10 +50,11 @@ class HandPlacer {
   virtual const std::string& name() const = 0;
   /// Its fingertips, one per finger: a grasp needs as many contacts.
   virtual int fingers() const = 0;
-  /// Up to options.grasps grasps of `object` the hand reaches free of collisions with its
-  /// points and with `table` (n . x + d = 0, the object on its positive side) when given,
-  /// within options.time_limit_s for planning and placing together.
+  /// Up to options.grasps grasps of `object` the hand reaches free of collisions with
+  /// `obstacle` (the object at full resolution) and with `table` (n . x + d = 0, the object on
+  /// its positive side) when given, within options.time_limit_s for planning and placing.
   virtual HandSearch Search(const ObjectModel& object, const SynthesisOptions& options,
+                            const Eigen::Matrix3Xd& obstacle,
                             const std::optional<Eigen::Vector4d>& table) const = 0;
 };
 

@@ -19,7 +19,8 @@ constexpr const char* kUsage =
     "  check   decide force closure exactly for the grasps of a JSON file (fcgrasp check --help)\n"
     "  bench   reproduce the paper's tables next to the classic method (fcgrasp bench --help),\n"
     "          or measure the front end on ../shared/data (fcgrasp bench frontend --help)\n"
-    "          and single depth views of it (fcgrasp bench singleview --help)\n";
+    "          and single depth views of it (fcgrasp bench singleview --help),\n"
+    "          or the reference hand on its meshes (fcgrasp bench hand --help)\n";
 
 }  // namespace
 
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
       }
       if (!args.empty() && args[0] == "singleview") {
         return fcgrasp::apps::Pipeline().run_bench_singleview(args, std::cout, std::cerr);
+      }
+      if (!args.empty() && args[0] == "hand") {
+        return fcgrasp::apps::Pipeline().run_bench_hand(args, std::cout, std::cerr);
       }
       return fcgrasp::bench::RunBenchPaper(args, std::cout, std::cerr);
     }

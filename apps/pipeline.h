@@ -26,6 +26,9 @@ struct PipelineFunctions {
                             std::ostream& err);
   int (*run_bench_singleview)(const std::vector<std::string>& args, std::ostream& out,
                               std::ostream& err);
+  /// `fcgrasp bench hand` (bench/hand_bench.h), or a line saying this build has no hand.
+  int (*run_bench_hand)(const std::vector<std::string>& args, std::ostream& out,
+                        std::ostream& err);
   /// LoadHandPlacer (hand_placer.h): the hand library, for `plan --hand`.
   std::unique_ptr<HandPlacer> (*load_hand)(const std::string& path,
                                            const std::vector<std::string>& tips);

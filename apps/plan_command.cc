@@ -742,8 +742,10 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     // "no grasp exists" is about the object.
     if (hand) {
       progress.Step("planning grasps and placing the hand");
-      HandSearch search =
-          hand->Search(*object, options, report.pipeline ? report.pipeline->table : std::nullopt);
+      // A file's object at full resolution, or the built-in object's own points.
+      const Eigen::Matrix3Xd& obstacle = report.pipeline ? prepared.object_points : object->points();
+      HandSearch search = hand->Search(*object, options, obstacle,
+                                       report.pipeline ? report.pipeline->table : std::nullopt);
       report.hand_summary = search.summary;
       result = std::move(search.result);
       report.hands = std::move(search.hands);

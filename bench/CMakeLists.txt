@@ -13,6 +13,15 @@ target_link_libraries(fcgrasp_bench PRIVATE CGAL::CGAL)
 set_target_properties(fcgrasp_bench PROPERTIES POSITION_INDEPENDENT_CODE ON)
 fcgrasp_warnings(fcgrasp_bench)
 
+# `fcgrasp bench hand`: the hand library's bench, reached through the pipeline plugin
+# (apps/pipeline.h) where this build has the hand library.
+if(TARGET fcgrasp::hand)
+  add_library(fcgrasp_bench_hand STATIC hand_bench.cc)
+  target_link_libraries(fcgrasp_bench_hand PUBLIC fcgrasp_bench fcgrasp::hand)
+  set_target_properties(fcgrasp_bench_hand PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  fcgrasp_warnings(fcgrasp_bench_hand)
+endif()
+
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(fcgrasp_micro_benchmarks micro_benchmarks.cc)

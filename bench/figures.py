@@ -4,8 +4,9 @@
 Runs, in this order, on the build in BUILD (default build/):
   1. `fcgrasp bench paper` three times (the ratio of means, the thread speed-up and the times
      per grasp are the median of the three runs; everything else is the first run's);
-  2. `fcgrasp bench frontend` and `fcgrasp bench singleview` once each (their figures are counts
-     over fixed seeds: a rerun gives the same counts, only the times move);
+  2. `fcgrasp bench frontend`, `fcgrasp bench singleview` and `fcgrasp bench hand` once each
+     (the first two's figures are counts over fixed seeds: a rerun gives the same counts, only
+     the times move; the hand bench's counts are what fits in its time limits);
   3. the Python module's benchmark (bench/python/python_bench.py) once;
   4. the nodelet's latency bench (ros/bench/run_latency_bench.sh) once;
   5. the whole process `fcgrasp plan --object sphere --grasps 20000 --json FILE` 8 times on one
@@ -155,12 +156,12 @@ def main():
     classic_us = statistics.median(p["per_grasp_us"]["classic"]["mean"] for p in papers)
 
     # 2. Front end and single views.
-    texts = {"frontend": "", "singleview": ""}
+    texts = {"frontend": "", "singleview": "", "hand": ""}
     have_data = os.path.isdir(os.path.join(ROOT, args.data, "ycb"))
     if not have_data:
-        print("figures: SKIPPED: no shared data at %s (bench frontend, bench singleview)" %
+        print("figures: SKIPPED: no shared data at %s (bench frontend, singleview, hand)" %
               args.data)
-    for bench in ("frontend", "singleview") if have_data else ():
+    for bench in ("frontend", "singleview", "hand") if have_data else ():
         text, s = run([fcgrasp, "bench", bench, "--data", args.data, "--json",
                        os.path.join(out_dir, bench + ".json")] + quick,
                       os.path.join(out_dir, bench + ".txt"))
@@ -210,9 +211,10 @@ def main():
              "- `fcgrasp bench paper` runs %d time(s). The ratio of means (ours over the classic "
              "method on the same input), the 2-thread speed-up and the mean times per grasp are "
              "the median of the runs; the rest is the first run's." % len(papers),
-             "- `fcgrasp bench frontend`, `fcgrasp bench singleview`, the Python bench and the "
-             "latency bench run once. Their counts come from fixed seeds (a rerun gives the same "
-             "counts); their times are one run's.",
+             "- `fcgrasp bench frontend`, `fcgrasp bench singleview`, `fcgrasp bench hand`, the "
+             "Python bench and the latency bench run once. Their counts come from fixed seeds (a "
+             "rerun gives the same counts; the hand bench's are what fits in its 1 s per object); "
+             "their times are one run's.",
              "- The whole process (`fcgrasp plan --object sphere --grasps %d --json FILE`, the "
              "JSON to a file on disk in build/figures/) runs %d times per thread count; grasps "
              "per second divide the grasps by the mean wall time, the median beside it." %
@@ -249,7 +251,8 @@ def main():
     lines.append("What each bench prints of its own targets:")
     lines.append("")
     for name, text in [("bench paper", paper_texts[0]), ("bench frontend", texts["frontend"]),
-                       ("bench singleview", texts["singleview"]), ("latency", texts["latency"])]:
+                       ("bench singleview", texts["singleview"]), ("bench hand", texts["hand"]),
+                       ("latency", texts["latency"])]:
         for t in target_lines(text):
             lines.append("- %s: %s" % (name, t))
     lines += ["", "## Outputs", ""]
@@ -257,6 +260,7 @@ def main():
         sections.append(block("fcgrasp bench paper, run %d" % (r + 1), text))
     sections.append(block("fcgrasp bench frontend", texts["frontend"]))
     sections.append(block("fcgrasp bench singleview", texts["singleview"]))
+    sections.append(block("fcgrasp bench hand", texts["hand"]))
     sections.append(block("Python bench", texts["python"]))
     sections.append(block("latency bench (ros/bench/run_latency_bench.sh)", texts["latency"]))
     sections.append(block("whole process", json.dumps(whole + ([scan_whole] if scan_whole else []),

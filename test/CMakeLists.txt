@@ -128,6 +128,14 @@ add_test(NAME bench_singleview_quick
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_singleview_quick
           -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_singleview_quick_test.cmake)
 set_tests_properties(bench_singleview_quick PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: no shared data")
+if(TARGET fcgrasp::hand)
+  add_test(NAME bench_hand_quick
+    COMMAND ${CMAKE_COMMAND} -DFCGRASP=$<TARGET_FILE:fcgrasp> -DDATA=${PROJECT_SOURCE_DIR}/../shared/data
+            -DHAND=${PROJECT_SOURCE_DIR}/data/hands/allegro_left.urdf
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_hand_quick
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_hand_quick_test.cmake)
+  set_tests_properties(bench_hand_quick PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: no shared data")
+endif()
 
 # The Python module's tests (pytest, Debian's python3-pytest and python3-numpy), one CTest test
 # per file, against the module in the build tree (build/python) and the tool beside it.

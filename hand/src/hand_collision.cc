@@ -12,14 +12,24 @@
 namespace fcgrasp::hand {
 namespace {
 
-// The object points within `margin` of the box (its frame's half sizes grown by the margin).
+// The object points within `margin` of the box (its frame's half sizes grown by the margin);
+// with `first_only`, 1 at the first such point. A point beyond the grown box's circumscribed
+// sphere is outside it: that test (a squared distance) settles most points before the box's
+// frame is computed. Against the 30,000 to 100,000 vertices of a YCB mesh, instead of the planner's
+// 3,000 points, most of a placement's time went to these scans.
 int PointsIn(const LinkBox& box, const Eigen::Isometry3d& pose, const Eigen::Matrix3Xd& points,
-             double margin) {
+             double margin, bool first_only) {
   const Eigen::Isometry3d to_box = pose.inverse();
   const Eigen::Array3d half = 0.5 * box.size.array() + margin;
+  const Eigen::Vector3d centre = pose.translation();
+  const double reach2 = half.matrix().squaredNorm();
   int inside = 0;
   for (Eigen::Index i = 0; i < points.cols(); ++i) {
-    inside += ((to_box * points.col(i)).array().abs() <= half).all() ? 1 : 0;
+    if ((points.col(i) - centre).squaredNorm() > reach2) continue;
+    if (((to_box * points.col(i)).array().abs() <= half).all()) {
+      ++inside;
+      if (first_only) return inside;
+    }
   }
   return inside;
 }
@@ -62,8 +72,8 @@ std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlaceme
   std::ostringstream why;
   for (size_t b = 0; b < boxes.size(); ++b) {
     const double margin = boxes[b].distal ? 0.0 : o.clearance;
-    const int inside = PointsIn(boxes[b], pose[b], object, margin);
-    if (inside > 0) {
+    if (PointsIn(boxes[b], pose[b], object, margin, true) > 0) {
+      const int inside = PointsIn(boxes[b], pose[b], object, margin, false);  // for the message
       why << "link '" << boxes[b].link << "' " << (boxes[b].distal ? "meets" : "comes within the clearance of")
           << " the object (" << inside << " points)";
       return Collision{why.str(), boxes[b].finger};
@@ -77,7 +87,11 @@ std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlaceme
     const Eigen::Vector3d centre = placement.palm * hand.TipCentre(static_cast<int>(f), placement.joints[f]);
     const double inner = finger.tip_radius - o.penetration;
     int inside = 0;
-    for (Eigen::Index i = 0; i < object.cols(); ++i) inside += (object.col(i) - centre).norm() < inner ? 1 : 0;
+    // Squared distances, against inner^2 when inner > 0 (a negative inner holds nothing).
+    const double inner2 = inner > 0 ? inner * inner : -1.0;
+    for (Eigen::Index i = 0; i < object.cols(); ++i) {
+      inside += (object.col(i) - centre).squaredNorm() < inner2 ? 1 : 0;
+    }
     if (inside > 0) {
       why << "fingertip '" << finger.tip_link << "' sinks into the object (" << inside << " points)";
       return Collision{why.str(), static_cast<int>(f)};

@@ -21,7 +21,9 @@ std::string KindOf(const std::string& why) {
 }  // namespace
 
 HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
-                          const HandModel& hand, const PlacementOptions& placement) {
+                          const HandModel& hand, const PlacementOptions& placement,
+                          const Eigen::Matrix3Xd* obstacle) {
+  if (!obstacle) obstacle = &object.points();
   if (options.fingers != static_cast<int>(hand.fingers().size())) {
     throw std::invalid_argument("the planner's " + std::to_string(options.fingers) +
                                 " fingers are not the hand's " +
@@ -56,7 +58,7 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
       std::string why;
       ++out.tried;
       if (std::optional<HandPlacement> placed =
-              PlaceHand(hand, points, normals, placement, &object.points(), &why)) {
+              PlaceHand(hand, points, normals, placement, obstacle, &why)) {
         if (kept.empty()) out.first_s = elapsed();
         kept.push_back(grasp);
         out.placements.push_back(std::move(*placed));

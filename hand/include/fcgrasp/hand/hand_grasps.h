@@ -33,11 +33,15 @@ struct HandGrasps {
   double first_s = 0.0;
 };
 
-/// Up to options.grasps grasps of `object` that `hand` reaches free of collisions with the
-/// object's points (and placement.collision's table), within options.time_limit_s for planning
-/// and placing together. options.fingers must be the hand's (std::invalid_argument otherwise).
+/// Up to options.grasps grasps of `object` that `hand` reaches free of collisions with
+/// `obstacle` (default: the object's own points; pass the object at full resolution when the
+/// model is a downsampled region of it: on the YCB apple a link that cleared 3,000 points met one
+/// of the mesh's vertices) and placement.collision's table, within options.time_limit_s for
+/// planning and placing together. options.fingers must be the hand's (std::invalid_argument
+/// otherwise).
 HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
-                          const HandModel& hand, const PlacementOptions& placement = {});
+                          const HandModel& hand, const PlacementOptions& placement = {},
+                          const Eigen::Matrix3Xd* obstacle = nullptr);
 
 /// "the hand reached 3 of the 40 planned grasps tried (the others: 30 reached only with a link
 /// in collision, 7 out of the fingers' reach)", the time limit named when it ran out.

@@ -239,6 +239,9 @@ struct PreparedObject {
   /// torque reference does not move when the region is cropped (DESIGN.md conventions).
   Eigen::Vector3d torque_reference = Eigen::Vector3d::Zero();
   double torque_scale = 1.0;
+  /// The whole object at full resolution (seen and predicted points, before the crop and the
+  /// downsampling): what a hand placed on the planner's points must not collide with.
+  Eigen::Matrix3Xd object_points;
   PipelineReport report;
 };
 

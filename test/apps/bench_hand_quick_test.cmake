@@ -1,0 +1,37 @@
+# Runs `fcgrasp bench hand --quick` on ../shared/data (skipped, with a message, without it) and
+# checks what it writes: the pooled figures of both variants, and that every hand grasp it
+# placed passed the checks made apart from the search (forward kinematics, joint limits, exact
+# force closure, collisions with the mesh's vertices).
+if(NOT IS_DIRECTORY ${DATA}/ycb)
+  message(STATUS "SKIPPED: no shared data at ${DATA} (ycb/ missing)")
+  return()
+endif()
+file(MAKE_DIRECTORY ${OUT})
+execute_process(COMMAND ${FCGRASP} bench hand --quick --data ${DATA} --hand ${HAND}
+                        --json ${OUT}/hand.json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fcgrasp bench hand --quick: exit ${rc}\n${out}${err}")
+endif()
+message(STATUS "${out}")
+file(READ ${OUT}/hand.json json)
+foreach(path "pooled free objects" "pooled free placed" "pooled table objects"
+        "pooled table failed_checks" "objects 0 tried" "checks_pass")
+  separate_arguments(keys UNIX_COMMAND "${path}")
+  string(JSON v GET "${json}" ${keys})
+  if(v STREQUAL "")
+    message(FATAL_ERROR "hand.json lacks ${path}")
+  endif()
+endforeach()
+string(JSON objects GET "${json}" pooled free objects)
+if(NOT objects EQUAL 2)
+  message(FATAL_ERROR "bench hand --quick ran ${objects} objects, not 2")
+endif()
+string(JSON tried GET "${json}" objects 0 tried)
+if(tried LESS 1)
+  message(FATAL_ERROR "bench hand --quick tried no planned grasp on the first object")
+endif()
+string(JSON pass GET "${json}" checks_pass)
+if(NOT pass)
+  message(FATAL_ERROR "a hand grasp failed a check:\n${out}")
+endif()
