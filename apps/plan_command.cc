@@ -345,7 +345,7 @@ void WritePlanJson(std::ostream& out, const PlanReport& r) {
                           {"completion_reason", p.completion_reason}});
   }
   // With a hand, fewer grasps than asked for are the hand's doing: its search says why.
-  const bool hand_short = !r.hand_path.empty() &&
+  const bool hand_short = !r.hand_path.empty() && r.hand_tried > 0 &&
                           static_cast<int>(r.result->grasps.size()) < r.options.grasps;
   j.Member("stop_reason", hand_short ? r.hand_summary : Describe(r.result->stop_reason, r.options));
   j.Finish();
@@ -647,6 +647,20 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return 2;
     }
     options.fingers = hand->fingers();
+    try {
+      // The options again, with the hand's fingers (--max-predicted, the exact checker's size).
+      ValidatePlanOptions(options, front);
+      if (verify && options.fingers * options.cone_edges > kMaxHullWrenches) {
+        throw UsageError("--verify needs the hull of fingers x edges = " +
+                         std::to_string(options.fingers * options.cone_edges) +
+                         " wrenches, more than the " + std::to_string(kMaxHullWrenches) +
+                         " accepted");
+      }
+    } catch (const std::exception& e) {
+      err << "fcgrasp plan: --hand " << hand_path << " (" << hand->fingers()
+          << " fingertips): " << e.what() << "\n";
+      return 2;
+    }
   } else if (!hand_tips.empty()) {
     err << "fcgrasp plan: --hand-tips needs --hand (see fcgrasp plan --help)\n";
     return 2;
@@ -970,7 +984,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return 3;
     }
   }
-  if (result.grasps.empty() && hand) {
+  if (result.grasps.empty() && hand && report.hand_tried > 0) {
     summary << "no grasp the hand reaches: " << report.hand_summary << "\n";
     return 1;
   }

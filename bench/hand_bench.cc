@@ -175,7 +175,19 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
     return 2;
   }
   std::sort(meshes.begin(), meshes.end());
-  if (quick) meshes.resize(std::min<size_t>(2, meshes.size()));
+  if (quick) {
+    // Two of the meshes the hand reached within 1 s when it came in, so that the checks see
+    // placements.
+    std::vector<std::filesystem::path> some;
+    for (const auto& m : meshes) {
+      const std::string stem = m.stem().string();
+      if (stem.find("banana") != std::string::npos || stem.find("bleach") != std::string::npos) {
+        some.push_back(m);
+      }
+    }
+    meshes = some.empty() ? std::vector<std::filesystem::path>(meshes.begin(), meshes.begin() + 1)
+                          : some;
+  }
   constexpr int kGrasps = 5;
   out << "== " << hand->name() << " (" << hand_path << ") on " << meshes.size()
       << " YCB meshes, " << seconds << " s and at most " << kGrasps
@@ -233,7 +245,11 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
     for (double t : p.first) mean += t / static_cast<double>(p.first.size());
     // The median over every object, one without a grasp counting as never; the mean and the
     // 95th percentile over those with one.
-    const double median = Quantile(p.first_all, 0.5), p95 = Quantile(p.first, 0.95);
+    std::vector<double> all = p.first_all;  // the lower middle: no interpolation with "never"
+    std::sort(all.begin(), all.end());
+    const double median = all.empty() ? std::numeric_limits<double>::infinity()
+                                      : all[(all.size() - 1) / 2];
+    const double p95 = Quantile(p.first, 0.95);
     const bool five_ok = 10 * p.with_five >= 9 * p.objects;
     const bool first_ok = median <= 0.2;
     checks_ok = checks_ok && p.failed == 0;
@@ -253,9 +269,9 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
                                     {"with_five", p.with_five},
                                     {"placed", p.placed},
                                     {"failed_checks", p.failed},
-                                    {"first_mean_s", mean},
+                                    {"first_mean_s", p.first.empty() ? ordered_json() : ordered_json(mean)},
                                     {"first_median_s", std::isfinite(median) ? ordered_json(median) : ordered_json()},
-                                    {"first_p95_s", p95},
+                                    {"first_p95_s", p.first.empty() ? ordered_json() : ordered_json(p95)},
                                     {"grasps_per_s", p.seconds > 0 ? p.placed / p.seconds : 0.0},
                                     {"targets", {{"five_grasps", five_ok}, {"first_grasp", first_ok}}}};
   }

@@ -37,10 +37,12 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   out.first_s = std::numeric_limits<double>::infinity();
   std::vector<Grasp> kept;
   // Each hand placement costs a few tenths of a second, a grasp's search microseconds: ask for
-  // a few per grasp wanted, and twice as many each time they run out.
-  int request = std::max(8, 4 * wanted);
+  // a few per grasp wanted, and twice as many each time they run out, up to kMaxRequest (an
+  // unlimited time on an object the hand never reaches stops there).
+  constexpr long kMaxRequest = 1L << 20;
+  long request = std::min(kMaxRequest, std::max(8L, 4L * wanted));
   while (true) {
-    options.grasps = request;
+    options.grasps = static_cast<int>(request);
     options.time_limit_s = std::max(1e-3, limit - elapsed());
     SynthesisResult planned = PlanGrasps(object, options);
     const int found = static_cast<int>(planned.grasps.size());
@@ -67,15 +69,19 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
       }
     }
     const bool enough = static_cast<int>(kept.size()) >= wanted;
-    const bool exhausted = found < request;  // the planner stopped at one of its limits
+    // The planner ran out of time re-finding the grasps (each call searches from the first), or
+    // stopped at another of its limits, or the requests reached their cap.
+    const bool planner_timed_out = planned.stop_reason == StopReason::kTimeLimit;
+    const bool exhausted = found < request || request >= kMaxRequest;
     if (enough || exhausted || out.out_of_time || elapsed() > limit) {
-      out.out_of_time = out.out_of_time || (!enough && !exhausted && elapsed() > limit);
+      out.out_of_time =
+          !enough && (out.out_of_time || planner_timed_out || (!exhausted && elapsed() > limit));
       planned.grasps = std::move(kept);
       planned.stats.elapsed_ms = 1000 * elapsed();  // the placements too: what the user waited
       out.result = std::move(planned);
       return out;
     }
-    request *= 2;
+    request = std::min(kMaxRequest, 2 * request);
   }
 }
 

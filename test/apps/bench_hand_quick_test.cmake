@@ -1,7 +1,10 @@
 # Runs `fcgrasp bench hand --quick` on ../shared/data (skipped, with a message, without it) and
-# checks what it writes: the pooled figures of both variants, and that every hand grasp it
-# placed passed the checks made apart from the search (forward kinematics, joint limits, exact
-# force closure, collisions with the mesh's vertices).
+# checks what it writes: the pooled figures of both variants, planned grasps tried on each
+# object, and that every hand grasp it placed passed the checks made apart from the search
+# (forward kinematics, joint limits, exact force closure, collisions with the mesh's vertices).
+# Within its 1 s per object it places one grasp on the banana at most (none under the
+# sanitizers, which run several times slower): plan_hand_test checks placements on the sphere in
+# every build.
 if(NOT IS_DIRECTORY ${DATA}/ycb)
   message(STATUS "SKIPPED: no shared data at ${DATA} (ycb/ missing)")
   return()

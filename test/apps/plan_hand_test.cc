@@ -44,8 +44,9 @@ Eigen::Vector3d Vec(const json& v) {
 
 TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
   const std::string path = ::testing::TempDir() + "/plan_hand.json";
+  // A generous limit: the instrumented build places several times slower.
   const PlanRun r = Plan({"--object", "sphere", "--hand", kHand, "--grasps", "2", "--seed", "3",
-                          "--json", path});
+                          "--time-limit", "300", "--json", path});
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_THAT(r.out, HasSubstr("hand fcgrasp_reference_hand_left: the hand reached 2 of the"));
   EXPECT_THAT(r.out, HasSubstr("hand: tips"));
@@ -118,11 +119,39 @@ TEST(PlanHandTest, AFileThatIsNoHandOrTheWrongFingerCountExitsTwoNamingIt) {
   EXPECT_THAT(r.err, HasSubstr("no_such_link"));
 }
 
+// Where the planner itself finds nothing (one flat face: every cone in one half-space), the
+// hand was tried on nothing, and the planner's own reason is what the user reads.
+TEST(PlanHandTest, WithoutAPlannedGraspThePlannersReasonIsGiven) {
+  const std::string path = ::testing::TempDir() + "/plan_hand_face.xyz";
+  {
+    std::ofstream f(path);
+    for (int i = 0; i < 20; ++i) {
+      for (int j = 0; j < 20; ++j) f << i * 0.01 << ' ' << j * 0.01 << " 0 0 0 1\n";
+    }
+  }
+  const std::string json_path = ::testing::TempDir() + "/plan_hand_face.json";
+  const PlanRun r = Plan({path, "--hand", kHand, "--json", json_path});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("no force-closure grasp exists: every friction cone"));
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("0 of the 0")));
+  const json j = cli::ParseJson(ReadFile(json_path));
+  EXPECT_EQ(j.at("hand").at("grasps_tried").get<int>(), 0);
+  EXPECT_THAT(j.at("stop_reason").get<std::string>(), ::testing::Not(HasSubstr("the hand reached")));
+}
+
 // A search that runs out of time says how far the hand got, and exits 1 when it reached none.
 TEST(PlanHandTest, NoGraspReachedWithinTheTimeLimitSaysSo) {
   const PlanRun r = Plan({"--object", "sphere", "--hand", kHand, "--grasps", "50", "--time-limit",
                           "0.05"});
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.code << r.err;
   EXPECT_THAT(r.out, HasSubstr("the time limit of 0.05 s ran out (--time-limit)")) << r.out << r.err;
+  const json j = [&] {
+    const std::string path = ::testing::TempDir() + "/plan_hand_limit.json";
+    Plan({"--object", "sphere", "--hand", kHand, "--grasps", "50", "--time-limit", "0.05", "--json",
+          path});
+    return cli::ParseJson(ReadFile(path));
+  }();
+  EXPECT_THAT(j.at("stop_reason").get<std::string>(), HasSubstr("the time limit of 0.05 s ran out"));
   if (r.code == 1) {
     EXPECT_THAT(r.out, HasSubstr("no grasp the hand reaches: "));
   }
