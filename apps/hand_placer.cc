@@ -2,9 +2,12 @@
 // library (a catkin workspace's) says so.
 #include "apps/hand_placer.h"
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #ifdef FCGRASP_WITH_HAND
+#include "fcgrasp/hand/hand_collision.h"
 #include "fcgrasp/hand/hand_grasps.h"
 #include "fcgrasp/hand/hand_model.h"
 #include "fcgrasp/hand/hand_placement.h"
@@ -31,23 +34,41 @@ class LibraryHand final : public HandPlacer {
     HandSearch out;
     out.summary = hand::DescribeHandGrasps(found, options.grasps, options.time_limit_s);
     out.tried = found.tried;
-    for (const hand::HandPlacement& p : found.placements) out.hands.push_back(Describe(p));
+    for (size_t g = 0; g < found.placements.size(); ++g) {
+      out.hands.push_back(Describe(object, found.result.grasps[g], found.placements[g], obstacle));
+    }
     out.result = std::move(found.result);
     return out;
   }
 
  private:
-  PlacedHand Describe(const hand::HandPlacement& placed) const {
+  PlacedHand Describe(const ObjectModel& object, const Grasp& grasp,
+                      const hand::HandPlacement& placed, const Eigen::Matrix3Xd& obstacle) const {
     PlacedHand out;
     out.palm = placed.palm;
-    out.tip_error = placed.tip_error;
-    for (int f : placed.finger) out.tips.push_back(model_.fingers()[static_cast<size_t>(f)].tip_link);
+    out.fingers.resize(model_.fingers().size());
+    for (size_t c = 0; c < placed.finger.size(); ++c) {
+      const int f = placed.finger[c];
+      const hand::Finger& finger = model_.fingers()[static_cast<size_t>(f)];
+      const int i = grasp.contacts[c];
+      const Eigen::Vector3d target =
+          object.points().col(i) + finger.tip_radius * object.normals().col(i);
+      out.fingers[static_cast<size_t>(f)] = {
+          finger.tip_link, static_cast<int>(c),
+          (placed.palm * model_.TipCentre(f, placed.joints[static_cast<size_t>(f)]) - target).norm()};
+    }
+    out.limit_margin = std::numeric_limits<double>::infinity();
     for (size_t f = 0; f < model_.fingers().size(); ++f) {
       const hand::Finger& finger = model_.fingers()[f];
+      const Eigen::VectorXd& q = placed.joints[f];
       for (size_t j = 0; j < finger.joints.size(); ++j) {
-        out.joints.emplace_back(finger.joints[j], placed.joints[f](static_cast<Eigen::Index>(j)));
+        const Eigen::Index k = static_cast<Eigen::Index>(j);
+        out.joints.emplace_back(finger.joints[j], q(k));
+        out.limit_margin =
+            std::min({out.limit_margin, q(k) - finger.lower(k), finger.upper(k) - q(k)});
       }
     }
+    out.clearance = hand::SmallestClearance(model_, placed, obstacle);
     return out;
   }
 

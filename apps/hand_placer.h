@@ -22,13 +22,22 @@ namespace fcgrasp::apps {
 struct PlacedHand {
   /// The hand's root link (its palm) in the object's frame.
   Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
-  /// Per contact, in the grasp's order: the tip link that touches it.
-  std::vector<std::string> tips;
+  /// Per finger, in the hand's order: its tip link, the contact it touches (its position in the
+  /// grasp's contacts) and the distance of its sphere's centre from that contact's p + r n
+  /// (input units).
+  struct Finger {
+    std::string tip_link;
+    int contact = -1;
+    double tip_error = 0.0;
+  };
+  std::vector<Finger> fingers;
   /// Every moving joint, finger by finger from the root: its name and value (radians, or metres
   /// for a prismatic joint).
   std::vector<std::pair<std::string, double>> joints;
-  /// Largest distance of a fingertip sphere's centre from its target (input units).
-  double tip_error = 0.0;
+  /// The smallest distance of a joint from either of its limits.
+  double limit_margin = 0.0;
+  /// The smallest distance from the object's points to the palm and the non-distal links.
+  double clearance = 0.0;
 };
 
 /// What `plan --hand` found (hand_grasps.h's PlanHandGrasps).

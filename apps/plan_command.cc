@@ -70,39 +70,56 @@ std::vector<std::string> SplitNames(const std::string& flag, const std::string& 
 std::string HandText(const PlacedHand& h) {
   std::ostringstream s;
   s << "hand: tips";
-  for (const std::string& tip : h.tips) s << ' ' << tip;
+  double error = 0.0;
+  for (size_t c = 0; c < h.fingers.size(); ++c) {
+    for (const PlacedHand::Finger& f : h.fingers) {
+      if (f.contact == static_cast<int>(c)) s << ' ' << f.tip_link;
+    }
+  }
+  for (const PlacedHand::Finger& f : h.fingers) error = std::max(error, f.tip_error);
   const Eigen::Vector3d p = h.palm.translation();
   s << "; palm at (" << Fixed(p.x(), 4) << ", " << Fixed(p.y(), 4) << ", " << Fixed(p.z(), 4)
-    << "); tips within " << Fixed(1000 * h.tip_error, 2) << " mm of their contacts";
+    << "); tips within " << Fixed(1000 * error, 2) << " mm of their contacts; links "
+    << Fixed(1000 * h.clearance, 1) << " mm clear";
   return s.str();
 }
 
-// A placed hand as one JSON object on one line: the palm's pose (position, quaternion x y z w)
-// in the object's frame, the tip on each contact, every joint's value.
+// A placed hand as one JSON object on one line, DESIGN.md's card: the palm's pose (position,
+// quaternion x y z w) in the object's frame, every joint's value, each finger's tip link, the
+// contact it touches (its position in the grasp's contacts) and its tip's distance from it, the
+// smallest joint-limit margin and the links' smallest clearance.
 void AppendHandJson(std::string* text, const PlacedHand& h) {
   const Eigen::Quaterniond q(h.palm.rotation());
-  text->append("{\"palm_position\":");
+  text->append("{\"palm_pose\":{\"position\":");
   cli::AppendJsonVector3(text, h.palm.translation());
-  text->append(",\"palm_orientation_xyzw\":[");
+  text->append(",\"orientation\":[");
   const double xyzw[4] = {q.x(), q.y(), q.z(), q.w()};
   for (int k = 0; k < 4; ++k) {
     if (k) text->push_back(',');
     cli::AppendJsonNumber(text, xyzw[k]);
   }
-  text->append("],\"tips\":[");
-  for (size_t c = 0; c < h.tips.size(); ++c) {
-    if (c) text->push_back(',');
-    text->append(nlohmann::json(h.tips[c]).dump());
-  }
-  text->append("],\"joints\":{");
+  text->append("]},\"joints\":{");
   for (size_t k = 0; k < h.joints.size(); ++k) {
     if (k) text->push_back(',');
     text->append(nlohmann::json(h.joints[k].first).dump());
     text->push_back(':');
     cli::AppendJsonNumber(text, h.joints[k].second);
   }
-  text->append("},\"tip_error\":");
-  cli::AppendJsonNumber(text, h.tip_error);
+  text->append("},\"fingers\":[");
+  for (size_t f = 0; f < h.fingers.size(); ++f) {
+    if (f) text->push_back(',');
+    text->append("{\"tip_link\":");
+    text->append(nlohmann::json(h.fingers[f].tip_link).dump());
+    text->append(",\"contact\":");
+    cli::AppendJsonNumber(text, static_cast<long long>(h.fingers[f].contact));
+    text->append(",\"tip_error_mm\":");
+    cli::AppendJsonNumber(text, 1000 * h.fingers[f].tip_error);
+    text->push_back('}');
+  }
+  text->append("],\"limit_margin_rad\":");
+  cli::AppendJsonNumber(text, h.limit_margin);
+  text->append(",\"clearance_mm\":");
+  cli::AppendJsonNumber(text, 1000 * h.clearance);
   text->push_back('}');
 }
 

@@ -3,7 +3,9 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/geometry/shape/box.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -110,6 +112,22 @@ std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlaceme
     }
   }
   return std::nullopt;
+}
+
+double SmallestClearance(const HandModel& hand, const HandPlacement& placement,
+                         const Eigen::Matrix3Xd& object) {
+  double best2 = std::numeric_limits<double>::infinity();
+  for (const LinkBox& box : hand.Boxes(placement.joints)) {
+    if (box.distal) continue;
+    const Eigen::Isometry3d to_box = (placement.palm * box.pose).inverse();
+    const Eigen::Array3d half = 0.5 * box.size.array();
+    for (Eigen::Index i = 0; i < object.cols(); ++i) {
+      const Eigen::Array3d outside =
+          ((to_box * object.col(i)).array().abs() - half).cwiseMax(0.0);
+      best2 = std::min(best2, outside.matrix().squaredNorm());
+    }
+  }
+  return std::sqrt(best2);
 }
 
 std::string FindCollision(const HandModel& hand, const HandPlacement& placement,

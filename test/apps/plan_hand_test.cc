@@ -59,44 +59,53 @@ TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
   const hand::HandModel model = hand::HandModel::FromUrdfFile(kHand);
   for (const json& g : j.at("grasps")) {
     const json& h = g.at("hand");
+    // DESIGN.md's card.
+    for (const char* key : {"palm_pose", "joints", "fingers", "limit_margin_rad", "clearance_mm"}) {
+      EXPECT_TRUE(h.contains(key)) << key;
+    }
     // The palm's pose, and each finger's joints by name, from the JSON.
-    const Eigen::Quaterniond q(h.at("palm_orientation_xyzw").at(3).get<double>(),
-                               h.at("palm_orientation_xyzw").at(0).get<double>(),
-                               h.at("palm_orientation_xyzw").at(1).get<double>(),
-                               h.at("palm_orientation_xyzw").at(2).get<double>());
+    const json& xyzw = h.at("palm_pose").at("orientation");
+    const Eigen::Quaterniond q(xyzw.at(3).get<double>(), xyzw.at(0).get<double>(),
+                               xyzw.at(1).get<double>(), xyzw.at(2).get<double>());
     EXPECT_NEAR(q.norm(), 1.0, 1e-9);
     Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
     palm.linear() = q.normalized().toRotationMatrix();
-    palm.translation() = Vec(h.at("palm_position"));
+    palm.translation() = Vec(h.at("palm_pose").at("position"));
     std::map<std::string, double> joints = h.at("joints").get<std::map<std::string, double>>();
     EXPECT_EQ(static_cast<int>(joints.size()), model.joint_count());
-    std::map<std::string, int> finger_of_tip;
-    for (size_t f = 0; f < model.fingers().size(); ++f) {
-      finger_of_tip[model.fingers()[f].tip_link] = static_cast<int>(f);
-    }
-    // Each contact's tip: a different finger each, its sphere's centre at p + r n, within
-    // joint limits.
-    std::set<std::string> used;
+    // Each finger on a different contact, its sphere's centre at p + r n, its joints within
+    // their limits; the smallest margin and the clearance as reported.
     const json& contacts = g.at("contacts");
-    ASSERT_EQ(h.at("tips").size(), contacts.size());
-    for (size_t c = 0; c < contacts.size(); ++c) {
-      const std::string tip = h.at("tips").at(c).get<std::string>();
-      ASSERT_TRUE(finger_of_tip.count(tip)) << tip;
-      EXPECT_TRUE(used.insert(tip).second) << tip << " touches two contacts";
-      const hand::Finger& finger = model.fingers()[static_cast<size_t>(finger_of_tip[tip])];
+    const json& fingers = h.at("fingers");
+    ASSERT_EQ(fingers.size(), model.fingers().size());
+    std::set<int> touched;
+    double margin = 1e9;
+    for (size_t f = 0; f < fingers.size(); ++f) {
+      const hand::Finger& finger = model.fingers()[f];
+      EXPECT_EQ(fingers.at(f).at("tip_link").get<std::string>(), finger.tip_link);
+      const int c = fingers.at(f).at("contact").get<int>();
+      ASSERT_GE(c, 0);
+      ASSERT_LT(c, static_cast<int>(contacts.size()));
+      EXPECT_TRUE(touched.insert(c).second) << "contact " << c << " touched twice";
       Eigen::VectorXd values(static_cast<Eigen::Index>(finger.joints.size()));
       for (size_t k = 0; k < finger.joints.size(); ++k) {
+        const Eigen::Index i = static_cast<Eigen::Index>(k);
         ASSERT_TRUE(joints.count(finger.joints[k])) << finger.joints[k];
-        values(static_cast<Eigen::Index>(k)) = joints[finger.joints[k]];
-        EXPECT_GE(values(static_cast<Eigen::Index>(k)), finger.lower(static_cast<Eigen::Index>(k)) - 1e-12);
-        EXPECT_LE(values(static_cast<Eigen::Index>(k)), finger.upper(static_cast<Eigen::Index>(k)) + 1e-12);
+        values(i) = joints[finger.joints[k]];
+        EXPECT_GE(values(i), finger.lower(i) - 1e-12);
+        EXPECT_LE(values(i), finger.upper(i) + 1e-12);
+        margin = std::min({margin, values(i) - finger.lower(i), finger.upper(i) - values(i)});
       }
-      const Eigen::Vector3d centre = palm * model.TipCentre(finger_of_tip[tip], values);
-      const Eigen::Vector3d p = Vec(contacts.at(c).at("position"));
-      const Eigen::Vector3d n = Vec(contacts.at(c).at("normal"));
-      EXPECT_LT((centre - (p + finger.tip_radius * n)).norm(), 1e-3 + 1e-9) << tip;
+      const Eigen::Vector3d centre = palm * model.TipCentre(static_cast<int>(f), values);
+      const Eigen::Vector3d p = Vec(contacts.at(static_cast<size_t>(c)).at("position"));
+      const Eigen::Vector3d n = Vec(contacts.at(static_cast<size_t>(c)).at("normal"));
+      const double off = (centre - (p + finger.tip_radius * n)).norm();
+      EXPECT_LT(off, 1e-3 + 1e-9) << finger.tip_link;
+      EXPECT_NEAR(fingers.at(f).at("tip_error_mm").get<double>(), 1000 * off, 1e-6);
     }
-    EXPECT_LE(h.at("tip_error").get<double>(), 1e-3);
+    EXPECT_NEAR(h.at("limit_margin_rad").get<double>(), margin, 1e-12);
+    // The search keeps the palm and proximal links 2 mm from the object.
+    EXPECT_GE(h.at("clearance_mm").get<double>(), 2.0 - 1e-9);
   }
 }
 

@@ -36,6 +36,12 @@ std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlaceme
                                         const CollisionOptions& options = {});
 
 /// FirstCollision's line, or "" when nothing collides.
+/// The smallest distance (input units) from `object`'s points to the palm's and the non-distal
+/// links' boxes of `placement`, 0 for a point inside one, +infinity without points or boxes: the
+/// margin the clearance test kept (distal links and tips touch the object by design).
+double SmallestClearance(const HandModel& hand, const HandPlacement& placement,
+                         const Eigen::Matrix3Xd& object);
+
 std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
                           const Eigen::Matrix3Xd& object, const CollisionOptions& options = {});
 
