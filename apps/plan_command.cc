@@ -946,7 +946,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     summary << " (" << Describe(result.stop_reason, options) << ")";
   }
   summary << "\n";
-  if (hand) summary << "hand " << report.hand_name << ": " << report.hand_summary << "\n";
+  if (hand && report.hand_tried > 0) {
+    summary << "hand " << report.hand_name << ": " << report.hand_summary << "\n";
+  }
   if (object->predicted_points() > 0 && !result.grasps.empty()) {
     long predicted = 0, contacts = 0;
     for (const Grasp& g : result.grasps) {

@@ -148,21 +148,26 @@ TEST(PlanHandTest, WithoutAPlannedGraspThePlannersReasonIsGiven) {
   EXPECT_THAT(j.at("stop_reason").get<std::string>(), ::testing::Not(HasSubstr("the hand reached")));
 }
 
-// A search that runs out of time says how far the hand got, and exits 1 when it reached none.
+// A search that runs out of time says so, exits 1 when it reached none, and its JSON's
+// stop_reason names the limit: the hand's summary when grasps were tried, the planner's own when
+// none was planned in time (as under the sanitizers, several times slower).
 TEST(PlanHandTest, NoGraspReachedWithinTheTimeLimitSaysSo) {
+  const std::string path = ::testing::TempDir() + "/plan_hand_limit.json";
   const PlanRun r = Plan({"--object", "sphere", "--hand", kHand, "--grasps", "50", "--time-limit",
-                          "0.05"});
+                          "0.05", "--json", path});
   EXPECT_TRUE(r.code == 0 || r.code == 1) << r.code << r.err;
-  EXPECT_THAT(r.out, HasSubstr("the time limit of 0.05 s ran out (--time-limit)")) << r.out << r.err;
-  const json j = [&] {
-    const std::string path = ::testing::TempDir() + "/plan_hand_limit.json";
-    Plan({"--object", "sphere", "--hand", kHand, "--grasps", "50", "--time-limit", "0.05", "--json",
-          path});
-    return cli::ParseJson(ReadFile(path));
-  }();
-  EXPECT_THAT(j.at("stop_reason").get<std::string>(), HasSubstr("the time limit of 0.05 s ran out"));
-  if (r.code == 1) {
-    EXPECT_THAT(r.out, HasSubstr("no grasp the hand reaches: "));
+  const json j = cli::ParseJson(ReadFile(path));
+  const std::string reason = j.at("stop_reason").get<std::string>();
+  if (j.at("hand").at("grasps_tried").get<int>() > 0) {
+    EXPECT_THAT(r.out, HasSubstr("the time limit of 0.05 s ran out (--time-limit)")) << r.out;
+    EXPECT_THAT(reason, HasSubstr("the time limit of 0.05 s ran out"));
+    if (r.code == 1) {
+      EXPECT_THAT(r.out, HasSubstr("no grasp the hand reaches: "));
+    }
+  } else {
+    EXPECT_EQ(r.code, 1);
+    EXPECT_THAT(reason, HasSubstr("time limit reached (0.05 s)"));
+    EXPECT_THAT(r.out, ::testing::Not(HasSubstr("0 of the 0"))) << r.out;
   }
 }
 
