@@ -723,6 +723,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       }
       load_ms = MsSince(t_load);
       try {
+        front.keep_object_points = hand != nullptr;  // the hand's obstacle
         prepared = Pipeline().prepare_views(views, front);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(input + ": " + e.what());

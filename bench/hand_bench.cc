@@ -46,7 +46,9 @@ Object LoadObject(const std::filesystem::path& path) {
   const Eigen::Vector3d lo = mesh.points.rowwise().minCoeff(), hi = mesh.points.rowwise().maxCoeff();
   mesh.points.colwise() += Eigen::Vector3d(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -lo.z());
   o.vertices = mesh.points;
-  o.prepared = frontend::PrepareObject(mesh, frontend::PipelineOptions());
+  frontend::PipelineOptions po;
+  po.keep_object_points = true;  // the hand's obstacle: the mesh at full resolution
+  o.prepared = frontend::PrepareObject(mesh, po);
   return o;
 }
 

@@ -133,6 +133,9 @@ struct PipelineOptions {
   /// Downsample the region to about this many points (0: keep all): one real point per voxel of
   /// a grid whose size is searched for, so every kept point has its full-resolution normal.
   int target_points = 3000;
+  /// Keep the whole object at full resolution in PreparedObject::object_points (a hand's
+  /// obstacle, `plan --hand`); off, nothing is copied (the nodelet never reads it).
+  bool keep_object_points = false;
   /// Estimate each estimated normal's error bound and orientation confidence
   /// (PreparedObject::uncertainty; pcl_frontend/src/normal_confidence.cc explains how), and mark
   /// a file's normals that disagree with the front end's orientation as unsure, so
@@ -240,7 +243,8 @@ struct PreparedObject {
   Eigen::Vector3d torque_reference = Eigen::Vector3d::Zero();
   double torque_scale = 1.0;
   /// The whole object at full resolution (seen and predicted points, before the crop and the
-  /// downsampling): what a hand placed on the planner's points must not collide with.
+  /// downsampling): what a hand placed on the planner's points must not collide with. Empty
+  /// unless PipelineOptions::keep_object_points.
   Eigen::Matrix3Xd object_points;
   PipelineReport report;
 };
