@@ -212,6 +212,9 @@ void SavePcd(const std::filesystem::path& path, const frontend::Surface& view) {
 // What the views of one object (or all) gave.
 struct Tally {
   int views = 0, views_with_grasps = 0, grasps = 0, holding = 0, planned_closing = 0;
+  // Grasps that hold with every contact, moved to the true surface, above the table clearance:
+  // where a finger can be (the planner keeps its contacts there on the model it plans on).
+  int holding_clear = 0;
   std::vector<double> contact_error_mm, seen_error_mm, predicted_error_mm, seconds;
   // Every planner point the completion predicted, in every view that completed (not only the
   // views with grasps): its distance to the true mesh and its normal's angle to the true face's.
@@ -227,6 +230,7 @@ struct Tally {
     views_with_grasps += t.views_with_grasps;
     grasps += t.grasps;
     holding += t.holding;
+    holding_clear += t.holding_clear;
     planned_closing += t.planned_closing;
     contact_error_mm.insert(contact_error_mm.end(), t.contact_error_mm.begin(), t.contact_error_mm.end());
     seen_error_mm.insert(seen_error_mm.end(), t.seen_error_mm.begin(), t.seen_error_mm.end());
@@ -259,6 +263,7 @@ struct Tally {
             {"views_with_grasps", views_with_grasps},
             {"grasps", grasps},
             {"hold_on_true_mesh", Hold()},
+            {"hold_above_table_clearance", grasps ? 1.0 * holding_clear / grasps : 0.0},
             {"force_closure_on_planned_model", grasps ? 1.0 * planned_closing / grasps : 1.0},
             {"contact_error_mm",
              {{"median", Median(contact_error_mm)}, {"p95", Quantile(contact_error_mm, 0.95)}}},
@@ -356,6 +361,9 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
     }
     const bool holds = checker.Check(GraspWrenches(real, h)).force_closure;
     t->holding += holds ? 1 : 0;
+    const double clearance = UserOptions().table_clearance;
+    const bool clear = (q.row(2).array() >= clearance).all();  // the table is z = 0
+    t->holding_clear += holds && clear ? 1 : 0;
     const size_t predicted = std::min<size_t>(
         4, static_cast<size_t>(std::count(g.observed.begin(), g.observed.end(), false)));
     ++t->by_predicted[predicted];
@@ -550,6 +558,11 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << "); those objects: "
       << eligible.holding << " of " << eligible.grasps << " = " << F(100 * eligible.Hold(), 1)
       << " % (on thin walls the true surface's nearest side is within the noise of either)\n"
+      << "all objects: " << all.holding_clear << " of " << all.grasps
+      << " grasps hold with every contact, moved to the true surface, at least the table "
+         "clearance (" << UserOptions().table_clearance << ") above the table = "
+      << F(all.grasps ? 100.0 * all.holding_clear / all.grasps : 0.0, 1)
+      << " % (a finger reaches no lower: reported)\n"
       << "box, cylinder and sphere-like (cracker box, mustard, bleach, apple): " << primitive.holding
       << " of " << primitive.grasps << " = " << F(100 * primitive.Hold(), 1)
       << " % (target >= 97: " << Met(primitive_ok) << ")\n"

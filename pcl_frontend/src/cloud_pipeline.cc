@@ -103,11 +103,11 @@ struct NormalEvidence {
   NormalUncertainty given;           // already known for every column (merged views)
   // A completed view: the first `seen` columns are the sensor's, the rest predicted; each
   // predicted column takes the confidence of the seen column it mirrors (origin >= 0) plus
-  // `predicted_error` (the mirror plane's uncertainty), or `predicted_error` alone (a
+  // its `predicted_error` (the mirror planes' uncertainty), or its `predicted_error` alone (a
   // primitive's fit) with full orientation confidence.
   Eigen::Index seen = -1;  // -1: every column is seen
   std::vector<int> origin;
-  double predicted_error = 0.0;
+  std::vector<double> predicted_error;  // per predicted column
   std::optional<Eigen::Vector4d> table;  // a removed table: heights n . x + d above it
   internal::Neighbourhoods neighbourhoods;  // the normal estimation's, of the seen columns
 };
@@ -230,7 +230,8 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
                                                  o.normal_neighbours, o.normal_radius, o.noise,
                                                  o.threads, &evidence.neighbourhoods);
     for (size_t k = 0; k < picked.size(); ++k) {
-      const double added = out.observed[k] ? 0.0 : evidence.predicted_error;
+      const int i = region[picked[k]];
+      const double added = out.observed[k] ? 0.0 : evidence.predicted_error[i - seen];
       if (query_of[k] < 0) {
         out.uncertainty.error(k) = added;
         continue;
@@ -321,7 +322,8 @@ void Complete(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
   source->resize(seen + added, -1);
   evidence->seen = seen;
   evidence->origin = shape.origin;
-  evidence->predicted_error = shape.normal_error;
+  evidence->predicted_error = shape.point_error;
+  evidence->predicted_error.resize(static_cast<size_t>(added), shape.normal_error);
   report->completion = shape.name;
   report->predicted_points = static_cast<int>(added);
   report->completion_free_space = shape.free_space;

@@ -149,7 +149,7 @@ int Best(const std::vector<CompletedShape>& shapes) {
   int best = -1;
   for (size_t k = 0; k < shapes.size(); ++k) {
     const CompletedShape& s = shapes[k];
-    if (!s.failure.empty()) continue;
+    if (!s.failure.empty() || s.name == "two symmetries") continue;  // chosen after (below)
     if (best < 0) {
       best = static_cast<int>(k);
       continue;
@@ -199,7 +199,20 @@ CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string
   const double seen = static_cast<double>(v.points.cols());
   candidates->clear();
   for (CompletedShape& s : shapes) Judge(&s, seen, candidates);
-  const int best = Best(shapes);
+  int best = Best(shapes);
+  // An object lying on its side (the horizontal image explains the view best) is taken as
+  // symmetric about both planes when their union explains the view: the horizontal image alone
+  // never predicts its far side (completion_symmetry.cc).
+  const auto explaining = [&](const char* name) {
+    for (size_t k = 0; k < shapes.size(); ++k) {
+      if (shapes[k].name == name && shapes[k].failure.empty()) return static_cast<int>(k);
+    }
+    return -1;
+  };
+  if (best >= 0 && shapes[static_cast<size_t>(best)].name == "horizontal symmetry" &&
+      explaining("symmetry") >= 0 && explaining("two symmetries") >= 0) {
+    best = explaining("two symmetries");
+  }
   if (best < 0) throw CompletionFailed("no completion explains the view (" + *candidates + ")");
   return std::move(shapes[static_cast<size_t>(best)]);
 }

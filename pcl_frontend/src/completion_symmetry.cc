@@ -10,7 +10,21 @@
 // never sees, is the upper half's mirror image. That plane is searched by offset between the
 // support and the view's top, with the same score. In `fcgrasp bench singleview` it took the
 // power drill from 1 to 16 views of 16 with grasps, the hammer from 5 to 13, the banana from
-// 1 to 9 (CompleteView prefers a vertical plane on a tie).
+// 1 to 9 (CompleteView prefers a vertical plane on a tie). But 129 of the hammer's 130 grasps
+// then had a contact that lay, on the true object, within the table clearance: the plane was
+// the plateau's middle, above the true one (SearchOffsets), and the image's underside 5 mm
+// inside the object.
+//
+// The horizontal image gives the underside but not the far side, which a grasp needs opposite
+// the seen one, and a vertical plane along a lying object often mirrors the near side onto it
+// (a hammer's handle, a banana): "two symmetries" is the view mirrored about both planes, each
+// alone and one after the other, kept where the sensor does not contradict it. CompleteView
+// takes it in place of the horizontal image when that one is best and the union explains the
+// view (the same free-space limit). The vertical image alone may fail that limit (a hammer's
+// head is not symmetric about its handle's plane: 17-25% of that image lies in seen-empty
+// space), since the free-space test drops what the sensor contradicts. In `fcgrasp bench
+// singleview`, with the plane at the plateau's lowest offset, it took the hammer from 0 to 11
+// views with grasps, 98% of them holding.
 //
 // A plane is evidence only where the sensor can judge its image. An image outside the depth
 // image, or over pixels with no depth, scores "no point in free space" for want of any test:
@@ -289,9 +303,14 @@ double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eig
   // Within the plateau, the offset whose image's normals agree best with the seen ones where it
   // meets them (`by_normals`): the free space brackets the plane, the normals place it (an image
   // shifted by a few mm along a bottle's narrow end turns its normals there by tens of
-  // degrees). Otherwise the plateau's middle.
+  // degrees). Otherwise (the horizontal planes) the plateau's lowest offset: a plane too low
+  // puts its image under the table, which counts as free space, while one too high puts it
+  // inside the object, hidden like the true one, so the plateau starts at the true plane and
+  // its middle lies above it. The middle put the predicted undersides of the drill, the banana
+  // and the hammer in `fcgrasp bench singleview` 5 mm inside the true surface (median), where
+  // the nearest true normal is 30-40 degrees from the mirrored one.
   size_t first = a, last = b;
-  if (!by_normals) first = last = (a + b) / 2;
+  if (!by_normals) first = last = a;
   double cost = std::numeric_limits<double>::infinity(), t = t0;
   for (size_t k = first; k <= last; ++k) {
     const double tk = t0 + step * static_cast<double>(k);
@@ -465,6 +484,51 @@ CompletedShape Mirror(const ViewToComplete& v, const Subsample& sample, const Ch
   return MirrorAbout(v, sample.grid, plane, plane_error, std::move(out));
 }
 
+// The view mirrored about both planes, each alone and one after the other (a half-turn about
+// the line where they meet): an object lying on its side, symmetric about its horizontal
+// mid-plane and about a vertical plane along it. The horizontal image alone gives the
+// underside but never the far side, which a grasp needs opposite the seen one. Each image's
+// points take their plane's error; the half-turn's, both.
+CompletedShape MirrorAboutBoth(const ViewToComplete& v, const Choice& vertical,
+                               const CompletedShape& vertical_image, const Choice& horizontal,
+                               const CompletedShape& horizontal_image) {
+  CompletedShape out;
+  out.name = "two symmetries";
+  const Eigen::Index n = v.points.cols();
+  const auto reflect = [](const Choice& c, const Eigen::Vector3d& x, double offset) {
+    return Eigen::Vector3d(x - 2.0 * (c.d.dot(x) - offset) * c.d);
+  };
+  Eigen::Matrix3Xd images(3, 3 * n), image_normals(3, 3 * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = v.points.col(i), m = v.normals.col(i);
+    const Eigen::Vector3d ph = reflect(horizontal, p, horizontal.t);
+    const Eigen::Vector3d mh = reflect(horizontal, m, 0.0);
+    images.col(i) = reflect(vertical, p, vertical.t);
+    image_normals.col(i) = reflect(vertical, m, 0.0);
+    images.col(n + i) = ph;
+    image_normals.col(n + i) = mh;
+    images.col(2 * n + i) = reflect(vertical, ph, vertical.t);
+    image_normals.col(2 * n + i) = reflect(vertical, mh, 0.0);
+  }
+  std::vector<int> kept;
+  out.free_space = FreeSpaceShare(v, images, &kept, nullptr);
+  const double errors[3] = {vertical_image.normal_error, horizontal_image.normal_error,
+                            vertical_image.normal_error + horizontal_image.normal_error};
+  out.normal_error = errors[2];
+  out.points.resize(3, static_cast<Eigen::Index>(kept.size()));
+  out.normals.resize(3, static_cast<Eigen::Index>(kept.size()));
+  out.origin.resize(kept.size());
+  out.point_error.resize(kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) {
+    out.points.col(static_cast<Eigen::Index>(k)) = images.col(kept[k]);
+    out.normals.col(static_cast<Eigen::Index>(k)) = image_normals.col(kept[k]);
+    out.origin[k] = static_cast<int>(kept[k] % n);
+    out.point_error[k] = errors[kept[k] / n];
+  }
+  out.fit = 1.0;
+  return out;
+}
+
 }  // namespace
 
 std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v) {
@@ -477,6 +541,9 @@ std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v) {
   std::vector<CompletedShape> out;
   out.push_back(Mirror(v, sample, vertical, vertical_error, "symmetry"));
   out.push_back(Mirror(v, sample, horizontal, kPi / 180, "horizontal symmetry"));
+  if (out[0].failure.empty() && out[1].failure.empty()) {
+    out.push_back(MirrorAboutBoth(v, vertical, out[0], horizontal, out[1]));
+  }
   return out;
 }
 

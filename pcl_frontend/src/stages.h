@@ -223,13 +223,16 @@ struct ViewToComplete {
 
 /// One candidate completion: the points it adds and how well it explains the view.
 struct CompletedShape {
-  std::string name;  ///< "symmetry", "horizontal symmetry", "cylinder", "sphere", "box"
+  std::string name;  ///< "symmetry", "horizontal symmetry", "two symmetries", "cylinder", "sphere", "box"
   Eigen::Matrix3Xd points;         ///< the added (predicted) points
   Eigen::Matrix3Xd normals;        ///< their outward normals
   std::vector<int> origin;         ///< per added point: the seen point it mirrors, or -1
   /// Error bound (radians) of the added normals: a primitive's points' own (its fit's), or what
   /// a mirror adds to the bound of each point it mirrors (its plane's uncertainty).
   double normal_error = 0.0;
+  /// Per added point, when not empty: its own error bound in place of normal_error (a point
+  /// mirrored about two planes adds both planes' errors).
+  std::vector<double> point_error;
   double free_space = 1.0;         ///< share of the added points in space the sensor saw empty
   double fit = 0.0;                ///< share of the seen points the shape explains
   std::string failure;             ///< why it does not explain the view; empty when it does

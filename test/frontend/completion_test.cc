@@ -396,9 +396,10 @@ TEST(Completion, AnOvalBottlesMirrorKeepsItsNormals) {
 
 // An object lying on its side (a drill, a hammer, a banana) has no vertical plane of symmetry,
 // but is symmetric about the horizontal plane halfway up: an L-shaped slab with unequal arms,
-// 4 cm thick. Its mirror image is chosen over every vertical plane's (the best of which leaves
-// 14% of its image in seen-empty space, just under the limit), and lies within a few mm of the
-// true surface, under its top, with normals within their bounds.
+// 4 cm thick. Its horizontal image explains the view better than any vertical plane's (the
+// best of which leaves 10-13% of its image in seen-empty space, just under the limit: then
+// both planes' image is taken, see below), and lies within a few mm of the true surface, under
+// its top, with normals within their bounds.
 TEST(Completion, ALyingObjectIsMirroredAboutTheHorizontalPlaneHalfwayUp) {
   const Box long_arm(Eigen::Vector3d(0.16, 0.04, 0.04), 0.3, {0.0, 0.0});
   const Box short_arm(Eigen::Vector3d(0.04, 0.07, 0.04), 0.3, {0.06, 0.055});
@@ -407,9 +408,29 @@ TEST(Completion, ALyingObjectIsMirroredAboutTheHorizontalPlaneHalfwayUp) {
     SCOPED_TRACE(azimuth);
     const PreparedObject p =
         PrepareObject(View(slab, azimuth, 40, 0.001, 5), SingleView(Completion::kAuto));
-    ASSERT_EQ(p.report.completion, "horizontal symmetry") << p.report.completion_candidates;
+    // The vertical plane along the long arm mirrors it truly, and its image of the short arm
+    // lands where the sensor saw the table: both planes' image may be taken.
+    ASSERT_TRUE(p.report.completion == "horizontal symmetry" ||
+                p.report.completion == "two symmetries")
+        << p.report.completion << ": " << p.report.completion_candidates;
     int predicted = 0;
     EXPECT_LE(MedianPredictedError(p, slab, &predicted), 0.003);
+    // Its underside rests on the table: the plane is the lowest plausible one, not the middle
+    // of the plausible offsets, which lies above it (the underside 3.7 mm up).
+    {
+      PipelineOptions o = SingleView(Completion::kAuto);
+      o.table_clearance = 0;
+      const PreparedObject all = PrepareObject(View(slab, azimuth, 40, 0.001, 5), o);
+      std::vector<double> under;
+      for (Eigen::Index i = 0; i < all.points.cols(); ++i) {
+        if (!all.observed[static_cast<size_t>(i)] && all.normals(2, i) < -0.9) {
+          under.push_back(all.points(2, i));
+        }
+      }
+      ASSERT_GT(under.size(), 100u);
+      std::nth_element(under.begin(), under.begin() + under.size() / 2, under.end());
+      EXPECT_LE(std::abs(under[under.size() / 2]), 0.002) << "median underside height";
+    }
     // The straight sides are seen whole, and the bottom is within the table clearance: what is
     // left is where the seen sides were shadowed.
     EXPECT_GT(predicted, 50);
@@ -421,6 +442,38 @@ TEST(Completion, ALyingObjectIsMirroredAboutTheHorizontalPlaneHalfwayUp) {
           std::clamp(p.normals.col(i).dot(slab.Normal(p.points.col(i))), -1.0, 1.0));
       covered += error <= p.uncertainty.error(i) ? 1 : 0;
     }
+    EXPECT_GE(covered, 0.9 * predicted);
+  }
+}
+
+// The same slab seen from where the vertical plane along the long arm also explains the view
+// (its image of the short arm falls where the sensor saw the table): the horizontal image alone
+// predicts the underside, not the far side. Both planes' image predicts the far side too,
+// within a few mm, with normals within their bounds.
+TEST(Completion, ALyingObjectGetsItsFarSideFromBothPlanes) {
+  const Box long_arm(Eigen::Vector3d(0.16, 0.04, 0.04), 0.3, {0.0, 0.0});
+  const Box short_arm(Eigen::Vector3d(0.04, 0.07, 0.04), 0.3, {0.06, 0.055});
+  const Union slab(long_arm, short_arm);
+  {
+    const Surface view = View(slab, 40, 30, 0.001, 5);
+    const PreparedObject p = PrepareObject(view, SingleView(Completion::kAuto));
+    ASSERT_EQ(p.report.completion, "two symmetries") << p.report.completion_candidates;
+    int predicted = 0;
+    EXPECT_LE(MedianPredictedError(p, slab, &predicted), 0.002);
+    // The far side: predicted normals that face away from the camera, horizontally.
+    Eigen::Vector3d toward = *view.viewpoint;
+    toward.z() = 0;
+    toward.normalize();
+    int far = 0;
+    long covered = 0;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      if (p.observed[static_cast<size_t>(i)]) continue;
+      far += p.normals.col(i).dot(toward) < -0.7 ? 1 : 0;
+      const double error = std::acos(
+          std::clamp(p.normals.col(i).dot(slab.Normal(p.points.col(i))), -1.0, 1.0));
+      covered += error <= p.uncertainty.error(i) ? 1 : 0;
+    }
+    EXPECT_GT(far, 50);
     EXPECT_GE(covered, 0.9 * predicted);
   }
 }

@@ -189,8 +189,8 @@ struct PipelineReport {
   /// front end's outward orientation at every point (then the rest were not checked); -1 when
   /// not checked.
   int file_normals_checked = -1;
-  /// The completion used: "none", "symmetry", "horizontal symmetry", "cylinder", "sphere" or
-  /// "box".
+  /// The completion used: "none", "symmetry", "horizontal symmetry", "two symmetries" (both
+  /// planes: an object lying on its side), "cylinder", "sphere" or "box".
   std::string completion = "none";
   /// Why it was chosen, in a few words ("a single view over a removed table: completed by
   /// default (--complete none turns it off)", "a single view with no support: not completed
