@@ -64,6 +64,7 @@ class LibraryHand final : public HandPlacer {
       for (size_t j = 0; j < finger.joints.size(); ++j) {
         const Eigen::Index k = static_cast<Eigen::Index>(j);
         out.joints.emplace_back(finger.joints[j], q(k));
+        out.pre_grasp_joints.emplace_back(finger.joints[j], placed.pre_grasp.at(f)(k));
         out.limit_margin =
             std::min({out.limit_margin, q(k) - finger.lower(k), finger.upper(k) - q(k)});
       }

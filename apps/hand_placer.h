@@ -34,6 +34,9 @@ struct PlacedHand {
   /// Every moving joint, finger by finger from the root: its name and value (radians, or metres
   /// for a prismatic joint).
   std::vector<std::pair<std::string, double>> joints;
+  /// The same joints at the pre-grasp: the palm where it is, each tip 2 cm back along its
+  /// contact's normal (hand/include/fcgrasp/hand/pre_grasp.h).
+  std::vector<std::pair<std::string, double>> pre_grasp_joints;
   /// The smallest distance of a joint from either of its limits.
   double limit_margin = 0.0;
   /// The smallest distance from the object's points to the palm and the non-distal links.

@@ -87,7 +87,7 @@ std::string HandText(const PlacedHand& h) {
 // A placed hand as one JSON object on one line, DESIGN.md's card: the palm's pose (position,
 // quaternion x y z w) in the object's frame, every joint's value, each finger's tip link, the
 // contact it touches (its position in the grasp's contacts) and its tip's distance from it, the
-// smallest joint-limit margin and the links' smallest clearance.
+// pre-grasp's joint values, the smallest joint-limit margin and the links' smallest clearance.
 void AppendHandJson(std::string* text, const PlacedHand& h) {
   const Eigen::Quaterniond q(h.palm.rotation());
   text->append("{\"palm_pose\":{\"position\":");
@@ -116,7 +116,14 @@ void AppendHandJson(std::string* text, const PlacedHand& h) {
     cli::AppendJsonNumber(text, 1000 * h.fingers[f].tip_error);
     text->push_back('}');
   }
-  text->append("],\"limit_margin_rad\":");
+  text->append("],\"pre_grasp_joints\":{");
+  for (size_t k = 0; k < h.pre_grasp_joints.size(); ++k) {
+    if (k) text->push_back(',');
+    text->append(nlohmann::json(h.pre_grasp_joints[k].first).dump());
+    text->push_back(':');
+    cli::AppendJsonNumber(text, h.pre_grasp_joints[k].second);
+  }
+  text->append("},\"limit_margin_rad\":");
   cli::AppendJsonNumber(text, h.limit_margin);
   text->append(",\"clearance_mm\":");
   cli::AppendJsonNumber(text, 1000 * h.clearance);

@@ -20,6 +20,7 @@
 #include "fcgrasp/frontend/surface.h"
 #include "fcgrasp/hand/hand_collision.h"
 #include "fcgrasp/hand/hand_grasps.h"
+#include "fcgrasp/hand/pre_grasp.h"
 
 namespace fcgrasp::bench {
 namespace {
@@ -70,6 +71,19 @@ std::string Check(const hand::HandModel& hand, const ObjectModel& model, const G
     if (off > kTipTolerance + 1e-9) {
       return finger.tip_link + " " + F(1000 * off, 2) + " mm from its target";
     }
+    // The pre-grasp: within the limits, the tip 2 cm further back along the normal.
+    if (placed.pre_grasp.size() != hand.fingers().size()) return "no pre-grasp";
+    const Eigen::VectorXd& open = placed.pre_grasp[static_cast<size_t>(f)];
+    if ((open.array() < finger.lower.array() - 1e-12).any() ||
+        (open.array() > finger.upper.array() + 1e-12).any()) {
+      return finger.tip_link + "'s pre-grasp joints outside their limits";
+    }
+    const Eigen::Vector3d back =
+        target + hand::kPreGraspStandoff * model.normals().col(grasp.contacts[c]);
+    const double back_off = (placed.palm * hand.TipCentre(f, open) - back).norm();
+    if (back_off > kTipTolerance + 1e-9) {
+      return finger.tip_link + " " + F(1000 * back_off, 2) + " mm from its pre-grasp target";
+    }
   }
   if (!ExactClosureChecker().Check(GraspWrenches(model, grasp)).force_closure) {
     return "not force closure by the exact checker";
@@ -78,7 +92,11 @@ std::string Check(const hand::HandModel& hand, const ObjectModel& model, const G
   collision.clearance = kCheckClearance;
   collision.table = table;
   const std::string hit = hand::FindCollision(hand, placed, vertices, collision);
-  return hit.empty() ? "" : "collides with the mesh's vertices: " + hit;
+  if (!hit.empty()) return "collides with the mesh's vertices: " + hit;
+  hand::HandPlacement open = placed;
+  open.joints = placed.pre_grasp;
+  const std::string open_hit = hand::FindCollision(hand, open, vertices, collision);
+  return open_hit.empty() ? "" : "the pre-grasp collides with the mesh's vertices: " + open_hit;
 }
 
 struct Run {
@@ -136,7 +154,8 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
                "The reference hand (default data/hands/allegro_left.urdf) on the YCB meshes of\n"
                "DIR/ycb, free-floating and on a table, S seconds per object (default 1), one\n"
                "thread; each placed grasp checked apart from the search (forward kinematics,\n"
-               "limits, exact force closure, collisions with the mesh's vertices).\n";
+               "limits, exact force closure, collisions with the mesh's vertices; the pre-grasp's\n"
+               "tips 2 cm back, its limits and collisions).\n";
         return 0;
       } else if (arg == "--data") {
         data = cursor.Value();
@@ -278,7 +297,8 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
                                     {"targets", {{"five_grasps", five_ok}, {"first_grasp", first_ok}}}};
   }
   out << "every placed grasp passes the checks (tips within 1 mm by forward kinematics, joint "
-         "limits, exact force closure, no collision with the mesh's vertices at "
+         "limits, exact force closure, the pre-grasp's tips 2 cm back, no collision of the grasp "
+         "or the pre-grasp with the mesh's vertices at "
       << 1000 * kCheckClearance << " mm): " << Met(checks_ok) << "\n"
       << "single views: not measured by this bench yet\n";
   json["pooled"] = pooled;

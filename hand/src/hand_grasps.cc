@@ -1,5 +1,7 @@
 #include "fcgrasp/hand/hand_grasps.h"
 
+#include "fcgrasp/hand/pre_grasp.h"
+
 #include <algorithm>
 #include <chrono>
 #include <limits>
@@ -14,6 +16,7 @@ using Clock = std::chrono::steady_clock;
 
 // PlaceHand's reasons, by kind (their numbers differ from grasp to grasp).
 std::string KindOf(const std::string& why) {
+  if (why.rfind("the pre-grasp", 0) == 0) return "reached with no collision-free pre-grasp";
   return why.rfind("no assignment", 0) == 0 ? "out of the fingers' reach"
                                             : "reached only with a link in collision";
 }
@@ -59,8 +62,18 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
       }
       std::string why;
       ++out.tried;
-      if (std::optional<HandPlacement> placed =
-              PlaceHand(hand, points, normals, placement, obstacle, &why)) {
+      std::optional<HandPlacement> placed =
+          PlaceHand(hand, points, normals, placement, obstacle, &why);
+      if (placed) {
+        std::optional<std::vector<Eigen::VectorXd>> open =
+            PreGrasp(hand, *placed, points, normals, placement, obstacle, kPreGraspStandoff, &why);
+        if (open) {
+          placed->pre_grasp = std::move(*open);
+        } else {
+          placed.reset();
+        }
+      }
+      if (placed) {
         if (kept.empty()) out.first_s = elapsed();
         kept.push_back(grasp);
         out.placements.push_back(std::move(*placed));

@@ -60,7 +60,8 @@ TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
   for (const json& g : j.at("grasps")) {
     const json& h = g.at("hand");
     // DESIGN.md's card.
-    for (const char* key : {"palm_pose", "joints", "fingers", "limit_margin_rad", "clearance_mm"}) {
+    for (const char* key : {"palm_pose", "joints", "fingers", "pre_grasp_joints",
+                            "limit_margin_rad", "clearance_mm"}) {
       EXPECT_TRUE(h.contains(key)) << key;
     }
     // The palm's pose, and each finger's joints by name, from the JSON.
@@ -73,6 +74,8 @@ TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
     palm.translation() = Vec(h.at("palm_pose").at("position"));
     std::map<std::string, double> joints = h.at("joints").get<std::map<std::string, double>>();
     EXPECT_EQ(static_cast<int>(joints.size()), model.joint_count());
+    std::map<std::string, double> pre = h.at("pre_grasp_joints").get<std::map<std::string, double>>();
+    EXPECT_EQ(static_cast<int>(pre.size()), model.joint_count());
     // Each finger on a different contact, its sphere's centre at p + r n, its joints within
     // their limits; the smallest margin and the clearance as reported.
     const json& contacts = g.at("contacts");
@@ -102,6 +105,19 @@ TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
       const double off = (centre - (p + finger.tip_radius * n)).norm();
       EXPECT_LT(off, 1e-3 + 1e-9) << finger.tip_link;
       EXPECT_NEAR(fingers.at(f).at("tip_error_mm").get<double>(), 1000 * off, 1e-6);
+      // The pre-grasp: the same palm, the tip 2 cm further back along the normal, the joints
+      // within their limits.
+      Eigen::VectorXd open(values.size());
+      for (size_t k = 0; k < finger.joints.size(); ++k) {
+        const Eigen::Index i = static_cast<Eigen::Index>(k);
+        ASSERT_TRUE(pre.count(finger.joints[k])) << finger.joints[k];
+        open(i) = pre[finger.joints[k]];
+        EXPECT_GE(open(i), finger.lower(i) - 1e-12);
+        EXPECT_LE(open(i), finger.upper(i) + 1e-12);
+      }
+      const Eigen::Vector3d back = palm * model.TipCentre(static_cast<int>(f), open);
+      EXPECT_LT((back - (p + (finger.tip_radius + 0.02) * n)).norm(), 1e-3 + 1e-9)
+          << finger.tip_link << " at the pre-grasp";
     }
     EXPECT_NEAR(h.at("limit_margin_rad").get<double>(), margin, 1e-12);
     // The search keeps the palm and proximal links 2 mm from the object.

@@ -33,7 +33,8 @@ struct HandGrasps {
   double first_s = 0.0;
 };
 
-/// Up to options.grasps grasps of `object` that `hand` reaches free of collisions with
+/// Up to options.grasps grasps of `object` that `hand` reaches, and reaches from a pre-grasp
+/// (pre_grasp.h, in each placement's pre_grasp), free of collisions with
 /// `obstacle` (default: the object's own points; pass the object at full resolution when the
 /// model is a downsampled region of it: on the YCB apple a link that cleared 3,000 points met one
 /// of the mesh's vertices) and placement.collision's table, within options.time_limit_s for
