@@ -27,9 +27,11 @@ class LibraryHand final : public HandPlacer {
 
   HandSearch Search(const ObjectModel& object, const SynthesisOptions& options,
                     const Eigen::Matrix3Xd& obstacle,
-                    const std::optional<Eigen::Vector4d>& table) const override {
+                    const std::optional<Eigen::Vector4d>& table,
+                    double clearance) const override {
     hand::PlacementOptions placement;
     placement.collision.table = table;
+    placement.collision.clearance = clearance;
     hand::HandGrasps found = hand::PlanHandGrasps(object, options, model_, placement, &obstacle);
     HandSearch out;
     out.summary = hand::DescribeHandGrasps(found, options.grasps, options.time_limit_s);

@@ -54,6 +54,9 @@ struct HandSearch {
   std::string summary;
 };
 
+/// The clearance `plan --hand` keeps by default (hand::CollisionOptions::clearance's default).
+constexpr double kHandClearance = 0.002;
+
 /// A hand, loaded once.
 class HandPlacer {
  public:
@@ -64,10 +67,12 @@ class HandPlacer {
   virtual int fingers() const = 0;
   /// Up to options.grasps grasps of `object` the hand reaches free of collisions with
   /// `obstacle` (the object at full resolution) and with `table` (n . x + d = 0, the object on
-  /// its positive side) when given, within options.time_limit_s for planning and placing.
+  /// its positive side) when given, within options.time_limit_s for planning and placing; the
+  /// palm and the non-distal links keep `clearance` (input units) from the obstacle.
   virtual HandSearch Search(const ObjectModel& object, const SynthesisOptions& options,
                             const Eigen::Matrix3Xd& obstacle,
-                            const std::optional<Eigen::Vector4d>& table) const = 0;
+                            const std::optional<Eigen::Vector4d>& table,
+                            double clearance) const = 0;
 };
 
 /// The hand of the URDF at `path`, with these tip links (empty: its leaf links). Throws

@@ -221,6 +221,8 @@ std::string PlanUsage() {
          "                       free of collisions with the object and the table (--fingers is\n"
          "                       the hand's; --time-limit covers the placements too)\n"
          "  --hand-tips L1,L2,.. the fingertip links (default: the URDF's leaf links)\n"
+         "  --hand-clearance D   the palm and every link but the distal ones keep D from the\n"
+         "                       object's points (input units; default 0.002)\n"
          "output:\n"
          "  --json FILE          write the plan as JSON to FILE ('-' for standard output)\n"
          "  --export-ply FILE    the object with the contacts and friction-cone edges as a PLY\n"
@@ -444,6 +446,7 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   std::vector<std::string> files;
   std::string object_name, json_path, ply_path, svg_path, hand_path;
   std::vector<std::string> hand_tips;
+  std::optional<double> hand_clearance;
   bool verify = false, fingers_given = false;
   std::string rank = "found";
   double normal_error_deg = 0.0;
@@ -465,6 +468,10 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         hand_path = cursor.Value();
       } else if (arg == "--hand-tips") {
         hand_tips = SplitNames(arg, cursor.Value());
+      } else if (arg == "--hand-clearance") {
+        hand_clearance = cursor.Number<double>();
+        Require(std::isfinite(*hand_clearance) && *hand_clearance >= 0, arg, "finite and >= 0",
+                *hand_clearance);
       } else if (arg == "--mu") {
         options.mu = cursor.Number<double>();
       } else if (arg == "--normal-error") {
@@ -685,8 +692,9 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           << " fingertips): " << e.what() << "\n";
       return 2;
     }
-  } else if (!hand_tips.empty()) {
-    err << "fcgrasp plan: --hand-tips needs --hand (see fcgrasp plan --help)\n";
+  } else if (!hand_tips.empty() || hand_clearance) {
+    err << "fcgrasp plan: " << (hand_tips.empty() ? "--hand-clearance" : "--hand-tips")
+        << " needs --hand (see fcgrasp plan --help)\n";
     return 2;
   }
 
@@ -784,7 +792,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       // A file's object at full resolution, or the built-in object's own points.
       const Eigen::Matrix3Xd& obstacle = report.pipeline ? prepared.object_points : object->points();
       HandSearch search = hand->Search(*object, options, obstacle,
-                                       report.pipeline ? report.pipeline->table : std::nullopt);
+                                       report.pipeline ? report.pipeline->table : std::nullopt,
+                                       hand_clearance.value_or(kHandClearance));
       report.hand_summary = search.summary;
       result = std::move(search.result);
       report.hands = std::move(search.hands);

@@ -142,6 +142,25 @@ TEST(PlanHandTest, AFileThatIsNoHandOrTheWrongFingerCountExitsTwoNamingIt) {
   r = Plan({"--object", "sphere", "--hand", kHand, "--hand-tips", "no_such_link,b,c,d"});
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("no_such_link"));
+  r = Plan({"--object", "sphere", "--hand", kHand, "--hand-clearance", "-0.001"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--hand-clearance"));
+  EXPECT_THAT(r.err, HasSubstr("-0.001"));
+  r = Plan({"--object", "sphere", "--hand-clearance", "0.003"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--hand-clearance needs --hand"));
+}
+
+// --hand-clearance: the palm and the proximal links keep the asked distance (the box's first
+// grasp at the default 2 mm keeps 7.2 mm).
+TEST(PlanHandTest, TheHandClearanceIsKept) {
+  const std::string path = ::testing::TempDir() + "/plan_hand_clearance.json";
+  const PlanRun r = Plan({"--object", "box", "--hand", kHand, "--hand-clearance", "0.008",
+                          "--grasps", "1", "--time-limit", "300", "--json", path});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const json j = cli::ParseJson(ReadFile(path));
+  ASSERT_EQ(j.at("grasps").size(), 1u);
+  EXPECT_GE(j.at("grasps").at(0).at("hand").at("clearance_mm").get<double>(), 8.0 - 1e-9);
 }
 
 // Where the planner itself finds nothing (one flat face: every cone in one half-space), the
