@@ -32,6 +32,8 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
                                 " fingers are not the hand's " +
                                 std::to_string(hand.fingers().size()));
   }
+  PlacementOptions with_pre_grasp = placement;
+  with_pre_grasp.pre_grasp_standoff = kPreGraspStandoff;
   const auto start = Clock::now();
   const double limit = options.time_limit_s;
   const int wanted = options.grasps;
@@ -62,18 +64,8 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
       }
       std::string why;
       ++out.tried;
-      std::optional<HandPlacement> placed =
-          PlaceHand(hand, points, normals, placement, obstacle, &why);
-      if (placed) {
-        std::optional<std::vector<Eigen::VectorXd>> open =
-            PreGrasp(hand, *placed, points, normals, placement, obstacle, kPreGraspStandoff, &why);
-        if (open) {
-          placed->pre_grasp = std::move(*open);
-        } else {
-          placed.reset();
-        }
-      }
-      if (placed) {
+      if (std::optional<HandPlacement> placed =
+              PlaceHand(hand, points, normals, with_pre_grasp, obstacle, &why)) {
         if (kept.empty()) out.first_s = elapsed();
         kept.push_back(grasp);
         out.placements.push_back(std::move(*placed));

@@ -1,6 +1,7 @@
 #include "fcgrasp/hand/hand_placement.h"
 
 #include "fcgrasp/hand/hand_collision.h"
+#include "fcgrasp/hand/pre_grasp.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -230,8 +231,8 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
   };
   const Eigen::Matrix3Xd none(3, 0);
   const Eigen::Matrix3Xd& obstacles = object ? *object : none;
-  int reached = 0;
-  std::string last_collision;
+  int reached = 0, cleared = 0;
+  std::string last_collision, last_pre_grasp;
   auto accept = [&](Attempt a, const Eigen::Matrix3Xd& targets) -> std::optional<HandPlacement> {
     if (!a.done) return std::nullopt;
     ++reached;
@@ -240,6 +241,13 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     if (const std::optional<Collision> c = Unfold(hand, goal, obstacles, o, &a.placement)) {
       last_collision = c->what;
       return std::nullopt;
+    }
+    if (o.pre_grasp_standoff) {
+      ++cleared;
+      std::optional<std::vector<Eigen::VectorXd>> open = PreGrasp(
+          hand, a.placement, points, unit, o, object, *o.pre_grasp_standoff, &last_pre_grasp);
+      if (!open) return std::nullopt;
+      a.placement.pre_grasp = std::move(*open);
     }
     return std::move(a.placement);
   };
@@ -263,7 +271,10 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
       if (auto p = accept(Place(hand, targets, nearest, local, start), targets)) return p;
     }
   }
-  if (why) {
+  if (why && cleared > 0) {
+    *why = "the pre-grasp: " + std::to_string(cleared) + " placements reach the contacts free of "
+           "collisions, none with a pre-grasp (the last: " + last_pre_grasp.substr(15) + ")";
+  } else if (why) {
     *why = reached == 0 ? "no assignment of the contacts to the fingers brings every fingertip "
                           "within " + std::to_string(o.tolerance) + " of its contact"
                         : std::to_string(reached) + " placements reach the contacts, none "

@@ -75,6 +75,29 @@ TEST(PreGrasp, APostureThatMeetsTheObjectOrCannotStandBackIsRefused) {
   EXPECT_THAT(why, HasSubstr("cannot stand back from its contact"));
 }
 
+// Asked for one, the placement keeps only a posture with a pre-grasp, and carries it.
+TEST(PreGrasp, APlacementAskedForOneCarriesIt) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ClosedGrasp g = CloseHand(hand);
+  PlacementOptions o;
+  o.pre_grasp_standoff = kPreGraspStandoff;
+  std::string why;
+  const std::optional<HandPlacement> p = PlaceHand(hand, g.points, g.normals, o, nullptr, &why);
+  ASSERT_TRUE(p.has_value()) << why;
+  ASSERT_EQ(p->pre_grasp.size(), 4u);
+  for (int c = 0; c < 4; ++c) {
+    const int f = p->finger[static_cast<size_t>(c)];
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    const Eigen::Vector3d want = g.points.col(c) + (finger.tip_radius + 0.02) * g.normals.col(c);
+    EXPECT_LE((p->palm * hand.TipCentre(f, p->pre_grasp[static_cast<size_t>(f)]) - want).norm(),
+              1e-3);
+  }
+  o.pre_grasp_standoff = 1.0;
+  EXPECT_FALSE(PlaceHand(hand, g.points, g.normals, o, nullptr, &why).has_value());
+  EXPECT_THAT(why, HasSubstr("the pre-grasp: "));
+  EXPECT_THAT(why, HasSubstr("none with a pre-grasp"));
+}
+
 TEST(PreGrasp, ChecksItsInput) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   const ClosedGrasp g = CloseHand(hand);

@@ -9,7 +9,7 @@
 // then the rigid motion that best carries the tips the fingers reached onto the targets (Kabsch's
 // SVD solution). The start is the rigid motion that carries the fingers' tips at the middle of
 // their joint limits onto the targets. Of the assignments that reach, the first whose hand is
-// free of collisions (FindCollision) is kept.
+// free of collisions (FindCollision), and with a pre-grasp when one is asked for, is kept.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
@@ -41,6 +41,10 @@ struct PlacementOptions {
   double tolerance = 1e-3;  ///< largest tip error accepted (input units: 1 mm in metres)
   int rounds = 60;          ///< alternations of the two steps per assignment, at most
   CollisionOptions collision;
+  /// When set, a placement is kept only with a pre-grasp at this stand-off (pre_grasp.h), which
+  /// it then carries in HandPlacement::pre_grasp: the search goes on to the next assignment
+  /// and start when one has none.
+  std::optional<double> pre_grasp_standoff;
 };
 
 /// The placement of `hand` on contacts `points` with outward unit `normals` (one column per
