@@ -143,9 +143,11 @@ Camera LookAt(const Eigen::Vector3d& target, double azimuth_deg, double elevatio
 }
 
 // The pixels [u0, u1] x [v0, v1] of the camera cast into `scene`, each hit with Gaussian depth
-// noise along the viewing axis (a structured-light sensor's), appended to `pts`.
+// noise along the viewing axis (a structured-light sensor's), appended to `pts`, and the hit
+// without the noise to `hits` when given.
 void Cast(const MeshRayCaster& scene, const Camera& cam, int u0, int u1, int v0, int v1,
-          double noise, std::mt19937_64* gen, std::vector<Eigen::Vector3d>* pts) {
+          double noise, std::mt19937_64* gen, std::vector<Eigen::Vector3d>* pts,
+          std::vector<Eigen::Vector3d>* hits = nullptr) {
   std::normal_distribution<double> gauss(0.0, noise);
   for (int v = v0; v <= v1; ++v) {
     for (int u = u0; u <= u1; ++u) {
@@ -157,6 +159,7 @@ void Cast(const MeshRayCaster& scene, const Camera& cam, int u0, int u1, int v0,
       const double cos_axis = dir.dot(cam.axes.row(2).transpose());
       const double depth = *hit * cos_axis + (noise > 0 ? gauss(*gen) : 0.0);
       pts->push_back(cam.origin + dir * (depth / cos_axis));
+      if (hits) hits->push_back(cam.origin + dir * *hit);
     }
   }
 }
@@ -173,8 +176,10 @@ frontend::Surface ViewOf(const std::vector<Eigen::Vector3d>& pts, const Camera& 
 
 // One depth image of the scene, as the points a driver publishes (world frame, sensor origin as
 // the viewpoint). Only the pixels near the object are cast: the rest of a 640 x 480 image sees
-// the table or nothing, and the pipeline keeps the object's cluster anyway.
-frontend::Surface Render(const Scene& s, const Camera& cam, std::uint64_t seed) {
+// the table or nothing, and the pipeline keeps the object's cluster anyway. `hits`: per point,
+// where its ray met the scene, without the noise.
+frontend::Surface Render(const Scene& s, const Camera& cam, std::uint64_t seed,
+                         std::vector<Eigen::Vector3d>* hits) {
   int u0 = kWidth, u1 = 0, v0 = kHeight, v1 = 0;
   const Eigen::Vector3d lo = s.vertices.rowwise().minCoeff(), hi = s.vertices.rowwise().maxCoeff();
   for (int corner = 0; corner < 8; ++corner) {
@@ -190,7 +195,7 @@ frontend::Surface Render(const Scene& s, const Camera& cam, std::uint64_t seed) 
   v0 = std::max(0, v0 - mv), v1 = std::min(kHeight - 1, v1 + mv);
   std::mt19937_64 gen(seed);
   std::vector<Eigen::Vector3d> pts;
-  Cast(*s.with_table, cam, u0, u1, v0, v1, kNoise, &gen, &pts);
+  Cast(*s.with_table, cam, u0, u1, v0, v1, kNoise, &gen, &pts, hits);
   return ViewOf(pts, cam);
 }
 
@@ -296,7 +301,8 @@ frontend::PipelineOptions UserOptions() {
 }
 
 // Plans one view and judges its grasps on the true mesh.
-void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOptions& so,
+void PlanView(const Scene& s, const frontend::Surface& view,
+              const std::vector<Eigen::Vector3d>& hits, const SynthesisOptions& so,
               const ExactClosureChecker& checker, Tally* t) {
   ++t->views;
   const auto t0 = Clock::now();
@@ -338,13 +344,17 @@ void PlanView(const Scene& s, const frontend::Surface& view, const SynthesisOpti
   for (const Grasp& g : r.grasps) {
     ++t->grasps;
     t->planned_closing += checker.Check(GraspWrenches(planned, g)).force_closure ? 1 : 0;
-    // Each contact moved to the nearest point of the true surface, with its true normal.
+    // Each contact moved to the true surface, with its true normal: a seen contact to where its
+    // pixel's ray met the object (the surface the sensor saw: on a wall thinner than the noise,
+    // the nearest face is as often the wall's other side), a predicted one to the nearest point.
     const int n = static_cast<int>(g.contacts.size());
     Eigen::Matrix3Xd q(3, n), normals(3, n);
     for (int c = 0; c < n; ++c) {
       const Eigen::Vector3d p = planned.points().col(g.contacts[c]);
+      const int source = obj.source_index[static_cast<size_t>(g.contacts[c])];
+      const bool seen = g.observed[c] && source >= 0 && source < static_cast<int>(hits.size());
       int tri = 0;
-      q.col(c) = s.object->Closest(p, &tri);
+      q.col(c) = s.object->Closest(seen ? hits[static_cast<size_t>(source)] : p, &tri);
       normals.col(c) = s.face_normals.col(tri);
       const double mm = 1000 * (q.col(c) - p).norm();
       t->contact_error_mm.push_back(mm);
@@ -492,7 +502,8 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
     Tally t;
     for (size_t k = 0; k < views.size(); ++k) {
       const Camera cam = LookAt(scene.centre, views[k].first, views[k].second);
-      const frontend::Surface view = Render(scene, cam, seed * 1000 + k);
+      std::vector<Eigen::Vector3d> hits;
+      const frontend::Surface view = Render(scene, cam, seed * 1000 + k, &hits);
       if (!save_views.empty()) {
         std::filesystem::create_directories(save_views);
         SavePcd(std::filesystem::path(save_views) /
@@ -500,7 +511,7 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
                      std::to_string(static_cast<int>(views[k].second)) + ".pcd"),
                 view);
       }
-      PlanView(scene, view, so, checker, &t);
+      PlanView(scene, view, hits, so, checker, &t);
     }
     all.Add(t);
     if (PrimitiveLike(scene.name)) primitive.Add(t);
