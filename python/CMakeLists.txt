@@ -7,10 +7,16 @@ pybind11_add_module(_fcgrasp MODULE NO_EXTRAS
   src/arrays.cc
   src/check_bindings.cc
   src/front_end_bindings.cc
+  src/hand_bindings.cc
   src/module.cc
   src/plan_bindings.cc)
 target_include_directories(_fcgrasp PRIVATE src)
 target_link_libraries(_fcgrasp PRIVATE fcgrasp::core fcgrasp::pcl)
+# fcgrasp.Hand where this build has the hand library (hand/CMakeLists.txt).
+if(TARGET fcgrasp::hand)
+  target_link_libraries(_fcgrasp PRIVATE fcgrasp::hand)
+  target_compile_definitions(_fcgrasp PRIVATE FCGRASP_WITH_HAND)
+endif()
 target_compile_definitions(_fcgrasp PRIVATE FCGRASP_VERSION="${PROJECT_VERSION}")
 fcgrasp_warnings(_fcgrasp)
 set(FCGRASP_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/fcgrasp)

@@ -161,7 +161,7 @@ if(FCGRASP_PYTHON)
     list(APPEND FCGRASP_PYTHON_TEST_ENV "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME}"
       "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  foreach(name check errors install load plan stubs)
+  foreach(name check errors hand install load plan stubs)
     add_test(NAME python_${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py

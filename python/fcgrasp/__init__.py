@@ -13,13 +13,16 @@ synthesis loop (section VI); with an exact checker (CGAL) for verdicts and epsil
                           orientation_confidence=report["orientation_confidence"])
     print(result.normal_tolerance_deg, result.min_mu)
     verdicts = fcgrasp.check(points, normals, result.contacts)
+    hand = fcgrasp.Hand("data/hands/allegro_left.urdf")
+    reached = fcgrasp.plan(points, normals, hand=hand, grasps=2)
+    print(reached.palm_pose, reached.hand_joints, reached.pre_grasp_joints)
 """
 # catkin generates the ROS messages as a Python package of the same name (fcgrasp.msg, .srv,
 # .cfg): merge with it when it is on sys.path too, so that both import from one name.
 __path__ = __import__("pkgutil").extend_path(__path__, __name__)
 
-from ._fcgrasp import (CheckResult, PlanResult, __version__, builtin_object, check, epsilon,
-                       is_force_closure, load, plan)
+from ._fcgrasp import (CheckResult, Hand, PlanResult, __version__, builtin_object, check,
+                       epsilon, is_force_closure, load, plan)
 
-__all__ = ["CheckResult", "PlanResult", "builtin_object", "check", "epsilon",
+__all__ = ["CheckResult", "Hand", "PlanResult", "builtin_object", "check", "epsilon",
            "is_force_closure", "load", "plan", "__version__"]

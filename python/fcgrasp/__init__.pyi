@@ -32,7 +32,26 @@ class PlanResult:
     one_sided_direction: Optional[npt.NDArray[np.float64]]
     torque_reference: npt.NDArray[np.float64]  # c, shape (3,)
     torque_scale: float  # rho
+    palm_pose: npt.NDArray[np.float64]  # with hand=: K x 7, x y z then quaternion x y z w
+    hand_joints: npt.NDArray[np.float64]  # with hand=: K x J, Hand.joint_names' order
+    pre_grasp_joints: npt.NDArray[np.float64]  # with hand=: K x J, each tip 2 cm back
+    finger_contacts: npt.NDArray[np.int64]  # with hand=: K x n, each finger's contact
+    hand_summary: str  # with hand=: the hand's tries and misses; "" without
     def __len__(self) -> int: ...
+
+class Hand:
+    """A multi-finger hand from its URDF (a path, or the document), for plan(hand=...)."""
+    def __init__(self, urdf: str, tips: Optional[List[str]] = None,
+                 tip_radii: Optional[List[float]] = None) -> None: ...
+    name: str
+    root_link: str
+    fingers: int
+    tips: List[str]
+    tip_radii: List[float]
+    joint_names: List[str]
+    lower: npt.NDArray[np.float64]
+    upper: npt.NDArray[np.float64]
+    def tip_centres(self, joints: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 
 class CheckResult:
     """check()'s exact verdicts, one per contact set."""
@@ -113,6 +132,8 @@ def plan(
     normal_margin_deg: float = 0.0,
     observed: Optional[npt.ArrayLike] = None,
     max_predicted: int = 2,
+    hand: Optional[Hand] = None,
+    hand_clearance: float = 0.002,
 ) -> PlanResult:
     """Plan n-finger force-closure grasps (section VI; prop. 7's test, eq. 4's quality).
 

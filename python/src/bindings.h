@@ -2,9 +2,34 @@
 
 // Each part of the module defines its functions and classes on the module object.
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
+#include <string>
+
+#include "fcgrasp/object_model.h"
+#include "fcgrasp/synthesis.h"
+
 namespace fcgrasp::python {
+
+/// A plan's hand figures, one row per grasp (hand_bindings.cc).
+struct HandArrays {
+  pybind11::array_t<double> palm_pose;         ///< K x 7: x y z, quaternion x y z w
+  pybind11::array_t<double> joints;            ///< K x J, Hand.joint_names' order
+  pybind11::array_t<double> pre_grasp_joints;  ///< K x J
+  pybind11::array_t<std::int64_t> finger_contacts;  ///< K x n: each finger's contact
+  std::string summary;                          ///< DescribeHandGrasps's line; "" without hand
+};
+/// Empty hand arrays: a plan without a hand.
+HandArrays NoHandArrays(int fingers);
+/// The grasps of `object` that the fcgrasp.Hand `hand` reaches (hand::PlanHandGrasps), their
+/// hand figures in `arrays`.
+SynthesisResult PlanWithHand(const pybind11::object& hand, const ObjectModel& object,
+                             const SynthesisOptions& options, double clearance,
+                             HandArrays* arrays);
+/// fcgrasp.Hand (hand_bindings.cc).
+void DefineHand(pybind11::module_& m);
 
 /// plan() and PlanResult (plan_bindings.cc).
 void DefinePlan(pybind11::module_& m);

@@ -19,6 +19,7 @@ PYBIND11_MODULE(_fcgrasp, m) {
     }
   });
   fcgrasp::python::DefineFrontEnd(m);
+  fcgrasp::python::DefineHand(m);
   fcgrasp::python::DefinePlan(m);
   fcgrasp::python::DefineCheck(m);
 }

@@ -38,6 +38,7 @@ struct PlanResult {
   py::object one_sided_direction = py::none();
   py::array_t<double> torque_reference;
   double torque_scale = 0.0;
+  HandArrays hand;
 };
 
 const char* StopReasonName(StopReason reason) {
@@ -65,7 +66,8 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
                 const py::object& region, const py::object& torque_reference,
                 const py::object& torque_scale, bool verify, const py::object& normal_error_deg,
                 const py::object& orientation_confidence, double normal_margin_deg,
-                const py::object& observed, int max_predicted) {
+                const py::object& observed, int max_predicted, const py::object& hand,
+                double hand_clearance) {
   SynthesisOptions options;
   options.fingers = fingers;
   options.mu = mu;
@@ -102,9 +104,11 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   SynthesisResult result;
   std::vector<WrenchMatrix> wrenches;
   std::vector<ExactCheckResult> exact;
+  HandArrays hand_arrays = NoHandArrays(fingers);
+  if (!hand.is_none()) result = PlanWithHand(hand, object, options, hand_clearance, &hand_arrays);
   {
     py::gil_scoped_release release;
-    result = PlanGrasps(object, options);
+    if (hand.is_none()) result = PlanGrasps(object, options);
     // Each grasp's wrenches once: the result array, and the exact checker's input with verify.
     for (const Grasp& g : result.grasps) wrenches.push_back(GraspWrenches(object, g));
     if (verify) {
@@ -161,6 +165,11 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   }
   out.stop_reason = StopReasonName(result.stop_reason);
   out.message = Describe(result.stop_reason, options);
+  // Fewer grasps than asked for with a hand: the hand's own account of the others.
+  if (!hand.is_none() && static_cast<int>(result.grasps.size()) < grasps) {
+    out.message = hand_arrays.summary;
+  }
+  out.hand = std::move(hand_arrays);
   const SynthesisStats& s = result.stats;
   out.stats["iterations"] = s.iterations;
   out.stats["rejected_spacing"] = s.rejected_spacing;
@@ -232,6 +241,26 @@ void DefinePlan(py::module_& m) {
                     "the torque reference c of the wrenches")
       .def_readonly("torque_scale", &PlanResult::torque_scale,
                     "the torque scale rho of the wrenches")
+      .def_property_readonly(
+          "palm_pose", [](const PlanResult& r) { return r.hand.palm_pose; },
+          "with hand=: K x 7, each grasp's palm (the hand's root link) in the points' frame: "
+          "x y z, then its quaternion x y z w; 0 x 7 without a hand")
+      .def_property_readonly(
+          "hand_joints", [](const PlanResult& r) { return r.hand.joints; },
+          "with hand=: K x J, every joint's value (radians), in Hand.joint_names' order, each "
+          "within its limits")
+      .def_property_readonly(
+          "pre_grasp_joints", [](const PlanResult& r) { return r.hand.pre_grasp_joints; },
+          "with hand=: K x J, the joints at the pre-grasp: the same palm, each tip 2 cm further "
+          "back along its contact's normal")
+      .def_property_readonly(
+          "finger_contacts", [](const PlanResult& r) { return r.hand.finger_contacts; },
+          "with hand=: K x n, per finger (Hand.tips' order) the position in `contacts` of the "
+          "contact it touches")
+      .def_property_readonly(
+          "hand_summary", [](const PlanResult& r) { return r.hand.summary; },
+          "with hand=: how many planned grasps the hand was tried on and why it missed the "
+          "others; '' without a hand")
       .def("__len__", [](const PlanResult& r) { return r.contacts.shape(0); })
       .def("__repr__", [](const PlanResult& r) {
         return "<fcgrasp.PlanResult: " + std::to_string(r.contacts.shape(0)) + " grasps, " +
@@ -249,6 +278,7 @@ void DefinePlan(py::module_& m) {
         py::arg("normal_error_deg") = py::none(), py::arg("orientation_confidence") = py::none(),
         py::arg("normal_margin_deg") = 0.0, py::arg("observed") = py::none(),
         py::arg("max_predicted") = SynthesisOptions{}.max_predicted,
+        py::arg("hand") = py::none(), py::arg("hand_clearance") = 0.002,
         R"doc(Plan n-finger force-closure grasps on points with outward normals.
 
 The randomised loop of section VI: draw n-1 non-aligned contacts, keep them when the best basis
@@ -268,7 +298,11 @@ its own bound; points whose orientation confidence is below 0.99 are not contact
 normal_margin_deg narrows every cone by that much more (`--normal-error`). Each grasp's
 normal_tolerance_deg and min_mu are in the result. observed: N booleans, which points a sensor
 saw (load()'s report, with complete=...); max_predicted: at most that many contacts of a grasp on
-the others (-1: any), and the result's `observed` flags each contact.
+the others (-1: any), and the result's `observed` flags each contact. hand: an fcgrasp.Hand;
+only grasps it reaches from a pre-grasp, free of collisions with the points (its palm and
+non-distal links hand_clearance away), are returned, with palm_pose, hand_joints,
+pre_grasp_joints and finger_contacts; fingers must be the hand's, and time_limit covers the
+placements too.
 Raises ValueError on bad input (shapes, NaN, mu <= 0, fewer points than fingers).)doc");
 }
 

@@ -1,0 +1,77 @@
+"""fcgrasp.Hand and plan(..., hand=...): the reference hand's grasps as arrays, checked with the
+hand's own forward kinematics (each tip sphere's centre at p + r n, and 2 cm further back at the
+pre-grasp), its joint limits, one finger per contact; bad URDFs and options are ValueErrors."""
+import os
+
+import numpy as np
+import pytest
+
+import fcgrasp
+
+
+@pytest.fixture(scope="module")
+def hand():
+    return fcgrasp.Hand(os.path.join(os.environ["FCGRASP_SOURCE_DIR"], "data/hands/allegro_left.urdf"))
+
+
+def rotation(xyzw):
+    x, y, z, w = xyzw
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def test_the_reference_hand(hand):
+    assert hand.fingers == 4
+    assert hand.tips == ["link_3_tip", "link_7_tip", "link_11_tip", "link_15_tip"]
+    assert len(hand.joint_names) == 16 and hand.lower.shape == (16,) and hand.upper.shape == (16,)
+    assert np.all(hand.lower < hand.upper)
+    assert hand.tip_centres(0.5 * (hand.lower + hand.upper)).shape == (4, 3)
+
+
+def test_grasps_the_hand_reaches_touch_every_contact(hand):
+    points, normals = fcgrasp.builtin_object("sphere")
+    # A generous limit: the instrumented build places several times slower.
+    r = fcgrasp.plan(points, normals, hand=hand, grasps=2, seed=3, time_limit=300)
+    assert len(r) == 2, r.message
+    assert "the hand reached 2 of the" in r.hand_summary
+    assert r.palm_pose.shape == (2, 7)
+    assert r.hand_joints.shape == (2, 16) and r.pre_grasp_joints.shape == (2, 16)
+    assert r.finger_contacts.shape == (2, 4)
+    for g in range(2):
+        position, xyzw = r.palm_pose[g, :3], r.palm_pose[g, 3:]
+        assert abs(np.linalg.norm(xyzw) - 1) < 1e-9
+        palm = rotation(xyzw)
+        assert sorted(r.finger_contacts[g]) == [0, 1, 2, 3]
+        for joints in (r.hand_joints[g], r.pre_grasp_joints[g]):
+            assert np.all(joints >= hand.lower - 1e-12) and np.all(joints <= hand.upper + 1e-12)
+        closed = hand.tip_centres(r.hand_joints[g]) @ palm.T + position
+        opened = hand.tip_centres(r.pre_grasp_joints[g]) @ palm.T + position
+        for f in range(4):
+            i = r.contacts[g, r.finger_contacts[g, f]]
+            radius = hand.tip_radii[f]
+            assert np.linalg.norm(closed[f] - (points[i] + radius * normals[i])) <= 1e-3 + 1e-9
+            assert np.linalg.norm(opened[f] - (points[i] + (radius + 0.02) * normals[i])) <= 1e-3 + 1e-9
+
+
+def test_without_a_hand_the_hand_arrays_are_empty():
+    points, normals = fcgrasp.builtin_object("sphere")
+    r = fcgrasp.plan(points, normals)
+    assert r.palm_pose.shape == (0, 7) and r.hand_summary == ""
+
+
+def test_bad_urdfs_and_options_are_value_errors(hand, tmp_path):
+    with pytest.raises(ValueError, match="cannot read"):
+        fcgrasp.Hand(str(tmp_path / "missing.urdf"))
+    with pytest.raises(ValueError, match="fingertip"):
+        fcgrasp.Hand("<robot name='one'><link name='palm'/></robot>")
+    with pytest.raises(ValueError, match="no_such_link"):
+        fcgrasp.Hand(os.path.join(os.environ["FCGRASP_SOURCE_DIR"], "data/hands/allegro_left.urdf"),
+                     tips=["no_such_link", "b", "c", "d"])
+    points, normals = fcgrasp.builtin_object("sphere")
+    with pytest.raises(ValueError, match="5 but the hand"):
+        fcgrasp.plan(points, normals, hand=hand, fingers=5)
+    with pytest.raises(ValueError, match="hand_clearance"):
+        fcgrasp.plan(points, normals, hand=hand, hand_clearance=-1.0)
+    with pytest.raises(ValueError, match="16 joint values"):
+        hand.tip_centres(np.zeros(3))
