@@ -16,7 +16,7 @@ using Clock = std::chrono::steady_clock;
 
 // PlaceHand's reasons, by kind (their numbers differ from grasp to grasp).
 std::string KindOf(const std::string& why) {
-  if (why.rfind("the pre-grasp", 0) == 0) return "reached with no collision-free pre-grasp";
+  if (why.rfind(kPreGraspReason, 0) == 0) return "reached with no pre-grasp";
   return why.rfind("no assignment", 0) == 0 ? "out of the fingers' reach"
                                             : "reached only with a link in collision";
 }
@@ -32,8 +32,15 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
                                 " fingers are not the hand's " +
                                 std::to_string(hand.fingers().size()));
   }
+  if (options.grasps < 1) {
+    throw std::invalid_argument("grasps must be >= 1, got " + std::to_string(options.grasps));
+  }
+  if (!(options.time_limit_s > 0)) {
+    throw std::invalid_argument("time limit must be > 0 s, got " +
+                                std::to_string(options.time_limit_s));
+  }
   PlacementOptions with_pre_grasp = placement;
-  with_pre_grasp.pre_grasp_standoff = kPreGraspStandoff;
+  if (!with_pre_grasp.pre_grasp_standoff) with_pre_grasp.pre_grasp_standoff = kPreGraspStandoff;
   const auto start = Clock::now();
   const double limit = options.time_limit_s;
   const int wanted = options.grasps;

@@ -4,6 +4,7 @@
 #include "fcgrasp/hand/pre_grasp.h"
 
 #include <Eigen/SVD>
+#include <cmath>
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -214,6 +215,10 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
   if (!(o.tolerance > 0) || o.rounds < 1) {
     throw std::invalid_argument("placement tolerance must be > 0 and rounds >= 1");
   }
+  if (o.pre_grasp_standoff && !(std::isfinite(*o.pre_grasp_standoff) && *o.pre_grasp_standoff >= 0)) {
+    throw std::invalid_argument("the pre-grasp's stand-off must be finite and >= 0, got " +
+                                std::to_string(*o.pre_grasp_standoff));
+  }
   Eigen::Matrix3Xd unit(3, n);
   for (int c = 0; c < n; ++c) {
     const double length = normals.col(c).norm();
@@ -272,8 +277,9 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     }
   }
   if (why && cleared > 0) {
-    *why = "the pre-grasp: " + std::to_string(cleared) + " placements reach the contacts free of "
-           "collisions, none with a pre-grasp (the last: " + last_pre_grasp.substr(15) + ")";
+    const std::string last = last_pre_grasp.substr(std::string(kPreGraspReason).size());
+    *why = kPreGraspReason + std::to_string(cleared) + " placements reach the contacts free of "
+           "collisions, none with a pre-grasp (the last: " + last + ")";
   } else if (why) {
     *why = reached == 0 ? "no assignment of the contacts to the fingers brings every fingertip "
                           "within " + std::to_string(o.tolerance) + " of its contact"

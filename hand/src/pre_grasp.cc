@@ -35,7 +35,7 @@ std::optional<std::vector<Eigen::VectorXd>> PreGrasp(const HandModel& hand,
     const double left =
         hand.ReachTip(f, to_palm * target, &open.joints[static_cast<size_t>(f)], true);
     if (!(left <= options.tolerance)) {
-      if (why) *why = "the pre-grasp: " + finger.tip_link + " cannot stand back from its contact";
+      if (why) *why = kPreGraspReason + finger.tip_link + " cannot stand back from its contact";
       return std::nullopt;
     }
   }
@@ -43,7 +43,7 @@ std::optional<std::vector<Eigen::VectorXd>> PreGrasp(const HandModel& hand,
   const std::string collision =
       FindCollision(hand, open, object ? *object : kNone, options.collision);
   if (!collision.empty()) {
-    if (why) *why = "the pre-grasp: " + collision;
+    if (why) *why = kPreGraspReason + collision;
     return std::nullopt;
   }
   return open.joints;

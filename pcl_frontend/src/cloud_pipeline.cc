@@ -322,6 +322,11 @@ void Complete(const Eigen::Matrix3Xd& p, const std::vector<int>& finite,
   source->resize(seen + added, -1);
   evidence->seen = seen;
   evidence->origin = shape.origin;
+  if (!shape.point_error.empty() && shape.point_error.size() != static_cast<size_t>(added)) {
+    throw std::logic_error("internal error: the " + shape.name + " completion has " +
+                           std::to_string(shape.point_error.size()) + " point bounds for " +
+                           std::to_string(added) + " points");
+  }
   evidence->predicted_error = shape.point_error;
   evidence->predicted_error.resize(static_cast<size_t>(added), shape.normal_error);
   report->completion = shape.name;

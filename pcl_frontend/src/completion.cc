@@ -201,8 +201,8 @@ CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string
   for (CompletedShape& s : shapes) Judge(&s, seen, candidates);
   int best = Best(shapes);
   // An object lying on its side (the horizontal image explains the view best) is taken as
-  // symmetric about both planes when their union explains the view: the horizontal image alone
-  // never predicts its far side (completion_symmetry.cc).
+  // symmetric about both planes when the vertical image and their union explain the view too:
+  // the horizontal image alone never predicts its far side (completion_symmetry.cc).
   const auto explaining = [&](const char* name) {
     for (size_t k = 0; k < shapes.size(); ++k) {
       if (shapes[k].name == name && shapes[k].failure.empty()) return static_cast<int>(k);

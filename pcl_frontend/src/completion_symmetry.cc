@@ -19,12 +19,14 @@
 // the seen one, and a vertical plane along a lying object often mirrors the near side onto it
 // (a hammer's handle, a banana): "two symmetries" is the view mirrored about both planes, each
 // alone and one after the other, kept where the sensor does not contradict it. CompleteView
-// takes it in place of the horizontal image when that one is best and the union explains the
-// view (the same free-space limit). The vertical image alone may fail that limit (a hammer's
-// head is not symmetric about its handle's plane: 17-25% of that image lies in seen-empty
-// space), since the free-space test drops what the sensor contradicts. In `fcgrasp bench
-// singleview`, with the plane at the plateau's lowest offset, it took the hammer from 0 to 11
-// views with grasps, 98% of them holding.
+// takes it in place of the horizontal image when that one is best and the vertical image and
+// the union both explain the view (the same free-space limit). Allowing a vertical image that
+// fails the limit on its own (a hammer's head is not symmetric about its handle's plane: 17-25%
+// of that image lies in seen-empty space) took the hammer to 11 views with grasps, but on an
+// L-shaped slab (completion_test) it kept wrong hidden parts: 54% of their normals within
+// their bounds. With the vertical image required, `fcgrasp bench singleview` gives the hammer
+// 6 views with grasps (0 with the horizontal image alone at the plateau's lowest offset), 58
+// of its 60 grasps holding.
 //
 // A plane is evidence only where the sensor can judge its image. An image outside the depth
 // image, or over pixels with no depth, scores "no point in free space" for want of any test:
@@ -303,14 +305,15 @@ double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eig
   // Within the plateau, the offset whose image's normals agree best with the seen ones where it
   // meets them (`by_normals`): the free space brackets the plane, the normals place it (an image
   // shifted by a few mm along a bottle's narrow end turns its normals there by tens of
-  // degrees). Otherwise (the horizontal planes) the plateau's lowest offset: a plane too low
-  // puts its image under the table, which counts as free space, while one too high puts it
-  // inside the object, hidden like the true one, so the plateau starts at the true plane and
-  // its middle lies above it. The middle put the predicted undersides of the drill, the banana
-  // and the hammer in `fcgrasp bench singleview` 5 mm inside the true surface (median), where
-  // the nearest true normal is 30-40 degrees from the mirrored one.
+  // degrees). Otherwise (the horizontal planes) over a table, the plateau's lowest offset: a
+  // plane too low puts its image under the table, which counts as free space, while one too
+  // high puts it inside the object, hidden like the true one, so the plateau starts at the true
+  // plane and its middle lies above it. The middle put the predicted undersides of the drill,
+  // the banana and the hammer in `fcgrasp bench singleview` 5 mm inside the true surface
+  // (median), where the nearest true normal is 30-40 degrees from the mirrored one. Without a
+  // table (--up) nothing bounds the plateau from below, and its middle stays.
   size_t first = a, last = b;
-  if (!by_normals) first = last = a;
+  if (!by_normals) first = last = v.support.table ? a : (a + b) / 2;
   double cost = std::numeric_limits<double>::infinity(), t = t0;
   for (size_t k = first; k <= last; ++k) {
     const double tk = t0 + step * static_cast<double>(k);

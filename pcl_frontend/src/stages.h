@@ -223,7 +223,8 @@ struct ViewToComplete {
 
 /// One candidate completion: the points it adds and how well it explains the view.
 struct CompletedShape {
-  std::string name;  ///< "symmetry", "horizontal symmetry", "two symmetries", "cylinder", "sphere", "box"
+  /// "symmetry", "horizontal symmetry", "two symmetries", "cylinder", "sphere", "box"
+  std::string name;
   Eigen::Matrix3Xd points;         ///< the added (predicted) points
   Eigen::Matrix3Xd normals;        ///< their outward normals
   std::vector<int> origin;         ///< per added point: the seen point it mirrors, or -1
@@ -242,7 +243,8 @@ struct CompletedShape {
 /// the visibility test finds most plausible and that adds the most hidden surface ("symmetry"),
 /// and about the horizontal plane, between the support and the view's top, that it finds most
 /// plausible ("horizontal symmetry": an object lying on its side, a drill, a hammer, a banana,
-/// is symmetric about the plane halfway up).
+/// is symmetric about the plane halfway up), and, when both explain something, about both
+/// ("two symmetries": each image and their composition, the far side of a lying object).
 std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v);
 
 /// A cylinder, a sphere and a box fitted to the view (PCL's RANSAC models), each with its

@@ -25,7 +25,8 @@ namespace {
 
 #ifdef FCGRASP_WITH_HAND
 // A URDF document when it starts with '<', a file's path otherwise.
-hand::HandModel LoadHand(const std::string& urdf, const std::optional<std::vector<std::string>>& tips,
+hand::HandModel LoadHand(const std::string& urdf,
+                         const std::optional<std::vector<std::string>>& tips,
                          const std::optional<std::vector<double>>& tip_radii) {
   hand::HandOptions options;
   if (tips) options.tips = *tips;
@@ -39,7 +40,9 @@ hand::HandModel LoadHand(const std::string& urdf, const std::optional<std::vecto
 
 std::vector<std::string> JointNames(const hand::HandModel& h) {
   std::vector<std::string> names;
-  for (const hand::Finger& f : h.fingers()) names.insert(names.end(), f.joints.begin(), f.joints.end());
+  for (const hand::Finger& f : h.fingers()) {
+    names.insert(names.end(), f.joints.begin(), f.joints.end());
+  }
   return names;
 }
 
@@ -59,7 +62,9 @@ py::array_t<double> Limits(const hand::HandModel& h, bool upper) {
   py::array_t<double> out(h.joint_count());
   py::ssize_t at = 0;
   for (const hand::Finger& f : h.fingers()) {
-    for (Eigen::Index j = 0; j < f.lower.size(); ++j) out.mutable_at(at++) = upper ? f.upper(j) : f.lower(j);
+    for (Eigen::Index j = 0; j < f.lower.size(); ++j) {
+      out.mutable_at(at++) = upper ? f.upper(j) : f.lower(j);
+    }
   }
   return out;
 }
@@ -81,15 +86,15 @@ SynthesisResult PlanWithHand(const py::object& hand_object, const ObjectModel& o
                              const SynthesisOptions& options, double clearance,
                              HandArrays* arrays) {
 #ifdef FCGRASP_WITH_HAND
+  if (!py::isinstance<hand::HandModel>(hand_object)) {
+    throw py::type_error("hand: an fcgrasp.Hand is needed, got " +
+                         std::string(py::str(py::type::of(hand_object))));
+  }
   const hand::HandModel& h = hand_object.cast<const hand::HandModel&>();
   const int n = static_cast<int>(h.fingers().size());
   if (options.fingers != n) {
     throw py::value_error("fingers: " + std::to_string(options.fingers) + " but the hand " +
                           h.name() + " has " + std::to_string(n) + " fingertips");
-  }
-  if (!(std::isfinite(clearance) && clearance >= 0)) {
-    throw py::value_error("hand_clearance: must be finite and >= 0, got " +
-                          std::to_string(clearance));
   }
   hand::PlacementOptions placement;
   placement.collision.clearance = clearance;
@@ -153,8 +158,9 @@ not a leaf, a continuous or mimic joint, fewer than 4 fingers).)doc")
       .def_property_readonly("name", &hand::HandModel::name, "the URDF's robot name")
       .def_property_readonly("root_link", &hand::HandModel::root_link,
                              "the palm: every pose is this link's frame")
-      .def_property_readonly("fingers", [](const hand::HandModel& h) { return h.fingers().size(); },
-                             "the number of fingertips: plan()'s fingers")
+      .def_property_readonly(
+          "fingers", [](const hand::HandModel& h) { return h.fingers().size(); },
+          "the number of fingertips: plan()'s fingers")
       .def_property_readonly("tips", [](const hand::HandModel& h) {
         std::vector<std::string> tips;
         for (const hand::Finger& f : h.fingers()) tips.push_back(f.tip_link);

@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -104,7 +105,11 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
   SynthesisResult result;
   std::vector<WrenchMatrix> wrenches;
   std::vector<ExactCheckResult> exact;
-  HandArrays hand_arrays = NoHandArrays(fingers);
+  if (!(std::isfinite(hand_clearance) && hand_clearance >= 0)) {
+    throw py::value_error("hand_clearance: must be finite and >= 0, got " +
+                          std::to_string(hand_clearance));
+  }
+  HandArrays hand_arrays = NoHandArrays(std::max(0, fingers));
   if (!hand.is_none()) result = PlanWithHand(hand, object, options, hand_clearance, &hand_arrays);
   {
     py::gil_scoped_release release;

@@ -14,7 +14,7 @@ uint32 cone_edges                   # edges of each linearised friction cone
 uint32 excluded_orientation         # points left out: their normals may point inward
 uint32 excluded_normal_error        # points left out: their normal's error bound reaches atan(mu)
 uint32 views                        # registered views merged (~views, through tf2 into ~fixed_frame)
-string completion                   # the completion used: none, symmetry, horizontal symmetry, cylinder, sphere or box
+string completion                   # the completion used: none, symmetry, horizontal symmetry, two symmetries, cylinder, sphere or box
 uint32 predicted_points             # of `points`, those the completion predicted (not seen)
 float64 planning_time               # seconds from the cloud's arrival to this result
 string[] stage_names                # where that time went, step by step: convert, the front end's steps (finite, plane, cluster, outliers, normals, orientation_check, completion, crop, downsampling, confidence), plan, epsilon

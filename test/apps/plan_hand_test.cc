@@ -74,7 +74,8 @@ TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
     palm.translation() = Vec(h.at("palm_pose").at("position"));
     std::map<std::string, double> joints = h.at("joints").get<std::map<std::string, double>>();
     EXPECT_EQ(static_cast<int>(joints.size()), model.joint_count());
-    std::map<std::string, double> pre = h.at("pre_grasp_joints").get<std::map<std::string, double>>();
+    std::map<std::string, double> pre =
+        h.at("pre_grasp_joints").get<std::map<std::string, double>>();
     EXPECT_EQ(static_cast<int>(pre.size()), model.joint_count());
     // Each finger on a different contact, its sphere's centre at p + r n, its joints within
     // their limits; the smallest margin and the clearance as reported.

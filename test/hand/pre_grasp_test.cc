@@ -13,7 +13,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kReferenceHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
+const std::string kReferenceHand =
+    std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
 
 // A grasp the hand itself closed on: each finger's joints at 45% of their range, each contact's
 // normal the direction its tip moves back when the finger opens towards 30%, so that the tip 2 cm
@@ -53,7 +54,8 @@ TEST(PreGrasp, StandsEachTipBackAlongItsNormal) {
     const Eigen::VectorXd& q = (*open)[static_cast<size_t>(f)];
     EXPECT_TRUE((q.array() >= finger.lower.array()).all() &&
                 (q.array() <= finger.upper.array()).all());
-    const Eigen::Vector3d want = g.points.col(f) + (finger.tip_radius + 0.02) * g.normals.col(f);
+    const Eigen::Vector3d want =
+        g.points.col(f) + (finger.tip_radius + kPreGraspStandoff) * g.normals.col(f);
     EXPECT_LE((g.placement.palm * hand.TipCentre(f, q) - want).norm(), 1e-3) << finger.tip_link;
   }
 }
@@ -61,15 +63,17 @@ TEST(PreGrasp, StandsEachTipBackAlongItsNormal) {
 TEST(PreGrasp, APostureThatMeetsTheObjectOrCannotStandBackIsRefused) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   const ClosedGrasp g = CloseHand(hand);
-  // An object point where the first tip would stand.
+  // An object point where the first tip would stand: it sinks into that tip's sphere (or meets
+  // a link there), but the tip reaches its stand-off.
   const Finger& first = hand.fingers()[0];
   const Eigen::Matrix3Xd object =
-      g.points.col(0) + (first.tip_radius + 0.02) * g.normals.col(0);
+      g.points.col(0) + (first.tip_radius + kPreGraspStandoff) * g.normals.col(0);
   std::string why;
   EXPECT_FALSE(
       PreGrasp(hand, g.placement, g.points, g.normals, {}, &object, kPreGraspStandoff, &why));
-  EXPECT_THAT(why, HasSubstr("the pre-grasp: "));
-  EXPECT_THAT(why, HasSubstr(first.tip_link));
+  EXPECT_THAT(why, HasSubstr(kPreGraspReason));
+  EXPECT_THAT(why, ::testing::Not(HasSubstr("cannot stand back")));
+  EXPECT_THAT(why, ::testing::AnyOf(HasSubstr("sinks into"), HasSubstr("meets")));
   // A metre back is out of every finger's reach.
   EXPECT_FALSE(PreGrasp(hand, g.placement, g.points, g.normals, {}, nullptr, 1.0, &why));
   EXPECT_THAT(why, HasSubstr("cannot stand back from its contact"));
@@ -88,7 +92,8 @@ TEST(PreGrasp, APlacementAskedForOneCarriesIt) {
   for (int c = 0; c < 4; ++c) {
     const int f = p->finger[static_cast<size_t>(c)];
     const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
-    const Eigen::Vector3d want = g.points.col(c) + (finger.tip_radius + 0.02) * g.normals.col(c);
+    const Eigen::Vector3d want =
+        g.points.col(c) + (finger.tip_radius + kPreGraspStandoff) * g.normals.col(c);
     EXPECT_LE((p->palm * hand.TipCentre(f, p->pre_grasp[static_cast<size_t>(f)]) - want).norm(),
               1e-3);
   }

@@ -8,6 +8,9 @@ import pytest
 
 import fcgrasp
 
+if not isinstance(fcgrasp.Hand, type):
+    pytest.skip("this build of fcgrasp has no hand library", allow_module_level=True)
+
 
 @pytest.fixture(scope="module")
 def hand():

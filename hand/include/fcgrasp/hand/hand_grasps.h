@@ -34,18 +34,20 @@ struct HandGrasps {
 };
 
 /// Up to options.grasps grasps of `object` that `hand` reaches, and reaches from a pre-grasp
-/// (pre_grasp.h, in each placement's pre_grasp), free of collisions with
+/// (pre_grasp.h, in each placement's pre_grasp; at placement.pre_grasp_standoff, by default
+/// kPreGraspStandoff), free of collisions with
 /// `obstacle` (default: the object's own points; pass the object at full resolution when the
 /// model is a downsampled region of it: on the YCB apple a link that cleared 3,000 points met one
 /// of the mesh's vertices) and placement.collision's table, within options.time_limit_s for
-/// planning and placing together. options.fingers must be the hand's (std::invalid_argument
-/// otherwise).
+/// planning and placing together. options.fingers must be the hand's, options.grasps >= 1 and
+/// options.time_limit_s > 0 (std::invalid_argument otherwise).
 HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
                           const HandModel& hand, const PlacementOptions& placement = {},
                           const Eigen::Matrix3Xd* obstacle = nullptr);
 
 /// "the hand reached 3 of the 40 planned grasps tried (the others: 30 reached only with a link
-/// in collision, 7 out of the fingers' reach)", the time limit named when it ran out.
+/// in collision, 5 reached with no pre-grasp, 2 out of the fingers' reach)", the time limit
+/// named when it ran out.
 std::string DescribeHandGrasps(const HandGrasps& search, int wanted, double time_limit_s);
 
 }  // namespace fcgrasp::hand

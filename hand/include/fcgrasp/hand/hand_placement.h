@@ -25,7 +25,8 @@ struct HandPlacement {
   std::vector<int> finger;                ///< per contact: the finger that touches it
   std::vector<Eigen::VectorXd> joints;    ///< per finger: its joint values, within its limits
   double tip_error = 0.0;                 ///< largest distance of a tip's centre from its target
-  /// Per finger: its joints at the pre-grasp (pre_grasp.h), once PlanHandGrasps found one.
+  /// Per finger: its joints at the pre-grasp (pre_grasp.h), when the placement was asked for one
+  /// (PlacementOptions::pre_grasp_standoff); empty otherwise.
   std::vector<Eigen::VectorXd> pre_grasp;
 };
 

@@ -1,9 +1,9 @@
 #pragma once
 // The posture a hand reaches a grasp from: the grasp's palm pose, each finger opened until its
 // tip sphere's centre stands a stand-off further back along its contact's outward normal
-// (p + (r + standoff) n), free of collisions as the grasp is. Closing the fingers from there
-// moves each tip onto its contact along the normal, so the approach does not sweep a tip
-// across the surface.
+// (p + (r + standoff) n), free of collisions as the grasp is. Only the two postures are
+// checked: the joints' path from one to the other is not (it need not keep the tip on the
+// normal, and the inverse kinematics may have chosen another branch).
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -16,6 +16,8 @@ namespace fcgrasp::hand {
 
 /// Stand-off of the pre-grasp's tips from their contacts (input units: 2 cm in metres).
 constexpr double kPreGraspStandoff = 0.02;
+/// How PreGrasp's reasons start ("the pre-grasp: link_7_tip cannot stand back ...").
+constexpr const char* kPreGraspReason = "the pre-grasp: ";
 
 /// Each finger's joints at the pre-grasp of `placement` on contacts `points` with outward unit
 /// `normals` (the columns PlaceHand was given), reached by each finger's inverse kinematics
