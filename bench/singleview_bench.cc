@@ -568,7 +568,7 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << "all objects: " << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
       << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << "); those objects: "
       << eligible.holding << " of " << eligible.grasps << " = " << F(100 * eligible.Hold(), 1)
-      << " % (on thin walls the true surface's nearest side is within the noise of either)\n"
+      << " % (on thin walls a predicted contact's nearest true face may be the wall's other side)\n"
       << "all objects: " << all.holding_clear << " of " << all.grasps
       << " grasps hold with every contact, moved to the true surface, at least the table "
          "clearance (" << UserOptions().table_clearance << ") above the table = "
