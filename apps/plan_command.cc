@@ -84,6 +84,18 @@ std::string HandText(const PlacedHand& h) {
   return s.str();
 }
 
+// Joint values as one JSON object, {"name": value, ...}, in their order.
+void AppendJointsJson(std::string* text, const std::vector<std::pair<std::string, double>>& joints) {
+  text->push_back('{');
+  for (size_t k = 0; k < joints.size(); ++k) {
+    if (k) text->push_back(',');
+    text->append(nlohmann::json(joints[k].first).dump());
+    text->push_back(':');
+    cli::AppendJsonNumber(text, joints[k].second);
+  }
+  text->push_back('}');
+}
+
 // A placed hand as one JSON object on one line, DESIGN.md's card: the palm's pose (position,
 // quaternion x y z w) in the object's frame, every joint's value, each finger's tip link, the
 // contact it touches (its position in the grasp's contacts) and its tip's distance from it, the
@@ -98,14 +110,9 @@ void AppendHandJson(std::string* text, const PlacedHand& h) {
     if (k) text->push_back(',');
     cli::AppendJsonNumber(text, xyzw[k]);
   }
-  text->append("]},\"joints\":{");
-  for (size_t k = 0; k < h.joints.size(); ++k) {
-    if (k) text->push_back(',');
-    text->append(nlohmann::json(h.joints[k].first).dump());
-    text->push_back(':');
-    cli::AppendJsonNumber(text, h.joints[k].second);
-  }
-  text->append("},\"fingers\":[");
+  text->append("]},\"joints\":");
+  AppendJointsJson(text, h.joints);
+  text->append(",\"fingers\":[");
   for (size_t f = 0; f < h.fingers.size(); ++f) {
     if (f) text->push_back(',');
     text->append("{\"tip_link\":");
@@ -116,14 +123,9 @@ void AppendHandJson(std::string* text, const PlacedHand& h) {
     cli::AppendJsonNumber(text, 1000 * h.fingers[f].tip_error);
     text->push_back('}');
   }
-  text->append("],\"pre_grasp_joints\":{");
-  for (size_t k = 0; k < h.pre_grasp_joints.size(); ++k) {
-    if (k) text->push_back(',');
-    text->append(nlohmann::json(h.pre_grasp_joints[k].first).dump());
-    text->push_back(':');
-    cli::AppendJsonNumber(text, h.pre_grasp_joints[k].second);
-  }
-  text->append("},\"limit_margin_rad\":");
+  text->append("],\"pre_grasp_joints\":");
+  AppendJointsJson(text, h.pre_grasp_joints);
+  text->append(",\"limit_margin_rad\":");
   cli::AppendJsonNumber(text, h.limit_margin);
   text->append(",\"clearance_mm\":");
   cli::AppendJsonNumber(text, 1000 * h.clearance);

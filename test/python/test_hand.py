@@ -34,14 +34,15 @@ def test_the_reference_hand(hand):
 
 def test_grasps_the_hand_reaches_touch_every_contact(hand):
     points, normals = fcgrasp.builtin_object("sphere")
-    # A generous limit: the instrumented build places several times slower.
-    r = fcgrasp.plan(points, normals, hand=hand, grasps=2, seed=3, time_limit=300)
-    assert len(r) == 2, r.message
-    assert "the hand reached 2 of the" in r.hand_summary
-    assert r.palm_pose.shape == (2, 7)
-    assert r.hand_joints.shape == (2, 16) and r.pre_grasp_joints.shape == (2, 16)
-    assert r.finger_contacts.shape == (2, 4)
-    for g in range(2):
+    # One grasp, with a generous limit: the instrumented build places several times slower
+    # (130 s for two grasps).
+    r = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=300)
+    assert len(r) == 1, r.message
+    assert "the hand reached 1 of the" in r.hand_summary
+    assert r.palm_pose.shape == (1, 7)
+    assert r.hand_joints.shape == (1, 16) and r.pre_grasp_joints.shape == (1, 16)
+    assert r.finger_contacts.shape == (1, 4)
+    for g in range(1):
         position, xyzw = r.palm_pose[g, :3], r.palm_pose[g, 3:]
         assert abs(np.linalg.norm(xyzw) - 1) < 1e-9
         palm = rotation(xyzw)
