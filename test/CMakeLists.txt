@@ -161,7 +161,13 @@ if(FCGRASP_PYTHON)
     list(APPEND FCGRASP_PYTHON_TEST_ENV "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME}"
       "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  foreach(name check errors hand install load plan stubs)
+  set(FCGRASP_PYTHON_TESTS check errors install load plan stubs)
+  # fcgrasp.Hand exists only where this build has the hand library (python/CMakeLists.txt): a
+  # build without it registers no hand test, rather than one that passes by skipping.
+  if(TARGET fcgrasp::hand)
+    list(APPEND FCGRASP_PYTHON_TESTS hand)
+  endif()
+  foreach(name ${FCGRASP_PYTHON_TESTS})
     add_test(NAME python_${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py

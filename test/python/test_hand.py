@@ -8,6 +8,8 @@ import pytest
 
 import fcgrasp
 
+# CTest registers this file only with the hand library (test/CMakeLists.txt); run by hand
+# against a build without it, it says so rather than failing on the missing class.
 if not isinstance(fcgrasp.Hand, type):
     pytest.skip("this build of fcgrasp has no hand library", allow_module_level=True)
 
