@@ -204,7 +204,8 @@ std::string PlanUsage() {
          "  --max-predicted K    at most K contacts of a grasp on points that --complete\n"
          "                       predicted, -1 = any (default 2)\n"
          "  --max-iterations N   first-finger sets to draw per grasp at most (default 1000000)\n"
-         "  --time-limit S       seconds before giving up (default 10)\n"
+         "  --time-limit S       seconds before giving up, from reading the input to the\n"
+         "                       grasps (default 10)\n"
          "  --allow-closing-first  do not reject first n-1 fingers that already close\n"
          "  --test NAME          nth-finger test: basis (the paper's sufficient test, default),\n"
          "                       cone (complete for the normal force), cone-full (complete\n"
@@ -725,6 +726,8 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   ProgressLine progress(err, ProgressLine::StderrIsTerminal());
   front.on_step = [&progress](const std::string& step) { progress.Step(step); };
   const auto t_load = Clock::now();
+  // --time-limit bounds what the user waits for: reading and the front end count too.
+  options.answer_started = t_load;
   std::optional<ObjectModel> object;
   frontend::PreparedObject prepared;
   double load_ms = 0.0;

@@ -337,7 +337,9 @@ void PlanView(const Scene& s, const frontend::Surface& view,
   mo.torque_scale = obj.torque_scale;
   mo.observed = obj.observed;
   const ObjectModel planned(obj.points, obj.normals, mo, obj.uncertainty);
-  const SynthesisResult r = PlanGrasps(planned, so);
+  SynthesisOptions from_view = so;  // the view's time limit counts from the depth image
+  from_view.answer_started = t0;
+  const SynthesisResult r = PlanGrasps(planned, from_view);
   t->seconds.push_back(SecondsSince(t0));
   if (!r.grasps.empty()) ++t->views_with_grasps;
   const FrictionCone cone(so.mu, so.cone_edges);

@@ -241,10 +241,11 @@ struct SearchContext {
       whole_cone_filter = whole_cone_filter * (1.0 + 1e-9) + 1e-12;
     }
     // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
+    const Clock::time_point from = opt.answer_started ? std::min(start, *opt.answer_started) : start;
     deadline = opt.time_limit_s > 86400.0
                    ? Clock::time_point::max()
-                   : start + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(opt.time_limit_s));
+                   : from + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(opt.time_limit_s));
     first_count = opt.fingers - 1;
     m = cone.edges();
     min_d2 = opt.min_contact_distance * opt.min_contact_distance;

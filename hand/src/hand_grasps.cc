@@ -41,7 +41,10 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   }
   PlacementOptions with_pre_grasp = placement;
   if (!with_pre_grasp.pre_grasp_standoff) with_pre_grasp.pre_grasp_standoff = kPreGraspStandoff;
-  const auto start = Clock::now();
+  // The limit counts from the caller's answer, as PlanGrasps's does; each search below gets
+  // what is left of it.
+  const auto start = std::min(Clock::now(), options.answer_started.value_or(Clock::now()));
+  options.answer_started.reset();
   const double limit = options.time_limit_s;
   const int wanted = options.grasps;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };

@@ -1,5 +1,7 @@
 #include "grasp_planning.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -246,6 +248,12 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
     out.planning_time = (ros::WallTime::now() - arrival).toSec();
     return out;
   };
+  // ~time_limit bounds the answer from the cloud's arrival: conversion and front end count too.
+  SynthesisOptions synthesis = params.synthesis;
+  synthesis.answer_started =
+      std::chrono::steady_clock::now() -
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(std::max(0.0, (ros::WallTime::now() - arrival).toSec())));
   std::optional<ObjectModel> model;
   try {
     const frontend::PreparedObject prepared = frontend::PrepareViews(views, params.pipeline);
@@ -272,7 +280,7 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
     out.torque_reference = Point(model->torque_reference());
     out.torque_scale = model->torque_scale();
     const ros::WallTime planning = ros::WallTime::now();
-    const SynthesisResult r = PlanGrasps(*model, params.synthesis);
+    const SynthesisResult r = PlanGrasps(*model, synthesis);
     const ros::WallTime planned = ros::WallTime::now();
     out.stage_names.push_back("plan");
     out.stage_times.push_back((planned - planning).toSec());

@@ -335,6 +335,29 @@ TEST(SynthesisTest, NoneFoundIsAResultNamingTheLimit) {
   EXPECT_THAT(Describe(r.stop_reason, o), HasSubstr("time limit reached (0.05 s)"));
 }
 
+// A caller's answer that began before the search (a front end's cloud, a file read) spends its
+// time limit from there: spent already, the search stops before its first draw; with time left,
+// the same seed gives the same grasps as a search whose limit counts from its own start.
+TEST(SynthesisTest, TheTimeLimitCountsFromWhenTheAnswerBegan) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 5;
+  o.time_limit_s = 2.0;
+  const SynthesisResult own = PlanGrasps(sphere, o);
+  ASSERT_EQ(own.grasps.size(), 5u);
+  o.answer_started = std::chrono::steady_clock::now() - std::chrono::seconds(3);
+  const SynthesisResult spent = PlanGrasps(sphere, o);
+  EXPECT_TRUE(spent.grasps.empty());
+  EXPECT_EQ(spent.stop_reason, StopReason::kTimeLimit);
+  EXPECT_EQ(spent.stats.iterations, 0);
+  o.time_limit_s = 3600.0;
+  const SynthesisResult left = PlanGrasps(sphere, o);
+  ASSERT_EQ(left.grasps.size(), own.grasps.size());
+  for (size_t g = 0; g < own.grasps.size(); ++g) {
+    EXPECT_EQ(left.grasps[g].contacts, own.grasps[g].contacts);
+  }
+}
+
 TEST(SynthesisTest, FourContactsOnOneFaceNeverClose) {
   // Only the top face of the box is allowed: no grasp exists, and none may be reported. The
   // necessary check would stop at once; switched off, the loop itself must stay sound.

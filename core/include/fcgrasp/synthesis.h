@@ -2,7 +2,9 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +79,11 @@ struct SynthesisOptions {
   /// Wall-clock limit in seconds (> 0; above 86400, or infinity, means none). Reaching it ends
   /// the search early but never changes which grasps a seed produces, only how many.
   double time_limit_s = 10.0;
+  /// When the caller's answer began, if before this call (a front end's cloud arrived, a file
+  /// was read): time_limit_s then counts from there, so that it bounds the whole answer and not
+  /// only the search. A search that starts past it stops at once with StopReason::kTimeLimit.
+  /// Unset: it counts from the call.
+  std::optional<std::chrono::steady_clock::time_point> answer_started;
   /// Extra narrowing of every contact's cone in radians, in [0, atan(mu)): contact i plans with
   /// the cone NarrowedMu(mu, e_i + normal_margin), e_i its ObjectModel::normal_error, so that a
   /// planned force stays in the true Coulomb cone whenever the true normal is within that angle
@@ -215,7 +222,8 @@ struct SynthesisResult {
 /// otherwise. Grasp k comes from its own random stream (seeded from `seed` and k), so `threads`
 /// streams run in parallel and the result does not depend on the thread count; a stream whose
 /// grasp repeats an earlier one is replaced. The search stops at the first stream that hits a
-/// limit (max_iterations applies to each grasp's search, time_limit_s to the whole call).
+/// limit (max_iterations applies to each grasp's search, time_limit_s to the whole call, or
+/// from SynthesisOptions::answer_started).
 /// The other tests replace prop. 7 in the same loop (SynthesisOptions::test).
 /// Every returned grasp is force closure with its contacts' linearised cones: each acceptance is
 /// confirmed (the sufficient test by a backward-stable re-solve, the cone tests' and qhull's by
