@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "bench/mesh_ray_caster.h"
+#include "bench/primitive_meshes.h"
 #include "bench/wall_thickness.h"
 #include "bench/figures.h"
 #include "cli/arguments.h"
@@ -79,13 +80,13 @@ struct Scene {
   std::unique_ptr<MeshRayCaster> with_table;  // the object on its table: ray casting
 };
 
-Scene LoadScene(const std::filesystem::path& path) {
+Scene SceneFrom(const std::string& name, const Eigen::Matrix3Xd& vertices,
+                const std::vector<Eigen::Vector3i>& triangles) {
   Scene s;
-  s.name = path.stem().string();
-  const frontend::Surface mesh = frontend::LoadSurface(path.string());
+  s.name = name;
   frontend::MeshNormalsReport report;
-  frontend::MeshVertexNormals(mesh.points, mesh.triangles, &report);
-  s.vertices = mesh.points;
+  frontend::MeshVertexNormals(vertices, triangles, &report);
+  s.vertices = vertices;
   const Eigen::Vector3d lo = s.vertices.rowwise().minCoeff(), hi = s.vertices.rowwise().maxCoeff();
   const Eigen::Vector3d shift(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -lo.z());
   s.vertices.colwise() += shift;
@@ -121,6 +122,11 @@ Scene LoadScene(const std::filesystem::path& path) {
   tris.emplace_back(v0, v0 + 2, v0 + 3);
   s.with_table = std::make_unique<MeshRayCaster>(all, tris);
   return s;
+}
+
+Scene LoadScene(const std::filesystem::path& path) {
+  const frontend::Surface mesh = frontend::LoadSurface(path.string());
+  return SceneFrom(path.stem().string(), mesh.points, mesh.triangles);
 }
 
 // The camera's frame: origin, and rows x (image right), y (image down), z (viewing axis).
@@ -400,6 +406,96 @@ frontend::Surface ScatterView(std::uint64_t seed) {
   return ViewOf(pts, cam);
 }
 
+using Views = std::vector<std::pair<double, double>>;  // (azimuth, elevation), degrees
+
+constexpr const char* kTableHeader =
+    "object                 views  with grasps  grasps  hold on true mesh  contact error mm "
+    "(median / p95)  predicted: mm (median / p95)  deg (median / p95)  in bound  s/view  "
+    "completions\n";
+
+// Every view of one scene, planned and judged.
+Tally ViewScene(const Scene& scene, const Views& views, std::uint64_t seed,
+                const SynthesisOptions& so, const ExactClosureChecker& checker,
+                const std::string& save_views) {
+  Tally t;
+  for (size_t k = 0; k < views.size(); ++k) {
+    const Camera cam = LookAt(scene.centre, views[k].first, views[k].second);
+    std::vector<Eigen::Vector3d> hits;
+    const frontend::Surface view = Render(scene, cam, seed * 1000 + k, &hits);
+    if (!save_views.empty()) {
+      std::filesystem::create_directories(save_views);
+      SavePcd(std::filesystem::path(save_views) /
+                  (scene.name + "_az" + std::to_string(static_cast<int>(views[k].first)) + "_el" +
+                   std::to_string(static_cast<int>(views[k].second)) + ".pcd"),
+              view);
+    }
+    PlanView(scene, view, hits, so, checker, &t);
+  }
+  return t;
+}
+
+// One object's row of the table (and its views' notes with --verbose).
+void PrintRow(const std::string& name, const Tally& t, const Views& views, bool verbose,
+              std::ostream& out) {
+  std::string used;
+  for (const auto& [kind, n] : t.completions) used += (used.empty() ? "" : ", ") + kind + " " + std::to_string(n);
+  out << std::left << std::setw(22) << name << std::right << std::setw(7) << t.views
+      << std::setw(13) << t.views_with_grasps << std::setw(8) << t.grasps << std::setw(11)
+      << t.holding << " = " << std::setw(5) << F(100 * t.Hold(), 1) << " %" << std::setw(14)
+      << F(Median(t.contact_error_mm), 2) << " / " << std::setw(6)
+      << F(Quantile(t.contact_error_mm, 0.95), 2) << std::setw(18)
+      << F(Median(t.predicted_distance_mm), 1) << " / " << std::setw(6)
+      << F(Quantile(t.predicted_distance_mm, 0.95), 1) << std::setw(10)
+      << F(Median(t.predicted_normal_deg), 1) << " / " << std::setw(5)
+      << F(Quantile(t.predicted_normal_deg, 0.95), 1) << std::setw(8)
+      << F(t.predicted_points ? 100.0 * t.predicted_covered / t.predicted_points : 0.0, 1) << " %"
+      << std::setw(8) << F(Median(t.seconds), 2) << "  " << used << "\n";
+  if (!verbose) return;
+  for (size_t k = 0; k < t.notes.size(); ++k) {
+    out << "    view " << k + 1 << " (azimuth " << views[k].first << ", elevation "
+        << views[k].second << "): " << t.notes[k] << "\n";
+  }
+}
+
+// Objects and views the bench's figures were never tuned on: everyday objects as their
+// analytic primitives (primitive_meshes.h), from azimuths and an elevation that the YCB views do
+// not use. The same targets are printed for them.
+ordered_json RunHeldOut(std::uint64_t seed, const SynthesisOptions& so,
+                        const ExactClosureChecker& checker, const std::string& only, bool verbose,
+                        std::ostream& out) {
+  std::vector<TriangleMesh> objects;
+  for (TriangleMesh& m : HeldOutObjects()) {
+    if (only.empty() || m.name.find(only) != std::string::npos) objects.push_back(std::move(m));
+  }
+  if (objects.empty()) return nullptr;
+  Views views;
+  for (int a = 0; a < 16; ++a) views.emplace_back(22.5 * a + 5.0, 40.0);
+  out << "== Held out: objects and views the figures above were not tuned on (analytic meshes of "
+         "everyday objects; azimuths 5 + 22.5 k, elevation 40; the same camera and options)\n"
+      << kTableHeader;
+  Tally all;
+  ordered_json rows = ordered_json::array();
+  for (const TriangleMesh& mesh : objects) {
+    const Scene scene = SceneFrom(mesh.name, mesh.vertices, mesh.triangles);
+    const Tally t = ViewScene(scene, views, seed, so, checker, "");
+    all.Add(t);
+    PrintRow(scene.name, t, views, verbose, out);
+    ordered_json named = {{"object", scene.name}, {"height_m", scene.height}};
+    const ordered_json figures = t.Json();
+    for (const auto& [k, v] : figures.items()) named[k] = v;
+    rows.push_back(named);
+  }
+  const bool views_ok = all.Coverage() >= 0.90, hold_ok = all.Hold() >= 0.95;
+  out << "held out: " << all.views_with_grasps << " of " << all.views << " views with grasps = "
+      << F(100 * all.Coverage(), 1) << " % (target >= 90: " << Met(views_ok) << "); "
+      << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
+      << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << ")\n\n";
+  ordered_json json = all.Json();
+  json["objects"] = rows;
+  json["targets"] = {{"views_with_grasps", views_ok}, {"hold_on_true_mesh", hold_ok}};
+  return json;
+}
+
 }  // namespace
 
 int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -473,7 +569,7 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
   }
   std::sort(meshes.begin(), meshes.end());
   // Azimuths every 45 degrees at two elevations; --quick: one view per primitive-like object.
-  std::vector<std::pair<double, double>> views;
+  Views views;
   if (quick) {
     views = {{30, 40}};
   } else {
@@ -493,28 +589,13 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << " mm depth noise), --remove-plane --cluster largest (completed by default), " << so.grasps
       << " grasps per view, at most " << so.max_predicted
       << " predicted contacts per grasp; every grasp judged on the true mesh\n"
-      << "object                 views  with grasps  grasps  hold on true mesh  contact error "
-         "mm (median / p95)  predicted: mm (median / p95)  deg (median / p95)  in bound  "
-         "s/view  completions\n";
+      << kTableHeader;
   Tally all, primitive, eligible;
   std::string eligible_names, other_names;
   ordered_json rows = ordered_json::array();
   for (const auto& path : meshes) {
     const Scene scene = LoadScene(path);
-    Tally t;
-    for (size_t k = 0; k < views.size(); ++k) {
-      const Camera cam = LookAt(scene.centre, views[k].first, views[k].second);
-      std::vector<Eigen::Vector3d> hits;
-      const frontend::Surface view = Render(scene, cam, seed * 1000 + k, &hits);
-      if (!save_views.empty()) {
-        std::filesystem::create_directories(save_views);
-        SavePcd(std::filesystem::path(save_views) /
-                    (scene.name + "_az" + std::to_string(static_cast<int>(views[k].first)) + "_el" +
-                     std::to_string(static_cast<int>(views[k].second)) + ".pcd"),
-                view);
-      }
-      PlanView(scene, view, hits, so, checker, &t);
-    }
+    const Tally t = ViewScene(scene, views, seed, so, checker, save_views);
     all.Add(t);
     if (PrimitiveLike(scene.name)) primitive.Add(t);
     const bool graspable = scene.height >= kMinHeight && scene.thin_share <= kMaxThinShare;
@@ -524,26 +605,7 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
                   << F(100 * scene.thin_share, 1) << " % thin)";
     std::string& names = graspable ? eligible_names : other_names;
     names += (names.empty() ? "" : ", ") + named_figures.str();
-    std::string used;
-    for (const auto& [name, n] : t.completions) used += (used.empty() ? "" : ", ") + name + " " + std::to_string(n);
-    out << std::left << std::setw(22) << scene.name << std::right << std::setw(7) << t.views
-        << std::setw(13) << t.views_with_grasps << std::setw(8) << t.grasps << std::setw(11)
-        << t.holding << " = " << std::setw(5) << F(100 * t.Hold(), 1) << " %" << std::setw(14)
-        << F(Median(t.contact_error_mm), 2) << " / " << std::setw(6)
-        << F(Quantile(t.contact_error_mm, 0.95), 2) << std::setw(18)
-        << F(Median(t.predicted_distance_mm), 1) << " / " << std::setw(6)
-        << F(Quantile(t.predicted_distance_mm, 0.95), 1) << std::setw(10)
-        << F(Median(t.predicted_normal_deg), 1) << " / " << std::setw(5)
-        << F(Quantile(t.predicted_normal_deg, 0.95), 1) << std::setw(8)
-        << F(t.predicted_points ? 100.0 * t.predicted_covered / t.predicted_points : 0.0, 1) << " %"
-        << std::setw(8) << F(Median(t.seconds), 2)
-        << "  " << used << "\n";
-    if (verbose) {
-      for (size_t k = 0; k < t.notes.size(); ++k) {
-        out << "    view " << k + 1 << " (azimuth " << views[k].first << ", elevation "
-            << views[k].second << "): " << t.notes[k] << "\n";
-      }
-    }
+    PrintRow(scene.name, t, views, verbose, out);
     ordered_json named = {{"object", scene.name}, {"height_m", scene.height},
                          {"thin_wall_share", scene.thin_share}, {"eligible", graspable}};
     const ordered_json figures = t.Json();
@@ -602,6 +664,7 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << ")\n\n";
   json["targets"] = {{"views_with_grasps", views_ok}, {"hold_on_true_mesh", hold_ok},
                      {"hold_primitive_like", primitive_ok}, {"seconds_per_view", time_ok}};
+  if (!quick) json["held_out"] = RunHeldOut(seed, so, checker, only, verbose, out);
 
   // --- The two scans, from file to grasps ---------------------------------------------------------
   struct ScanRun {
