@@ -387,6 +387,18 @@ void PlanView(const Scene& s, const frontend::Surface& view,
     ++t->by_predicted[predicted];
     t->holding_by_predicted[predicted] += holds ? 1 : 0;
     t->notes.back() += holds ? " +" : " -";
+    if (holds) continue;
+    // What failed: each contact, seen (s) or predicted (p), its bound and its normal's true
+    // error in degrees, and how far it lay from the true surface in mm.
+    t->notes.back() += "[";
+    for (int c = 0; c < n; ++c) {
+      const int i = g.contacts[c];
+      const double truth = std::acos(std::clamp(planned.normals().col(i).dot(normals.col(c)), -1.0, 1.0));
+      t->notes.back() += std::string(c ? " " : "") + (g.observed[c] ? "s" : "p") +
+                         F(planned.normal_error()(i) * 180 / kPi, 0) + "/" + F(truth * 180 / kPi, 0) +
+                         "@" + F(1000 * (q.col(c) - planned.points().col(i)).norm(), 1);
+    }
+    t->notes.back() += "]";
   }
 }
 

@@ -72,16 +72,32 @@ double Angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 // The unseen part of sampled surface points: those that neither fall on the seen surface nor
 // lie where the sensor saw empty space (whose share is the shape's free space), and nothing
-// under the table.
+// under the table. `edge` is each sample's distance to the nearest edge of the shape (a box's,
+// a cylinder's rims), or empty: a sample within the depth tolerance of an edge may lie on
+// either face of it, since the fitted faces are placed no better than that, and its normal is
+// then either face's. It takes the angle between them as its bound (kEdgeBound: a right angle,
+// past any friction cone), so that it is no contact: in `fcgrasp bench singleview` most of the
+// cracker box's failing grasps had a predicted contact 0.1-1.2 mm from its true surface with a
+// true normal 78-88 degrees off (the nearest true face the other one of an edge), each planned
+// with a bound of 2-15 degrees.
+constexpr double kEdgeBound = kPi / 2;
+
 void KeepUnseen(const ViewToComplete& v, const Eigen::Matrix3Xd& samples,
-                const Eigen::Matrix3Xd& normals, CompletedShape* shape) {
+                const Eigen::Matrix3Xd& normals, const std::vector<double>& edge,
+                CompletedShape* shape) {
   std::vector<int> kept;
   shape->free_space = FreeSpaceShare(v, samples, &kept);
   shape->points.resize(3, kept.size());
   shape->normals.resize(3, kept.size());
+  shape->point_error.clear();
+  if (!edge.empty()) shape->point_error.resize(kept.size());
   for (size_t k = 0; k < kept.size(); ++k) {
     shape->points.col(k) = samples.col(kept[k]);
     shape->normals.col(k) = normals.col(kept[k]);
+    if (!edge.empty()) {
+      shape->point_error[k] =
+          edge[static_cast<size_t>(kept[k])] <= v.tolerance ? kEdgeBound : shape->normal_error;
+    }
   }
   shape->origin.assign(kept.size(), -1);
 }
@@ -138,6 +154,7 @@ CompletedShape FitCylinder(const ViewToComplete& v, const std::vector<int>& sub,
   const int around = std::max(8, static_cast<int>(std::ceil(2 * kPi * r / h)));
   const int rows = std::max(2, static_cast<int>(std::ceil((hi - lo) / h)));
   std::vector<Eigen::Vector3d> pts, nrm;
+  std::vector<double> edge;  // to the nearer rim
   for (int j = 0; j <= rows; ++j) {
     const double s = lo + (hi - lo) * j / rows;
     for (int a = 0; a < around; ++a) {
@@ -145,6 +162,7 @@ CompletedShape FitCylinder(const ViewToComplete& v, const std::vector<int>& sub,
       const Eigen::Vector3d radial = std::cos(phi) * x + std::sin(phi) * y;
       pts.push_back(p0 + s * axis + r * radial);
       nrm.push_back(radial);
+      edge.push_back(std::min(s - lo, hi - s));
     }
   }
   // Caps: both ends, but the one on the table.
@@ -158,17 +176,19 @@ CompletedShape FitCylinder(const ViewToComplete& v, const std::vector<int>& sub,
         const double phi = 2 * kPi * a / count;
         pts.push_back(p0 + s * axis + rr * (std::cos(phi) * x + std::sin(phi) * y));
         nrm.push_back(n);
+        edge.push_back(r - rr);
       }
     }
     pts.push_back(p0 + s * axis);
     nrm.push_back(n);
+    edge.push_back(r);
   }
   Eigen::Matrix3Xd samples(3, pts.size()), normals(3, pts.size());
   for (size_t k = 0; k < pts.size(); ++k) {
     samples.col(k) = pts[k];
     normals.col(k) = nrm[k];
   }
-  KeepUnseen(v, samples, normals, &out);
+  KeepUnseen(v, samples, normals, edge, &out);
   return out;
 }
 
@@ -213,7 +233,7 @@ CompletedShape FitSphere(const ViewToComplete& v, const std::vector<int>& sub, d
     normals.col(k) = u;
     samples.col(k) = centre + r * u;
   }
-  KeepUnseen(v, samples, normals, &out);
+  KeepUnseen(v, samples, normals, {}, &out);
   return out;
 }
 
@@ -343,6 +363,7 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
   const double area = 2 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
   if (area / (h * h) > kMaxSamples) h = std::sqrt(area / kMaxSamples);
   std::vector<Eigen::Vector3d> pts, nrm;
+  std::vector<double> edge;  // to the face's nearest edge
   for (int k = 0; k < 3; ++k) {
     const int a = (k + 1) % 3, b = (k + 2) % 3;
     const int na = std::max(1, static_cast<int>(std::ceil(size(a) / h)));
@@ -357,6 +378,7 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
           box(b) = lo(b) + size(b) * j / nb;
           pts.push_back(axes.transpose() * box);
           nrm.push_back((side ? 1.0 : -1.0) * axes.row(k).transpose());
+          edge.push_back(std::min({box(a) - lo(a), hi(a) - box(a), box(b) - lo(b), hi(b) - box(b)}));
         }
       }
     }
@@ -366,7 +388,7 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
     samples.col(k) = pts[k];
     normals.col(k) = nrm[k];
   }
-  KeepUnseen(v, samples, normals, &out);
+  KeepUnseen(v, samples, normals, edge, &out);
   return out;
 }
 

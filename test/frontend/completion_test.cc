@@ -337,6 +337,27 @@ TEST(Completion, RecoversTheTrueSurfaceOfCylinderAndBoxViewsWithin2mm) {
 // seen normals' edges; a mirrored point its source's bound and more. Either way the bound
 // covers the true error at the predicted points, and no predicted point of a primitive is
 // excluded.
+// Distance from a point on the shape's surface to its nearest edge (a cylinder's rims, a
+// box's edges), for the tests of the bounds there.
+double EdgeDistance(const Cylinder& c, const Eigen::Vector3d& q) {
+  const double radial = q.head<2>().norm();
+  const double to_rim = std::min(q.z(), c.h - q.z());
+  return std::abs(radial - c.r) < to_rim ? to_rim : c.r - radial;  // on the side, or a cap
+}
+
+double EdgeDistance(const Box& b, const Eigen::Vector3d& q) {
+  const Eigen::Vector3d l = b.Local(q);
+  int face = 0;  // the coordinate at its half-size: the face the point is on
+  for (int k = 1; k < 3; ++k) {
+    if (b.half(k) - std::abs(l(k)) < b.half(face) - std::abs(l(face))) face = k;
+  }
+  double d = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (k != face) d = std::min(d, b.half(k) - std::abs(l(k)));
+  }
+  return d;
+}
+
 TEST(Completion, PredictedPointsGetTheCompletionsOwnBounds) {
   const Cylinder can(0.04, 0.12);
   const Box box(Eigen::Vector3d(0.07, 0.16, 0.21), 0.5);
@@ -347,24 +368,36 @@ TEST(Completion, PredictedPointsGetTheCompletionsOwnBounds) {
     SCOPED_TRACE(c.name);
     const PreparedObject p = PrepareObject(View(*c.shape, 30, 40, 0.001, 7), SingleView(c.how));
     ASSERT_EQ(p.report.completion, c.chosen);
-    long predicted = 0, covered = 0, excluded = 0;
-    double largest = 0.0;
+    long predicted = 0, covered = 0, excluded_inside = 0, at_edges = 0, excluded_at_edges = 0;
+    double largest_inside = 0.0;
     for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
       if (p.observed[static_cast<size_t>(i)]) continue;
       ++predicted;
+      const Eigen::Vector3d q = p.points.col(i);
       const double bound = p.uncertainty.error(i);
-      const double error = std::acos(
-          std::clamp(p.normals.col(i).dot(c.shape->Normal(p.points.col(i))), -1.0, 1.0));
+      const double error =
+          std::acos(std::clamp(p.normals.col(i).dot(c.shape->Normal(q)), -1.0, 1.0));
       covered += error <= bound;
-      excluded += bound >= std::atan(0.5);
-      largest = std::max(largest, bound);
+      const double edge = c.shape == &can ? EdgeDistance(can, q) : EdgeDistance(box, q);
+      const bool excluded = bound >= std::atan(0.5);
+      if (edge > 0.01) {
+        excluded_inside += excluded;
+        largest_inside = std::max(largest_inside, bound);
+      } else if (edge < 0.001) {
+        ++at_edges;
+        excluded_at_edges += excluded;
+      }
     }
     ASSERT_GT(predicted, 100);
     EXPECT_GE(covered, 0.95 * predicted);
     if (c.how == Completion::kPrimitive) {
-      // One bound for the whole fitted surface, a few degrees.
-      EXPECT_EQ(excluded, 0);
-      EXPECT_LT(largest, 6.0 * kPi / 180) << largest * 180 / kPi << " deg";
+      // Away from its edges, one bound for the whole fitted surface, a few degrees; at an edge a
+      // point may lie on either face: no contact. (The box's hidden edges are placed from the
+      // seen points' extent, up to 9 mm off here: "away" is 10 mm.)
+      EXPECT_EQ(excluded_inside, 0);
+      EXPECT_LT(largest_inside, 6.0 * kPi / 180) << largest_inside * 180 / kPi << " deg";
+      EXPECT_GT(at_edges, 5);
+      EXPECT_EQ(excluded_at_edges, at_edges);
     }
   }
 }
