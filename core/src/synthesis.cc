@@ -1,6 +1,7 @@
 #include "fcgrasp/synthesis.h"
 
 #include <algorithm>
+#include <iterator>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -167,6 +168,8 @@ struct SearchContext {
   FrictionCone cone;
   // The points that can be contacts, and the coefficient of each point's own cone.
   std::vector<int> region;
+  // Per finger, its usable points (SynthesisOptions::finger_regions), sorted; empty: none given.
+  std::vector<std::vector<int>> finger_region;
   std::vector<double> contact_mu;
   long excluded_normal_error = 0;
   long excluded_orientation = 0;
@@ -231,6 +234,26 @@ struct SearchContext {
                    region.end());
     }
     for (int i : region) observed_in_region += o.observed()[i] ? 1 : 0;
+    // Each finger's own points, among the usable ones.
+    if (!opt.finger_regions.empty()) {
+      if (static_cast<int>(opt.finger_regions.size()) != opt.fingers) {
+        ThrowInvalid("finger_regions needs one list per finger (", opt.fingers, "), got ",
+                     opt.finger_regions.size());
+      }
+      for (const std::vector<int>& given : opt.finger_regions) {
+        std::vector<int> own = given;
+        for (int i : own) {
+          if (i < 0 || i >= o.size()) {
+            ThrowInvalid("finger region index ", i, " is outside the object's ", o.size(), " points");
+          }
+        }
+        std::sort(own.begin(), own.end());
+        own.erase(std::unique(own.begin(), own.end()), own.end());
+        finger_region.emplace_back();
+        std::set_intersection(own.begin(), own.end(), region.begin(), region.end(),
+                              std::back_inserter(finger_region.back()));
+      }
+    }
     if (opt.test == ClosureTestKind::kConeFull) {
       for (int i : region) {
         const double lever = (o.points().col(i) - o.torque_reference()).norm() / o.torque_scale();
@@ -305,6 +328,8 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
   const int region_size = static_cast<int>(ctx.region.size());
   const int first_count = ctx.first_count;
   const int m = ctx.m;
+  // Each finger from its own points: the first n-1 drawn from theirs, the nth scanned in its own.
+  const bool per_finger = !ctx.finger_region.empty();
   internal::Rng rng(stream_seed);
   // Every stream starts from the same pool order, so its draws depend on its seed alone.
   std::vector<int>& pool = scratch->pool;
@@ -327,15 +352,23 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     }
     ++stats.iterations;
 
-    // Step 2: n-1 distinct random contacts (partial Fisher-Yates on the pool).
-    for (int s = 0; s < first_count; ++s) {
-      std::swap(pool[s], pool[s + rng.UniformIndex(region_size - s)]);
-      first[s] = ctx.region[pool[s]];
+    // Step 2: n-1 distinct random contacts (partial Fisher-Yates on the pool), or one from each
+    // finger's own points (distinct ones below).
+    if (per_finger) {
+      for (int s = 0; s < first_count; ++s) {
+        const std::vector<int>& own = ctx.finger_region[static_cast<size_t>(s)];
+        first[s] = own[static_cast<size_t>(rng.UniformIndex(static_cast<int>(own.size())))];
+      }
+    } else {
+      for (int s = 0; s < first_count; ++s) {
+        std::swap(pool[s], pool[s + rng.UniformIndex(region_size - s)]);
+        first[s] = ctx.region[pool[s]];
+      }
     }
     bool spaced = true;
     for (int a = 0; a < first_count && spaced; ++a)
       for (int b = a + 1; b < first_count && spaced; ++b)
-        spaced = ctx.FarEnough(first[a], first[b]);
+        spaced = ctx.FarEnough(first[a], first[b]) && (!per_finger || first[a] != first[b]);
     if (!spaced) {
       ++stats.rejected_spacing;
       continue;
@@ -477,7 +510,9 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     // Steps 9-26: scan up to nbpoints candidates (x > alpha) or try a single one. Candidates are
     // drawn kScanBlock at a time, whichever test runs and whatever the SIMD target, so a seed
     // draws the same candidates on every machine; the block kernels then decide a block at once.
-    const int remaining = region_size - first_count;
+    const std::vector<int>& nth_points = per_finger ? ctx.finger_region.back() : ctx.region;
+    const int nth_from = per_finger ? 0 : first_count;  // the pool's positions for the nth
+    const int remaining = per_finger ? static_cast<int>(nth_points.size()) : region_size - first_count;
     const int tries = rng.UniformOpen() > options.alpha ? std::min(options.nbpoints, remaining) : 1;
     int deepest = -1;
     double deepest_margin = -std::numeric_limits<double>::infinity();
@@ -487,11 +522,13 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
       int block[kScanBlock];
       std::uint32_t far_mask = 0;  // bit b: candidate b is far enough from the first contacts
       for (int b = 0; b < count; ++b) {
-        const int slot = first_count + s0 + b;
+        const int slot = nth_from + s0 + b;
         std::swap(pool[slot], pool[slot + rng.UniformIndex(remaining - s0 - b)]);
-        block[b] = ctx.region[pool[slot]];
+        block[b] = nth_points[static_cast<size_t>(pool[slot])];
         bool far = true;
-        for (int a = 0; a < first_count && far; ++a) far = ctx.FarEnough(first[a], block[b]);
+        for (int a = 0; a < first_count && far; ++a) {
+          far = ctx.FarEnough(first[a], block[b]) && (!per_finger || first[a] != block[b]);
+        }
         if (nth_must_be_seen && !object.observed()[block[b]]) far = false;
         far_mask |= static_cast<std::uint32_t>(far) << b;
       }
@@ -693,7 +730,10 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
   SynthesisResult result;
   result.stats.excluded_normal_error = ctx.excluded_normal_error;
   result.stats.excluded_orientation = ctx.excluded_orientation;
-  if (static_cast<int>(ctx.region.size()) < options.fingers ||
+  const bool finger_without_points =
+      std::any_of(ctx.finger_region.begin(), ctx.finger_region.end(),
+                  [](const std::vector<int>& own) { return own.empty(); });
+  if (static_cast<int>(ctx.region.size()) < options.fingers || finger_without_points ||
       ctx.observed_in_region < options.fingers - ctx.max_predicted) {
     result.stop_reason = StopReason::kTooFewContacts;
     result.stats.elapsed_ms =

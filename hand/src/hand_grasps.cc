@@ -1,10 +1,14 @@
 #include "fcgrasp/hand/hand_grasps.h"
 
 #include "fcgrasp/hand/pre_grasp.h"
+#include "fcgrasp/hand/reachability.h"
+#include "palm_first.h"
 
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <numeric>
+#include <set>
 #include <stdexcept>
 #include <sstream>
 #include <utility>
@@ -20,6 +24,45 @@ std::string KindOf(const std::string& why) {
   return why.rfind("no assignment", 0) == 0 ? "out of the fingers' reach"
                                             : "reached only with a link in collision";
 }
+
+// First-contact sets drawn per sampled palm: a palm whose reach holds a grasp gives it within
+// a few hundred (the region is small), and one whose reach holds none should cost little.
+constexpr long kPalmIterations = 300;
+// Grasps asked of the planner per palm: a few, since the hand may reach one and not another.
+constexpr int kPalmGrasps = 3;
+
+struct Search {
+  const ObjectModel& object;
+  const HandModel& hand;
+  const PlacementOptions& placement;
+  const Eigen::Matrix3Xd* obstacle;
+  int wanted;
+  HandGrasps* out;
+  std::vector<Grasp>* kept;
+  std::set<std::vector<int>> seen;  // each grasp's sorted contacts, tried once
+
+  // Places `grasp` (from `palm`'s start when given); true when it is kept.
+  bool Try(const Grasp& grasp, const PlacementOptions& options, double seconds) {
+    std::vector<int> key = grasp.contacts;
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) return false;
+    Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
+      normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
+    }
+    std::string why;
+    ++out->tried;
+    if (std::optional<HandPlacement> placed = PlaceHand(hand, points, normals, options, obstacle, &why)) {
+      if (kept->empty()) out->first_s = seconds;
+      kept->push_back(grasp);
+      out->placements.push_back(std::move(*placed));
+      return true;
+    }
+    ++out->missed[KindOf(why)];
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -51,37 +94,91 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   HandGrasps out;
   out.first_s = std::numeric_limits<double>::infinity();
   std::vector<Grasp> kept;
+  Search search{object, hand, with_pre_grasp, obstacle, wanted, &out, &kept, {}};
+  // Palm first: each sampled palm pose, the planner on the contacts its fingers reach, each
+  // grasp placed from that palm with the map's postures.
+  SynthesisResult last;
+  {
+    const ReachabilityMap map(hand);
+    const std::vector<Eigen::Isometry3d> palms =
+        internal::PalmPoses(hand, *obstacle, placement.collision.clearance, options.seed);
+    SynthesisOptions per_palm = options;
+    per_palm.grasps = kPalmGrasps;
+    per_palm.max_iterations = std::min(options.max_iterations, kPalmIterations);
+    for (size_t k = 0; k < palms.size() && static_cast<int>(kept.size()) < wanted; ++k) {
+      if (elapsed() > limit) {
+        out.out_of_time = true;
+        break;
+      }
+      ++out.palms;
+      const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palms[k], object);
+      std::uint8_t fingers_reaching = 0;
+      per_palm.region.clear();
+      for (int i : options.region.empty() ? std::vector<int>() : options.region) {
+        if (mask[static_cast<size_t>(i)]) per_palm.region.push_back(i);
+      }
+      if (options.region.empty()) {
+        for (int i = 0; i < object.size(); ++i) {
+          if (mask[static_cast<size_t>(i)]) per_palm.region.push_back(i);
+        }
+      }
+      for (int i : per_palm.region) fingers_reaching |= mask[static_cast<size_t>(i)];
+      per_palm.finger_regions.assign(hand.fingers().size(), {});
+      for (int i : per_palm.region) {
+        for (size_t f = 0; f < hand.fingers().size(); ++f) {
+          if (mask[static_cast<size_t>(i)] >> f & 1u) per_palm.finger_regions[f].push_back(i);
+        }
+      }
+      const std::uint8_t all = static_cast<std::uint8_t>((1u << hand.fingers().size()) - 1);
+      if (fingers_reaching != all || static_cast<int>(per_palm.region.size()) < options.fingers) continue;
+      per_palm.seed = options.seed + 0x9E3779B97F4A7C15ull * (k + 1);
+      per_palm.time_limit_s = std::max(1e-3, limit - elapsed());
+      SynthesisResult planned = PlanGrasps(object, per_palm);
+      for (const Grasp& grasp : planned.grasps) {
+        if (static_cast<int>(kept.size()) >= wanted || elapsed() > limit) break;
+        Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
+        for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+          points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
+          normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
+        }
+        // Contact f is finger f's (finger_regions), from the map's posture for it.
+        PlacementOptions from_palm = with_pre_grasp;
+        PlacementOptions::Start from;
+        from.palm = palms[k];
+        if (!internal::MapPostures(hand, map, palms[k], points, normals, &from.joints)) continue;
+        from.order.resize(hand.fingers().size());
+        std::iota(from.order.begin(), from.order.end(), 0);
+        from_palm.start = std::move(from);
+        search.Try(grasp, from_palm, elapsed());
+      }
+      last = std::move(planned);
+    }
+  }
+  if (static_cast<int>(kept.size()) >= wanted || out.out_of_time) {
+    last.grasps = std::move(kept);
+    last.stop_reason = static_cast<int>(last.grasps.size()) >= wanted ? StopReason::kFoundAll
+                                                                      : StopReason::kTimeLimit;
+    last.stats.elapsed_ms = 1000 * elapsed();
+    out.result = std::move(last);
+    return out;
+  }
   // Each hand placement costs a few tenths of a second, a grasp's search microseconds: ask for
   // a few per grasp wanted, and twice as many each time they run out, up to kMaxRequest (an
   // unlimited time on an object the hand never reaches stops there).
   constexpr long kMaxRequest = 1L << 20;
   long request = std::min(kMaxRequest, std::max(8L, 4L * wanted));
+  int next = 0;  // the planner's grasps placed so far, in its order
   while (true) {
     options.grasps = static_cast<int>(request);
     options.time_limit_s = std::max(1e-3, limit - elapsed());
     SynthesisResult planned = PlanGrasps(object, options);
     const int found = static_cast<int>(planned.grasps.size());
-    for (int g = out.tried; g < found && static_cast<int>(kept.size()) < wanted; ++g) {
+    for (int g = next; g < found && static_cast<int>(kept.size()) < wanted; ++g, ++next) {
       if (elapsed() > limit) {
         out.out_of_time = true;
         break;
       }
-      const Grasp& grasp = planned.grasps[static_cast<size_t>(g)];
-      Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
-      for (size_t c = 0; c < grasp.contacts.size(); ++c) {
-        points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
-        normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
-      }
-      std::string why;
-      ++out.tried;
-      if (std::optional<HandPlacement> placed =
-              PlaceHand(hand, points, normals, with_pre_grasp, obstacle, &why)) {
-        if (kept.empty()) out.first_s = elapsed();
-        kept.push_back(grasp);
-        out.placements.push_back(std::move(*placed));
-      } else {
-        ++out.missed[KindOf(why)];
-      }
+      search.Try(planned.grasps[static_cast<size_t>(g)], with_pre_grasp, elapsed());
     }
     const bool enough = static_cast<int>(kept.size()) >= wanted;
     // The planner ran out of time re-finding the grasps (each call searches from the first), or

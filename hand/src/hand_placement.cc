@@ -38,8 +38,10 @@ struct Attempt {
 
 // One assignment: finger f takes target column `order[f]`, from the palm pose `start` (none: the
 // one that carries the mid-limit tips onto the targets).
+// `joints`: each finger's starting values (empty: the middle of its limits).
 Attempt Place(const HandModel& hand, const Eigen::Matrix3Xd& targets, const std::vector<int>& order,
-              const PlacementOptions& o, const std::optional<Eigen::Isometry3d>& start) {
+              const PlacementOptions& o, const std::optional<Eigen::Isometry3d>& start,
+              const std::vector<Eigen::VectorXd>& joints = {}) {
   const int n = static_cast<int>(order.size());
   Eigen::Matrix3Xd goal(3, n), reached(3, n);
   for (int f = 0; f < n; ++f) goal.col(f) = targets.col(order[static_cast<size_t>(f)]);
@@ -48,7 +50,9 @@ Attempt Place(const HandModel& hand, const Eigen::Matrix3Xd& targets, const std:
   p.joints.resize(static_cast<size_t>(n));
   for (int f = 0; f < n; ++f) {
     const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
-    p.joints[static_cast<size_t>(f)] = 0.5 * (finger.lower + finger.upper);
+    p.joints[static_cast<size_t>(f)] = joints.size() == static_cast<size_t>(n)
+                                           ? joints[static_cast<size_t>(f)]
+                                           : Eigen::VectorXd(0.5 * (finger.lower + finger.upper));
     reached.col(f) = hand.TipCentre(f, p.joints[static_cast<size_t>(f)]);
   }
   p.palm = start ? *start : Kabsch(reached, goal);
@@ -256,24 +260,43 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     }
     return std::move(a.placement);
   };
-  // First every assignment from the palm that carries the mid-limit tips onto the targets, in
-  // the permutations' order: the identity first (finger f on contact f), so that contacts
-  // already ordered for the hand keep their fingers.
-  std::vector<int> order(static_cast<size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  do {
-    const Eigen::Matrix3Xd targets = targets_for(order);
-    if (auto p = accept(Place(hand, targets, order, o, std::nullopt), targets)) return p;
-  } while (std::next_permutation(order.begin(), order.end()));
-  // Then palms that start outside the object (ApproachStarts), each with the assignment that
-  // puts the mid-limit tips nearest the targets.
-  if (object && object->cols() > 0) {
+  // A palm-first sample: its own start alone.
+  if (o.start) {
+    std::vector<int> sorted = o.start->order;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<int> identity(static_cast<size_t>(n));
+    std::iota(identity.begin(), identity.end(), 0);
+    if (sorted != identity) {
+      throw std::invalid_argument("a placement's start must give each of the " +
+                                  std::to_string(n) + " contacts to one finger");
+    }
     PlacementOptions local = o;
     local.rounds = std::min(o.rounds, kApproachRounds);
-    for (const Eigen::Isometry3d& start : ApproachStarts(hand, points, unit, *object, o)) {
-      const std::vector<int> nearest = NearestAssignment(hand, start, points);
-      const Eigen::Matrix3Xd targets = targets_for(nearest);
-      if (auto p = accept(Place(hand, targets, nearest, local, start), targets)) return p;
+    const Eigen::Matrix3Xd targets = targets_for(o.start->order);
+    if (auto p = accept(Place(hand, targets, o.start->order, local, o.start->palm, o.start->joints),
+                        targets)) {
+      return p;
+    }
+  } else {
+    // First every assignment from the palm that carries the mid-limit tips onto the targets, in
+    // the permutations' order: the identity first (finger f on contact f), so that contacts
+    // already ordered for the hand keep their fingers.
+    std::vector<int> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    do {
+      const Eigen::Matrix3Xd targets = targets_for(order);
+      if (auto p = accept(Place(hand, targets, order, o, std::nullopt), targets)) return p;
+    } while (std::next_permutation(order.begin(), order.end()));
+    // Then palms that start outside the object (ApproachStarts), each with the assignment that
+    // puts the mid-limit tips nearest the targets.
+    if (object && object->cols() > 0) {
+      PlacementOptions local = o;
+      local.rounds = std::min(o.rounds, kApproachRounds);
+      for (const Eigen::Isometry3d& start : ApproachStarts(hand, points, unit, *object, o)) {
+        const std::vector<int> nearest = NearestAssignment(hand, start, points);
+        const Eigen::Matrix3Xd targets = targets_for(nearest);
+        if (auto p = accept(Place(hand, targets, nearest, local, start), targets)) return p;
+      }
     }
   }
   if (why && cleared > 0) {

@@ -654,3 +654,52 @@ TEST(SynthesisRobustCones, ExactNormalsKeepTheUsersCone) {
 
 }  // namespace
 }  // namespace fcgrasp
+
+namespace fcgrasp {
+namespace {
+
+// Each finger from its own points (a hand's fingers each reach their own part of the object):
+// contact k of every grasp lies in finger_regions[k], the grasps stay sound, a finger with no
+// usable point means no grasp, and malformed lists are refused naming the problem.
+TEST(SynthesisTest, EachFingerTakesItsOwnPoints) {
+  const ObjectModel sphere = MakeSphere();
+  SynthesisOptions o;
+  o.grasps = 10;
+  o.finger_regions.resize(4);
+  const double r = 0.05;
+  for (int i = 0; i < sphere.size(); ++i) {
+    const Eigen::Vector3d p = sphere.points().col(i);
+    if (p.x() > 0.4 * r) o.finger_regions[0].push_back(i);
+    if (p.x() < -0.4 * r) o.finger_regions[1].push_back(i);
+    if (p.y() > 0.4 * r) o.finger_regions[2].push_back(i);
+    if (p.y() < -0.4 * r) o.finger_regions[3].push_back(i);
+  }
+  const SynthesisResult r1 = PlanGrasps(sphere, o);
+  ASSERT_EQ(r1.grasps.size(), 10u);
+  ExpectSound(sphere, o, r1);
+  for (const Grasp& g : r1.grasps) {
+    for (int k = 0; k < 4; ++k) {
+      const auto& own = o.finger_regions[static_cast<size_t>(k)];
+      EXPECT_NE(std::find(own.begin(), own.end(), g.contacts[static_cast<size_t>(k)]), own.end())
+          << "contact " << k;
+    }
+  }
+  // The same seed, the same grasps.
+  const SynthesisResult r2 = PlanGrasps(sphere, o);
+  for (size_t g = 0; g < r1.grasps.size(); ++g) EXPECT_EQ(r1.grasps[g].contacts, r2.grasps[g].contacts);
+  // A finger whose points are all outside `region` has none to take.
+  SynthesisOptions none = o;
+  none.region = o.finger_regions[0];  // x > 0.4 r: none of finger 1's x < -0.4 r
+  EXPECT_EQ(PlanGrasps(sphere, none).stop_reason, StopReason::kTooFewContacts);
+  SynthesisOptions three = o;
+  three.finger_regions.pop_back();
+  EXPECT_THAT([&] { PlanGrasps(sphere, three); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("one list per finger (4), got 3")));
+  SynthesisOptions outside = o;
+  outside.finger_regions[1].push_back(sphere.size());
+  EXPECT_THAT([&] { PlanGrasps(sphere, outside); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("finger region index 762 is outside")));
+}
+
+}  // namespace
+}  // namespace fcgrasp

@@ -63,6 +63,36 @@ TEST(PlaceHand, FindsAPostureTheHandCanTake) {
   ExpectTouches(hand, *p, points, normals, 1e-3);
 }
 
+// A palm-first start (PlacementOptions::start): from near the palm that made the posture, with
+// each finger on its own contact, the placement reaches them with that assignment and a palm
+// near the one that made them; a start that gives a contact to two fingers is refused.
+TEST(PlaceHand, StartsFromAGivenPalmAndAssignment) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  palm.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  palm.translation() = Eigen::Vector3d(0.3, -0.1, 0.5);
+  Eigen::Matrix3Xd points(3, 4), normals(3, 4);
+  for (int f = 0; f < 4; ++f) {
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    const Eigen::VectorXd q = finger.lower + 0.35 * (finger.upper - finger.lower);
+    const Eigen::Vector3d n = Eigen::Vector3d(std::cos(f), std::sin(f), 0.5).normalized();
+    points.col(f) = palm * hand.TipCentre(f, q) - finger.tip_radius * n;
+    normals.col(f) = n;
+  }
+  PlacementOptions o;
+  o.start.emplace();
+  o.start->palm = palm;
+  o.start->palm.translation() += Eigen::Vector3d(0.005, -0.004, 0.003);
+  o.start->order = {0, 1, 2, 3};
+  const std::optional<HandPlacement> p = PlaceHand(hand, points, normals, o);
+  ASSERT_TRUE(p.has_value());
+  ExpectTouches(hand, *p, points, normals, 1e-3);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(p->finger[static_cast<size_t>(c)], c);
+  EXPECT_LT((p->palm.translation() - palm.translation()).norm(), 0.01);
+  o.start->order = {0, 1, 1, 3};
+  EXPECT_THROW(PlaceHand(hand, points, normals, o), std::invalid_argument);
+}
+
 TEST(PlaceHand, RefusesContactsNoHandSpans) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   Eigen::Matrix3Xd points(3, 4), normals(3, 4);

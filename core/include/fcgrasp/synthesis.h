@@ -72,6 +72,11 @@ struct SynthesisOptions {
   bool reject_closing_first_contacts = true;
   /// Indices of the points contacts may use; empty means all points.
   std::vector<int> region;
+  /// Per finger, the points that finger's contact may use (within `region`): contact k of every
+  /// grasp is then one of finger_regions[k], as when each finger of a hand reaches its own part
+  /// of the object from a given palm pose. Empty: any finger, any point of `region`. When set,
+  /// it has one list per finger, of point indices.
+  std::vector<std::vector<int>> finger_regions;
   /// Minimum distance between any two contacts of a grasp, in the input's units (>= 0).
   double min_contact_distance = 0.0;
   /// Maximum number of first-contact sets drawn in the search for one grasp (>= 1).

@@ -1,9 +1,19 @@
 #pragma once
 
-// Grasps a hand reaches: the planner's grasps (PlanGrasps) come in the order of their search
-// streams (the first N of a request for 2N are the N of a request for N), so the search asks for
-// more grasps as it needs them and places each new one in that order (PlaceHand), until enough
-// are placed or the time limit is spent.
+// Grasps a hand reaches, in two searches, until enough are placed or the time limit is spent.
+//
+// Palm first (palm_first.h): palm poses sampled around the object; for each, the points each
+// finger's tip can touch from there with its end (a reachability map of the hand), and the
+// planner run with each finger on its own points (SynthesisOptions::finger_regions); each grasp
+// placed from that palm, each finger from the map's posture (PlacementOptions::start). Most
+// force-closure sets of an object are out of any hand's reach: on the YCB meshes (fcgrasp bench
+// hand) the contact-first search alone placed no grasp within 1 s on any of the 10, the palm-first
+// one places grasps on 5 of them.
+//
+// Then contacts first, for the rest of the time: the planner's grasps come in the order of their
+// search streams (the first N of a request for 2N are the N of a request for N), so the search
+// asks for more grasps as it needs them and places each new one in that order (PlaceHand, every
+// assignment and approach).
 
 #include <Eigen/Core>
 #include <map>
@@ -26,6 +36,9 @@ struct HandGrasps {
   std::vector<HandPlacement> placements;
   /// Planned grasps the hand was tried on, and why it missed the others (kind -> count).
   int tried = 0;
+  /// Palm poses sampled by the palm-first search (each planned on the contacts its fingers
+  /// reach) before the contact-first one.
+  int palms = 0;
   std::map<std::string, int> missed;
   /// The time limit ran out before options.grasps were placed.
   bool out_of_time = false;

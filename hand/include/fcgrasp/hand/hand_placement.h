@@ -46,6 +46,15 @@ struct PlacementOptions {
   /// it then carries in HandPlacement::pre_grasp: the search goes on to the next assignment
   /// and start when one has none.
   std::optional<double> pre_grasp_standoff;
+  /// Where a palm-first search (palm_first.h) starts: its sampled palm pose, the contact each
+  /// finger takes (order[f], a column of the contacts) and each finger's starting joints. When
+  /// set, the placement tries that start alone, instead of every assignment and approach.
+  struct Start {
+    Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+    std::vector<int> order;
+    std::vector<Eigen::VectorXd> joints;
+  };
+  std::optional<Start> start;
 };
 
 /// The placement of `hand` on contacts `points` with outward unit `normals` (one column per

@@ -1,0 +1,53 @@
+#pragma once
+// Where each fingertip can be: a map, per finger, of the cells of space (in the palm's frame)
+// that its tip sphere's centre reaches within its joint limits, from the forward kinematics of
+// a grid over those limits (a reachability map, as the grasp planners that sample the palm first
+// precompute: Zacharias et al. 2007, and the palm-first route of FRoGGeR's Allegro experiments).
+//
+// The map over-approximates: a cell counts as reached when a grid posture's tip lies in it or in
+// a cell next to it, since the grid's postures lie further apart than a cell. It only decides
+// which contacts to try a finger on; the inverse kinematics decides each one, from the posture
+// the map stored for the cell.
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "fcgrasp/hand/hand_model.h"
+
+namespace fcgrasp::hand {
+
+class ReachabilityMap {
+ public:
+  /// The map of `hand` at cells `cell` wide (input units, > 0), each finger's joints sampled at
+  /// `steps` values across their limits (>= 2; steps^joints postures per finger). Throws
+  /// std::invalid_argument on a bad cell or step count.
+  explicit ReachabilityMap(const HandModel& hand, double cell = 0.01, int steps = 7);
+
+  int fingers() const { return static_cast<int>(cells_.size()); }
+  /// Whether finger `f`'s tip centre may reach `x` (palm frame) with its end towards a surface
+  /// of outward normal `n` (palm frame): some posture of the cell points the finger's last link
+  /// within kEndAngle of -n, so that the sphere touches with its end, not with the side of the
+  /// link, which is wider than the sphere on the reference hand.
+  bool Reaches(int f, const Eigen::Vector3d& x, const Eigen::Vector3d& n) const;
+  /// Of those postures, the one whose tip lies nearest `x`, or nullptr when there is none.
+  const Eigen::VectorXd* Posture(int f, const Eigen::Vector3d& x, const Eigen::Vector3d& n) const;
+  /// Cells reached per finger, and the postures sampled, for the bench's report.
+  std::vector<size_t> cells() const;
+  long postures() const { return postures_; }
+
+ private:
+  std::int64_t Key(const Eigen::Vector3d& x) const;
+  double cell_;
+  long postures_ = 0;
+  // Per finger: cell -> the indices of the grid postures whose tips lie in it.
+  std::vector<std::unordered_map<std::int64_t, std::vector<int>>> cells_;
+  // Per finger: each grid posture and its tip.
+  std::vector<std::vector<Eigen::VectorXd>> joints_;
+  std::vector<std::vector<Eigen::Vector3d>> tips_;
+  // Per finger and posture: the unit direction from the last joint's axis to the tip's centre
+  // (zero where the last joint slides: no direction is asked of it).
+  std::vector<std::vector<Eigen::Vector3d>> ends_;
+};
+
+}  // namespace fcgrasp::hand

@@ -1,0 +1,94 @@
+#include "palm_first.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace fcgrasp::hand::internal {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Approach directions (a Fibonacci sphere), turns about each, and the palm's distances beyond
+// the obstacle's extent: a small object is held by the fingertips with the palm back.
+constexpr int kDirections = 48;
+constexpr int kRolls = 8;
+constexpr double kStandoffs[] = {0.0, 0.02};
+// A contact whose normal makes more than about 107 degrees with the direction to the palm faces
+// away from it: the finger would have to reach through the object.
+constexpr double kFacing = -0.3;
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Matrix3Xd& obstacle,
+                                         double clearance, std::uint64_t seed) {
+  std::vector<Eigen::Isometry3d> poses;
+  if (obstacle.cols() == 0) return poses;
+  const int n = static_cast<int>(hand.fingers().size());
+  Eigen::Vector3d tips_centre = Eigen::Vector3d::Zero();
+  for (int f = 0; f < n; ++f) {
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    tips_centre += hand.TipCentre(f, 0.5 * (finger.lower + finger.upper)) / n;
+  }
+  const Eigen::Vector3d centre = obstacle.rowwise().mean();
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int k = 0; k < kDirections; ++k) {
+    const double z = 1.0 - 2.0 * (k + 0.5) / kDirections;
+    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d a(rho * std::cos(golden * k), rho * std::sin(golden * k), z);
+    const double reach = ((a.transpose() * obstacle).array() - a.dot(centre)).maxCoeff();
+    const Eigen::Vector3d x = a.unitOrthogonal(), y = (-a).cross(x);
+    for (int r = 0; r < kRolls; ++r) {
+      const double roll = 2 * kPi * r / kRolls;
+      Eigen::Matrix3d axes;
+      axes.col(0) = std::cos(roll) * x + std::sin(roll) * y;
+      axes.col(2) = -a;
+      axes.col(1) = axes.col(2).cross(axes.col(0));
+      const Eigen::Vector3d lateral = axes * tips_centre - a * a.dot(axes * tips_centre);
+      for (const double standoff : kStandoffs) {
+        Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+        palm.linear() = axes;
+        palm.translation() = centre + a * (reach + clearance + standoff) - lateral;
+        poses.push_back(palm);
+      }
+    }
+  }
+  std::mt19937_64 gen(seed);
+  std::shuffle(poses.begin(), poses.end(), gen);
+  return poses;
+}
+
+std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
+                                    const Eigen::Isometry3d& palm, const ObjectModel& object) {
+  const Eigen::Isometry3d to_palm = palm.inverse();
+  const Eigen::Vector3d origin = palm.translation();
+  const int n = static_cast<int>(hand.fingers().size());
+  std::vector<std::uint8_t> mask(static_cast<size_t>(object.size()), 0);
+  for (int i = 0; i < object.size(); ++i) {
+    const Eigen::Vector3d p = object.points().col(i), normal = object.normals().col(i);
+    const Eigen::Vector3d to = origin - p;
+    if (normal.dot(to) < kFacing * to.norm()) continue;
+    const Eigen::Vector3d local_normal = to_palm.linear() * normal;
+    for (int f = 0; f < n; ++f) {
+      const Eigen::Vector3d target = p + hand.fingers()[static_cast<size_t>(f)].tip_radius * normal;
+      if (map.Reaches(f, to_palm * target, local_normal)) mask[static_cast<size_t>(i)] |= std::uint8_t(1u << f);
+    }
+  }
+  return mask;
+}
+
+bool MapPostures(const HandModel& hand, const ReachabilityMap& map, const Eigen::Isometry3d& palm,
+                 const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
+                 std::vector<Eigen::VectorXd>* joints) {
+  const Eigen::Isometry3d to_palm = palm.inverse();
+  joints->clear();
+  for (int f = 0; f < static_cast<int>(hand.fingers().size()); ++f) {
+    const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
+    const Eigen::VectorXd* q =
+        map.Posture(f, to_palm * (points.col(f) + r * normals.col(f)), to_palm.linear() * normals.col(f));
+    if (!q) return false;
+    joints->push_back(*q);
+  }
+  return true;
+}
+
+}  // namespace fcgrasp::hand::internal

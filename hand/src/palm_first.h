@@ -1,0 +1,35 @@
+#pragma once
+// The palm-first search (hand_grasps.cc): palm poses sampled around the object, and for each,
+// the planner run on the contacts its fingers can reach from there (a reachability map), so
+// that a planned grasp is one the hand can wrap, instead of any force-closure set of the object.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "fcgrasp/hand/hand_model.h"
+#include "fcgrasp/hand/reachability.h"
+#include "fcgrasp/object_model.h"
+
+namespace fcgrasp::hand::internal {
+
+/// Palm poses outside `obstacle`, each facing its centre: the palm's +z face (which the fingers
+/// leave) looks along -a for directions a spread evenly over the sphere, at several turns about
+/// a and stand-offs, its mid-limit tips' centre on the line through the centre along a, the
+/// palm `clearance` beyond the obstacle's furthest point along a. In an order shuffled by `seed`.
+std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Matrix3Xd& obstacle,
+                                         double clearance, std::uint64_t seed);
+
+/// Per point of `object`: bit f set when finger f's tip, its sphere touching the point from
+/// outside (its centre at p + r n), lies in the map's reach from `palm`, and the point's normal
+/// does not face away from the palm.
+std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
+                                    const Eigen::Isometry3d& palm, const ObjectModel& object);
+
+/// Each finger's map posture (ReachabilityMap::Posture) for contact f, its sphere touching
+/// `points`.col(f) from outside along `normals`.col(f), from `palm`; false when the map has none
+/// for some finger.
+bool MapPostures(const HandModel& hand, const ReachabilityMap& map, const Eigen::Isometry3d& palm,
+                 const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
+                 std::vector<Eigen::VectorXd>* joints);
+
+}  // namespace fcgrasp::hand::internal
