@@ -101,7 +101,8 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   {
     const ReachabilityMap map(hand);
     const std::vector<Eigen::Isometry3d> palms =
-        internal::PalmPoses(hand, *obstacle, placement.collision.clearance, options.seed);
+        internal::PalmPoses(hand, *obstacle, placement.collision.clearance,
+                            placement.collision.table, options.seed);
     SynthesisOptions per_palm = options;
     per_palm.grasps = kPalmGrasps;
     per_palm.max_iterations = std::min(options.max_iterations, kPalmIterations);

@@ -16,38 +16,48 @@ constexpr double kStandoffs[] = {0.0, 0.02};
 // A contact whose normal makes more than about 107 degrees with the direction to the palm faces
 // away from it: the finger would have to reach through the object.
 constexpr double kFacing = -0.3;
+// Over a table, the lowest approach kept: slightly below horizontal (sin -10 degrees), so that a
+// palm beside a low object still counts.
+constexpr double kLowestApproach = -0.17;
 
 }  // namespace
 
 std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Matrix3Xd& obstacle,
-                                         double clearance, std::uint64_t seed) {
+                                         double clearance,
+                                         const std::optional<Eigen::Vector4d>& table,
+                                         std::uint64_t seed) {
   std::vector<Eigen::Isometry3d> poses;
   if (obstacle.cols() == 0) return poses;
   const int n = static_cast<int>(hand.fingers().size());
+  // The hand's grasp: where its mid-limit tips gather, in the palm's frame (on the reference
+  // hand 10 cm out, mostly along the palm's +x, where the fingers curl to).
   Eigen::Vector3d tips_centre = Eigen::Vector3d::Zero();
   for (int f = 0; f < n; ++f) {
     const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
     tips_centre += hand.TipCentre(f, 0.5 * (finger.lower + finger.upper)) / n;
   }
+  const double grasp = tips_centre.norm();
+  if (!(grasp > 0)) return poses;
+  const Eigen::Vector3d g = tips_centre / grasp;
   const Eigen::Vector3d centre = obstacle.rowwise().mean();
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   for (int k = 0; k < kDirections; ++k) {
     const double z = 1.0 - 2.0 * (k + 0.5) / kDirections;
     const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
     const Eigen::Vector3d a(rho * std::cos(golden * k), rho * std::sin(golden * k), z);
+    // From under the table's plane: the palm would pass under the object's support.
+    if (table && a.dot(table->head<3>()) < kLowestApproach) continue;
     const double reach = ((a.transpose() * obstacle).array() - a.dot(centre)).maxCoeff();
-    const Eigen::Vector3d x = a.unitOrthogonal(), y = (-a).cross(x);
+    // The grasp's direction turned onto -a: the tips gather towards the object's centre.
+    const Eigen::Matrix3d onto = Eigen::Quaterniond::FromTwoVectors(g, -a).toRotationMatrix();
     for (int r = 0; r < kRolls; ++r) {
-      const double roll = 2 * kPi * r / kRolls;
-      Eigen::Matrix3d axes;
-      axes.col(0) = std::cos(roll) * x + std::sin(roll) * y;
-      axes.col(2) = -a;
-      axes.col(1) = axes.col(2).cross(axes.col(0));
-      const Eigen::Vector3d lateral = axes * tips_centre - a * a.dot(axes * tips_centre);
+      const Eigen::Matrix3d axes = Eigen::AngleAxisd(2 * kPi * r / kRolls, a) * onto;
       for (const double standoff : kStandoffs) {
+        // The tips' centre at the object's centre, or the palm just beyond the object when it is
+        // larger than the hand's grasp.
         Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
         palm.linear() = axes;
-        palm.translation() = centre + a * (reach + clearance + standoff) - lateral;
+        palm.translation() = centre + a * (std::max(grasp, reach + clearance) + standoff);
         poses.push_back(palm);
       }
     }

@@ -4,6 +4,7 @@
 // that a planned grasp is one the hand can wrap, instead of any force-closure set of the object.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "fcgrasp/hand/hand_model.h"
@@ -12,12 +13,18 @@
 
 namespace fcgrasp::hand::internal {
 
-/// Palm poses outside `obstacle`, each facing its centre: the palm's +z face (which the fingers
-/// leave) looks along -a for directions a spread evenly over the sphere, at several turns about
-/// a and stand-offs, its mid-limit tips' centre on the line through the centre along a, the
-/// palm `clearance` beyond the obstacle's furthest point along a. In an order shuffled by `seed`.
+/// Palm poses around `obstacle`, each with the hand's grasp facing its centre: for directions a
+/// spread evenly over the sphere, at several turns about a and stand-offs, the direction of the
+/// mid-limit tips' centre (in the palm's frame) turned onto -a, the palm along a so far that the
+/// tips' centre lies at the obstacle's centre, or `clearance` beyond its furthest point along a
+/// when the obstacle is larger. Over a `table` (n . x + d = 0,
+/// the object above it), only the palms that come from above the table's plane through the
+/// object's lowest point: the rest would put the palm under the object's support. In an order
+/// shuffled by `seed`.
 std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Matrix3Xd& obstacle,
-                                         double clearance, std::uint64_t seed);
+                                         double clearance,
+                                         const std::optional<Eigen::Vector4d>& table,
+                                         std::uint64_t seed);
 
 /// Per point of `object`: bit f set when finger f's tip, its sphere touching the point from
 /// outside (its centre at p + r n), lies in the map's reach from `palm`, and the point's normal

@@ -17,7 +17,11 @@ std::int64_t Pack(std::int64_t x, std::int64_t y, std::int64_t z) {
 
 // The largest angle between the finger's last link and -n at a contact, and the turn of the last
 // joint that finds the link: a revolute joint moves the tip on a circle about its axis, whose
-// centre the tips at q and q +- kTurn give.
+// centre the tips at q and q +- kTurn give. On the reference hand the distal box (27.5 mm wide,
+// ending at the sphere's centre) stays off a flat surface touched within 61 degrees of the
+// link's end (13.75 sin(a) < 12 mm); curved surfaces and the inverse kinematics' drift from the
+// map's posture take some of that: in `fcgrasp bench hand`, 45 degrees gave grasps within 1 s
+// on 8 of the 10 meshes, 60 degrees on 7 and 30 degrees on 7.
 const double kEndCos = std::cos(45.0 * 3.14159265358979323846 / 180.0);
 constexpr double kTurn = 0.05;
 
