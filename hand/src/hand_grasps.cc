@@ -36,7 +36,6 @@ struct Search {
   const HandModel& hand;
   const PlacementOptions& placement;
   const Eigen::Matrix3Xd* obstacle;
-  int wanted;
   HandGrasps* out;
   std::vector<Grasp>* kept;
   std::set<std::vector<int>> seen;  // each grasp's sorted contacts, tried once
@@ -63,6 +62,77 @@ struct Search {
     return false;
   }
 };
+
+// The palm-first search (hand_grasps.h): each sampled palm pose, the planner with each finger
+// on the points it reaches from there, each grasp placed from that palm with the map's postures,
+// until `wanted` are kept or `limit` seconds have passed. Returns the last planner answer.
+template <typename Elapsed>
+SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& options,
+                          const HandModel& hand, const PlacementOptions& placement,
+                          const Eigen::Matrix3Xd& obstacle, int wanted, double limit,
+                          const Elapsed& elapsed, Search* search) {
+  SynthesisResult last;
+  const size_t fingers = hand.fingers().size();
+  if (fingers > 8) return last;  // a reach mask holds a bit per finger
+  const ReachabilityMap map(hand);
+  const std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(
+      hand, obstacle, placement.collision.clearance, placement.collision.table, options.seed);
+  std::vector<int> all;  // the points contacts may use
+  if (options.region.empty()) {
+    all.resize(static_cast<size_t>(object.size()));
+    std::iota(all.begin(), all.end(), 0);
+  }
+  const std::vector<int>& allowed = options.region.empty() ? all : options.region;
+  SynthesisOptions per_palm = options;
+  per_palm.grasps = kPalmGrasps;
+  per_palm.max_iterations = std::min(options.max_iterations, kPalmIterations);
+  const std::uint8_t every_finger = static_cast<std::uint8_t>((1u << fingers) - 1);
+  std::vector<Eigen::VectorXd> joints;
+  for (size_t k = 0; k < palms.size() && static_cast<int>(search->kept->size()) < wanted; ++k) {
+    if (elapsed() > limit) {
+      search->out->out_of_time = true;
+      break;
+    }
+    ++search->out->palms;
+    const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palms[k], object);
+    per_palm.region.clear();
+    per_palm.finger_regions.assign(fingers, {});
+    std::uint8_t reaching = 0;
+    for (int i : allowed) {
+      const std::uint8_t bits = mask[static_cast<size_t>(i)];
+      if (!bits) continue;
+      per_palm.region.push_back(i);
+      reaching |= bits;
+      for (size_t f = 0; f < fingers; ++f) {
+        if (bits >> f & 1u) per_palm.finger_regions[f].push_back(i);
+      }
+    }
+    // A finger that touches nothing from here, or too few points for the fingers.
+    if (reaching != every_finger || per_palm.region.size() < fingers) continue;
+    per_palm.seed = options.seed + 0x9E3779B97F4A7C15ull * (k + 1);
+    per_palm.time_limit_s = std::max(1e-3, limit - elapsed());
+    SynthesisResult planned = PlanGrasps(object, per_palm);
+    for (const Grasp& grasp : planned.grasps) {
+      if (static_cast<int>(search->kept->size()) >= wanted || elapsed() > limit) break;
+      Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
+      for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+        points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
+        normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
+      }
+      // Contact f is finger f's (finger_regions), from the map's posture for it.
+      if (!internal::MapPostures(hand, map, palms[k], points, normals, &joints)) continue;
+      PlacementOptions from_palm = search->placement;
+      from_palm.start.emplace();
+      from_palm.start->palm = palms[k];
+      from_palm.start->order.resize(fingers);
+      std::iota(from_palm.start->order.begin(), from_palm.start->order.end(), 0);
+      from_palm.start->joints = joints;
+      search->Try(grasp, from_palm, elapsed());
+    }
+    last = std::move(planned);
+  }
+  return last;
+}
 
 }  // namespace
 
@@ -94,67 +164,10 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   HandGrasps out;
   out.first_s = std::numeric_limits<double>::infinity();
   std::vector<Grasp> kept;
-  Search search{object, hand, with_pre_grasp, obstacle, wanted, &out, &kept, {}};
-  // Palm first: each sampled palm pose, the planner on the contacts its fingers reach, each
-  // grasp placed from that palm with the map's postures.
-  SynthesisResult last;
-  {
-    const ReachabilityMap map(hand);
-    const std::vector<Eigen::Isometry3d> palms =
-        internal::PalmPoses(hand, *obstacle, placement.collision.clearance,
-                            placement.collision.table, options.seed);
-    SynthesisOptions per_palm = options;
-    per_palm.grasps = kPalmGrasps;
-    per_palm.max_iterations = std::min(options.max_iterations, kPalmIterations);
-    for (size_t k = 0; k < palms.size() && static_cast<int>(kept.size()) < wanted; ++k) {
-      if (elapsed() > limit) {
-        out.out_of_time = true;
-        break;
-      }
-      ++out.palms;
-      const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palms[k], object);
-      std::uint8_t fingers_reaching = 0;
-      per_palm.region.clear();
-      for (int i : options.region.empty() ? std::vector<int>() : options.region) {
-        if (mask[static_cast<size_t>(i)]) per_palm.region.push_back(i);
-      }
-      if (options.region.empty()) {
-        for (int i = 0; i < object.size(); ++i) {
-          if (mask[static_cast<size_t>(i)]) per_palm.region.push_back(i);
-        }
-      }
-      for (int i : per_palm.region) fingers_reaching |= mask[static_cast<size_t>(i)];
-      per_palm.finger_regions.assign(hand.fingers().size(), {});
-      for (int i : per_palm.region) {
-        for (size_t f = 0; f < hand.fingers().size(); ++f) {
-          if (mask[static_cast<size_t>(i)] >> f & 1u) per_palm.finger_regions[f].push_back(i);
-        }
-      }
-      const std::uint8_t all = static_cast<std::uint8_t>((1u << hand.fingers().size()) - 1);
-      if (fingers_reaching != all || static_cast<int>(per_palm.region.size()) < options.fingers) continue;
-      per_palm.seed = options.seed + 0x9E3779B97F4A7C15ull * (k + 1);
-      per_palm.time_limit_s = std::max(1e-3, limit - elapsed());
-      SynthesisResult planned = PlanGrasps(object, per_palm);
-      for (const Grasp& grasp : planned.grasps) {
-        if (static_cast<int>(kept.size()) >= wanted || elapsed() > limit) break;
-        Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
-        for (size_t c = 0; c < grasp.contacts.size(); ++c) {
-          points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
-          normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
-        }
-        // Contact f is finger f's (finger_regions), from the map's posture for it.
-        PlacementOptions from_palm = with_pre_grasp;
-        PlacementOptions::Start from;
-        from.palm = palms[k];
-        if (!internal::MapPostures(hand, map, palms[k], points, normals, &from.joints)) continue;
-        from.order.resize(hand.fingers().size());
-        std::iota(from.order.begin(), from.order.end(), 0);
-        from_palm.start = std::move(from);
-        search.Try(grasp, from_palm, elapsed());
-      }
-      last = std::move(planned);
-    }
-  }
+  Search search{object, hand, with_pre_grasp, obstacle, &out, &kept, {}};
+  // Palm first, then contacts first for the time left.
+  SynthesisResult last = PalmFirst(object, options, hand, placement, *obstacle, wanted, limit,
+                                   elapsed, &search);
   if (static_cast<int>(kept.size()) >= wanted || out.out_of_time) {
     last.grasps = std::move(kept);
     last.stop_reason = static_cast<int>(last.grasps.size()) >= wanted ? StopReason::kFoundAll
