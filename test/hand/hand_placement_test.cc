@@ -42,25 +42,36 @@ void ExpectTouches(const HandModel& hand, const HandPlacement& p, const Eigen::M
   }
 }
 
-TEST(PlaceHand, FindsAPostureTheHandCanTake) {
-  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+// Contacts the hand itself makes: each finger at 35% of its limits from `palm`, its tip sphere
+// touching a surface of normal (cos f, sin f, 0.5); contact f is finger f's, or finger 3 - f's
+// with `reversed`.
+struct HandMade {
   Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
-  palm.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  palm.translation() = Eigen::Vector3d(0.3, -0.1, 0.5);
-  Eigen::Matrix3Xd points(3, 4), normals(3, 4);
+  Eigen::Matrix3Xd points = Eigen::Matrix3Xd(3, 4), normals = Eigen::Matrix3Xd(3, 4);
+};
+HandMade HandMadeContacts(const HandModel& hand, bool reversed) {
+  HandMade m;
+  m.palm.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  m.palm.translation() = Eigen::Vector3d(0.3, -0.1, 0.5);
   for (int f = 0; f < 4; ++f) {
     const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
     const Eigen::VectorXd q = finger.lower + 0.35 * (finger.upper - finger.lower);
-    const Eigen::Vector3d centre = palm * hand.TipCentre(f, q);
     const Eigen::Vector3d n = Eigen::Vector3d(std::cos(f), std::sin(f), 0.5).normalized();
-    // The contacts in reverse order: the placement must find the assignment.
-    points.col(3 - f) = centre - finger.tip_radius * n;
-    normals.col(3 - f) = n;
+    const int c = reversed ? 3 - f : f;
+    m.points.col(c) = m.palm * hand.TipCentre(f, q) - finger.tip_radius * n;
+    m.normals.col(c) = n;
   }
-  const std::optional<HandPlacement> p = PlaceHand(hand, points, normals);
+  return m;
+}
+
+TEST(PlaceHand, FindsAPostureTheHandCanTake) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  // The contacts in reverse order: the placement must find the assignment.
+  const HandMade m = HandMadeContacts(hand, true);
+  const std::optional<HandPlacement> p = PlaceHand(hand, m.points, m.normals);
   ASSERT_TRUE(p.has_value());
   EXPECT_LE(p->tip_error, 1e-3);
-  ExpectTouches(hand, *p, points, normals, 1e-3);
+  ExpectTouches(hand, *p, m.points, m.normals, 1e-3);
 }
 
 // A palm-first start (PlacementOptions::start): from near the palm that made the posture, with
@@ -68,29 +79,19 @@ TEST(PlaceHand, FindsAPostureTheHandCanTake) {
 // near the one that made them; a start that gives a contact to two fingers is refused.
 TEST(PlaceHand, StartsFromAGivenPalmAndAssignment) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
-  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
-  palm.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  palm.translation() = Eigen::Vector3d(0.3, -0.1, 0.5);
-  Eigen::Matrix3Xd points(3, 4), normals(3, 4);
-  for (int f = 0; f < 4; ++f) {
-    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
-    const Eigen::VectorXd q = finger.lower + 0.35 * (finger.upper - finger.lower);
-    const Eigen::Vector3d n = Eigen::Vector3d(std::cos(f), std::sin(f), 0.5).normalized();
-    points.col(f) = palm * hand.TipCentre(f, q) - finger.tip_radius * n;
-    normals.col(f) = n;
-  }
+  const HandMade m = HandMadeContacts(hand, false);
   PlacementOptions o;
   o.start.emplace();
-  o.start->palm = palm;
+  o.start->palm = m.palm;
   o.start->palm.translation() += Eigen::Vector3d(0.005, -0.004, 0.003);
   o.start->order = {0, 1, 2, 3};
-  const std::optional<HandPlacement> p = PlaceHand(hand, points, normals, o);
+  const std::optional<HandPlacement> p = PlaceHand(hand, m.points, m.normals, o);
   ASSERT_TRUE(p.has_value());
-  ExpectTouches(hand, *p, points, normals, 1e-3);
+  ExpectTouches(hand, *p, m.points, m.normals, 1e-3);
   for (int c = 0; c < 4; ++c) EXPECT_EQ(p->finger[static_cast<size_t>(c)], c);
-  EXPECT_LT((p->palm.translation() - palm.translation()).norm(), 0.01);
+  EXPECT_LT((p->palm.translation() - m.palm.translation()).norm(), 0.01);
   o.start->order = {0, 1, 1, 3};
-  EXPECT_THROW(PlaceHand(hand, points, normals, o), std::invalid_argument);
+  EXPECT_THROW(PlaceHand(hand, m.points, m.normals, o), std::invalid_argument);
 }
 
 TEST(PlaceHand, RefusesContactsNoHandSpans) {
