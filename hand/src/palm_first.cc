@@ -39,6 +39,25 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
   const double grasp = tips_centre.norm();
   if (!(grasp > 0)) return poses;
   const Eigen::Vector3d g = tips_centre / grasp;
+  // The palm's own boxes (the root link's), whose corners must stay above a table.
+  std::vector<Eigen::Vector3d> palm_corners;
+  if (table) {
+    std::vector<Eigen::VectorXd> mid;
+    for (const Finger& finger : hand.fingers()) mid.push_back(0.5 * (finger.lower + finger.upper));
+    for (const LinkBox& box : hand.Boxes(mid)) {
+      if (box.finger >= 0) continue;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d sign(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
+        palm_corners.push_back(box.pose * (0.5 * box.size.cwiseProduct(sign)));
+      }
+    }
+  }
+  const auto above_table = [&](const Eigen::Isometry3d& palm) {
+    for (const Eigen::Vector3d& c : palm_corners) {
+      if (table->head<3>().dot(palm * c) + (*table)(3) < clearance) return false;
+    }
+    return true;
+  };
   const Eigen::Vector3d centre = obstacle.rowwise().mean();
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   for (int k = 0; k < kDirections; ++k) {
@@ -58,6 +77,7 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
         Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
         palm.linear() = axes;
         palm.translation() = centre + a * (std::max(grasp, reach + clearance) + standoff);
+        if (table && !above_table(palm)) continue;  // the palm itself under the table
         poses.push_back(palm);
       }
     }

@@ -17,10 +17,10 @@ namespace fcgrasp::hand::internal {
 /// spread evenly over the sphere, at several turns about a and stand-offs, the direction of the
 /// mid-limit tips' centre (in the palm's frame) turned onto -a, the palm along a so far that the
 /// tips' centre lies at the obstacle's centre, or `clearance` beyond its furthest point along a
-/// when the obstacle is larger. Over a `table` (n . x + d = 0,
-/// the object above it), only the palms that come from above the table's plane through the
-/// object's lowest point: the rest would put the palm under the object's support. In an order
-/// shuffled by `seed`.
+/// when the obstacle is larger. Over a `table` (n . x + d = 0, the object above it), only the
+/// palms that come from no lower than about horizontal, with the palm's own boxes (at mid-limit
+/// postures) `clearance` above the table: on the hand bench's table, 144 of the banana's and the
+/// bleach bottle's misses were a palm below it. In an order shuffled by `seed`.
 std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Matrix3Xd& obstacle,
                                          double clearance,
                                          const std::optional<Eigen::Vector4d>& table,
