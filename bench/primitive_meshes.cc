@@ -25,7 +25,8 @@ struct Builder {
   }
   TriangleMesh Done() {
     mesh.vertices.resize(3, static_cast<Eigen::Index>(points.size()));
-    for (size_t k = 0; k < points.size(); ++k) mesh.vertices.col(static_cast<Eigen::Index>(k)) = points[k];
+    for (size_t k = 0; k < points.size(); ++k)
+      mesh.vertices.col(static_cast<Eigen::Index>(k)) = points[k];
     return std::move(mesh);
   }
 };
@@ -44,7 +45,8 @@ TriangleMesh CylinderMesh(const std::string& name, double radius, double height,
   std::vector<std::vector<int>> side(static_cast<size_t>(rings + 1));
   for (int k = 0; k <= rings; ++k) {
     for (int s = 0; s < segments; ++s) {
-      side[static_cast<size_t>(k)].push_back(b.Point(at(radius, 2 * kPi * s / segments, height * k / rings)));
+      side[static_cast<size_t>(k)].push_back(
+          b.Point(at(radius, 2 * kPi * s / segments, height * k / rings)));
     }
   }
   for (int k = 0; k < rings; ++k) {
@@ -68,8 +70,10 @@ TriangleMesh CylinderMesh(const std::string& name, double radius, double height,
     }
     const int centre = b.Point(at(0.0, 0.0, h));
     auto face = [&](int x, int y, int z) {
-      if (top) b.mesh.triangles.emplace_back(x, y, z);
-      else b.mesh.triangles.emplace_back(x, z, y);
+      if (top)
+        b.mesh.triangles.emplace_back(x, y, z);
+      else
+        b.mesh.triangles.emplace_back(x, z, y);
     };
     for (int s = 0; s < segments; ++s) face(centre, ring[1][s], ring[1][(s + 1) % segments]);
     for (int q = 1; q < kCapRings; ++q) {
@@ -101,7 +105,8 @@ TriangleMesh BoxMesh(const std::string& name, const Eigen::Vector3d& size, int c
       }
     }
   };
-  const Eigen::Vector3d x(size.x(), 0, 0), y(0, size.y(), 0), z(0, 0, size.z()), o = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d x(size.x(), 0, 0), y(0, size.y(), 0), z(0, 0, size.z()),
+      o = Eigen::Vector3d::Zero();
   face(o, y, x);      // bottom, -z
   face(o + z, x, y);  // top, +z
   face(o, x, z);      // -y

@@ -14,10 +14,10 @@
 #include <random>
 #include <sstream>
 
+#include "bench/figures.h"
 #include "bench/mesh_ray_caster.h"
 #include "bench/primitive_meshes.h"
 #include "bench/wall_thickness.h"
-#include "bench/figures.h"
 #include "cli/arguments.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
@@ -393,10 +393,12 @@ void PlanView(const Scene& s, const frontend::Surface& view,
     t->notes.back() += "[";
     for (int c = 0; c < n; ++c) {
       const int i = g.contacts[c];
-      const double truth = std::acos(std::clamp(planned.normals().col(i).dot(normals.col(c)), -1.0, 1.0));
+      const double truth =
+          std::acos(std::clamp(planned.normals().col(i).dot(normals.col(c)), -1.0, 1.0));
       t->notes.back() += std::string(c ? " " : "") + (g.observed[c] ? "s" : "p") +
-                         F(planned.normal_error()(i) * 180 / kPi, 0) + "/" + F(truth * 180 / kPi, 0) +
-                         "@" + F(1000 * (q.col(c) - planned.points().col(i)).norm(), 1);
+                         F(planned.normal_error()(i) * 180 / kPi, 0) + "/" +
+                         F(truth * 180 / kPi, 0) + "@" +
+                         F(1000 * (q.col(c) - planned.points().col(i)).norm(), 1);
     }
     t->notes.back() += "]";
   }
@@ -450,7 +452,8 @@ Tally ViewScene(const Scene& scene, const Views& views, std::uint64_t seed,
 void PrintRow(const std::string& name, const Tally& t, const Views& views, bool verbose,
               std::ostream& out) {
   std::string used;
-  for (const auto& [kind, n] : t.completions) used += (used.empty() ? "" : ", ") + kind + " " + std::to_string(n);
+  for (const auto& [kind, n] : t.completions)
+    used += (used.empty() ? "" : ", ") + kind + " " + std::to_string(n);
   out << std::left << std::setw(22) << name << std::right << std::setw(7) << t.views
       << std::setw(13) << t.views_with_grasps << std::setw(8) << t.grasps << std::setw(11)
       << t.holding << " = " << std::setw(5) << F(100 * t.Hold(), 1) << " %" << std::setw(14)
@@ -498,10 +501,11 @@ ordered_json RunHeldOut(std::uint64_t seed, const SynthesisOptions& so,
     rows.push_back(named);
   }
   const bool views_ok = all.Coverage() >= 0.90, hold_ok = all.Hold() >= 0.95;
-  out << "held out: " << all.views_with_grasps << " of " << all.views << " views with grasps = "
-      << F(100 * all.Coverage(), 1) << " % (target >= 90: " << Met(views_ok) << "); "
-      << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
-      << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << ")\n\n";
+  out << "held out: " << all.views_with_grasps << " of " << all.views
+      << " views with grasps = " << F(100 * all.Coverage(), 1)
+      << " % (target >= 90: " << Met(views_ok) << "); " << all.holding << " of " << all.grasps
+      << " grasps hold on the true mesh = " << F(100 * all.Hold(), 1)
+      << " % (target >= 95: " << Met(hold_ok) << ")\n\n";
   ordered_json json = all.Json();
   json["objects"] = rows;
   json["targets"] = {{"views_with_grasps", views_ok}, {"hold_on_true_mesh", hold_ok}};

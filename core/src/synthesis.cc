@@ -1,10 +1,10 @@
 #include "fcgrasp/synthesis.h"
 
 #include <algorithm>
-#include <iterator>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -79,6 +79,7 @@ std::string Describe(StopReason reason, const SynthesisOptions& options) {
         out << ", or fewer than " << options.fingers - options.max_predicted
             << " seen points (at most " << options.max_predicted << " predicted contacts)";
       }
+      if (!options.finger_regions.empty()) out << ", or a finger has none of its own points left";
       break;
   }
   return out.str();
@@ -244,7 +245,8 @@ struct SearchContext {
         std::vector<int> own = given;
         for (int i : own) {
           if (i < 0 || i >= o.size()) {
-            ThrowInvalid("finger region index ", i, " is outside the object's ", o.size(), " points");
+            ThrowInvalid("finger region index ", i, " is outside the object's ", o.size(),
+                         " points");
           }
         }
         std::sort(own.begin(), own.end());
@@ -264,7 +266,8 @@ struct SearchContext {
       whole_cone_filter = whole_cone_filter * (1.0 + 1e-9) + 1e-12;
     }
     // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
-    const Clock::time_point from = opt.answer_started ? std::min(start, *opt.answer_started) : start;
+    const Clock::time_point from =
+        opt.answer_started ? std::min(start, *opt.answer_started) : start;
     deadline = opt.time_limit_s > 86400.0
                    ? Clock::time_point::max()
                    : from + std::chrono::duration_cast<Clock::duration>(
@@ -305,7 +308,7 @@ std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t k) {
 
 // Working memory of one thread, reused by every stream it runs (no allocation per grasp).
 struct Scratch {
-  std::vector<int> pool;   // positions into `region`, shuffled in place
+  std::vector<int> pool;   // positions into `region` (per finger: the nth's), shuffled in place
   std::vector<int> first;  // object indices of the first n-1 contacts
   WrenchMatrix wrenches;
   Eigen::Matrix3Xd edges;
@@ -512,7 +515,8 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     // draws the same candidates on every machine; the block kernels then decide a block at once.
     const std::vector<int>& nth_points = per_finger ? ctx.finger_region.back() : ctx.region;
     const int nth_from = per_finger ? 0 : first_count;  // the pool's positions for the nth
-    const int remaining = per_finger ? static_cast<int>(nth_points.size()) : region_size - first_count;
+    const int remaining =
+        per_finger ? static_cast<int>(nth_points.size()) : region_size - first_count;
     const int tries = rng.UniformOpen() > options.alpha ? std::min(options.nbpoints, remaining) : 1;
     int deepest = -1;
     double deepest_margin = -std::numeric_limits<double>::infinity();

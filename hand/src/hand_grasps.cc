@@ -1,17 +1,19 @@
 #include "fcgrasp/hand/hand_grasps.h"
 
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
 #include "fcgrasp/hand/pre_grasp.h"
 #include "fcgrasp/hand/reachability.h"
 #include "palm_first.h"
-
-#include <algorithm>
-#include <chrono>
-#include <limits>
-#include <numeric>
-#include <set>
-#include <stdexcept>
-#include <sstream>
-#include <utility>
 
 namespace fcgrasp::hand {
 namespace {
@@ -31,6 +33,17 @@ constexpr long kPalmIterations = 300;
 // Grasps asked of the planner per palm: a few, since the hand may reach one and not another.
 constexpr int kPalmGrasps = 3;
 
+// The grasps' contacts, one column each.
+void ContactsOf(const ObjectModel& object, const Grasp& grasp, Eigen::Matrix3Xd* points,
+                Eigen::Matrix3Xd* normals) {
+  points->resize(3, static_cast<Eigen::Index>(grasp.contacts.size()));
+  normals->resize(3, static_cast<Eigen::Index>(grasp.contacts.size()));
+  for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+    points->col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
+    normals->col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
+  }
+}
+
 struct Search {
   const ObjectModel& object;
   const HandModel& hand;
@@ -38,28 +51,30 @@ struct Search {
   const Eigen::Matrix3Xd* obstacle;
   HandGrasps* out;
   std::vector<Grasp>* kept;
-  std::set<std::vector<int>> seen;  // each grasp's sorted contacts, tried once
+  std::function<double()> elapsed;    // seconds since the answer began
+  std::set<std::vector<int>> placed;  // the kept grasps' sorted contacts
 
-  // Places `grasp` (from `palm`'s start when given); true when it is kept.
-  bool Try(const Grasp& grasp, const PlacementOptions& options, double seconds) {
+  // Places `grasp` with `options` (from a palm-first start when it has one); true when it is
+  // kept. A grasp already kept is not tried again; one a palm-first start missed is, by the
+  // contact-first search's every assignment and approach.
+  bool Try(const Grasp& grasp, const PlacementOptions& options) {
     std::vector<int> key = grasp.contacts;
     std::sort(key.begin(), key.end());
-    if (!seen.insert(key).second) return false;
-    Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
-    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
-      points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
-      normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
-    }
+    if (placed.count(key)) return false;
+    Eigen::Matrix3Xd points, normals;
+    ContactsOf(object, grasp, &points, &normals);
     std::string why;
     ++out->tried;
-    if (std::optional<HandPlacement> placed = PlaceHand(hand, points, normals, options, obstacle, &why)) {
-      if (kept->empty()) out->first_s = seconds;
-      kept->push_back(grasp);
-      out->placements.push_back(std::move(*placed));
-      return true;
+    std::optional<HandPlacement> p = PlaceHand(hand, points, normals, options, obstacle, &why);
+    if (!p) {
+      ++out->missed[KindOf(why)];
+      return false;
     }
-    ++out->missed[KindOf(why)];
-    return false;
+    if (kept->empty()) out->first_s = elapsed();
+    placed.insert(key);
+    kept->push_back(grasp);
+    out->placements.push_back(std::move(*p));
+    return true;
   }
 };
 
@@ -88,6 +103,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   per_palm.max_iterations = std::min(options.max_iterations, kPalmIterations);
   const std::uint8_t every_finger = static_cast<std::uint8_t>((1u << fingers) - 1);
   std::vector<Eigen::VectorXd> joints;
+  std::mt19937_64 seeds(options.seed ^ 0x70616C6D66697273ull);  // "palmfirs"
   for (size_t k = 0; k < palms.size() && static_cast<int>(search->kept->size()) < wanted; ++k) {
     if (elapsed() > limit) {
       search->out->out_of_time = true;
@@ -109,16 +125,13 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
     }
     // A finger that touches nothing from here, or too few points for the fingers.
     if (reaching != every_finger || per_palm.region.size() < fingers) continue;
-    per_palm.seed = options.seed + 0x9E3779B97F4A7C15ull * (k + 1);
+    per_palm.seed = seeds();  // independent of the contact-first streams' seeds
     per_palm.time_limit_s = std::max(1e-3, limit - elapsed());
     SynthesisResult planned = PlanGrasps(object, per_palm);
     for (const Grasp& grasp : planned.grasps) {
       if (static_cast<int>(search->kept->size()) >= wanted || elapsed() > limit) break;
-      Eigen::Matrix3Xd points(3, grasp.contacts.size()), normals(3, grasp.contacts.size());
-      for (size_t c = 0; c < grasp.contacts.size(); ++c) {
-        points.col(static_cast<Eigen::Index>(c)) = object.points().col(grasp.contacts[c]);
-        normals.col(static_cast<Eigen::Index>(c)) = object.normals().col(grasp.contacts[c]);
-      }
+      Eigen::Matrix3Xd points, normals;
+      ContactsOf(object, grasp, &points, &normals);
       // Contact f is finger f's (finger_regions), from the map's posture for it.
       if (!internal::MapPostures(hand, map, palms[k], points, normals, &joints)) continue;
       PlacementOptions from_palm = search->placement;
@@ -127,7 +140,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
       from_palm.start->order.resize(fingers);
       std::iota(from_palm.start->order.begin(), from_palm.start->order.end(), 0);
       from_palm.start->joints = joints;
-      search->Try(grasp, from_palm, elapsed());
+      search->Try(grasp, from_palm);
     }
     last = std::move(planned);
   }
@@ -164,10 +177,10 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   HandGrasps out;
   out.first_s = std::numeric_limits<double>::infinity();
   std::vector<Grasp> kept;
-  Search search{object, hand, with_pre_grasp, obstacle, &out, &kept, {}};
+  Search search{object, hand, with_pre_grasp, obstacle, &out, &kept, elapsed, {}};
   // Palm first, then contacts first for the time left.
-  SynthesisResult last = PalmFirst(object, options, hand, placement, *obstacle, wanted, limit,
-                                   elapsed, &search);
+  SynthesisResult last =
+      PalmFirst(object, options, hand, placement, *obstacle, wanted, limit, elapsed, &search);
   if (static_cast<int>(kept.size()) >= wanted || out.out_of_time) {
     last.grasps = std::move(kept);
     last.stop_reason = static_cast<int>(last.grasps.size()) >= wanted ? StopReason::kFoundAll
@@ -192,7 +205,7 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
         out.out_of_time = true;
         break;
       }
-      search.Try(planned.grasps[static_cast<size_t>(g)], with_pre_grasp, elapsed());
+      search.Try(planned.grasps[static_cast<size_t>(g)], with_pre_grasp);
     }
     const bool enough = static_cast<int>(kept.size()) >= wanted;
     // The planner ran out of time re-finding the grasps (each call searches from the first), or

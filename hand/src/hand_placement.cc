@@ -267,8 +267,21 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     std::vector<int> identity(static_cast<size_t>(n));
     std::iota(identity.begin(), identity.end(), 0);
     if (sorted != identity) {
-      throw std::invalid_argument("a placement's start must give each of the " +
-                                  std::to_string(n) + " contacts to one finger");
+      std::string given;
+      for (int c : o.start->order) given += (given.empty() ? "" : ",") + std::to_string(c);
+      throw std::invalid_argument("a placement's start must give each of the " + std::to_string(n) +
+                                  " contacts to one finger, got order " + given);
+    }
+    if (!o.start->joints.empty()) {
+      bool sized = o.start->joints.size() == static_cast<size_t>(n);
+      for (int f = 0; sized && f < n; ++f) {
+        sized = o.start->joints[static_cast<size_t>(f)].size() ==
+                hand.fingers()[static_cast<size_t>(f)].lower.size();
+      }
+      if (!sized) {
+        throw std::invalid_argument("a placement's start needs each of the " + std::to_string(n) +
+                                    " fingers' joints, one value per joint, or none");
+      }
     }
     PlacementOptions local = o;
     local.rounds = std::min(o.rounds, kApproachRounds);

@@ -82,8 +82,10 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
       }
     }
   }
+  // Fisher-Yates with the fully specified mt19937_64 (std::shuffle's order differs between
+  // standard libraries): the same palms in the same order on every machine.
   std::mt19937_64 gen(seed);
-  std::shuffle(poses.begin(), poses.end(), gen);
+  for (size_t i = poses.size(); i > 1; --i) std::swap(poses[i - 1], poses[gen() % i]);
   return poses;
 }
 
@@ -100,7 +102,8 @@ std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap
     const Eigen::Vector3d local_normal = to_palm.linear() * normal;
     for (int f = 0; f < n; ++f) {
       const Eigen::Vector3d target = p + hand.fingers()[static_cast<size_t>(f)].tip_radius * normal;
-      if (map.Reaches(f, to_palm * target, local_normal)) mask[static_cast<size_t>(i)] |= std::uint8_t(1u << f);
+      if (map.Reaches(f, to_palm * target, local_normal))
+        mask[static_cast<size_t>(i)] |= std::uint8_t(1u << f);
     }
   }
   return mask;
@@ -113,8 +116,8 @@ bool MapPostures(const HandModel& hand, const ReachabilityMap& map, const Eigen:
   joints->clear();
   for (int f = 0; f < static_cast<int>(hand.fingers().size()); ++f) {
     const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
-    const Eigen::VectorXd* q =
-        map.Posture(f, to_palm * (points.col(f) + r * normals.col(f)), to_palm.linear() * normals.col(f));
+    const Eigen::VectorXd* q = map.Posture(f, to_palm * (points.col(f) + r * normals.col(f)),
+                                           to_palm.linear() * normals.col(f));
     if (!q) return false;
     joints->push_back(*q);
   }

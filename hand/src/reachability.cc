@@ -1,15 +1,21 @@
 #include "fcgrasp/hand/reachability.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace fcgrasp::hand {
 namespace {
 
-// Cell coordinates are packed 21 bits each (a million cells a side).
+// Cell coordinates are packed 21 bits each (a million cells a side); a point further out is in
+// no cell (kNoCell).
 constexpr std::int64_t kBias = 1 << 20;
+constexpr std::int64_t kNoCell = -1;
+// Most postures sampled per finger: fewer steps for a finger of many joints (steps^joints).
+constexpr double kMaxPostures = 20000;
 
 std::int64_t Pack(std::int64_t x, std::int64_t y, std::int64_t z) {
   return ((x + kBias) << 42) | ((y + kBias) << 21) | (z + kBias);
@@ -43,15 +49,14 @@ Eigen::Vector3d EndDirection(const HandModel& hand, int f, const Eigen::VectorXd
 
 }  // namespace
 
-namespace {
-
-}  // namespace
-
 ReachabilityMap::ReachabilityMap(const HandModel& hand, double cell, int steps) : cell_(cell) {
   if (!(cell > 0) || !std::isfinite(cell)) {
-    throw std::invalid_argument("reachability cell must be > 0, got " + std::to_string(cell));
+    std::ostringstream why;
+    why << "reachability cell must be > 0, got " << cell;
+    throw std::invalid_argument(why.str());
   }
-  if (steps < 2) throw std::invalid_argument("reachability steps must be >= 2, got " + std::to_string(steps));
+  if (steps < 2)
+    throw std::invalid_argument("reachability steps must be >= 2, got " + std::to_string(steps));
   const int n = static_cast<int>(hand.fingers().size());
   cells_.resize(static_cast<size_t>(n));
   joints_.resize(static_cast<size_t>(n));
@@ -60,12 +65,15 @@ ReachabilityMap::ReachabilityMap(const HandModel& hand, double cell, int steps) 
   for (int f = 0; f < n; ++f) {
     const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
     const Eigen::Index dof = finger.lower.size();
+    const int finger_steps =
+        std::max(2, std::min(steps, static_cast<int>(std::floor(std::pow(
+                                        kMaxPostures, 1.0 / std::max<Eigen::Index>(1, dof))))));
     std::vector<int> digit(static_cast<size_t>(dof), 0);
     while (true) {
       Eigen::VectorXd q(dof);
       for (Eigen::Index j = 0; j < dof; ++j) {
-        q(j) = finger.lower(j) +
-               (finger.upper(j) - finger.lower(j)) * digit[static_cast<size_t>(j)] / (steps - 1);
+        q(j) = finger.lower(j) + (finger.upper(j) - finger.lower(j)) *
+                                     digit[static_cast<size_t>(j)] / (finger_steps - 1);
       }
       const Eigen::Vector3d tip = hand.TipCentre(f, q);
       const int index = static_cast<int>(joints_[f].size());
@@ -80,16 +88,17 @@ ReachabilityMap::ReachabilityMap(const HandModel& hand, double cell, int steps) 
           for (int dz = -1; dz <= 1; ++dz) cells_[f][Pack(x + dx, y + dy, z + dz)].push_back(index);
       ++postures_;
       Eigen::Index j = 0;  // the next grid posture: count in base `steps`
-      while (j < dof && ++digit[static_cast<size_t>(j)] == steps) digit[static_cast<size_t>(j++)] = 0;
+      while (j < dof && ++digit[static_cast<size_t>(j)] == finger_steps)
+        digit[static_cast<size_t>(j++)] = 0;
       if (j == dof) break;
     }
   }
 }
 
 std::int64_t ReachabilityMap::Key(const Eigen::Vector3d& x) const {
-  const Eigen::Vector3d c = x / cell_;
-  return Pack(std::llround(std::floor(c.x())), std::llround(std::floor(c.y())),
-              std::llround(std::floor(c.z())));
+  const Eigen::Vector3d c = (x / cell_).array().floor();
+  if (!c.allFinite() || c.cwiseAbs().maxCoeff() >= static_cast<double>(kBias - 2)) return kNoCell;
+  return Pack(std::llround(c.x()), std::llround(c.y()), std::llround(c.z()));
 }
 
 bool ReachabilityMap::Reaches(int f, const Eigen::Vector3d& x, const Eigen::Vector3d& n) const {
@@ -100,7 +109,9 @@ const Eigen::VectorXd* ReachabilityMap::Posture(int f, const Eigen::Vector3d& x,
                                                 const Eigen::Vector3d& n) const {
   const size_t finger = static_cast<size_t>(f);
   const auto& map = cells_.at(finger);
-  const auto it = map.find(Key(x));
+  const std::int64_t key = Key(x);
+  if (key == kNoCell) return nullptr;
+  const auto it = map.find(key);
   if (it == map.end()) return nullptr;
   int best = -1;
   double least = std::numeric_limits<double>::infinity();

@@ -378,7 +378,8 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
           box(b) = lo(b) + size(b) * j / nb;
           pts.push_back(axes.transpose() * box);
           nrm.push_back((side ? 1.0 : -1.0) * axes.row(k).transpose());
-          edge.push_back(std::min({box(a) - lo(a), hi(a) - box(a), box(b) - lo(b), hi(b) - box(b)}));
+          edge.push_back(
+              std::min({box(a) - lo(a), hi(a) - box(a), box(b) - lo(b), hi(b) - box(b)}));
         }
       }
     }

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <map>
 #include <utility>
@@ -42,10 +41,13 @@ bool ClosedAndConsistent(const TriangleMesh& m) {
 TEST(PrimitiveMeshes, AreClosedOutwardAndOfTheirShapesVolume) {
   const double r = 0.0335, h = 0.102;
   const std::map<std::string, double> volume = {
-      {"soup_can", kPi * r * r * h},          {"soup_can_lying", kPi * r * r * h},
-      {"foam_brick", 0.05 * 0.075 * 0.05},    {"rubiks_cube", 0.057 * 0.057 * 0.057},
+      {"soup_can", kPi * r * r * h},
+      {"soup_can_lying", kPi * r * r * h},
+      {"foam_brick", 0.05 * 0.075 * 0.05},
+      {"rubiks_cube", 0.057 * 0.057 * 0.057},
       {"tennis_ball", 4.0 / 3.0 * kPi * 0.033 * 0.033 * 0.033},
-      {"pitcher_body", kPi * 0.07 * 0.07 * 0.2}, {"box_lying_flat", 0.16 * 0.06 * 0.04}};
+      {"pitcher_body", kPi * 0.07 * 0.07 * 0.2},
+      {"box_lying_flat", 0.16 * 0.06 * 0.04}};
   const std::vector<TriangleMesh> objects = HeldOutObjects();
   ASSERT_EQ(objects.size(), volume.size());
   for (const TriangleMesh& m : objects) {

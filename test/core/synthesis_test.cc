@@ -686,19 +686,24 @@ TEST(SynthesisTest, EachFingerTakesItsOwnPoints) {
   }
   // The same seed, the same grasps.
   const SynthesisResult r2 = PlanGrasps(sphere, o);
-  for (size_t g = 0; g < r1.grasps.size(); ++g) EXPECT_EQ(r1.grasps[g].contacts, r2.grasps[g].contacts);
+  ASSERT_EQ(r2.grasps.size(), r1.grasps.size());
+  for (size_t g = 0; g < r1.grasps.size(); ++g)
+    EXPECT_EQ(r1.grasps[g].contacts, r2.grasps[g].contacts);
   // A finger whose points are all outside `region` has none to take.
   SynthesisOptions none = o;
   none.region = o.finger_regions[0];  // x > 0.4 r: none of finger 1's x < -0.4 r
-  EXPECT_EQ(PlanGrasps(sphere, none).stop_reason, StopReason::kTooFewContacts);
+  const SynthesisResult empty = PlanGrasps(sphere, none);
+  EXPECT_EQ(empty.stop_reason, StopReason::kTooFewContacts);
+  EXPECT_THAT(Describe(empty.stop_reason, none), HasSubstr("a finger has none of its own points"));
   SynthesisOptions three = o;
   three.finger_regions.pop_back();
-  EXPECT_THAT([&] { PlanGrasps(sphere, three); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("one list per finger (4), got 3")));
+  EXPECT_THAT([&] { PlanGrasps(sphere, three); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                                      HasSubstr("one list per finger (4), got 3")));
   SynthesisOptions outside = o;
   outside.finger_regions[1].push_back(sphere.size());
   EXPECT_THAT([&] { PlanGrasps(sphere, outside); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("finger region index 762 is outside")));
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("finger region index 762 is outside")));
 }
 
 }  // namespace

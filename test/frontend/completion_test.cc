@@ -332,11 +332,6 @@ TEST(Completion, RecoversTheTrueSurfaceOfCylinderAndBoxViewsWithin2mm) {
   }
 }
 
-// The predicted points' bounds come from the completion: a fitted cylinder's or box's points get
-// its fit's angular error (a few degrees: its normals are exact on its own surface), not the
-// seen normals' edges; a mirrored point its source's bound and more. Either way the bound
-// covers the true error at the predicted points, and no predicted point of a primitive is
-// excluded.
 // Distance from a point on the shape's surface to its nearest edge (a cylinder's rims, a
 // box's edges), for the tests of the bounds there.
 double EdgeDistance(const Cylinder& c, const Eigen::Vector3d& q) {
@@ -358,6 +353,11 @@ double EdgeDistance(const Box& b, const Eigen::Vector3d& q) {
   return d;
 }
 
+// The predicted points' bounds come from the completion: a fitted cylinder's or box's points get
+// its fit's angular error (a few degrees: its normals are exact on its own surface), not the
+// seen normals' edges, except at its own edges and rims (a right angle: no contact); a mirrored
+// point its source's bound and more. Either way the bound covers the true error at the
+// predicted points.
 TEST(Completion, PredictedPointsGetTheCompletionsOwnBounds) {
   const Cylinder can(0.04, 0.12);
   const Box box(Eigen::Vector3d(0.07, 0.16, 0.21), 0.5);

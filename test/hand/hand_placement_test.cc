@@ -51,7 +51,8 @@ struct HandMade {
 };
 HandMade HandMadeContacts(const HandModel& hand, bool reversed) {
   HandMade m;
-  m.palm.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  m.palm.linear() =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   m.palm.translation() = Eigen::Vector3d(0.3, -0.1, 0.5);
   for (int f = 0; f < 4; ++f) {
     const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
@@ -90,7 +91,17 @@ TEST(PlaceHand, StartsFromAGivenPalmAndAssignment) {
   ExpectTouches(hand, *p, m.points, m.normals, 1e-3);
   for (int c = 0; c < 4; ++c) EXPECT_EQ(p->finger[static_cast<size_t>(c)], c);
   EXPECT_LT((p->palm.translation() - m.palm.translation()).norm(), 0.01);
+  // The start alone: with the contacts reversed, its assignment reaches none, where the search
+  // of every assignment finds them (FindsAPostureTheHandCanTake).
+  const HandMade reversed = HandMadeContacts(hand, true);
+  EXPECT_FALSE(PlaceHand(hand, reversed.points, reversed.normals, o).has_value());
+  EXPECT_TRUE(PlaceHand(hand, reversed.points, reversed.normals).has_value());
   o.start->order = {0, 1, 1, 3};
+  EXPECT_THAT(
+      [&] { PlaceHand(hand, m.points, m.normals, o); },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("got order 0,1,1,3")));
+  o.start->order = {0, 1, 2, 3};
+  o.start->joints = {Eigen::VectorXd::Zero(2)};
   EXPECT_THROW(PlaceHand(hand, m.points, m.normals, o), std::invalid_argument);
 }
 

@@ -1,6 +1,7 @@
-// The reference hand's reachability map: every posture of its grid is found again at its own tip
-// (touching a surface that faces back along its last link), nothing is reached far from the hand
-// or against the finger's end, and the map's posture lies within a few cells of what was asked.
+// The reference hand's reachability map: postures of the hand are found again at their own tips
+// (touching a surface that faces back along the last link), nothing is reached a metre away or
+// beyond the map's cells, and the map's posture lies within a few cells of what was asked and
+// points its last link within 45 degrees of -n.
 #include "fcgrasp/hand/reachability.h"
 
 #include <gmock/gmock.h>
@@ -12,7 +13,8 @@
 namespace fcgrasp::hand {
 namespace {
 
-const std::string kReferenceHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
+const std::string kReferenceHand =
+    std::string(FCGRASP_SOURCE_DIR) + "/data/hands/allegro_left.urdf";
 
 // The unit direction of finger f's last link at q, from two nearby tips (as a user would check
 // it: the tip moves on a circle about the last joint's axis).
@@ -45,16 +47,18 @@ TEST(ReachabilityMap, FindsTheHandsOwnPosturesAndNothingFar) {
                    (EndOf(hand, f, *map.Posture(f, tip, end)).dot(-end) < std::cos(0.8)))
           << "a posture pointing its end away from the surface";
       EXPECT_FALSE(map.Reaches(f, tip + Eigen::Vector3d(1, 0, 0), -end)) << "a metre away";
+      EXPECT_FALSE(map.Reaches(f, Eigen::Vector3d(1e5, 0, 0), -end)) << "beyond the cells";
     }
   }
 }
 
 TEST(ReachabilityMap, RefusesBadCellsAndSteps) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
-  EXPECT_THAT([&] { ReachabilityMap(hand, 0.0); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("cell must be > 0")));
+  EXPECT_THAT([&] { ReachabilityMap(hand, 0.0); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                                       ::testing::HasSubstr("cell must be > 0")));
   EXPECT_THAT([&] { ReachabilityMap(hand, 0.01, 1); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("steps must be >= 2, got 1")));
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("steps must be >= 2, got 1")));
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "fcgrasp/friction_cone.h"
 #include "fcgrasp/force_half_space.h"
+#include "fcgrasp/friction_cone.h"
 #include "fcgrasp/object_model.h"
 
 namespace fcgrasp {
@@ -86,8 +86,8 @@ struct SynthesisOptions {
   double time_limit_s = 10.0;
   /// When the caller's answer began, if before this call (a front end's cloud arrived, a file
   /// was read): time_limit_s then counts from there, so that it bounds the whole answer and not
-  /// only the search. A search that starts past it stops at once with StopReason::kTimeLimit.
-  /// Unset: it counts from the call.
+  /// only the search. A search that starts past it draws no contact set and stops with
+  /// StopReason::kTimeLimit. Unset: it counts from the call.
   std::optional<std::chrono::steady_clock::time_point> answer_started;
   /// Extra narrowing of every contact's cone in radians, in [0, atan(mu)): contact i plans with
   /// the cone NarrowedMu(mu, e_i + normal_margin), e_i its ObjectModel::normal_error, so that a

@@ -8,7 +8,7 @@
 // placed from that palm, each finger from the map's posture (PlacementOptions::start). Most
 // force-closure sets of an object are out of any hand's reach: on the YCB meshes (fcgrasp bench
 // hand) the contact-first search alone placed no grasp within 1 s on any of the 10, the palm-first
-// one places grasps on 5 of them.
+// one places grasps on 8 of them (free-floating, at ebf1883).
 //
 // Then contacts first, for the rest of the time: the planner's grasps come in the order of their
 // search streams (the first N of a request for 2N are the N of a request for N), so the search
@@ -42,7 +42,8 @@ struct HandGrasps {
   std::map<std::string, int> missed;
   /// The time limit ran out before options.grasps were placed.
   bool out_of_time = false;
-  /// Seconds from the call to the first placed grasp (infinite when none was placed).
+  /// Seconds from the call (or from options.answer_started, when earlier) to the first placed
+  /// grasp, its placement included (infinite when none was placed).
   double first_s = 0.0;
 };
 

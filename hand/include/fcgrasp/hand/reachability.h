@@ -20,15 +20,16 @@ namespace fcgrasp::hand {
 class ReachabilityMap {
  public:
   /// The map of `hand` at cells `cell` wide (input units, > 0), each finger's joints sampled at
-  /// `steps` values across their limits (>= 2; steps^joints postures per finger). Throws
+  /// `steps` values across their limits (>= 2; steps^joints postures per finger, fewer steps
+  /// for a finger of so many joints that this passes 20,000, but at least 2). Throws
   /// std::invalid_argument on a bad cell or step count.
   explicit ReachabilityMap(const HandModel& hand, double cell = 0.01, int steps = 7);
 
   int fingers() const { return static_cast<int>(cells_.size()); }
-  /// Whether finger `f`'s tip centre may reach `x` (palm frame) with its end towards a surface
-  /// of outward normal `n` (palm frame): some posture of the cell points the finger's last link
-  /// within kEndAngle of -n, so that the sphere touches with its end, not with the side of the
-  /// link, which is wider than the sphere on the reference hand.
+  /// Whether finger `f`'s tip centre may reach `x` (palm frame; nothing beyond a million cells)
+  /// with its end towards a surface of outward normal `n` (palm frame): some posture of the cell
+  /// points the finger's last link within 45 degrees of -n, so that the sphere touches with its
+  /// end, not with the side of the link, which is wider than the sphere on the reference hand.
   bool Reaches(int f, const Eigen::Vector3d& x, const Eigen::Vector3d& n) const;
   /// Of those postures, the one whose tip lies nearest `x`, or nullptr when there is none.
   const Eigen::VectorXd* Posture(int f, const Eigen::Vector3d& x, const Eigen::Vector3d& n) const;
