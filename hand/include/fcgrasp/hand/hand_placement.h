@@ -38,6 +38,15 @@ struct CollisionOptions {
   std::optional<Eigen::Vector4d> table;
 };
 
+/// Where a palm-first search (hand_grasps.h) starts a placement: its sampled palm pose, the
+/// contact each finger takes (order[f], a column of the contacts) and each finger's starting
+/// joints (empty: the middle of their limits).
+struct PlacementStart {
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  std::vector<int> order;
+  std::vector<Eigen::VectorXd> joints;
+};
+
 struct PlacementOptions {
   double tolerance = 1e-3;  ///< largest tip error accepted (input units: 1 mm in metres)
   int rounds = 60;          ///< alternations of the two steps per assignment, at most
@@ -46,15 +55,9 @@ struct PlacementOptions {
   /// it then carries in HandPlacement::pre_grasp: the search goes on to the next assignment
   /// and start when one has none.
   std::optional<double> pre_grasp_standoff;
-  /// Where a palm-first search (palm_first.h) starts: its sampled palm pose, the contact each
-  /// finger takes (order[f], a column of the contacts) and each finger's starting joints. When
-  /// set, the placement tries that start alone, instead of every assignment and approach.
-  struct Start {
-    Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
-    std::vector<int> order;
-    std::vector<Eigen::VectorXd> joints;
-  };
-  std::optional<Start> start;
+  /// When set, the placement tries that start alone (PlacementStart), instead of every
+  /// assignment and approach.
+  std::optional<PlacementStart> start;
 };
 
 /// The placement of `hand` on contacts `points` with outward unit `normals` (one column per
