@@ -7,6 +7,8 @@
   <arg name="fingers" default="4"/>
   <arg name="mu" default="0.5"/>
   <arg name="grasps" default="5"/>
+  <!-- Seconds from a cloud's arrival to its answer, the front end included. -->
+  <arg name="time_limit" default="2.0"/>
   <!-- A depth camera over a table: the table removed and the largest cluster kept by default
        (remove_plane:=false cluster:=none for a cloud of the object alone). -->
   <arg name="remove_plane" default="true"/>
@@ -44,6 +46,7 @@
     <param name="fingers" value="$(arg fingers)"/>
     <param name="mu" value="$(arg mu)"/>
     <param name="grasps" value="$(arg grasps)"/>
+    <param name="time_limit" value="$(arg time_limit)"/>
     <param name="remove_plane" value="$(arg remove_plane)"/>
     <param name="cluster" value="$(arg cluster)"/>
     <param name="test" value="$(arg test)"/>

@@ -67,11 +67,21 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   target_link_libraries(single_view_rostest PRIVATE fcgrasp_ros ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(single_view_rostest PRIVATE ${PROJECT_SOURCE_DIR}/test)
   add_dependencies(single_view_rostest fcgrasp_nodelet)
-  add_rostest(test/single_view.test DEPENDENCIES single_view_rostest fcgrasp_nodelet)
+  # The nodelet's ~time_limit counts from a cloud's arrival, the front end included, which the
+  # instrumented build runs several times slower (its table, normals and completion took most
+  # of the 2 s): there these two plan with 20 s, which they do not need elsewhere.
+  if(FCGRASP_SANITIZE)
+    set(FCGRASP_ROSTEST_TIME_LIMIT ARGS time_limit:=20)
+  else()
+    set(FCGRASP_ROSTEST_TIME_LIMIT "")
+  endif()
+  add_rostest(test/single_view.test ${FCGRASP_ROSTEST_TIME_LIMIT}
+    DEPENDENCIES single_view_rostest fcgrasp_nodelet)
   add_executable(demo_rostest test/demo_rostest.cc)
   target_link_libraries(demo_rostest PRIVATE fcgrasp::core ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
-  add_rostest(test/demo.test DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
+  add_rostest(test/demo.test ${FCGRASP_ROSTEST_TIME_LIMIT}
+    DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
   if(FCGRASP_SANITIZE)
     # Debian's nodelet manager and rostest's Python processes are not instrumented, yet they load
     # our instrumented nodelet: the ASan runtime has to come first in the process, so it is
