@@ -67,21 +67,11 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   target_link_libraries(single_view_rostest PRIVATE fcgrasp_ros ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(single_view_rostest PRIVATE ${PROJECT_SOURCE_DIR}/test)
   add_dependencies(single_view_rostest fcgrasp_nodelet)
-  # The nodelet's ~time_limit counts from a cloud's arrival, the front end included, which the
-  # instrumented build runs several times slower (its table, normals and completion took most
-  # of the 2 s): there these two plan with 20 s, which they do not need elsewhere.
-  if(FCGRASP_SANITIZE)
-    set(FCGRASP_ROSTEST_TIME_LIMIT ARGS time_limit:=20)
-  else()
-    set(FCGRASP_ROSTEST_TIME_LIMIT "")
-  endif()
-  add_rostest(test/single_view.test ${FCGRASP_ROSTEST_TIME_LIMIT}
-    DEPENDENCIES single_view_rostest fcgrasp_nodelet)
+  add_rostest(test/single_view.test DEPENDENCIES single_view_rostest fcgrasp_nodelet)
   add_executable(demo_rostest test/demo_rostest.cc)
   target_link_libraries(demo_rostest PRIVATE fcgrasp::core ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
-  add_rostest(test/demo.test ${FCGRASP_ROSTEST_TIME_LIMIT}
-    DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
+  add_rostest(test/demo.test DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
   if(FCGRASP_SANITIZE)
     # Debian's nodelet manager and rostest's Python processes are not instrumented, yet they load
     # our instrumented nodelet: the ASan runtime has to come first in the process, so it is
@@ -90,9 +80,14 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
     # report the Python interpreter's and roscpp's deliberate at-exit leaks, and fail the
     # launch. Our own executables (gtests, the node, the publisher) keep it everywhere else.
     # FCGRASP_ASAN_RUNTIME: the top-level CMakeLists.txt finds it.
+    # The nodelet's ~time_limit counts from a cloud's arrival, the front end included, which
+    # this build runs several times slower (its table, normals and completion took most of the
+    # 2 s): the single-view and demo tests read FCGRASP_ROSTEST_TIME_LIMIT (their .test files)
+    # and plan with 20 s here, at planner.launch's default elsewhere.
     foreach(test planner planner_node demo views single_view)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_ros_test_${test}.test PROPERTIES
-        ENVIRONMENT "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0")
+        ENVIRONMENT
+        "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0;FCGRASP_ROSTEST_TIME_LIMIT=20")
     endforeach()
   endif()
 endif()
