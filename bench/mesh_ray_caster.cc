@@ -44,10 +44,14 @@ MeshRayCaster::MeshRayCaster(const Eigen::Matrix3Xd& vertices,
 MeshRayCaster::~MeshRayCaster() = default;
 
 std::optional<double> MeshRayCaster::FirstHit(const Eigen::Vector3d& origin,
-                                              const Eigen::Vector3d& direction) const {
+                                              const Eigen::Vector3d& direction,
+                                              int* triangle) const {
   const K::Ray_3 ray(P(origin), K::Vector_3(direction.x(), direction.y(), direction.z()));
   const auto hit = tree_->tree.first_intersection(ray);
   if (!hit) return std::nullopt;
+  if (triangle) {
+    *triangle = tree_->index[static_cast<size_t>(hit->second - tree_->triangles.cbegin())];
+  }
   if (const K::Point_3* p = boost::get<K::Point_3>(&hit->first)) {
     return std::sqrt(CGAL::squared_distance(*p, ray.source()));
   }

@@ -19,9 +19,10 @@ class MeshRayCaster {
   MeshRayCaster(const MeshRayCaster&) = delete;
   MeshRayCaster& operator=(const MeshRayCaster&) = delete;
 
-  /// Distance from `origin` along the unit `direction` to the first triangle hit, if any.
-  std::optional<double> FirstHit(const Eigen::Vector3d& origin,
-                                 const Eigen::Vector3d& direction) const;
+  /// Distance from `origin` along the unit `direction` to the first triangle hit, if any, and
+  /// that triangle's index (into the constructor's triangles) when `triangle` is given.
+  std::optional<double> FirstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                 int* triangle = nullptr) const;
 
   /// The surface point nearest `q`, and the index (into the constructor's triangles) of its
   /// triangle.

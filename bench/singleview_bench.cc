@@ -10,11 +10,13 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
 #include "bench/figures.h"
+#include "bench/finger_touch.h"
 #include "bench/mesh_ray_caster.h"
 #include "bench/primitive_meshes.h"
 #include "bench/wall_thickness.h"
@@ -55,6 +57,9 @@ constexpr double kTableHalf = 0.6;
 constexpr double kMinHeight = 0.03;
 constexpr double kThinWall = 3 * kNoise;
 constexpr double kMaxThinShare = 0.05;
+// How far out a finger starts when it closes on a predicted contact along its normal (the hand's
+// pre-grasp standoff, hand/pre_grasp).
+constexpr double kApproach = 0.02;
 
 // The objects whose shape is a box, a cylinder or sphere-like, with the stricter target.
 bool PrimitiveLike(const std::string& name) {
@@ -232,6 +237,8 @@ struct Tally {
   std::vector<double> predicted_distance_mm, predicted_normal_deg;
   // Of those points, how many have their true normal error within the bound they were given.
   long predicted_points = 0, predicted_covered = 0;
+  // Predicted contacts where a finger closing along the planned normal touched nothing.
+  long missed_touches = 0;
   std::map<std::string, int> completions;  // "symmetry", ..., or "failed"
   std::vector<std::string> notes;          // per view: what the completion said (--verbose)
   // Grasps and those that hold, by their number of contacts on predicted points (0 to 4+).
@@ -254,6 +261,7 @@ struct Tally {
                                 t.predicted_normal_deg.end());
     predicted_points += t.predicted_points;
     predicted_covered += t.predicted_covered;
+    missed_touches += t.missed_touches;
     for (const auto& [k, n] : t.completions) completions[k] += n;
     for (size_t k = 0; k < by_predicted.size(); ++k) {
       by_predicted[k] += t.by_predicted[k];
@@ -354,15 +362,26 @@ void PlanView(const Scene& s, const frontend::Surface& view,
     t->planned_closing += checker.Check(GraspWrenches(planned, g)).force_closure ? 1 : 0;
     // Each contact moved to the true surface, with its true normal: a seen contact to where its
     // pixel's ray met the object (the surface the sensor saw: on a wall thinner than the noise,
-    // the nearest face is as often the wall's other side), a predicted one to the nearest point.
+    // the nearest face is as often the wall's other side), a predicted one to where a finger
+    // closing along its planned normal first touches the object (TouchAlongNormal).
     const int n = static_cast<int>(g.contacts.size());
     Eigen::Matrix3Xd q(3, n), normals(3, n);
+    bool touched = true;
     for (int c = 0; c < n; ++c) {
       const Eigen::Vector3d p = planned.points().col(g.contacts[c]);
       const int source = obj.source_index[static_cast<size_t>(g.contacts[c])];
       const bool seen = g.observed[c] && source >= 0 && source < static_cast<int>(hits.size());
       int tri = 0;
-      q.col(c) = s.object->Closest(seen ? hits[static_cast<size_t>(source)] : p, &tri);
+      if (seen) {
+        q.col(c) = s.object->Closest(hits[static_cast<size_t>(source)], &tri);
+      } else {
+        const std::optional<Eigen::Vector3d> touch =
+            TouchAlongNormal(*s.object, s.face_normals, p, planned.normals().col(g.contacts[c]),
+                             kApproach, &tri);
+        touched = touched && touch.has_value();
+        q.col(c) = touch ? *touch : s.object->Closest(p, &tri);
+        t->missed_touches += touch ? 0 : 1;
+      }
       normals.col(c) = s.face_normals.col(tri);
       const double mm = 1000 * (q.col(c) - p).norm();
       t->contact_error_mm.push_back(mm);
@@ -377,7 +396,7 @@ void PlanView(const Scene& s, const frontend::Surface& view,
       h.contacts.push_back(c);
       h.edges.push_back(cone.Edges(normals.col(c)));
     }
-    const bool holds = checker.Check(GraspWrenches(real, h)).force_closure;
+    const bool holds = touched && checker.Check(GraspWrenches(real, h)).force_closure;
     t->holding += holds ? 1 : 0;
     const double clearance = UserOptions().table_clearance;
     const bool clear = (q.row(2).array() >= clearance).all();  // the table is z = 0
@@ -648,7 +667,7 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << "all objects: " << all.holding << " of " << all.grasps << " grasps hold on the true mesh = "
       << F(100 * all.Hold(), 1) << " % (target >= 95: " << Met(hold_ok) << "); those objects: "
       << eligible.holding << " of " << eligible.grasps << " = " << F(100 * eligible.Hold(), 1)
-      << " % (on thin walls a predicted contact's nearest true face may be the wall's other side)\n"
+      << " %\n"
       << "all objects: " << all.holding_clear << " of " << all.grasps
       << " grasps hold with every contact, moved to the true surface, at least the table "
          "clearance (" << UserOptions().table_clearance << ") above the table = "
@@ -667,7 +686,9 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       << "contacts moved to the true surface: median " << F(Median(all.contact_error_mm), 2)
       << " mm, 95th percentile " << F(Quantile(all.contact_error_mm, 0.95), 2)
       << " mm (seen contacts " << F(Median(all.seen_error_mm), 2) << ", predicted "
-      << F(Median(all.predicted_error_mm), 2) << "); every grasp force closure on the model it "
+      << F(Median(all.predicted_error_mm), 2) << ", where a finger closing along the planned "
+      << "normal from " << F(1000 * kApproach, 0) << " mm out first touches the object; it "
+      << "touched nothing at " << all.missed_touches << "); every grasp force closure on the model it "
       << "was planned on: " << all.planned_closing << " of " << all.grasps << "\n"
       << "hold by contacts on predicted points:";
   for (size_t k = 0; k < all.by_predicted.size(); ++k) {
