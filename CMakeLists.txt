@@ -104,11 +104,9 @@ if(FCGRASP_SANITIZE OR FCGRASP_BUILD_FUZZERS)
   target_link_options(fcgrasp_core INTERFACE ${FCGRASP_SANITIZER_LINK_OPTIONS})
 endif()
 add_subdirectory(pcl_frontend)
-# The hand library (hand/): urdfdom and KDL, from Debian, in this project's own build; a catkin
-# workspace builds the nodelet without it until the nodelet plans for a hand.
-if(FCGRASP_STANDALONE)
-  add_subdirectory(hand)
-endif()
+# The hand library (hand/): urdfdom, KDL and FCL, from Debian; the nodelet plans for a hand too
+# (~hand_description), so a catkin workspace builds it as well.
+add_subdirectory(hand)
 if(FCGRASP_BUILD_TOOLS)
   add_subdirectory(cli)
   add_subdirectory(apps)

@@ -11,6 +11,7 @@
 #include "fcgrasp/hand/hand_grasps.h"
 #include "fcgrasp/hand/hand_model.h"
 #include "fcgrasp/hand/hand_placement.h"
+#include "fcgrasp/hand/placement_figures.h"
 #endif
 
 namespace fcgrasp::apps {
@@ -48,29 +49,24 @@ class LibraryHand final : public HandPlacer {
                       const hand::HandPlacement& placed, const Eigen::Matrix3Xd& obstacle) const {
     PlacedHand out;
     out.palm = placed.palm;
-    out.fingers.resize(model_.fingers().size());
-    for (size_t c = 0; c < placed.finger.size(); ++c) {
-      const int f = placed.finger[c];
-      const hand::Finger& finger = model_.fingers()[static_cast<size_t>(f)];
-      const int i = grasp.contacts[c];
-      const Eigen::Vector3d target =
-          object.points().col(i) + finger.tip_radius * object.normals().col(i);
-      out.fingers[static_cast<size_t>(f)] = {
-          finger.tip_link, static_cast<int>(c),
-          (placed.palm * model_.TipCentre(f, placed.joints[static_cast<size_t>(f)]) - target).norm()};
+    const Eigen::Index n = static_cast<Eigen::Index>(grasp.contacts.size());
+    Eigen::Matrix3Xd points(3, n), normals(3, n);
+    for (Eigen::Index c = 0; c < n; ++c) {
+      points.col(c) = object.points().col(grasp.contacts[static_cast<size_t>(c)]);
+      normals.col(c) = object.normals().col(grasp.contacts[static_cast<size_t>(c)]);
     }
-    out.limit_margin = std::numeric_limits<double>::infinity();
+    const std::vector<hand::FingerContact> touch =
+        hand::FingerContacts(model_, placed, points, normals);
     for (size_t f = 0; f < model_.fingers().size(); ++f) {
       const hand::Finger& finger = model_.fingers()[f];
-      const Eigen::VectorXd& q = placed.joints[f];
+      out.fingers.push_back({finger.tip_link, touch[f].contact, touch[f].tip_error});
       for (size_t j = 0; j < finger.joints.size(); ++j) {
         const Eigen::Index k = static_cast<Eigen::Index>(j);
-        out.joints.emplace_back(finger.joints[j], q(k));
+        out.joints.emplace_back(finger.joints[j], placed.joints[f](k));
         out.pre_grasp_joints.emplace_back(finger.joints[j], placed.pre_grasp.at(f)(k));
-        out.limit_margin =
-            std::min({out.limit_margin, q(k) - finger.lower(k), finger.upper(k) - q(k)});
       }
     }
+    out.limit_margin = hand::JointLimitMargin(model_, placed);
     out.clearance = hand::SmallestClearance(model_, placed, obstacle);
     return out;
   }

@@ -6,7 +6,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(fcgrasp_ros STATIC src/cloud_conversion.cc)
 target_include_directories(fcgrasp_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-target_link_libraries(fcgrasp_ros PUBLIC fcgrasp::pcl fcgrasp::core ${catkin_LIBRARIES})
+target_link_libraries(fcgrasp_ros PUBLIC fcgrasp::pcl fcgrasp::hand fcgrasp::core ${catkin_LIBRARIES})
 add_dependencies(fcgrasp_ros ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(fcgrasp_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 fcgrasp_warnings(fcgrasp_ros)

@@ -69,8 +69,9 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
     worker_ = std::thread([this] { Work(); });
     sub_ = pnh.subscribe("input", 1, &GraspPlannerNodelet::OnCloud, this);
     const PlannerParams p = Params();
-    NODELET_INFO("fcgrasp planner: %d fingers, mu %g, %d grasps per cloud, on %s",
-                 p.synthesis.fingers, p.synthesis.mu, p.synthesis.grasps, sub_.getTopic().c_str());
+    NODELET_INFO("fcgrasp planner: %d fingers, mu %g, %d grasps per cloud, on %s%s%s",
+                 p.synthesis.fingers, p.synthesis.mu, p.synthesis.grasps, sub_.getTopic().c_str(),
+                 p.hand ? ", for the hand " : "", p.hand ? p.hand->name().c_str() : "");
   }
 
   void OnCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
@@ -100,7 +101,7 @@ class GraspPlannerNodelet : public nodelet::Nodelet {
           p.fixed_frame.empty() ? PlanForCloud(*cloud, p, arrival) : PlanInFixedFrame(*cloud, p, arrival);
       Report(result);
       grasps_pub_.publish(result);
-      markers_pub_.publish(GraspMarkers(result, p.marker_scale));
+      markers_pub_.publish(GraspMarkers(result, p.marker_scale, p.hand ? &*p.hand : nullptr));
     }
   }
 

@@ -12,6 +12,9 @@
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/frontend/single_view_advice.h"
+#include "fcgrasp/hand/hand_collision.h"
+#include "fcgrasp/hand/hand_grasps.h"
+#include "fcgrasp/hand/placement_figures.h"
 
 namespace fcgrasp::ros1 {
 namespace {
@@ -48,15 +51,120 @@ geometry_msgs::Vector3 Vector(const Eigen::Vector3d& v) {
   return p;
 }
 
+// ~hand_tips: a list of link names, or one string of them separated by commas.
+std::vector<std::string> HandTips(const ros::NodeHandle& nh) {
+  std::vector<std::string> tips;
+  if (!nh.hasParam("hand_tips")) return tips;
+  std::string joined;
+  if (nh.getParam("hand_tips", tips)) return tips;
+  if (!nh.getParam("hand_tips", joined)) {
+    Bad("~hand_tips must be a list of link names or one string of them separated by commas");
+  }
+  std::stringstream in(joined);
+  for (std::string name; std::getline(in, name, ',');) {
+    const size_t a = name.find_first_not_of(" \t"), b = name.find_last_not_of(" \t");
+    if (a == std::string::npos) Bad("~hand_tips has an empty link name: '", joined, "'");
+    tips.push_back(name.substr(a, b - a + 1));
+  }
+  return tips;
+}
+
+// ~hand_description (the URDF itself) or ~hand_description_file, ~hand_tips, ~hand_clearance.
+void ReadHand(const ros::NodeHandle& nh, PlannerParams* p) {
+  const bool text = nh.hasParam("hand_description"), file = nh.hasParam("hand_description_file");
+  if (!text && !file) {
+    for (const char* name : {"hand_tips", "hand_clearance"}) {
+      if (nh.hasParam(name)) Bad("~", name, " needs ~hand_description or ~hand_description_file");
+    }
+    return;
+  }
+  if (text && file) Bad("~hand_description and ~hand_description_file are both set: give one");
+  hand::HandOptions options;
+  options.tips = HandTips(nh);
+  std::string value;
+  if (!nh.getParam(text ? "hand_description" : "hand_description_file", value)) {
+    Bad(text ? "~hand_description must be a string (a URDF document)"
+             : "~hand_description_file must be a string (a URDF file's path)");
+  }
+  try {
+    p->hand = text ? hand::HandModel::FromUrdfString(value, options)
+                   : hand::HandModel::FromUrdfFile(value, options);
+  } catch (const std::exception& e) {
+    Bad(text ? "~hand_description: " : "~hand_description_file " + value + ": ", e.what());
+  }
+  p->hand_clearance = Param(nh, "hand_clearance", p->hand_clearance);
+  if (!(p->hand_clearance >= 0 && std::isfinite(p->hand_clearance))) {
+    Bad("~hand_clearance must be finite and >= 0, got ", p->hand_clearance);
+  }
+  // The hand's obstacle: the object at full resolution, not the planner's downsampled points.
+  p->pipeline.keep_object_points = true;
+}
+
+geometry_msgs::Pose Pose(const Eigen::Isometry3d& t) {
+  geometry_msgs::Pose p;
+  p.position = Point(t.translation());
+  const Eigen::Quaterniond q(t.rotation());
+  p.orientation.x = q.x();
+  p.orientation.y = q.y();
+  p.orientation.z = q.z();
+  p.orientation.w = q.w();
+  return p;
+}
+
+// Every finger joint of `joints` (one vector per finger) by name, finger by finger.
+sensor_msgs::JointState Joints(const hand::HandModel& hand,
+                               const std::vector<Eigen::VectorXd>& joints,
+                               const std_msgs::Header& header) {
+  sensor_msgs::JointState state;
+  state.header = header;
+  for (size_t f = 0; f < hand.fingers().size(); ++f) {
+    const hand::Finger& finger = hand.fingers()[f];
+    for (size_t j = 0; j < finger.joints.size(); ++j) {
+      state.name.push_back(finger.joints[j]);
+      state.position.push_back(joints.at(f)(static_cast<Eigen::Index>(j)));
+    }
+  }
+  return state;
+}
+
+// The hand's fields of one grasp's message (ForceClosureGrasp.msg).
+void FillHand(const hand::HandModel& hand, const ObjectModel& model, const Grasp& g,
+              const hand::HandPlacement& placed, const Eigen::Matrix3Xd& obstacle,
+              const std_msgs::Header& header, fcgrasp::ForceClosureGrasp* msg) {
+  const Eigen::Index n = static_cast<Eigen::Index>(g.contacts.size());
+  Eigen::Matrix3Xd points(3, n), normals(3, n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    points.col(c) = model.points().col(g.contacts[static_cast<size_t>(c)]);
+    normals.col(c) = model.normals().col(g.contacts[static_cast<size_t>(c)]);
+  }
+  msg->has_hand = true;
+  msg->hand_root_link = hand.root_link();
+  msg->palm_pose = Pose(placed.palm);
+  for (const hand::FingerContact& f : hand::FingerContacts(hand, placed, points, normals)) {
+    msg->finger_contacts.push_back(f.contact);
+    msg->tip_errors.push_back(f.tip_error);
+  }
+  for (const hand::Finger& f : hand.fingers()) msg->hand_tips.push_back(f.tip_link);
+  msg->hand_state = Joints(hand, placed.joints, header);
+  msg->pre_grasp_state = Joints(hand, placed.pre_grasp, header);
+  msg->joint_limit_margin = hand::JointLimitMargin(hand, placed);
+  msg->hand_clearance = hand::SmallestClearance(hand, placed, obstacle);
+}
+
 }  // namespace
 
 PlannerParams ReadParams(const ros::NodeHandle& nh) {
   PlannerParams p;
   SynthesisOptions& s = p.synthesis;
   frontend::PipelineOptions& f = p.pipeline;
-  s.fingers = Param(nh, "fingers", s.fingers);
+  ReadHand(nh, &p);
+  s.fingers = Param(nh, "fingers", p.hand ? static_cast<int>(p.hand->fingers().size()) : s.fingers);
   if (s.fingers < 4 || s.fingers > SynthesisOptions::kMaxFingers) {
     Bad("~fingers must be in [4, ", SynthesisOptions::kMaxFingers, "], got ", s.fingers);
+  }
+  if (p.hand && s.fingers != static_cast<int>(p.hand->fingers().size())) {
+    Bad("~fingers is ", s.fingers, " but the hand ", p.hand->name(), " has ",
+        p.hand->fingers().size(), " fingertips (leave ~fingers unset with a hand)");
   }
   s.mu = Param(nh, "mu", s.mu);
   if (!(s.mu > 0 && s.mu <= FrictionCone::kMaxMu)) Bad("~mu must be in (0, 1000], got ", s.mu);
@@ -280,7 +388,15 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
     out.torque_reference = Point(model->torque_reference());
     out.torque_scale = model->torque_scale();
     const ros::WallTime planning = ros::WallTime::now();
-    const SynthesisResult r = PlanGrasps(*model, synthesis);
+    std::optional<hand::HandGrasps> hand_search;
+    if (params.hand) {
+      hand::PlacementOptions placement;
+      placement.collision.table = prepared.report.table;
+      placement.collision.clearance = params.hand_clearance;
+      hand_search = hand::PlanHandGrasps(*model, synthesis, *params.hand, placement,
+                                         &prepared.object_points);
+    }
+    const SynthesisResult r = hand_search ? hand_search->result : PlanGrasps(*model, synthesis);
     const ros::WallTime planned = ros::WallTime::now();
     out.stage_names.push_back("plan");
     out.stage_times.push_back((planned - planning).toSec());
@@ -308,6 +424,10 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
       msg.test = ToString(g.test);
       msg.normal_tolerance_deg = g.normal_tolerance * 180 / kPi;
       msg.min_mu = g.min_mu;
+      if (hand_search) {
+        FillHand(*params.hand, *model, g, hand_search->placements[out.grasps.size()],
+                 prepared.object_points, header, &msg);
+      }
       out.grasps.push_back(msg);
     }
     out.stage_names.push_back("epsilon");
@@ -345,10 +465,16 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP_EXISTS,
                     Describe(r.stop_reason, params.synthesis) + excluded);
     }
+    // With a hand, fewer grasps than asked for are the hand's doing: its search says why.
+    const std::string hand_said =
+        hand_search ? "; " + hand::DescribeHandGrasps(*hand_search, params.synthesis.grasps,
+                                                      params.synthesis.time_limit_s)
+                    : "";
     if (r.grasps.empty()) {
       return finish(fcgrasp::ForceClosureGraspArray::NO_GRASP,
-                    "no force-closure grasp found: " + Describe(r.stop_reason, params.synthesis) +
-                        excluded);
+                    hand_search ? "no grasp the hand reaches" + hand_said + excluded
+                                : "no force-closure grasp found: " +
+                                      Describe(r.stop_reason, params.synthesis) + excluded);
     }
     std::string completed;
     if (out.predicted_points > 0) {
@@ -361,7 +487,8 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
     }
     return finish(fcgrasp::ForceClosureGraspArray::OK,
                   "found " + std::to_string(r.grasps.size()) + " of " +
-                      std::to_string(params.synthesis.grasps) + " grasps" + excluded + completed);
+                      std::to_string(params.synthesis.grasps) + " grasps" + hand_said + excluded +
+                      completed);
   } catch (const frontend::UngraspableObject& e) {
     // A valid view that no completion explains, or a flat object: like "no grasp exists".
     out.grasps.clear();
@@ -372,7 +499,68 @@ fcgrasp::ForceClosureGraspArray PlanForViews(const std::vector<frontend::Surface
   }
 }
 
-visualization_msgs::MarkerArray GraspMarkers(const fcgrasp::ForceClosureGraspArray& grasps, double scale) {
+namespace {
+
+// The joints of `state` per finger of `hand`, or nothing when a finger's joint is missing.
+std::optional<std::vector<Eigen::VectorXd>> FingerJoints(const hand::HandModel& hand,
+                                                         const sensor_msgs::JointState& state) {
+  std::vector<Eigen::VectorXd> q;
+  for (const hand::Finger& f : hand.fingers()) {
+    q.emplace_back(static_cast<Eigen::Index>(f.joints.size()));
+    for (size_t j = 0; j < f.joints.size(); ++j) {
+      const auto at = std::find(state.name.begin(), state.name.end(), f.joints[j]);
+      const size_t k = static_cast<size_t>(at - state.name.begin());
+      if (at == state.name.end() || k >= state.position.size()) return std::nullopt;
+      q.back()(static_cast<Eigen::Index>(j)) = state.position[k];
+    }
+  }
+  return q;
+}
+
+// The hand of grasp `g` as RViz markers: a box per collision box, a sphere per tip.
+void AddHandMarkers(const hand::HandModel& hand, const fcgrasp::ForceClosureGrasp& grasp,
+                    const std_msgs::Header& header, size_t g, std_msgs::ColorRGBA colour,
+                    int* id, visualization_msgs::MarkerArray* out) {
+  const std::optional<std::vector<Eigen::VectorXd>> q = FingerJoints(hand, grasp.hand_state);
+  if (!grasp.has_hand || !q) return;
+  const geometry_msgs::Pose& pp = grasp.palm_pose;
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  palm.translate(Eigen::Vector3d(pp.position.x, pp.position.y, pp.position.z));
+  palm.rotate(Eigen::Quaterniond(pp.orientation.w, pp.orientation.x, pp.orientation.y,
+                                 pp.orientation.z)
+                  .normalized());
+  colour.a = 0.5f;
+  auto marker = [&](int type) {
+    visualization_msgs::Marker m;
+    m.header = header;
+    m.ns = "hand_" + std::to_string(g + 1);
+    m.id = (*id)++;
+    m.type = type;
+    m.action = visualization_msgs::Marker::ADD;
+    m.color = colour;
+    return m;
+  };
+  for (const hand::LinkBox& box : hand.Boxes(*q)) {
+    visualization_msgs::Marker m = marker(visualization_msgs::Marker::CUBE);
+    m.pose = Pose(palm * box.pose);
+    m.scale.x = box.size.x();
+    m.scale.y = box.size.y();
+    m.scale.z = box.size.z();
+    out->markers.push_back(m);
+  }
+  for (size_t f = 0; f < hand.fingers().size(); ++f) {
+    visualization_msgs::Marker m = marker(visualization_msgs::Marker::SPHERE);
+    m.pose.position = Point(palm * hand.TipCentre(static_cast<int>(f), (*q)[f]));
+    m.pose.orientation.w = 1.0;
+    m.scale.x = m.scale.y = m.scale.z = 2 * hand.fingers()[f].tip_radius;
+    out->markers.push_back(m);
+  }
+}
+
+}  // namespace
+
+visualization_msgs::MarkerArray GraspMarkers(const fcgrasp::ForceClosureGraspArray& grasps, double scale,
+                                             const hand::HandModel* hand) {
   visualization_msgs::MarkerArray out;
   visualization_msgs::Marker clear;
   clear.header = grasps.header;
@@ -429,6 +617,7 @@ visualization_msgs::MarkerArray GraspMarkers(const fcgrasp::ForceClosureGraspArr
     out.markers.push_back(contacts);
     out.markers.push_back(edges);
     out.markers.push_back(text);
+    if (hand) AddHandMarkers(*hand, grasps.grasps[g], grasps.header, g, colour, &id, &out);
   }
   return out;
 }

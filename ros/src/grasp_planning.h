@@ -9,10 +9,12 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fcgrasp/frontend/cloud_pipeline.h"
+#include "fcgrasp/hand/hand_model.h"
 #include "fcgrasp/synthesis.h"
 
 namespace fcgrasp::ros1 {
@@ -28,6 +30,11 @@ struct PlannerParams {
   std::string fixed_frame;
   int views = 1;             ///< ~views: registered clouds merged (with ~fixed_frame)
   double tf_timeout = 0.5;   ///< ~tf_timeout: seconds to wait for a cloud's transform
+  /// ~hand_description (a URDF string, as ROS stacks pass robot_description) or
+  /// ~hand_description_file, with ~hand_tips: only grasps this hand reaches are answered, each
+  /// with its palm pose, joints and pre-grasp; ~fingers follows its tips.
+  std::optional<hand::HandModel> hand;
+  double hand_clearance = 0.002;  ///< ~hand_clearance: palm and non-distal links from the object
 };
 
 /// Reads every parameter with its default (the tool's); throws std::invalid_argument naming the
@@ -51,8 +58,10 @@ fcgrasp::ForceClosureGraspArray BadInput(const std_msgs::Header& header, const s
                                          ros::WallTime arrival);
 
 /// RViz markers: a sphere per contact (a colour per grasp), the force edges as line segments
-/// outside the object, and a text with each grasp's quality. The first marker is DELETEALL, so
-/// stale grasps disappear.
-visualization_msgs::MarkerArray GraspMarkers(const fcgrasp::ForceClosureGraspArray& grasps, double scale);
+/// outside the object, and a text with each grasp's quality; with `hand`, each grasp that has
+/// one also gets the hand's collision boxes and tip spheres at its palm pose and joints (ns
+/// "hand_N"). The first marker is DELETEALL, so stale grasps disappear.
+visualization_msgs::MarkerArray GraspMarkers(const fcgrasp::ForceClosureGraspArray& grasps, double scale,
+                                             const hand::HandModel* hand = nullptr);
 
 }  // namespace fcgrasp::ros1

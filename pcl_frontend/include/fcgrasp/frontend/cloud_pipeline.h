@@ -134,7 +134,7 @@ struct PipelineOptions {
   /// a grid whose size is searched for, so every kept point has its full-resolution normal.
   int target_points = 3000;
   /// Keep the whole object at full resolution in PreparedObject::object_points (a hand's
-  /// obstacle, `plan --hand`); off, nothing is copied (the nodelet never reads it).
+  /// obstacle, `plan --hand` and the nodelet's ~hand_description); off, nothing is copied.
   bool keep_object_points = false;
   /// Estimate each estimated normal's error bound and orientation confidence
   /// (PreparedObject::uncertainty; pcl_frontend/src/normal_confidence.cc explains how), and mark
