@@ -34,6 +34,10 @@
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
 
+  <!-- the hand library (hand/: ~hand_description): URDF parsing, kinematic chains, collisions -->
+  <depend>urdfdom</depend>
+  <depend>liborocos-kdl-dev</depend>
+  <depend>libfcl-dev</depend>
   <!-- Google Highway: the core's candidate kernels (run-time SIMD dispatch) -->
   <depend>libhwy-dev</depend>
   <!-- the fcgrasp tool's JSON (FCGRASP_BUILD_TOOLS) -->

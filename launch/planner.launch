@@ -33,6 +33,13 @@
   <arg name="fixed_frame" default=""/>
   <arg name="views" default="1"/>
   <arg name="tf_timeout" default="0.5"/>
+  <!-- Only grasps this hand reaches (README, "Hands"): its URDF file (empty: contacts alone, no
+       hand), its fingertip links separated by commas (empty: the URDF's leaf links) and the
+       clearance of its palm and non-distal links in metres. A stack that has the URDF as a
+       string sets the nodelet's ~hand_description instead. -->
+  <arg name="hand_description_file" default=""/>
+  <arg name="hand_tips" default=""/>
+  <arg name="hand_clearance" default="0.002"/>
   <!-- The manager's process keeps freed memory for the next cloud (process-wide; README). -->
   <arg name="keep_memory" default="true"/>
 
@@ -60,5 +67,10 @@
     <param name="views" value="$(arg views)"/>
     <param name="tf_timeout" value="$(arg tf_timeout)"/>
     <param name="keep_memory" value="$(arg keep_memory)"/>
+    <param if="$(eval hand_description_file != '')" name="hand_description_file"
+           value="$(arg hand_description_file)"/>
+    <param if="$(eval hand_description_file != '')" name="hand_clearance"
+           value="$(arg hand_clearance)"/>
+    <param if="$(eval hand_tips != '')" name="hand_tips" value="$(arg hand_tips)"/>
   </node>
 </launch>

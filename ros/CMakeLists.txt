@@ -68,6 +68,11 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   target_include_directories(single_view_rostest PRIVATE ${PROJECT_SOURCE_DIR}/test)
   add_dependencies(single_view_rostest fcgrasp_nodelet)
   add_rostest(test/single_view.test DEPENDENCIES single_view_rostest fcgrasp_nodelet)
+  # A hand's URDF as ~hand_description and through planner.launch; the answers checked by FK.
+  add_executable(hand_rostest test/hand_rostest.cc)
+  target_link_libraries(hand_rostest PRIVATE fcgrasp_ros ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(hand_rostest fcgrasp_nodelet)
+  add_rostest(test/hand.test DEPENDENCIES hand_rostest fcgrasp_nodelet)
   add_executable(demo_rostest test/demo_rostest.cc)
   target_link_libraries(demo_rostest PRIVATE fcgrasp::core ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
@@ -84,7 +89,7 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
     # this build runs several times slower (its table, normals and completion took most of the
     # 2 s): the single-view and demo tests read FCGRASP_ROSTEST_TIME_LIMIT (their .test files)
     # and plan with 20 s here, at planner.launch's default elsewhere.
-    foreach(test planner planner_node demo views single_view)
+    foreach(test planner planner_node demo views single_view hand)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_ros_test_${test}.test PROPERTIES
         ENVIRONMENT
         "LD_PRELOAD=${FCGRASP_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0;FCGRASP_ROSTEST_TIME_LIMIT=20")

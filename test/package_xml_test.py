@@ -10,6 +10,7 @@ assert package.name == "fcgrasp", package.name
 assert package.version == sys.argv[2], (package.version, sys.argv[2])
 deps = {d.name for d in package.build_depends + package.build_export_depends + package.test_depends}
 for needed in ("eigen", "gtest", "roscpp", "nodelet", "pluginlib", "sensor_msgs",
-               "visualization_msgs", "message_generation", "rostest"):
+               "visualization_msgs", "message_generation", "rostest", "urdfdom",
+               "liborocos-kdl-dev", "libfcl-dev"):
     assert needed in deps, f"package.xml does not declare {needed}"
 print(f"package.xml: {package.name} {package.version}, format {package.package_format}, valid")
