@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nodelet/loader.h>
 #include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
 #include <fstream>
@@ -129,6 +130,30 @@ TEST(HandPlanner, TheUrdfStringsHandReachesEveryGrasp) {
   EXPECT_TRUE(AllForceClosure(a));
   ExpectHandReachesEveryGrasp(a, h);
   EXPECT_NE(a.message.find("the hand reached"), std::string::npos) << a.message;
+  // RViz: each grasp's hand as its collision boxes and tip spheres (ns hand_N), the spheres
+  // where the contacts want the tips.
+  const visualization_msgs::MarkerArray markers = GraspMarkers(a, 0.0, &h);
+  std::vector<Eigen::VectorXd> rest;
+  for (const hand::Finger& f : h.fingers()) rest.push_back(Eigen::VectorXd::Zero(f.lower.size()));
+  const size_t boxes = h.Boxes(rest).size();
+  for (size_t g = 0; g < a.grasps.size(); ++g) {
+    const std::string ns = "hand_" + std::to_string(g + 1);
+    std::vector<Eigen::Vector3d> spheres;
+    size_t cubes = 0;
+    for (const visualization_msgs::Marker& m : markers.markers) {
+      if (m.ns != ns) continue;
+      EXPECT_EQ(m.header.frame_id, a.header.frame_id);
+      if (m.type == visualization_msgs::Marker::CUBE) ++cubes;
+      if (m.type == visualization_msgs::Marker::SPHERE) spheres.push_back(V(m.pose.position));
+    }
+    EXPECT_EQ(cubes, boxes) << ns;
+    ASSERT_EQ(spheres.size(), h.fingers().size()) << ns;
+    for (size_t f = 0; f < h.fingers().size(); ++f) {
+      const fcgrasp::GraspContact& c = a.grasps[g].contacts.at(a.grasps[g].finger_contacts[f]);
+      EXPECT_LE((spheres[f] - (V(c.position) + h.fingers()[f].tip_radius * V(c.normal))).norm(),
+                1e-3) << ns << " tip " << f;
+    }
+  }
 }
 
 TEST(HandPlanner, PlannerLaunchTakesTheUrdfFile) {
