@@ -66,6 +66,13 @@ class LibraryHand final : public HandPlacer {
         out.pre_grasp_joints.emplace_back(finger.joints[j], placed.pre_grasp.at(f)(k));
       }
     }
+    for (const hand::LinkBox& box : model_.Boxes(placed.joints)) {
+      out.shapes.boxes.push_back({placed.palm * box.pose, box.size});
+    }
+    for (size_t f = 0; f < model_.fingers().size(); ++f) {
+      out.shapes.tips.push_back({placed.palm * model_.TipCentre(static_cast<int>(f), placed.joints[f]),
+                                 model_.fingers()[f].tip_radius});
+    }
     out.limit_margin = hand::JointLimitMargin(model_, placed);
     out.clearance = hand::SmallestClearance(model_, placed, obstacle);
     return out;

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "fcgrasp/frontend/export.h"
 #include "fcgrasp/object_model.h"
 #include "fcgrasp/synthesis.h"
 
@@ -41,6 +42,8 @@ struct PlacedHand {
   double limit_margin = 0.0;
   /// The smallest distance from the object's points to the palm and the non-distal links.
   double clearance = 0.0;
+  /// Its collision boxes and tip spheres at the grasp, in the object's frame (--svg, --export-ply).
+  frontend::HandShapes shapes;
 };
 
 /// What `plan --hand` found (hand_grasps.h's PlanHandGrasps).

@@ -873,10 +873,13 @@ int RunPlan(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   progress.Step("");
 
   try {
-    if (!ply_path.empty()) frontend::WriteGraspPly(ply_path, *object, result.grasps);
+    std::vector<frontend::HandShapes> hands;
+    for (const PlacedHand& h : report.hands) hands.push_back(h.shapes);
+    if (!ply_path.empty()) frontend::WriteGraspPly(ply_path, *object, result.grasps, 0, hands);
     if (!svg_path.empty()) {
       frontend::WriteGraspSvg(svg_path, *object, result.grasps, input,
-                              report.pipeline ? report.pipeline->up : Eigen::Vector3d::Zero());
+                              report.pipeline ? report.pipeline->up : Eigen::Vector3d::Zero(),
+                              hands);
     }
   } catch (const std::exception& e) {
     err << "fcgrasp plan: " << e.what() << "\n";

@@ -11,6 +11,7 @@
 #include <locale>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "format.h"
 
@@ -60,6 +61,55 @@ void CheckGrasps(const ObjectModel& object, const std::vector<Grasp>& grasps) {
       }
     }
   }
+}
+
+void CheckHands(const std::vector<Grasp>& grasps, const std::vector<HandShapes>& hands) {
+  if (!hands.empty() && hands.size() != grasps.size()) {
+    ThrowInvalid("hands: one per grasp or none, got ", hands.size(), " for ", grasps.size(),
+                 " grasps");
+  }
+}
+
+// A hand's shapes as line segments: each box's 12 edges between its 8 corners, each tip
+// sphere's 3 great circles (planes of its axes) of kCircleSegments segments; `centres`: per
+// point, the centre of its shape (the PLY's normals point away from it).
+struct Wireframe {
+  std::vector<Eigen::Vector3d> points, centres;
+  std::vector<std::pair<int, int>> segments;
+};
+constexpr int kCircleSegments = 16;
+
+Wireframe HandWireframe(const HandShapes& hand) {
+  Wireframe w;
+  for (const HandShapes::Box& box : hand.boxes) {
+    const int first = static_cast<int>(w.points.size());
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d sign((corner & 1) ? 0.5 : -0.5, (corner & 2) ? 0.5 : -0.5,
+                                 (corner & 4) ? 0.5 : -0.5);
+      w.points.push_back(box.pose * sign.cwiseProduct(box.size));
+      w.centres.push_back(box.pose.translation());
+    }
+    for (int corner = 0; corner < 8; ++corner) {
+      for (int bit : {1, 2, 4}) {
+        if (!(corner & bit)) w.segments.emplace_back(first + corner, first + (corner | bit));
+      }
+    }
+  }
+  constexpr double kTwoPi = 6.28318530717958647692;
+  for (const HandShapes::Sphere& tip : hand.tips) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int first = static_cast<int>(w.points.size());
+      const Eigen::Vector3d a = Eigen::Vector3d::Unit((axis + 1) % 3);
+      const Eigen::Vector3d b = Eigen::Vector3d::Unit((axis + 2) % 3);
+      for (int k = 0; k < kCircleSegments; ++k) {
+        const double t = kTwoPi * k / kCircleSegments;
+        w.points.push_back(tip.centre + tip.radius * (std::cos(t) * a + std::sin(t) * b));
+        w.centres.push_back(tip.centre);
+        w.segments.emplace_back(first + k, first + (k + 1) % kCircleSegments);
+      }
+    }
+  }
+  return w;
 }
 
 double BoundingBoxDiagonal(const ObjectModel& object) {
@@ -142,9 +192,11 @@ std::string EscapeXml(const std::string& s) {
 }  // namespace
 
 void WriteGraspPly(const std::string& path, const ObjectModel& object,
-                   const std::vector<Grasp>& grasps, double edge_length) {
+                   const std::vector<Grasp>& grasps, double edge_length,
+                   const std::vector<HandShapes>& hands) {
   if (std::isinf(edge_length)) ThrowInvalid("edge length must be finite, got ", edge_length);
   CheckGrasps(object, grasps);
+  CheckHands(grasps, hands);
   const double length = edge_length > 0.0 ? edge_length : DefaultEdgeLength(object);
 
   struct Vertex {
@@ -188,6 +240,23 @@ void WriteGraspPly(const std::string& path, const ObjectModel& object,
          << FormatQuality(grasp.basis_quality) << ", test " << ToString(grasp.test);
     layout.push_back(line.str());
   }
+  for (size_t g = 0; g < hands.size() && g < kDrawnHands; ++g) {
+    const Wireframe w = HandWireframe(hands[g]);
+    const int first = object.size() + static_cast<int>(vertices.size());
+    for (size_t k = 0; k < w.points.size(); ++k) {
+      const Eigen::Vector3d out = w.points[k] - w.centres[k];
+      vertices.push_back({w.points[k], out.norm() > 0 ? out.normalized() : out, GraspColour(g)});
+    }
+    for (const auto& [a, b] : w.segments) edges.push_back({first + a, first + b, GraspColour(g)});
+    std::ostringstream line;
+    line.imbue(std::locale::classic());
+    line << "comment hand of grasp " << g + 1 << ": vertices " << first << " to "
+         << object.size() + vertices.size() - 1 << ", " << hands[g].boxes.size()
+         << " collision boxes (8 corners, 12 edges each) and " << hands[g].tips.size()
+         << " tip spheres (3 great circles of " << kCircleSegments << " segments each), colour "
+         << GraspColour(g);
+    layout.push_back(line.str());
+  }
 
   std::ofstream out;
   OpenForWriting(out, path);
@@ -225,8 +294,13 @@ void WriteGraspPly(const std::string& path, const ObjectModel& object,
 
 void WriteGraspSvg(const std::string& path, const ObjectModel& object,
                    const std::vector<Grasp>& grasps, const std::string& title,
-                   const Eigen::Vector3d& up) {
+                   const Eigen::Vector3d& up, const std::vector<HandShapes>& hands) {
   CheckGrasps(object, grasps);
+  CheckHands(grasps, hands);
+  std::vector<Wireframe> drawn_hands;
+  for (size_t g = 0; g < hands.size() && g < kDrawnHands; ++g) {
+    drawn_hands.push_back(HandWireframe(hands[g]));
+  }
   const double length = DefaultEdgeLength(object);
   // The drawing's frame: the input's, or the table's (rows x, y, z with z up).
   Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
@@ -259,6 +333,13 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
         lo = lo.cwiseMin(tip);
         hi = hi.cwiseMax(tip);
       }
+    }
+  }
+  for (const Wireframe& w : drawn_hands) {
+    for (const Eigen::Vector3d& p : w.points) {
+      if (!p.allFinite()) continue;
+      lo = lo.cwiseMin(frame * p);
+      hi = hi.cwiseMax(frame * p);
     }
   }
   const Eigen::Vector3d mid = (lo + hi) / 2.0;
@@ -324,6 +405,17 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
       out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"1.2\" fill=\""
           << Hex(object.observed()[i] ? kObjectGrey : kPredictedBlue) << "\"/>\n";
     }
+    for (size_t g = 0; g < drawn_hands.size(); ++g) {
+      const std::string colour = Hex(GraspColour(g));
+      for (const auto& [a, b] : drawn_hands[g].segments) {
+        double x2, y2;
+        if (!project(k, drawn_hands[g].points[static_cast<size_t>(a)], &x, &y)) continue;
+        if (!project(k, drawn_hands[g].points[static_cast<size_t>(b)], &x2, &y2)) continue;
+        out << "<line class=\"hand\" x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << x2
+            << "\" y2=\"" << y2 << "\" stroke=\"" << colour
+            << "\" stroke-width=\"0.8\" stroke-opacity=\"0.6\"/>\n";
+      }
+    }
     for (size_t g = 0; g < grasps.size(); ++g) {
       const Grasp& grasp = grasps[g];
       const std::string colour = Hex(GraspColour(g));
@@ -354,7 +446,8 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
         << Hex(GraspColour(g)) << "\"/>\n"
         << "<text x=\"40\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">grasp "
         << g + 1 << ": basis quality " << FormatQuality(grasps[g].basis_quality) << ", test "
-        << ToString(grasps[g].test) << "</text>\n";
+        << ToString(grasps[g].test) << (g < drawn_hands.size() ? ", its hand drawn" : "")
+        << "</text>\n";
   }
   if (object.predicted_points() > 0) {
     const double y = kLegendTop + kLegendLine * static_cast<double>(grasps.size());

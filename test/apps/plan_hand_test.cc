@@ -164,6 +164,65 @@ TEST(PlanHandTest, TheHandClearanceIsKept) {
   EXPECT_GE(j.at("grasps").at(0).at("hand").at("clearance_mm").get<double>(), 8.0 - 1e-9);
 }
 
+// --svg and --export-ply draw the hands of the first grasps: the PLY's hand vertices are its
+// tip spheres' circles around the tip centres that forward kinematics gives from the JSON.
+TEST(PlanHandTest, ThePicturesDrawTheFirstGraspsHands) {
+  const std::string dir = ::testing::TempDir();
+  const PlanRun r = Plan({"--object", "box", "--hand", kHand, "--grasps", "3", "--time-limit",
+                          "300", "--svg", dir + "/plan_hand.svg", "--export-ply",
+                          dir + "/plan_hand.ply", "--json", dir + "/plan_hand.json"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const std::string svg = ReadFile(dir + "/plan_hand.svg");
+  EXPECT_THAT(svg, HasSubstr("class=\"hand\""));
+  EXPECT_THAT(svg, HasSubstr("grasp 2: basis quality"));
+  const std::string ply = ReadFile(dir + "/plan_hand.ply");
+  EXPECT_THAT(ply, HasSubstr("comment hand of grasp 1: vertices "));
+  EXPECT_THAT(ply, HasSubstr("comment hand of grasp 2: vertices "));
+  EXPECT_THAT(ply, ::testing::Not(HasSubstr("comment hand of grasp 3")));
+  // The first hand's tip spheres: a point of each at its radius from the FK tip centre.
+  const hand::HandModel h = hand::HandModel::FromUrdfFile(kHand);
+  const json g = cli::ParseJson(ReadFile(dir + "/plan_hand.json")).at("grasps").at(0).at("hand");
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  palm.translate(Vec(g.at("palm_pose").at("position")));
+  const json& q = g.at("palm_pose").at("orientation");
+  palm.rotate(Eigen::Quaterniond(q.at(3).get<double>(), q.at(0).get<double>(),
+                                 q.at(1).get<double>(), q.at(2).get<double>()));
+  std::istringstream in(ply);
+  std::string line;
+  long first = -1, vertices = 0;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream words(line);
+    std::string a, b, c, d;
+    words >> a >> b;
+    if (a == "element" && b == "vertex") words >> vertices;
+    if (line.rfind("comment hand of grasp 1: vertices ", 0) == 0) {
+      first = std::stol(line.substr(std::string("comment hand of grasp 1: vertices ").size()));
+    }
+  }
+  ASSERT_GE(first, 0);
+  std::vector<Eigen::Vector3d> points;
+  for (long k = 0; k < vertices && std::getline(in, line); ++k) {
+    std::istringstream words(line);
+    Eigen::Vector3d p;
+    words >> p.x() >> p.y() >> p.z();
+    points.push_back(p);
+  }
+  ASSERT_EQ(static_cast<long>(points.size()), vertices);
+  for (size_t f = 0; f < h.fingers().size(); ++f) {
+    const hand::Finger& finger = h.fingers()[f];
+    Eigen::VectorXd joints(static_cast<Eigen::Index>(finger.joints.size()));
+    for (size_t j = 0; j < finger.joints.size(); ++j) {
+      joints(static_cast<Eigen::Index>(j)) = g.at("joints").at(finger.joints[j]).get<double>();
+    }
+    const Eigen::Vector3d centre = palm * h.TipCentre(static_cast<int>(f), joints);
+    int on_sphere = 0;
+    for (long k = first; k < vertices; ++k) {
+      on_sphere += std::abs((points[static_cast<size_t>(k)] - centre).norm() - finger.tip_radius) < 1e-6;
+    }
+    EXPECT_GE(on_sphere, 48) << finger.tip_link;
+  }
+}
+
 // Where the planner itself finds nothing (one flat face: every cone in one half-space), the
 // hand was tried on nothing, and the planner's own reason is what the user reads.
 TEST(PlanHandTest, WithoutAPlannedGraspThePlannersReasonIsGiven) {

@@ -421,6 +421,83 @@ TEST(ExportSubsetTest, SvgInTheTablesFrameStandsAStandingObjectUp) {
   EXPECT_GT(along, 10 * across) << "the pole stands in the table's frame";
 }
 
+// A hand of one 2 x 4 x 6 cm box turned 90 degrees about z at (0.1, 0, 0) and one tip sphere
+// of radius 1 cm at (0, 0, 0.08); the second grasp's hand the same moved by 1 cm in y.
+std::vector<HandShapes> TwoHands() {
+  std::vector<HandShapes> hands(2);
+  for (int g = 0; g < 2; ++g) {
+    HandShapes::Box box;
+    box.pose.translate(Eigen::Vector3d(0.1, 0.01 * g, 0));
+    box.pose.rotate(Eigen::AngleAxisd(3.14159265358979323846 / 2, Eigen::Vector3d::UnitZ()));
+    box.size = Eigen::Vector3d(0.02, 0.04, 0.06);
+    hands[g].boxes.push_back(box);
+    hands[g].tips.push_back({Eigen::Vector3d(0, 0.01 * g, 0.08), 0.01});
+  }
+  return hands;
+}
+
+TEST_F(ExportTest, PlyDrawsEachHandsBoxesAndTipSpheres) {
+  const std::string path = TempPath("hands.ply");
+  WriteGraspPly(path, object_, result_.grasps, 0, TwoHands());
+  const Ply ply = ParsePly(Slurp(path));
+  const std::string plain_path = TempPath("no_hands.ply");
+  WriteGraspPly(plain_path, object_, result_.grasps);
+  const Ply plain = ParsePly(Slurp(plain_path));
+  // Per hand: 8 corners and 12 edges for the box, 3 circles of 16 points and segments for the tip.
+  ASSERT_EQ(ply.vertices.size(), plain.vertices.size() + 2 * (8 + 48));
+  ASSERT_EQ(ply.edges.size(), plain.edges.size() + 2 * (12 + 48));
+  const size_t first = plain.vertices.size();
+  // The first hand's box corners: x in 0.1 -/+ 0.02 (its y size, turned onto x), y -/+ 0.01, z -/+ 0.03.
+  for (size_t k = first; k < first + 8; ++k) {
+    const Eigen::Vector3d p = ply.vertices[k].p;
+    EXPECT_NEAR(std::abs(p.x() - 0.1), 0.02, 1e-6) << k;
+    EXPECT_NEAR(std::abs(p.y()), 0.01, 1e-6) << k;
+    EXPECT_NEAR(std::abs(p.z()), 0.03, 1e-6) << k;
+    // In the first grasp's colour: its first contact's, the vertex after the object's points.
+    EXPECT_EQ(ply.vertices[k].rgb, ply.vertices[static_cast<size_t>(object_.size())].rgb);
+  }
+  // Every box edge is one of its three lengths; every tip point 1 cm from its centre.
+  const size_t first_edge = plain.edges.size();
+  for (size_t e = first_edge; e < first_edge + 12; ++e) {
+    const double d = (ply.vertices[ply.edges[e].a].p - ply.vertices[ply.edges[e].b].p).norm();
+    EXPECT_TRUE(std::abs(d - 0.02) < 1e-6 || std::abs(d - 0.04) < 1e-6 || std::abs(d - 0.06) < 1e-6)
+        << d;
+  }
+  for (size_t k = first + 8; k < first + 56; ++k) {
+    EXPECT_NEAR((ply.vertices[k].p - Eigen::Vector3d(0, 0, 0.08)).norm(), 0.01, 1e-6);
+  }
+  bool named = false;
+  for (const std::string& c : ply.comments) {
+    named = named || c.find("comment hand of grasp 2: vertices " + std::to_string(first + 56) +
+                            " to " + std::to_string(first + 111)) == 0;
+  }
+  EXPECT_TRUE(named);
+  EXPECT_THROW(WriteGraspPly(path, object_, result_.grasps, 0, {HandShapes{}}),
+               std::invalid_argument);
+}
+
+TEST_F(ExportTest, SvgDrawsTheFirstGraspsHands) {
+  const std::string path = TempPath("hands.svg");
+  std::vector<HandShapes> hands = TwoHands();
+  // Three grasps, three hands: only the first kDrawnHands (2) are drawn.
+  std::vector<Grasp> grasps = result_.grasps;
+  grasps.push_back(result_.grasps[0]);
+  hands.push_back(hands[0]);
+  WriteGraspSvg(path, object_, grasps, "hands", Eigen::Vector3d::Zero(), hands);
+  const std::string svg = Slurp(path);
+  size_t lines = 0;
+  for (size_t at = svg.find("class=\"hand\""); at != std::string::npos;
+       at = svg.find("class=\"hand\"", at + 1)) {
+    ++lines;
+  }
+  EXPECT_EQ(lines, 3 * kDrawnHands * (12 + 48));  // three views
+  EXPECT_THAT(svg, HasSubstr("grasp 1: basis quality"));
+  EXPECT_THAT(svg, HasSubstr(", its hand drawn</text>"));
+  EXPECT_THROW(WriteGraspSvg(path, object_, grasps, "hands", Eigen::Vector3d::Zero(),
+                             {HandShapes{}}),
+               std::invalid_argument);
+}
+
 TEST_F(ExportTest, NonFiniteEdgesAreSkippedNotWritten) {
   std::vector<Grasp> grasps = result_.grasps;
   grasps[0].edges[1].col(0).setConstant(NAN);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,24 @@
 #include "fcgrasp/synthesis.h"
 
 namespace fcgrasp::frontend {
+
+/// What the pictures draw of a hand placed on a grasp (`plan --hand`): its collision boxes and
+/// its tip spheres, in the object's frame.
+struct HandShapes {
+  struct Box {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< the box's centre and axes
+    Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< full edge lengths
+  };
+  struct Sphere {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+  };
+  std::vector<Box> boxes;
+  std::vector<Sphere> tips;
+};
+
+/// How many grasps' hands the pictures draw: the first ones (more hide the object).
+constexpr size_t kDrawnHands = 2;
 
 /// Writes the object and its grasps as one ASCII PLY ("format ascii 1.0") that MeshLab and
 /// CloudCompare open. Element "vertex" has x y z nx ny nz red green blue (uchar); element "edge"
@@ -23,11 +42,16 @@ namespace fcgrasp::frontend {
 /// (white). L = `edge_length`; <= 0 (or NaN) means 5% of the object's bounding-box diagonal.
 /// A zero or non-finite edge force gets no segment. The header's comment lines repeat this
 /// layout with the vertex range, colour, basis quality and test of each grasp.
+/// With `hands` (one per grasp, as `plan --hand` places them), the hands of the first
+/// kDrawnHands grasps follow, in their grasps' colours: each box as its 8 corners joined by its
+/// 12 edges, each tip sphere as 3 great circles of 16 segments (normals from the shape's
+/// centre); a comment line gives each hand's vertex range.
 /// Throws std::invalid_argument on an infinite `edge_length`, a contact index outside the
-/// object or a grasp whose edges do not match its contacts; std::runtime_error
-/// "<path>: cannot write ..." when the file cannot be written.
+/// object, a grasp whose edges do not match its contacts or `hands` neither empty nor one per
+/// grasp; std::runtime_error "<path>: cannot write ..." when the file cannot be written.
 void WriteGraspPly(const std::string& path, const ObjectModel& object,
-                   const std::vector<Grasp>& grasps, double edge_length = 0);
+                   const std::vector<Grasp>& grasps, double edge_length = 0,
+                   const std::vector<HandShapes>& hands = {});
 
 /// Writes an SVG (1200 px wide) of three orthographic views side by side, each with a title:
 /// front (x right, z up), side (y right, z up) and top (x right, y up), at one scale in all three
@@ -42,11 +66,15 @@ void WriteGraspPly(const std::string& path, const ObjectModel& object,
 /// A non-zero `up` (a removed table's normal, PipelineReport::up) draws the views in the table's
 /// frame instead: z along `up`, x the horizontal direction nearest the input's x, y = z x x, so
 /// that a standing object stands in the front and side views.
-/// Throws std::invalid_argument on a contact index outside the object or a grasp whose edges do
-/// not match its contacts; std::runtime_error "<path>: cannot write ..." when the file cannot be
-/// written.
+/// With `hands` (one per grasp), the hands of the first kDrawnHands grasps are drawn under the
+/// contacts in their grasps' colours, each box's 12 edges and each tip sphere's outline
+/// projected, and the scale takes them in.
+/// Throws std::invalid_argument on a contact index outside the object, a grasp whose edges do
+/// not match its contacts or `hands` neither empty nor one per grasp; std::runtime_error
+/// "<path>: cannot write ..." when the file cannot be written.
 void WriteGraspSvg(const std::string& path, const ObjectModel& object,
                    const std::vector<Grasp>& grasps, const std::string& title,
-                   const Eigen::Vector3d& up = Eigen::Vector3d::Zero());
+                   const Eigen::Vector3d& up = Eigen::Vector3d::Zero(),
+                   const std::vector<HandShapes>& hands = {});
 
 }  // namespace fcgrasp::frontend
