@@ -5,7 +5,7 @@ fcgrasp_warnings(fcgrasp_checker_timing)
 
 # `fcgrasp bench paper`: the paper's experiments, linked into the fcgrasp tool.
 add_library(fcgrasp_bench STATIC frontend_bench.cc paper_bench.cc singleview_bench.cc
-  finger_touch.cc mesh_ray_caster.cc primitive_meshes.cc)
+  depth_camera.cc finger_touch.cc mesh_ray_caster.cc primitive_meshes.cc)
 target_include_directories(fcgrasp_bench PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fcgrasp_bench PUBLIC fcgrasp_cli fcgrasp::pcl fcgrasp::core)
 # CGAL's AABB tree (header-only) for the single-view bench's ray casting, in mesh_ray_caster.cc.
