@@ -12,6 +12,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "bench/depth_camera.h"
 #include "bench/figures.h"
 #include "cli/arguments.h"
 #include "cli/output_file.h"
@@ -133,6 +134,72 @@ Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double 
       ++r.failed_checks;
       if (r.first_failure.empty()) r.first_failure = why;
     }
+  }
+  return r;
+}
+
+// Single views: the singleview bench's camera (depth_camera.h) at 4 of its 16 views, planned as
+// a user would (--remove-plane --cluster largest, completed by default).
+constexpr double kViewAzimuths[] = {10, 100, 190, 280};
+constexpr double kViewElevation = 30;
+
+struct ViewRun {
+  bool contact_grasps = false;  // the planner alone gave grasps within the time
+  int placed = 0, tried = 0, failed_checks = 0, true_collisions = 0;
+  double first_s = std::numeric_limits<double>::infinity();
+  std::string first_failure, why;
+};
+
+// One view of `scene`: the contact grasps, then the hand's, each hand grasp checked on the model
+// it was planned on (its points at full resolution, completed ones included, and the removed
+// table) and, apart, against the true mesh's vertices.
+ViewRun PlaceOnView(const hand::HandModel& hand, const Scene& scene, double azimuth,
+                    std::uint64_t seed, double seconds, int grasps) {
+  ViewRun r;
+  std::vector<Eigen::Vector3d> hits;
+  const frontend::Surface view =
+      Render(scene, LookAt(scene.centre, azimuth, kViewElevation), seed, &hits);
+  frontend::PipelineOptions po;
+  po.remove_plane = true;
+  po.cluster = frontend::ClusterChoice::kLargest;
+  po.keep_object_points = true;
+  frontend::PreparedObject prepared;
+  try {
+    prepared = frontend::PrepareObject(view, po);
+  } catch (const std::exception& e) {
+    r.why = e.what();
+    return r;
+  }
+  ObjectModelOptions mo;
+  mo.torque_reference = prepared.torque_reference;
+  mo.torque_scale = prepared.torque_scale;
+  mo.observed = prepared.observed;
+  const ObjectModel model(prepared.points, prepared.normals, mo, prepared.uncertainty);
+  SynthesisOptions so;
+  so.fingers = static_cast<int>(hand.fingers().size());
+  so.grasps = grasps;
+  so.time_limit_s = seconds;
+  so.threads = 1;
+  r.contact_grasps = !PlanGrasps(model, so).grasps.empty();
+  if (!r.contact_grasps) return r;
+  hand::PlacementOptions placement;
+  placement.collision.table = prepared.report.table;
+  const hand::HandGrasps found =
+      hand::PlanHandGrasps(model, so, hand, placement, &prepared.object_points);
+  r.placed = static_cast<int>(found.placements.size());
+  r.tried = found.tried;
+  r.first_s = found.first_s;
+  hand::CollisionOptions truth;
+  truth.clearance = kCheckClearance;
+  for (size_t g = 0; g < found.placements.size(); ++g) {
+    const std::string why = Check(hand, model, found.result.grasps[g], found.placements[g],
+                                  prepared.object_points, placement.collision.table);
+    if (!why.empty()) {
+      ++r.failed_checks;
+      if (r.first_failure.empty()) r.first_failure = why;
+    }
+    r.true_collisions +=
+        !hand::FindCollision(hand, found.placements[g], scene.vertices, truth).empty();
   }
   return r;
 }
@@ -300,7 +367,84 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
          "limits, exact force closure, the pre-grasp's tips 2 cm back, no collision of the grasp "
          "or the pre-grasp with the mesh's vertices at "
       << 1000 * kCheckClearance << " mm): " << Met(checks_ok) << "\n"
-      << "single views: not measured by this bench yet\n";
+      << "\n";
+  // Single views of the same meshes.
+  out << "\n== Single views: " << (quick ? 1 : std::size(kViewAzimuths)) << " per object (the singleview "
+      << "bench's camera, azimuths 10, 100, 190, 280, elevation " << kViewElevation
+      << "), --remove-plane --cluster largest (completed by default); " << seconds
+      << " s for the contact grasps, then " << seconds
+      << " s for the hand's (from its call), the removed table an obstacle\n"
+      << "object                 views  contact grasps  hand grasp  hand grasps  checks failed  "
+         "touch the true mesh\n";
+  struct ViewPool {
+    int views = 0, contact = 0, hand = 0, placed = 0, failed = 0, true_collisions = 0;
+    std::vector<double> first;
+  } vp;
+  ordered_json view_rows = ordered_json::array();
+  for (const std::filesystem::path& path : meshes) {
+    Scene scene;
+    try {
+      scene = LoadScene(path);
+    } catch (const std::exception& e) {
+      err << "fcgrasp bench hand: " << path.string() << ": " << e.what() << "\n";
+      return 2;
+    }
+    ViewPool row;
+    std::string failure;
+    const size_t views = quick ? 1 : std::size(kViewAzimuths);
+    for (size_t k = 0; k < views; ++k) {
+      const ViewRun r = PlaceOnView(*hand, scene, kViewAzimuths[k], 1000 + k, seconds, kGrasps);
+      ++row.views;
+      row.contact += r.contact_grasps;
+      row.hand += r.placed > 0;
+      row.placed += r.placed;
+      row.failed += r.failed_checks;
+      row.true_collisions += r.true_collisions;
+      if (std::isfinite(r.first_s)) row.first.push_back(r.first_s);
+      if (failure.empty()) failure = r.first_failure;
+    }
+    out << std::left << std::setw(23) << scene.name << std::right << std::setw(5) << row.views
+        << std::setw(16) << row.contact << std::setw(12) << row.hand << std::setw(13)
+        << row.placed << std::setw(15) << row.failed << std::setw(21) << row.true_collisions
+        << (failure.empty() ? "" : "  (" + failure + ")") << "\n";
+    view_rows.push_back({{"object", scene.name},
+                         {"views", row.views},
+                         {"with_contact_grasps", row.contact},
+                         {"with_hand_grasp", row.hand},
+                         {"hand_grasps", row.placed},
+                         {"failed_checks", row.failed},
+                         {"true_mesh_collisions", row.true_collisions}});
+    vp.views += row.views;
+    vp.contact += row.contact;
+    vp.hand += row.hand;
+    vp.placed += row.placed;
+    vp.failed += row.failed;
+    vp.true_collisions += row.true_collisions;
+    vp.first.insert(vp.first.end(), row.first.begin(), row.first.end());
+  }
+  const bool views_ok = 10 * vp.hand >= 8 * vp.contact && vp.contact > 0;
+  const bool view_checks_ok = vp.failed == 0;
+  out << "single views: a hand grasp in " << vp.hand << " of the " << vp.contact
+      << " views with contact grasps = "
+      << F(vp.contact ? 100.0 * vp.hand / vp.contact : 0.0, 1) << " % (target >= 80: "
+      << Met(views_ok) << "); " << vp.contact << " of " << vp.views
+      << " views gave contact grasps; first hand grasp median "
+      << (vp.first.empty() ? std::string("-") : F(Quantile(vp.first, 0.5), 3)) << " s\n"
+      << "single views: every hand grasp passes the checks on the model it was planned on: "
+      << Met(view_checks_ok) << " (" << vp.failed << " of " << vp.placed << " failed)\n"
+      << "single views: " << vp.true_collisions << " of " << vp.placed
+      << " hand grasps touch the TRUE mesh's vertices at " << 1000 * kCheckClearance
+      << " mm clearance = "
+      << F(vp.placed ? 100.0 * vp.true_collisions / vp.placed : 0.0, 1)
+      << " % (reported: the unseen side is predicted)\n";
+  json["single_views"] = {{"objects", view_rows},
+                          {"views", vp.views},
+                          {"with_contact_grasps", vp.contact},
+                          {"with_hand_grasp", vp.hand},
+                          {"hand_grasps", vp.placed},
+                          {"failed_checks", vp.failed},
+                          {"true_mesh_collisions", vp.true_collisions},
+                          {"targets", {{"hand_grasp_views", views_ok}, {"checks", view_checks_ok}}}};
   json["pooled"] = pooled;
   json["checks_pass"] = checks_ok;
   if (!WriteBenchJson(json_path, json, "hand", err)) return 2;
