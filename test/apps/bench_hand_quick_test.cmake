@@ -1,7 +1,8 @@
 # Runs `fcgrasp bench hand --quick` on ../shared/data (skipped, with a message, without it) and
 # checks what it writes: the pooled figures of both variants, planned grasps tried on each
 # object, and that every hand grasp it placed passed the checks made apart from the search
-# (forward kinematics, joint limits, exact force closure, collisions with the mesh's vertices).
+# (forward kinematics, joint limits, exact force closure, collisions with the mesh's vertices),
+# and the same for one single view of each.
 # Within its 1 s per object it places one grasp on the banana at most (none under the
 # sanitizers, which run several times slower): plan_hand_test checks placements on the sphere in
 # every build.
@@ -19,7 +20,9 @@ endif()
 message(STATUS "${out}")
 file(READ ${OUT}/hand.json json)
 foreach(path "pooled free objects" "pooled free placed" "pooled table objects"
-        "pooled table failed_checks" "objects 0 tried" "checks_pass")
+        "pooled table failed_checks" "objects 0 tried" "checks_pass" "single_views views"
+        "single_views with_contact_grasps" "single_views with_hand_grasp"
+        "single_views true_mesh_collisions")
   separate_arguments(keys UNIX_COMMAND "${path}")
   string(JSON v GET "${json}" ${keys})
   if(v STREQUAL "")
@@ -37,4 +40,13 @@ endif()
 string(JSON pass GET "${json}" checks_pass)
 if(NOT pass)
   message(FATAL_ERROR "a hand grasp failed a check:\n${out}")
+endif()
+# Single views: one per object, every hand grasp placed on one passing the checks on its model.
+string(JSON views GET "${json}" single_views views)
+if(NOT views EQUAL 2)
+  message(FATAL_ERROR "bench hand --quick rendered ${views} single views, not 2")
+endif()
+string(JSON view_failed GET "${json}" single_views failed_checks)
+if(NOT view_failed EQUAL 0)
+  message(FATAL_ERROR "${view_failed} hand grasps on single views failed a check:\n${out}")
 endif()
