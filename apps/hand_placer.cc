@@ -49,14 +49,8 @@ class LibraryHand final : public HandPlacer {
                       const hand::HandPlacement& placed, const Eigen::Matrix3Xd& obstacle) const {
     PlacedHand out;
     out.palm = placed.palm;
-    const Eigen::Index n = static_cast<Eigen::Index>(grasp.contacts.size());
-    Eigen::Matrix3Xd points(3, n), normals(3, n);
-    for (Eigen::Index c = 0; c < n; ++c) {
-      points.col(c) = object.points().col(grasp.contacts[static_cast<size_t>(c)]);
-      normals.col(c) = object.normals().col(grasp.contacts[static_cast<size_t>(c)]);
-    }
     const std::vector<hand::FingerContact> touch =
-        hand::FingerContacts(model_, placed, points, normals);
+        hand::FingerContacts(model_, placed, object, grasp);
     for (size_t f = 0; f < model_.fingers().size(); ++f) {
       const hand::Finger& finger = model_.fingers()[f];
       out.fingers.push_back({finger.tip_link, touch[f].contact, touch[f].tip_error});

@@ -379,6 +379,15 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
   struct ViewPool {
     int views = 0, contact = 0, hand = 0, placed = 0, failed = 0, true_collisions = 0;
     std::vector<double> first;
+    void Add(const ViewPool& o) {
+      views += o.views;
+      contact += o.contact;
+      hand += o.hand;
+      placed += o.placed;
+      failed += o.failed;
+      true_collisions += o.true_collisions;
+      first.insert(first.end(), o.first.begin(), o.first.end());
+    }
   } vp;
   ordered_json view_rows = ordered_json::array();
   for (const std::filesystem::path& path : meshes) {
@@ -414,13 +423,7 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
                          {"hand_grasps", row.placed},
                          {"failed_checks", row.failed},
                          {"true_mesh_collisions", row.true_collisions}});
-    vp.views += row.views;
-    vp.contact += row.contact;
-    vp.hand += row.hand;
-    vp.placed += row.placed;
-    vp.failed += row.failed;
-    vp.true_collisions += row.true_collisions;
-    vp.first.insert(vp.first.end(), row.first.begin(), row.first.end());
+    vp.Add(row);
   }
   const bool views_ok = 10 * vp.hand >= 8 * vp.contact && vp.contact > 0;
   const bool view_checks_ok = vp.failed == 0;

@@ -8,16 +8,14 @@
 namespace fcgrasp::hand {
 
 std::vector<FingerContact> FingerContacts(const HandModel& hand, const HandPlacement& placement,
-                                          const Eigen::Matrix3Xd& points,
-                                          const Eigen::Matrix3Xd& normals) {
+                                          const ObjectModel& object, const Grasp& grasp) {
   const size_t fingers = hand.fingers().size();
   if (placement.finger.size() != fingers || placement.joints.size() != fingers ||
-      static_cast<size_t>(points.cols()) != fingers ||
-      static_cast<size_t>(normals.cols()) != fingers) {
+      grasp.contacts.size() != fingers) {
     throw std::invalid_argument("FingerContacts: the hand has " + std::to_string(fingers) +
                                 " fingers, the placement " +
-                                std::to_string(placement.finger.size()) + " and the contacts " +
-                                std::to_string(points.cols()));
+                                std::to_string(placement.finger.size()) + " and the grasp " +
+                                std::to_string(grasp.contacts.size()));
   }
   std::vector<FingerContact> out(fingers);
   for (size_t c = 0; c < fingers; ++c) {
@@ -27,8 +25,9 @@ std::vector<FingerContact> FingerContacts(const HandModel& hand, const HandPlace
                                   " has no finger of the hand (" + std::to_string(f) + ")");
     }
     const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
-    const Eigen::Vector3d target = points.col(static_cast<Eigen::Index>(c)) +
-                                   finger.tip_radius * normals.col(static_cast<Eigen::Index>(c));
+    const int i = grasp.contacts[c];
+    const Eigen::Vector3d target =
+        object.points().col(i) + finger.tip_radius * object.normals().col(i);
     const Eigen::Vector3d centre =
         placement.palm * hand.TipCentre(f, placement.joints[static_cast<size_t>(f)]);
     out[static_cast<size_t>(f)] = {static_cast<int>(c), (centre - target).norm()};

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <tf2_eigen/tf2_eigen.h>
+
 #include "cloud_conversion.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/friction_cone.h"
@@ -100,17 +102,6 @@ void ReadHand(const ros::NodeHandle& nh, PlannerParams* p) {
   p->pipeline.keep_object_points = true;
 }
 
-geometry_msgs::Pose Pose(const Eigen::Isometry3d& t) {
-  geometry_msgs::Pose p;
-  p.position = Point(t.translation());
-  const Eigen::Quaterniond q(t.rotation());
-  p.orientation.x = q.x();
-  p.orientation.y = q.y();
-  p.orientation.z = q.z();
-  p.orientation.w = q.w();
-  return p;
-}
-
 // Every finger joint of `joints` (one vector per finger) by name, finger by finger.
 sensor_msgs::JointState Joints(const hand::HandModel& hand,
                                const std::vector<Eigen::VectorXd>& joints,
@@ -131,16 +122,10 @@ sensor_msgs::JointState Joints(const hand::HandModel& hand,
 void FillHand(const hand::HandModel& hand, const ObjectModel& model, const Grasp& g,
               const hand::HandPlacement& placed, const Eigen::Matrix3Xd& obstacle,
               const std_msgs::Header& header, fcgrasp::ForceClosureGrasp* msg) {
-  const Eigen::Index n = static_cast<Eigen::Index>(g.contacts.size());
-  Eigen::Matrix3Xd points(3, n), normals(3, n);
-  for (Eigen::Index c = 0; c < n; ++c) {
-    points.col(c) = model.points().col(g.contacts[static_cast<size_t>(c)]);
-    normals.col(c) = model.normals().col(g.contacts[static_cast<size_t>(c)]);
-  }
   msg->has_hand = true;
   msg->hand_root_link = hand.root_link();
-  msg->palm_pose = Pose(placed.palm);
-  for (const hand::FingerContact& f : hand::FingerContacts(hand, placed, points, normals)) {
+  msg->palm_pose = tf2::toMsg(placed.palm);
+  for (const hand::FingerContact& f : hand::FingerContacts(hand, placed, model, g)) {
     msg->finger_contacts.push_back(f.contact);
     msg->tip_errors.push_back(f.tip_error);
   }
@@ -523,12 +508,8 @@ void AddHandMarkers(const hand::HandModel& hand, const fcgrasp::ForceClosureGras
                     int* id, visualization_msgs::MarkerArray* out) {
   const std::optional<std::vector<Eigen::VectorXd>> q = FingerJoints(hand, grasp.hand_state);
   if (!grasp.has_hand || !q) return;
-  const geometry_msgs::Pose& pp = grasp.palm_pose;
-  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
-  palm.translate(Eigen::Vector3d(pp.position.x, pp.position.y, pp.position.z));
-  palm.rotate(Eigen::Quaterniond(pp.orientation.w, pp.orientation.x, pp.orientation.y,
-                                 pp.orientation.z)
-                  .normalized());
+  Eigen::Isometry3d palm;
+  tf2::fromMsg(grasp.palm_pose, palm);
   colour.a = 0.5f;
   auto marker = [&](int type) {
     visualization_msgs::Marker m;
@@ -542,7 +523,7 @@ void AddHandMarkers(const hand::HandModel& hand, const fcgrasp::ForceClosureGras
   };
   for (const hand::LinkBox& box : hand.Boxes(*q)) {
     visualization_msgs::Marker m = marker(visualization_msgs::Marker::CUBE);
-    m.pose = Pose(palm * box.pose);
+    m.pose = tf2::toMsg(Eigen::Isometry3d(palm * box.pose));
     m.scale.x = box.size.x();
     m.scale.y = box.size.y();
     m.scale.z = box.size.z();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nodelet/loader.h>
 #include <ros/ros.h>
+#include <tf2_eigen/tf2_eigen.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
@@ -91,9 +92,8 @@ void ExpectHandReachesEveryGrasp(const Array& a, const hand::HandModel& h) {
     const Eigen::Quaterniond rotation(pp.orientation.w, pp.orientation.x, pp.orientation.y,
                                       pp.orientation.z);
     ASSERT_NEAR(rotation.norm(), 1.0, 1e-9);
-    Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
-    palm.translate(V(pp.position));
-    palm.rotate(rotation);
+    Eigen::Isometry3d palm;
+    tf2::fromMsg(pp, palm);
     const std::vector<Eigen::VectorXd> q = FingerJoints(h, grasp.hand_state);
     const std::vector<Eigen::VectorXd> pre = FingerJoints(h, grasp.pre_grasp_state);
     double margin = 1e9;
@@ -122,13 +122,20 @@ void ExpectHandReachesEveryGrasp(const Array& a, const hand::HandModel& h) {
   }
 }
 
-TEST(HandPlanner, TheUrdfStringsHandReachesEveryGrasp) {
-  const hand::HandModel h = hand::HandModel::FromUrdfFile(UrdfPath());
-  const Array a = Plan("/hand_planner", 3);
-  ASSERT_EQ(a.status, Array::OK) << a.message;
-  ASSERT_EQ(a.grasps.size(), 3u) << a.message;
+// `planner`'s answer for the box: `grasps` grasps, force closure, each reached by the hand.
+Array ExpectHandGrasps(const std::string& planner, int grasps, const hand::HandModel& h) {
+  const Array a = Plan(planner, grasps);
+  EXPECT_EQ(a.status, Array::OK) << a.message;
+  EXPECT_EQ(a.grasps.size(), static_cast<size_t>(grasps)) << a.message;
   EXPECT_TRUE(AllForceClosure(a));
   ExpectHandReachesEveryGrasp(a, h);
+  return a;
+}
+
+TEST(HandPlanner, TheUrdfStringsHandReachesEveryGrasp) {
+  const hand::HandModel h = hand::HandModel::FromUrdfFile(UrdfPath());
+  const Array a = ExpectHandGrasps("/hand_planner", 3, h);
+  ASSERT_EQ(a.grasps.size(), 3u);
   EXPECT_NE(a.message.find("the hand reached"), std::string::npos) << a.message;
   // RViz: each grasp's hand as its collision boxes and tip spheres (ns hand_N), the spheres
   // where the contacts want the tips.
@@ -157,12 +164,7 @@ TEST(HandPlanner, TheUrdfStringsHandReachesEveryGrasp) {
 }
 
 TEST(HandPlanner, PlannerLaunchTakesTheUrdfFile) {
-  const hand::HandModel h = hand::HandModel::FromUrdfFile(UrdfPath());
-  const Array a = Plan("/file_hand_planner", 2);
-  ASSERT_EQ(a.status, Array::OK) << a.message;
-  ASSERT_EQ(a.grasps.size(), 2u) << a.message;
-  EXPECT_TRUE(AllForceClosure(a));
-  ExpectHandReachesEveryGrasp(a, h);
+  ExpectHandGrasps("/file_hand_planner", 2, hand::HandModel::FromUrdfFile(UrdfPath()));
 }
 
 // Bad hand parameters: one line naming the problem (ReadParams, what the nodelet logs when it

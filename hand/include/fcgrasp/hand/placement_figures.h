@@ -9,6 +9,8 @@
 
 #include "fcgrasp/hand/hand_model.h"
 #include "fcgrasp/hand/hand_placement.h"
+#include "fcgrasp/object_model.h"
+#include "fcgrasp/synthesis.h"
 
 namespace fcgrasp::hand {
 
@@ -18,12 +20,11 @@ struct FingerContact {
   double tip_error = 0.0;  ///< its tip sphere's centre from that contact's p + r n (input units)
 };
 
-/// Per finger of `hand` (in its order), the contact of `placement` it touches, with `points` and
-/// outward unit `normals` the grasp's contacts (one column each, placement.finger's order).
-/// Throws std::invalid_argument when the counts disagree with the hand's fingers.
+/// Per finger of `hand` (in its order), the contact of `grasp` on `object` it touches in
+/// `placement` (placed on that grasp). Throws std::invalid_argument when the counts disagree with
+/// the hand's fingers.
 std::vector<FingerContact> FingerContacts(const HandModel& hand, const HandPlacement& placement,
-                                          const Eigen::Matrix3Xd& points,
-                                          const Eigen::Matrix3Xd& normals);
+                                          const ObjectModel& object, const Grasp& grasp);
 
 /// The smallest distance of a joint of `placement` from either of its limits (radians, or
 /// metres for a prismatic joint); +infinity for a hand without joints.
