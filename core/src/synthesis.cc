@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <chrono>
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "fcgrasp/candidate_kernel.h"
@@ -684,23 +687,126 @@ class GraspKeySet {
   size_t count_ = 0;
 };
 
-// Runs streams [begin, end) on `threads` threads; stream k's result lands at k - begin.
-void RunStreams(const SearchContext& ctx, long begin, long end, int threads,
-                std::vector<StreamResult>* results) {
-  results->assign(end - begin, StreamResult{});
-  std::atomic<long> next(begin);
-  auto work = [&] {
-    Scratch scratch(ctx);
-    for (long k = next++; k < end; k = next++) {
-      (*results)[k - begin] = SearchOne(ctx, StreamSeed(ctx.options.seed, k), &scratch);
+// Takes the streams' results in stream order: each new contact set's grasp is kept until K are,
+// and the first stream that found nothing ends the search with its reason.
+class StreamMerger {
+ public:
+  StreamMerger(const SynthesisOptions& options, SynthesisResult* result)
+      : wanted_(options.grasps), seen_(options.fingers), result_(result) {}
+
+  // Merges `streams`, the results of consecutive streams, the earliest first.
+  void Merge(std::vector<StreamResult>* streams) {
+    for (StreamResult& s : *streams) {
+      if (done()) return;
+      Accumulate(s.stats, &result_->stats);
+      if (!s.found) {
+        result_->stop_reason = s.stop_reason;
+        stopped_ = true;
+        return;
+      }
+      key_.assign(s.grasp.contacts.begin(), s.grasp.contacts.end());
+      std::sort(key_.begin(), key_.end());
+      if (seen_.Insert(key_)) result_->grasps.push_back(std::move(s.grasp));
     }
-  };
-  const int helpers = static_cast<int>(std::min<long>(threads, end - begin)) - 1;
-  std::vector<std::thread> pool;
-  for (int t = 0; t < helpers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-}
+  }
+  // Whether the search is over: K grasps kept, or a stream found nothing.
+  bool done() const {
+    return stopped_ || static_cast<int>(result_->grasps.size()) >= wanted_;
+  }
+
+ private:
+  int wanted_;
+  GraspKeySet seen_;
+  SynthesisResult* result_;
+  std::vector<int> key_;
+  bool stopped_ = false;
+};
+
+// Joins a thread when its scope ends, however it ends.
+struct JoinOnExit {
+  std::thread* thread;
+  ~JoinOnExit() {
+    if (thread->joinable()) thread->join();
+  }
+};
+
+// Runs chunks of streams on `threads` threads: the caller's and helpers started once per search,
+// which wait between chunks (starting the helpers for every chunk cost 0.3-0.5 ms of each
+// 16 ms chunk in `fcgrasp bench paper`'s 2-thread run).
+class StreamRunner {
+ public:
+  StreamRunner(const SearchContext& ctx, int threads) : ctx_(ctx) {
+    for (int t = 1; t < threads; ++t) {
+      try {
+        helpers_.emplace_back([this] { Serve(); });
+      } catch (const std::system_error&) {
+        break;  // fewer threads to be had: the streams run on those there are
+      }
+    }
+  }
+  ~StreamRunner() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : helpers_) t.join();
+  }
+  StreamRunner(const StreamRunner&) = delete;
+  StreamRunner& operator=(const StreamRunner&) = delete;
+
+  // Runs streams [begin, end); stream k's result lands at k - begin.
+  void Run(long begin, long end, std::vector<StreamResult>* results) {
+    results->resize(end - begin);  // each slot is assigned by Work: its old contents go then
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      begin_ = begin;
+      end_ = end;
+      results_ = results;
+      next_ = begin;
+      busy_ = helpers_.size();
+      ++chunk_;
+    }
+    wake_.notify_all();
+    Scratch scratch(ctx_);
+    Work(&scratch);
+    std::unique_lock<std::mutex> lock(mutex_);
+    idle_.wait(lock, [this] { return busy_ == 0; });
+  }
+
+ private:
+  void Work(Scratch* scratch) {
+    for (long k = next_++; k < end_; k = next_++) {
+      (*results_)[k - begin_] = SearchOne(ctx_, StreamSeed(ctx_.options.seed, k), scratch);
+    }
+  }
+  void Serve() {
+    Scratch scratch(ctx_);
+    long done = 0;  // the last chunk this helper worked on
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return quit_ || chunk_ != done; });
+        if (quit_) return;
+        done = chunk_;
+      }
+      Work(&scratch);
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (--busy_ == 0) idle_.notify_one();
+    }
+  }
+
+  const SearchContext& ctx_;
+  std::vector<std::thread> helpers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  bool quit_ = false;
+  long chunk_ = 0;  // chunks started
+  size_t busy_ = 0;  // helpers still working on the current chunk
+  long begin_ = 0, end_ = 0;
+  std::atomic<long> next_{0};
+  std::vector<StreamResult>* results_ = nullptr;
+};
 
 // A necessary condition, for few contacts: every grasp's wrenches are a subset of the union of
 // all contacts' wrenches, and a subset of a set that does not positively span R^6 does not
@@ -762,39 +868,51 @@ SynthesisResult PlanGrasps(const ObjectModel& object, const SynthesisOptions& op
       return result;
     }
   }
-  std::vector<StreamResult> streams;
-  GraspKeySet seen(options.fingers);
   result.grasps.reserve(std::min(options.grasps, 1 << 16));
-  // Streams run in chunks, so a large K never holds more than one chunk of results at once.
+  result.stop_reason = StopReason::kFoundAll;
+  // Streams run in chunks, so a large K never holds more than two chunks of results at once.
+  // With more than one thread, a chunk is merged on its own thread while the next one runs, the
+  // next sized as if every stream of the first gave a new grasp: the merge's page faults and
+  // allocations (a tenth of a 2-thread run's wall time when it ran between the chunks) then
+  // overlap the search. On one thread each chunk is merged before the next is sized.
   constexpr long kChunk = 4096;
   const long max_streams = 4L * options.grasps + 64;
-  long launched = 0;
-  result.stop_reason = StopReason::kFoundAll;
-  bool stopped = false;
-  while (!stopped && static_cast<int>(result.grasps.size()) < options.grasps) {
-    const long missing = options.grasps - static_cast<long>(result.grasps.size());
-    const long end = std::min({launched + missing, launched + kChunk, max_streams});
+  const bool overlap = threads > 1;
+  std::vector<StreamResult> ready, running;  // ready: streams [ready_first, launched), unmerged
+  long launched = 0, ready_first = 0;
+  StreamMerger merger(options, &result);
+  StreamRunner runner(ctx, threads);  // after the results: its helpers end before they go
+  while (!merger.done()) {
+    const long pending = launched - ready_first;
+    const long wanted = options.grasps - static_cast<long>(result.grasps.size()) - pending;
+    const long end = std::min({launched + std::max(0L, wanted), launched + kChunk, max_streams});
     if (end == launched) {
-      result.stop_reason = StopReason::kIterationLimit;  // only repeats were found
-      break;
-    }
-    RunStreams(ctx, launched, end, threads, &streams);
-    for (long k = launched; k < end && !stopped; ++k) {
-      StreamResult& s = streams[k - launched];
-      Accumulate(s.stats, &result.stats);
-      if (!s.found) {
-        result.stop_reason = s.stop_reason;
-        stopped = true;
+      if (pending == 0) {
+        result.stop_reason = StopReason::kIterationLimit;  // only repeats were found
         break;
       }
-      std::vector<int> key = s.grasp.contacts;
-      std::sort(key.begin(), key.end());
-      if (!seen.Insert(key)) continue;
-      if (static_cast<int>(result.grasps.size()) < options.grasps) {
-        result.grasps.push_back(std::move(s.grasp));
+      merger.Merge(&ready);  // the last chunk (or one whose repeats left grasps to find)
+      ready_first = launched;
+      continue;
+    }
+    std::thread merging;
+    const JoinOnExit join_merging{&merging};
+    if (pending > 0) {  // only with overlap
+      try {
+        merging = std::thread([&] { merger.Merge(&ready); });
+      } catch (const std::system_error&) {
+        merger.Merge(&ready);  // no thread to be had: merged here, first
       }
     }
+    runner.Run(launched, end, &running);
+    if (merging.joinable()) merging.join();
+    ready.swap(running);
+    ready_first = launched;
     launched = end;
+    if (!overlap) {
+      merger.Merge(&ready);
+      ready_first = launched;
+    }
   }
   result.stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return result;

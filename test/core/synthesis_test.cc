@@ -234,6 +234,31 @@ TEST(SynthesisTest, SameGraspsWhateverTheThreadCount) {
   EXPECT_THROW(PlanGrasps(box, o), std::invalid_argument);
 }
 
+// More grasps asked than the 26-point sphere has: the streams run in several chunks, most of
+// their grasps repeat earlier ones, and the search ends when its streams run out. With two
+// threads each chunk is merged while the next runs, sized before the merge knows how many
+// repeated: the grasps, the counts and the stop are still one thread's.
+TEST(SynthesisTest, SameGraspsWhateverTheThreadCountWhenMostRepeat) {
+  const ObjectModel small = MakeSphere(0.05, 4, 6);
+  SynthesisOptions o;
+  o.grasps = 1500;  // 6064 streams at most: two chunks
+  o.seed = 3;
+  o.time_limit_s = 100;
+  const SynthesisResult one = PlanGrasps(small, o);
+  ASSERT_GT(one.grasps.size(), 100u);
+  ASSERT_LT(one.grasps.size(), 1500u);
+  EXPECT_EQ(one.stop_reason, StopReason::kIterationLimit);
+  o.threads = 2;
+  const SynthesisResult two = PlanGrasps(small, o);
+  ASSERT_EQ(two.grasps.size(), one.grasps.size());
+  for (size_t i = 0; i < one.grasps.size(); ++i) {
+    EXPECT_EQ(two.grasps[i].contacts, one.grasps[i].contacts) << i;
+  }
+  EXPECT_EQ(two.stop_reason, one.stop_reason);
+  EXPECT_EQ(two.stats.iterations, one.stats.iterations);
+  EXPECT_EQ(two.stats.candidates_tested, one.stats.candidates_tested);
+}
+
 TEST(SynthesisTest, ManyFingersAndNoTimeLimit) {
   const ObjectModel sphere = MakeSphere();
   SynthesisOptions o;
