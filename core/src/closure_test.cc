@@ -69,76 +69,83 @@ bool SufficientClosureTest::Confirms(const Wrench& gamma) const {
 
 namespace {
 
-// min over the simplex {mu >= 0, sum mu = 1} of F(mu) = max_i (sum_j mu_j beta_j)_i, for 2 or 3
-// vectors beta_j. F is convex and piecewise linear, so its minimum lies on a vertex of the
-// arrangement of its pieces within the simplex: a corner, a point of an edge where two pieces
-// are equal, or an interior point where three are. Each of these (3 + 45 + 20 at most) is
-// evaluated; the search stops at the first point below `stop`.
-double MinMaxOverSimplex(const Wrench* beta, int count, double stop) {
-  auto value = [&](const double* mu) {
-    double f = -std::numeric_limits<double>::infinity();
-    for (int i = 0; i < 6; ++i) {
-      double v = 0.0;
-      for (int j = 0; j < count; ++j) v += mu[j] * beta[j](i);
-      f = std::max(f, v);
-    }
-    return f;
-  };
-  double best = std::numeric_limits<double>::infinity();
-  double mu[3];
-  for (int j = 0; j < count; ++j) {
-    for (int k = 0; k < count; ++k) mu[k] = k == j ? 1.0 : 0.0;
-    best = std::min(best, value(mu));
+// max_i (sum_j mu_j beta_j)_i over the `count` vectors beta_j.
+double MixValue(const Wrench* beta, int count, const double* mu) {
+  double f = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 6; ++i) {
+    double v = 0.0;
+    for (int j = 0; j < count; ++j) v += mu[j] * beta[j](i);
+    f = std::max(f, v);
   }
-  for (int j = 0; j < count; ++j) {
-    for (int k = j + 1; k < count; ++k) {
-      for (int i = 0; i < 6; ++i) {
-        for (int l = i + 1; l < 6; ++l) {
-          // t beta_j + (1 - t) beta_k with equal coordinates i and l.
-          const double den = (beta[j](i) - beta[k](i)) - (beta[j](l) - beta[k](l));
-          if (den == 0.0) continue;
-          const double t = (beta[k](l) - beta[k](i)) / den;
-          if (!(t > 0.0 && t < 1.0)) continue;
-          for (int q = 0; q < count; ++q) mu[q] = q == j ? t : q == k ? 1.0 - t : 0.0;
-          best = std::min(best, value(mu));
-          if (best < stop) return best;
-        }
-      }
+  return f;
+}
+
+// Constraints p x + q y <= r on the mix (x, y, 1 - x - y) of three vectors (or p x <= r, q = 0,
+// on (x, 1 - x) of two): each coordinate at most the threshold, and the simplex.
+struct Constraint {
+  double p, q, r;
+};
+
+// The interval of x that the constraints with q = 0 leave, intersected with [*lo, *hi].
+void Narrow(const Constraint& c, double* lo, double* hi) {
+  if (c.p > 0) {
+    *hi = std::min(*hi, c.r / c.p);
+  } else if (c.p < 0) {
+    *lo = std::max(*lo, c.r / c.p);
+  } else if (c.r < 0) {
+    *lo = std::numeric_limits<double>::infinity();  // 0 <= r fails: nothing is feasible
+  }
+}
+
+// Whether some mix mu of the `count` (2 or 3) vectors beta_j (mu >= 0, sum mu = 1) has every
+// coordinate of sum_j mu_j beta_j at most `threshold`; `mu` receives one (the middle of what is
+// feasible). A linear program in count - 1 variables: Fourier-Motzkin elimination of y leaves
+// the pairs of a lower and an upper bound on y (16 at most), then an interval of x. Enumerating
+// the vertices of the pieces of max_i instead (3 + 45 + 20 points of 6 sums each) was 14% of a
+// planning run's profile on the paper's sphere.
+bool MixAtMost(const Wrench* beta, int count, double threshold, double* mu) {
+  Constraint c[9];
+  int n = 0;
+  const int last = count - 1;
+  for (int i = 0; i < 6; ++i) {
+    const double base = beta[last](i);
+    c[n++] = {beta[0](i) - base, count == 3 ? beta[1](i) - base : 0.0, threshold - base};
+  }
+  c[n++] = {-1.0, 0.0, 0.0};  // x >= 0
+  c[n++] = {1.0, count == 3 ? 1.0 : 0.0, 1.0};  // x + y <= 1 (two vectors: x <= 1)
+  if (count == 3) c[n++] = {0.0, -1.0, 0.0};  // y >= 0
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    if (c[k].q == 0.0) Narrow(c[k], &lo, &hi);
+  }
+  for (int l = 0; l < n; ++l) {
+    if (!(c[l].q < 0.0)) continue;
+    for (int u = 0; u < n; ++u) {
+      if (!(c[u].q > 0.0)) continue;
+      // (r_l - p_l x) / q_l <= y <= (r_u - p_u x) / q_u, times q_u (-q_l) > 0.
+      Narrow({c[l].p * c[u].q - c[u].p * c[l].q, 0.0, c[l].r * c[u].q - c[u].r * c[l].q}, &lo,
+             &hi);
     }
   }
+  if (!(lo <= hi)) return false;
+  const double x = 0.5 * (lo + hi);
+  double y = 0.0;
   if (count == 3) {
-    for (int i = 0; i < 6; ++i) {
-      for (int l = i + 1; l < 6; ++l) {
-        for (int q = l + 1; q < 6; ++q) {
-          // Rows: coordinate i - l = 0, i - q = 0, sum mu = 1 (Cramer's rule).
-          double a[3][3];
-          for (int j = 0; j < 3; ++j) {
-            a[0][j] = beta[j](i) - beta[j](l);
-            a[1][j] = beta[j](i) - beta[j](q);
-            a[2][j] = 1.0;
-          }
-          auto det3 = [](const double m[3][3]) {
-            return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                   m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                   m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-          };
-          const double d = det3(a);
-          if (d == 0.0) continue;
-          bool inside = true;
-          for (int j = 0; j < 3 && inside; ++j) {
-            double b[3][3];
-            for (int r = 0; r < 3; ++r)
-              for (int c = 0; c < 3; ++c) b[r][c] = c == j ? (r == 2 ? 1.0 : 0.0) : a[r][c];
-            mu[j] = det3(b) / d;
-            inside = mu[j] > 0.0;
-          }
-          if (inside) best = std::min(best, value(mu));
-          if (best < stop) return best;
-        }
-      }
+    double ylo = -std::numeric_limits<double>::infinity();
+    double yhi = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) {
+      if (c[k].q == 0.0) continue;
+      const double bound = (c[k].r - c[k].p * x) / c[k].q;
+      if (c[k].q > 0.0) yhi = std::min(yhi, bound);
+      if (c[k].q < 0.0) ylo = std::max(ylo, bound);
     }
+    y = 0.5 * (ylo + yhi);
   }
-  return best;
+  mu[0] = x;
+  if (count == 3) mu[1] = y;
+  mu[last] = 1.0 - x - y;
+  return true;
 }
 
 }  // namespace
@@ -168,10 +175,14 @@ BasisCertificate SufficientClosureTest::Certify(const WrenchMatrix& wrenches,
   if (!complete || count < 2 || count > 3) return BasisCertificate::kUnknown;
   // The set closes exactly when some mu >= 0 has sum_j mu_j beta_j < 0 in every coordinate
   // (then the basis takes -sum mu_j beta_j > 0); otherwise some g >= 0 has g . beta_j >= 0 for
-  // every j (Gordan), and h = -g B^-1 separates. Each beta_j is scaled to max-norm 1.
-  const double f = MinMaxOverSimplex(others, count, -kSufficientTestMarginRelative);
-  if (f < -kSufficientTestMarginRelative) return BasisCertificate::kCloses;
-  if (f > kSufficientTestMarginRelative) return BasisCertificate::kDoesNotClose;
+  // every j (Gordan), and h = -g B^-1 separates. Each beta_j is scaled to max-norm 1. A mix
+  // found below the margin is checked on its own sums before it is believed.
+  const double margin = kSufficientTestMarginRelative;
+  double mu[3];
+  if (MixAtMost(others, count, -margin, mu) && MixValue(others, count, mu) < -margin) {
+    return BasisCertificate::kCloses;
+  }
+  if (!MixAtMost(others, count, margin, mu)) return BasisCertificate::kDoesNotClose;
   return BasisCertificate::kUnknown;
 }
 
