@@ -287,7 +287,8 @@ struct SearchContext {
   }
 
   bool FarEnough(int a, int b) const {
-    return (object.points().col(a) - object.points().col(b)).squaredNorm() >= min_d2;
+    // No minimum distance (the default): no distance to compute, 3 per candidate.
+    return !(min_d2 > 0) || (object.points().col(a) - object.points().col(b)).squaredNorm() >= min_d2;
   }
 };
 
@@ -319,12 +320,42 @@ struct Scratch {
   // finger's normal force (basis, cone) or its m edges (cone-full, classic).
   WrenchMatrix tested;
 
+  // Each point's m edge wrenches once this thread has computed them (column p m + j), for the
+  // first contacts: a point is drawn again and again (10,000 grasps on the paper's 762-point
+  // sphere draw 66,000 first contacts), and its cone's edges and their torques were 5% of the
+  // run. Only when they fit kMaxCachedWrenches columns; computed each time otherwise.
+  static constexpr long kMaxCachedWrenches = 1L << 16;
+  WrenchMatrix cached;
+  std::vector<unsigned char> has_cached;
+
   explicit Scratch(const SearchContext& ctx)
       : pool(ctx.region.size()),
         first(ctx.first_count),
         wrenches(6, ctx.first_count * ctx.m),
         edges(3, ctx.m),
-        tested(6, ctx.first_count * ctx.m + (ctx.whole_cone ? ctx.m : 1)) {}
+        tested(6, ctx.first_count * ctx.m + (ctx.whole_cone ? ctx.m : 1)) {
+    const long points = ctx.object.points().cols();
+    if (points * ctx.m <= kMaxCachedWrenches) {
+      cached.resize(6, points * ctx.m);
+      has_cached.assign(static_cast<size_t>(points), 0);
+    }
+  }
+
+  // Point p's m edge wrenches into columns [column, column + m) of `out`.
+  void ContactWrenches(const SearchContext& ctx, int p, WrenchMatrix* out, Eigen::Index column) {
+    const int m = ctx.m;
+    const bool cache = !has_cached.empty();
+    if (cache && has_cached[static_cast<size_t>(p)]) {
+      out->middleCols(column, m) = cached.middleCols(static_cast<Eigen::Index>(p) * m, m);
+      return;
+    }
+    ctx.cone.Edges(ctx.object.normals().col(p), ctx.contact_mu[p], &edges);
+    for (int j = 0; j < m; ++j) out->col(column + j) = ctx.object.WrenchAt(p, edges.col(j));
+    if (cache) {
+      cached.middleCols(static_cast<Eigen::Index>(p) * m, m) = out->middleCols(column, m);
+      has_cached[static_cast<size_t>(p)] = 1;
+    }
+  }
 };
 
 StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scratch* scratch) {
@@ -395,10 +426,7 @@ StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scra
     }
 
     // Steps 3-8: wrenches, best basis, threshold.
-    for (int i = 0; i < first_count; ++i) {
-      ctx.cone.Edges(object.normals().col(first[i]), ctx.contact_mu[first[i]], &edges);
-      for (int j = 0; j < m; ++j) wrenches.col(i * m + j) = object.WrenchAt(first[i], edges.col(j));
-    }
+    for (int i = 0; i < first_count; ++i) scratch->ContactWrenches(ctx, first[i], &wrenches, i * m);
     const WrenchBasis basis = FindBestBasis(wrenches, m);
     if (!(basis.quality >= std::max(options.quality_threshold, kMinBasisQuality))) {
       ++stats.rejected_quality;
