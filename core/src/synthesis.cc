@@ -758,9 +758,24 @@ struct JoinOnExit {
   }
 };
 
+// Polls `ready` for up to a millisecond: true once it holds. A thread that sleeps between two
+// chunks wakes 0.5-1 ms late on this machine's virtual cores (7% of a 14 ms chunk); the gap
+// between chunks is a few microseconds.
+template <typename Ready>
+bool PollBriefly(const Ready& ready) {
+  const auto until = Clock::now() + std::chrono::milliseconds(1);
+  for (int polls = 0;; ++polls) {
+    if (ready()) return true;
+    if (polls % 64 == 63) {
+      if (Clock::now() >= until) return false;
+      std::this_thread::yield();
+    }
+  }
+}
+
 // Runs chunks of streams on `threads` threads: the caller's and helpers started once per search,
 // which wait between chunks (starting the helpers for every chunk cost 0.3-0.5 ms of each
-// 16 ms chunk in `fcgrasp bench paper`'s 2-thread run).
+// 16 ms chunk in `fcgrasp bench paper`'s 2-thread run), polling before they sleep.
 class StreamRunner {
  public:
   StreamRunner(const SearchContext& ctx, int threads) : ctx_(ctx) {
@@ -793,11 +808,12 @@ class StreamRunner {
       results_ = results;
       next_ = begin;
       busy_ = helpers_.size();
-      ++chunk_;
+      ++chunk_;  // last: a helper that sees it sees the rest
     }
     wake_.notify_all();
     Scratch scratch(ctx_);
     Work(&scratch);
+    if (PollBriefly([this] { return busy_ == 0; })) return;
     std::unique_lock<std::mutex> lock(mutex_);
     idle_.wait(lock, [this] { return busy_ == 0; });
   }
@@ -811,13 +827,14 @@ class StreamRunner {
   void Serve() {
     Scratch scratch(ctx_);
     long done = 0;  // the last chunk this helper worked on
+    const auto next_chunk = [&] { return quit_ || chunk_ != done; };
     for (;;) {
-      {
+      if (!PollBriefly(next_chunk)) {
         std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return quit_ || chunk_ != done; });
-        if (quit_) return;
-        done = chunk_;
+        wake_.wait(lock, next_chunk);
       }
+      if (quit_) return;
+      done = chunk_;
       Work(&scratch);
       const std::lock_guard<std::mutex> lock(mutex_);
       if (--busy_ == 0) idle_.notify_one();
@@ -828,9 +845,9 @@ class StreamRunner {
   std::vector<std::thread> helpers_;
   std::mutex mutex_;
   std::condition_variable wake_, idle_;
-  bool quit_ = false;
-  long chunk_ = 0;  // chunks started
-  size_t busy_ = 0;  // helpers still working on the current chunk
+  std::atomic<bool> quit_{false};
+  std::atomic<long> chunk_{0};   // chunks started
+  std::atomic<size_t> busy_{0};  // helpers still working on the current chunk
   long begin_ = 0, end_ = 0;
   std::atomic<long> next_{0};
   std::vector<StreamResult>* results_ = nullptr;
