@@ -210,7 +210,10 @@ def main():
              "## Protocol", "",
              "- `fcgrasp bench paper` runs %d time(s). The ratio of means (ours over the classic "
              "method on the same input), the 2-thread speed-up and the mean times per grasp are "
-             "the median of the runs; the rest is the first run's." % len(papers),
+             "the median of the runs; the rest is the first run's. Within a run, the speed-up "
+             "is the median of three alternating 1- and 2-thread plans of 20,000 grasps, after "
+             "one pair that the run reports on its own (the process's first parallel plan "
+             "touches its helper thread's fresh memory)." % len(papers),
              "- `fcgrasp bench frontend`, `fcgrasp bench singleview`, `fcgrasp bench hand`, the "
              "Python bench and the latency bench run once. Their counts come from fixed seeds (a "
              "rerun gives the same counts; the hand bench's are what fits in its 1 s per object); "

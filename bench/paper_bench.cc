@@ -499,13 +499,17 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
   const Timing m8_classic = TimeGrasps(sphere, m8, sz.m8_classic, false);
 
   // Thread speed-up: the median ratio of three alternating serial / parallel runs (the machine
-  // is shared, one pair is noisy), each parallel run checked for the serial run's grasps.
+  // is shared, one pair is noisy), each parallel run checked for the serial run's grasps. One
+  // pair runs first, untimed in the median, and is reported on its own: the process's first
+  // parallel run touches its helper's fresh memory (its malloc arena: about 6 MB of grasps for
+  // 20,000), and on this machine's virtual cores took 101 ms where the next ones took 72-75.
   SynthesisOptions many = Options(0.0, 0.0, ClosureTestKind::kBasis, seed);
   many.grasps = sz.speedup_grasps;
   many.time_limit_s = 300.0;
   bool same = true;
   std::vector<double> ratios;
-  for (int rep = 0; rep < 3; ++rep) {
+  double first_pair = 0.0;
+  for (int rep = 0; rep < 4; ++rep) {
     many.threads = 1;
     const SynthesisResult serial = PlanGrasps(sphere, many);
     many.threads = threads;
@@ -513,7 +517,12 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     same = same && serial.grasps.size() == parallel.grasps.size();
     for (size_t i = 0; same && i < serial.grasps.size(); ++i)
       same = serial.grasps[i].contacts == parallel.grasps[i].contacts;
-    ratios.push_back(serial.stats.elapsed_ms / parallel.stats.elapsed_ms);
+    const double ratio = serial.stats.elapsed_ms / parallel.stats.elapsed_ms;
+    if (rep == 0) {
+      first_pair = ratio;
+    } else {
+      ratios.push_back(ratio);
+    }
   }
   const double speedup = Median(ratios);
   const int used_threads =
@@ -722,7 +731,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
      << "| mean epsilon ours / classic >= 1.9 (Th0) | " << Fixed(eps_ratio, 3) << " | "
      << (eps_ratio >= 1.9 ? "yes" : "no") << " |\n"
      << "| >= 1.85x speed-up on " << used_threads << " threads, same grasps | " << Fixed(speedup, 2)
-     << "x, same grasps: " << (same ? "yes" : "NO") << " | "
+     << "x (the process's first pair: " << Fixed(first_pair, 2)
+     << "x), same grasps: " << (same ? "yes" : "NO") << " | "
      << (speedup >= 1.85 && same ? "yes" : "no") << " |\n"
      << "| m = 8: mean time per grasp | ours " << Fixed(m8_new.mean_us, 1) << " us, cone "
      << Fixed(m8_cone.mean_us, 1) << " us, cone-full " << Fixed(m8_cone_full.mean_us, 1)
@@ -794,6 +804,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     j["cone_full_missed"] = missed;
     j["cone_full_missed_clear"] = missed_clear;
     j["threads_speedup"] = speedup;
+    j["threads_speedup_first_pair"] = first_pair;
     j["threads"] = used_threads;
     j["same_grasps_across_threads"] = same;
     j["per_grasp_us_m8"] = {{"new", TimingJson(m8_new)},
