@@ -271,10 +271,14 @@ struct SearchContext {
     // Limits beyond a day mean "no time limit" (and would overflow the clock's duration).
     const Clock::time_point from =
         opt.answer_started ? std::min(start, *opt.answer_started) : start;
+    // The streams stop early enough for the answer to be back by the limit: they keep 1% of
+    // it, at most 2 ms, for what follows the last draw (a stream's end, the merge). Without
+    // it, every search that ran out of time returned 0.2-0.5 ms past its limit.
+    const double keep = std::min(0.002, 0.01 * opt.time_limit_s);
     deadline = opt.time_limit_s > 86400.0
                    ? Clock::time_point::max()
                    : from + std::chrono::duration_cast<Clock::duration>(
-                                std::chrono::duration<double>(opt.time_limit_s));
+                                std::chrono::duration<double>(opt.time_limit_s - keep));
     first_count = opt.fingers - 1;
     m = cone.edges();
     min_d2 = opt.min_contact_distance * opt.min_contact_distance;

@@ -82,7 +82,8 @@ struct SynthesisOptions {
   /// Maximum number of first-contact sets drawn in the search for one grasp (>= 1).
   long max_iterations = 1000000;
   /// Wall-clock limit in seconds (> 0; above 86400, or infinity, means none). Reaching it ends
-  /// the search early but never changes which grasps a seed produces, only how many.
+  /// the search early but never changes which grasps a seed produces, only how many. The
+  /// search keeps 1% of it (at most 2 ms) to return its grasps by the limit.
   double time_limit_s = 10.0;
   /// When the caller's answer began, if before this call (a front end's cloud arrived, a file
   /// was read): time_limit_s then counts from there, so that it bounds the whole answer and not
