@@ -87,6 +87,7 @@ def load(
     complete: str = "default",
     up: Optional[_Vector3] = None,
     table_clearance: float = 0.01,
+    full_object: bool = False,
 ) -> Tuple[_Float64Rows, _Float64Rows, Dict[str, Any]]:
     """Read a mesh or point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
@@ -96,7 +97,9 @@ def load(
     complete="default" completes a single view that has a support (remove_plane=True or up)
     and nothing else, as the tool does; report["completion_reason"] says which and why, and
     report["observed"] tells plan() the predicted points, report["stage_ms"] each step's time
-    in milliseconds (in the order they ran). FileNotFoundError for a missing file,
+    in milliseconds (in the order they ran), report["table"] the removed plane (nx, ny, nz, d)
+    or None; full_object=True adds report["full_object"], the object at full resolution,
+    for plan(hand=..., obstacles=...). FileNotFoundError for a missing file,
     ValueError for a malformed one or a bad option, RuntimeError for a view that an asked-for
     completion cannot explain or an object too flat to grasp.
     """
@@ -134,11 +137,15 @@ def plan(
     max_predicted: int = 2,
     hand: Optional[Hand] = None,
     hand_clearance: float = 0.002,
+    table: Optional[npt.ArrayLike] = None,
+    obstacles: Optional[_Float64Rows] = None,
 ) -> PlanResult:
     """Plan n-finger force-closure grasps (section VI; prop. 7's test, eq. 4's quality).
 
     The same seed and options give the same grasps as `fcgrasp plan`, to the bit, whatever
-    `threads` is. ValueError on bad input.
+    `threads` is. With hand=, table (nx, ny, nz, d) is a plane no link goes below and
+    obstacles (M x 3) the points the links keep clear of (default: points). ValueError on bad
+    input.
     """
 
 def check(

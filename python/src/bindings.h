@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "fcgrasp/object_model.h"
@@ -25,9 +26,12 @@ struct HandArrays {
 HandArrays NoHandArrays(int fingers);
 /// The grasps of `object` that the fcgrasp.Hand `hand` reaches (hand::PlanHandGrasps), their
 /// hand figures in `arrays`.
+/// `table`: a plane n . x + d = 0 (n unit) nothing of the hand may go below; `obstacles`: the
+/// points its links keep clear of (nullptr: the object's own).
 SynthesisResult PlanWithHand(const pybind11::object& hand, const ObjectModel& object,
                              const SynthesisOptions& options, double clearance,
-                             HandArrays* arrays);
+                             const std::optional<Eigen::Vector4d>& table,
+                             const Eigen::Matrix3Xd* obstacles, HandArrays* arrays);
 /// fcgrasp.Hand (hand_bindings.cc).
 void DefineHand(pybind11::module_& m);
 

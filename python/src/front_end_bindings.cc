@@ -66,7 +66,7 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
                const py::object& crop_box, const py::object& crop_sphere,
                const py::object& crop_indices, double flat_fraction, int points, std::uint64_t seed,
                int threads, bool normal_confidence, double noise, const std::string& complete,
-               const py::object& up, double table_clearance) {
+               const py::object& up, double table_clearance, bool full_object) {
   using frontend::ClusterChoice;
   using frontend::NormalOrientation;
   using frontend::NormalSource;
@@ -95,6 +95,7 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
                                              {"auto", frontend::Completion::kAuto}});
   o.up = OptionalVector3(up, "up");
   o.table_clearance = table_clearance;
+  o.keep_object_points = full_object;
   o.normal_neighbours = normal_k;
   o.normal_radius = normal_radius;
   o.remove_outliers = !keep_outliers;
@@ -194,6 +195,14 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
   report["completion_candidates"] = r.completion_candidates;
   report["completion_reason"] = r.completion_reason;
   report["table_clearance_excluded"] = r.table_clearance_excluded;
+  if (r.table) {
+    py::array_t<double> plane(4);
+    for (py::ssize_t i = 0; i < 4; ++i) plane.mutable_at(i) = (*r.table)(i);
+    report["table"] = plane;
+  } else {
+    report["table"] = py::none();
+  }
+  if (full_object) report["full_object"] = RowsArray(prepared.object_points);
   {
     py::array_t<bool> observed(static_cast<py::ssize_t>(prepared.observed.size()));
     for (size_t i = 0; i < prepared.observed.size(); ++i) {
@@ -219,6 +228,7 @@ void DefineFrontEnd(py::module_& m) {
       py::arg("threads") = 0, py::arg("normal_confidence") = true, py::arg("noise") = 0.0,
       py::arg("complete") = "default", py::arg("up") = py::none(),
       py::arg("table_clearance") = frontend::PipelineOptions{}.table_clearance,
+      py::arg("full_object") = false,
       R"doc(Read a mesh or a point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
 path: a file (.pcd, .ply, .obj, .stl, .off, .xyz/.txt/.pts), or a list of registered views of
@@ -232,7 +242,10 @@ each contact's cone as the tool does. complete="default" (as the tool) completes
 that has a support (remove_plane=True or up=(x, y, z)) with "auto", and plans everything else as
 given; "symmetry"|"primitive"|"auto" ask for that completion (`--complete`), "none" turns it off.
 The report's `completion_reason` says which was chosen and why, and its `observed` (N booleans)
-tells plan() which points were predicted. A view that an asked-for completion cannot explain, or
+tells plan() which points were predicted. Its `table` is the removed plane (nx, ny, nz, d), n
+pointing to the object's side, or None; full_object=True adds `full_object`, the object at
+full resolution (completed points included): plan(..., hand=, table=, obstacles=) keeps the hand
+above the one and clear of the other, as the tool and the nodelet do. A view that an asked-for completion cannot explain, or
 an object too flat to grasp above the table clearance, raises RuntimeError naming the figures.
 Raises FileNotFoundError for a missing file, and ValueError naming the problem
 and the offending value on a malformed file or bad options.)doc");

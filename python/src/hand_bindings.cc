@@ -84,7 +84,8 @@ HandArrays NoHandArrays(int fingers) {
 
 SynthesisResult PlanWithHand(const py::object& hand_object, const ObjectModel& object,
                              const SynthesisOptions& options, double clearance,
-                             HandArrays* arrays) {
+                             const std::optional<Eigen::Vector4d>& table,
+                             const Eigen::Matrix3Xd* obstacles, HandArrays* arrays) {
 #ifdef FCGRASP_WITH_HAND
   if (!py::isinstance<hand::HandModel>(hand_object)) {
     throw py::type_error("hand: an fcgrasp.Hand is needed, got " +
@@ -98,10 +99,11 @@ SynthesisResult PlanWithHand(const py::object& hand_object, const ObjectModel& o
   }
   hand::PlacementOptions placement;
   placement.collision.clearance = clearance;
+  placement.collision.table = table;
   hand::HandGrasps found;
   {
     py::gil_scoped_release release;
-    found = hand::PlanHandGrasps(object, options, h, placement);
+    found = hand::PlanHandGrasps(object, options, h, placement, obstacles);
   }
   arrays->summary = hand::DescribeHandGrasps(found, options.grasps, options.time_limit_s);
   const auto k = static_cast<py::ssize_t>(found.placements.size());
@@ -137,6 +139,8 @@ SynthesisResult PlanWithHand(const py::object& hand_object, const ObjectModel& o
   (void)object;
   (void)options;
   (void)clearance;
+  (void)table;
+  (void)obstacles;
   (void)arrays;
   throw std::runtime_error("this build of fcgrasp has no hand library (hand/ is built with the "
                            "project's own build, not in a catkin workspace)");

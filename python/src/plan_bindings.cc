@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "arrays.h"
 #include "bindings.h"
@@ -60,6 +62,29 @@ const char* StopReasonName(StopReason reason) {
   return "unknown";
 }
 
+// A table plane (nx, ny, nz, d) from Python, or nullopt for None.
+std::optional<Eigen::Vector4d> TablePlane(const py::object& value) {
+  if (value.is_none()) return std::nullopt;
+  std::vector<double> v;
+  try {
+    v = value.cast<std::vector<double>>();
+  } catch (const py::cast_error&) {
+    throw py::value_error("table: 4 numbers (nx, ny, nz, d) are needed");
+  }
+  if (v.size() != 4) {
+    throw py::value_error("table: 4 numbers (nx, ny, nz, d) are needed, got " +
+                          std::to_string(v.size()));
+  }
+  const Eigen::Vector4d plane(v[0], v[1], v[2], v[3]);
+  if (!plane.allFinite() || std::abs(plane.head<3>().norm() - 1.0) > 1e-6) {
+    std::ostringstream text;
+    text << "table: needs a finite unit normal, got (" << v[0] << ", " << v[1] << ", " << v[2]
+         << ", " << v[3] << ")";
+    throw py::value_error(text.str());
+  }
+  return plane;
+}
+
 PlanResult Plan(const py::object& points, const py::object& normals, int fingers, double mu,
                 int edges, int grasps, const std::string& test, std::uint64_t seed, int threads,
                 double threshold, double alpha, int nbpoints, double min_distance,
@@ -68,7 +93,7 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
                 const py::object& torque_scale, bool verify, const py::object& normal_error_deg,
                 const py::object& orientation_confidence, double normal_margin_deg,
                 const py::object& observed, int max_predicted, const py::object& hand,
-                double hand_clearance) {
+                double hand_clearance, const py::object& table, const py::object& obstacles) {
   SynthesisOptions options;
   options.fingers = fingers;
   options.mu = mu;
@@ -109,8 +134,25 @@ PlanResult Plan(const py::object& points, const py::object& normals, int fingers
     throw py::value_error("hand_clearance: must be finite and >= 0, got " +
                           std::to_string(hand_clearance));
   }
+  if (hand.is_none() && !(table.is_none() && obstacles.is_none())) {
+    throw py::value_error(std::string(table.is_none() ? "obstacles" : "table") +
+                          ": only with hand= (the hand's collisions)");
+  }
+  const std::optional<Eigen::Vector4d> table_plane = TablePlane(table);
+  std::optional<Eigen::Matrix3Xd> obstacle_points;
+  if (!obstacles.is_none()) {
+    obstacle_points = PointColumns(obstacles, "obstacles");
+    for (Eigen::Index i = 0; i < obstacle_points->cols(); ++i) {
+      if (!obstacle_points->col(i).allFinite()) {
+        throw py::value_error("obstacles: row " + std::to_string(i) + " is not finite");
+      }
+    }
+  }
   HandArrays hand_arrays = NoHandArrays(std::max(0, fingers));
-  if (!hand.is_none()) result = PlanWithHand(hand, object, options, hand_clearance, &hand_arrays);
+  if (!hand.is_none()) {
+    result = PlanWithHand(hand, object, options, hand_clearance, table_plane,
+                          obstacle_points ? &*obstacle_points : nullptr, &hand_arrays);
+  }
   {
     py::gil_scoped_release release;
     if (hand.is_none()) result = PlanGrasps(object, options);
@@ -284,6 +326,7 @@ void DefinePlan(py::module_& m) {
         py::arg("normal_margin_deg") = 0.0, py::arg("observed") = py::none(),
         py::arg("max_predicted") = SynthesisOptions{}.max_predicted,
         py::arg("hand") = py::none(), py::arg("hand_clearance") = 0.002,
+        py::arg("table") = py::none(), py::arg("obstacles") = py::none(),
         R"doc(Plan n-finger force-closure grasps on points with outward normals.
 
 The randomised loop of section VI: draw n-1 non-aligned contacts, keep them when the best basis
@@ -307,7 +350,11 @@ the others (-1: any), and the result's `observed` flags each contact. hand: an f
 only grasps it reaches from a pre-grasp, free of collisions with the points (its palm and
 non-distal links hand_clearance away), are returned, with palm_pose, hand_joints,
 pre_grasp_joints and finger_contacts; fingers must be the hand's, and time_limit covers the
-placements too.
+placements too. With hand=, table: (nx, ny, nz, d), a plane n . x + d = 0 with n a unit normal
+pointing to the object's side, that no link may go below (load()'s report["table"] once
+remove_plane found one); obstacles: M x 3 points the links keep clear of instead of `points`
+(load(..., full_object=True)'s report["full_object"]: the object at full resolution,
+completed points included).
 Raises ValueError on bad input (shapes, NaN, mu <= 0, fewer points than fingers).)doc");
 }
 

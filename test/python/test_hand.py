@@ -81,3 +81,56 @@ def test_bad_urdfs_and_options_are_value_errors(hand, tmp_path):
         fcgrasp.plan(points, normals, hand=hand, hand_clearance=-1.0)
     with pytest.raises(ValueError, match="16 joint values"):
         hand.tip_centres(np.zeros(3))
+
+
+def test_the_table_and_the_obstacles_are_kept_clear(hand):
+    # A table above the whole sphere: every placement puts a link below it. A shell of points
+    # 4 mm outside the sphere: every link but a tip meets one. Either way the hand reaches no
+    # grasp in the second it has; the same search without them reaches one.
+    points, normals = fcgrasp.builtin_object("sphere")
+    free = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=300)
+    assert len(free) == 1, free.message
+    above = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=1,
+                         table=(0.0, 0.0, 1.0, -0.06))
+    assert len(above) == 0
+    assert "reached only with a link in collision" in above.hand_summary, above.hand_summary
+    shell = points * (1 + 0.004 / 0.05)
+    walled = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=1,
+                          obstacles=np.vstack([points, shell]))
+    assert len(walled) == 0, walled.hand_summary
+
+
+def test_load_reports_the_table_and_the_object_at_full_resolution(tmp_path):
+    # A 3 cm ball resting on a 20 cm table, seen from above.
+    rng = np.random.default_rng(1)
+    grid = np.linspace(-0.1, 0.1, 101)
+    table = np.array([[x, y, 0.0] for x in grid for y in grid])
+    v = rng.normal(size=(4000, 3))
+    ball = v / np.linalg.norm(v, axis=1)[:, None] * 0.03 + [0, 0, 0.031]
+    scene = tmp_path / "scene.xyz"
+    np.savetxt(scene, np.vstack([table, ball[ball[:, 2] > 0.002]]))
+    points, normals, report = fcgrasp.load(str(scene), remove_plane=True, cluster="largest",
+                                           complete="none", viewpoint=(0, 0, 1),
+                                           full_object=True)
+    plane = report["table"]
+    assert plane.shape == (4,) and abs(np.linalg.norm(plane[:3]) - 1) < 1e-9
+    assert abs(plane[2]) > 0.999 and abs(plane[3]) < 1e-3  # z = 0
+    assert np.all(points @ plane[:3] + plane[3] > 0)  # the object above its table
+    full = report["full_object"]
+    assert full.shape[1] == 3 and len(full) > len(points)  # not downsampled to 3000
+    _, _, mesh = fcgrasp.load(os.path.join(os.environ["FCGRASP_SOURCE_DIR"], "data/025_mug.ply"))
+    assert mesh["table"] is None and "full_object" not in mesh
+
+
+def test_table_and_obstacles_need_a_hand_and_a_plane(hand):
+    points, normals = fcgrasp.builtin_object("sphere")
+    with pytest.raises(ValueError, match="table: only with hand="):
+        fcgrasp.plan(points, normals, table=(0, 0, 1, 0))
+    with pytest.raises(ValueError, match="obstacles: only with hand="):
+        fcgrasp.plan(points, normals, obstacles=points)
+    with pytest.raises(ValueError, match="unit normal"):
+        fcgrasp.plan(points, normals, hand=hand, table=(0, 0, 2, 0))
+    with pytest.raises(ValueError, match="4 numbers"):
+        fcgrasp.plan(points, normals, hand=hand, table=(0, 0, 1))
+    with pytest.raises(ValueError, match="obstacles"):
+        fcgrasp.plan(points, normals, hand=hand, obstacles=np.full((3, 3), np.nan))
