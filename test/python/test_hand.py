@@ -34,11 +34,17 @@ def test_the_reference_hand(hand):
     assert hand.tip_centres(0.5 * (hand.lower + hand.upper)).shape == (4, 3)
 
 
-def test_grasps_the_hand_reaches_touch_every_contact(hand):
+@pytest.fixture(scope="module")
+def free_grasp(hand):
+    """One grasp on the sphere, free-floating, with a generous limit: the instrumented build
+    places several times slower (130 s for two grasps). Planned once for the tests below."""
     points, normals = fcgrasp.builtin_object("sphere")
-    # One grasp, with a generous limit: the instrumented build places several times slower
-    # (130 s for two grasps).
-    r = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=300)
+    return fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=300)
+
+
+def test_grasps_the_hand_reaches_touch_every_contact(hand, free_grasp):
+    points, normals = fcgrasp.builtin_object("sphere")
+    r = free_grasp
     assert len(r) == 1, r.message
     assert "the hand reached 1 of the" in r.hand_summary
     assert r.palm_pose.shape == (1, 7)
@@ -83,13 +89,12 @@ def test_bad_urdfs_and_options_are_value_errors(hand, tmp_path):
         hand.tip_centres(np.zeros(3))
 
 
-def test_the_table_and_the_obstacles_are_kept_clear(hand):
+def test_the_table_and_the_obstacles_are_kept_clear(hand, free_grasp):
     # A table above the whole sphere: every placement puts a link below it. A shell of points
     # 4 mm outside the sphere: every link but a tip meets one. Either way the hand reaches no
     # grasp in the second it has; the same search without them reaches one.
     points, normals = fcgrasp.builtin_object("sphere")
-    free = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=300)
-    assert len(free) == 1, free.message
+    assert len(free_grasp) == 1, free_grasp.message
     above = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=1,
                          table=(0.0, 0.0, 1.0, -0.06))
     assert len(above) == 0
