@@ -23,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 // PlaceHand's reasons, by kind (their numbers differ from grasp to grasp).
 std::string KindOf(const std::string& why) {
   if (why.rfind(kPreGraspReason, 0) == 0) return "reached with no pre-grasp";
+  if (why == kOutOfTimeReason) return "cut short by the time limit";
   return why.rfind("no assignment", 0) == 0 ? "out of the fingers' reach"
                                             : "reached only with a link in collision";
 }
@@ -165,13 +166,17 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
     throw std::invalid_argument("time limit must be > 0 s, got " +
                                 std::to_string(options.time_limit_s));
   }
-  PlacementOptions with_pre_grasp = placement;
-  if (!with_pre_grasp.pre_grasp_standoff) with_pre_grasp.pre_grasp_standoff = kPreGraspStandoff;
   // The limit counts from the caller's answer, as PlanGrasps's does; each search below gets
-  // what is left of it.
+  // what is left of it, and each placement stops at it (a placement took up to 88 ms past a
+  // 5 s limit on the YCB mug).
   const auto start = std::min(Clock::now(), options.answer_started.value_or(Clock::now()));
   options.answer_started.reset();
   const double limit = options.time_limit_s;
+  PlacementOptions timed = placement;
+  timed.deadline = start + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(std::min(limit, 86400.0)));
+  PlacementOptions with_pre_grasp = timed;
+  if (!with_pre_grasp.pre_grasp_standoff) with_pre_grasp.pre_grasp_standoff = kPreGraspStandoff;
   const int wanted = options.grasps;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   HandGrasps out;
@@ -180,7 +185,7 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   Search search{object, hand, with_pre_grasp, obstacle, &out, &kept, elapsed, {}};
   // Palm first, then contacts first for the time left.
   SynthesisResult last =
-      PalmFirst(object, options, hand, placement, *obstacle, wanted, limit, elapsed, &search);
+      PalmFirst(object, options, hand, timed, *obstacle, wanted, limit, elapsed, &search);
   if (static_cast<int>(kept.size()) >= wanted || out.out_of_time) {
     last.grasps = std::move(kept);
     last.stop_reason = static_cast<int>(last.grasps.size()) >= wanted ? StopReason::kFoundAll

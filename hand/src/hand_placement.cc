@@ -223,6 +223,11 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     throw std::invalid_argument("the pre-grasp's stand-off must be finite and >= 0, got " +
                                 std::to_string(*o.pre_grasp_standoff));
   }
+  bool timed_out = false;
+  const auto out_of_time = [&] {
+    timed_out = timed_out || (o.deadline && std::chrono::steady_clock::now() >= *o.deadline);
+    return timed_out;
+  };
   Eigen::Matrix3Xd unit(3, n);
   for (int c = 0; c < n; ++c) {
     const double length = normals.col(c).norm();
@@ -297,6 +302,7 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     std::vector<int> order(static_cast<size_t>(n));
     std::iota(order.begin(), order.end(), 0);
     do {
+      if (out_of_time()) break;
       const Eigen::Matrix3Xd targets = targets_for(order);
       if (auto p = accept(Place(hand, targets, order, o, std::nullopt), targets)) return p;
     } while (std::next_permutation(order.begin(), order.end()));
@@ -306,13 +312,16 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
       PlacementOptions local = o;
       local.rounds = std::min(o.rounds, kApproachRounds);
       for (const Eigen::Isometry3d& start : ApproachStarts(hand, points, unit, *object, o)) {
+        if (out_of_time()) break;
         const std::vector<int> nearest = NearestAssignment(hand, start, points);
         const Eigen::Matrix3Xd targets = targets_for(nearest);
         if (auto p = accept(Place(hand, targets, nearest, local, start), targets)) return p;
       }
     }
   }
-  if (why && cleared > 0) {
+  if (why && timed_out) {
+    *why = kOutOfTimeReason;
+  } else if (why && cleared > 0) {
     const std::string last = last_pre_grasp.substr(std::string(kPreGraspReason).size());
     *why = kPreGraspReason + std::to_string(cleared) + " placements reach the contacts free of "
            "collisions, none with a pre-grasp (the last: " + last + ")";

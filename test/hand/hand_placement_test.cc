@@ -75,6 +75,20 @@ TEST(PlaceHand, FindsAPostureTheHandCanTake) {
   ExpectTouches(hand, *p, m.points, m.normals, 1e-3);
 }
 
+// Past PlacementOptions::deadline no assignment is tried: the contacts the hand reaches above
+// are not placed, and `why` says that the time ran out, not that the hand cannot reach them.
+TEST(PlaceHand, TriesNothingPastItsDeadline) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const HandMade m = HandMadeContacts(hand, true);
+  PlacementOptions o;
+  o.deadline = std::chrono::steady_clock::now();
+  std::string why;
+  EXPECT_FALSE(PlaceHand(hand, m.points, m.normals, o, nullptr, &why).has_value());
+  EXPECT_EQ(why, kOutOfTimeReason);
+  o.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
+  EXPECT_TRUE(PlaceHand(hand, m.points, m.normals, o, nullptr, &why).has_value());
+}
+
 // A palm-first start (PlacementOptions::start): from near the palm that made the posture, with
 // each finger on its own contact, the placement reaches them with that assignment and a palm
 // near the one that made them; a start that gives a contact to two fingers is refused.

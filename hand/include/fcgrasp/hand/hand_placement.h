@@ -12,6 +12,7 @@
 // free of collisions (FindCollision), and with a pre-grasp when one is asked for, is kept.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,10 @@ struct PlacementStart {
   std::vector<Eigen::VectorXd> joints;
 };
 
+/// PlaceHand's `why` when PlacementOptions::deadline passed before it had tried everything.
+constexpr const char* kOutOfTimeReason =
+    "the time limit ran out before every assignment and approach was tried";
+
 struct PlacementOptions {
   double tolerance = 1e-3;  ///< largest tip error accepted (input units: 1 mm in metres)
   int rounds = 60;          ///< alternations of the two steps per assignment, at most
@@ -58,6 +63,10 @@ struct PlacementOptions {
   /// When set, the placement tries that start alone (PlacementStart), instead of every
   /// assignment and approach.
   std::optional<PlacementStart> start;
+  /// When set, no assignment or approach is tried past it (the placement then has none, and
+  /// says that the time ran out): a search's time limit holds within one placement, which
+  /// tries up to 24 assignments and 54 approaches.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 /// The placement of `hand` on contacts `points` with outward unit `normals` (one column per
