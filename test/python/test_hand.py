@@ -90,19 +90,24 @@ def test_bad_urdfs_and_options_are_value_errors(hand, tmp_path):
 
 
 def test_the_table_and_the_obstacles_are_kept_clear(hand, free_grasp):
-    # A table above the whole sphere: every placement puts a link below it. A shell of points
-    # 4 mm outside the sphere: every link but a tip meets one. Either way the hand reaches no
-    # grasp in the second it has; the same search without them reaches one.
+    # A table between the sphere and the free grasp's palm, and an obstacle point at that palm:
+    # either way the same search must not return that grasp, and with the table a grasp it
+    # returns has its palm above the plane. (The instrumented build, several times slower, may
+    # find none within the limit; the normal build finds one in about 5 s.)
     points, normals = fcgrasp.builtin_object("sphere")
     assert len(free_grasp) == 1, free_grasp.message
-    above = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=1,
-                         table=(0.0, 0.0, 1.0, -0.06))
-    assert len(above) == 0
-    assert "reached only with a link in collision" in above.hand_summary, above.hand_summary
-    shell = points * (1 + 0.004 / 0.05)
-    walled = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=1,
-                          obstacles=np.vstack([points, shell]))
-    assert len(walled) == 0, walled.hand_summary
+    palm = free_grasp.palm_pose[0, :3]
+    toward = palm / np.linalg.norm(palm)
+    n, d = -toward, 0.5 * (0.05 + np.linalg.norm(palm))  # n . x + d = 0 between the two
+    assert np.all(points @ n + d > 0) and palm @ n + d < 0
+    for kw in ({"table": (*n, d)}, {"obstacles": np.vstack([points, palm[None, :]])}):
+        r = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=30, **kw)
+        assert len(r) <= 1
+        if len(r):
+            assert sorted(r.contacts[0]) != sorted(free_grasp.contacts[0]), kw
+            assert np.linalg.norm(r.palm_pose[0, :3] - palm) > 0.01, kw
+            if "table" in kw:
+                assert r.palm_pose[0, :3] @ n + d > 0
 
 
 def test_load_reports_the_table_and_the_object_at_full_resolution(tmp_path):
