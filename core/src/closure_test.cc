@@ -157,7 +157,6 @@ BasisCertificate SufficientClosureTest::Certify(const WrenchMatrix& wrenches,
   unsigned separating = 0x3F;
   Wrench others[3];
   int count = 0;
-  double scale = 0.0;
   for (Eigen::Index j = 0; j < wrenches.cols(); ++j) {
     if (std::find(basis_columns.begin(), basis_columns.end(), j) != basis_columns.end()) continue;
     const Wrench beta = inverse_ * wrenches.col(j);
@@ -169,7 +168,6 @@ BasisCertificate SufficientClosureTest::Certify(const WrenchMatrix& wrenches,
       if (!(beta(i) > floor)) separating &= ~(1u << i);
     if (count < 3) others[count] = beta / largest;
     ++count;
-    scale = std::max(scale, largest);
   }
   if (separating) return BasisCertificate::kDoesNotClose;
   if (!complete || count < 2 || count > 3) return BasisCertificate::kUnknown;
