@@ -17,6 +17,16 @@ namespace {
 // Rounds of a placement from an approach start, at most: a start that has not reached by then
 // is left for the next.
 constexpr int kApproachRounds = 15;
+// A palm-first placement that reaches its contacts with a link against the object tries these
+// palm moves (Nudges): back-offs, sideways shifts (input units: metres) and turns (radians).
+// Most of a palm-first search's misses reach every contact with a link within the clearance
+// (the mug: 524 of 708). With the 13 moves, `fcgrasp bench hand` placed 30 grasps free-floating
+// instead of 21 (4 objects with 5 within 1 s instead of 2; first grasp, median 0.151 s instead of
+// 0.187) and 11 on the table instead of 9 (5 objects with one instead of 4). Reseeding the
+// fingers (Unfold) at every move as well placed 28 and took the median to 0.289 s.
+constexpr double kNudgeBackOffs[] = {0.004, 0.008, 0.012};
+constexpr double kNudgeShift = 0.005;
+constexpr double kNudgeTurn = 0.15;
 
 // The rigid motion T minimising sum |T a_i - b_i|^2 (Kabsch 1976; Umeyama 1991 without scale).
 Eigen::Isometry3d Kabsch(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
@@ -202,6 +212,63 @@ std::optional<Collision> Unfold(const HandModel& hand, const Eigen::Matrix3Xd& g
   return std::nullopt;
 }
 
+// Palm moves that may free a placement whose links touch the object: the palm backed off from
+// the contacts, shifted across, or turned about the contacts' centre, each small enough that
+// the fingers still reach (the placement's rounds then refit the palm from there).
+std::vector<Eigen::Isometry3d> Nudges(const HandModel& hand, const Eigen::Isometry3d& palm,
+                                      const Eigen::Matrix3Xd& goal) {
+  const Eigen::Vector3d toward = palm.linear() * MidTips(hand).rowwise().mean().normalized();
+  const Eigen::Vector3d side = toward.unitOrthogonal(), up = toward.cross(side);
+  const Eigen::Vector3d centre = goal.rowwise().mean();
+  std::vector<Eigen::Isometry3d> out;
+  auto moved = [&](const Eigen::Vector3d& by) {
+    Eigen::Isometry3d p = palm;
+    p.translation() += by;
+    out.push_back(p);
+  };
+  auto turned = [&](const Eigen::Vector3d& axis, double angle) {
+    const Eigen::Isometry3d turn =
+        Eigen::Translation3d(centre) * Eigen::AngleAxisd(angle, axis) * Eigen::Translation3d(-centre);
+    out.push_back(turn * palm);
+  };
+  for (const double d : kNudgeBackOffs) moved(-d * toward);
+  for (const double d : {-kNudgeShift, kNudgeShift}) {
+    moved(d * side);
+    moved(d * up);
+  }
+  for (const double a : {-kNudgeTurn, kNudgeTurn}) {
+    turned(side, a);
+    turned(up, a);
+    turned(toward, a);
+  }
+  return out;
+}
+
+// A placement `stuck` that reaches its targets with a link against the object, placed again
+// from each of its palm's Nudges until one reaches them free of collisions (FirstCollision
+// alone: no finger is reseeded here, which would cost Unfold's IK for every nudge). nullopt
+// when none does or `out_of_time` says stop. `targets` by contact, `goal` by finger.
+template <typename OutOfTime>
+std::optional<Attempt> Nudged(const HandModel& hand, const HandPlacement& stuck,
+                              const Eigen::Matrix3Xd& targets, const Eigen::Matrix3Xd& goal,
+                              const Eigen::Matrix3Xd& obstacles, const PlacementOptions& o,
+                              const OutOfTime& out_of_time) {
+  const int n = static_cast<int>(stuck.finger.size());
+  std::vector<int> order(static_cast<size_t>(n));  // finger f on contact order[f]
+  for (int c = 0; c < n; ++c) order[static_cast<size_t>(stuck.finger[static_cast<size_t>(c)])] = c;
+  PlacementOptions local = o;
+  local.rounds = std::min(o.rounds, kApproachRounds);
+  for (const Eigen::Isometry3d& palm : Nudges(hand, stuck.palm, goal)) {
+    if (out_of_time()) break;
+    Attempt b = Place(hand, targets, order, local, palm, stuck.joints);
+    if (b.done && !FirstCollision(hand, b.placement, obstacles, o.collision) &&
+        !Unfold(hand, goal, obstacles, o, &b.placement)) {
+      return b;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matrix3Xd& points,
@@ -254,7 +321,12 @@ std::optional<HandPlacement> PlaceHand(const HandModel& hand, const Eigen::Matri
     for (int c = 0; c < n; ++c) goal.col(a.placement.finger[static_cast<size_t>(c)]) = targets.col(c);
     if (const std::optional<Collision> c = Unfold(hand, goal, obstacles, o, &a.placement)) {
       last_collision = c->what;
-      return std::nullopt;
+      // From a palm-first start only: the contact-first search tries up to 24 assignments and
+      // 216 approaches per grasp, where nudging each one cost more than it found.
+      if (!o.start) return std::nullopt;
+      std::optional<Attempt> freed = Nudged(hand, a.placement, targets, goal, obstacles, o, out_of_time);
+      if (!freed) return std::nullopt;
+      a = std::move(*freed);
     }
     if (o.pre_grasp_standoff) {
       ++cleared;

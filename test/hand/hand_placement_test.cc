@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include "fcgrasp/builtin_objects.h"
@@ -117,6 +118,48 @@ TEST(PlaceHand, StartsFromAGivenPalmAndAssignment) {
   o.start->order = {0, 1, 2, 3};
   o.start->joints = {Eigen::VectorXd::Zero(2)};
   EXPECT_THROW(PlaceHand(hand, m.points, m.normals, o), std::invalid_argument);
+}
+
+// A palm-first start whose palm comes within the clearance of the object (a point 1 mm off the
+// palm's face, towards the fingers' tips): no finger's other posture moves the palm, so the
+// placement is found by moving the palm off the point (the nudges), its tips still on their
+// contacts, free of collisions, and its palm within 2 cm of the start.
+TEST(PlaceHand, MovesAPalmFirstStartOffTheObject) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const HandMade m = HandMadeContacts(hand, false);
+  std::vector<Eigen::VectorXd> joints;
+  Eigen::Vector3d tips = Eigen::Vector3d::Zero();
+  for (int f = 0; f < 4; ++f) {
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    joints.push_back(finger.lower + 0.35 * (finger.upper - finger.lower));
+    tips += hand.TipCentre(f, joints.back()) / 4;
+  }
+  const std::vector<LinkBox> boxes = hand.Boxes(joints);
+  const auto palm_box = std::find_if(boxes.begin(), boxes.end(), [](const LinkBox& b) { return b.finger < 0; });
+  ASSERT_NE(palm_box, boxes.end());
+  // Where the ray from the palm box's centre towards the tips leaves the box, 1 mm further.
+  const Eigen::Vector3d d = palm_box->pose.linear().transpose() * (tips - palm_box->pose.translation()).normalized();
+  double leave = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d(a)) > 1e-9) leave = std::min(leave, 0.5 * palm_box->size(a) / std::abs(d(a)));
+  }
+  const Eigen::Matrix3Xd obstacle = m.palm * palm_box->pose * ((leave + 0.001) * d);
+  PlacementOptions o;
+  o.start.emplace();
+  o.start->palm = m.palm;
+  o.start->order = {0, 1, 2, 3};
+  o.start->joints = joints;
+  HandPlacement stuck;
+  stuck.palm = m.palm;
+  stuck.joints = joints;
+  stuck.finger = {0, 1, 2, 3};
+  ASSERT_THAT(FindCollision(hand, stuck, obstacle, o.collision), ::testing::HasSubstr("palm"));
+  const std::optional<HandPlacement> p = PlaceHand(hand, m.points, m.normals, o, &obstacle);
+  ASSERT_TRUE(p.has_value());
+  ExpectTouches(hand, *p, m.points, m.normals, 1e-3);
+  EXPECT_EQ(FindCollision(hand, *p, obstacle, o.collision), "");
+  EXPECT_GT((p->palm.translation() - m.palm.translation()).norm(), 1e-3);
+  EXPECT_LT((p->palm.translation() - m.palm.translation()).norm(), 0.02);
 }
 
 TEST(PlaceHand, RefusesContactsNoHandSpans) {

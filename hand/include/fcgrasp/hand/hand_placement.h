@@ -61,7 +61,8 @@ struct PlacementOptions {
   /// and start when one has none.
   std::optional<double> pre_grasp_standoff;
   /// When set, the placement tries that start alone (PlacementStart), instead of every
-  /// assignment and approach.
+  /// assignment and approach; when it reaches the contacts with a link against the object, it
+  /// tries again from 13 small moves of its palm (backed off, shifted, turned) before it gives up.
   std::optional<PlacementStart> start;
   /// When set, no assignment or approach is tried past it (the placement then has none, and
   /// says that the time ran out): a search's time limit holds within one placement, which
