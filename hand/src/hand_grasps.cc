@@ -105,13 +105,25 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   const std::uint8_t every_finger = static_cast<std::uint8_t>((1u << fingers) - 1);
   std::vector<Eigen::VectorXd> joints;
   std::mt19937_64 seeds(options.seed ^ 0x70616C6D66697273ull);  // "palmfirs"
-  for (size_t k = 0; k < palms.size() && static_cast<int>(search->kept->size()) < wanted; ++k) {
+  // The sampled palms in their order, each palm that placed a grasp followed at once by its
+  // neighbours (NeighbourPalms): a palm near one that reached a grasp often reaches another.
+  std::vector<Eigen::Isometry3d> near;
+  const Eigen::Vector3d centre = obstacle.rowwise().mean();
+  size_t sampled = 0;
+  while (static_cast<int>(search->kept->size()) < wanted && (!near.empty() || sampled < palms.size())) {
     if (elapsed() > limit) {
       search->out->out_of_time = true;
       break;
     }
+    Eigen::Isometry3d palm;
+    if (near.empty()) {
+      palm = palms[sampled++];
+    } else {
+      palm = near.back();
+      near.pop_back();
+    }
     ++search->out->palms;
-    const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palms[k], object);
+    const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palm, object);
     per_palm.region.clear();
     per_palm.finger_regions.assign(fingers, {});
     std::uint8_t reaching = 0;
@@ -134,14 +146,16 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
       Eigen::Matrix3Xd points, normals;
       ContactsOf(object, grasp, &points, &normals);
       // Contact f is finger f's (finger_regions), from the map's posture for it.
-      if (!internal::MapPostures(hand, map, palms[k], points, normals, &joints)) continue;
+      if (!internal::MapPostures(hand, map, palm, points, normals, &joints)) continue;
       PlacementOptions from_palm = search->placement;
       from_palm.start.emplace();
-      from_palm.start->palm = palms[k];
+      from_palm.start->palm = palm;
       from_palm.start->order.resize(fingers);
       std::iota(from_palm.start->order.begin(), from_palm.start->order.end(), 0);
       from_palm.start->joints = joints;
-      search->Try(grasp, from_palm);
+      if (search->Try(grasp, from_palm)) {
+        for (const Eigen::Isometry3d& p : internal::NeighbourPalms(palm, centre)) near.push_back(p);
+      }
     }
     last = std::move(planned);
   }

@@ -19,6 +19,8 @@ constexpr double kFacing = -0.3;
 // Over a table, the lowest approach kept: slightly below horizontal (sin -10 degrees), so that a
 // palm beside a low object still counts.
 constexpr double kLowestApproach = -0.17;
+// The turn between a palm that placed a grasp and each of its neighbours (NeighbourPalms).
+constexpr double kNeighbourTurn = 0.2;
 
 }  // namespace
 
@@ -87,6 +89,20 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
   std::mt19937_64 gen(seed);
   for (size_t i = poses.size(); i > 1; --i) std::swap(poses[i - 1], poses[gen() % i]);
   return poses;
+}
+
+std::vector<Eigen::Isometry3d> NeighbourPalms(const Eigen::Isometry3d& palm,
+                                              const Eigen::Vector3d& centre) {
+  const Eigen::Vector3d approach = (palm.translation() - centre).normalized();
+  const Eigen::Vector3d across = approach.unitOrthogonal(), other = approach.cross(across);
+  std::vector<Eigen::Isometry3d> out;
+  for (const Eigen::Vector3d& axis : {across, other, approach}) {
+    for (const double angle : {-kNeighbourTurn, kNeighbourTurn}) {
+      out.push_back(Eigen::Translation3d(centre) * Eigen::AngleAxisd(angle, axis) *
+                    Eigen::Translation3d(-centre) * palm);
+    }
+  }
+  return out;
 }
 
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,

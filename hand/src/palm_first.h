@@ -26,6 +26,12 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
                                          const std::optional<Eigen::Vector4d>& table,
                                          std::uint64_t seed);
 
+/// Palms near `palm` (kNeighbourTurn = 0.2 rad either way about two axes through `centre`
+/// across the palm's approach, and about the approach itself), in a fixed order: where the
+/// palm-first search looks next after `palm` placed a grasp.
+std::vector<Eigen::Isometry3d> NeighbourPalms(const Eigen::Isometry3d& palm,
+                                              const Eigen::Vector3d& centre);
+
 /// Per point of `object`: bit f set when finger f's tip, its sphere touching the point from
 /// outside (its centre at p + r n), lies in the map's reach from `palm`, and the point's normal
 /// does not face away from the palm.

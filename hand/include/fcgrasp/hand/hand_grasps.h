@@ -8,7 +8,10 @@
 // placed from that palm, each finger from the map's posture (PlacementOptions::start). Most
 // force-closure sets of an object are out of any hand's reach: on the YCB meshes (fcgrasp bench
 // hand) the contact-first search alone placed no grasp within 1 s on any of the 10, the palm-first
-// one places grasps on 8 of them (free-floating, at ebf1883).
+// one places grasps on 8 of them (free-floating, at ebf1883). A palm that placed a grasp is
+// followed at once by the six palms beside it (turned 0.2 rad about the object's centre): in
+// the same bench, 37 grasps free-floating instead of 30 (7 objects with 5 within 1 s instead of
+// 4) and 17 on a table instead of 11 (3 objects with 5 instead of 1).
 //
 // Then contacts first, for the rest of the time: the planner's grasps come in the order of their
 // search streams (the first N of a request for 2N are the N of a request for N), so the search
