@@ -123,7 +123,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
       near.pop_back();
     }
     ++search->out->palms;
-    const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palm, object);
+    const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palm, object, placement.collision.table);
     per_palm.region.clear();
     per_palm.finger_regions.assign(fingers, {});
     std::uint8_t reaching = 0;

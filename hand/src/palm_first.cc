@@ -106,7 +106,8 @@ std::vector<Eigen::Isometry3d> NeighbourPalms(const Eigen::Isometry3d& palm,
 }
 
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
-                                    const Eigen::Isometry3d& palm, const ObjectModel& object) {
+                                    const Eigen::Isometry3d& palm, const ObjectModel& object,
+                                    const std::optional<Eigen::Vector4d>& table) {
   const Eigen::Isometry3d to_palm = palm.inverse();
   const Eigen::Vector3d origin = palm.translation();
   const int n = static_cast<int>(hand.fingers().size());
@@ -117,7 +118,9 @@ std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap
     if (normal.dot(to) < kFacing * to.norm()) continue;
     const Eigen::Vector3d local_normal = to_palm.linear() * normal;
     for (int f = 0; f < n; ++f) {
-      const Eigen::Vector3d target = p + hand.fingers()[static_cast<size_t>(f)].tip_radius * normal;
+      const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
+      const Eigen::Vector3d target = p + r * normal;
+      if (table && table->head<3>().dot(target) + (*table)(3) < r) continue;
       if (map.Reaches(f, to_palm * target, local_normal))
         mask[static_cast<size_t>(i)] |= std::uint8_t(1u << f);
     }

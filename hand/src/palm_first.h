@@ -33,10 +33,12 @@ std::vector<Eigen::Isometry3d> NeighbourPalms(const Eigen::Isometry3d& palm,
                                               const Eigen::Vector3d& centre);
 
 /// Per point of `object`: bit f set when finger f's tip, its sphere touching the point from
-/// outside (its centre at p + r n), lies in the map's reach from `palm`, and the point's normal
-/// does not face away from the palm.
+/// outside (its centre at p + r n), lies in the map's reach from `palm`, the point's normal
+/// does not face away from the palm, and, over a `table` (n . x + d = 0), the sphere stays
+/// above it (its centre at least r over the plane, as FirstCollision asks).
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
-                                    const Eigen::Isometry3d& palm, const ObjectModel& object);
+                                    const Eigen::Isometry3d& palm, const ObjectModel& object,
+                                    const std::optional<Eigen::Vector4d>& table);
 
 /// Each finger's map posture (ReachabilityMap::Posture) for contact f, its sphere touching
 /// `points`.col(f) from outside along `normals`.col(f), from `palm`; false when the map has none

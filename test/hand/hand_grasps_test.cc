@@ -12,6 +12,8 @@
 
 #include "fcgrasp/builtin_objects.h"
 #include "fcgrasp/hand/hand_collision.h"
+#include "fcgrasp/hand/reachability.h"
+#include "palm_first.h"
 
 namespace fcgrasp::hand {
 namespace {
@@ -50,6 +52,54 @@ TEST(PlanHandGrasps, LooksBesideAPalmThatPlacedAGrasp) {
   }
   EXPECT_EQ(distinct.size(), 5u);
   EXPECT_LE(out.palms, 300);
+}
+
+// The palms beside one that placed a grasp: six, each as far from the object's centre, each
+// turned 0.2 rad from it, no two alike.
+TEST(PalmFirst, NeighbourPalmsTurnAboutTheCentre) {
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  palm.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  palm.translation() = Eigen::Vector3d(0.1, 0.02, 0.05);
+  const Eigen::Vector3d centre(0.01, -0.01, 0.0);
+  const std::vector<Eigen::Isometry3d> near = internal::NeighbourPalms(palm, centre);
+  ASSERT_EQ(near.size(), 6u);
+  for (size_t a = 0; a < near.size(); ++a) {
+    EXPECT_NEAR((near[a].translation() - centre).norm(), (palm.translation() - centre).norm(), 1e-12);
+    EXPECT_NEAR(Eigen::AngleAxisd(near[a].linear() * palm.linear().transpose()).angle(), 0.2, 1e-9);
+    for (size_t b = a + 1; b < near.size(); ++b) {
+      EXPECT_FALSE(near[a].isApprox(near[b], 1e-6)) << a << " and " << b;
+    }
+  }
+}
+
+// Over a table, no finger is offered a point where its tip sphere would go below the table
+// (FirstCollision would refuse it): the box resting on the table, from a palm beside it, keeps
+// only points whose tip centre stands a radius above the plane; without the table, some of the
+// bottom's reachable points are offered.
+TEST(PalmFirst, ReachMaskKeepsTheTipsAboveTheTable) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ObjectModel box = MakeBox();
+  const ReachabilityMap map(hand);
+  const Eigen::Vector4d table(0, 0, 1, 0.02);  // the box's bottom face, z = -0.02
+  int below = 0, dropped = 0;
+  for (const Eigen::Isometry3d& palm : internal::PalmPoses(hand, box.points(), 0.002, table, 1)) {
+    const std::vector<std::uint8_t> free = internal::ReachMask(hand, map, palm, box, std::nullopt);
+    const std::vector<std::uint8_t> over = internal::ReachMask(hand, map, palm, box, table);
+    for (int i = 0; i < box.size(); ++i) {
+      for (int f = 0; f < 4; ++f) {
+        const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
+        const double height = table.head<3>().dot(box.points().col(i) + r * box.normals().col(i)) + table(3);
+        const bool offered = over[static_cast<size_t>(i)] >> f & 1u;
+        const bool reached = free[static_cast<size_t>(i)] >> f & 1u;
+        EXPECT_EQ(offered, reached && height >= r) << "point " << i << ", finger " << f;
+        below += offered && height < r;
+        dropped += reached && !offered;
+      }
+    }
+    if (dropped > 0) break;
+  }
+  EXPECT_EQ(below, 0);
+  EXPECT_GT(dropped, 0);
 }
 
 }  // namespace

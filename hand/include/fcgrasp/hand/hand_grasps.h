@@ -11,7 +11,9 @@
 // one places grasps on 8 of them (free-floating, at ebf1883). A palm that placed a grasp is
 // followed at once by the six palms beside it (turned 0.2 rad about the object's centre): in
 // the same bench, 37 grasps free-floating instead of 30 (7 objects with 5 within 1 s instead of
-// 4) and 17 on a table instead of 11 (3 objects with 5 instead of 1).
+// 4) and 17 on a table instead of 11 (3 objects with 5 instead of 1). Over a table, no finger is
+// offered a point where its tip sphere would go below it: 7 objects with a grasp on the table
+// instead of 5 (18 grasps instead of 17).
 //
 // Then contacts first, for the rest of the time: the planner's grasps come in the order of their
 // search streams (the first N of a request for 2N are the N of a request for N), so the search
