@@ -20,6 +20,7 @@ add_library(fcgrasp_pcl STATIC
   src/plane_removal.cc
   src/ransac_fit.cc
   src/sensor_view.cc
+  src/surface_smoothing.cc
   src/export.cc
   src/load_surface.cc
   src/mesh.cc

@@ -123,7 +123,13 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
   const int n = static_cast<int>(pts.cols());
   report.object_points = n;
   if (n == 0) Fail("no points with a valid normal are left");
-  if (o.keep_object_points) out.object_points = pts;
+  if (o.keep_object_points && evidence.estimated) {
+    // A sensor's cloud: the hand meets the surface, not its noise (surface_smoothing.cc).
+    stages.Begin("smoothing", "smoothing the hand's obstacle");
+    out.object_points = internal::SmoothSurface(pts, o.threads);
+  } else if (o.keep_object_points) {
+    out.object_points = pts;
+  }
   out.torque_reference = pts.rowwise().mean();
   out.torque_scale = (pts.colwise() - out.torque_reference).colwise().norm().maxCoeff();
   if (!(out.torque_scale > 0)) Fail("all ", n, " points coincide: an object needs extent");

@@ -43,6 +43,15 @@ double MedianSpacing(const Eigen::Matrix3Xd& p, const std::vector<int>& idx);
 int KeepCluster(const Eigen::Matrix3Xd& p, const PipelineOptions& o, double tolerance,
                 std::vector<int>* idx);
 
+// surface_smoothing.cc
+
+/// Neighbours of each point in SmoothSurface's plane fits.
+constexpr int kSmoothingNeighbours = 30;
+
+/// `points` each moved onto the plane fitted through its kSmoothingNeighbours nearest (a
+/// hand's obstacle without the sensor's noise); a point whose neighbours span no plane stays.
+Eigen::Matrix3Xd SmoothSurface(const Eigen::Matrix3Xd& points, int threads);
+
 // outlier_removal.cc
 
 /// Statistical outlier removal (o.outlier_neighbours, o.outlier_stddev); returns how many went.

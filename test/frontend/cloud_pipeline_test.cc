@@ -372,6 +372,32 @@ TEST(PrepareObject, FlatFractionDropsTheEdgesOfACube) {
   }
 }
 
+// A hand's obstacle (keep_object_points) from a sensor's cloud is its surface without the
+// noise: on a 5 cm sphere with 1 mm of noise, each point moved onto its neighbours' plane lies
+// less than half as far from the sphere (rms), and no further inside than the planes' own
+// curvature bias allows. A mesh's vertices are kept as they are.
+TEST(PrepareObject, TheHandsObstacleIsTheSurfaceWithoutItsNoise) {
+  const Eigen::Vector3d c(0.3, -0.2, 1.0);
+  const Eigen::Matrix3Xd noisy = SpherePoints(4000, 0.05, c, 0.001);
+  PipelineOptions o;
+  o.keep_object_points = true;
+  const PreparedObject r = PrepareObject(Cloud(noisy), o);
+  ASSERT_GT(r.object_points.cols(), 3500);  // less the outliers removed
+  auto rms = [&](const Eigen::Matrix3Xd& p) {
+    return std::sqrt(((p.colwise() - c).colwise().norm().array() - 0.05).square().mean());
+  };
+  const double raw = rms(noisy), smoothed = rms(r.object_points);
+  EXPECT_GT(raw, 0.0009);
+  EXPECT_LT(smoothed, 0.5 * raw) << "raw " << raw << ", smoothed " << smoothed;
+  const double mean_radius = (r.object_points.colwise() - c).colwise().norm().mean();
+  EXPECT_GT(mean_radius, 0.05 - 0.0006);
+  Surface mesh;
+  mesh.points.resize(3, 4);
+  mesh.points << 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1;
+  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 3, 2}};
+  EXPECT_EQ(PrepareObject(mesh, o).object_points, mesh.points);
+}
+
 TEST(PrepareObject, MeshFacesGiveOutwardNormals) {
   // A tetrahedron with one face wound the wrong way.
   Surface s;

@@ -243,8 +243,10 @@ struct PreparedObject {
   Eigen::Vector3d torque_reference = Eigen::Vector3d::Zero();
   double torque_scale = 1.0;
   /// The whole object at full resolution (seen and predicted points, before the crop and the
-  /// downsampling): what a hand placed on the planner's points must not collide with. Empty
-  /// unless PipelineOptions::keep_object_points.
+  /// downsampling): what a hand placed on the planner's points must not collide with. With
+  /// estimated normals (a sensor's cloud) each point is moved onto the plane through its 30
+  /// nearest, so that the hand meets the surface rather than the sensor's noise. Empty unless
+  /// PipelineOptions::keep_object_points.
   Eigen::Matrix3Xd object_points;
   PipelineReport report;
 };

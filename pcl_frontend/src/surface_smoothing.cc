@@ -1,0 +1,60 @@
+// The object's surface without the sensor's noise, for a hand's collision checks: each point
+// moved along its neighbourhood's normal onto the plane fitted through its kSmoothingNeighbours
+// nearest points (moving least squares of degree 1, as PCL's MovingLeastSquares projects with
+// polynomial order 1).
+//
+// A hand placed on a sensor's cloud meets its noise: a tip sphere that touches the surface has
+// the points the noise lifted above it inside, and a distal link that stands a few millimetres
+// off it has some in its box. On the hand bench's single views (1 mm of depth noise), every
+// placement but one collided so (1 of 24 views with a hand grasp); against the points moved onto
+// their planes, 7 of 24. PCL's own MovingLeastSquares lives in libpcl_surface, which would load
+// with the tool (the search and octree libraries behind it: cloud_pipeline.cc's start-up note);
+// the degree-1 projection is a few lines over the k-d tree the stages already use. On a curved
+// surface the plane through the neighbours' centroid lies inside the surface by about
+// rho^2 / (4 R) (neighbourhood radius rho, curvature radius R): 0.1 mm on the YCB apple's views,
+// 0.5 mm on a 1 cm handle.
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <vector>
+
+#include "parallel_for.h"
+#include "pcl_cloud.h"
+#include "stages.h"
+
+namespace fcgrasp::frontend::internal {
+
+Eigen::Matrix3Xd SmoothSurface(const Eigen::Matrix3Xd& points, int threads) {
+  const int n = static_cast<int>(points.cols());
+  Eigen::Matrix3Xd out = points;
+  const int k = std::min(kSmoothingNeighbours, n);
+  if (k < 3) return out;
+  const Cloud::Ptr cloud = ToCloud(points);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  ParallelFor(n, threads, [&](int begin, int end) {
+    pcl::Indices nb;
+    std::vector<float> d2;
+    for (int i = begin; i < end; ++i) {
+      if (tree.nearestKSearch((*cloud)[i], k, nb, d2) < 3) continue;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto j : nb) c += points.col(j);
+      c /= static_cast<double>(nb.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const auto j : nb) {
+        const Eigen::Vector3d d = points.col(j) - c;
+        cov += d * d.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(cov);
+      // A neighbourhood that is no surface (a line, a point) has no normal to move along.
+      if (!(eig.eigenvalues()(1) > 0)) continue;
+      const Eigen::Vector3d normal = eig.eigenvectors().col(0);
+      out.col(i) -= (points.col(i) - c).dot(normal) * normal;
+    }
+  });
+  return out;
+}
+
+}  // namespace fcgrasp::frontend::internal
