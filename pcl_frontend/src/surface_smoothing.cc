@@ -7,9 +7,10 @@
 // the points the noise lifted above it inside, and a distal link that stands a few millimetres
 // off it has some in its box. On the hand bench's single views (1 mm of depth noise), every
 // placement but one collided so (1 of 24 views with a hand grasp); against the points moved onto
-// their planes, 7 of 24. PCL's own MovingLeastSquares lives in libpcl_surface, which would load
-// with the tool (the search and octree libraries behind it: cloud_pipeline.cc's start-up note);
-// the degree-1 projection is a few lines over the k-d tree the stages already use. On a curved
+// their planes, 7 of 24. PCL's own MovingLeastSquares lives in libpcl_surface, which needs
+// libpcl_search and libpcl_octree as well, libraries the pipeline plugin does not load today
+// (pcl_frontend/CMakeLists.txt: such libraries cost 80-120 ms of symbol relocations at every
+// start); the degree-1 projection is a few lines over the k-d tree the stages already use. On a curved
 // surface the plane through the neighbours' centroid lies inside the surface by about
 // rho^2 / (4 R) (neighbourhood radius rho, curvature radius R): 0.1 mm on the YCB apple's views,
 // 0.5 mm on a 1 cm handle.
