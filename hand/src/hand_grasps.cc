@@ -33,6 +33,9 @@ std::string KindOf(const std::string& why) {
 constexpr long kPalmIterations = 300;
 // Grasps asked of the planner per palm: a few, since the hand may reach one and not another.
 constexpr int kPalmGrasps = 3;
+// Rounds of sampled palms at most, each the last one's lattice turned at random, before the
+// contact-first search takes the time left.
+constexpr int kPalmRounds = 4;
 
 // The grasps' contacts, one column each.
 void ContactsOf(const ObjectModel& object, const Grasp& grasp, Eigen::Matrix3Xd* points,
@@ -91,8 +94,10 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   const size_t fingers = hand.fingers().size();
   if (fingers > 8) return last;  // a reach mask holds a bit per finger
   const ReachabilityMap map(hand);
-  const std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(
+  std::mt19937_64 turns(options.seed ^ 0x7475726E73ull);  // "turns"
+  std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(
       hand, obstacle, placement.collision.clearance, placement.collision.table, options.seed);
+  search->out->palm_rounds = 1;
   std::vector<int> all;  // the points contacts may use
   if (options.region.empty()) {
     all.resize(static_cast<size_t>(object.size()));
@@ -110,10 +115,19 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   std::vector<Eigen::Isometry3d> near;
   const Eigen::Vector3d centre = obstacle.rowwise().mean();
   size_t sampled = 0;
-  while (static_cast<int>(search->kept->size()) < wanted && (!near.empty() || sampled < palms.size())) {
+  while (static_cast<int>(search->kept->size()) < wanted) {
     if (elapsed() > limit) {
       search->out->out_of_time = true;
       break;
+    }
+    if (near.empty() && sampled == palms.size()) {
+      // Every sampled palm tried: the same lattice turned at random, for up to kPalmRounds.
+      if (search->out->palm_rounds == kPalmRounds || palms.empty()) break;
+      ++search->out->palm_rounds;
+      palms = internal::PalmPoses(hand, obstacle, placement.collision.clearance,
+                                  placement.collision.table, turns(), internal::RandomTurn(turns));
+      sampled = 0;
+      continue;
     }
     Eigen::Isometry3d palm;
     if (near.empty()) {

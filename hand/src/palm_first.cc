@@ -24,10 +24,19 @@ constexpr double kNeighbourTurn = 0.2;
 
 }  // namespace
 
+Eigen::Matrix3d RandomTurn(std::mt19937_64& gen) {
+  // Uniform in [0, 1) from the top 53 bits: the same on every standard library.
+  const auto uniform = [&gen] { return static_cast<double>(gen() >> 11) * 0x1.0p-53; };
+  const double u1 = uniform(), u2 = 2 * kPi * uniform(), u3 = 2 * kPi * uniform();
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  return Eigen::Quaterniond(b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3))
+      .toRotationMatrix();
+}
+
 std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Matrix3Xd& obstacle,
                                          double clearance,
                                          const std::optional<Eigen::Vector4d>& table,
-                                         std::uint64_t seed) {
+                                         std::uint64_t seed, const Eigen::Matrix3d& turn) {
   std::vector<Eigen::Isometry3d> poses;
   if (obstacle.cols() == 0) return poses;
   const int n = static_cast<int>(hand.fingers().size());
@@ -65,7 +74,7 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
   for (int k = 0; k < kDirections; ++k) {
     const double z = 1.0 - 2.0 * (k + 0.5) / kDirections;
     const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const Eigen::Vector3d a(rho * std::cos(golden * k), rho * std::sin(golden * k), z);
+    const Eigen::Vector3d a = turn * Eigen::Vector3d(rho * std::cos(golden * k), rho * std::sin(golden * k), z);
     // From under the table's plane: the palm would pass under the object's support.
     if (table && a.dot(table->head<3>()) < kLowestApproach) continue;
     const double reach = ((a.transpose() * obstacle).array() - a.dot(centre)).maxCoeff();

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "fcgrasp/hand/hand_model.h"
@@ -21,10 +22,15 @@ namespace fcgrasp::hand::internal {
 /// palms that come from no lower than about horizontal, with the palm's own boxes (at mid-limit
 /// postures) `clearance` above the table: on the hand bench's table, 144 of the banana's and the
 /// bleach bottle's misses were a palm below it. In an order shuffled by `seed`.
+/// `turn` turns the lattice of directions (identity: the lattice as it is).
 std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Matrix3Xd& obstacle,
                                          double clearance,
                                          const std::optional<Eigen::Vector4d>& table,
-                                         std::uint64_t seed);
+                                         std::uint64_t seed,
+                                         const Eigen::Matrix3d& turn = Eigen::Matrix3d::Identity());
+
+/// A rotation drawn uniformly (Shoemake's quaternion) from `gen`.
+Eigen::Matrix3d RandomTurn(std::mt19937_64& gen);
 
 /// Palms near `palm` (kNeighbourTurn = 0.2 rad either way about two axes through `centre`
 /// across the palm's approach, and about the approach itself), in a fixed order: where the

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <random>
 #include <set>
 #include <string>
 
@@ -100,6 +101,50 @@ TEST(PalmFirst, ReachMaskKeepsTheTipsAboveTheTable) {
   }
   EXPECT_EQ(below, 0);
   EXPECT_GT(dropped, 0);
+}
+
+// A drawn turn is a rotation, the same for the same seed; PalmPoses turns its lattice of
+// approach directions by it (the same shuffle, so palm k of one is palm k of the other turned).
+TEST(PalmFirst, PalmPosesTurnTheirLattice) {
+  std::mt19937_64 a(7), b(7);
+  const Eigen::Matrix3d turn = internal::RandomTurn(a);
+  EXPECT_TRUE(turn.isApprox(internal::RandomTurn(b)));
+  EXPECT_TRUE((turn * turn.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_NEAR(turn.determinant(), 1.0, 1e-12);
+  EXPECT_FALSE(turn.isApprox(internal::RandomTurn(a), 1e-3));
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ObjectModel box = MakeBox();
+  const Eigen::Vector3d centre = box.points().rowwise().mean();
+  const auto plain = internal::PalmPoses(hand, box.points(), 0.002, std::nullopt, 3);
+  const auto turned = internal::PalmPoses(hand, box.points(), 0.002, std::nullopt, 3, turn);
+  ASSERT_EQ(plain.size(), turned.size());
+  ASSERT_FALSE(plain.empty());
+  for (size_t k = 0; k < plain.size(); ++k) {
+    const Eigen::Vector3d from = (plain[k].translation() - centre).normalized();
+    const Eigen::Vector3d to = (turned[k].translation() - centre).normalized();
+    ASSERT_LT((turn * from - to).norm(), 1e-9) << "palm " << k;
+  }
+}
+
+// Over a table, once every sampled palm has been tried the search turns the lattice and samples
+// it again, up to 4 rounds: a 20 x 20 x 1 cm plate lying on a table, whose palms rarely reach
+// both faces, runs through all 4 before the contact-first search.
+TEST(PlanHandGrasps, TurnsThePalmLatticeWhenItRunsOut) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ObjectModel plate = MakeBox(Eigen::Vector3d(0.2, 0.2, 0.01));
+  PlacementOptions placement;
+  placement.collision.table = Eigen::Vector4d(0, 0, 1, 0.005);
+  SynthesisOptions so;
+  so.grasps = 1;
+  so.seed = 1;
+  so.time_limit_s = 5;  // the 4 rounds take about 0.4 s; the contact-first search has the rest
+  const HandGrasps out = PlanHandGrasps(plate, so, hand, placement);
+  const size_t lattice = internal::PalmPoses(hand, plate.points(), placement.collision.clearance,
+                                             placement.collision.table, 1).size();
+  std::cout << "the plate on a table: " << out.placements.size() << " placed, " << out.palms
+            << " palms in " << out.palm_rounds << " rounds (a lattice holds " << lattice << ")\n";
+  EXPECT_EQ(out.palm_rounds, 4);
+  EXPECT_GT(static_cast<size_t>(out.palms), 3 * lattice);
 }
 
 }  // namespace

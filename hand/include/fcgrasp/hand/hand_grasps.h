@@ -13,9 +13,12 @@
 // the same bench, 37 grasps free-floating instead of 30 (7 objects with 5 within 1 s instead of
 // 4) and 17 on a table instead of 11 (3 objects with 5 instead of 1). Over a table, no finger is
 // offered a point where its tip sphere would go below it: 7 objects with a grasp on the table
-// instead of 5 (18 grasps instead of 17).
+// instead of 5 (18 grasps instead of 17). When every sampled palm has been tried, the lattice is
+// turned at random and sampled again, up to 4 rounds (over a table one round holds about 250
+// palms, tried within the second on most of the meshes): 23 grasps on a table instead of 18,
+// and 10 of the 24 single views with a hand grasp instead of 7.
 //
-// Then contacts first, for the rest of the time: the planner's grasps come in the order of their
+// Then contacts first, for the rest of the time (after the 4 rounds): the planner's grasps come in the order of their
 // search streams (the first N of a request for 2N are the N of a request for N), so the search
 // asks for more grasps as it needs them and places each new one in that order (PlaceHand, every
 // assignment and approach).
@@ -44,6 +47,9 @@ struct HandGrasps {
   /// Palm poses sampled by the palm-first search (each planned on the contacts its fingers
   /// reach) before the contact-first one.
   int palms = 0;
+  /// Rounds of the palm-first search's sampled palms: each time every one was tried, the
+  /// lattice turned at random and sampled again, up to 4 rounds.
+  int palm_rounds = 0;
   std::map<std::string, int> missed;
   /// The time limit ran out before options.grasps were placed.
   bool out_of_time = false;
