@@ -137,7 +137,11 @@ TEST(PlanHandGrasps, TurnsThePalmLatticeWhenItRunsOut) {
   SynthesisOptions so;
   so.grasps = 1;
   so.seed = 1;
-  so.time_limit_s = 5;  // the 4 rounds take about 0.4 s; the contact-first search has the rest
+  // One first-contact set per palm and per grasp: the rounds go quickly, and the contact-first
+  // search after them ends when its planner finds fewer grasps than asked, not at a time limit
+  // (the instrumented build runs this some 30 times slower).
+  so.time_limit_s = 600;
+  so.max_iterations = 1;
   const HandGrasps out = PlanHandGrasps(plate, so, hand, placement);
   const size_t lattice = internal::PalmPoses(hand, plate.points(), placement.collision.clearance,
                                              placement.collision.table, 1).size();
