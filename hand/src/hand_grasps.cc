@@ -211,6 +211,22 @@ HandGrasps PlanHandGrasps(const ObjectModel& object, SynthesisOptions options,
   out.first_s = std::numeric_limits<double>::infinity();
   std::vector<Grasp> kept;
   Search search{object, hand, with_pre_grasp, obstacle, &out, &kept, elapsed, {}};
+  // What the planner proves from the points alone (every cone in one half-space, too few usable
+  // points, a union that does not close) no palm can change: it is the answer at once, before
+  // the palm-first rounds, which would otherwise spend the time limit on it (a flat face under
+  // the instrumented build ran out of its 10 s before the planner's reason was reached).
+  SynthesisOptions probe = options;
+  probe.grasps = 1;
+  probe.max_iterations = 1;
+  probe.time_limit_s = limit;
+  SynthesisResult proved = PlanGrasps(object, probe);
+  if (proved.stop_reason == StopReason::kOneSidedForces ||
+      proved.stop_reason == StopReason::kTooFewContacts ||
+      proved.stop_reason == StopReason::kNoClosingSet) {
+    proved.stats.elapsed_ms = 1000 * elapsed();
+    out.result = std::move(proved);
+    return out;
+  }
   // Palm first, then contacts first for the time left.
   SynthesisResult last =
       PalmFirst(object, options, hand, timed, *obstacle, wanted, limit, elapsed, &search);

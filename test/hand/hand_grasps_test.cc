@@ -151,5 +151,26 @@ TEST(PlanHandGrasps, TurnsThePalmLatticeWhenItRunsOut) {
   EXPECT_GT(static_cast<size_t>(out.palms), 3 * lattice);
 }
 
+// A flat face, every cone in one half-space: the planner's proof that no grasp exists is the
+// answer, before any palm is sampled or any grasp tried.
+TEST(PlanHandGrasps, AProofThatNoGraspExistsComesFirst) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  Eigen::Matrix3Xd points(3, 400), normals(3, 400);
+  for (int i = 0; i < 400; ++i) {
+    points.col(i) = Eigen::Vector3d(0.01 * (i % 20), 0.01 * (i / 20), 0.0);
+    normals.col(i) = Eigen::Vector3d::UnitZ();
+  }
+  const ObjectModel face(points, normals);
+  SynthesisOptions so;
+  so.grasps = 1;
+  so.time_limit_s = 600;
+  const HandGrasps out = PlanHandGrasps(face, so, hand);
+  EXPECT_EQ(out.result.stop_reason, StopReason::kOneSidedForces);
+  EXPECT_TRUE(out.result.grasps.empty());
+  EXPECT_EQ(out.palms, 0);
+  EXPECT_EQ(out.tried, 0);
+  EXPECT_FALSE(out.out_of_time);
+}
+
 }  // namespace
 }  // namespace fcgrasp::hand
