@@ -1,7 +1,7 @@
 // The object's surface without the sensor's noise, for a hand's collision checks: each point
 // moved along its neighbourhood's normal onto the plane fitted through its kSmoothingNeighbours
 // nearest points (moving least squares of degree 1, as PCL's MovingLeastSquares projects with
-// polynomial order 1).
+// polynomial order 1), the plane pcl::computePointNormal fits, as the normal estimation's.
 //
 // A hand placed on a sensor's cloud meets its noise: a tip sphere that touches the surface has
 // the points the noise lifted above it inside, and a distal link that stands a few millimetres
@@ -14,9 +14,9 @@
 // surface the plane through the neighbours' centroid lies inside the surface by about
 // rho^2 / (4 R) (neighbourhood radius rho, curvature radius R): 0.1 mm on the YCB apple's views,
 // 0.5 mm on a 1 cm handle.
+#include <pcl/features/normal_3d.h>
 #include <pcl/kdtree/kdtree_flann.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <vector>
 
@@ -39,20 +39,13 @@ Eigen::Matrix3Xd SmoothSurface(const Eigen::Matrix3Xd& points, int threads) {
     std::vector<float> d2;
     for (int i = begin; i < end; ++i) {
       if (tree.nearestKSearch((*cloud)[i], k, nb, d2) < 3) continue;
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (const auto j : nb) c += points.col(j);
-      c /= static_cast<double>(nb.size());
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (const auto j : nb) {
-        const Eigen::Vector3d d = points.col(j) - c;
-        cov += d * d.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(cov);
-      // A neighbourhood that is no surface (a line, a point) has no normal to move along.
-      if (!(eig.eigenvalues()(1) > 0)) continue;
-      const Eigen::Vector3d normal = eig.eigenvectors().col(0);
-      out.col(i) -= (points.col(i) - c).dot(normal) * normal;
+      // The neighbours' plane as the normal estimation fits it (n . x + d = 0); a neighbourhood
+      // that is no surface (a line, a point) has none to move onto.
+      Eigen::Vector4f plane;
+      float curvature = 0.0f;
+      if (!pcl::computePointNormal(*cloud, nb, plane, curvature) || !plane.allFinite()) continue;
+      const Eigen::Vector3d normal = plane.head<3>().cast<double>();
+      out.col(i) -= (normal.dot(points.col(i)) + plane(3)) * normal;
     }
   });
   return out;
