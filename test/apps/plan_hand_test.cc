@@ -44,8 +44,10 @@ Eigen::Vector3d Vec(const json& v) {
 
 TEST(PlanHandTest, EveryGraspReturnedHasAFingertipOnEachContact) {
   const std::string path = ::testing::TempDir() + "/plan_hand.json";
-  // A generous limit: the instrumented build places several times slower.
-  const PlanRun r = Plan({"--object", "sphere", "--hand", kHand, "--grasps", "2", "--seed", "3",
+  // The box: its palm-first search places both in 0.16 s here (the sphere's took 11 s, most of
+  // it in palms whose reach holds no force-closure set, and ran past 300 s in the instrumented
+  // build on CI). A generous limit: the instrumented build places some 30 times slower.
+  const PlanRun r = Plan({"--object", "box", "--hand", kHand, "--grasps", "2", "--seed", "3",
                           "--time-limit", "300", "--json", path});
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_THAT(r.out, HasSubstr("hand fcgrasp_reference_hand_left: the hand reached 2 of the"));
