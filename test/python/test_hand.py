@@ -36,14 +36,16 @@ def test_the_reference_hand(hand):
 
 @pytest.fixture(scope="module")
 def free_grasp(hand):
-    """One grasp on the sphere, free-floating, with a generous limit: the instrumented build
-    places several times slower (130 s for two grasps). Planned once for the tests below."""
-    points, normals = fcgrasp.builtin_object("sphere")
+    """One grasp on the box, free-floating (the sphere's took 5 s here and 250 s in CI's
+    instrumented build, most of it in palms whose reach holds no force-closure set), with a
+    generous limit: the instrumented build places some 30 times slower. Planned once for the
+    tests below."""
+    points, normals = fcgrasp.builtin_object("box")
     return fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=300)
 
 
 def test_grasps_the_hand_reaches_touch_every_contact(hand, free_grasp):
-    points, normals = fcgrasp.builtin_object("sphere")
+    points, normals = fcgrasp.builtin_object("box")
     r = free_grasp
     assert len(r) == 1, r.message
     assert "the hand reached 1 of the" in r.hand_summary
@@ -90,15 +92,16 @@ def test_bad_urdfs_and_options_are_value_errors(hand, tmp_path):
 
 
 def test_the_table_and_the_obstacles_are_kept_clear(hand, free_grasp):
-    # A table between the sphere and the free grasp's palm, and an obstacle point at that palm:
+    # A table between the box and the free grasp's palm, and an obstacle point at that palm:
     # either way the same search must not return that grasp, and with the table a grasp it
-    # returns has its palm above the plane. (The instrumented build, several times slower, may
-    # find none within the limit; the normal build finds one in about 5 s.)
-    points, normals = fcgrasp.builtin_object("sphere")
+    # returns has its palm above the plane. (The instrumented build, some 30 times slower, may
+    # find none within the limit.)
+    points, normals = fcgrasp.builtin_object("box")
     assert len(free_grasp) == 1, free_grasp.message
     palm = free_grasp.palm_pose[0, :3]
     toward = palm / np.linalg.norm(palm)
-    n, d = -toward, 0.5 * (0.05 + np.linalg.norm(palm))  # n . x + d = 0 between the two
+    # n . x + d = 0 halfway between the box's furthest point towards the palm and the palm.
+    n, d = -toward, 0.5 * (np.max(points @ toward) + palm @ toward)
     assert np.all(points @ n + d > 0) and palm @ n + d < 0
     for kw in ({"table": (*n, d)}, {"obstacles": np.vstack([points, palm[None, :]])}):
         r = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=30, **kw)
