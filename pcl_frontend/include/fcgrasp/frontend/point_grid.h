@@ -69,10 +69,13 @@ class PointGrid {
   /// their order in the input.
   template <class F>
   void ForEachNear(const Eigen::Vector3d& q, F&& f) const {
+    // The query's cell once (three divisions, not three per cell around it): each key around it
+    // is the same fields offset by -1, 0 or 1, exactly as Key(q, dx, dy, dz) forms them.
+    const std::int64_t x = Cell(q.x()), y = Cell(q.y()), z = Cell(q.z());
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
-          const int c = Find(Key(q, dx, dy, dz));
+          const int c = Find((Field(x, dx) << 42) | (Field(y, dy) << 21) | Field(z, dz));
           if (c < 0) continue;
           for (int m = start_[static_cast<size_t>(c)]; m < start_[static_cast<size_t>(c) + 1]; ++m) {
             f(members_[static_cast<size_t>(m)]);
@@ -86,16 +89,17 @@ class PointGrid {
   // No cell has this key: its 21-bit fields would be all ones in the unused top bit too.
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 
-  // 21 bits per axis; a far coordinate is clamped before the integer conversion (whose overflow
-  // would be undefined) and wraps onto some cell, which only adds candidates.
+  // A coordinate's cell index; a far coordinate is clamped before the integer conversion (whose
+  // overflow would be undefined) and wraps onto some cell, which only adds candidates.
+  std::int64_t Cell(double x) const {
+    return static_cast<std::int64_t>(std::clamp(std::floor(x / cell_), -1e15, 1e15));
+  }
+  // One axis's 21-bit field of the key of the cell `d` beside index `i`.
+  static std::uint64_t Field(std::int64_t i, int d) {
+    return static_cast<std::uint64_t>(i + d + (1 << 20)) & 0x1fffff;
+  }
   std::uint64_t Key(const Eigen::Vector3d& q, int dx, int dy, int dz) const {
-    const auto c = [this](double x, int d) {
-      return static_cast<std::uint64_t>(
-                 static_cast<std::int64_t>(std::clamp(std::floor(x / cell_), -1e15, 1e15)) + d +
-                 (1 << 20)) &
-             0x1fffff;
-    };
-    return (c(q.x(), dx) << 42) | (c(q.y(), dy) << 21) | c(q.z(), dz);
+    return (Field(Cell(q.x()), dx) << 42) | (Field(Cell(q.y()), dy) << 21) | Field(Cell(q.z()), dz);
   }
   size_t Slot(std::uint64_t key) const {
     return static_cast<size_t>((key * 0x9e3779b97f4a7c15ull) >> 20) & mask_;
