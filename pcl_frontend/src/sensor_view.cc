@@ -60,28 +60,4 @@ SensorView::SensorView(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
   }
 }
 
-bool SensorView::Pixel(const Eigen::Vector3d& c, int* u, int* v) const {
-  if (!(c.z() > 0)) return false;
-  // In doubles first: a point nearly beside the sensor projects beyond any int.
-  const double x = std::floor((c.x() / c.z() - u0_) / pixel_);
-  const double y = std::floor((c.y() / c.z() - v0_) / pixel_);
-  if (!(x >= 0 && y >= 0 && x < width_ && y < height_)) return false;
-  *u = static_cast<int>(x);
-  *v = static_cast<int>(y);
-  return true;
-}
-
-SensorView::Seen SensorView::ClassifyInCamera(const Eigen::Vector3d& c, double tolerance) const {
-  int u, v;
-  if (!Pixel(c, &u, &v)) return Seen::kUnknown;
-  if (u < 1 || v < 1 || u >= width_ - 1 || v >= height_ - 1) return Seen::kUnknown;
-  // The nearest depth over the pixel and its 8 neighbours: a point is called free only when the
-  // sensor saw past it all around, so that a silhouette's edge does not count against it.
-  const float nearest = depth_[static_cast<size_t>(v) * width_ + u];
-  if (!std::isfinite(nearest)) return Seen::kUnknown;
-  if (nearest > c.z() + tolerance) return Seen::kFree;
-  if (nearest >= c.z() - tolerance) return Seen::kSurface;
-  return Seen::kHidden;
-}
-
 }  // namespace fcgrasp::frontend::internal
