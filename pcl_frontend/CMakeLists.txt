@@ -10,6 +10,7 @@ add_library(fcgrasp_pcl STATIC
   src/clustering.cc
   src/completion.cc
   src/completion_primitive.cc
+  src/completion_spine.cc
   src/completion_symmetry.cc
   src/downsampling.cc
   src/normal_estimation.cc

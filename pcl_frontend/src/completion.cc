@@ -21,10 +21,6 @@ constexpr int kMinCompletionPoints = 30;
 // mirrors or fits such points meaningfully.
 constexpr double kMaxSurfaceVariation = 0.15;
 
-// A candidate whose added points lie in seen-empty space more often than this contradicts the
-// view. Edges of a correct shape fall there at a few percent (the depth image's pixels are the
-// spacing wide, and a silhouette's pixels mix object and background).
-constexpr double kMaxFreeSpace = 0.15;
 // A primitive must explain at least this share of the seen points (within the tolerance).
 constexpr double kMinFit = 0.7;
 // A candidate must add at least this many points per seen point: less completes nothing.
@@ -149,7 +145,9 @@ int Best(const std::vector<CompletedShape>& shapes) {
   int best = -1;
   for (size_t k = 0; k < shapes.size(); ++k) {
     const CompletedShape& s = shapes[k];
-    if (!s.failure.empty() || s.name == "two symmetries") continue;  // chosen after (below)
+    // The union of two images and the spine's image are chosen after (below), in place of a
+    // mirror image that won.
+    if (!s.failure.empty() || s.name == "two symmetries" || s.name == "spine symmetry") continue;
     if (best < 0) {
       best = static_cast<int>(k);
       continue;
@@ -213,6 +211,12 @@ CompletedShape CompleteView(const ViewToComplete& v, Completion how, std::string
       explaining("symmetry") >= 0 && explaining("two symmetries") >= 0) {
     best = explaining("two symmetries");
   }
+  // A lying elongated object's far side is its spine's image when that explains the view: no
+  // one plane of a banana or a hammer mirrors its near side onto its far side.
+  const bool mirrored = best >= 0 && (shapes[static_cast<size_t>(best)].name == "symmetry" ||
+                                      shapes[static_cast<size_t>(best)].name == "horizontal symmetry" ||
+                                      shapes[static_cast<size_t>(best)].name == "two symmetries");
+  if (mirrored && explaining("spine symmetry") >= 0) best = explaining("spine symmetry");
   if (best < 0) throw CompletionFailed("no completion explains the view (" + *candidates + ")");
   return std::move(shapes[static_cast<size_t>(best)]);
 }

@@ -335,15 +335,13 @@ double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eig
 // The whole view mirrored about the plane; its points that fall on the seen surface (or in free
 // space) are not new. `plane_error` is what the plane's own uncertainty turns a mirrored normal
 // by; the image's disagreement with the seen normals where it meets them raises it.
-CompletedShape MirrorAbout(const ViewToComplete& v, const SeenGrid& grid, const Choice& plane,
-                           double plane_error, CompletedShape out) {
-  const Eigen::Index n = v.points.cols();
-  const Eigen::Vector3d& d = plane.d;
-  Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    mirrored.col(i) = v.points.col(i) - 2.0 * (d.dot(v.points.col(i)) - plane.t) * d;
-    mirrored_normals.col(i) = v.normals.col(i) - 2.0 * d.dot(v.normals.col(i)) * d;
-  }
+// The view's image `mirrored` (with its normals) kept as a completion: its points that fall on
+// the seen surface (or in free space) are not new. `plane_error` is what the mirror's own
+// uncertainty turns a mirrored normal by; the image's disagreement with the seen normals where
+// it meets them raises it.
+CompletedShape KeepImage(const ViewToComplete& v, const SeenGrid& grid,
+                         const Eigen::Matrix3Xd& mirrored, const Eigen::Matrix3Xd& mirrored_normals,
+                         double plane_error, CompletedShape out) {
   std::vector<int> kept, overlap;
   out.free_space = FreeSpaceShare(v, mirrored, &kept, &overlap);
   const std::vector<double> disagreement =
@@ -364,6 +362,19 @@ CompletedShape MirrorAbout(const ViewToComplete& v, const SeenGrid& grid, const 
   }
   out.fit = 1.0;  // a mirror image explains every seen point (itself)
   return out;
+}
+
+// The whole view mirrored about the plane (KeepImage).
+CompletedShape MirrorAbout(const ViewToComplete& v, const SeenGrid& grid, const Choice& plane,
+                           double plane_error, CompletedShape out) {
+  const Eigen::Index n = v.points.cols();
+  const Eigen::Vector3d& d = plane.d;
+  Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    mirrored.col(i) = v.points.col(i) - 2.0 * (d.dot(v.points.col(i)) - plane.t) * d;
+    mirrored_normals.col(i) = v.normals.col(i) - 2.0 * d.dot(v.normals.col(i)) * d;
+  }
+  return KeepImage(v, grid, mirrored, mirrored_normals, plane_error, std::move(out));
 }
 
 // The vertical planes: orientations every 5 degrees, then every degree around the best. Sets
@@ -547,7 +558,19 @@ std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v) {
   if (out[0].failure.empty() && out[1].failure.empty()) {
     out.push_back(MirrorAboutBoth(v, vertical, out[0], horizontal, out[1]));
   }
+  std::optional<MirrorPlane> lying;
+  if (out[1].failure.empty() && out[1].free_space <= kMaxFreeSpace) {
+    lying = MirrorPlane{horizontal.d, horizontal.t, out[1].normal_error};
+  }
+  out.push_back(MirrorAboutSpine(v, lying));
   return out;
+}
+
+CompletedShape KeepMirrorImage(const ViewToComplete& v, const Eigen::Matrix3Xd& mirrored,
+                               const Eigen::Matrix3Xd& mirrored_normals, double plane_error,
+                               CompletedShape out) {
+  const SeenGrid grid(v);
+  return KeepImage(v, grid, mirrored, mirrored_normals, plane_error, std::move(out));
 }
 
 }  // namespace fcgrasp::frontend::internal

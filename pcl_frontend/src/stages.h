@@ -235,6 +235,11 @@ struct Support {
   double Height(const Eigen::Vector3d& q) const { return up.dot(q) + offset; }
 };
 
+/// A candidate whose added points lie in seen-empty space more often than this contradicts the
+/// view. Edges of a correct shape fall there at a few percent (the depth image's pixels are the
+/// spacing wide, and a silhouette's pixels mix object and background).
+constexpr double kMaxFreeSpace = 0.15;
+
 /// What every completion candidate works from.
 struct ViewToComplete {
   const Eigen::Matrix3Xd& points;   ///< the seen object, full resolution
@@ -255,7 +260,8 @@ struct ViewToComplete {
 
 /// One candidate completion: the points it adds and how well it explains the view.
 struct CompletedShape {
-  /// "symmetry", "horizontal symmetry", "two symmetries", "cylinder", "sphere", "box"
+  /// "symmetry", "horizontal symmetry", "two symmetries", "spine symmetry", "cylinder",
+  /// "sphere", "box"
   std::string name;
   Eigen::Matrix3Xd points;         ///< the added (predicted) points
   Eigen::Matrix3Xd normals;        ///< their outward normals
@@ -278,6 +284,30 @@ struct CompletedShape {
 /// is symmetric about the plane halfway up), and, when both explain something, about both
 /// ("two symmetries": each image and their composition, the far side of a lying object).
 std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v);
+
+/// `mirrored` (an image of v.points, column for column, with its normals) kept as a
+/// completion, as the mirrors' images are: the points the sensor does not contradict and that
+/// are not on the seen surface, its free-space share, and its normal error (`plane_error`, or
+/// the image's median disagreement with the seen normals where it meets them, if larger).
+CompletedShape KeepMirrorImage(const ViewToComplete& v, const Eigen::Matrix3Xd& mirrored,
+                               const Eigen::Matrix3Xd& mirrored_normals, double plane_error,
+                               CompletedShape out);
+
+/// A mirror plane d . x = t, and what its uncertainty turns a mirrored normal by.
+struct MirrorPlane {
+  Eigen::Vector3d d = Eigen::Vector3d::UnitZ();
+  double t = 0.0;
+  double error = 0.0;
+};
+
+/// A lying elongated object (a banana, a hammer's handle) mirrored about its spine ("spine
+/// symmetry"): about the vertical plane through the top ridge of each cross-section, across
+/// the ridge's own direction there, so that a curved object's far side is its near side's
+/// image; and, when `horizontal` is given (its image explains the view), about that plane too,
+/// each image alone and one after the other, as "two symmetries" does, for the underside. Fails
+/// when the footprint is not elongated, the object stands taller than half its length, or the
+/// spine's image alone lies in seen-empty space more than kMaxFreeSpace.
+CompletedShape MirrorAboutSpine(const ViewToComplete& v, const std::optional<MirrorPlane>& horizontal);
 
 /// A cylinder, a sphere and a box fitted to the view (PCL's RANSAC models), each with its
 /// unseen surface sampled at the spacing.
