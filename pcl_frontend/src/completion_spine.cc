@@ -29,18 +29,55 @@ constexpr double kMinElongation = 2.0;
 // A lying object's height is below this share of its footprint's length; a taller one stands,
 // and its planes' images (a bottle's vertical symmetry) are what its shape gives.
 constexpr double kMaxStanding = 0.5;
+
 // Slices along the main axis: at most this many, and no thinner than kSliceSpacings spacings.
 constexpr int kMaxSlices = 80;
 constexpr double kSliceSpacings = 3.0;
 // Fewest points of a slice's top band for its ridge; other slices take their neighbours'.
 constexpr int kMinRidgePoints = 3;
-// Slices either side over which the ridge is averaged.
-constexpr int kSmoothing = 2;
+// Slices farther than this many of the first fit's rms from the ridge's cubic are left out.
+constexpr double kOutlierSigmas = 2.5;
+// Most the slices' ridges may lie off the cubic (rms), in depth tolerances.
+constexpr double kRidgeTolerances = 2.0;
+// Fewest slices with a ridge for its cubic.
+constexpr int kMinRidgeSlices = 8;
+// Standard errors of the ridge's slope in a mirrored normal's error.
+constexpr double kNoiseSigmas = 3.0;
 
 double MedianOf(std::vector<double>* v) {
   const size_t k = v->size() / 2;
   std::nth_element(v->begin(), v->begin() + static_cast<long>(k), v->end());
   return (*v)[k];
+}
+
+// Where a slice's top band (w, h) peaks: the vertex of the parabola h(w) fitted to it, or, on
+// a flat top (no downward curvature) or a vertex outside the band, the band's middle. Not the
+// points' median: a camera beside the object samples the top's near half more densely than its
+// far half, and on a bent tube of radius 18 mm the median lay 6 mm towards the camera.
+double Crest(const std::vector<Eigen::Vector2d>& band) {
+  double lo = band[0](0), hi = lo;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : band) {
+    lo = std::min(lo, p(0));
+    hi = std::max(hi, p(0));
+    centre += p;
+  }
+  centre /= static_cast<double>(band.size());
+  const double width = hi - lo;
+  if (!(width > 0)) return lo;
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector2d& p : band) {
+    const double u = (p(0) - centre(0)) / width;  // conditioned
+    const Eigen::Vector3d f(1.0, u, u * u);
+    ata += f * f.transpose();
+    atb += f * (p(1) - centre(1));
+  }
+  const Eigen::Vector3d c = ata.ldlt().solve(atb);
+  const double middle = 0.5 * (lo + hi);
+  if (!(c(2) < 0) || !c.allFinite()) return middle;
+  const double vertex = centre(0) - width * c(1) / (2.0 * c(2));
+  return vertex >= lo && vertex <= hi ? vertex : middle;
 }
 
 // The ridge per slice: NaN where the slice has too few points at its top.
@@ -52,46 +89,83 @@ std::vector<double> RawRidge(const std::vector<double>& s, const std::vector<dou
     return std::clamp(static_cast<int>((s[i] - s0) / slice), 0, slices - 1);
   };
   for (size_t i = 0; i < s.size(); ++i) top[at(i)] = std::max(top[at(i)], h[i]);
-  std::vector<std::vector<double>> across(static_cast<size_t>(slices));
+  std::vector<std::vector<Eigen::Vector2d>> across(static_cast<size_t>(slices));  // (w, h)
   for (size_t i = 0; i < s.size(); ++i) {
-    if (h[i] >= top[at(i)] - band) across[at(i)].push_back(w[i]);
+    if (h[i] >= top[at(i)] - band) across[at(i)].emplace_back(w[i], h[i]);
   }
   std::vector<double> ridge(static_cast<size_t>(slices), std::nan(""));
   for (int k = 0; k < slices; ++k) {
-    if (static_cast<int>(across[k].size()) >= kMinRidgePoints) ridge[k] = MedianOf(&across[k]);
+    if (static_cast<int>(across[k].size()) >= kMinRidgePoints) ridge[k] = Crest(across[k]);
   }
   return ridge;
 }
 
-// Slices without a ridge take the nearest slice's that has one; then a moving average.
-std::vector<double> SmoothRidge(std::vector<double> ridge) {
-  const int n = static_cast<int>(ridge.size());
-  std::vector<double> filled = ridge;
-  for (int k = 0; k < n; ++k) {
-    if (std::isfinite(ridge[k])) continue;
-    for (int d = 1; d < n; ++d) {
-      if (k - d >= 0 && std::isfinite(ridge[k - d])) {
-        filled[k] = ridge[k - d];
-        break;
-      }
-      if (k + d < n && std::isfinite(ridge[k + d])) {
-        filled[k] = ridge[k + d];
-        break;
-      }
-    }
+// The ridge as a smooth curve w(s): a cubic fitted by least squares to the slices' ridges,
+// with the fit's covariance for the slope's standard error.
+struct RidgeCurve {
+  double centre = 0.0, half = 1.0;  // s maps to u = (s - centre) / half in [-1, 1]
+  Eigen::Vector4d c = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d cov = Eigen::Matrix4d::Zero();
+  double rms = 0.0;  // the slices' ridges about it
+  // w at s, its slope dw/ds and that slope's standard error.
+  double At(double s, double* slope, double* slope_error) const {
+    const double u = std::clamp((s - centre) / half, -1.0, 1.0);
+    const Eigen::Vector4d f(1.0, u, u * u, u * u * u);
+    const Eigen::Vector4d df = Eigen::Vector4d(0.0, 1.0, 2 * u, 3 * u * u) / half;
+    *slope = c.dot(df);
+    *slope_error = std::sqrt(std::max(0.0, df.dot(cov * df)));
+    return c.dot(f);
   }
-  std::vector<double> smooth(static_cast<size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    double sum = 0.0;
-    int count = 0;
-    for (int d = -kSmoothing; d <= kSmoothing; ++d) {
-      if (k + d < 0 || k + d >= n) continue;
-      sum += filled[k + d];
-      ++count;
-    }
-    smooth[k] = sum / count;
+};
+
+// Least squares on `rows` (features, ridge) whose `keep` is set; nullopt when too few.
+std::optional<RidgeCurve> FitCubic(const std::vector<std::pair<Eigen::Vector4d, double>>& rows,
+                                   const std::vector<char>& keep, RidgeCurve curve) {
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d atb = Eigen::Vector4d::Zero();
+  int count = 0;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (!keep[r]) continue;
+    ata += rows[r].first * rows[r].first.transpose();
+    atb += rows[r].first * rows[r].second;
+    ++count;
   }
-  return smooth;
+  if (count < kMinRidgeSlices) return std::nullopt;
+  const Eigen::LDLT<Eigen::Matrix4d> ldlt(ata);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  curve.c = ldlt.solve(atb);
+  double rss = 0.0;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (keep[r]) rss += std::pow(rows[r].second - rows[r].first.dot(curve.c), 2);
+  }
+  const double variance = rss / (count - 4);
+  curve.rms = std::sqrt(variance);
+  curve.cov = variance * ldlt.solve(Eigen::Matrix4d::Identity());
+  if (!curve.c.allFinite() || !curve.cov.allFinite()) return std::nullopt;
+  return curve;
+}
+
+// The cubic through the slices' ridges, fitted again without the slices more than
+// kOutlierSigmas of its rms off it (an end's rounded cap, a slice whose top band is a stray
+// point's).
+std::optional<RidgeCurve> FitRidge(const std::vector<double>& raw, double s0, double slice,
+                                   double length) {
+  RidgeCurve curve;
+  curve.centre = s0 + 0.5 * length;
+  curve.half = std::max(0.5 * length, 1e-9);
+  std::vector<std::pair<Eigen::Vector4d, double>> rows;
+  for (size_t k = 0; k < raw.size(); ++k) {
+    if (!std::isfinite(raw[k])) continue;
+    const double u = (s0 + (k + 0.5) * slice - curve.centre) / curve.half;
+    rows.emplace_back(Eigen::Vector4d(1.0, u, u * u, u * u * u), raw[k]);
+  }
+  std::vector<char> keep(rows.size(), 1);
+  const std::optional<RidgeCurve> first = FitCubic(rows, keep, curve);
+  if (!first) return std::nullopt;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    keep[r] = std::abs(rows[r].second - rows[r].first.dot(first->c)) <= kOutlierSigmas * first->rms;
+  }
+  return FitCubic(rows, keep, curve);
 }
 
 }  // namespace
@@ -131,36 +205,36 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
   }
   const double slice = std::max(kSliceSpacings * v.spacing, length / kMaxSlices);
   const int slices = std::max(1, static_cast<int>(std::ceil(length / slice)));
-  const std::vector<double> raw = RawRidge(s, w, h, s0, slice, slices, 2.0 * v.tolerance);
-  const std::vector<double> ridge = SmoothRidge(raw);
-  // The ridge's uncertainty turns a mirrored normal by twice the error of its direction: the
-  // median deviation of the slices' own ridges from the smoothed one, over the smoothing span.
-  std::vector<double> deviation;
-  for (int k = 0; k < slices; ++k) {
-    if (std::isfinite(raw[k])) deviation.push_back(std::abs(raw[k] - ridge[k]));
-  }
-  if (deviation.empty()) {
+  const std::vector<double> raw = RawRidge(s, w, h, s0, slice, slices, 4.0 * v.tolerance);
+  const std::optional<RidgeCurve> curve = FitRidge(raw, s0, slice, length);
+  if (!curve) {
     out.failure = "no ridge found";
     return out;
   }
-  const double plane_error =
-      2.0 * std::atan(MedianOf(&deviation) / ((2 * kSmoothing + 1) * slice));
-  // Each point's plane: vertical, through the ridge at its place along the axis (linear
-  // between the slices' centres), across the ridge's direction there. A point's horizontal
-  // image lies above or below it, in the same slice: it takes the same plane.
+  // A ridge that jumps (an L-shaped slab's corner, a hammer's head, two parts side by side) is
+  // no one smooth spine.
+  if (curve->rms > kRidgeTolerances * v.tolerance) {
+    out.failure = "its ridge is no smooth curve (" + std::to_string(static_cast<int>(std::lround(1000 * curve->rms))) +
+                  " mm rms off a cubic)";
+    return out;
+  }
+  // Each point's plane: vertical, through the ridge at its place along the axis, across the
+  // ridge's direction there; its error twice the direction's (three standard errors of the
+  // slope). A point's horizontal image lies above or below it: it takes the same plane.
   Eigen::Matrix3Xd across(3, n);
-  Eigen::VectorXd offset(n);
+  Eigen::VectorXd offset(n), error(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double f = std::clamp((s[i] - s0) / slice - 0.5, 0.0, slices - 1.0);
-    const int k = std::min(static_cast<int>(f), slices - 1);
-    const int k1 = std::min(k + 1, slices - 1);
-    const double r = ridge[k] + (f - k) * (ridge[k1] - ridge[k]);
-    const int lo = std::max(0, k - 1), hi = std::min(slices - 1, k + 1);
-    const double slope = hi > lo ? (ridge[hi] - ridge[lo]) / ((hi - lo) * slice) : 0.0;
+    double slope = 0.0, slope_error = 0.0;
+    const double r = curve->At(s[i], &slope, &slope_error);
+    error(i) = 2.0 * std::atan(kNoiseSigmas * slope_error);
     const Eigen::Vector2d m = (b - slope * a).normalized();
     across.col(i) = m(0) * e1 + m(1) * e2;
     offset(i) = m.dot(mean + s[i] * a + r * b);
   }
+  const double plane_error = [&] {
+    std::vector<double> e(error.data(), error.data() + n);
+    return MedianOf(&e);
+  }();
   // Point i's plane is across_i . x = offset_i (across_i is horizontal, so its offset on the
   // footprint is its offset in space); a direction (a normal) turns about it without the offset.
   const auto reflect = [&](Eigen::Index i, const Eigen::Vector3d& q, bool direction) {
@@ -174,6 +248,10 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
     mirrored_normals.col(i) = reflect(i, v.normals.col(i), true);
   }
   CompletedShape alone = KeepMirrorImage(v, mirrored, mirrored_normals, plane_error, out);
+  alone.point_error.resize(alone.origin.size());
+  for (size_t k = 0; k < alone.origin.size(); ++k) {
+    alone.point_error[k] = std::max(alone.normal_error, error(alone.origin[k]));
+  }
   if (!alone.failure.empty() || !horizontal) return alone;
   if (alone.free_space > kMaxFreeSpace) {
     alone.failure = "its spine image puts " + std::to_string(static_cast<int>(std::lround(100 * alone.free_space))) +
@@ -196,9 +274,7 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
   }
   std::vector<int> kept;
   out.free_space = FreeSpaceShare(v, images, &kept, nullptr);
-  const double errors[3] = {alone.normal_error, horizontal->error,
-                            alone.normal_error + horizontal->error};
-  out.normal_error = errors[2];
+  out.normal_error = alone.normal_error + horizontal->error;
   out.points.resize(3, static_cast<Eigen::Index>(kept.size()));
   out.normals.resize(3, static_cast<Eigen::Index>(kept.size()));
   out.origin.resize(kept.size());
@@ -206,7 +282,10 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
   for (size_t k = 0; k < kept.size(); ++k) {
     out.points.col(static_cast<Eigen::Index>(k)) = images.col(kept[k]);
     out.normals.col(static_cast<Eigen::Index>(k)) = image_normals.col(kept[k]);
-    out.origin[k] = static_cast<int>(kept[k] % n);
+    const int i = static_cast<int>(kept[k] % n);
+    const double spine = std::max(alone.normal_error, error(i));
+    const double errors[3] = {spine, horizontal->error, spine + horizontal->error};
+    out.origin[k] = i;
     out.point_error[k] = errors[kept[k] / n];
   }
   out.fit = 1.0;

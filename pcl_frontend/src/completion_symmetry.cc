@@ -558,9 +558,14 @@ std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v) {
   if (out[0].failure.empty() && out[1].failure.empty()) {
     out.push_back(MirrorAboutBoth(v, vertical, out[0], horizontal, out[1]));
   }
+  // The spine's image, with the horizontal one where the sensor does not contradict that (its
+  // free space is measured before its normals are checked where it meets the seen surface:
+  // seen from high above, a lying object's horizontal image meets it at its silhouette alone,
+  // too few points to check, and then takes its plane's own error, the support's).
   std::optional<MirrorPlane> lying;
-  if (out[1].failure.empty() && out[1].free_space <= kMaxFreeSpace) {
-    lying = MirrorPlane{horizontal.d, horizontal.t, out[1].normal_error};
+  if (out[1].free_space <= kMaxFreeSpace) {
+    lying = MirrorPlane{horizontal.d, horizontal.t,
+                        out[1].failure.empty() ? out[1].normal_error : kPi / 180};
   }
   out.push_back(MirrorAboutSpine(v, lying));
   return out;

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "fcgrasp/exact_checker.h"
+#include "fcgrasp/friction_cone.h"
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/synthesis.h"
 
@@ -152,6 +153,37 @@ struct EllipticCylinder : Shape {
       return Eigen::Vector3d::UnitZ();
     }
     return Eigen::Vector3d(q.x() / (a * a), q.y() / (b * b), 0.0).normalized();
+  }
+};
+
+// A bent tube lying on the table z = 0, a banana's shape: a tube of radius `rho` around an arc
+// of radius `bend` in a horizontal plane (through the origin, curving towards -x), over angles
+// -half..half, its ends rounded. Its cross-sections are each symmetric about the vertical plane
+// through the arc, and no one plane mirrors the whole.
+struct BentTube : Shape {
+  double bend, half, rho;
+  BentTube(double arc_radius, double half_angle, double radius)
+      : bend(arc_radius), half(half_angle), rho(radius) {}
+  // The arc's point nearest `q`.
+  Eigen::Vector3d Spine(const Eigen::Vector3d& q) const {
+    const double angle = std::clamp(std::atan2(q.y(), q.x() + bend), -half, half);
+    return {bend * std::cos(angle) - bend, bend * std::sin(angle), rho};
+  }
+  double Signed(const Eigen::Vector3d& q) const { return (q - Spine(q)).norm() - rho; }
+  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    // Sphere tracing on the exact distance.
+    double t = 0.0;
+    for (int step = 0; step < 400 && t < 3.0; ++step) {
+      const double f = Signed(o + t * d);
+      if (f < 1e-7) return t;
+      t += f;
+    }
+    return std::nullopt;
+  }
+  double Distance(const Eigen::Vector3d& q) const override { return std::abs(Signed(q)); }
+  double Height() const override { return 2 * rho; }
+  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override {
+    return (q - Spine(q)).normalized();
   }
 };
 
@@ -508,6 +540,58 @@ TEST(Completion, ALyingObjectGetsItsFarSideFromBothPlanes) {
     }
     EXPECT_GT(far, 50);
     EXPECT_GE(covered, 0.9 * predicted);
+  }
+}
+
+// A banana-like tube lying on the table, seen from above at either side: no one plane mirrors
+// it, but each cross-section is symmetric about the vertical plane through its spine. The
+// spine's image (with the horizontal one for the underside) predicts its far side within a few
+// mm, with normals within their bounds, and its grasps hold on the true tube.
+TEST(Completion, ACurvedLyingObjectIsMirroredAboutItsSpine) {
+  const BentTube banana(0.15, 0.6, 0.018);
+  const ExactClosureChecker checker;
+  const FrictionCone cone(0.5, 3);
+  for (const auto& [azimuth, elevation] : {std::pair{30.0, 30.0}, {200.0, 30.0}, {110.0, 55.0}}) {
+    SCOPED_TRACE(std::to_string(azimuth) + " " + std::to_string(elevation));
+    const PreparedObject p = PrepareObject(View(banana, azimuth, elevation, 0.001, 11),
+                                           SingleView(Completion::kAuto));
+    ASSERT_EQ(p.report.completion, "spine symmetry") << p.report.completion_candidates;
+    int predicted = 0;
+    EXPECT_LE(MedianPredictedError(p, banana, &predicted), 0.003);
+    EXPECT_GT(predicted, 200);
+    long covered = 0;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      if (p.observed[static_cast<size_t>(i)]) continue;
+      const double error = std::acos(
+          std::clamp(p.normals.col(i).dot(banana.Normal(p.points.col(i))), -1.0, 1.0));
+      covered += error <= p.uncertainty.error(i) ? 1 : 0;
+    }
+    EXPECT_GE(covered, 0.9 * predicted);
+    SynthesisOptions so;
+    so.grasps = 5;
+    so.time_limit_s = 10;
+    const ObjectModel model = Model(p);
+    const SynthesisResult r = PlanGrasps(model, so);
+    ASSERT_EQ(r.grasps.size(), 5u) << Describe(r.stop_reason, so);
+    for (const Grasp& g : r.grasps) {
+      // The contacts on the true tube, with its true normals.
+      Eigen::Matrix3Xd q(3, 4), normals(3, 4);
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector3d x = model.points().col(g.contacts[static_cast<size_t>(c)]);
+        normals.col(c) = banana.Normal(x);
+        q.col(c) = banana.Spine(x) + banana.rho * normals.col(c);
+      }
+      ObjectModelOptions ro;
+      ro.torque_reference = model.torque_reference();
+      ro.torque_scale = model.torque_scale();
+      const ObjectModel real(q, normals, ro);
+      Grasp h;
+      for (int c = 0; c < 4; ++c) {
+        h.contacts.push_back(c);
+        h.edges.push_back(cone.Edges(normals.col(c)));
+      }
+      EXPECT_TRUE(checker.Check(GraspWrenches(real, h)).force_closure);
+    }
   }
 }
 
