@@ -35,8 +35,11 @@ constexpr int kMaxSlices = 80;
 constexpr double kSliceSpacings = 3.0;
 // Fewest points of a slice's top band for its ridge; other slices take their neighbours'.
 constexpr int kMinRidgePoints = 3;
-// Slices farther than this many of the first fit's rms from the ridge's cubic are left out.
+// Slices farther than this many of the residuals' robust scale from the ridge's cubic are left
+// out, and the cubic fitted again without them, kTrimRounds times: a hammer's head, an L-shaped
+// slab's arm, a rounded end leave the curve along the rest.
 constexpr double kOutlierSigmas = 2.5;
+constexpr int kTrimRounds = 4;
 // Most the slices' ridges may lie off the cubic (rms), in depth tolerances.
 constexpr double kRidgeTolerances = 2.0;
 // Fewest slices with a ridge for its cubic.
@@ -107,6 +110,7 @@ struct RidgeCurve {
   Eigen::Vector4d c = Eigen::Vector4d::Zero();
   Eigen::Matrix4d cov = Eigen::Matrix4d::Zero();
   double rms = 0.0;  // the slices' ridges about it
+  std::vector<char> on;  // per slice: its ridge lies on the curve (not left out of the fit)
   // w at s, its slope dw/ds and that slope's standard error.
   double At(double s, double* slope, double* slope_error) const {
     const double u = std::clamp((s - centre) / half, -1.0, 1.0);
@@ -154,18 +158,31 @@ std::optional<RidgeCurve> FitRidge(const std::vector<double>& raw, double s0, do
   curve.centre = s0 + 0.5 * length;
   curve.half = std::max(0.5 * length, 1e-9);
   std::vector<std::pair<Eigen::Vector4d, double>> rows;
+  std::vector<size_t> slice_of;
   for (size_t k = 0; k < raw.size(); ++k) {
     if (!std::isfinite(raw[k])) continue;
     const double u = (s0 + (k + 0.5) * slice - curve.centre) / curve.half;
     rows.emplace_back(Eigen::Vector4d(1.0, u, u * u, u * u * u), raw[k]);
+    slice_of.push_back(k);
   }
   std::vector<char> keep(rows.size(), 1);
-  const std::optional<RidgeCurve> first = FitCubic(rows, keep, curve);
-  if (!first) return std::nullopt;
-  for (size_t r = 0; r < rows.size(); ++r) {
-    keep[r] = std::abs(rows[r].second - rows[r].first.dot(first->c)) <= kOutlierSigmas * first->rms;
+  std::optional<RidgeCurve> fit = FitCubic(rows, keep, curve);
+  for (int round = 0; fit && round < kTrimRounds; ++round) {
+    // The residuals' scale from their median (1.4826 MAD), which the slices off the curve do
+    // not inflate as they do the rms.
+    std::vector<double> residual(rows.size());
+    for (size_t r = 0; r < rows.size(); ++r) {
+      residual[r] = std::abs(rows[r].second - rows[r].first.dot(fit->c));
+    }
+    std::vector<double> sorted = residual;
+    const double scale = 1.4826 * MedianOf(&sorted);
+    for (size_t r = 0; r < rows.size(); ++r) keep[r] = residual[r] <= kOutlierSigmas * scale;
+    fit = FitCubic(rows, keep, curve);
   }
-  return FitCubic(rows, keep, curve);
+  if (!fit) return std::nullopt;
+  fit->on.assign(raw.size(), 0);
+  for (size_t r = 0; r < rows.size(); ++r) fit->on[slice_of[r]] = keep[r];
+  return fit;
 }
 
 }  // namespace
@@ -242,10 +259,18 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
     const double side = direction ? m.dot(q) : m.dot(q) - offset(i);
     return Eigen::Vector3d(q - 2.0 * side * m);
   };
+  // Only the slices on the curve are mirrored: the points of the others (a hammer's head) are
+  // their own images, on the seen surface, which add nothing.
+  std::vector<char> on_curve(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int k = std::clamp(static_cast<int>((s[i] - s0) / slice), 0, slices - 1);
+    on_curve[static_cast<size_t>(i)] = curve->on[static_cast<size_t>(k)];
+  }
   Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    mirrored.col(i) = reflect(i, v.points.col(i), false);
-    mirrored_normals.col(i) = reflect(i, v.normals.col(i), true);
+    const bool on = on_curve[static_cast<size_t>(i)];
+    mirrored.col(i) = on ? reflect(i, v.points.col(i), false) : v.points.col(i);
+    mirrored_normals.col(i) = on ? reflect(i, v.normals.col(i), true) : v.normals.col(i);
   }
   CompletedShape alone = KeepMirrorImage(v, mirrored, mirrored_normals, plane_error, out);
   alone.point_error.resize(alone.origin.size());
@@ -269,8 +294,9 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
     image_normals.col(i) = mirrored_normals.col(i);
     images.col(n + i) = ph;
     image_normals.col(n + i) = mh;
-    images.col(2 * n + i) = reflect(i, ph, false);
-    image_normals.col(2 * n + i) = reflect(i, mh, true);
+    const bool on = on_curve[static_cast<size_t>(i)];
+    images.col(2 * n + i) = on ? reflect(i, ph, false) : v.points.col(i);
+    image_normals.col(2 * n + i) = on ? reflect(i, mh, true) : v.normals.col(i);
   }
   std::vector<int> kept;
   out.free_space = FreeSpaceShare(v, images, &kept, nullptr);

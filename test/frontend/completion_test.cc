@@ -595,6 +595,36 @@ TEST(Completion, ACurvedLyingObjectIsMirroredAboutItsSpine) {
   }
 }
 
+// A hammer-like object lying on the table: a slightly bent handle with a head across one end that
+// is not symmetric about the handle (it reaches 9.5 cm to one side, 3.5 cm to the other). The
+// ridge's cubic follows the handle and leaves the head's slices out: the handle's far side is
+// its image, the head's slices have none.
+TEST(Completion, ASpineLeavesOutTheSlicesOffItsCurve) {
+  const BentTube handle(0.5, 0.22, 0.015);
+  const Box head(Eigen::Vector3d(0.13, 0.03, 0.03), 0.0, {-0.03, 0.125});
+  const Union hammer(handle, head);
+  for (const auto& [azimuth, elevation] : {std::pair{20.0, 30.0}, {160.0, 35.0}}) {
+    SCOPED_TRACE(std::to_string(azimuth) + " " + std::to_string(elevation));
+    const PreparedObject p = PrepareObject(View(hammer, azimuth, elevation, 0.001, 13),
+                                           SingleView(Completion::kAuto));
+    ASSERT_EQ(p.report.completion, "spine symmetry") << p.report.completion_candidates;
+    int predicted = 0;
+    EXPECT_LE(MedianPredictedError(p, hammer, &predicted), 0.003);
+    int on_head = 0;
+    long covered = 0;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      if (p.observed[static_cast<size_t>(i)]) continue;
+      on_head += p.points(1, i) > 0.105 ? 1 : 0;
+      const double error = std::acos(
+          std::clamp(p.normals.col(i).dot(hammer.Normal(p.points.col(i))), -1.0, 1.0));
+      covered += error <= p.uncertainty.error(i) ? 1 : 0;
+    }
+    EXPECT_GT(predicted, 200);
+    EXPECT_LT(on_head, 0.05 * predicted);
+    EXPECT_GE(covered, 0.9 * predicted);
+  }
+}
+
 TEST(Completion, ContactsAreFlaggedAndAtMostMaxPredictedArePredicted) {
   const Cylinder can(0.04, 0.12);
   const PreparedObject p =
