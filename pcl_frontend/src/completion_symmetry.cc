@@ -28,6 +28,10 @@
 // 6 views with grasps (0 with the horizontal image alone at the plateau's lowest offset), 58
 // of its 60 grasps holding.
 //
+// A lying elongated object that no one plane mirrors (a banana curves; a hammer's head is not
+// its handle's image) is mirrored about its spine instead (completion_spine.cc), which
+// CompleteView takes in place of any of these images when it explains the view.
+//
 // A plane is evidence only where the sensor can judge its image. An image outside the depth
 // image, or over pixels with no depth, scores "no point in free space" for want of any test:
 // in single views of everyday objects 27 of 37 symmetry completions had won so, their images
