@@ -115,14 +115,18 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   std::vector<Eigen::Isometry3d> near;
   const Eigen::Vector3d centre = obstacle.rowwise().mean();
   size_t sampled = 0;
+  bool planned_this_round = false;  // some palm's planner call found a grasp this round
   while (static_cast<int>(search->kept->size()) < wanted) {
     if (elapsed() > limit) {
       search->out->out_of_time = true;
       break;
     }
     if (near.empty() && sampled == palms.size()) {
-      // Every sampled palm tried: the same lattice turned at random, for up to kPalmRounds.
-      if (search->out->palm_rounds == kPalmRounds || palms.empty()) break;
+      // Every sampled palm tried: the same lattice turned at random, for up to kPalmRounds. A
+      // round in which no palm's reach held a force-closure set ends them: the built-in
+      // sphere's 768 palms found none in each of 4 rounds, 8.4 of its 11 s.
+      if (search->out->palm_rounds == kPalmRounds || palms.empty() || !planned_this_round) break;
+      planned_this_round = false;
       ++search->out->palm_rounds;
       palms = internal::PalmPoses(hand, obstacle, placement.collision.clearance,
                                   placement.collision.table, turns(), internal::RandomTurn(turns));
@@ -155,6 +159,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
     per_palm.seed = seeds();  // independent of the contact-first streams' seeds
     per_palm.time_limit_s = std::max(1e-3, limit - elapsed());
     SynthesisResult planned = PlanGrasps(object, per_palm);
+    planned_this_round = planned_this_round || !planned.grasps.empty();
     for (const Grasp& grasp : planned.grasps) {
       if (static_cast<int>(search->kept->size()) >= wanted || elapsed() > limit) break;
       Eigen::Matrix3Xd points, normals;

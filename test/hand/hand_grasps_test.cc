@@ -126,10 +126,12 @@ TEST(PalmFirst, PalmPosesTurnTheirLattice) {
   }
 }
 
-// Over a table, once every sampled palm has been tried the search turns the lattice and samples
-// it again, up to 4 rounds: a 20 x 20 x 1 cm plate lying on a table, whose palms rarely reach
-// both faces, runs through all 4 before the contact-first search.
-TEST(PlanHandGrasps, TurnsThePalmLatticeWhenItRunsOut) {
+// A thin plate on a table with one first-contact set per palm: no palm's planner call finds a
+// force-closure set in the first round, and the rounds end there (the lattice turned again
+// would be sampled for nothing: the built-in sphere spent 8.4 of its 11 s on 3 such rounds);
+// the contact-first search after it ends when its planner finds fewer grasps than asked, not
+// at a time limit (the instrumented build runs this some 30 times slower).
+TEST(PlanHandGrasps, ARoundWithoutAPlannedGraspEndsThePalmRounds) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   const ObjectModel plate = MakeBox(Eigen::Vector3d(0.2, 0.2, 0.01));
   PlacementOptions placement;
@@ -137,9 +139,6 @@ TEST(PlanHandGrasps, TurnsThePalmLatticeWhenItRunsOut) {
   SynthesisOptions so;
   so.grasps = 1;
   so.seed = 1;
-  // One first-contact set per palm and per grasp: the rounds go quickly, and the contact-first
-  // search after them ends when its planner finds fewer grasps than asked, not at a time limit
-  // (the instrumented build runs this some 30 times slower).
   so.time_limit_s = 600;
   so.max_iterations = 1;
   const HandGrasps out = PlanHandGrasps(plate, so, hand, placement);
@@ -147,8 +146,9 @@ TEST(PlanHandGrasps, TurnsThePalmLatticeWhenItRunsOut) {
                                              placement.collision.table, 1).size();
   std::cout << "the plate on a table: " << out.placements.size() << " placed, " << out.palms
             << " palms in " << out.palm_rounds << " rounds (a lattice holds " << lattice << ")\n";
-  EXPECT_EQ(out.palm_rounds, 4);
-  EXPECT_GT(static_cast<size_t>(out.palms), 3 * lattice);
+  EXPECT_EQ(out.palm_rounds, 1);
+  EXPECT_EQ(static_cast<size_t>(out.palms), lattice);
+  EXPECT_FALSE(out.out_of_time);
 }
 
 // A flat face, every cone in one half-space: the planner's proof that no grasp exists is the

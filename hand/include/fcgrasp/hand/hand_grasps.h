@@ -16,7 +16,9 @@
 // instead of 5 (18 grasps instead of 17). When every sampled palm has been tried, the lattice is
 // turned at random and sampled again, up to 4 rounds (over a table one round holds about 250
 // palms, tried within the second on most of the meshes): 23 grasps on a table instead of 18,
-// and 10 of the 24 single views with a hand grasp instead of 7.
+// and 10 of the 24 single views with a hand grasp instead of 7. A round in which no palm's
+// planner call found a force-closure set ends the rounds: the built-in sphere's 768 palms found
+// none in any of 4 rounds (8.4 of its 11 s before its contact-first grasps; 6.1 s now).
 //
 // Then contacts first, for the rest of the time (after the 4 rounds): the planner's grasps come in the order of their
 // search streams (the first N of a request for 2N are the N of a request for N), so the search
@@ -48,7 +50,8 @@ struct HandGrasps {
   /// reach) before the contact-first one.
   int palms = 0;
   /// Rounds of the palm-first search's sampled palms: each time every one was tried, the
-  /// lattice turned at random and sampled again, up to 4 rounds.
+  /// lattice turned at random and sampled again, up to 4 rounds, unless no palm's planner
+  /// call found a force-closure set in the round just ended.
   int palm_rounds = 0;
   std::map<std::string, int> missed;
   /// The time limit ran out before options.grasps were placed.
