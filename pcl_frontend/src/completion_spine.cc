@@ -8,14 +8,13 @@
 // about the vertical plane through the ridge at its slice, across the ridge's direction there.
 // The image is judged as the planes' are (KeepMirrorImage: the free space it falls in, its
 // normals against the seen ones where it meets them).
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "stages.h"
 
@@ -109,7 +108,7 @@ struct RidgeCurve {
   double centre = 0.0, half = 1.0;  // s maps to u = (s - centre) / half in [-1, 1]
   Eigen::Vector4d c = Eigen::Vector4d::Zero();
   Eigen::Matrix4d cov = Eigen::Matrix4d::Zero();
-  double rms = 0.0;  // the slices' ridges about it
+  double rms = 0.0;      // the slices' ridges about it
   std::vector<char> on;  // per slice: its ridge lies on the curve (not left out of the fit)
   // w at s, its slope dw/ds and that slope's standard error.
   double At(double s, double* slope, double* slope_error) const {
@@ -207,7 +206,8 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
     return out;
   }
   const Eigen::Vector2d a = eig.eigenvectors().col(1), b = eig.eigenvectors().col(0);
-  std::vector<double> s(static_cast<size_t>(n)), w(static_cast<size_t>(n)), h(static_cast<size_t>(n));
+  std::vector<double> s(static_cast<size_t>(n)), w(static_cast<size_t>(n)),
+      h(static_cast<size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
     s[i] = a.dot(centred.col(i));
     w[i] = b.dot(centred.col(i));
@@ -231,7 +231,8 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
   // A ridge that jumps (an L-shaped slab's corner, a hammer's head, two parts side by side) is
   // no one smooth spine.
   if (curve->rms > kRidgeTolerances * v.tolerance) {
-    out.failure = "its ridge is no smooth curve (" + std::to_string(static_cast<int>(std::lround(1000 * curve->rms))) +
+    out.failure = "its ridge is no smooth curve (" +
+                  std::to_string(static_cast<int>(std::lround(1000 * curve->rms))) +
                   " mm rms off a cubic)";
     return out;
   }
@@ -279,7 +280,8 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
   }
   if (!alone.failure.empty() || !horizontal) return alone;
   if (alone.free_space > kMaxFreeSpace) {
-    alone.failure = "its spine image puts " + std::to_string(static_cast<int>(std::lround(100 * alone.free_space))) +
+    alone.failure = "its spine image puts " +
+                    std::to_string(static_cast<int>(std::lround(100 * alone.free_space))) +
                     "% of its points where the sensor saw empty space";
     return alone;
   }
@@ -298,24 +300,14 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
     images.col(2 * n + i) = on ? reflect(i, ph, false) : v.points.col(i);
     image_normals.col(2 * n + i) = on ? reflect(i, mh, true) : v.normals.col(i);
   }
-  std::vector<int> kept;
-  out.free_space = FreeSpaceShare(v, images, &kept, nullptr);
   out.normal_error = alone.normal_error + horizontal->error;
-  out.points.resize(3, static_cast<Eigen::Index>(kept.size()));
-  out.normals.resize(3, static_cast<Eigen::Index>(kept.size()));
-  out.origin.resize(kept.size());
-  out.point_error.resize(kept.size());
-  for (size_t k = 0; k < kept.size(); ++k) {
-    out.points.col(static_cast<Eigen::Index>(k)) = images.col(kept[k]);
-    out.normals.col(static_cast<Eigen::Index>(k)) = image_normals.col(kept[k]);
-    const int i = static_cast<int>(kept[k] % n);
-    const double spine = std::max(alone.normal_error, error(i));
-    const double errors[3] = {spine, horizontal->error, spine + horizontal->error};
-    out.origin[k] = i;
-    out.point_error[k] = errors[kept[k] / n];
-  }
-  out.fit = 1.0;
-  return out;
+  return KeepImages(
+      v, images, image_normals,
+      [&](int i, int image) {
+        const double spine = std::max(alone.normal_error, error(i));
+        return image == 0 ? spine : image == 1 ? horizontal->error : spine + horizontal->error;
+      },
+      std::move(out));
 }
 
 }  // namespace fcgrasp::frontend::internal

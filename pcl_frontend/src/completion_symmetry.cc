@@ -40,6 +40,7 @@
 // view's footprint (an image detached from the view), is not a candidate.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 #include <vector>
@@ -528,23 +529,11 @@ CompletedShape MirrorAboutBoth(const ViewToComplete& v, const Choice& vertical,
     images.col(2 * n + i) = reflect(vertical, ph, vertical.t);
     image_normals.col(2 * n + i) = reflect(vertical, mh, 0.0);
   }
-  std::vector<int> kept;
-  out.free_space = FreeSpaceShare(v, images, &kept, nullptr);
   const double errors[3] = {vertical_image.normal_error, horizontal_image.normal_error,
                             vertical_image.normal_error + horizontal_image.normal_error};
   out.normal_error = errors[2];
-  out.points.resize(3, static_cast<Eigen::Index>(kept.size()));
-  out.normals.resize(3, static_cast<Eigen::Index>(kept.size()));
-  out.origin.resize(kept.size());
-  out.point_error.resize(kept.size());
-  for (size_t k = 0; k < kept.size(); ++k) {
-    out.points.col(static_cast<Eigen::Index>(k)) = images.col(kept[k]);
-    out.normals.col(static_cast<Eigen::Index>(k)) = image_normals.col(kept[k]);
-    out.origin[k] = static_cast<int>(kept[k] % n);
-    out.point_error[k] = errors[kept[k] / n];
-  }
-  out.fit = 1.0;
-  return out;
+  return KeepImages(v, images, image_normals, [&](int, int image) { return errors[image]; },
+                    std::move(out));
 }
 
 }  // namespace
@@ -572,6 +561,26 @@ std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v) {
                         out[1].failure.empty() ? out[1].normal_error : kPi / 180};
   }
   out.push_back(MirrorAboutSpine(v, lying));
+  return out;
+}
+
+CompletedShape KeepImages(const ViewToComplete& v, const Eigen::Matrix3Xd& images,
+                          const Eigen::Matrix3Xd& image_normals,
+                          const std::function<double(int, int)>& error, CompletedShape out) {
+  const Eigen::Index n = images.cols() / 3;
+  std::vector<int> kept;
+  out.free_space = FreeSpaceShare(v, images, &kept, nullptr);
+  out.points.resize(3, static_cast<Eigen::Index>(kept.size()));
+  out.normals.resize(3, static_cast<Eigen::Index>(kept.size()));
+  out.origin.resize(kept.size());
+  out.point_error.resize(kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) {
+    out.points.col(static_cast<Eigen::Index>(k)) = images.col(kept[k]);
+    out.normals.col(static_cast<Eigen::Index>(k)) = image_normals.col(kept[k]);
+    out.origin[k] = static_cast<int>(kept[k] % n);
+    out.point_error[k] = error(out.origin[k], static_cast<int>(kept[k] / n));
+  }
+  out.fit = 1.0;  // the images explain every seen point (themselves)
   return out;
 }
 

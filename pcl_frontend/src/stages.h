@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -292,6 +293,15 @@ std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v);
 CompletedShape KeepMirrorImage(const ViewToComplete& v, const Eigen::Matrix3Xd& mirrored,
                                const Eigen::Matrix3Xd& mirrored_normals, double plane_error,
                                CompletedShape out);
+
+/// Two mirrors' images of the view kept as a completion: column i, n + i and 2n + i of
+/// `images` (3n columns) are seen point i's images about the first mirror, the second, and
+/// both one after the other. The points the sensor does not contradict and that are not on the
+/// seen surface are kept, each with the bound error(i, image) (image 0, 1 or 2), and the
+/// images' free-space share; normal_error is the caller's.
+CompletedShape KeepImages(const ViewToComplete& v, const Eigen::Matrix3Xd& images,
+                          const Eigen::Matrix3Xd& image_normals,
+                          const std::function<double(int, int)>& error, CompletedShape out);
 
 /// A mirror plane d . x = t, and what its uncertainty turns a mirrored normal by.
 struct MirrorPlane {
