@@ -283,7 +283,9 @@ struct CompletedShape {
 /// and about the horizontal plane, between the support and the view's top, that it finds most
 /// plausible ("horizontal symmetry": an object lying on its side, a drill, a hammer, a banana,
 /// is symmetric about the plane halfway up), and, when both explain something, about both
-/// ("two symmetries": each image and their composition, the far side of a lying object).
+/// ("two symmetries": each image and their composition, the far side of a lying object), and
+/// about a lying elongated object's spine (MirrorAboutSpine, with the horizontal plane when its
+/// image's free space passes).
 std::vector<CompletedShape> CompleteByMirrors(const ViewToComplete& v);
 
 /// `mirrored` (an image of v.points, column for column, with its normals) kept as a
