@@ -49,12 +49,6 @@ constexpr int kMinRidgeSlices = 8;
 // Standard errors of the ridge's slope in a mirrored normal's error.
 constexpr double kNoiseSigmas = 3.0;
 
-double MedianOf(std::vector<double>* v) {
-  const size_t k = v->size() / 2;
-  std::nth_element(v->begin(), v->begin() + static_cast<long>(k), v->end());
-  return (*v)[k];
-}
-
 // Where a slice's top band (w, h) peaks: the vertex of the parabola h(w) fitted to it, or, on
 // a flat top (no downward curvature) or a vertex outside the band, the band's middle. Not the
 // points' median: a camera beside the object samples the top's near half more densely than its
@@ -176,8 +170,7 @@ std::optional<RidgeCurve> FitRidge(const std::vector<double>& raw, double s0, do
     for (size_t r = 0; r < rows.size(); ++r) {
       residual[r] = std::abs(rows[r].second - rows[r].first.dot(fit->c));
     }
-    std::vector<double> sorted = residual;
-    const double scale = 1.4826 * MedianOf(&sorted);
+    const double scale = 1.4826 * Median(residual);
     for (size_t r = 0; r < rows.size(); ++r) keep[r] = residual[r] <= kOutlierSigmas * scale;
     fit = FitCubic(rows, keep, curve);
   }
@@ -252,10 +245,7 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
     across.col(i) = m(0) * e1 + m(1) * e2;
     offset(i) = m.dot(mean + s[i] * a + r * b);
   }
-  const double plane_error = [&] {
-    std::vector<double> e(error.data(), error.data() + n);
-    return MedianOf(&e);
-  }();
+  const double plane_error = Median(std::vector<double>(error.data(), error.data() + n));
   // Point i's plane is across_i . x = offset_i (across_i is horizontal, so its offset on the
   // footprint is its offset in space); a direction (a normal) turns about it without the offset.
   const auto reflect = [&](Eigen::Index i, const Eigen::Vector3d& q, bool direction) {

@@ -299,6 +299,18 @@ double MedianPredictedError(const PreparedObject& p, const Shape& s, int* predic
   return d[d.size() / 2];
 }
 
+// How many predicted points' normals lie within their error bound of the true surface's.
+long PredictedWithinBounds(const PreparedObject& p, const Shape& s) {
+  long covered = 0;
+  for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+    if (p.observed[static_cast<size_t>(i)]) continue;
+    const double error =
+        std::acos(std::clamp(p.normals.col(i).dot(s.Normal(p.points.col(i))), -1.0, 1.0));
+    covered += error <= p.uncertainty.error(i) ? 1 : 0;
+  }
+  return covered;
+}
+
 ObjectModel Model(const PreparedObject& p) {
   ObjectModelOptions mo;
   mo.torque_reference = p.torque_reference;
@@ -559,14 +571,7 @@ TEST(Completion, ACurvedLyingObjectIsMirroredAboutItsSpine) {
     int predicted = 0;
     EXPECT_LE(MedianPredictedError(p, banana, &predicted), 0.003);
     EXPECT_GT(predicted, 200);
-    long covered = 0;
-    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
-      if (p.observed[static_cast<size_t>(i)]) continue;
-      const double error = std::acos(
-          std::clamp(p.normals.col(i).dot(banana.Normal(p.points.col(i))), -1.0, 1.0));
-      covered += error <= p.uncertainty.error(i) ? 1 : 0;
-    }
-    EXPECT_GE(covered, 0.9 * predicted);
+    EXPECT_GE(PredictedWithinBounds(p, banana), 0.9 * predicted);
     SynthesisOptions so;
     so.grasps = 5;
     so.time_limit_s = 10;
@@ -611,17 +616,12 @@ TEST(Completion, ASpineLeavesOutTheSlicesOffItsCurve) {
     int predicted = 0;
     EXPECT_LE(MedianPredictedError(p, hammer, &predicted), 0.003);
     int on_head = 0;
-    long covered = 0;
     for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
-      if (p.observed[static_cast<size_t>(i)]) continue;
-      on_head += p.points(1, i) > 0.105 ? 1 : 0;
-      const double error = std::acos(
-          std::clamp(p.normals.col(i).dot(hammer.Normal(p.points.col(i))), -1.0, 1.0));
-      covered += error <= p.uncertainty.error(i) ? 1 : 0;
+      on_head += !p.observed[static_cast<size_t>(i)] && p.points(1, i) > 0.105 ? 1 : 0;
     }
     EXPECT_GT(predicted, 200);
     EXPECT_LT(on_head, 0.05 * predicted);
-    EXPECT_GE(covered, 0.9 * predicted);
+    EXPECT_GE(PredictedWithinBounds(p, hammer), 0.9 * predicted);
   }
 }
 
