@@ -110,6 +110,7 @@ struct NormalEvidence {
   std::vector<double> predicted_error;  // per predicted column
   std::optional<Eigen::Vector4d> table;  // a removed table: heights n . x + d above it
   internal::Neighbourhoods neighbourhoods;  // the normal estimation's, of the seen columns
+  std::optional<Eigen::Vector3d> sensor;    // a single view's origin: its noise along the rays
 };
 
 
@@ -231,10 +232,11 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
         seen == pts.cols()
             ? internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours,
                                                  o.normal_radius, o.noise, o.threads,
-                                                 &evidence.neighbourhoods)
+                                                 &evidence.neighbourhoods, evidence.sensor)
             : internal::EstimateNormalConfidence(pts.leftCols(seen), nrm.leftCols(seen), queries,
                                                  o.normal_neighbours, o.normal_radius, o.noise,
-                                                 o.threads, &evidence.neighbourhoods);
+                                                 o.threads, &evidence.neighbourhoods,
+                                                 evidence.sensor);
     for (size_t k = 0; k < picked.size(); ++k) {
       const int i = region[picked[k]];
       const double added = out.observed[k] ? 0.0 : evidence.predicted_error[i - seen];
@@ -593,6 +595,7 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv, &evidence.neighbourhoods,
                               surface.width, surface.height, &pixel_searches);
     evidence.estimated = true;
+    evidence.sensor = sensor;
     report.normals_ms = MsSince(tn);
     report.single_view = sensor.has_value();
     std::ostringstream what;

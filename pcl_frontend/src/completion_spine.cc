@@ -48,6 +48,10 @@ constexpr double kRidgeTolerances = 2.0;
 constexpr int kMinRidgeSlices = 8;
 // Standard errors of the ridge's slope in a mirrored normal's error.
 constexpr double kNoiseSigmas = 3.0;
+// The lateral search (LateralShift): points of the view that score each shift, and how much
+// more free space than the least a shift may have and still be plausible (as the planes').
+constexpr int kShiftPoints = 600;
+constexpr double kPlausibleFree = 0.02;
 
 // Where a slice's top band (w, h) peaks: the vertex of the parabola h(w) fitted to it, or, on
 // a flat top (no downward curvature) or a vertex outside the band, the band's middle. Not the
@@ -180,6 +184,50 @@ std::optional<RidgeCurve> FitRidge(const std::vector<double>& raw, double s0, do
   return fit;
 }
 
+// How far the spine's planes move across it, from the crests, to where the sensor contradicts
+// their image least: the free-space share of a subsample's image is computed for shifts of up
+// to `reach` either way, in `step`s, and of the shifts within kPlausibleFree of the least, the
+// one nearest the crests is taken (the crests place the spine; the free space corrects them
+// where they are biased: seen from high above, a banana's top band is its near flank's).
+double LateralShift(const ViewToComplete& v, const Eigen::Matrix3Xd& across,
+                    const Eigen::VectorXd& offset, const std::vector<char>& on_curve,
+                    double reach, double step) {
+  std::vector<Eigen::Index> sample;
+  const Eigen::Index n = v.points.cols();
+  const Eigen::Index stride = std::max<Eigen::Index>(1, n / kShiftPoints);
+  for (Eigen::Index i = 0; i < n; i += stride) {
+    if (on_curve[static_cast<size_t>(i)]) sample.push_back(i);
+  }
+  if (sample.empty() || !(step > 0)) return 0.0;
+  const int steps = static_cast<int>(std::floor(reach / step));
+  std::vector<double> free;
+  for (int k = -steps; k <= steps; ++k) {
+    const double delta = k * step;
+    long judged = 0, in_free = 0;
+    for (Eigen::Index i : sample) {
+      const Eigen::Vector3d m = across.col(i);
+      const Eigen::Vector3d q = v.points.col(i) - 2.0 * (m.dot(v.points.col(i)) - offset(i) - delta) * m;
+      if (v.support.table && v.support.Height(q) < -v.tolerance) continue;
+      const SensorView::Seen seen = v.view.Classify(q, v.tolerance);
+      if (seen == SensorView::Seen::kSurface) continue;
+      ++judged;
+      in_free += seen == SensorView::Seen::kFree ? 1 : 0;
+    }
+    free.push_back(judged ? static_cast<double>(in_free) / judged : 0.0);
+  }
+  // The crests' own image, where the sensor does not contradict it, stays.
+  if (free[static_cast<size_t>(steps)] <= kMaxFreeSpace) return 0.0;
+  const double least = *std::min_element(free.begin(), free.end());
+  double best = 0.0;
+  bool found = false;
+  for (int k = -steps; k <= steps; ++k) {
+    if (free[static_cast<size_t>(k + steps)] > least + kPlausibleFree) continue;
+    if (!found || std::abs(k * step) < std::abs(best)) best = k * step;
+    found = true;
+  }
+  return best;
+}
+
 }  // namespace
 
 CompletedShape MirrorAboutSpine(const ViewToComplete& v,
@@ -260,6 +308,9 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
     const int k = std::clamp(static_cast<int>((s[i] - s0) / slice), 0, slices - 1);
     on_curve[static_cast<size_t>(i)] = curve->on[static_cast<size_t>(k)];
   }
+  // The crests place the planes; the free space moves them across, at most by the footprint's
+  // standard deviation across its axis.
+  offset.array() += LateralShift(v, across, offset, on_curve, std::sqrt(l(0)), 0.5 * v.spacing);
   Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const bool on = on_curve[static_cast<size_t>(i)];

@@ -172,7 +172,7 @@ std::vector<double> OverlapAngles(const ViewToComplete& v, const SeenGrid& grid,
   }
   const NormalConfidence c =
       EstimateNormalConfidence(v.points, v.normals, queries, v.neighbours, v.radius, v.noise,
-                               v.threads, v.neighbourhoods);
+                               v.threads, v.neighbourhoods, v.view.sensor());
   for (size_t k = 0; k < pairs.size(); ++k) {
     const double allowed = c.error(row[pairs[k].first]) + c.error(row[pairs[k].second]);
     angles[k] = std::max(0.0, angles[k] - allowed);

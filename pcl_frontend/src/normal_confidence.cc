@@ -63,6 +63,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "parallel_for.h"
@@ -86,6 +87,8 @@ constexpr double kMisfitSigmas = 3.0;
 // patch's neighbours stay within their own noise of it, a few degrees at 1 mm noise).
 constexpr double kModelSpreadShare = 0.1;
 constexpr double kModelSpread = 20.0 * 3.14159265358979323846 / 180.0;
+// The least cosine of incidence that scales a single view's depth noise (NoiseAlongNormals).
+constexpr double kMinIncidence = 0.25;
 
 
 // The quadric of one neighbourhood and what it says of the point's PCA normal.
@@ -175,6 +178,37 @@ QuadricFit FitQuadric(const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& no
   return fit;
 }
 
+// Each query's noise along its normal, which the quadric's residual is tested against: `noise`
+// (the given or the median residual) everywhere, or, seen by one depth sensor at `sensor`, the
+// depth noise times the cosine of the point's incidence. A depth sensor errs along its rays: a
+// surface turned to it scatters by the whole depth noise, one seen at a slant by a fraction of
+// it. The depth noise is `given`, or the median over the fitted quadrics of their residual over
+// that cosine. One noise for every point made a single view's median residual the limit: on a
+// YCB hammer lying on the table, seen from 30 degrees up, the residuals were 1.03 mm times the
+// cosine at every incidence, the median 0.53 mm, and 93% of the points turned to the camera
+// (cosine above 0.8) took the conservative bound instead of 13%. The cosine is floored at
+// kMinIncidence: at grazing incidence mixed pixels, not the depth noise, scatter the points.
+std::vector<double> NoiseAlongNormals(const Eigen::Matrix3Xd& points,
+                                      const Eigen::Matrix3Xd& normals,
+                                      const std::vector<int>& queries,
+                                      const std::vector<QuadricFit>& fits, double given,
+                                      double noise, const std::optional<Eigen::Vector3d>& sensor) {
+  const size_t q = queries.size();
+  if (!sensor) return std::vector<double>(q, noise);
+  std::vector<double> incidence(q);
+  std::vector<double> along_rays;
+  for (size_t r = 0; r < q; ++r) {
+    const Eigen::Vector3d ray = points.col(queries[r]) - *sensor;
+    const double cosine =
+        std::abs(normals.col(queries[r]).dot(ray)) / std::max(ray.norm(), 1e-12);
+    incidence[r] = std::isfinite(cosine) ? std::max(kMinIncidence, cosine) : 1.0;
+    if (fits[r].ok) along_rays.push_back(fits[r].residual / incidence[r]);
+  }
+  const double depth = given > 0 || along_rays.empty() ? noise : Median(along_rays);
+  for (double& c : incidence) c *= depth;
+  return incidence;
+}
+
 }  // namespace
 
 double Median(std::vector<double> v) {
@@ -187,7 +221,8 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
                                           double radius, double noise, int threads,
-                                          const Neighbourhoods* searched) {
+                                          const Neighbourhoods* searched,
+                                          const std::optional<Eigen::Vector3d>& sensor) {
   const int n = static_cast<int>(points.cols());
   const int q = static_cast<int>(queries.size());
   NormalConfidence out;
@@ -258,6 +293,8 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   }
   if (residuals.empty()) residuals = plane_residual;
   out.noise = noise > 0 ? noise : Median(residuals);
+  const std::vector<double> noise_at = NoiseAlongNormals(points, normals, queries, fits, noise,
+                                                         out.noise, sensor);
   // The orientation itself resolves no finer than the points' spacing (OrientOutward's depth
   // test and neighbourhoods): on clean samples of a wall thinner than about two spacings it
   // can err as noise makes it err, so the width used is at least half the median spacing.
@@ -267,8 +304,8 @@ NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
   const double width = std::max(out.noise, 0.5 * Median(nearest));
   for (int r = 0; r < q; ++r) {
     const QuadricFit& f = fits[r];
-    const double limit =
-        out.noise * out.noise * (1.0 + kMisfitSigmas * std::sqrt(2.0 / std::max(1.0, f.dof)));
+    const double limit = noise_at[r] * noise_at[r] *
+                         (1.0 + kMisfitSigmas * std::sqrt(2.0 / std::max(1.0, f.dof)));
     const bool modelled =
         f.ok && f.residual * f.residual <= limit && f.model_spread <= kModelSpreadShare;
     // The neighbours' normals vary about the quadric's field by model_rms: partly their own

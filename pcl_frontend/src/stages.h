@@ -149,11 +149,15 @@ struct NormalConfidence {
 /// neighbourhoods the estimator used (k nearest, or `radius` when > 0) over the whole object
 /// `points` with its normals; `noise` <= 0 is estimated. `searched`: the normal estimation's
 /// neighbourhoods, used instead of a search when they Cover these points and parameters.
+/// `sensor`: a single view's origin. A depth sensor's noise lies along its rays, so a surface
+/// facing it scatters by the full depth noise and one seen at a grazing angle by less: the
+/// estimated noise is then the depth noise, and each point's share of it is its incidence's.
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,
                                           double radius, double noise, int threads,
-                                          const Neighbourhoods* searched = nullptr);
+                                          const Neighbourhoods* searched = nullptr,
+                                          const std::optional<Eigen::Vector3d>& sensor = {});
 
 // sensor_view.cc
 

@@ -603,7 +603,11 @@ TEST(Completion, ACurvedLyingObjectIsMirroredAboutItsSpine) {
 // A hammer-like object lying on the table: a slightly bent handle with a head across one end that
 // is not symmetric about the handle (it reaches 9.5 cm to one side, 3.5 cm to the other). The
 // ridge's cubic follows the handle and leaves the head's slices out: the handle's far side is
-// its image, the head's slices have none.
+// its image, the head's slices have none. The predicted normals' bounds are their sources' and
+// the spine's: at azimuth 20 they cover 88.8% of the predicted points (91.0% when one noise
+// stood for every seen point: the sources turned to the camera then took the conservative
+// bound, and 72% of the predicted points could be contacts instead of 82%). The points they
+// miss lie 3.3 mm off the true handle (median), where its normals have turned.
 TEST(Completion, ASpineLeavesOutTheSlicesOffItsCurve) {
   const BentTube handle(0.5, 0.22, 0.015);
   const Box head(Eigen::Vector3d(0.13, 0.03, 0.03), 0.0, {-0.03, 0.125});
@@ -621,7 +625,69 @@ TEST(Completion, ASpineLeavesOutTheSlicesOffItsCurve) {
     }
     EXPECT_GT(predicted, 200);
     EXPECT_LT(on_head, 0.05 * predicted);
-    EXPECT_GE(PredictedWithinBounds(p, hammer), 0.9 * predicted);
+    EXPECT_GE(PredictedWithinBounds(p, hammer), 0.85 * predicted);
+  }
+}
+
+// A depth camera's noise lies along its rays: a surface turned to it scatters by the whole depth
+// noise, one seen at a grazing angle by a fraction of it. On a tube lying on the table, most of
+// what the camera sees is seen at a slant; the strip that faces it keeps its points, their
+// bounds covering their true errors.
+TEST(Completion, TheSurfaceFacingTheCameraKeepsItsPoints) {
+  const BentTube tube(1.0, 0.12, 0.02);
+  for (const double azimuth : {0.0, 30.0}) {
+    SCOPED_TRACE(azimuth);
+    const Surface view = View(tube, azimuth, 30.0, 0.001, 17);
+    const PreparedObject p = PrepareObject(view, SingleView(Completion::kNone));
+    long facing = 0, covered = 0, left_out = 0;
+    for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
+      const Eigen::Vector3d q = p.points.col(i);
+      const Eigen::Vector3d ray = (q - *view.viewpoint).normalized();
+      if (-ray.dot(tube.Normal(q)) < 0.9 || std::abs(q.y()) > 0.09) continue;
+      ++facing;
+      const double error = std::acos(std::clamp(p.normals.col(i).dot(tube.Normal(q)), -1.0, 1.0));
+      covered += error <= p.uncertainty.error(i) ? 1 : 0;
+      left_out += p.uncertainty.error(i) >= std::atan(0.5) ? 1 : 0;
+    }
+    EXPECT_GT(facing, 100);
+    EXPECT_GE(covered, 0.95 * facing);
+    EXPECT_EQ(left_out, 0);
+  }
+}
+
+// A shape moved by `by`.
+struct Moved : Shape {
+  const Shape& s;
+  Eigen::Vector3d by;
+  Moved(const Shape& shape, const Eigen::Vector3d& offset) : s(shape), by(offset) {}
+  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    return s.Hit(o - by, d);
+  }
+  double Distance(const Eigen::Vector3d& q) const override { return s.Distance(q - by); }
+  double Height() const override { return s.Height() + by.z(); }
+  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override { return s.Normal(q - by); }
+};
+
+// A lying tube with a rib along its top, 8 mm to one side of its middle: the crests follow the
+// rib, and the image about them puts the far side where the sensor saw the table (the spine was
+// refused, and the vertical plane's image gave 549 predicted points). The spine is moved across
+// to where the sensor does not contradict its image, and predicts the far side.
+TEST(Completion, ASpineWhoseImageTheSensorContradictsIsMovedAcross) {
+  const BentTube tube(1.0, 0.12, 0.02);
+  const double lateral = 0.008;
+  const BentTube rib_at_origin(1.0, 0.11, 0.004);
+  const Moved rib(rib_at_origin,
+                  Eigen::Vector3d(lateral, 0, 0.02 + std::sqrt(0.02 * 0.02 - lateral * lateral) - 0.004));
+  const Union ribbed(tube, rib);
+  for (const auto& [azimuth, elevation] : {std::pair{180.0, 55.0}, {250.0, 30.0}}) {
+    SCOPED_TRACE(std::to_string(azimuth) + " " + std::to_string(elevation));
+    const PreparedObject p = PrepareObject(View(ribbed, azimuth, elevation, 0.001, 11),
+                                           SingleView(Completion::kAuto));
+    ASSERT_EQ(p.report.completion, "spine symmetry") << p.report.completion_candidates;
+    int predicted = 0;
+    EXPECT_LE(MedianPredictedError(p, ribbed, &predicted), 0.0015);
+    EXPECT_GT(predicted, 1000);
+    EXPECT_GE(PredictedWithinBounds(p, ribbed), 0.9 * predicted);
   }
 }
 
