@@ -22,6 +22,7 @@
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/frontend/cloud_pipeline.h"
 #include "fcgrasp/frontend/mesh.h"
+#include "fcgrasp/frontend/point_grid.h"
 #include "fcgrasp/frontend/surface.h"
 #include "fcgrasp/lp_closure_test.h"
 #include "fcgrasp/synthesis.h"
@@ -81,6 +82,8 @@ struct RobustnessSetting {
   double flat_fraction = 1.0;
 };
 
+constexpr double kBenchNoise = 0.001;  // 1 mm, the YCB meshes are in metres
+
 // What a setting gave, over some objects.
 struct Tally {
   int planned = 0;
@@ -92,6 +95,10 @@ struct Tally {
   // less the margin; the bounds and true errors (degrees) for the tightness.
   long false_excluded = 0;
   std::vector<double> bound_deg, error_deg;
+  // The same against the surface's normal at the finest scale the noise lets any estimator
+  // resolve (ResolvedNormal), and each face normal's angle to it (the facets' roughness).
+  long covered_resolved = 0;
+  std::vector<double> resolved_error_deg, roughness_deg;
   double seconds = 0.0;           // prepare + plan, wall
   std::vector<double> tolerance_deg;
   void Add(const Tally& t) {
@@ -104,6 +111,10 @@ struct Tally {
     covered += t.covered;
     bounded += t.bounded;
     false_excluded += t.false_excluded;
+    covered_resolved += t.covered_resolved;
+    resolved_error_deg.insert(resolved_error_deg.end(), t.resolved_error_deg.begin(),
+                              t.resolved_error_deg.end());
+    roughness_deg.insert(roughness_deg.end(), t.roughness_deg.begin(), t.roughness_deg.end());
     bound_deg.insert(bound_deg.end(), t.bound_deg.begin(), t.bound_deg.end());
     error_deg.insert(error_deg.end(), t.error_deg.begin(), t.error_deg.end());
     seconds += t.seconds;
@@ -119,7 +130,29 @@ struct Tally {
     return e > 0 ? Median(bound_deg) / e : 0.0;
   }
   double FalseExclusions() const { return bounded ? 1.0 * false_excluded / bounded : 0.0; }
+  double ResolvedCoverage() const { return bounded ? 1.0 * covered_resolved / bounded : 0.0; }
+  double ResolvedTightness() const {
+    const double e = Median(resolved_error_deg);
+    return e > 0 ? Median(bound_deg) / e : 0.0;
+  }
 };
+
+// The samples' mean true normal within `radius` of `q` on the side `side` faces (not a thin
+// wall's other side): the surface's normal at that scale.
+// Three noise widths is the finest scale at which 1 mm of noise lets any estimator resolve the
+// surface (a neighbourhood's plane is uncertain by about the noise over its radius); a mesh's
+// facets may turn within it, which no estimator from the noisy points can follow.
+Eigen::Vector3d ResolvedNormal(const frontend::PointGrid& grid, const Eigen::Matrix3Xd& points,
+                               const Eigen::Matrix3Xd& normals, const Eigen::Vector3d& q,
+                               const Eigen::Vector3d& side, double radius) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  grid.ForEachNear(q, [&](int j) {
+    if ((points.col(j) - q).squaredNorm() <= radius * radius && normals.col(j).dot(side) > 0) {
+      sum += normals.col(j);
+    }
+  });
+  return sum.norm() > 0 ? Eigen::Vector3d(sum.normalized()) : Eigen::Vector3d::Zero();
+}
 
 // The wrenches of grasp `g` at the same contacts of `real` (the true normals), each contact's
 // edges rebuilt with `cone` around its true normal.
@@ -158,8 +191,20 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
   t.excluded_orientation = static_cast<int>(r.stats.excluded_orientation);
   t.excluded_normal_error = static_cast<int>(r.stats.excluded_normal_error);
   const double usable = std::atan(so.mu) - so.normal_margin;  // the friction angle less the margin
+  const double resolution = 3 * kBenchNoise;
+  const frontend::PointGrid grid(cloud.points, resolution);
+  const auto angle_between = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+  };
   for (Eigen::Index k = 0; k < obj.points.cols(); ++k) {
     if (!s.confidence) break;
+    const Eigen::Vector3d resolved =
+        ResolvedNormal(grid, cloud.points, true_normals, obj.points.col(k), truth.col(k),
+                       resolution);
+    const double resolved_angle = angle_between(obj.normals.col(k), resolved);
+    t.covered_resolved += resolved_angle <= obj.uncertainty.error(k) ? 1 : 0;
+    t.resolved_error_deg.push_back(resolved_angle * 180 / kPi);
+    t.roughness_deg.push_back(angle_between(truth.col(k), resolved) * 180 / kPi);
     const double angle = std::acos(std::clamp(obj.normals.col(k).dot(truth.col(k)), -1.0, 1.0));
     const double bound = obj.uncertainty.error(k);
     t.covered += angle <= bound ? 1 : 0;
@@ -237,7 +282,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   std::sort(meshes.begin(), meshes.end());
   if (quick && meshes.size() > 3) meshes.resize(3);
   const int samples = quick ? 8000 : 30000;
-  const double noise = 0.001;  // 1 mm, the YCB meshes are in metres
+  const double noise = kBenchNoise;
   ordered_json json;
   json["noise_m"] = noise;
   json["samples_per_mesh"] = samples;
@@ -368,12 +413,17 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
          {"median_tolerance_deg", Median(t.tolerance_deg)},
          {"bound_coverage", t.Coverage()},
          {"bound_tightness", t.Tightness()},
-         {"false_exclusions", t.FalseExclusions()}});
+         {"false_exclusions", t.FalseExclusions()},
+         {"roughness_median_deg", Median(t.roughness_deg)},
+         {"roughness_p90_deg", Quantile(t.roughness_deg, 0.9)},
+         {"resolved_coverage", t.ResolvedCoverage()},
+         {"resolved_tightness", t.ResolvedTightness()}});
   }
   {
     // The bounds' targets, object by object: coverage >= 95 %, tightness <= 3, false
     // exclusions <= 10 % of the points.
     double worst_coverage = 1.0, worst_tightness = 0.0, worst_false = 0.0;
+    std::pair<double, double> resolved_figures;
     for (const auto& [name, t] : per_object) {
       worst_coverage = std::min(worst_coverage, t.Coverage());
       worst_tightness = std::max(worst_tightness, t.Tightness());
@@ -385,9 +435,32 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         << F(100 * worst_false, 1) << " % (target <= 10: " << Met(worst_false <= 0.10) << ")\n"
         << "(tightness: the median bound over the median true error; false exclusions: points"
            " left out as contacts whose true error is below the friction angle)\n";
+    // What the faces' own roughness leaves to any bound: the true error against the face
+    // normal includes the facets' turning below the noise's resolution.
+    out << "\nthe faces' roughness (each face normal's angle to the mean normal of the samples on its"
+           " side within "
+        << F(3 * kBenchNoise * 1000, 0)
+        << " mm, the finest scale the noise resolves), and the bounds against that mean normal\n"
+        << "object                  roughness median / 90th pct   bound covers  tightness\n";
+    double worst_resolved = 1.0, worst_resolved_tightness = 0.0;
+    for (const auto& [name, t] : per_object) {
+      out << std::left << std::setw(22) << name << std::right << std::setw(14)
+          << F(Median(t.roughness_deg), 1) << " / " << std::setw(5)
+          << F(Quantile(t.roughness_deg, 0.9), 1) << " deg" << std::setw(12)
+          << F(100.0 * t.ResolvedCoverage(), 1) << " %" << std::setw(11)
+          << F(t.ResolvedTightness(), 2) << "\n";
+      worst_resolved = std::min(worst_resolved, t.ResolvedCoverage());
+      worst_resolved_tightness = std::max(worst_resolved_tightness, t.ResolvedTightness());
+    }
+    out << "against the resolved normal, worst object: coverage " << F(100 * worst_resolved, 1)
+        << " %, tightness " << F(worst_resolved_tightness, 2)
+        << " (reported; the targets above are against the face normals)\n";
+    resolved_figures = {worst_resolved, worst_resolved_tightness};
     json["bound_targets"] = {{"worst_coverage", worst_coverage},
                              {"worst_tightness", worst_tightness},
-                             {"worst_false_exclusions", worst_false}};
+                             {"worst_false_exclusions", worst_false},
+                             {"worst_resolved_coverage", resolved_figures.first},
+                             {"worst_resolved_tightness", resolved_figures.second}};
   }
   out << "\nsetting                        all objects (m 3)    m 32     without thin walls"
          "   median tolerance  grasps/s\n";

@@ -17,6 +17,8 @@ foreach(path "robustness defaults rate" "robustness defaults median_tolerance_de
         "robustness defaults grasps_per_second"
         "robustness_targets pooled_rate" "robustness_targets speed_ratio"
         "robustness_objects 0 bound_coverage" "robustness_objects 0 excluded_normal_error"
+        "robustness_objects 0 roughness_median_deg" "robustness_objects 0 resolved_coverage"
+        "bound_targets worst_resolved_coverage"
         "unoriented_files success_oriented" "unoriented_files success_unoriented")
   separate_arguments(keys UNIX_COMMAND "${path}")
   string(JSON v GET "${json}" ${keys})
