@@ -454,10 +454,12 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
     }
   }
   std::sort(meshes.begin(), meshes.end());
-  // Azimuths every 45 degrees at two elevations; --quick: one view per primitive-like object.
+  // Azimuths every 45 degrees at two elevations; --quick: two views per primitive-like object,
+  // one of them the oval bottles' narrow side (their mirror image meets the seen surface at
+  // its silhouette alone).
   Views views;
   if (quick) {
-    views = {{30, 40}};
+    views = {{30, 40}, {145, 30}};
   } else {
     for (double el : {30.0, 55.0}) {
       for (int a = 0; a < 8; ++a) views.emplace_back(45.0 * a + 10.0, el);

@@ -82,7 +82,12 @@ constexpr double kMaxGap = 0.25;
 // grasps held at 55% against 71%).
 constexpr double kAgreementWeight = 0.25;
 
-// Fewest mirrored points on the seen surface that check the image's normals, and the quantile of
+// Fewest mirrored points on the seen surface that check the image's normals (an image that meets
+// it at fewer takes its plane's own error, its plane the nearest offset the free space allows:
+// the YCB mustard bottle and bleach bottle seen from their narrow sides, whose images meet the
+// seen surface at their silhouettes alone, 7-15 points, were refused; taken so, `fcgrasp bench
+// singleview` gave them 16 views of 16 with grasps instead of 14, 312 of 320 holding), and the
+// quantile of
 // their disagreement with the seen normals there taken as the mirrored normals' error: the
 // median, as for a primitive's fit (a tilt the mirror gives every point shows at no less than
 // half of them). The 90th percentile measured the asymmetric parts instead (a mug's handle
@@ -250,9 +255,10 @@ struct Subsample {
 };
 
 // The median angle between the subsample's mirrored normals and the seen normals where the
-// image meets the seen surface (pi when it meets none): a plane that the free space cannot tell
-// from the true one (a bottle's plane turned by 30 degrees still hides its image behind the
-// seen surface) turns the normals where its image lands on what was seen.
+// image meets the seen surface (NaN, unchecked, where it meets it at fewer than kMinOverlap): a
+// plane that the free space cannot tell from the true one (a bottle's plane turned by 30
+// degrees still hides its image behind the seen surface) turns the normals where its image
+// lands on what was seen.
 double MedianDisagreement(const Subsample& sub, const ViewToComplete& v, const Eigen::Vector3d& d,
                           double t) {
   // The cosines, whose order is the angles' reversed: the median angle is the acos of the
@@ -265,7 +271,7 @@ double MedianDisagreement(const Subsample& sub, const ViewToComplete& v, const E
     const int j = sub.grid.Nearest(q, n);
     if (j >= 0) cosines.push_back(std::clamp(n.dot(v.normals.col(j)), -1.0, 1.0));
   }
-  if (cosines.empty()) return kPi;
+  if (static_cast<int>(cosines.size()) < kMinOverlap) return std::nan("");  // unchecked
   // Quantile(angles, 0.5) takes rank k of the angles ascending: rank size - 1 - k of these.
   const size_t k = std::min(cosines.size() - 1, cosines.size() / 2);
   const size_t rank = cosines.size() - 1 - k;
@@ -320,15 +326,22 @@ double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eig
   size_t first = a, last = b;
   if (!by_normals) first = last = v.support.table ? a : (a + b) / 2;
   double cost = std::numeric_limits<double>::infinity(), t = t0;
+  bool checked = !by_normals;
   for (size_t k = first; k <= last; ++k) {
     const double tk = t0 + step * static_cast<double>(k);
+    const double disagreement = by_normals ? MedianDisagreement(sample, v, d, tk) : 0.0;
+    checked = checked || std::isfinite(disagreement);
     const double ck = free[k] + kVisibleWeight * (1.0 - scores[k].hidden) +
-                      (by_normals ? kAgreementWeight * MedianDisagreement(sample, v, d, tk) : 0.0);
+                      kAgreementWeight * (std::isfinite(disagreement) ? disagreement : kPi);
     if (ck < cost) {
       cost = ck;
       t = tk;
     }
   }
+  // An image that meets the seen surface nowhere its normals could be checked (an oval
+  // bottle seen from its narrow side hides the whole image behind the seen surface): the
+  // plateau's nearest offset, the thinnest object the view allows.
+  if (!checked) t = t0 + step * static_cast<double>(first);
   if (cost < best->cost) {
     best->cost = cost;
     best->d = d;
@@ -351,12 +364,9 @@ CompletedShape KeepImage(const ViewToComplete& v, const SeenGrid& grid,
   out.free_space = FreeSpaceShare(v, mirrored, &kept, &overlap);
   const std::vector<double> disagreement =
       OverlapAngles(v, grid, mirrored, mirrored_normals, overlap);
-  if (static_cast<int>(disagreement.size()) < kMinOverlap) {
-    out.failure = "its mirror image meets the seen surface at " +
-                  std::to_string(disagreement.size()) + " points, too few to check it";
-    return out;
-  }
-  out.normal_error = std::max(plane_error, Quantile(disagreement, kOverlapQuantile));
+  const bool checked = static_cast<int>(disagreement.size()) >= kMinOverlap;
+  out.normal_error = checked ? std::max(plane_error, Quantile(disagreement, kOverlapQuantile))
+                             : plane_error;
   out.points.resize(3, kept.size());
   out.normals.resize(3, kept.size());
   out.origin.resize(kept.size());

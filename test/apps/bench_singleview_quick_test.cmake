@@ -31,7 +31,9 @@ string(JSON planned GET "${json}" force_closure_on_planned_model)
 if(NOT planned EQUAL 1)
   message(FATAL_ERROR "a grasp is not force closure on the model it was planned on: ${planned}")
 endif()
-if(with LESS 3 OR grasps LESS 30)
+# Two views of each primitive-like object (a box, two oval bottles, an apple), one of them an
+# oval bottle's narrow side: each gets grasps.
+if(NOT with EQUAL views OR views LESS 8)
   message(FATAL_ERROR "${with} of ${views} views got grasps (${grasps} grasps)")
 endif()
 string(JSON message GET "${json}" uncompletable_view message)

@@ -205,6 +205,19 @@ struct Union : Shape {
   }
 };
 
+// A shape moved by `by`.
+struct Moved : Shape {
+  const Shape& s;
+  Eigen::Vector3d by;
+  Moved(const Shape& shape, const Eigen::Vector3d& offset) : s(shape), by(offset) {}
+  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    return s.Hit(o - by, d);
+  }
+  double Distance(const Eigen::Vector3d& q) const override { return s.Distance(q - by); }
+  double Height() const override { return s.Height() + by.z(); }
+  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override { return s.Normal(q - by); }
+};
+
 // A 640 x 480 camera (focal 525 px) 0.7 m from the shape's middle at the given azimuth and
 // elevation: its eye and its optical axes (x right, y down, z forward).
 struct Camera {
@@ -655,18 +668,6 @@ TEST(Completion, TheSurfaceFacingTheCameraKeepsItsPoints) {
   }
 }
 
-// A shape moved by `by`.
-struct Moved : Shape {
-  const Shape& s;
-  Eigen::Vector3d by;
-  Moved(const Shape& shape, const Eigen::Vector3d& offset) : s(shape), by(offset) {}
-  std::optional<double> Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
-    return s.Hit(o - by, d);
-  }
-  double Distance(const Eigen::Vector3d& q) const override { return s.Distance(q - by); }
-  double Height() const override { return s.Height() + by.z(); }
-  Eigen::Vector3d Normal(const Eigen::Vector3d& q) const override { return s.Normal(q - by); }
-};
 
 // A lying tube with a rib along its top, 8 mm to one side of its middle: the crests follow the
 // rib, and the image about them puts the far side where the sensor saw the table (the spine was
