@@ -437,8 +437,8 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
            " left out as contacts whose true error is below the friction angle)\n";
     // What the faces' own roughness leaves to any bound: the true error against the face
     // normal includes the facets' turning below the noise's resolution.
-    out << "\nthe faces' roughness (each face normal's angle to the mean normal of the samples on its"
-           " side within "
+    out << "\nthe faces' roughness (each face normal's angle to the mean normal of the samples"
+           " on its side within "
         << F(3 * kBenchNoise * 1000, 0)
         << " mm, the finest scale the noise resolves), and the bounds against that mean normal\n"
         << "object                  roughness median / 90th pct   bound covers  tightness\n";

@@ -206,7 +206,8 @@ double LateralShift(const ViewToComplete& v, const Eigen::Matrix3Xd& across,
     long judged = 0, in_free = 0;
     for (Eigen::Index i : sample) {
       const Eigen::Vector3d m = across.col(i);
-      const Eigen::Vector3d q = v.points.col(i) - 2.0 * (m.dot(v.points.col(i)) - offset(i) - delta) * m;
+      const double side = m.dot(v.points.col(i)) - offset(i) - delta;
+      const Eigen::Vector3d q = v.points.col(i) - 2.0 * side * m;
       if (v.support.table && v.support.Height(q) < -v.tolerance) continue;
       const SensorView::Seen seen = v.view.Classify(q, v.tolerance);
       if (seen == SensorView::Seen::kSurface) continue;

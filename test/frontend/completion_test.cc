@@ -676,9 +676,9 @@ TEST(Completion, TheSurfaceFacingTheCameraKeepsItsPoints) {
 TEST(Completion, ASpineWhoseImageTheSensorContradictsIsMovedAcross) {
   const BentTube tube(1.0, 0.12, 0.02);
   const double lateral = 0.008;
+  const double rib_height = 0.02 + std::sqrt(0.02 * 0.02 - lateral * lateral) - 0.004;
   const BentTube rib_at_origin(1.0, 0.11, 0.004);
-  const Moved rib(rib_at_origin,
-                  Eigen::Vector3d(lateral, 0, 0.02 + std::sqrt(0.02 * 0.02 - lateral * lateral) - 0.004));
+  const Moved rib(rib_at_origin, Eigen::Vector3d(lateral, 0, rib_height));
   const Union ribbed(tube, rib);
   for (const auto& [azimuth, elevation] : {std::pair{180.0, 55.0}, {250.0, 30.0}}) {
     SCOPED_TRACE(std::to_string(azimuth) + " " + std::to_string(elevation));
