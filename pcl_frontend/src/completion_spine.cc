@@ -8,8 +8,10 @@
 // vertical plane through the cubic at its place, across the cubic's direction there; with the
 // horizontal mirror too, for the underside. The image is judged as the planes' are
 // (KeepMirrorImage, KeepImages: the free space it falls in, its normals against the seen ones
-// where it meets them). In `fcgrasp bench singleview` it took the banana from 6 to 14 views of
-// 16 with grasps (138 of 140 holding, against 36 of 47) and the hammer from 6 to 10 (99 of 100).
+// where it meets them); where the sensor contradicts it, the planes move across the spine to
+// where it does not (LateralShift). In `fcgrasp bench singleview` it took the banana from 6 to
+// 14 views of 16 with grasps (138 of 140 holding, against 36 of 47) and the hammer from 6 to 10
+// (99 of 100); the move across took the banana to 16.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -184,11 +186,14 @@ std::optional<RidgeCurve> FitRidge(const std::vector<double>& raw, double s0, do
   return fit;
 }
 
-// How far the spine's planes move across it, from the crests, to where the sensor contradicts
-// their image least: the free-space share of a subsample's image is computed for shifts of up
-// to `reach` either way, in `step`s, and of the shifts within kPlausibleFree of the least, the
-// one nearest the crests is taken (the crests place the spine; the free space corrects them
-// where they are biased: seen from high above, a banana's top band is its near flank's).
+// How far the spine's planes move across it, from the crests, when the sensor contradicts the
+// crests' image (more than kMaxFreeSpace of a subsample's image in seen-empty space): the
+// free-space share is computed for shifts of up to `reach` either way, in `step`s, and of the
+// shifts within kPlausibleFree of the least, the one nearest the crests is taken. The crests
+// place the spine and the free space corrects them where the sensor says they are off: two of
+// the YCB banana's views from 55 degrees up were refused at 19-21% and pass at 5%, the spine
+// 2.1 and 2.8 mm over. Moving it also where the crests' image passed put the analytic tubes'
+// predicted surface further off (0.67 to 1.05 mm, median), so it stays there.
 double LateralShift(const ViewToComplete& v, const Eigen::Matrix3Xd& across,
                     const Eigen::VectorXd& offset, const std::vector<char>& on_curve,
                     double reach, double step) {

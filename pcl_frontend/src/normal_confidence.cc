@@ -21,8 +21,9 @@
 //   roughest, 76%).
 // Where a quadric does not explain the neighbourhood (a box's edge, two sheets of a thin wall,
 // stray points), its residual exceeds the noise (a chi-square test against the object's median
-// residual), or more than a tenth of the neighbours' normals turn away from the quadric's field
-// by 20 degrees; the bound is then the conservative one that stood alone before: the plane's
+// residual, or in a single view against the depth noise times the cosine of the point's
+// incidence: NoiseAlongNormals), or more than a tenth of the neighbours' normals turn away
+// from the quadric's field by 20 degrees; the bound is then the conservative one that stood alone before: the plane's
 // noise plus the largest angle between the normal and any neighbour's. That bound alone counted
 // a smooth surface's own turning as error: it left out 23-80% of the points whose true error
 // was below the friction angle (bench frontend), where this one leaves out 6-22%. The bench
