@@ -192,7 +192,7 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
   t.excluded_normal_error = static_cast<int>(r.stats.excluded_normal_error);
   const double usable = std::atan(so.mu) - so.normal_margin;  // the friction angle less the margin
   const double resolution = 3 * kBenchNoise;
-  const frontend::PointGrid grid(cloud.points, resolution);
+  const frontend::PointGrid grid(s.confidence ? cloud.points : Eigen::Matrix3Xd(3, 0), resolution);
   const auto angle_between = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
   };

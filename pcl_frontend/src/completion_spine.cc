@@ -219,7 +219,7 @@ double LateralShift(const ViewToComplete& v, const Eigen::Matrix3Xd& across,
       ++judged;
       in_free += seen == SensorView::Seen::kFree ? 1 : 0;
     }
-    free.push_back(judged ? static_cast<double>(in_free) / judged : 0.0);
+    free.push_back(judged ? static_cast<double>(in_free) / judged : 1.0);  // nothing judged
   }
   // The crests' own image, where the sensor does not contradict it, stays.
   if (free[static_cast<size_t>(steps)] <= kMaxFreeSpace) return 0.0;

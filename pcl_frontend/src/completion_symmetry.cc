@@ -86,10 +86,10 @@ constexpr double kAgreementWeight = 0.25;
 // it at fewer takes its plane's own error, its plane the nearest offset the free space allows:
 // the YCB mustard bottle and bleach bottle seen from their narrow sides, whose images meet the
 // seen surface at their silhouettes alone, 7-15 points, were refused; taken so, `fcgrasp bench
-// singleview` gave them 16 views of 16 with grasps instead of 14, 312 of 320 holding), and the
-// quantile of
-// their disagreement with the seen normals there taken as the mirrored normals' error: the
-// median, as for a primitive's fit (a tilt the mirror gives every point shows at no less than
+// singleview` gave them 16 views of 16 with grasps instead of 14, 312 of 320 holding; that error
+// is at most 16 degrees, twice the fine search's span, and no normal checks it), and the
+// quantile of their disagreement with the seen normals there taken as the mirrored normals'
+// error: the median, as for a primitive's fit (a tilt the mirror gives every point shows at no less than
 // half of them). The 90th percentile measured the asymmetric parts instead (a mug's handle
 // mirrored onto its body: 59 degrees, every predicted point of the mug scan excluded), and in
 // `fcgrasp bench singleview` held 86.7% of the grasps against 86.2% with the median.
@@ -340,7 +340,10 @@ double SearchOffsets(const ViewToComplete& v, const Subsample& sample, const Eig
   }
   // An image that meets the seen surface nowhere its normals could be checked (an oval
   // bottle seen from its narrow side hides the whole image behind the seen surface): the
-  // plateau's nearest offset, the thinnest object the view allows.
+  // plateau's nearest offset, the thinnest object the view allows. The orientation's cost stays
+  // its plateau's least: the orientation is judged by its best offset, the image placed at the
+  // nearest. (The search counts the overlap on the scoring subsample, KeepImage on the whole
+  // view: a plane unchecked here may be checked there, and then takes the larger error.)
   if (!checked) t = t0 + step * static_cast<double>(first);
   if (cost < best->cost) {
     best->cost = cost;

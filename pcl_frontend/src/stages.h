@@ -151,7 +151,9 @@ struct NormalConfidence {
 /// neighbourhoods, used instead of a search when they Cover these points and parameters.
 /// `sensor`: a single view's origin. A depth sensor's noise lies along its rays, so a surface
 /// facing it scatters by the full depth noise and one seen at a grazing angle by less: the
-/// estimated noise is then the depth noise, and each point's share of it is its incidence's.
+/// misfit test then takes each point's noise as the depth noise (`noise`, or estimated) times
+/// the cosine of its incidence. The returned `noise` is the given one, or the median residual
+/// along the normals either way (the orientation's width and the report use it).
 NormalConfidence EstimateNormalConfidence(const Eigen::Matrix3Xd& points,
                                           const Eigen::Matrix3Xd& normals,
                                           const std::vector<int>& queries, int neighbours,

@@ -33,7 +33,7 @@ if(NOT planned EQUAL 1)
 endif()
 # Two views of each primitive-like object (a box, two oval bottles, an apple), one of them an
 # oval bottle's narrow side: each gets grasps.
-if(NOT with EQUAL views OR views LESS 8)
+if(NOT with EQUAL views OR views LESS 8 OR grasps LESS 60)
   message(FATAL_ERROR "${with} of ${views} views got grasps (${grasps} grasps)")
 endif()
 string(JSON message GET "${json}" uncompletable_view message)
