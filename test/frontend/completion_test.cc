@@ -324,6 +324,17 @@ long PredictedWithinBounds(const PreparedObject& p, const Shape& s) {
   return covered;
 }
 
+// A lying object's view completed by its spine: the predicted points within `max_error` of the
+// true surface (median), more than `min_predicted` of them (their count in `predicted`), and at
+// least `within` of their normals within their bounds.
+void ExpectSpineImage(const PreparedObject& p, const Shape& s, double max_error, int min_predicted,
+                      double within, int* predicted) {
+  ASSERT_EQ(p.report.completion, "spine symmetry") << p.report.completion_candidates;
+  EXPECT_LE(MedianPredictedError(p, s, predicted), max_error);
+  EXPECT_GT(*predicted, min_predicted);
+  EXPECT_GE(PredictedWithinBounds(p, s), within * *predicted);
+}
+
 ObjectModel Model(const PreparedObject& p) {
   ObjectModelOptions mo;
   mo.torque_reference = p.torque_reference;
@@ -580,11 +591,8 @@ TEST(Completion, ACurvedLyingObjectIsMirroredAboutItsSpine) {
     SCOPED_TRACE(std::to_string(azimuth) + " " + std::to_string(elevation));
     const PreparedObject p = PrepareObject(View(banana, azimuth, elevation, 0.001, 11),
                                            SingleView(Completion::kAuto));
-    ASSERT_EQ(p.report.completion, "spine symmetry") << p.report.completion_candidates;
     int predicted = 0;
-    EXPECT_LE(MedianPredictedError(p, banana, &predicted), 0.003);
-    EXPECT_GT(predicted, 200);
-    EXPECT_GE(PredictedWithinBounds(p, banana), 0.9 * predicted);
+    ASSERT_NO_FATAL_FAILURE(ExpectSpineImage(p, banana, 0.003, 200, 0.9, &predicted));
     SynthesisOptions so;
     so.grasps = 5;
     so.time_limit_s = 10;
@@ -629,16 +637,13 @@ TEST(Completion, ASpineLeavesOutTheSlicesOffItsCurve) {
     SCOPED_TRACE(std::to_string(azimuth) + " " + std::to_string(elevation));
     const PreparedObject p = PrepareObject(View(hammer, azimuth, elevation, 0.001, 13),
                                            SingleView(Completion::kAuto));
-    ASSERT_EQ(p.report.completion, "spine symmetry") << p.report.completion_candidates;
     int predicted = 0;
-    EXPECT_LE(MedianPredictedError(p, hammer, &predicted), 0.003);
+    ASSERT_NO_FATAL_FAILURE(ExpectSpineImage(p, hammer, 0.003, 200, 0.85, &predicted));
     int on_head = 0;
     for (Eigen::Index i = 0; i < p.points.cols(); ++i) {
       on_head += !p.observed[static_cast<size_t>(i)] && p.points(1, i) > 0.105 ? 1 : 0;
     }
-    EXPECT_GT(predicted, 200);
     EXPECT_LT(on_head, 0.05 * predicted);
-    EXPECT_GE(PredictedWithinBounds(p, hammer), 0.85 * predicted);
   }
 }
 
@@ -684,11 +689,8 @@ TEST(Completion, ASpineWhoseImageTheSensorContradictsIsMovedAcross) {
     SCOPED_TRACE(std::to_string(azimuth) + " " + std::to_string(elevation));
     const PreparedObject p = PrepareObject(View(ribbed, azimuth, elevation, 0.001, 11),
                                            SingleView(Completion::kAuto));
-    ASSERT_EQ(p.report.completion, "spine symmetry") << p.report.completion_candidates;
     int predicted = 0;
-    EXPECT_LE(MedianPredictedError(p, ribbed, &predicted), 0.0015);
-    EXPECT_GT(predicted, 1000);
-    EXPECT_GE(PredictedWithinBounds(p, ribbed), 0.9 * predicted);
+    ASSERT_NO_FATAL_FAILURE(ExpectSpineImage(p, ribbed, 0.0015, 1000, 0.9, &predicted));
   }
 }
 
