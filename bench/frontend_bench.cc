@@ -205,7 +205,7 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
     t.covered_resolved += resolved_angle <= obj.uncertainty.error(k) ? 1 : 0;
     t.resolved_error_deg.push_back(resolved_angle * 180 / kPi);
     t.roughness_deg.push_back(angle_between(truth.col(k), resolved) * 180 / kPi);
-    const double angle = std::acos(std::clamp(obj.normals.col(k).dot(truth.col(k)), -1.0, 1.0));
+    const double angle = angle_between(obj.normals.col(k), truth.col(k));
     const double bound = obj.uncertainty.error(k);
     t.covered += angle <= bound ? 1 : 0;
     ++t.bounded;

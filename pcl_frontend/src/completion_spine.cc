@@ -206,20 +206,18 @@ double LateralShift(const ViewToComplete& v, const Eigen::Matrix3Xd& across,
   if (sample.empty() || !(step > 0)) return 0.0;
   const int steps = static_cast<int>(std::floor(reach / step));
   std::vector<double> free;
+  Eigen::Matrix3Xd image(3, static_cast<Eigen::Index>(sample.size()));
+  std::vector<int> kept;
   for (int k = -steps; k <= steps; ++k) {
     const double delta = k * step;
-    long judged = 0, in_free = 0;
-    for (Eigen::Index i : sample) {
+    for (size_t j = 0; j < sample.size(); ++j) {
+      const Eigen::Index i = sample[j];
       const Eigen::Vector3d m = across.col(i);
       const double side = m.dot(v.points.col(i)) - offset(i) - delta;
-      const Eigen::Vector3d q = v.points.col(i) - 2.0 * side * m;
-      if (v.support.table && v.support.Height(q) < -v.tolerance) continue;
-      const SensorView::Seen seen = v.view.Classify(q, v.tolerance);
-      if (seen == SensorView::Seen::kSurface) continue;
-      ++judged;
-      in_free += seen == SensorView::Seen::kFree ? 1 : 0;
+      image.col(static_cast<Eigen::Index>(j)) = v.points.col(i) - 2.0 * side * m;
     }
-    free.push_back(judged ? static_cast<double>(in_free) / judged : 1.0);  // nothing judged
+    const double share = FreeSpaceShare(v, image, &kept, nullptr);
+    free.push_back(share == 0 && kept.empty() ? 1.0 : share);  // 1: nothing judged
   }
   // The crests' own image, where the sensor does not contradict it, stays.
   if (free[static_cast<size_t>(steps)] <= kMaxFreeSpace) return 0.0;
