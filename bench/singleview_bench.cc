@@ -400,10 +400,12 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
         out << "usage: fcgrasp bench singleview [--data DIR] [--json FILE] [--quick] [--seed S]\n"
                "                                [--grasps K] [--max-predicted K]\n"
                "                                [--verbose] [--save-views DIR] [--only NAME]\n"
-               "                                [--table-clearance D]\n"
+               "                                [--table-clearance D] [--time-limit S]\n"
                "Single depth views of the YCB meshes on a table (640 x 480, 1 mm noise, CGAL's\n"
                "AABB tree), planned with --remove-plane --cluster largest (completed by default), each\n"
-               "grasp judged on the true mesh; the mug scan and milk.pcd from file to grasps.\n";
+               "grasp judged on the true mesh; the mug scan and milk.pcd from file to grasps.\n"
+               "--time-limit: seconds per view from its depth image (default 5, the target's\n"
+               "maximum); a larger one lets a slow build's views end as the seed decides.\n";
         return 0;
       } else if (arg == "--data") {
         data = cursor.Value();
@@ -416,6 +418,9 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
       } else if (arg == "--table-clearance") {
         g_table_clearance = cursor.Number<double>();
         cli::Require(g_table_clearance >= 0, arg, ">= 0", g_table_clearance);
+      } else if (arg == "--time-limit") {
+        so.time_limit_s = cursor.Number<double>();
+        cli::Require(so.time_limit_s > 0, arg, "> 0 seconds", so.time_limit_s);
       } else if (arg == "--only") {
         only = cursor.Value();
       } else if (arg == "--save-views") {

@@ -7,7 +7,10 @@ if(NOT IS_DIRECTORY ${DATA}/ycb)
   return()
 endif()
 file(MAKE_DIRECTORY ${OUT})
-execute_process(COMMAND ${FCGRASP} bench singleview --quick --data ${DATA} --json ${OUT}/singleview.json
+# --time-limit 60: the views get grasps as the seed decides, not as the machine's speed does (the
+# instrumented build runs about 18 times slower: 4.7 s a view, where the 5 s default cut one off).
+execute_process(COMMAND ${FCGRASP} bench singleview --quick --time-limit 60 --data ${DATA}
+                        --json ${OUT}/singleview.json
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fcgrasp bench singleview --quick: exit ${rc}\n${out}${err}")
