@@ -824,8 +824,33 @@ class StreamRunner {
 
  private:
   void Work(Scratch* scratch) {
-    for (long k = next_++; k < end_; k = next_++) {
-      (*results_)[k - begin_] = SearchOne(ctx_, StreamSeed(ctx_.options.seed, k), scratch);
+    long count = 0;
+    for (long k = Take(&count); count > 0; k = Take(&count)) {
+      for (long i = k; i < k + count; ++i) {
+        (*results_)[i - begin_] = SearchOne(ctx_, StreamSeed(ctx_.options.seed, i), scratch);
+      }
+    }
+  }
+  // Hands out the next streams, guided (as OpenMP's schedule(guided)): a share of what is left,
+  // down to single streams at the chunk's end so that the threads finish together. One stream
+  // at a time, both threads wrote the shared counter and neighbouring result slots 20,000
+  // times per 20,000-grasp plan, and each stream cost 11% more CPU than on one thread (7.3 us
+  // against 6.6); handed out guided, 3% more. Returns the first stream, `count` of them (0:
+  // none left).
+  long Take(long* count) {
+    const long threads = static_cast<long>(helpers_.size()) + 1;
+    long k = next_.load(std::memory_order_relaxed);
+    for (;;) {
+      const long left = end_ - k;
+      if (left <= 0) {
+        *count = 0;
+        return k;
+      }
+      const long n = std::max(1L, left / (kGuidedShare * threads));
+      if (next_.compare_exchange_weak(k, k + n)) {
+        *count = n;
+        return k;
+      }
     }
   }
   void Serve() {
@@ -845,6 +870,8 @@ class StreamRunner {
     }
   }
 
+  // A thread takes 1 / (kGuidedShare threads) of the streams left in the chunk.
+  static constexpr long kGuidedShare = 2;
   const SearchContext& ctx_;
   std::vector<std::thread> helpers_;
   std::mutex mutex_;
