@@ -835,7 +835,7 @@ class StreamRunner {
   // down to single streams at the chunk's end so that the threads finish together. One stream
   // at a time, both threads wrote the shared counter and neighbouring result slots 20,000
   // times per 20,000-grasp plan, and each stream cost 11% more CPU than on one thread (7.3 us
-  // against 6.6); handed out guided, 3% more. Returns the first stream, `count` of them (0:
+  // against 6.6); handed out guided, 4% more. Returns the first stream, `count` of them (0:
   // none left).
   long Take(long* count) {
     const long threads = static_cast<long>(helpers_.size()) + 1;
