@@ -36,6 +36,8 @@ constexpr int kPalmGrasps = 3;
 // Rounds of sampled palms at most, each the last one's lattice turned at random, before the
 // contact-first search takes the time left.
 constexpr int kPalmRounds = 4;
+// The obstacle grid's cells (input units: metres), about a finger link's width.
+constexpr double kGridCell = 0.01;
 
 // The grasps' contacts, one column each.
 void ContactsOf(const ObjectModel& object, const Grasp& grasp, Eigen::Matrix3Xd* points,
@@ -94,6 +96,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   const size_t fingers = hand.fingers().size();
   if (fingers > 8) return last;  // a reach mask holds a bit per finger
   const ReachabilityMap map(hand);
+  const internal::ObstacleGrid grid(obstacle, kGridCell);
   std::mt19937_64 turns(options.seed ^ 0x7475726E73ull);  // "turns"
   std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(
       hand, obstacle, placement.collision.clearance, placement.collision.table, options.seed);
@@ -141,7 +144,10 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
       near.pop_back();
     }
     ++search->out->palms;
-    const std::vector<std::uint8_t> mask = internal::ReachMask(hand, map, palm, object, placement.collision.table);
+    internal::FreePostures free(hand, grid, placement.collision.clearance,
+                                placement.collision.table, palm);
+    const std::vector<std::uint8_t> mask = internal::ReachMask(
+        hand, map, palm, object, placement.collision.table, &free);
     per_palm.region.clear();
     per_palm.finger_regions.assign(fingers, {});
     std::uint8_t reaching = 0;
@@ -165,7 +171,9 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
       Eigen::Matrix3Xd points, normals;
       ContactsOf(object, grasp, &points, &normals);
       // Contact f is finger f's (finger_regions), from the map's posture for it.
-      if (!internal::MapPostures(hand, map, palm, points, normals, &joints)) continue;
+      if (!internal::MapPostures(hand, map, palm, points, normals, &joints, &free)) {
+        continue;
+      }
       PlacementOptions from_palm = search->placement;
       from_palm.start.emplace();
       from_palm.start->palm = palm;

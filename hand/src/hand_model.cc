@@ -334,18 +334,29 @@ std::vector<LinkBox> HandModel::Boxes(const std::vector<Eigen::VectorXd>& q) con
   }
   std::vector<LinkBox> out = chains_->root_boxes;
   for (size_t f = 0; f < fingers_.size(); ++f) {
-    const KDL::Chain& chain = chains_->chain[f];
-    const KDL::JntArray joints = JointsOf(chain, f, q[f]);
-    KDL::ChainFkSolverPos_recursive fk(chain);
-    for (size_t s = 0; s < chains_->boxes[f].size(); ++s) {
-      if (chains_->boxes[f][s].empty()) continue;
-      KDL::Frame frame;
-      fk.JntToCart(joints, frame, static_cast<int>(s) + 1);
-      const Eigen::Isometry3d link = ToEigen(frame);
-      for (LinkBox box : chains_->boxes[f][s]) {
-        box.pose = link * box.pose;
-        out.push_back(std::move(box));
-      }
+    for (LinkBox& box : FingerBoxes(static_cast<int>(f), q[f])) out.push_back(std::move(box));
+  }
+  return out;
+}
+
+std::vector<LinkBox> HandModel::FingerBoxes(int f, const Eigen::VectorXd& q) const {
+  if (f < 0 || f >= static_cast<int>(fingers_.size())) {
+    throw std::invalid_argument("no finger " + std::to_string(f) + " (the hand has " +
+                                std::to_string(fingers_.size()) + ")");
+  }
+  const size_t finger = static_cast<size_t>(f);
+  const KDL::Chain& chain = chains_->chain[finger];
+  const KDL::JntArray joints = JointsOf(chain, finger, q);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  std::vector<LinkBox> out;
+  for (size_t s = 0; s < chains_->boxes[finger].size(); ++s) {
+    if (chains_->boxes[finger][s].empty()) continue;
+    KDL::Frame frame;
+    fk.JntToCart(joints, frame, static_cast<int>(s) + 1);
+    const Eigen::Isometry3d link = ToEigen(frame);
+    for (LinkBox box : chains_->boxes[finger][s]) {
+      box.pose = link * box.pose;
+      out.push_back(std::move(box));
     }
   }
   return out;

@@ -22,6 +22,26 @@ constexpr double kLowestApproach = -0.17;
 // The turn between a palm that placed a grasp and each of its neighbours (NeighbourPalms).
 constexpr double kNeighbourTurn = 0.2;
 
+// Whether a corner of the box `size` at `pose` lies below the plane n . x + d = 0.
+bool BelowTable(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose,
+                const Eigen::Vector4d& table) {
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d sign(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
+    if (table.head<3>().dot(pose * (0.5 * size.cwiseProduct(sign))) + table(3) < 0) return true;
+  }
+  return false;
+}
+
+// The map's posture of finger f for a tip at x touching a surface of normal n (palm frame): the
+// nearest, and with `free` none unless that one is clear. (The nearest clear one instead, from
+// the postures of x's cell further away, placed fewer grasps in `fcgrasp bench hand`: 9 objects
+// free-floating and 5 on the table with a grasp, against 10 and 8.)
+const Eigen::VectorXd* MapPosture(const ReachabilityMap& map, int f, const Eigen::Vector3d& x,
+                                  const Eigen::Vector3d& n, FreePostures* free) {
+  const Eigen::VectorXd* q = map.Posture(f, x, n);
+  return q && (!free || free->Free(f, q)) ? q : nullptr;
+}
+
 }  // namespace
 
 Eigen::Matrix3d RandomTurn(std::mt19937_64& gen) {
@@ -114,9 +134,28 @@ std::vector<Eigen::Isometry3d> NeighbourPalms(const Eigen::Isometry3d& palm,
   return out;
 }
 
+bool FreePostures::Free(int f, const Eigen::VectorXd* q) {
+  auto& known = known_[static_cast<size_t>(f)];
+  const auto it = known.find(q);
+  if (it != known.end()) return it->second;
+  bool free = true;
+  for (const LinkBox& box : hand_.FingerBoxes(f, *q)) {
+    if (box.distal) continue;  // it may touch where its tip does: the placement decides
+    const Eigen::Isometry3d pose = palm_ * box.pose;
+    if (obstacle_.AnyInBox(box, pose, clearance_) ||
+        (table_ && BelowTable(box.size, pose, *table_))) {
+      free = false;
+      break;
+    }
+  }
+  known.emplace(q, free);
+  return free;
+}
+
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
                                     const Eigen::Isometry3d& palm, const ObjectModel& object,
-                                    const std::optional<Eigen::Vector4d>& table) {
+                                    const std::optional<Eigen::Vector4d>& table,
+                                    FreePostures* free) {
   const Eigen::Isometry3d to_palm = palm.inverse();
   const Eigen::Vector3d origin = palm.translation();
   const int n = static_cast<int>(hand.fingers().size());
@@ -130,8 +169,9 @@ std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap
       const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
       const Eigen::Vector3d target = p + r * normal;
       if (table && table->head<3>().dot(target) + (*table)(3) < r) continue;
-      if (map.Reaches(f, to_palm * target, local_normal))
+      if (MapPosture(map, f, to_palm * target, local_normal, free)) {
         mask[static_cast<size_t>(i)] |= std::uint8_t(1u << f);
+      }
     }
   }
   return mask;
@@ -139,13 +179,13 @@ std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap
 
 bool MapPostures(const HandModel& hand, const ReachabilityMap& map, const Eigen::Isometry3d& palm,
                  const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
-                 std::vector<Eigen::VectorXd>* joints) {
+                 std::vector<Eigen::VectorXd>* joints, FreePostures* free) {
   const Eigen::Isometry3d to_palm = palm.inverse();
   joints->clear();
   for (int f = 0; f < static_cast<int>(hand.fingers().size()); ++f) {
     const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
-    const Eigen::VectorXd* q = map.Posture(f, to_palm * (points.col(f) + r * normals.col(f)),
-                                           to_palm.linear() * normals.col(f));
+    const Eigen::VectorXd* q = MapPosture(map, f, to_palm * (points.col(f) + r * normals.col(f)),
+                                          to_palm.linear() * normals.col(f), free);
     if (!q) return false;
     joints->push_back(*q);
   }

@@ -8,9 +8,12 @@
 #include <random>
 #include <vector>
 
+#include <unordered_map>
+
 #include "fcgrasp/hand/hand_model.h"
 #include "fcgrasp/hand/reachability.h"
 #include "fcgrasp/object_model.h"
+#include "obstacle_grid.h"
 
 namespace fcgrasp::hand::internal {
 
@@ -38,19 +41,45 @@ Eigen::Matrix3d RandomTurn(std::mt19937_64& gen);
 std::vector<Eigen::Isometry3d> NeighbourPalms(const Eigen::Isometry3d& palm,
                                               const Eigen::Vector3d& centre);
 
+/// Whether a finger's map postures, from one palm, keep their links clear of the obstacle: every
+/// link but the distal one `clearance` away from its points, as FirstCollision asks, and none
+/// below a `table`. Decided once per posture, when first asked. A posture the map offers for a
+/// contact is the one the placement starts that finger from: most of the palm-first search's
+/// misses were contacts reached with a finger's proximal or middle link in the object (the YCB
+/// mug: 237 of 344 placements tried in 1 s).
+class FreePostures {
+ public:
+  FreePostures(const HandModel& hand, const ObstacleGrid& obstacle, double clearance,
+               const std::optional<Eigen::Vector4d>& table, const Eigen::Isometry3d& palm)
+      : hand_(hand), obstacle_(obstacle), clearance_(clearance), table_(table), palm_(palm),
+        known_(hand.fingers().size()) {}
+  /// Whether finger `f` at `q` (one of the map's postures: it is remembered by address) is clear.
+  bool Free(int f, const Eigen::VectorXd* q);
+
+ private:
+  const HandModel& hand_;
+  const ObstacleGrid& obstacle_;
+  double clearance_;
+  std::optional<Eigen::Vector4d> table_;
+  Eigen::Isometry3d palm_;
+  std::vector<std::unordered_map<const Eigen::VectorXd*, bool>> known_;
+};
+
 /// Per point of `object`: bit f set when finger f's tip, its sphere touching the point from
 /// outside (its centre at p + r n), lies in the map's reach from `palm`, the point's normal
 /// does not face away from the palm, and, over a `table` (n . x + d = 0), the sphere stays
-/// above it (its centre at least r over the plane, as FirstCollision asks).
+/// above it (its centre at least r over the plane, as FirstCollision asks). With `free`, the
+/// map must also hold a clear posture for it (FreePostures::Free).
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
                                     const Eigen::Isometry3d& palm, const ObjectModel& object,
-                                    const std::optional<Eigen::Vector4d>& table);
+                                    const std::optional<Eigen::Vector4d>& table,
+                                    FreePostures* free = nullptr);
 
 /// Each finger's map posture (ReachabilityMap::Posture) for contact f, its sphere touching
-/// `points`.col(f) from outside along `normals`.col(f), from `palm`; false when the map has none
-/// for some finger.
+/// `points`.col(f) from outside along `normals`.col(f), from `palm` (with `free`, the nearest
+/// clear one, as ReachMask chose it); false when the map has none for some finger.
 bool MapPostures(const HandModel& hand, const ReachabilityMap& map, const Eigen::Isometry3d& palm,
                  const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
-                 std::vector<Eigen::VectorXd>* joints);
+                 std::vector<Eigen::VectorXd>* joints, FreePostures* free = nullptr);
 
 }  // namespace fcgrasp::hand::internal

@@ -23,7 +23,8 @@ const std::string kReferenceHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hand
 
 // 5 distinct grasps on the 10 x 6 x 4 cm box, each touching its contacts and clearing the box.
 // Without the neighbours of a palm that placed a grasp (NeighbourPalms), the same seed visits
-// 413 palms for them; with them, 224.
+// 413 palms for them; with them, 219 (224 before the reach map offered only postures clear of
+// the box, PlanHandGrasps.OffersTheFingersContactsTheirLinksClear).
 TEST(PlanHandGrasps, LooksBesideAPalmThatPlacedAGrasp) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   const ObjectModel box = MakeBox();
@@ -101,6 +102,107 @@ TEST(PalmFirst, ReachMaskKeepsTheTipsAboveTheTable) {
   }
   EXPECT_EQ(below, 0);
   EXPECT_GT(dropped, 0);
+}
+
+// The obstacle grid answers "is any point in this box?" as a scan of every point does: random
+// points in and around a 10 cm cube, boxes of random sizes, poses and margins, some beyond the
+// points' extent.
+TEST(PalmFirst, ObstacleGridAnswersAsAScan) {
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> coord(-0.05, 0.05), size(0.002, 0.06), margin(0.0, 0.004);
+  Eigen::Matrix3Xd points(3, 2000);
+  for (Eigen::Index i = 0; i < points.cols(); ++i) points.col(i) = Eigen::Vector3d(coord(gen), coord(gen), coord(gen));
+  const internal::ObstacleGrid grid(points, 0.01);
+  int hits = 0, misses = 0;
+  for (int t = 0; t < 3000; ++t) {
+    LinkBox box;
+    box.size = Eigen::Vector3d(size(gen), size(gen), size(gen));
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = internal::RandomTurn(gen);
+    pose.translation() = 1.4 * Eigen::Vector3d(coord(gen), coord(gen), coord(gen));
+    const double m = margin(gen);
+    const Eigen::Array3d half = 0.5 * box.size.array() + m;
+    bool scan = false;
+    for (Eigen::Index i = 0; i < points.cols() && !scan; ++i) {
+      scan = ((pose.inverse() * points.col(i)).array().abs() <= half).all();
+    }
+    EXPECT_EQ(grid.AnyInBox(box, pose, m), scan) << "box " << t;
+    (scan ? hits : misses) += 1;
+  }
+  EXPECT_GT(hits, 300);
+  EXPECT_GT(misses, 300);
+  EXPECT_FALSE(internal::ObstacleGrid(Eigen::Matrix3Xd(3, 0), 0.01).AnyInBox(LinkBox{}, Eigen::Isometry3d::Identity(), 1.0));
+  EXPECT_THROW(internal::ObstacleGrid(points, 0.0), std::invalid_argument);
+}
+
+// With FreePostures, a finger is offered a point only when the map's posture for it keeps the
+// finger's links other than the distal one 2 mm clear of the obstacle (here the cylinder's own
+// points): every offer is checked by a scan of the finger's boxes, and some points the map
+// reaches are withdrawn, each because its posture's links come within the clearance.
+TEST(PalmFirst, ReachMaskOffersOnlyPosturesClearOfTheObstacle) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ObjectModel cylinder = MakeCylinder();
+  const ReachabilityMap map(hand);
+  const internal::ObstacleGrid grid(cylinder.points(), 0.01);
+  constexpr double kClearance = 0.002;
+  const auto clear = [&](const Eigen::Isometry3d& palm, int f, const Eigen::VectorXd& q) {
+    for (const LinkBox& box : hand.FingerBoxes(f, q)) {
+      if (box.distal) continue;
+      const Eigen::Isometry3d to_box = (palm * box.pose).inverse();
+      const Eigen::Array3d half = 0.5 * box.size.array() + kClearance;
+      for (Eigen::Index i = 0; i < cylinder.points().cols(); ++i) {
+        if (((to_box * cylinder.points().col(i)).array().abs() <= half).all()) return false;
+      }
+    }
+    return true;
+  };
+  int offered = 0, withdrawn = 0;
+  const std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(hand, cylinder.points(), kClearance, std::nullopt, 1);
+  for (size_t k = 0; k < palms.size() && k < 40; ++k) {
+    const Eigen::Isometry3d& palm = palms[k];
+    internal::FreePostures free(hand, grid, kClearance, std::nullopt, palm);
+    const std::vector<std::uint8_t> all = internal::ReachMask(hand, map, palm, cylinder, std::nullopt);
+    const std::vector<std::uint8_t> kept = internal::ReachMask(hand, map, palm, cylinder, std::nullopt, &free);
+    const Eigen::Isometry3d to_palm = palm.inverse();
+    for (int i = 0; i < cylinder.size(); ++i) {
+      for (int f = 0; f < 4; ++f) {
+        const bool reached = all[static_cast<size_t>(i)] >> f & 1u;
+        const bool offer = kept[static_cast<size_t>(i)] >> f & 1u;
+        ASSERT_TRUE(reached || !offer) << "point " << i << ", finger " << f;
+        if (!reached) continue;
+        const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
+        const Eigen::VectorXd* q = map.Posture(f, to_palm * (cylinder.points().col(i) + r * cylinder.normals().col(i)),
+                                               to_palm.linear() * cylinder.normals().col(i));
+        ASSERT_NE(q, nullptr);
+        EXPECT_EQ(offer, clear(palm, f, *q)) << "point " << i << ", finger " << f << ", palm " << k;
+        offered += offer;
+        withdrawn += !offer;
+      }
+    }
+  }
+  EXPECT_GT(offered, 100);
+  EXPECT_GT(withdrawn, 100);
+}
+
+// On the built-in cylinder (6 cm across, 12 cm tall), most contact sets the reach map offered
+// were reached with a proximal or middle link inside the cylinder. Offered only contacts whose
+// postures clear it, the search places 5 grasps after 42 tries, 25 of them with a link in
+// collision; offered every contact the tips reach, it took 82 tries, 62 of them in collision.
+TEST(PlanHandGrasps, OffersTheFingersContactsTheirLinksClear) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ObjectModel cylinder = MakeCylinder();
+  SynthesisOptions so;
+  so.grasps = 5;
+  so.seed = 1;
+  so.time_limit_s = 600;
+  const HandGrasps out = PlanHandGrasps(cylinder, so, hand);
+  std::cout << "5 hand grasps on the cylinder: " << out.palms << " palms, " << out.tried
+            << " grasps tried\n";
+  ASSERT_EQ(out.placements.size(), 5u);
+  for (const HandPlacement& p : out.placements) EXPECT_EQ(FindCollision(hand, p, cylinder.points()), "");
+  EXPECT_LE(out.tried, 55);
+  const auto collided = out.missed.find("reached only with a link in collision");
+  EXPECT_LE(collided == out.missed.end() ? 0 : collided->second, 35);
 }
 
 // A drawn turn is a rotation, the same for the same seed; PalmPoses turns its lattice of

@@ -75,6 +75,10 @@ class HandModel {
   /// Every collision box of the URDF's links (boxes only; the tips are spheres) at joint values
   /// `q`, one vector per finger, in the root link's frame.
   std::vector<LinkBox> Boxes(const std::vector<Eigen::VectorXd>& q) const;
+  /// Finger `f`'s collision boxes alone at its joint values `q`, in the root link's frame (as
+  /// Boxes gives them). Throws std::invalid_argument on a bad finger index or a `q` of the
+  /// wrong size.
+  std::vector<LinkBox> FingerBoxes(int f, const Eigen::VectorXd& q) const;
 
  private:
   struct Chains;
