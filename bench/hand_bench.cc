@@ -104,6 +104,7 @@ struct Run {
   int placed = 0, tried = 0, failed_checks = 0;
   double first_s = std::numeric_limits<double>::infinity(), seconds = 0.0;
   std::string first_failure;
+  std::string search;  // what the search says of its tries (DescribeHandGrasps)
 };
 
 Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double seconds,
@@ -127,6 +128,8 @@ Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double 
   r.placed = static_cast<int>(found.placements.size());
   r.tried = found.tried;
   r.first_s = found.first_s;
+  r.search = hand::DescribeHandGrasps(found, grasps, seconds) + "; " +
+             std::to_string(found.palms) + " palms";
   for (size_t g = 0; g < found.placements.size(); ++g) {
     const std::string why = Check(hand, model, found.result.grasps[g], found.placements[g],
                                   o.vertices, placement.collision.table);
@@ -209,20 +212,23 @@ ViewRun PlaceOnView(const hand::HandModel& hand, const Scene& scene, double azim
 int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::filesystem::path data = "../shared/data";
   std::string json_path, hand_path = "data/hands/allegro_left.urdf";
+  std::string only;
   double seconds = 1.0;
-  bool quick = false;
+  bool quick = false, verbose = false;
   try {
     cli::ArgCursor cursor(args, 1);
     while (cursor.Next()) {
       const std::string& arg = cursor.arg();
       if (cursor.IsHelp()) {
         out << "usage: fcgrasp bench hand [--data DIR] [--hand URDF] [--seconds S] [--quick]\n"
-               "                          [--json FILE]\n"
+               "                          [--json FILE] [--only NAME] [--verbose]\n"
                "The reference hand (default data/hands/allegro_left.urdf) on the YCB meshes of\n"
                "DIR/ycb, free-floating and on a table, S seconds per object (default 1), one\n"
                "thread; each placed grasp checked apart from the search (forward kinematics,\n"
                "limits, exact force closure, collisions with the mesh's vertices; the pre-grasp's\n"
-               "tips 2 cm back, its limits and collisions).\n";
+               "tips 2 cm back, its limits and collisions).\n"
+               "  --only NAME   only the meshes whose names hold NAME\n"
+               "  --verbose     under each object's row, what the search tried and missed\n";
         return 0;
       } else if (arg == "--data") {
         data = cursor.Value();
@@ -233,6 +239,10 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
         cli::Require(seconds > 0 && std::isfinite(seconds), arg, "finite and > 0", seconds);
       } else if (arg == "--quick") {
         quick = true;
+      } else if (arg == "--only") {
+        only = cursor.Value();
+      } else if (arg == "--verbose") {
+        verbose = true;
       } else if (arg == "--json") {
         json_path = cursor.Value();
       } else {
@@ -255,7 +265,10 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
   std::vector<std::filesystem::path> meshes;
   if (std::filesystem::is_directory(ycb)) {
     for (const auto& e : std::filesystem::directory_iterator(ycb)) {
-      if (e.path().extension() == ".ply") meshes.push_back(e.path());
+      if (e.path().extension() == ".ply" &&
+          (only.empty() || e.path().stem().string().find(only) != std::string::npos)) {
+        meshes.push_back(e.path());
+      }
     }
   }
   if (meshes.empty()) {
@@ -314,6 +327,7 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
           << (std::isfinite(r.first_s) ? F(r.first_s, 3) : std::string("-")) << std::setw(15)
           << r.failed_checks << (r.first_failure.empty() ? "" : "  (" + r.first_failure + ")")
           << "\n";
+      if (verbose) out << "    " << r.search << "\n";
       objects.push_back({{"object", o.name},
                          {"variant", v ? "table" : "free"},
                          {"placed", r.placed},

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <sstream>
+#include <vector>
 
 namespace fcgrasp::hand {
 namespace {
@@ -53,6 +54,41 @@ bool Intersect(const LinkBox& a, const Eigen::Isometry3d& pa, const LinkBox& b,
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
   return fcl::collide(&oa, &ob, request, result) > 0;
+}
+
+// A fingertip sphere against the other fingers' tips and boxes: the tips are links too, and the
+// box-box test above does not see them.
+std::optional<Collision> TipCollision(const HandModel& hand, const HandPlacement& placement,
+                                      const std::vector<LinkBox>& boxes,
+                                      const std::vector<Eigen::Isometry3d>& pose) {
+  const size_t n = hand.fingers().size();
+  std::vector<Eigen::Vector3d> centre(n);
+  for (size_t f = 0; f < n; ++f) {
+    centre[f] = placement.palm * hand.TipCentre(static_cast<int>(f), placement.joints[f]);
+  }
+  for (size_t a = 0; a < n; ++a) {
+    const Finger& fa = hand.fingers()[a];
+    for (size_t b = a + 1; b < n; ++b) {
+      const Finger& fb = hand.fingers()[b];
+      if ((centre[a] - centre[b]).norm() < fa.tip_radius + fb.tip_radius) {
+        return Collision{"fingertips '" + fa.tip_link + "' and '" + fb.tip_link + "' overlap",
+                         static_cast<int>(b)};
+      }
+    }
+    for (size_t k = 0; k < boxes.size(); ++k) {
+      if (boxes[k].finger < 0 || boxes[k].finger == static_cast<int>(a)) continue;
+      // The sphere's centre to the box: the part of its offset, in the box's frame, beyond the
+      // half sizes.
+      const Eigen::Array3d outside =
+          ((pose[k].inverse() * centre[a]).array().abs() - 0.5 * boxes[k].size.array()).cwiseMax(0.0);
+      if (outside.matrix().norm() < fa.tip_radius) {
+        return Collision{"fingertip '" + fa.tip_link + "' meets link '" + boxes[k].link +
+                             "' of another finger",
+                         boxes[k].finger};
+      }
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -111,7 +147,7 @@ std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlaceme
       }
     }
   }
-  return std::nullopt;
+  return TipCollision(hand, placement, boxes, pose);
 }
 
 double SmallestClearance(const HandModel& hand, const HandPlacement& placement,

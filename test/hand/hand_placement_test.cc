@@ -221,7 +221,8 @@ TEST(PlaceHand, ReachesPlannedGraspsOnTheSphere) {
   EXPECT_GE(free, 1);
 }
 
-// A hand whose palm stands in the object, a table over the hand, and a clear hand.
+// A hand whose palm stands in the object, a table over the hand, a clear hand, and fingers that
+// meet each other: by their boxes, by their tip spheres, and a tip sphere against a box.
 TEST(FindCollision, NamesWhatTheHandMeets) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   HandPlacement p;
@@ -250,6 +251,18 @@ TEST(FindCollision, NamesWhatTheHandMeets) {
   p.joints[0] << hand.fingers()[0].upper(0), 1.57, 0, 0;
   p.joints[1] << hand.fingers()[1].lower(0), 1.57, 0, 0;
   EXPECT_THAT(FindCollision(hand, p, far), ::testing::HasSubstr("of two fingers intersect"));
+  // Postures drawn at random in the joint limits, where no two fingers' boxes meet: the thumb's
+  // tip sphere inside the middle finger's, and the thumb's tip against the index's distal box.
+  p.joints[0] << -0.378, 1.333, 0.833, 1.616;
+  p.joints[1] << 0.220, 1.481, 0.993, 0.297;
+  p.joints[2] << 0.053, 0.418, 0.948, 1.350;
+  p.joints[3] << 1.238, 0.995, 0.527, 0.932;
+  EXPECT_EQ(FindCollision(hand, p, far), "fingertips 'link_7_tip' and 'link_15_tip' overlap");
+  p.joints[0] << 0.009, 0.933, 1.168, 1.594;
+  p.joints[1] << -0.344, 0.623, 0.207, 1.529;
+  p.joints[2] << -0.105, 1.086, 1.381, 0.080;
+  p.joints[3] << 0.703, 0.427, 0.884, 0.676;
+  EXPECT_EQ(FindCollision(hand, p, far), "fingertip 'link_15_tip' meets link 'link_3' of another finger");
 }
 
 }  // namespace

@@ -8,7 +8,8 @@
 // - No object point lies inside a tip sphere by more than `penetration`: the sphere touches its
 //   contact, it does not sink into the surface around it.
 // - No box corner lies below the table plane, when there is one.
-// - No two fingers' links intersect (FCL's box-box test).
+// - No two fingers' links intersect (FCL's box-box test), no two fingertip spheres overlap, and
+//   no fingertip sphere meets another finger's box.
 // A point against a box is an exact test in the box's frame (three comparisons); FCL decides
 // the boxes against each other.
 #include <Eigen/Core>
