@@ -192,6 +192,11 @@ ViewRun PlaceOnView(const hand::HandModel& hand, const Scene& scene, double azim
   r.placed = static_cast<int>(found.placements.size());
   r.tried = found.tried;
   r.first_s = found.first_s;
+  r.why = hand::DescribeHandGrasps(found, grasps, seconds) + "; " + std::to_string(found.palms) +
+          " palms, " + std::to_string(model.size()) + " points (" +
+          std::to_string(found.result.stats.excluded_normal_error +
+                         found.result.stats.excluded_orientation) +
+          " not contacts)";
   hand::CollisionOptions truth;
   truth.clearance = kCheckClearance;
   for (size_t g = 0; g < found.placements.size(); ++g) {
@@ -413,7 +418,7 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
       return 2;
     }
     ViewPool row;
-    std::string failure;
+    std::string failure, searches;
     const size_t views = quick ? 1 : std::size(kViewAzimuths);
     for (size_t k = 0; k < views; ++k) {
       const ViewRun r = PlaceOnView(*hand, scene, kViewAzimuths[k], 1000 + k, seconds, kGrasps);
@@ -425,11 +430,16 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
       row.true_collisions += r.true_collisions;
       if (std::isfinite(r.first_s)) row.first.push_back(r.first_s);
       if (failure.empty()) failure = r.first_failure;
+      if (verbose) {
+        searches += "    azimuth " + F(kViewAzimuths[k], 0) + ": " +
+                    (r.why.empty() ? std::string("no contact grasp") : r.why) + "\n";
+      }
     }
     out << std::left << std::setw(23) << scene.name << std::right << std::setw(5) << row.views
         << std::setw(16) << row.contact << std::setw(12) << row.hand << std::setw(13)
         << row.placed << std::setw(15) << row.failed << std::setw(21) << row.true_collisions
-        << (failure.empty() ? "" : "  (" + failure + ")") << "\n";
+        << (failure.empty() ? "" : "  (" + failure + ")") << "\n"
+        << searches;
     view_rows.push_back({{"object", scene.name},
                          {"views", row.views},
                          {"with_contact_grasps", row.contact},

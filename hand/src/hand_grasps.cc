@@ -29,7 +29,10 @@ std::string KindOf(const std::string& why) {
 }
 
 // First-contact sets drawn per sampled palm: a palm whose reach holds a grasp gives it within
-// a few hundred (the region is small), and one whose reach holds none should cost little.
+// a few hundred (the region is small), and one whose reach holds none should cost little. With
+// postures clear of the obstacle (FreePostures), `fcgrasp bench hand` gave grasps on 10, 8 and
+// 8 (free-floating, on a table, single views) at 300, against 8, 6, 5 at 100; 9, 6, 8 at 1,000;
+// 7, 6, 6 at 3,000.
 constexpr long kPalmIterations = 300;
 // Grasps asked of the planner per palm: a few, since the hand may reach one and not another.
 constexpr int kPalmGrasps = 3;
