@@ -277,7 +277,12 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
     }
   }
   if (meshes.empty()) {
-    err << "fcgrasp bench hand: no YCB meshes at '" << ycb.string() << "' (pass --data DIR)\n";
+    if (only.empty()) {
+      err << "fcgrasp bench hand: no YCB meshes at '" << ycb.string() << "' (pass --data DIR)\n";
+    } else {
+      err << "fcgrasp bench hand: no YCB mesh at '" << ycb.string() << "' whose name holds '"
+          << only << "' (--only)\n";
+    }
     return 2;
   }
   std::sort(meshes.begin(), meshes.end());

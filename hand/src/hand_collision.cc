@@ -37,16 +37,6 @@ int PointsIn(const LinkBox& box, const Eigen::Isometry3d& pose, const Eigen::Mat
   return inside;
 }
 
-bool BelowTable(const LinkBox& box, const Eigen::Isometry3d& pose, const Eigen::Vector4d& table) {
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d local(((corner & 1) ? 0.5 : -0.5) * box.size.x(),
-                                ((corner & 2) ? 0.5 : -0.5) * box.size.y(),
-                                ((corner & 4) ? 0.5 : -0.5) * box.size.z());
-    if (table.head<3>().dot(pose * local) + table(3) < 0) return true;
-  }
-  return false;
-}
-
 bool Intersect(const LinkBox& a, const Eigen::Isometry3d& pa, const LinkBox& b,
                const Eigen::Isometry3d& pb) {
   const fcl::CollisionObjectd oa(std::make_shared<fcl::Boxd>(a.size), pa);
@@ -92,6 +82,16 @@ std::optional<Collision> TipCollision(const HandModel& hand, const HandPlacement
 }
 
 }  // namespace
+
+bool BelowTable(const LinkBox& box, const Eigen::Isometry3d& pose, const Eigen::Vector4d& table) {
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d local(((corner & 1) ? 0.5 : -0.5) * box.size.x(),
+                                ((corner & 2) ? 0.5 : -0.5) * box.size.y(),
+                                ((corner & 4) ? 0.5 : -0.5) * box.size.z());
+    if (table.head<3>().dot(pose * local) + table(3) < 0) return true;
+  }
+  return false;
+}
 
 std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlacement& placement,
                                         const Eigen::Matrix3Xd& object, const CollisionOptions& o) {

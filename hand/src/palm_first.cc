@@ -1,5 +1,7 @@
 #include "palm_first.h"
 
+#include "fcgrasp/hand/hand_collision.h"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -21,16 +23,6 @@ constexpr double kFacing = -0.3;
 constexpr double kLowestApproach = -0.17;
 // The turn between a palm that placed a grasp and each of its neighbours (NeighbourPalms).
 constexpr double kNeighbourTurn = 0.2;
-
-// Whether a corner of the box `size` at `pose` lies below the plane n . x + d = 0.
-bool BelowTable(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose,
-                const Eigen::Vector4d& table) {
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d sign(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
-    if (table.head<3>().dot(pose * (0.5 * size.cwiseProduct(sign))) + table(3) < 0) return true;
-  }
-  return false;
-}
 
 // The map's posture of finger f for a tip at x touching a surface of normal n (palm frame): the
 // nearest, and with `free` none unless that one is clear. (The nearest clear one instead, from
@@ -143,7 +135,7 @@ bool FreePostures::Free(int f, const Eigen::VectorXd* q) {
     if (box.distal) continue;  // it may touch where its tip does: the placement decides
     const Eigen::Isometry3d pose = palm_ * box.pose;
     if (obstacle_.AnyInBox(box, pose, clearance_) ||
-        (table_ && BelowTable(box.size, pose, *table_))) {
+        (table_ && BelowTable(box, pose, *table_))) {
       free = false;
       break;
     }

@@ -11,13 +11,25 @@ if(NOT IS_DIRECTORY ${DATA}/ycb)
   return()
 endif()
 file(MAKE_DIRECTORY ${OUT})
-execute_process(COMMAND ${FCGRASP} bench hand --quick --data ${DATA} --hand ${HAND}
+execute_process(COMMAND ${FCGRASP} bench hand --quick --verbose --data ${DATA} --hand ${HAND}
                         --json ${OUT}/hand.json
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fcgrasp bench hand --quick: exit ${rc}\n${out}${err}")
 endif()
 message(STATUS "${out}")
+# --verbose: under each object's row (2 objects, 2 variants) and each view, what the search did.
+string(REGEX MATCHALL "\n    [^\n]*[0-9]+ palms" searches "${out}")
+list(LENGTH searches searched)
+if(searched LESS 4)
+  message(FATAL_ERROR "bench hand --verbose gave ${searched} searches, expected at least 4")
+endif()
+# --only: the meshes whose names hold NAME; none is an error naming the folder.
+execute_process(COMMAND ${FCGRASP} bench hand --only no_such_mesh --data ${DATA} --hand ${HAND}
+                RESULT_VARIABLE only_rc OUTPUT_VARIABLE only_out ERROR_VARIABLE only_err)
+if(NOT only_rc EQUAL 2 OR NOT only_err MATCHES "whose name holds 'no_such_mesh' \\(--only\\)")
+  message(FATAL_ERROR "bench hand --only no_such_mesh: exit ${only_rc}\n${only_out}${only_err}")
+endif()
 file(READ ${OUT}/hand.json json)
 foreach(path "pooled free objects" "pooled free placed" "pooled table objects"
         "pooled table failed_checks" "objects 0 tried" "checks_pass" "single_views views"

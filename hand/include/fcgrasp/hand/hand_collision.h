@@ -36,13 +36,17 @@ std::optional<Collision> FirstCollision(const HandModel& hand, const HandPlaceme
                                         const Eigen::Matrix3Xd& object,
                                         const CollisionOptions& options = {});
 
-/// FirstCollision's line, or "" when nothing collides.
+/// Whether a corner of `box` at `pose` (its centre and axes, in the table's frame) lies below the
+/// plane n . x + d = 0, `table` = (n, d).
+bool BelowTable(const LinkBox& box, const Eigen::Isometry3d& pose, const Eigen::Vector4d& table);
+
 /// The smallest distance (input units) from `object`'s points to the palm's and the non-distal
 /// links' boxes of `placement`, 0 for a point inside one, +infinity without points or boxes: the
 /// margin the clearance test kept (distal links and tips touch the object by design).
 double SmallestClearance(const HandModel& hand, const HandPlacement& placement,
                          const Eigen::Matrix3Xd& object);
 
+/// FirstCollision's line, or "" when nothing collides.
 std::string FindCollision(const HandModel& hand, const HandPlacement& placement,
                           const Eigen::Matrix3Xd& object, const CollisionOptions& options = {});
 
