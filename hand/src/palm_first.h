@@ -76,8 +76,8 @@ std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap
                                     FreePostures* free = nullptr);
 
 /// Each finger's map posture (ReachabilityMap::Posture) for contact f, its sphere touching
-/// `points`.col(f) from outside along `normals`.col(f), from `palm` (with `free`, the nearest
-/// clear one, as ReachMask chose it); false when the map has none for some finger.
+/// `points`.col(f) from outside along `normals`.col(f), from `palm`; false when the map has none
+/// for some finger, or, with `free`, when that posture is not clear (as ReachMask decides).
 bool MapPostures(const HandModel& hand, const ReachabilityMap& map, const Eigen::Isometry3d& palm,
                  const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& normals,
                  std::vector<Eigen::VectorXd>* joints, FreePostures* free = nullptr);
