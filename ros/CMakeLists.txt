@@ -87,8 +87,9 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
     # FCGRASP_ASAN_RUNTIME: the top-level CMakeLists.txt finds it.
     # The nodelet's ~time_limit counts from a cloud's arrival, the front end included, which
     # this build runs several times slower (its table, normals and completion took most of the
-    # 2 s): the single-view and demo tests read FCGRASP_ROSTEST_TIME_LIMIT (their .test files)
-    # and plan with 20 s here, at planner.launch's default elsewhere.
+    # 2 s): every rostest reads FCGRASP_ROSTEST_TIME_LIMIT (its .test file) and plans with 20 s
+    # here, at its own default elsewhere (an estimated-normals cloud took 2.1 s of the planner
+    # tests' 5 s here, 0.14 s in the normal build).
     foreach(test planner planner_node demo views single_view hand)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_ros_test_${test}.test PROPERTIES
         ENVIRONMENT

@@ -135,9 +135,16 @@ add_test(NAME bench_singleview_quick
           -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_singleview_quick_test.cmake)
 set_tests_properties(bench_singleview_quick PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: no shared data")
 if(TARGET fcgrasp::hand)
+  # Seconds per object: the instrumented build runs the hand's code 25 to 37 times slower, where
+  # the banana's first try, at 0.04 s here, would come after most of 1 s.
+  if(FCGRASP_SANITIZE)
+    set(bench_hand_seconds 10)
+  else()
+    set(bench_hand_seconds 1)
+  endif()
   add_test(NAME bench_hand_quick
     COMMAND ${CMAKE_COMMAND} -DFCGRASP=$<TARGET_FILE:fcgrasp> -DDATA=${PROJECT_SOURCE_DIR}/../shared/data
-            -DHAND=${PROJECT_SOURCE_DIR}/data/hands/allegro_left.urdf
+            -DHAND=${PROJECT_SOURCE_DIR}/data/hands/allegro_left.urdf -DSECONDS=${bench_hand_seconds}
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_hand_quick
             -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench_hand_quick_test.cmake)
   set_tests_properties(bench_hand_quick PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: no shared data")

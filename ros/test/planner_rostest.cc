@@ -10,6 +10,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -490,6 +491,10 @@ TEST(PlannerParameters, ConeFullTestIsUsedAndNamed) {
   nh.setParam("/cone_planner/test", "cone-full");
   nh.setParam("/cone_planner/deepest", true);
   nh.setParam("/cone_planner/grasps", 3);
+  // The instrumented build's time limit, as the .test files give the other planners theirs.
+  if (const char* limit = std::getenv("FCGRASP_ROSTEST_TIME_LIMIT")) {
+    nh.setParam("/cone_planner/time_limit", std::atof(limit));
+  }
   nodelet::Loader loader(false);
   nodelet::M_string remappings;
   nodelet::V_string args;

@@ -3,16 +3,16 @@
 # object, and that every hand grasp it placed passed the checks made apart from the search
 # (forward kinematics, joint limits, exact force closure, collisions with the mesh's vertices),
 # and the same for one single view of each.
-# Within its 1 s per object it places one grasp on the banana at most (none under the
-# sanitizers, which run several times slower): plan_hand_test checks placements on the sphere in
-# every build.
+# SECONDS per object (test/CMakeLists.txt: 1, and 10 in the instrumented build, which runs the
+# hand's code 25 to 37 times slower): how many grasps it places depends on them, so placements
+# are not counted here; plan_hand_test (300 s limits) and hand_grasps_test (600 s) count them.
 if(NOT IS_DIRECTORY ${DATA}/ycb)
   message(STATUS "SKIPPED: no shared data at ${DATA} (ycb/ missing)")
   return()
 endif()
 file(MAKE_DIRECTORY ${OUT})
-execute_process(COMMAND ${FCGRASP} bench hand --quick --verbose --data ${DATA} --hand ${HAND}
-                        --json ${OUT}/hand.json
+execute_process(COMMAND ${FCGRASP} bench hand --quick --verbose --seconds ${SECONDS} --data ${DATA}
+                        --hand ${HAND} --json ${OUT}/hand.json
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fcgrasp bench hand --quick: exit ${rc}\n${out}${err}")

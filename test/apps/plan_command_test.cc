@@ -559,8 +559,10 @@ TEST(PlanCommandTest, CompletedScanFlagsPredictedContacts) {
                           "/scans/table_scene_mug_stereo_textured.pcd";
   if (!std::ifstream(mug)) GTEST_SKIP() << "no shared data at " << mug;
   const std::string json_path = TempPath("mug_completed.json");
+  // --time-limit 60: all 10 grasps as the seed decides, in the instrumented build too (the
+  // whole process takes 0.23 s in the normal build, about 15 times that there).
   const PlanRun r = Plan({mug, "--remove-plane", "--cluster", "largest", "--complete", "auto",
-                          "--grasps", "10", "--json", json_path});
+                          "--grasps", "10", "--time-limit", "60", "--json", json_path});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("completion: symmetry, "));
   EXPECT_THAT(r.out, HasSubstr("each grasp is force closure on the completed shape"));
