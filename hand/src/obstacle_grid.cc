@@ -7,7 +7,7 @@ namespace fcgrasp::hand::internal {
 namespace {
 
 // Cell coordinates are packed 21 bits each: an obstacle 2 million cells across is out of range
-// (20 km at 1 cm), and a query beyond it is clamped to the grid's own extent.
+// (20 km at 1 cm). A query reads only the cells between the points' least and greatest.
 constexpr std::int64_t kSpan = 1 << 21;
 
 }  // namespace
@@ -27,6 +27,7 @@ ObstacleGrid::ObstacleGrid(const Eigen::Matrix3Xd& points, double cell) : cell_(
     cells_[Key(static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
                static_cast<std::int64_t>(c.z()))]
         .push_back(points.col(i));
+    last_ = last_.max(c);
   }
 }
 
@@ -42,7 +43,8 @@ bool ObstacleGrid::AnyInBox(const LinkBox& box, const Eigen::Isometry3d& pose,
   const Eigen::Array3d extent = pose.linear().cwiseAbs() * half.matrix();
   const Eigen::Array3d centre = pose.translation().array();
   const Eigen::Array3d lo = ((centre - extent - origin_) / cell_).floor().max(0.0);
-  const Eigen::Array3d hi = ((centre + extent - origin_) / cell_).floor().min(kSpan - 1.0);
+  // Only the occupied cells' range: a box reaching past the points reads no empty cells there.
+  const Eigen::Array3d hi = ((centre + extent - origin_) / cell_).floor().min(last_);
   if ((lo > hi).any()) return false;
   const Eigen::Isometry3d to_box = pose.inverse();
   for (auto x = static_cast<std::int64_t>(lo.x()); x <= static_cast<std::int64_t>(hi.x()); ++x) {

@@ -24,7 +24,8 @@ class ObstacleGrid {
  private:
   std::int64_t Key(std::int64_t x, std::int64_t y, std::int64_t z) const;
   double cell_;
-  Eigen::Array3d origin_;
+  Eigen::Array3d origin_;                         // the points' least coordinates
+  Eigen::Array3d last_ = Eigen::Array3d::Zero();  // the greatest cell index along each axis
   std::unordered_map<std::int64_t, std::vector<Eigen::Vector3d>> cells_;
 };
 
