@@ -46,8 +46,9 @@ bool Intersect(const LinkBox& a, const Eigen::Isometry3d& pa, const LinkBox& b,
   return fcl::collide(&oa, &ob, request, result) > 0;
 }
 
-// A fingertip sphere against the other fingers' tips and boxes: the tips are links too, and the
-// box-box test above does not see them.
+// A fingertip sphere against the other fingers' tips and boxes, and the palm's: the tips are
+// links too, and the box-box test above does not see them (of random postures within the
+// reference hand's limits clear of everything else, 3.7% had the thumb's tip in the palm).
 std::optional<Collision> TipCollision(const HandModel& hand, const HandPlacement& placement,
                                       const std::vector<LinkBox>& boxes,
                                       const std::vector<Eigen::Isometry3d>& pose) {
@@ -66,15 +67,15 @@ std::optional<Collision> TipCollision(const HandModel& hand, const HandPlacement
       }
     }
     for (size_t k = 0; k < boxes.size(); ++k) {
-      if (boxes[k].finger < 0 || boxes[k].finger == static_cast<int>(a)) continue;
+      if (boxes[k].finger == static_cast<int>(a)) continue;  // its own links hold it
       // The sphere's centre to the box: the part of its offset, in the box's frame, beyond the
       // half sizes.
       const Eigen::Array3d outside =
           ((pose[k].inverse() * centre[a]).array().abs() - 0.5 * boxes[k].size.array()).cwiseMax(0.0);
       if (outside.matrix().norm() < fa.tip_radius) {
-        return Collision{"fingertip '" + fa.tip_link + "' meets link '" + boxes[k].link +
-                             "' of another finger",
-                         boxes[k].finger};
+        return Collision{"fingertip '" + fa.tip_link + "' meets link '" + boxes[k].link + "' of " +
+                             (boxes[k].finger < 0 ? "the palm" : "another finger"),
+                         static_cast<int>(a)};
       }
     }
   }

@@ -222,7 +222,8 @@ TEST(PlaceHand, ReachesPlannedGraspsOnTheSphere) {
 }
 
 // A hand whose palm stands in the object, a table over the hand, a clear hand, and fingers that
-// meet each other: by their boxes, by their tip spheres, and a tip sphere against a box.
+// meet each other: by their boxes, by their tip spheres, a tip sphere against a box, and a tip
+// sphere in the palm.
 TEST(FindCollision, NamesWhatTheHandMeets) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   HandPlacement p;
@@ -263,6 +264,12 @@ TEST(FindCollision, NamesWhatTheHandMeets) {
   p.joints[2] << -0.105, 1.086, 1.381, 0.080;
   p.joints[3] << 0.703, 0.427, 0.884, 0.676;
   EXPECT_EQ(FindCollision(hand, p, far), "fingertip 'link_15_tip' meets link 'link_3' of another finger");
+  // The thumb folded against the palm: its tip sphere in the palm's box.
+  p.joints[0] << 0.005, 0.753, 0.551, 0.909;
+  p.joints[1] << -0.037, -0.055, -0.134, 1.167;
+  p.joints[2] << -0.288, 0.272, 0.144, 0.015;
+  p.joints[3] << 1.111, -0.091, 1.224, 1.614;
+  EXPECT_EQ(FindCollision(hand, p, far), "fingertip 'link_15_tip' meets link 'palm_link' of the palm");
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 //   contact, it does not sink into the surface around it.
 // - No box corner lies below the table plane, when there is one.
 // - No two fingers' links intersect (FCL's box-box test), no two fingertip spheres overlap, and
-//   no fingertip sphere meets another finger's box.
+//   no fingertip sphere meets another finger's box or the palm's.
 // A point against a box is an exact test in the box's frame (three comparisons); FCL decides
 // the boxes against each other.
 #include <Eigen/Core>
