@@ -100,6 +100,12 @@ std::string Check(const hand::HandModel& hand, const ObjectModel& model, const G
   return open_hit.empty() ? "" : "the pre-grasp collides with the mesh's vertices: " + open_hit;
 }
 
+// What --verbose prints of one search: its tries and misses, and the palms it sampled.
+std::string SearchSummary(const hand::HandGrasps& found, int grasps, double seconds) {
+  return hand::DescribeHandGrasps(found, grasps, seconds) + "; " + std::to_string(found.palms) +
+         " palms";
+}
+
 struct Run {
   int placed = 0, tried = 0, failed_checks = 0;
   double first_s = std::numeric_limits<double>::infinity(), seconds = 0.0;
@@ -128,8 +134,7 @@ Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double 
   r.placed = static_cast<int>(found.placements.size());
   r.tried = found.tried;
   r.first_s = found.first_s;
-  r.search = hand::DescribeHandGrasps(found, grasps, seconds) + "; " +
-             std::to_string(found.palms) + " palms";
+  r.search = SearchSummary(found, grasps, seconds);
   for (size_t g = 0; g < found.placements.size(); ++g) {
     const std::string why = Check(hand, model, found.result.grasps[g], found.placements[g],
                                   o.vertices, placement.collision.table);
@@ -192,8 +197,7 @@ ViewRun PlaceOnView(const hand::HandModel& hand, const Scene& scene, double azim
   r.placed = static_cast<int>(found.placements.size());
   r.tried = found.tried;
   r.first_s = found.first_s;
-  r.why = hand::DescribeHandGrasps(found, grasps, seconds) + "; " + std::to_string(found.palms) +
-          " palms, " + std::to_string(model.size()) + " points (" +
+  r.why = SearchSummary(found, grasps, seconds) + ", " + std::to_string(model.size()) + " points (" +
           std::to_string(found.result.stats.excluded_normal_error +
                          found.result.stats.excluded_orientation) +
           " not contacts)";
