@@ -114,7 +114,7 @@ struct Run {
 };
 
 Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double seconds,
-            int grasps) {
+            int grasps, std::uint64_t seed) {
   ObjectModelOptions mo;
   mo.torque_reference = o.prepared.torque_reference;
   mo.torque_scale = o.prepared.torque_scale;
@@ -124,6 +124,7 @@ Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double 
   so.grasps = grasps;
   so.time_limit_s = seconds;
   so.threads = 1;
+  so.seed = seed;
   hand::PlacementOptions placement;
   if (on_table) placement.collision.table = Eigen::Vector4d(0, 0, 1, 0);
   const auto t0 = std::chrono::steady_clock::now();
@@ -162,7 +163,7 @@ struct ViewRun {
 // it was planned on (its points at full resolution, completed ones included, and the removed
 // table) and, apart, against the true mesh's vertices.
 ViewRun PlaceOnView(const hand::HandModel& hand, const Scene& scene, double azimuth,
-                    std::uint64_t seed, double seconds, int grasps) {
+                    std::uint64_t seed, double seconds, int grasps, std::uint64_t plan_seed) {
   ViewRun r;
   std::vector<Eigen::Vector3d> hits;
   const frontend::Surface view =
@@ -188,6 +189,7 @@ ViewRun PlaceOnView(const hand::HandModel& hand, const Scene& scene, double azim
   so.grasps = grasps;
   so.time_limit_s = seconds;
   so.threads = 1;
+  so.seed = plan_seed;
   r.contact_grasps = !PlanGrasps(model, so).grasps.empty();
   if (!r.contact_grasps) return r;
   hand::PlacementOptions placement;
@@ -223,6 +225,7 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
   std::string json_path, hand_path = "data/hands/allegro_left.urdf";
   std::string only;
   double seconds = 1.0;
+  std::uint64_t seed = SynthesisOptions{}.seed;
   bool quick = false, verbose = false;
   try {
     cli::ArgCursor cursor(args, 1);
@@ -230,14 +233,15 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
       const std::string& arg = cursor.arg();
       if (cursor.IsHelp()) {
         out << "usage: fcgrasp bench hand [--data DIR] [--hand URDF] [--seconds S] [--quick]\n"
-               "                          [--json FILE] [--only NAME] [--verbose]\n"
+               "                          [--json FILE] [--only NAME] [--verbose] [--seed N]\n"
                "The reference hand (default data/hands/allegro_left.urdf) on the YCB meshes of\n"
                "DIR/ycb, free-floating and on a table, S seconds per object (default 1), one\n"
                "thread; each placed grasp checked apart from the search (forward kinematics,\n"
                "limits, exact force closure, collisions with the mesh's vertices; the pre-grasp's\n"
                "tips 2 cm back, its limits and collisions).\n"
                "  --only NAME   only the meshes whose names hold NAME\n"
-               "  --verbose     under each object's row, what the search tried and missed\n";
+               "  --verbose     under each object's row, what the search tried and missed\n"
+               "  --seed N      the planner's seed (default 1; the views are the same)\n";
         return 0;
       } else if (arg == "--data") {
         data = cursor.Value();
@@ -252,6 +256,8 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
         only = cursor.Value();
       } else if (arg == "--verbose") {
         verbose = true;
+      } else if (arg == "--seed") {
+        seed = cursor.Number<std::uint64_t>();
       } else if (arg == "--json") {
         json_path = cursor.Value();
       } else {
@@ -311,6 +317,7 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
   ordered_json json;
   json["hand"] = hand->name();
   json["seconds"] = seconds;
+  json["seed"] = seed;
   ordered_json objects = ordered_json::array();
   struct Pool {
     int objects = 0, with_one = 0, with_five = 0, placed = 0, failed = 0;
@@ -326,7 +333,7 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
       return 2;
     }
     for (int v = 0; v < 2; ++v) {
-      const Run r = PlaceOn(*hand, o, v == 1, seconds, kGrasps);
+      const Run r = PlaceOn(*hand, o, v == 1, seconds, kGrasps, seed);
       Pool& p = pools[v];
       ++p.objects;
       p.with_one += r.placed >= 1;
@@ -430,7 +437,7 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
     std::string failure, searches;
     const size_t views = quick ? 1 : std::size(kViewAzimuths);
     for (size_t k = 0; k < views; ++k) {
-      const ViewRun r = PlaceOnView(*hand, scene, kViewAzimuths[k], 1000 + k, seconds, kGrasps);
+      const ViewRun r = PlaceOnView(*hand, scene, kViewAzimuths[k], 1000 + k, seconds, kGrasps, seed);
       ++row.views;
       row.contact += r.contact_grasps;
       row.hand += r.placed > 0;

@@ -10,16 +10,10 @@
 namespace fcgrasp::hand {
 namespace {
 
-// Cell coordinates are packed 21 bits each (a million cells a side); a point further out is in
-// no cell (kNoCell).
-constexpr std::int64_t kBias = 1 << 20;
-constexpr std::int64_t kNoCell = -1;
+// The largest cell coordinate a fingertip may have (a million cells a side).
+constexpr double kMaxCell = 1 << 20;
 // Most postures sampled per finger: fewer steps for a finger of many joints (steps^joints).
 constexpr double kMaxPostures = 20000;
-
-std::int64_t Pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return ((x + kBias) << 42) | ((y + kBias) << 21) | (z + kBias);
-}
 
 // The largest angle between the finger's last link and -n at a contact, and the turn of the last
 // joint that finds the link: a revolute joint moves the tip on a circle about its axis, whose
@@ -58,7 +52,7 @@ ReachabilityMap::ReachabilityMap(const HandModel& hand, double cell, int steps) 
   if (steps < 2)
     throw std::invalid_argument("reachability steps must be >= 2, got " + std::to_string(steps));
   const int n = static_cast<int>(hand.fingers().size());
-  cells_.resize(static_cast<size_t>(n));
+  grids_.resize(static_cast<size_t>(n));
   joints_.resize(static_cast<size_t>(n));
   tips_.resize(static_cast<size_t>(n));
   ends_.resize(static_cast<size_t>(n));
@@ -76,29 +70,61 @@ ReachabilityMap::ReachabilityMap(const HandModel& hand, double cell, int steps) 
                                      digit[static_cast<size_t>(j)] / (finger_steps - 1);
       }
       const Eigen::Vector3d tip = hand.TipCentre(f, q);
-      const int index = static_cast<int>(joints_[f].size());
       joints_[f].push_back(q);
       tips_[f].push_back(tip);
       ends_[f].push_back(EndDirection(hand, f, q, tip));
-      const Eigen::Vector3d c = tip / cell_;
-      const std::int64_t x = std::llround(std::floor(c.x())), y = std::llround(std::floor(c.y())),
-                         z = std::llround(std::floor(c.z()));
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) cells_[f][Pack(x + dx, y + dy, z + dz)].push_back(index);
       ++postures_;
       Eigen::Index j = 0;  // the next grid posture: count in base `steps`
       while (j < dof && ++digit[static_cast<size_t>(j)] == finger_steps)
         digit[static_cast<size_t>(j++)] = 0;
       if (j == dof) break;
     }
+    Fill(f);
   }
 }
 
-std::int64_t ReachabilityMap::Key(const Eigen::Vector3d& x) const {
-  const Eigen::Vector3d c = (x / cell_).array().floor();
-  if (!c.allFinite() || c.cwiseAbs().maxCoeff() >= static_cast<double>(kBias - 2)) return kNoCell;
-  return Pack(std::llround(c.x()), std::llround(c.y()), std::llround(c.z()));
+void ReachabilityMap::Fill(int f) {
+  // Each posture in its tip's cell and the 26 around it, over the box of cells that holds them.
+  const std::vector<Eigen::Vector3d>& tips = tips_[static_cast<size_t>(f)];
+  std::vector<Eigen::Array3i> at(tips.size());
+  Eigen::Array3i lo = Eigen::Array3i::Constant(std::numeric_limits<int>::max());
+  Eigen::Array3i hi = Eigen::Array3i::Constant(std::numeric_limits<int>::min());
+  for (size_t k = 0; k < tips.size(); ++k) {
+    const Eigen::Array3d c = (tips[k] / cell_).array().floor();
+    if (!c.allFinite() || c.abs().maxCoeff() > kMaxCell) {
+      throw std::invalid_argument("a fingertip of finger " + std::to_string(f) +
+                                  " lies beyond the reachability map's cells");
+    }
+    at[k] = c.cast<int>();
+    lo = lo.min(at[k] - 1);
+    hi = hi.max(at[k] + 1);
+  }
+  Grid& grid = grids_[static_cast<size_t>(f)];
+  grid.lo = lo;
+  grid.dims = tips.empty() ? Eigen::Array3i::Zero() : Eigen::Array3i(hi - lo + 1);
+  std::vector<std::vector<Entry>> cells(static_cast<size_t>(grid.dims.prod()));
+  for (size_t k = 0; k < tips.size(); ++k) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const Eigen::Array3i cell = at[k] + Eigen::Array3i(dx, dy, dz);
+          const Eigen::Vector3d centre = cell_ * (cell.cast<double>() + 0.5).matrix();
+          cells[static_cast<size_t>(grid.Index(cell))].push_back(
+              {static_cast<int>(k), (tips[k] - centre).norm()});
+        }
+      }
+    }
+  }
+  grid.start.assign(1, 0);
+  grid.reached = 0;
+  for (std::vector<Entry>& entries : cells) {
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+      return a.from_centre < b.from_centre || (a.from_centre == b.from_centre && a.posture < b.posture);
+    });
+    grid.entries.insert(grid.entries.end(), entries.begin(), entries.end());
+    grid.start.push_back(static_cast<int>(grid.entries.size()));
+    grid.reached += entries.empty() ? 0 : 1;
+  }
 }
 
 bool ReachabilityMap::Reaches(int f, const Eigen::Vector3d& x, const Eigen::Vector3d& n) const {
@@ -108,19 +134,31 @@ bool ReachabilityMap::Reaches(int f, const Eigen::Vector3d& x, const Eigen::Vect
 const Eigen::VectorXd* ReachabilityMap::Posture(int f, const Eigen::Vector3d& x,
                                                 const Eigen::Vector3d& n) const {
   const size_t finger = static_cast<size_t>(f);
-  const auto& map = cells_.at(finger);
-  const std::int64_t key = Key(x);
-  if (key == kNoCell) return nullptr;
-  const auto it = map.find(key);
-  if (it == map.end()) return nullptr;
+  const Grid& grid = grids_.at(finger);
+  const Eigen::Array3d c = (x / cell_).array().floor();
+  // Outside the box of reached cells (or not finite): no posture.
+  if (!((c >= grid.lo.cast<double>()).all() && (c < (grid.lo + grid.dims).cast<double>()).all())) {
+    return nullptr;
+  }
+  const long index = grid.Index(c.cast<int>());
+  const Entry* first = grid.entries.data() + grid.start[static_cast<size_t>(index)];
+  const Entry* last = grid.entries.data() + grid.start[static_cast<size_t>(index) + 1];
+  // A tip `from_centre` from the cell's centre lies at least from_centre - |x - centre| from x:
+  // past the nearest found by that much, the rest of the list (nearest the centre first) is
+  // further still. The same posture as a scan of the whole list, in a fraction of its time.
+  const Eigen::Vector3d centre = cell_ * ((x / cell_).array().floor() + 0.5).matrix();
+  const double offset = (x - centre).norm();
   int best = -1;
-  double least = std::numeric_limits<double>::infinity();
-  for (int k : it->second) {
+  double least = std::numeric_limits<double>::infinity(), least2 = least;
+  for (const Entry* e = first; e != last; ++e) {
+    if (e->from_centre - offset > least + 1e-12) break;
+    const int k = e->posture;
     const Eigen::Vector3d& end = ends_[finger][static_cast<size_t>(k)];
     if (!end.isZero() && -end.dot(n) < kEndCos) continue;
     const double d2 = (tips_[finger][static_cast<size_t>(k)] - x).squaredNorm();
-    if (d2 < least) {
-      least = d2;
+    if (d2 < least2 || (d2 == least2 && k < best)) {
+      least2 = d2;
+      least = std::sqrt(d2);
       best = k;
     }
   }
@@ -129,7 +167,7 @@ const Eigen::VectorXd* ReachabilityMap::Posture(int f, const Eigen::Vector3d& x,
 
 std::vector<size_t> ReachabilityMap::cells() const {
   std::vector<size_t> out;
-  for (const auto& map : cells_) out.push_back(map.size());
+  for (const Grid& grid : grids_) out.push_back(grid.reached);
   return out;
 }
 

@@ -12,7 +12,7 @@ if(NOT IS_DIRECTORY ${DATA}/ycb)
 endif()
 file(MAKE_DIRECTORY ${OUT})
 execute_process(COMMAND ${FCGRASP} bench hand --quick --verbose --seconds ${SECONDS} --data ${DATA}
-                        --hand ${HAND} --json ${OUT}/hand.json
+                        --hand ${HAND} --json ${OUT}/hand.json --seed 7
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fcgrasp bench hand --quick: exit ${rc}\n${out}${err}")
@@ -41,6 +41,11 @@ foreach(path "pooled free objects" "pooled free placed" "pooled table objects"
     message(FATAL_ERROR "hand.json lacks ${path}")
   endif()
 endforeach()
+# --seed: the planner's seed, recorded with the figures.
+string(JSON seed GET "${json}" seed)
+if(NOT seed EQUAL 7)
+  message(FATAL_ERROR "bench hand --seed 7 recorded seed ${seed}")
+endif()
 string(JSON objects GET "${json}" pooled free objects)
 if(NOT objects EQUAL 2)
   message(FATAL_ERROR "bench hand --quick ran ${objects} objects, not 2")

@@ -10,7 +10,6 @@
 // the map stored for the cell.
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "fcgrasp/hand/hand_model.h"
@@ -25,7 +24,7 @@ class ReachabilityMap {
   /// std::invalid_argument on a bad cell or step count.
   explicit ReachabilityMap(const HandModel& hand, double cell = 0.01, int steps = 7);
 
-  int fingers() const { return static_cast<int>(cells_.size()); }
+  int fingers() const { return static_cast<int>(grids_.size()); }
   /// Whether finger `f`'s tip centre may reach `x` (palm frame; nothing beyond a million cells)
   /// with its end towards a surface of outward normal `n` (palm frame): some posture of the cell
   /// points the finger's last link within 45 degrees of -n, so that the sphere touches with its
@@ -38,11 +37,32 @@ class ReachabilityMap {
   long postures() const { return postures_; }
 
  private:
-  std::int64_t Key(const Eigen::Vector3d& x) const;
+  // A grid posture listed in a cell, and its tip's distance to the cell's centre.
+  struct Entry {
+    int posture;
+    double from_centre;
+  };
+  // Per finger: the box of cells its postures reach, each cell's postures (those whose tips lie
+  // in it or in a cell next to it, nearest the cell's centre first: Posture stops early on that
+  // order) at entries[start[i] .. start[i + 1]) for cell i. A dense box, not a hash, and the
+  // early stop: the palm-first search looks up every point for every finger at every palm
+  // (11 million lookups in 1 s on the YCB mug), and `fcgrasp bench hand` sampled 6% more palms
+  // in the same time (20,865 against 19,686), with the same postures.
+  struct Grid {
+    Eigen::Array3i lo = Eigen::Array3i::Zero(), dims = Eigen::Array3i::Zero();
+    std::vector<int> start;
+    std::vector<Entry> entries;
+    size_t reached = 0;  // cells holding a posture
+    long Index(const Eigen::Array3i& cell) const {
+      const Eigen::Array3i i = cell - lo;
+      return (static_cast<long>(i.x()) * dims.y() + i.y()) * dims.z() + i.z();
+    }
+  };
+  // Finger f's grid from its postures' tips.
+  void Fill(int f);
   double cell_;
   long postures_ = 0;
-  // Per finger: cell -> the indices of the grid postures whose tips lie in it.
-  std::vector<std::unordered_map<std::int64_t, std::vector<int>>> cells_;
+  std::vector<Grid> grids_;
   // Per finger: each grid posture and its tip.
   std::vector<std::vector<Eigen::VectorXd>> joints_;
   std::vector<std::vector<Eigen::Vector3d>> tips_;
