@@ -39,6 +39,14 @@ constexpr int kPalmGrasps = 3;
 // Rounds of sampled palms at most, each the last one's lattice turned at random, before the
 // contact-first search takes the time left.
 constexpr int kPalmRounds = 4;
+// Most region points a palm's reach is looked up for and its planner draws from: every k-th of
+// a larger region. A fingertip's sphere (24 mm across on the reference hand) is larger than the
+// spacing of a few thousand points on a hand-sized object, and each palm's reach and planner
+// cost in proportion to the points. Summed over 3 seeds of `fcgrasp bench hand` (objects with 5
+// grasps free-floating and on a table, views with a hand grasp): all points 26, 11, 24; 1,000
+// points 20, 14, 33; 600 points 22, 19, 35; 400 points 21, 15, 35; 250 points fewer objects on
+// the table with any grasp (15 of 30 against 23).
+constexpr size_t kPalmPoints = 600;
 // The obstacle grid's cells (input units: metres), about a finger link's width.
 constexpr double kGridCell = 0.01;
 
@@ -109,7 +117,11 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
     all.resize(static_cast<size_t>(object.size()));
     std::iota(all.begin(), all.end(), 0);
   }
-  const std::vector<int>& allowed = options.region.empty() ? all : options.region;
+  const std::vector<int>& region = options.region.empty() ? all : options.region;
+  // Every stride-th point of the region: the fingertips' spheres are larger than the spacing.
+  std::vector<int> allowed;
+  const size_t stride = std::max<size_t>(1, region.size() / kPalmPoints);
+  for (size_t k = 0; k < region.size(); k += stride) allowed.push_back(region[k]);
   SynthesisOptions per_palm = options;
   per_palm.grasps = kPalmGrasps;
   per_palm.max_iterations = std::min(options.max_iterations, kPalmIterations);
@@ -150,7 +162,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
     internal::FreePostures free(hand, grid, placement.collision.clearance,
                                 placement.collision.table, palm);
     const std::vector<std::uint8_t> mask = internal::ReachMask(
-        hand, map, palm, object, placement.collision.table, &free);
+        hand, map, palm, object, placement.collision.table, &free, &allowed);
     per_palm.region.clear();
     per_palm.finger_regions.assign(fingers, {});
     std::uint8_t reaching = 0;

@@ -147,12 +147,14 @@ bool FreePostures::Free(int f, const Eigen::VectorXd* q) {
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
                                     const Eigen::Isometry3d& palm, const ObjectModel& object,
                                     const std::optional<Eigen::Vector4d>& table,
-                                    FreePostures* free) {
+                                    FreePostures* free, const std::vector<int>* only) {
   const Eigen::Isometry3d to_palm = palm.inverse();
   const Eigen::Vector3d origin = palm.translation();
   const int n = static_cast<int>(hand.fingers().size());
   std::vector<std::uint8_t> mask(static_cast<size_t>(object.size()), 0);
-  for (int i = 0; i < object.size(); ++i) {
+  const int count = only ? static_cast<int>(only->size()) : object.size();
+  for (int k = 0; k < count; ++k) {
+    const int i = only ? (*only)[static_cast<size_t>(k)] : k;
     const Eigen::Vector3d p = object.points().col(i), normal = object.normals().col(i);
     const Eigen::Vector3d to = origin - p;
     if (normal.dot(to) < kFacing * to.norm()) continue;

@@ -69,11 +69,13 @@ class FreePostures {
 /// outside (its centre at p + r n), lies in the map's reach from `palm`, the point's normal
 /// does not face away from the palm, and, over a `table` (n . x + d = 0), the sphere stays
 /// above it (its centre at least r over the plane, as FirstCollision asks). With `free`, the
-/// map must also hold a clear posture for it (FreePostures::Free).
+/// map must also hold a clear posture for it (FreePostures::Free). With `only`, those points
+/// alone (the others' bits stay 0).
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
                                     const Eigen::Isometry3d& palm, const ObjectModel& object,
                                     const std::optional<Eigen::Vector4d>& table,
-                                    FreePostures* free = nullptr);
+                                    FreePostures* free = nullptr,
+                                    const std::vector<int>* only = nullptr);
 
 /// Each finger's map posture (ReachabilityMap::Posture) for contact f, its sphere touching
 /// `points`.col(f) from outside along `normals`.col(f), from `palm`; false when the map has none
