@@ -107,6 +107,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   const size_t fingers = hand.fingers().size();
   if (fingers > 8) return last;  // a reach mask holds a bit per finger
   const ReachabilityMap map(hand);
+  const internal::FingerLanes lanes = internal::LanesOf(hand);
   const internal::ObstacleGrid grid(obstacle, kGridCell);
   std::mt19937_64 turns(options.seed ^ 0x7475726E73ull);  // "turns"
   std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(
@@ -162,7 +163,7 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
     internal::FreePostures free(hand, grid, placement.collision.clearance,
                                 placement.collision.table, palm);
     const std::vector<std::uint8_t> mask = internal::ReachMask(
-        hand, map, palm, object, placement.collision.table, &free, &allowed);
+        hand, map, palm, object, placement.collision.table, &free, &allowed, &lanes);
     per_palm.region.clear();
     per_palm.finger_regions.assign(fingers, {});
     std::uint8_t reaching = 0;

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <Eigen/Eigenvalues>
+#include <limits>
+#include <utility>
 
 namespace fcgrasp::hand::internal {
 namespace {
@@ -112,6 +115,54 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
   return poses;
 }
 
+FingerLanes LanesOf(const HandModel& hand) {
+  const int n = static_cast<int>(hand.fingers().size());
+  FingerLanes lanes;
+  lanes.lo.assign(static_cast<size_t>(n), -std::numeric_limits<double>::infinity());
+  lanes.hi.assign(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
+  if (n < 4) return lanes;
+  std::vector<Eigen::Vector3d> mid;
+  for (const Finger& finger : hand.fingers()) {
+    mid.push_back(hand.TipCentre(static_cast<int>(mid.size()), 0.5 * (finger.lower + finger.upper)));
+  }
+  // Each finger left out in turn: the line through the others' tips (their principal axis), and
+  // how far they lie from it against how far they spread along it.
+  double best = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < n; ++t) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int f = 0; f < n; ++f) {
+      if (f != t) mean += mid[static_cast<size_t>(f)] / (n - 1);
+    }
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int f = 0; f < n; ++f) {
+      if (f == t) continue;
+      const Eigen::Vector3d d = mid[static_cast<size_t>(f)] - mean;
+      cov += d * d.transpose() / (n - 1);
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);  // ascending
+    const double off = std::sqrt(l(0) + l(1)), along = std::sqrt(l(2));
+    if (along > 0 && off < 0.25 * along && off / along < best) {
+      best = off / along;
+      lanes.thumb = t;
+      lanes.axis = eig.eigenvectors().col(2);
+    }
+  }
+  if (lanes.thumb < 0) return lanes;
+  // The row in order across it, each lane from halfway to one neighbour to halfway to the other.
+  std::vector<std::pair<double, int>> row;
+  for (int f = 0; f < n; ++f) {
+    if (f != lanes.thumb) row.push_back({lanes.axis.dot(mid[static_cast<size_t>(f)]), f});
+  }
+  std::sort(row.begin(), row.end());
+  for (size_t k = 0; k + 1 < row.size(); ++k) {
+    const double split = 0.5 * (row[k].first + row[k + 1].first);
+    lanes.hi[static_cast<size_t>(row[k].second)] = split;
+    lanes.lo[static_cast<size_t>(row[k + 1].second)] = split;
+  }
+  return lanes;
+}
+
 std::vector<Eigen::Isometry3d> NeighbourPalms(const Eigen::Isometry3d& palm,
                                               const Eigen::Vector3d& centre) {
   const Eigen::Vector3d approach = (palm.translation() - centre).normalized();
@@ -147,7 +198,8 @@ bool FreePostures::Free(int f, const Eigen::VectorXd* q) {
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
                                     const Eigen::Isometry3d& palm, const ObjectModel& object,
                                     const std::optional<Eigen::Vector4d>& table,
-                                    FreePostures* free, const std::vector<int>* only) {
+                                    FreePostures* free, const std::vector<int>* only,
+                                    const FingerLanes* lanes) {
   const Eigen::Isometry3d to_palm = palm.inverse();
   const Eigen::Vector3d origin = palm.translation();
   const int n = static_cast<int>(hand.fingers().size());
@@ -163,7 +215,9 @@ std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap
       const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
       const Eigen::Vector3d target = p + r * normal;
       if (table && table->head<3>().dot(target) + (*table)(3) < r) continue;
-      if (MapPosture(map, f, to_palm * target, local_normal, free)) {
+      const Eigen::Vector3d local = to_palm * target;
+      if (lanes && !lanes->Holds(f, local)) continue;
+      if (MapPosture(map, f, local, local_normal, free)) {
         mask[static_cast<size_t>(i)] |= std::uint8_t(1u << f);
       }
     }

@@ -65,17 +65,42 @@ class FreePostures {
   std::vector<std::unordered_map<const Eigen::VectorXd*, bool>> known_;
 };
 
+/// Where each finger may touch from its palm, side by side: fingers that stand in a row (the
+/// reference hand's index, middle and ring) each keep to a lane across the row, split halfway
+/// between their mid-limit tips, so that neighbours neither cross nor share a contact's side;
+/// the thumb, the one finger off the row, reaches anywhere. Most of the palm-first search's
+/// placements that failed with the links of two fingers intersecting were neighbours (the
+/// reference hand's proximal links 1 and 5 on the YCB mug, 46 of 75) whose contacts the planner
+/// drew crossed or side by side.
+struct FingerLanes {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();  ///< across the row, in the palm's frame
+  std::vector<double> lo, hi;  ///< per finger, its lane along `axis` (+-infinity: unbounded)
+  int thumb = -1;              ///< the finger off the row; -1: no row, every lane unbounded
+  /// Whether finger `f` may touch at `x` (palm frame).
+  bool Holds(int f, const Eigen::Vector3d& x) const {
+    const double s = axis.dot(x);
+    return s >= lo[static_cast<size_t>(f)] && s <= hi[static_cast<size_t>(f)];
+  }
+};
+
+/// The lanes of `hand`: the row is the fingers other than the one whose removal leaves the
+/// other mid-limit tips nearest a line (their rms distance to it under a quarter of their spread
+/// along it); a hand of fewer than 4 fingers, or whose tips make no row, gets unbounded lanes.
+FingerLanes LanesOf(const HandModel& hand);
+
 /// Per point of `object`: bit f set when finger f's tip, its sphere touching the point from
 /// outside (its centre at p + r n), lies in the map's reach from `palm`, the point's normal
 /// does not face away from the palm, and, over a `table` (n . x + d = 0), the sphere stays
 /// above it (its centre at least r over the plane, as FirstCollision asks). With `free`, the
 /// map must also hold a clear posture for it (FreePostures::Free). With `only`, those points
-/// alone (the others' bits stay 0).
+/// alone (the others' bits stay 0). With `lanes`, finger f only where its lane holds the
+/// sphere's centre (FingerLanes::Holds).
 std::vector<std::uint8_t> ReachMask(const HandModel& hand, const ReachabilityMap& map,
                                     const Eigen::Isometry3d& palm, const ObjectModel& object,
                                     const std::optional<Eigen::Vector4d>& table,
                                     FreePostures* free = nullptr,
-                                    const std::vector<int>* only = nullptr);
+                                    const std::vector<int>* only = nullptr,
+                                    const FingerLanes* lanes = nullptr);
 
 /// Each finger's map posture (ReachabilityMap::Posture) for contact f, its sphere touching
 /// `points`.col(f) from outside along `normals`.col(f), from `palm`; false when the map has none

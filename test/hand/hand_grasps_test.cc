@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <random>
 #include <set>
@@ -23,8 +24,8 @@ const std::string kReferenceHand = std::string(FCGRASP_SOURCE_DIR) + "/data/hand
 
 // 5 distinct grasps on the 10 x 6 x 4 cm box, each touching its contacts and clearing the box.
 // Without the neighbours of a palm that placed a grasp (NeighbourPalms), the same seed visits
-// 413 palms for them; with them, 219 (224 before the reach map offered only postures clear of
-// the box, PlanHandGrasps.OffersTheFingersContactsTheirLinksClear).
+// 112 palms for them; with them, 19 (413 and 219 before the row's fingers kept to their lanes,
+// PalmFirst.LanesKeepTheRowApartAndLeaveTheThumbFree).
 TEST(PlanHandGrasps, LooksBesideAPalmThatPlacedAGrasp) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   const ObjectModel box = MakeBox();
@@ -53,7 +54,7 @@ TEST(PlanHandGrasps, LooksBesideAPalmThatPlacedAGrasp) {
     }
   }
   EXPECT_EQ(distinct.size(), 5u);
-  EXPECT_LE(out.palms, 300);
+  EXPECT_LE(out.palms, 60);
 }
 
 // The palms beside one that placed a grasp: six, each as far from the object's centre, each
@@ -188,6 +189,7 @@ TEST(PalmFirst, ReachMaskOffersOnlyPosturesClearOfTheObstacle) {
 // were reached with a proximal or middle link inside the cylinder. Offered only contacts whose
 // postures clear it, the search places 5 grasps after 42 tries, 25 of them with a link in
 // collision; offered every contact the tips reach, it took 82 tries, 62 of them in collision.
+// With the row's fingers kept to their lanes as well (FingerLanes), 26 tries.
 TEST(PlanHandGrasps, OffersTheFingersContactsTheirLinksClear) {
   const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
   const ObjectModel cylinder = MakeCylinder();
@@ -200,9 +202,64 @@ TEST(PlanHandGrasps, OffersTheFingersContactsTheirLinksClear) {
             << " grasps tried\n";
   ASSERT_EQ(out.placements.size(), 5u);
   for (const HandPlacement& p : out.placements) EXPECT_EQ(FindCollision(hand, p, cylinder.points()), "");
-  EXPECT_LE(out.tried, 55);
+  EXPECT_LE(out.tried, 35);
   const auto collided = out.missed.find("reached only with a link in collision");
-  EXPECT_LE(collided == out.missed.end() ? 0 : collided->second, 35);
+  EXPECT_LE(collided == out.missed.end() ? 0 : collided->second, 25);
+}
+
+// The reference hand's index, middle and ring fingers stand in a row: each keeps to its lane,
+// split halfway between the mid-limit tips, in order across the row; the thumb, off the row,
+// keeps none. The reach mask with the lanes offers a row finger only points in its lane, takes
+// nothing from the thumb, and withdraws some points that the fingers reach.
+TEST(PalmFirst, LanesKeepTheRowApartAndLeaveTheThumbFree) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const internal::FingerLanes lanes = internal::LanesOf(hand);
+  ASSERT_EQ(lanes.thumb, 3);
+  const auto mid = [&](int f) {
+    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
+    return hand.TipCentre(f, 0.5 * (finger.lower + finger.upper));
+  };
+  EXPECT_TRUE(std::isinf(lanes.lo[3]) && std::isinf(lanes.hi[3]));
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_TRUE(lanes.Holds(f, mid(f))) << "finger " << f;
+    for (int g = 0; g < 3; ++g) {
+      if (g != f) {
+        EXPECT_FALSE(lanes.Holds(f, mid(g))) << "finger " << f << " at " << g << "'s tip";
+      }
+    }
+  }
+  // Across the row (the palm's y on this hand), index, middle and ring, touching end to end.
+  EXPECT_GT(std::abs(lanes.axis.y()), 0.99);
+  const double sign = lanes.axis.y() > 0 ? 1.0 : -1.0;
+  const int first = sign > 0 ? 0 : 2, last = 2 - first;
+  EXPECT_EQ(lanes.hi[static_cast<size_t>(first)], lanes.lo[1]);
+  EXPECT_EQ(lanes.hi[1], lanes.lo[static_cast<size_t>(last)]);
+  EXPECT_NEAR(lanes.lo[1], 0.5 * lanes.axis.dot(mid(first) + mid(1)), 1e-12);
+
+  const ObjectModel cylinder = MakeCylinder();
+  const ReachabilityMap map(hand);
+  int withdrawn = 0;
+  const std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(hand, cylinder.points(), 0.002, std::nullopt, 1);
+  for (size_t k = 0; k < palms.size() && k < 40; ++k) {
+    const std::vector<std::uint8_t> all = internal::ReachMask(hand, map, palms[k], cylinder, std::nullopt);
+    const std::vector<std::uint8_t> laned =
+        internal::ReachMask(hand, map, palms[k], cylinder, std::nullopt, nullptr, nullptr, &lanes);
+    const Eigen::Isometry3d to_palm = palms[k].inverse();
+    for (int i = 0; i < cylinder.size(); ++i) {
+      for (int f = 0; f < 4; ++f) {
+        const bool reached = all[static_cast<size_t>(i)] >> f & 1u;
+        const bool offered = laned[static_cast<size_t>(i)] >> f & 1u;
+        const double r = hand.fingers()[static_cast<size_t>(f)].tip_radius;
+        const Eigen::Vector3d centre = to_palm * (cylinder.points().col(i) + r * cylinder.normals().col(i));
+        EXPECT_EQ(offered, reached && lanes.Holds(f, centre)) << "point " << i << ", finger " << f;
+        if (f == lanes.thumb) {
+          EXPECT_EQ(offered, reached) << "point " << i;
+        }
+        withdrawn += reached && !offered;
+      }
+    }
+  }
+  EXPECT_GT(withdrawn, 100);
 }
 
 // A drawn turn is a rotation, the same for the same seed; PalmPoses turns its lattice of
