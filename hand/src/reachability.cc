@@ -10,8 +10,10 @@
 namespace fcgrasp::hand {
 namespace {
 
-// The largest cell coordinate a fingertip may have (a million cells a side).
+// The largest cell coordinate a fingertip may have (a million cells a side), and the most cells
+// a finger's box may hold (the reference hand's take about 10,000 each at 1 cm).
 constexpr double kMaxCell = 1 << 20;
+constexpr long kMaxBoxCells = 1L << 24;
 // Most postures sampled per finger: fewer steps for a finger of many joints (steps^joints).
 constexpr double kMaxPostures = 20000;
 
@@ -102,7 +104,14 @@ void ReachabilityMap::Fill(int f) {
   Grid& grid = grids_[static_cast<size_t>(f)];
   grid.lo = lo;
   grid.dims = tips.empty() ? Eigen::Array3i::Zero() : Eigen::Array3i(hi - lo + 1);
-  std::vector<std::vector<Entry>> cells(static_cast<size_t>(grid.dims.prod()));
+  const long count = static_cast<long>(grid.dims.x()) * grid.dims.y() * grid.dims.z();
+  if (count > kMaxBoxCells) {
+    std::ostringstream why;
+    why << "reachability cell " << cell_ << " is too small for finger " << f << "'s reach: its box"
+        << " would hold " << count << " cells (at most " << kMaxBoxCells << ")";
+    throw std::invalid_argument(why.str());
+  }
+  std::vector<std::vector<Entry>> cells(static_cast<size_t>(count));
   for (size_t k = 0; k < tips.size(); ++k) {
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {

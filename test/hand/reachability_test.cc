@@ -59,6 +59,10 @@ TEST(ReachabilityMap, RefusesBadCellsAndSteps) {
   EXPECT_THAT([&] { ReachabilityMap(hand, 0.01, 1); },
               ::testing::ThrowsMessage<std::invalid_argument>(
                   ::testing::HasSubstr("steps must be >= 2, got 1")));
+  // 10 um cells: a finger's box of cells would take terabytes.
+  EXPECT_THAT([&] { ReachabilityMap(hand, 1e-5); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("is too small for finger 0's reach")));
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ class ReachabilityMap {
   /// The map of `hand` at cells `cell` wide (input units, > 0), each finger's joints sampled at
   /// `steps` values across their limits (>= 2; steps^joints postures per finger, fewer steps
   /// for a finger of so many joints that this passes 20,000, but at least 2). Throws
-  /// std::invalid_argument on a bad cell or step count.
+  /// std::invalid_argument on a bad cell or step count, or a cell so small that a finger's box
+  /// of cells would pass 16.7 million.
   explicit ReachabilityMap(const HandModel& hand, double cell = 0.01, int steps = 7);
 
   int fingers() const { return static_cast<int>(grids_.size()); }
