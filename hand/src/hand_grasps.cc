@@ -113,16 +113,15 @@ SynthesisResult PalmFirst(const ObjectModel& object, const SynthesisOptions& opt
   std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(
       hand, obstacle, placement.collision.clearance, placement.collision.table, options.seed);
   search->out->palm_rounds = 1;
-  std::vector<int> all;  // the points contacts may use
-  if (options.region.empty()) {
-    all.resize(static_cast<size_t>(object.size()));
-    std::iota(all.begin(), all.end(), 0);
-  }
-  const std::vector<int>& region = options.region.empty() ? all : options.region;
-  // Every stride-th point of the region: the fingertips' spheres are larger than the spacing.
+  // Every stride-th point contacts may use (the region, or every point): the fingertips' spheres
+  // are larger than the spacing.
+  const bool whole = options.region.empty();
+  const size_t count = whole ? static_cast<size_t>(object.size()) : options.region.size();
+  const size_t stride = std::max<size_t>(1, count / kPalmPoints);
   std::vector<int> allowed;
-  const size_t stride = std::max<size_t>(1, region.size() / kPalmPoints);
-  for (size_t k = 0; k < region.size(); k += stride) allowed.push_back(region[k]);
+  for (size_t k = 0; k < count; k += stride) {
+    allowed.push_back(whole ? static_cast<int>(k) : options.region[k]);
+  }
   SynthesisOptions per_palm = options;
   per_palm.grasps = kPalmGrasps;
   per_palm.max_iterations = std::min(options.max_iterations, kPalmIterations);

@@ -2,6 +2,7 @@
 
 #include "fcgrasp/hand/hand_collision.h"
 #include "fcgrasp/hand/pre_grasp.h"
+#include "mid_tips.h"
 
 #include <Eigen/SVD>
 #include <cmath>
@@ -93,16 +94,7 @@ Attempt Place(const HandModel& hand, const Eigen::Matrix3Xd& targets, const std:
   return out;
 }
 
-// The hand's mid-limit tips, in its root frame.
-Eigen::Matrix3Xd MidTips(const HandModel& hand) {
-  const int n = static_cast<int>(hand.fingers().size());
-  Eigen::Matrix3Xd tips(3, n);
-  for (int f = 0; f < n; ++f) {
-    const Finger& finger = hand.fingers()[static_cast<size_t>(f)];
-    tips.col(f) = hand.TipCentre(f, 0.5 * (finger.lower + finger.upper));
-  }
-  return tips;
-}
+using internal::MidTips;
 
 // The assignment (finger f on contact order[f]) whose mid-limit tips, with the palm at `palm`,
 // lie nearest the contacts (least sum of squared distances over all n! of them).

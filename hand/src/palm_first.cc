@@ -1,6 +1,7 @@
 #include "palm_first.h"
 
 #include "fcgrasp/hand/hand_collision.h"
+#include "mid_tips.h"
 
 #include <algorithm>
 #include <cmath>
@@ -121,22 +122,19 @@ FingerLanes LanesOf(const HandModel& hand) {
   lanes.lo.assign(static_cast<size_t>(n), -std::numeric_limits<double>::infinity());
   lanes.hi.assign(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
   if (n < 4) return lanes;
-  std::vector<Eigen::Vector3d> mid;
-  for (const Finger& finger : hand.fingers()) {
-    mid.push_back(hand.TipCentre(static_cast<int>(mid.size()), 0.5 * (finger.lower + finger.upper)));
-  }
+  const Eigen::Matrix3Xd mid = MidTips(hand);
   // Each finger left out in turn: the line through the others' tips (their principal axis), and
   // how far they lie from it against how far they spread along it.
   double best = std::numeric_limits<double>::infinity();
   for (int t = 0; t < n; ++t) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (int f = 0; f < n; ++f) {
-      if (f != t) mean += mid[static_cast<size_t>(f)] / (n - 1);
+      if (f != t) mean += mid.col(f) / (n - 1);
     }
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (int f = 0; f < n; ++f) {
       if (f == t) continue;
-      const Eigen::Vector3d d = mid[static_cast<size_t>(f)] - mean;
+      const Eigen::Vector3d d = mid.col(f) - mean;
       cov += d * d.transpose() / (n - 1);
     }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
@@ -152,7 +150,7 @@ FingerLanes LanesOf(const HandModel& hand) {
   // The row in order across it, each lane from halfway to one neighbour to halfway to the other.
   std::vector<std::pair<double, int>> row;
   for (int f = 0; f < n; ++f) {
-    if (f != lanes.thumb) row.push_back({lanes.axis.dot(mid[static_cast<size_t>(f)]), f});
+    if (f != lanes.thumb) row.push_back({lanes.axis.dot(mid.col(f)), f});
   }
   std::sort(row.begin(), row.end());
   for (size_t k = 0; k + 1 < row.size(); ++k) {

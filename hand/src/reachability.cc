@@ -155,19 +155,19 @@ const Eigen::VectorXd* ReachabilityMap::Posture(int f, const Eigen::Vector3d& x,
   // A tip `from_centre` from the cell's centre lies at least from_centre - |x - centre| from x:
   // past the nearest found by that much, the rest of the list (nearest the centre first) is
   // further still. The same posture as a scan of the whole list, in a fraction of its time.
-  const Eigen::Vector3d centre = cell_ * ((x / cell_).array().floor() + 0.5).matrix();
+  const Eigen::Vector3d centre = cell_ * (c + 0.5).matrix();
   const double offset = (x - centre).norm();
   int best = -1;
-  double least = std::numeric_limits<double>::infinity(), least2 = least;
+  double least2 = std::numeric_limits<double>::infinity();  // squared distance of the best
   for (const Entry* e = first; e != last; ++e) {
-    if (e->from_centre - offset > least + 1e-12) break;
+    const double gap = e->from_centre - offset;
+    if (gap > 0 && gap * gap > least2 + 1e-12) break;
     const int k = e->posture;
     const Eigen::Vector3d& end = ends_[finger][static_cast<size_t>(k)];
     if (!end.isZero() && -end.dot(n) < kEndCos) continue;
     const double d2 = (tips_[finger][static_cast<size_t>(k)] - x).squaredNorm();
     if (d2 < least2 || (d2 == least2 && k < best)) {
       least2 = d2;
-      least = std::sqrt(d2);
       best = k;
     }
   }
