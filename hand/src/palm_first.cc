@@ -66,17 +66,18 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
   const double grasp = tips_centre.norm();
   if (!(grasp > 0)) return poses;
   const Eigen::Vector3d g = tips_centre / grasp;
-  // The palm's own boxes (the root link's), whose corners must stay above a table.
+  // The palm's own boxes (the root link's), whose corners must stay above a table, and how far
+  // they reach towards the grasp (the reference hand's palm face: 11 mm along g).
   std::vector<Eigen::Vector3d> palm_corners;
-  if (table) {
-    std::vector<Eigen::VectorXd> mid;
-    for (const Finger& finger : hand.fingers()) mid.push_back(0.5 * (finger.lower + finger.upper));
-    for (const LinkBox& box : hand.Boxes(mid)) {
-      if (box.finger >= 0) continue;
-      for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector3d sign(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
-        palm_corners.push_back(box.pose * (0.5 * box.size.cwiseProduct(sign)));
-      }
+  double front = 0.0;
+  std::vector<Eigen::VectorXd> mid;
+  for (const Finger& finger : hand.fingers()) mid.push_back(0.5 * (finger.lower + finger.upper));
+  for (const LinkBox& box : hand.Boxes(mid)) {
+    if (box.finger >= 0) continue;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d sign(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
+      palm_corners.push_back(box.pose * (0.5 * box.size.cwiseProduct(sign)));
+      front = std::max(front, palm_corners.back().dot(g));
     }
   }
   const auto above_table = [&](const Eigen::Isometry3d& palm) {
@@ -99,11 +100,13 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
     for (int r = 0; r < kRolls; ++r) {
       const Eigen::Matrix3d axes = Eigen::AngleAxisd(2 * kPi * r / kRolls, a) * onto;
       for (const double standoff : kStandoffs) {
-        // The tips' centre at the object's centre, or the palm just beyond the object when it is
-        // larger than the hand's grasp.
+        // The tips' centre at the object's centre, or the palm's face just beyond the object
+        // when it is larger than the hand's grasp. (The frame's origin there instead put the
+        // reference hand's face 9 mm into the object: of a standing cracker box's 432 palms in
+        // 1 s, 2 planned a grasp and none was placed.)
         Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
         palm.linear() = axes;
-        palm.translation() = centre + a * (std::max(grasp, reach + clearance) + standoff);
+        palm.translation() = centre + a * (std::max(grasp, reach + clearance + front) + standoff);
         if (table && !above_table(palm)) continue;  // the palm itself under the table
         poses.push_back(palm);
       }

@@ -20,8 +20,8 @@ namespace fcgrasp::hand::internal {
 /// Palm poses around `obstacle`, each with the hand's grasp facing its centre: for directions a
 /// spread evenly over the sphere, at several turns about a and stand-offs, the direction of the
 /// mid-limit tips' centre (in the palm's frame) turned onto -a, the palm along a so far that the
-/// tips' centre lies at the obstacle's centre, or `clearance` beyond its furthest point along a
-/// when the obstacle is larger. Over a `table` (n . x + d = 0, the object above it), only the
+/// tips' centre lies at the obstacle's centre, or the palm's face (its root link's boxes)
+/// `clearance` beyond the obstacle's furthest point along a when the obstacle is larger. Over a `table` (n . x + d = 0, the object above it), only the
 /// palms that come from no lower than about horizontal, with the palm's own boxes (at mid-limit
 /// postures) `clearance` above the table: on the hand bench's table, 144 of the banana's and the
 /// bleach bottle's misses were a palm below it. In an order shuffled by `seed`.

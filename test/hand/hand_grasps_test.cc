@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -329,6 +331,36 @@ TEST(PlanHandGrasps, AProofThatNoGraspExistsComesFirst) {
   EXPECT_EQ(out.palms, 0);
   EXPECT_EQ(out.tried, 0);
   EXPECT_FALSE(out.out_of_time);
+}
+
+// An object larger than the hand's grasp (a standing 7 x 16 x 21 cm box, as the YCB cracker box):
+// every sampled palm's face, its root link's boxes, stands the clearance clear of the points,
+// with or without a table. (With the palm's frame origin there instead, the face lay 9 mm inside
+// the box, and the YCB cracker box on the hand bench's table placed no grasp in 1 s.)
+TEST(PalmFirst, APalmBesideALargeObjectStartsClearOfIt) {
+  const HandModel hand = HandModel::FromUrdfFile(kReferenceHand);
+  const ObjectModel box = MakeBox(Eigen::Vector3d(0.07, 0.16, 0.21));
+  const Eigen::Vector4d table(0, 0, 1, 0.105);  // the box's bottom face
+  constexpr double kClearance = 0.002;
+  std::vector<Eigen::VectorXd> mid;
+  for (const Finger& finger : hand.fingers()) mid.push_back(0.5 * (finger.lower + finger.upper));
+  for (const std::optional<Eigen::Vector4d>& support : {std::optional<Eigen::Vector4d>(), std::optional<Eigen::Vector4d>(table)}) {
+    const std::vector<Eigen::Isometry3d> palms = internal::PalmPoses(hand, box.points(), kClearance, support, 1);
+    ASSERT_GT(palms.size(), 100u);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Isometry3d& palm : palms) {
+      for (const LinkBox& link : hand.Boxes(mid)) {
+        if (link.finger >= 0) continue;
+        const Eigen::Isometry3d pose = palm * link.pose;
+        for (Eigen::Index i = 0; i < box.points().cols(); ++i) {
+          const Eigen::Vector3d local = pose.inverse() * box.points().col(i);
+          const double d = (local.cwiseAbs() - 0.5 * link.size).cwiseMax(0.0).norm();
+          nearest = std::min(nearest, d);
+        }
+      }
+    }
+    EXPECT_GE(nearest, kClearance - 1e-9) << (support ? "over the table" : "free-floating");
+  }
 }
 
 }  // namespace
