@@ -6,23 +6,21 @@ for the nth, prop. 7), the hypertetrahedron quality of that basis (eq. 4) and a 
 synthesis loop (section VI); with an exact checker (CGAL) for verdicts and epsilon.
 
     import fcgrasp
-    points, normals, report = fcgrasp.load("025_mug.ply")
-    result = fcgrasp.plan(points, normals, grasps=5, torque_reference=report["torque_reference"],
-                          torque_scale=report["torque_scale"],
-                          normal_error_deg=report["normal_error_deg"],
-                          orientation_confidence=report["orientation_confidence"])
+    mug = fcgrasp.load("025_mug.ply")       # a LoadedObject: points, normals, report
+    result = fcgrasp.plan(mug, grasps=5)    # as `fcgrasp plan 025_mug.ply --grasps 5`
     print(result.normal_tolerance_deg, result.min_mu)
-    verdicts = fcgrasp.check(points, normals, result.contacts)
+    verdicts = fcgrasp.check(mug, result.contacts)
     hand = fcgrasp.Hand("data/hands/allegro_left.urdf")
-    reached = fcgrasp.plan(points, normals, hand=hand, grasps=2)
+    reached = fcgrasp.plan(mug, hand=hand, grasps=2)
     print(reached.palm_pose, reached.hand_joints, reached.pre_grasp_joints)
+    points, normals, report = mug           # arrays, e.g. for plan(points, normals, ...)
 """
 # catkin generates the ROS messages as a Python package of the same name (fcgrasp.msg, .srv,
 # .cfg): merge with it when it is on sys.path too, so that both import from one name.
 __path__ = __import__("pkgutil").extend_path(__path__, __name__)
 
-from ._fcgrasp import (CheckResult, Hand, PlanResult, __version__, builtin_object, check,
-                       epsilon, is_force_closure, load, plan)
+from ._fcgrasp import (CheckResult, Hand, LoadedObject, PlanResult, __version__, builtin_object,
+                       check, epsilon, is_force_closure, load, plan)
 
-__all__ = ["CheckResult", "Hand", "PlanResult", "builtin_object", "check", "epsilon",
-           "is_force_closure", "load", "plan", "__version__"]
+__all__ = ["CheckResult", "Hand", "LoadedObject", "PlanResult", "builtin_object", "check",
+           "epsilon", "is_force_closure", "load", "plan", "__version__"]

@@ -1,6 +1,6 @@
 """Type stubs of fcgrasp (the compiled fcgrasp._fcgrasp, re-exported)."""
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -60,6 +60,23 @@ class CheckResult:
     rank: npt.NDArray[np.int32]  # K, exact rank of each wrench set
     def __len__(self) -> int: ...
 
+class LoadedObject:
+    """What load() returns: plan(obj) and check(obj, contacts) take it as it is; it unpacks as
+    the tuple (points, normals, report) that load() used to return."""
+    points: _Float64Rows  # N x 3
+    normals: _Float64Rows  # N x 3, outward unit normals
+    report: Dict[str, Any]  # what each front-end step did
+    torque_reference: npt.NDArray[np.float64]  # report["torque_reference"], (3,)
+    torque_scale: float  # report["torque_scale"]
+    normal_error_deg: npt.NDArray[np.float64]  # report["normal_error_deg"], N
+    orientation_confidence: npt.NDArray[np.float64]  # report["orientation_confidence"], N
+    observed: npt.NDArray[np.bool_]  # report["observed"], N
+    table: Optional[npt.NDArray[np.float64]]  # report["table"], (4,) or None
+    full_object: Optional[_Float64Rows]  # report["full_object"] with full_object=True, or None
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: int) -> Any: ...
+    def __iter__(self) -> Iterator[Any]: ...
+
 def load(
     path: Union[_Path, Sequence[_Path]],
     *,
@@ -88,12 +105,13 @@ def load(
     up: Optional[_Vector3] = None,
     table_clearance: float = 0.01,
     full_object: bool = False,
-) -> Tuple[_Float64Rows, _Float64Rows, Dict[str, Any]]:
+) -> LoadedObject:
     """Read a mesh or point cloud and prepare the planner's points, as `fcgrasp plan FILE` does.
 
-    Returns (points, normals, report); report["torque_reference"] and report["torque_scale"]
-    make plan() and check() use the tool's wrench frame, report["normal_error_deg"] and
-    report["orientation_confidence"] make plan() narrow each contact's cone as the tool does.
+    Returns a LoadedObject (it unpacks as points, normals, report); plan(obj) and check(obj, ...)
+    use its report's wrench frame (torque_reference, torque_scale), and plan(obj) narrows each
+    contact's cone by report["normal_error_deg"] and report["orientation_confidence"], as the
+    tool does.
     complete="default" completes a single view that has a support (remove_plane=True or up)
     and nothing else, as the tool does; report["completion_reason"] says which and why, and
     report["observed"] tells plan() the predicted points, report["stage_ms"] each step's time
@@ -108,8 +126,8 @@ def builtin_object(name: str = "sphere") -> Tuple[_Float64Rows, _Float64Rows]:
     """A built-in object ("sphere", "box", "cylinder") as (points, normals)."""
 
 def plan(
-    points: _Float64Rows,
-    normals: _Float64Rows,
+    points: Union[_Float64Rows, LoadedObject],
+    normals: Optional[_Float64Rows] = None,
     *,
     fingers: int = 4,
     mu: float = 0.5,
@@ -142,16 +160,18 @@ def plan(
 ) -> PlanResult:
     """Plan n-finger force-closure grasps (section VI; prop. 7's test, eq. 4's quality).
 
-    The same seed and options give the same grasps as `fcgrasp plan`, to the bit, whatever
+    points, normals: N x 3 arrays, or the object load() returned alone (its report fills the
+    frame, normal bounds, observed flags and, with hand=, table and obstacles left None). The
+    same seed and options give the same grasps as `fcgrasp plan`, to the bit, whatever
     `threads` is. With hand=, table (nx, ny, nz, d) is a plane no link goes below and
     obstacles (M x 3) the points the links keep clear of (default: points). ValueError on bad
     input.
     """
 
 def check(
-    points: _Float64Rows,
-    normals: _Float64Rows,
-    contacts: _Indices,
+    points: Union[_Float64Rows, LoadedObject],
+    normals: Optional[Union[_Float64Rows, _Indices]] = None,
+    contacts: Optional[_Indices] = None,
     *,
     mu: float = 0.5,
     edges: int = 3,
@@ -163,6 +183,8 @@ def check(
 ) -> CheckResult:
     """Exact force-closure verdict and epsilon for each row of a K x n contact array.
 
+    check(points, normals, contacts), or check(obj, contacts) on the object load() returned (in
+    its report's wrench frame).
     epsilon is the double-precision minimum over the hull's facets (within about 1e-10 relative
     of the exact one); exact_epsilon=True gives `fcgrasp check`'s exactly rounded minimum.
     """

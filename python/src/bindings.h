@@ -6,6 +6,8 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
+#include <initializer_list>
+#include <utility>
 #include <optional>
 #include <string>
 
@@ -13,6 +15,29 @@
 #include "fcgrasp/synthesis.h"
 
 namespace fcgrasp::python {
+
+/// What load() returns: the planner's points and normals and the front end's report, which
+/// plan() and check() take as they are (their arrays fill the options a file's plan needs) and
+/// which unpacks as the tuple (points, normals, report) load() returned before.
+struct LoadedObject {
+  pybind11::object points;   ///< N x 3 float64
+  pybind11::object normals;  ///< N x 3 float64, outward unit normals
+  pybind11::dict report;     ///< what each front-end step did (load()'s documentation)
+  /// report[key], or None when the report has no such key.
+  pybind11::object Get(const char* key) const {
+    return report.contains(key) ? pybind11::object(report[key]) : pybind11::object(pybind11::none());
+  }
+};
+
+/// The arrays a plan or check is given: `points` and `normals` as passed, or, when `points` is a
+/// LoadedObject (and `normals` then None: a TypeError otherwise, naming `function`), its arrays,
+/// with each of `defaults` that is None replaced by the report's entry of the same key.
+struct Inputs {
+  pybind11::object points, normals;
+};
+Inputs Unpack(const char* function, const pybind11::object& points,
+              const pybind11::object& normals,
+              std::initializer_list<std::pair<const char*, pybind11::object*>> defaults);
 
 /// A plan's hand figures, one row per grasp (hand_bindings.cc).
 struct HandArrays {

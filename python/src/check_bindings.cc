@@ -63,10 +63,22 @@ void ParallelFor(std::int64_t count, int threads, const std::function<void(std::
   if (error) std::rethrow_exception(error);
 }
 
-CheckResult Check(const py::object& points, const py::object& normals, const py::object& contacts,
-                  double mu, int edges, const py::object& torque_reference,
-                  const py::object& torque_scale, int threads, bool compute_epsilon,
-                  bool exact_epsilon) {
+CheckResult Check(const py::object& points_or_object, const py::object& normals_or_contacts,
+                  const py::object& contacts_or_none, double mu, int edges,
+                  py::object torque_reference, py::object torque_scale, int threads,
+                  bool compute_epsilon, bool exact_epsilon) {
+  // check(obj, contacts): the loaded object's second argument is the contacts.
+  const bool loaded = py::isinstance<LoadedObject>(points_or_object);
+  const py::object& contacts = loaded && contacts_or_none.is_none() ? normals_or_contacts
+                                                                      : contacts_or_none;
+  if (contacts.is_none()) throw py::type_error("check(): contacts missing (K x n point indices)");
+  const Inputs in = Unpack("check", points_or_object,
+                           loaded && contacts_or_none.is_none() ? py::object(py::none())
+                                                                : normals_or_contacts,
+                           {{"torque_reference", &torque_reference},
+                            {"torque_scale", &torque_scale}});
+  const py::object& points = in.points;
+  const py::object& normals = in.normals;
   const FrictionCone cone(mu, edges);
   const ObjectModel object = ModelFromArrays(points, normals, torque_reference, torque_scale);
   const ContactRows rows = ContactIndexRows(contacts, "contacts", object.size());
@@ -145,7 +157,8 @@ void DefineCheck(py::module_& m) {
                std::to_string(n) + " force closure>";
       });
 
-  m.def("check", &Check, py::arg("points"), py::arg("normals"), py::arg("contacts"), py::kw_only(),
+  m.def("check", &Check, py::arg("points"), py::arg("normals") = py::none(),
+        py::arg("contacts") = py::none(), py::kw_only(),
         py::arg("mu") = 0.5, py::arg("edges") = 3, py::arg("torque_reference") = py::none(),
         py::arg("torque_scale") = py::none(), py::arg("threads") = 1, py::arg("epsilon") = true,
         py::arg("exact_epsilon") = false,
@@ -162,7 +175,9 @@ exactly rounded one; exact_epsilon=True computes it as `fcgrasp check` and `plan
 rationals near the minimum), bit for bit, about 30 times slower.
 
 points, normals: N x 3 float64 arrays; contacts: K x n integer point indices (a 1-D array is
-one set). The torque reference and scale default to those plan() uses for the same points.
+one set). The torque reference and scale default to those plan() uses for the same points; or
+check(obj, contacts) on the object load() returned, with its report's torque reference and
+scale, as `fcgrasp plan --verify` checks.
 threads: the sets are shared between this many threads (0: all cores), with the GIL released.
 epsilon=False gives the verdicts alone, faster.)doc");
 

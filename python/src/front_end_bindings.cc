@@ -59,7 +59,7 @@ void RequireExisting(const std::vector<std::string>& paths) {
   }
 }
 
-py::tuple Load(const py::object& path, const std::string& normals, const std::string& orientation,
+LoadedObject Load(const py::object& path, const std::string& normals, const std::string& orientation,
                const py::object& viewpoint, int normal_k, double normal_radius, bool keep_outliers,
                bool remove_plane, double plane_distance, const std::string& cluster,
                const py::object& cluster_near, double cluster_tolerance, int mesh_samples,
@@ -210,12 +210,88 @@ py::tuple Load(const py::object& path, const std::string& normals, const std::st
     }
     report["observed"] = observed;
   }
-  return py::make_tuple(RowsArray(prepared.points), RowsArray(prepared.normals), report);
+  return LoadedObject{RowsArray(prepared.points), RowsArray(prepared.normals), report};
 }
 
 }  // namespace
 
+Inputs Unpack(const char* function, const py::object& points, const py::object& normals,
+              std::initializer_list<std::pair<const char*, py::object*>> defaults) {
+  if (!py::isinstance<LoadedObject>(points)) {
+    if (normals.is_none()) {
+      throw py::type_error(std::string(function) +
+                           "(): normals missing: pass points and normals (N x 3 each), or the "
+                           "object load() returned");
+    }
+    return {points, normals};
+  }
+  if (!normals.is_none()) {
+    throw py::type_error(std::string(function) +
+                         "(): the loaded object carries its own normals: pass it alone, or "
+                         "its points and normals");
+  }
+  const LoadedObject& object = points.cast<const LoadedObject&>();
+  for (const auto& [key, value] : defaults) {
+    if (value->is_none()) *value = object.Get(key);
+  }
+  return {object.points, object.normals};
+}
+
 void DefineFrontEnd(py::module_& m) {
+  py::class_<LoadedObject>(
+      m, "LoadedObject",
+      "What load() returns: the planner's points and normals and the front end's report. "
+      "plan(obj) and check(obj, contacts) take it as it is, with the report's torque "
+      "reference and scale, normal error bounds, orientation confidence and observed flags "
+      "(with hand=, also its table and full_object); a keyword passed explicitly wins. It "
+      "unpacks as the tuple (points, normals, report) that load() used to return.")
+      .def_readonly("points", &LoadedObject::points, "N x 3 float64: the planner's points")
+      .def_readonly("normals", &LoadedObject::normals, "N x 3 float64: their outward unit normals")
+      .def_readonly("report", &LoadedObject::report,
+                    "dict: what each front-end step did (load()'s documentation lists the keys)")
+      .def_property_readonly(
+          "torque_reference", [](const LoadedObject& o) { return o.Get("torque_reference"); },
+          "the tool's torque reference c for this file: (3,)")
+      .def_property_readonly(
+          "torque_scale", [](const LoadedObject& o) { return o.Get("torque_scale"); },
+          "the tool's torque scale rho for this file")
+      .def_property_readonly(
+          "normal_error_deg", [](const LoadedObject& o) { return o.Get("normal_error_deg"); },
+          "N: each normal's error bound, degrees")
+      .def_property_readonly(
+          "orientation_confidence",
+          [](const LoadedObject& o) { return o.Get("orientation_confidence"); },
+          "N: the chance that each normal points to its own side")
+      .def_property_readonly(
+          "observed", [](const LoadedObject& o) { return o.Get("observed"); },
+          "N bool: seen (True) or predicted by a completion (False)")
+      .def_property_readonly(
+          "table", [](const LoadedObject& o) { return o.Get("table"); },
+          "the removed table plane (nx, ny, nz, d), n towards the object, or None")
+      .def_property_readonly(
+          "full_object", [](const LoadedObject& o) { return o.Get("full_object"); },
+          "with load(..., full_object=True): M x 3, the object at full resolution; None otherwise")
+      .def("__len__", [](const LoadedObject&) { return 3; })
+      .def(
+          "__getitem__",
+          [](const LoadedObject& o, py::ssize_t i) -> py::object {
+            const py::ssize_t k = i < 0 ? i + 3 : i;
+            if (k == 0) return o.points;
+            if (k == 1) return o.normals;
+            if (k == 2) return o.report;
+            throw py::index_error("LoadedObject index out of range: " + std::to_string(i) +
+                                  " (it unpacks as points, normals, report)");
+          },
+          py::arg("index"))
+      .def("__iter__",
+           [](const LoadedObject& o) {
+             return py::iter(py::make_tuple(o.points, o.normals, o.report));
+           })
+      .def("__repr__", [](const LoadedObject& o) {
+        return "<fcgrasp.LoadedObject: " + std::to_string(py::len(o.points)) + " points, " +
+               py::str(o.Get("completion")).cast<std::string>() + " completion>";
+      });
+
   m.def(
       "load", &Load, py::arg("path"), py::kw_only(), py::arg("normals") = "auto",
       py::arg("orientation") = "auto", py::arg("viewpoint") = py::none(), py::arg("normal_k") = 100,
@@ -234,11 +310,12 @@ void DefineFrontEnd(py::module_& m) {
 path: a file (.pcd, .ply, .obj, .stl, .off, .xyz/.txt/.pts), or a list of registered views of
 one object. The options are the front end options of `fcgrasp plan` (--normals, --orientation,
 --remove-plane, --cluster, --crop-*, --flat-fraction, --points, ...), with underscores.
-Returns (points, normals, report): N x 3 float64 points and outward unit normals, and a dict of
-what each step did, with the torque_reference and torque_scale to give plan() and check() so
-that they plan as the tool does on the same file, source_index (each point's index in the file),
-curvature, and normal_error_deg and orientation_confidence to give plan() so that it narrows
-each contact's cone as the tool does. complete="default" (as the tool) completes a single view
+Returns a LoadedObject: N x 3 float64 points and outward unit normals, and a report, a dict of
+what each step did. plan(obj) and check(obj, contacts) take it as it is and plan as the tool does
+on the same file: with the report's torque_reference and torque_scale, and its normal_error_deg
+and orientation_confidence, which narrow each contact's cone. It unpacks as the tuple
+(points, normals, report) that load() used to return. The report also holds source_index
+(each point's index in the file) and curvature. complete="default" (as the tool) completes a single view
 that has a support (remove_plane=True or up=(x, y, z)) with "auto", and plans everything else as
 given; "symmetry"|"primitive"|"auto" ask for that completion (`--complete`), "none" turns it off.
 The report's `completion_reason` says which was chosen and why, and its `observed` (N booleans)

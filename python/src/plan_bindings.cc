@@ -85,15 +85,28 @@ std::optional<Eigen::Vector4d> TablePlane(const py::object& value) {
   return plane;
 }
 
-PlanResult Plan(const py::object& points, const py::object& normals, int fingers, double mu,
-                int edges, int grasps, const std::string& test, std::uint64_t seed, int threads,
-                double threshold, double alpha, int nbpoints, double min_distance,
-                long max_iterations, double time_limit, bool allow_closing_first, bool deepest,
-                const py::object& region, const py::object& torque_reference,
-                const py::object& torque_scale, bool verify, const py::object& normal_error_deg,
-                const py::object& orientation_confidence, double normal_margin_deg,
-                const py::object& observed, int max_predicted, const py::object& hand,
-                double hand_clearance, const py::object& table, const py::object& obstacles) {
+PlanResult Plan(const py::object& points_or_object, const py::object& normals_or_none,
+                int fingers, double mu, int edges, int grasps, const std::string& test,
+                std::uint64_t seed, int threads, double threshold, double alpha, int nbpoints,
+                double min_distance, long max_iterations, double time_limit,
+                bool allow_closing_first, bool deepest, const py::object& region,
+                py::object torque_reference, py::object torque_scale, bool verify,
+                py::object normal_error_deg, py::object orientation_confidence,
+                double normal_margin_deg, py::object observed, int max_predicted,
+                const py::object& hand, double hand_clearance, py::object table,
+                py::object obstacles) {
+  // A loaded object fills what its report holds; with a hand, its table and full object too.
+  py::object no_table = py::none(), no_obstacles = py::none();
+  const Inputs in = Unpack("plan", points_or_object, normals_or_none,
+                           {{"torque_reference", &torque_reference},
+                            {"torque_scale", &torque_scale},
+                            {"normal_error_deg", &normal_error_deg},
+                            {"orientation_confidence", &orientation_confidence},
+                            {"observed", &observed},
+                            {"table", hand.is_none() ? &no_table : &table},
+                            {"full_object", hand.is_none() ? &no_obstacles : &obstacles}});
+  const py::object& points = in.points;
+  const py::object& normals = in.normals;
   SynthesisOptions options;
   options.fingers = fingers;
   options.mu = mu;
@@ -314,7 +327,7 @@ void DefinePlan(py::module_& m) {
                r.message + ">";
       });
 
-  m.def("plan", &Plan, py::arg("points"), py::arg("normals"), py::kw_only(), py::arg("fingers") = 4,
+  m.def("plan", &Plan, py::arg("points"), py::arg("normals") = py::none(), py::kw_only(), py::arg("fingers") = 4,
         py::arg("mu") = 0.5, py::arg("edges") = 3, py::arg("grasps") = 1, py::arg("test") = "basis",
         py::arg("seed") = 1, py::arg("threads") = 1, py::arg("threshold") = 0.0,
         py::arg("alpha") = 0.5, py::arg("nbpoints") = 100, py::arg("min_distance") = 0.0,
@@ -335,7 +348,10 @@ an nth contact whose normal force passes the sufficient test of prop. 7 (B^-1 ga
 scanning up to nbpoints candidates with probability 1 - alpha. Every returned grasp is force
 closure with its linearised cones (each acceptance is re-confirmed).
 
-points, normals: N x 3 float64 arrays (C or Fortran order).
+points, normals: N x 3 float64 arrays (C or Fortran order); or points is the object load()
+returned, alone: plan(fcgrasp.load("mug.ply"), grasps=5) plans as `fcgrasp plan mug.ply` does,
+with the report's torque_reference, torque_scale, normal_error_deg, orientation_confidence and
+observed (and with hand=, its table and full_object as obstacles) for the keywords left None.
 The options are those of `fcgrasp plan`: the same seed and options give the same grasps, to the
 bit, whatever `threads` is. torque_reference and torque_scale default to the centroid of the
 points and their largest distance from it; pass those of load()'s report to plan on a file as

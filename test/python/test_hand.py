@@ -135,6 +135,46 @@ def test_load_reports_the_table_and_the_object_at_full_resolution(tmp_path):
     assert mesh["table"] is None and "full_object" not in mesh
 
 
+def test_the_loaded_object_gives_the_hand_its_table_and_full_object(hand, tmp_path):
+    # A 6 x 6 x 8 cm box standing on a 24 cm table, sampled all round: plan(obj, hand=) keeps
+    # the hand above the loaded object's table and clear of its full resolution, as the
+    # explicit keywords do. (Seed 3 reaches its grasp within a few palms.)
+    rng = np.random.default_rng(1)
+    grid = np.linspace(-0.12, 0.12, 121)
+    table = np.array([[x, y, 0.0] for x in grid for y in grid])
+    u, v = rng.uniform(-1, 1, size=(2, 6000))
+    face = rng.integers(0, 5, size=6000)
+    up = (v + 1) / 2 * 0.08
+    box = np.select([face[:, None] == k for k in range(5)],
+                    [np.c_[0.03 * u, 0.03 * v, np.full(6000, 0.08)], np.c_[np.full(6000, 0.03), 0.03 * u, up],
+                     np.c_[np.full(6000, -0.03), 0.03 * u, up], np.c_[0.03 * u, np.full(6000, 0.03), up],
+                     np.c_[0.03 * u, np.full(6000, -0.03), up]])
+    scene = tmp_path / "standing_box.xyz"
+    np.savetxt(scene, np.vstack([table, box[box[:, 2] > 0.003]]))
+    obj = fcgrasp.load(str(scene), remove_plane=True, cluster="largest", complete="none",
+                       full_object=True)
+    assert obj.table is not None and obj.full_object is not None
+    reached = fcgrasp.plan(obj, hand=hand, grasps=1, seed=3, time_limit=60)
+    points, normals, report = obj
+    explicit = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=60,
+                            table=report["table"], obstacles=report["full_object"],
+                            torque_reference=report["torque_reference"],
+                            torque_scale=report["torque_scale"],
+                            normal_error_deg=report["normal_error_deg"],
+                            orientation_confidence=report["orientation_confidence"],
+                            observed=report["observed"])
+    assert len(reached) == 1, reached.message
+    assert np.array_equal(reached.contacts, explicit.contacts)
+    assert np.array_equal(reached.palm_pose, explicit.palm_pose)
+    # Without its table, the same search is another: the hand may go below the plane.
+    free = fcgrasp.plan(points, normals, hand=hand, grasps=1, seed=3, time_limit=60,
+                        torque_reference=report["torque_reference"],
+                        torque_scale=report["torque_scale"],
+                        normal_error_deg=report["normal_error_deg"],
+                        orientation_confidence=report["orientation_confidence"])
+    assert not np.array_equal(free.palm_pose, reached.palm_pose)
+
+
 def test_table_and_obstacles_need_a_hand_and_a_plane(hand):
     points, normals = fcgrasp.builtin_object("sphere")
     with pytest.raises(ValueError, match="table: only with hand="):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import fcgrasp
+from conftest import read_json
 
 # ../shared/data beside the checkout (tests that read it skip without it).
 SHARED_DATA = os.path.join(os.environ.get("FCGRASP_SOURCE_DIR", "."), "..", "shared", "data")
@@ -102,5 +103,64 @@ def test_a_single_view_completed_and_its_predicted_contacts_flagged():
     assert result.observed.shape == (10, 4)
     assert np.array_equal(result.observed, observed[result.contacts])
     assert np.all((~result.observed).sum(axis=1) <= 1)
+    # The loaded object as it is: its observed flags too.
+    obj = fcgrasp.load(scan, remove_plane=True, cluster="largest", complete="auto")
+    same = fcgrasp.plan(obj, grasps=10, max_predicted=1, verify=True)
+    assert np.array_equal(same.contacts, result.contacts)
+    assert np.array_equal(same.observed, result.observed)
     with pytest.raises(ValueError, match="completion needs the up direction"):
         fcgrasp.load(scan, complete="auto")
+
+
+def test_the_loaded_object_plans_as_the_tool_does(cli, tmp_path, mug_path):
+    # plan(load(FILE)) is `fcgrasp plan FILE`: the report's frame and normal bounds, unasked.
+    out = tmp_path / "plan.json"
+    rc, _, err = cli("plan", mug_path, "--grasps", "5", "--seed", "4", "--json", out)
+    assert rc == 0, err
+    obj = fcgrasp.load(mug_path)
+    assert isinstance(obj, fcgrasp.LoadedObject)
+    result = fcgrasp.plan(obj, grasps=5, seed=4)
+    doc = read_json(out)
+    assert result.contacts.tolist() == [[c["index"] for c in g["contacts"]] for g in doc["grasps"]]
+    assert np.array_equal(result.torque_reference, doc["torque_reference"])
+    assert result.torque_scale == doc["torque_scale"]
+    # The same as the explicit keywords, which stay for arrays from elsewhere.
+    points, normals, report = obj  # the tuple it used to be
+    explicit = fcgrasp.plan(points, normals, grasps=5, seed=4,
+                            torque_reference=report["torque_reference"],
+                            torque_scale=report["torque_scale"],
+                            normal_error_deg=report["normal_error_deg"],
+                            orientation_confidence=report["orientation_confidence"],
+                            observed=report["observed"])
+    assert np.array_equal(result.contacts, explicit.contacts)
+    assert np.array_equal(result.normal_tolerance_deg, explicit.normal_tolerance_deg)
+    assert len(obj) == 3 and obj[0] is obj.points and obj[-1] is obj.report
+    for key in ("torque_reference", "torque_scale", "normal_error_deg", "orientation_confidence",
+                "observed", "table"):
+        assert getattr(obj, key) is report[key], key
+    assert obj.full_object is None
+    # check(obj, contacts) checks in the same frame as plan(obj).
+    verdicts = fcgrasp.check(obj, result.contacts)
+    framed = fcgrasp.check(points, normals, result.contacts,
+                           torque_reference=report["torque_reference"],
+                           torque_scale=report["torque_scale"])
+    assert verdicts.force_closure.all()
+    assert np.array_equal(verdicts.epsilon, framed.epsilon)
+    assert np.array_equal(fcgrasp.check(obj, contacts=result.contacts).epsilon, framed.epsilon)
+    # A keyword passed explicitly wins over the report's.
+    rescaled = fcgrasp.plan(obj, grasps=1, seed=4, torque_scale=2 * report["torque_scale"])
+    assert rescaled.torque_scale == 2 * report["torque_scale"]
+
+
+def test_the_loaded_object_refuses_a_second_set_of_normals(mug_path):
+    obj = fcgrasp.load(mug_path)
+    with pytest.raises(TypeError, match="carries its own normals"):
+        fcgrasp.plan(obj, obj.normals)
+    with pytest.raises(TypeError, match="normals missing"):
+        fcgrasp.plan(obj.points)
+    with pytest.raises(TypeError, match="contacts missing"):
+        fcgrasp.check(obj)
+    with pytest.raises(TypeError, match="carries its own normals"):
+        fcgrasp.check(obj, obj.normals, [[0, 1, 2, 3]])
+    with pytest.raises(IndexError, match="points, normals, report"):
+        obj[3]
