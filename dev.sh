@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # fcgrasp's one entry point for set-up: installs the Debian packages that are missing, configures
-# and builds, then runs what was asked.
+# and builds (all but docs), then runs what was asked.
 #   ./dev.sh demo   plan 4-finger grasps on a real object (the YCB mug in data/) and show them
 #   ./dev.sh test   run the whole test suite (CI runs this through .ci/run): the normal build's
 #                   tests, then the same suite in the one instrumented build (build-asan/: clang,
@@ -9,6 +9,9 @@
 #                   FCGRASP_HARDENING=0 runs the normal build's tests alone. It prints each stage's
 #                   time at the end.
 #   ./dev.sh build  only set up and build
+#   ./dev.sh docs   the API reference of the public headers (Doxyfile) into build/docs/html, with
+#                   the api_reference test's check: any Doxygen warning, an undocumented public
+#                   name among them, fails it. Installs the packages; configures and builds nothing
 #   ./dev.sh bench [--quick]  every figure the README quotes, measured again in one run
 #                   (bench/figures.py: the paper, front-end, single-view, Python and latency
 #                   benches and the whole-process timings; about 15 minutes) into docs/figures.md;
@@ -19,8 +22,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 what=${1:-demo}
-case "$what" in demo | test | build | bench) ;; *)
-  echo "usage: ./dev.sh demo|test|build|bench [--quick]" >&2
+case "$what" in demo | test | build | docs | bench) ;; *)
+  echo "usage: ./dev.sh demo|test|build|docs|bench [--quick]" >&2
   exit 2
   ;;
 esac
@@ -32,6 +35,8 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libstd-msgs-dev catkin
   ros-message-generation python3-genmsg python3-gencpp librostest-dev python3-rostest
   python3-rosmaster python3-roslaunch python3-rostopic python3-rosnode rosbash
+  # The rospy client of examples/ros (its messages' Python modules).
+  python3-rospy python3-geometry-msgs python3-sensor-msgs
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   # tf2: the nodelet's views merged in ~fixed_frame.
   libtf2-ros-dev libtf2-eigen-dev
@@ -46,7 +51,9 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   # Compiler cache: reruns on the same machine recompile only what changed.
   ccache
   # The hand library (hand/): URDF parsing, kinematic chains and collision tests.
-  liburdfdom-dev liborocos-kdl-dev libfcl-dev)
+  liburdfdom-dev liborocos-kdl-dev libfcl-dev
+  # The API reference (Doxyfile): ./dev.sh docs and the api_reference test.
+  doxygen)
 # Each stage's time, printed at the end (and when a stage fails, up to it).
 stages=()
 stage_start=$SECONDS
@@ -75,6 +82,15 @@ if ((${#missing[@]})); then
 fi
 stage apt
 
+build=${FCGRASP_BUILD_DIR:-build}
+# The API reference needs Doxygen alone, not the build: the api_reference test's script runs it
+# on the Doxyfile with $build/docs as the output directory.
+if [ "$what" = docs ]; then
+  mkdir -p "$build"
+  /usr/bin/python3 test/api_reference_test.py doxygen . "$build/docs"
+  exit 0
+fi
+
 launcher=()
 if [ "${FCGRASP_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null; then
   launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -86,7 +102,6 @@ else
   launcher=(-UCMAKE_C_COMPILER_LAUNCHER -UCMAKE_CXX_COMPILER_LAUNCHER)
 fi
 
-build=${FCGRASP_BUILD_DIR:-build}
 werror=OFF
 [ "${CI:-}" = "true" ] && werror=ON
 # Debian's ROS Python is /usr/bin/python3 (a pyenv python3 on PATH lacks its modules); ROS logs

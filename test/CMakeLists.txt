@@ -119,6 +119,18 @@ add_test(NAME package_xml_test
 add_test(NAME layering_test
   COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py ${PROJECT_SOURCE_DIR})
 
+# The API reference (the Doxyfile at the root): Doxygen over the public headers prints no warning,
+# an undocumented public name among them, and no namespace or enum value lacks a doc comment. The
+# HTML goes to test/api_reference/html in the build tree. Without doxygen (Debian's doxygen
+# package, which dev.sh installs) the test fails saying so. The normal build only: the
+# instrumented build has the same headers.
+if(NOT FCGRASP_SANITIZE)
+  find_program(FCGRASP_DOXYGEN doxygen)
+  add_test(NAME api_reference
+    COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api_reference_test.py
+            ${FCGRASP_DOXYGEN} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/api_reference)
+endif()
+
 # `fcgrasp bench paper --quick`: every output is written and the JSON has the figures the
 # benchmark issue asks for.
 add_test(NAME bench_paper_quick

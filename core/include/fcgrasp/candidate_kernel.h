@@ -17,9 +17,9 @@ namespace fcgrasp {
 /// Instruction sets of the candidate kernels, best last.
 enum class SimdTarget {
   kScalar,  ///< The scalar reference tests, one candidate at a time (no Highway).
-  kSse4,
-  kAvx2,
-  kAvx512,
+  kSse4,    ///< Highway's SSE4 target: 128-bit vectors, two doubles per vector.
+  kAvx2,    ///< Highway's AVX2 target (AVX2 and FMA): 256-bit vectors, four doubles.
+  kAvx512,  ///< Highway's AVX3 target (AVX-512 F, VL, DQ, BW): 512-bit vectors, eight doubles.
 };
 
 /// "scalar", "sse4", "avx2", "avx512".
@@ -46,6 +46,7 @@ class CandidateWrenches {
   /// From wrenches, one per column (normalised here).
   explicit CandidateWrenches(const WrenchMatrix& wrenches);
 
+  /// Number of wrenches (candidates), one per column given.
   int size() const { return size_; }
   /// Component r (0..5) of every wrench; readable up to a multiple of 8 entries (zero padding).
   const double* row(int r) const { return rows_[r].data(); }

@@ -52,6 +52,7 @@ class ConeClosureTest {
   /// (only for large (n-1) m) the test decides every candidate with the complete LP instead
   /// (overflowed()), which is slower, not less exact.
   static constexpr int kMaxGenerators = 64;
+  /// Most facets the enumeration keeps; one more and the test overflows (see kMaxGenerators).
   static constexpr int kMaxFacets = 4096;
 
   /// `basis_columns`: six columns of `first_wrenches` that form a well-conditioned basis (the
@@ -74,6 +75,7 @@ class ConeClosureTest {
   /// TestCone calls that needed the game LP, and those of them that round-off sent on to the
   /// complete LP (expected 0): what the tests watch.
   long games() const { return games_; }
+  /// TestCone calls whose game LP round-off sent on to the complete LP (expected 0).
   long lp_fallbacks() const { return lp_fallbacks_; }
 
   /// The hot path for a force wrench of unit length (the planner normalises its candidates

@@ -48,6 +48,7 @@ struct ExactCheckResult {
 /// "not force closure" with a reason, never an exception.
 class ExactClosureChecker {
  public:
+  /// A checker that computes what `options` asks for in every Check.
   explicit ExactClosureChecker(const ExactCheckOptions& options = {}) : options_(options) {}
 
   /// Verdict, rank, LP margin and (by default) epsilon of `wrenches`. Throws

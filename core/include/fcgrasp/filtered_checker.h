@@ -32,6 +32,7 @@ struct FilteredCheckStats {
 /// (median) for 12 wrenches (m = 3, n = 4); 290 us against 35 ms for 32 (m = 8).
 class FilteredClosureChecker {
  public:
+  /// A checker that computes what `options` asks for, as ExactClosureChecker(options) does.
   explicit FilteredClosureChecker(const ExactCheckOptions& options = {})
       : options_(options), exact_(options) {}
 

@@ -38,6 +38,8 @@ struct NormalUncertainty {
 /// normalised.
 class ObjectModel {
  public:
+  /// The object of `points` and their outward `normals` (one column per point, as many of each),
+  /// with the torque reference and scale of `options` and the normal bounds of `uncertainty`.
   ObjectModel(Eigen::Matrix3Xd points, Eigen::Matrix3Xd normals,
               const ObjectModelOptions& options = {}, const NormalUncertainty& uncertainty = {});
 

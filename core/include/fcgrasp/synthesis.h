@@ -12,6 +12,9 @@
 #include "fcgrasp/friction_cone.h"
 #include "fcgrasp/object_model.h"
 
+/// fcgrasp's core library (fcgrasp::core, headers <fcgrasp/*.h>): the object model, friction
+/// cones and primitive wrenches, the force-closure tests, the synthesis loop of the paper's
+/// section VI (PlanGrasps) and the exact checkers. Its public headers depend on Eigen only.
 namespace fcgrasp {
 
 /// Which force-closure test accepted a grasp.

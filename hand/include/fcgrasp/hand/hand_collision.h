@@ -24,8 +24,8 @@ namespace fcgrasp::hand {
 /// A collision: one line naming the links, and the finger whose link it is (-1: the palm; for two
 /// fingers' links, the second finger).
 struct Collision {
-  std::string what;
-  int finger = -1;
+  std::string what;  ///< the line, e.g. "link 'link_2' goes below the table"
+  int finger = -1;   ///< the finger of the link; -1 for the palm
 };
 
 /// The first collision of the hand at `placement`, or nullopt. `object`: the object's points,

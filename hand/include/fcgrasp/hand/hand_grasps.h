@@ -36,8 +36,14 @@
 #include "fcgrasp/object_model.h"
 #include "fcgrasp/synthesis.h"
 
+/// fcgrasp's hand library (fcgrasp::hand, headers <fcgrasp/hand/*.h>): a multi-finger hand
+/// from its URDF (HandModel), placing it on a grasp's contacts free of collisions (PlaceHand,
+/// PreGrasp) and planning the grasps it reaches (PlanHandGrasps). KDL and FCL stay out of its
+/// headers.
 namespace fcgrasp::hand {
 
+/// What PlanHandGrasps found: the grasps the hand reached, their placements and the search's
+/// counts.
 struct HandGrasps {
   /// The planner's last answer, its grasps replaced by those the hand reached, its elapsed time
   /// the whole search's (planning and placing).
@@ -53,6 +59,9 @@ struct HandGrasps {
   /// lattice turned at random and sampled again, up to 4 rounds, unless no palm's planner
   /// call found a force-closure set in the round just ended.
   int palm_rounds = 0;
+  /// The tried grasps the hand missed, counted by kind ("out of the fingers' reach", "reached
+  /// only with a link in collision", "reached with no pre-grasp", "cut short by the time
+  /// limit").
   std::map<std::string, int> missed;
   /// The time limit ran out before options.grasps were placed.
   bool out_of_time = false;

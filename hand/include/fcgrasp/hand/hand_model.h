@@ -27,21 +27,27 @@ struct HandOptions {
 
 /// One finger: the joints from the root to its tip, their limits and the tip's sphere.
 struct Finger {
+  /// The URDF link of the fingertip, the end of the chain.
   std::string tip_link;
   std::vector<std::string> joints;  ///< moving joints, root to tip
+  /// `lower` and `upper`: the lower and the upper limit of each joint of `joints`.
   Eigen::VectorXd lower, upper;     ///< each joint's limits (radians, or metres when prismatic)
+  /// Radius of the tip's sphere (input units): HandOptions::tip_radii's or the tip link's own.
   double tip_radius = 0.0;
 };
 
 /// A collision box of the hand, in the root link's frame.
 struct LinkBox {
-  std::string link;
+  std::string link;         ///< the URDF link whose collision box it is
   Eigen::Vector3d size;     ///< full edge lengths
   Eigen::Isometry3d pose;   ///< the box's centre and axes
   int finger = -1;          ///< -1: the root link's (the palm)
   bool distal = false;      ///< the link of the finger's last moving joint
 };
 
+/// A multi-finger hand from its URDF (see the top of this header): its fingers' kinematic
+/// chains, joint limits and tip spheres, and its links' collision boxes. Copies share the
+/// chains, which are never modified.
 class HandModel {
  public:
   /// The hand of the URDF file at `path`. Throws std::invalid_argument with one line naming the
@@ -53,9 +59,11 @@ class HandModel {
   /// The same from the URDF document itself (a `robot_description` string).
   static HandModel FromUrdfString(const std::string& urdf, const HandOptions& options = {});
 
+  /// The URDF's robot name.
   const std::string& name() const;
   /// The URDF's root link: every pose is in its frame.
   const std::string& root_link() const;
+  /// The fingers, one per tip, in the order of the tips; finger indices count in this order.
   const std::vector<Finger>& fingers() const;
   /// The moving joints of all fingers.
   int joint_count() const;

@@ -21,6 +21,8 @@
 
 namespace fcgrasp::hand {
 
+/// The hand placed on a set of contacts (PlaceHand): its palm pose, which finger touches which
+/// contact, and each finger's joint values.
 struct HandPlacement {
   Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();  ///< the root link's frame, object frame
   std::vector<int> finger;                ///< per contact: the finger that touches it
@@ -43,8 +45,11 @@ struct CollisionOptions {
 /// contact each finger takes (order[f], a column of the contacts) and each finger's starting
 /// joints (empty: the middle of their limits).
 struct PlacementStart {
+  /// The sampled palm pose: the root link's frame, in the object's frame.
   Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  /// Per finger f: order[f], the column of the contacts that finger takes.
   std::vector<int> order;
+  /// Per finger: its starting joint values; empty: every finger at the middle of its limits.
   std::vector<Eigen::VectorXd> joints;
 };
 
@@ -52,9 +57,13 @@ struct PlacementStart {
 constexpr const char* kOutOfTimeReason =
     "the time limit ran out before every assignment and approach was tried";
 
+/// Settings of PlaceHand (and PreGrasp): how close the tips must come, how long each
+/// assignment is tried, what the hand keeps clear of, and the optional pre-grasp, start and
+/// deadline.
 struct PlacementOptions {
   double tolerance = 1e-3;  ///< largest tip error accepted (input units: 1 mm in metres)
   int rounds = 60;          ///< alternations of the two steps per assignment, at most
+  /// What the placed hand must keep clear of: the object's points, the table, itself.
   CollisionOptions collision;
   /// When set, a placement is kept only with a pre-grasp at this stand-off (pre_grasp.h), which
   /// it then carries in HandPlacement::pre_grasp: the search goes on to the next assignment

@@ -16,6 +16,8 @@
 
 namespace fcgrasp::hand {
 
+/// Per finger, the cells of space (palm frame) its tip sphere's centre reaches, each with the
+/// grid postures that reach it (see the top of this header). Immutable once built.
 class ReachabilityMap {
  public:
   /// The map of `hand` at cells `cell` wide (input units, > 0), each finger's joints sampled at
@@ -25,6 +27,7 @@ class ReachabilityMap {
   /// of cells would pass 16.7 million.
   explicit ReachabilityMap(const HandModel& hand, double cell = 0.01, int steps = 7);
 
+  /// Number of fingers mapped: the hand's.
   int fingers() const { return static_cast<int>(grids_.size()); }
   /// Whether finger `f`'s tip centre may reach `x` (palm frame; nothing beyond a million cells)
   /// with its end towards a surface of outward normal `n` (palm frame): some posture of the cell
@@ -35,6 +38,7 @@ class ReachabilityMap {
   const Eigen::VectorXd* Posture(int f, const Eigen::Vector3d& x, const Eigen::Vector3d& n) const;
   /// Cells reached per finger, and the postures sampled, for the bench's report.
   std::vector<size_t> cells() const;
+  /// Grid postures sampled, summed over the fingers.
   long postures() const { return postures_; }
 
  private:

@@ -11,6 +11,10 @@
 #include "fcgrasp/frontend/surface.h"
 #include "fcgrasp/object_model.h"
 
+/// fcgrasp's front end (fcgrasp::pcl, headers <fcgrasp/frontend/*.h>): reads meshes and point
+/// clouds (LoadSurface), turns them into points with outward normals for the planner
+/// (PrepareObject, PrepareViews) and writes the grasps to PLY and SVG files (export.h). PCL stays
+/// out of its headers.
 namespace fcgrasp::frontend {
 
 /// Largest coordinate magnitude PrepareObject takes, in the input's units (absolute): PCL works in
@@ -102,6 +106,8 @@ struct PipelineOptions {
   /// Neighbours and standard-deviation multiplier of the outlier removal (PCL's defaults 50, 1
   /// are for dense scans; 20, 2 keep thin parts).
   int outlier_neighbours = 20;
+  /// The multiplier (> 0): a point is removed when its mean distance to its outlier_neighbours
+  /// nearest exceeds the mean of those distances by more than this many standard deviations.
   double outlier_stddev = 2.0;
   /// Remove the largest plane (a table) found by RANSAC, keeping the points on the sensor's side.
   bool remove_plane = false;
@@ -184,6 +190,7 @@ struct PipelineReport {
   /// A file's normals that disagreed with the front end's orientation, and whether they were all
   /// re-oriented for it (more than kReorientFraction disagreed); -1 when not checked.
   int file_normals_disagreeing = -1;
+  /// True when all of a file's normals were re-oriented (see file_normals_disagreeing).
   bool file_normals_reoriented = false;
   /// The points that check looked at: all of them, or a sample of 1,000 that agreed with the
   /// front end's outward orientation at every point (then the rest were not checked); -1 when
@@ -215,7 +222,7 @@ struct PipelineReport {
   /// One step's wall time.
   struct StageTime {
     std::string name;  ///< "finite", "plane", "cluster", "outliers", "normals", "completion", ...
-    double ms = 0;
+    double ms = 0;     ///< wall time of the step, milliseconds
   };
   /// Each step's wall time, in the order they ran ("finite", "orientation_check", "plane",
   /// "cluster", "outliers", "normals", "completion", "crop", "downsampling", "confidence"; merged
@@ -241,6 +248,7 @@ struct PreparedObject {
   /// Centroid and largest centroid distance of the whole object at full resolution, so that the
   /// torque reference does not move when the region is cropped (DESIGN.md conventions).
   Eigen::Vector3d torque_reference = Eigen::Vector3d::Zero();
+  /// The largest distance of a point of the whole object from torque_reference (input units).
   double torque_scale = 1.0;
   /// The whole object at full resolution (seen and predicted points, before the crop and the
   /// downsampling): what a hand placed on the planner's points must not collide with. With
@@ -248,6 +256,7 @@ struct PreparedObject {
   /// nearest, so that the hand meets the surface rather than the sensor's noise. Empty unless
   /// PipelineOptions::keep_object_points.
   Eigen::Matrix3Xd object_points;
+  /// What each step did.
   PipelineReport report;
 };
 

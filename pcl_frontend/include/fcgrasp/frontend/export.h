@@ -12,16 +12,18 @@ namespace fcgrasp::frontend {
 /// What the pictures draw of a hand placed on a grasp (`plan --hand`): its collision boxes and
 /// its tip spheres, in the object's frame.
 struct HandShapes {
+  /// One collision box of the hand, placed in the object's frame.
   struct Box {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< the box's centre and axes
     Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< full edge lengths
   };
+  /// One fingertip sphere, placed in the object's frame.
   struct Sphere {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    double radius = 0.0;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< the sphere's centre
+    double radius = 0.0;                               ///< its radius, input units
   };
-  std::vector<Box> boxes;
-  std::vector<Sphere> tips;
+  std::vector<Box> boxes;    ///< the collision boxes of the palm's and the fingers' links
+  std::vector<Sphere> tips;  ///< the fingertip spheres, one per finger
 };
 
 /// How many grasps' hands the pictures draw: the first ones (more hide the object).
@@ -56,8 +58,8 @@ void WriteGraspPly(const std::string& path, const ObjectModel& object,
 /// Writes an SVG (1200 px wide) of three orthographic views side by side, each with a title:
 /// front (x right, z up), side (y right, z up) and top (x right, y up), at one scale in all three
 /// (the same object length per pixel, stated under the title). The object points are small grey
-/// (#a0a0a0) circles, at most 20,000 of them (an evenly spaced subset of the indices when there are
-/// more); each grasp's contacts are circles of radius 5 in the grasp's colour (the palette of
+/// (\#a0a0a0) circles, at most 20,000 of them (an evenly spaced subset of the indices when there
+/// are more); each grasp's contacts are circles of radius 5 in the grasp's colour (the palette of
 /// WriteGraspPly) and their friction-cone edges are segments from the contact to p - L f / |f|
 /// (L = 5% of the bounding-box diagonal), projected. A legend has one line per grasp, with a
 /// colour square: "grasp k: basis quality q, test t" (k from 1, q with 6 significant digits,

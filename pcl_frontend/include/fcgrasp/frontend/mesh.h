@@ -29,6 +29,7 @@ struct MeshNormalsReport {
   /// The kept triangles with their final winding (counter-clockwise seen from outside), in
   /// input order; `kept_faces[k]` is the index in the input of `oriented_triangles[k]`.
   std::vector<Eigen::Vector3i> oriented_triangles;
+  /// Index in the input triangles of each kept triangle, in the order of oriented_triangles.
   std::vector<int> kept_faces;
 };
 
@@ -58,7 +59,7 @@ Eigen::Matrix3Xd MeshVertexNormals(const Eigen::Matrix3Xd& points,
 /// consistent and turned outward first, exactly as in MeshVertexNormals), with the unit outward
 /// normal of the triangle each point came from.
 struct SurfaceSamples {
-  Eigen::Matrix3Xd points;
+  Eigen::Matrix3Xd points;   ///< the sampled positions, one per column
   Eigen::Matrix3Xd normals;  ///< unit, outward: the normal of the sampled face
   std::vector<int> faces;    ///< index into the input triangles of each sample's face
 };

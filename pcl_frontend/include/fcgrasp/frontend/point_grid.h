@@ -29,6 +29,9 @@ inline double BoxFaceSpacing(const Eigen::Matrix3Xd& points) {
   return std::sqrt(area / static_cast<double>(points.cols()));
 }
 
+/// The columns of a point matrix hashed into cubic cells `cell` wide (see the top of this
+/// header): ForEachNear visits every point within `cell` of a query, and some further away,
+/// which the caller tells apart by their distance.
 class PointGrid {
  public:
   /// The columns of `points` in cells `cell` (> 0) wide.

@@ -12,9 +12,13 @@ namespace fcgrasp::frontend {
 /// How a front end spells its options, for the advice below: the tool's "--remove-plane", the
 /// nodelet's "~remove_plane".
 struct OptionNames {
+  /// The option that removes the table under the object.
   std::string remove_plane = "--remove-plane";
+  /// The option that gives the up direction, with its value's form.
   std::string up = "--up X,Y,Z";
+  /// The option that chooses the completion (its value "none" turns completion off).
   std::string complete = "--complete";
+  /// How to give several views of the object, as the end of a sentence.
   std::string merge = "merge registered views from around it (fcgrasp plan view1.pcd view2.pcd ...)";
 };
 

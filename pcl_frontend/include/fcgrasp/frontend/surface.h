@@ -26,6 +26,7 @@ struct Surface {
   bool viewpoint_is_default = true;
   /// Organised clouds (PCD HEIGHT > 1): width x height = points.cols(); 0 otherwise.
   int width = 0;
+  /// Rows of an organised cloud (PCD HEIGHT > 1), `width` points each; 0 otherwise.
   int height = 0;
 };
 
