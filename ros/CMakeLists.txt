@@ -77,6 +77,13 @@ if(BUILD_TESTING AND FCGRASP_BUILD_TESTS)
   target_link_libraries(demo_rostest PRIVATE fcgrasp::core ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(demo_rostest ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/demo.test DEPENDENCIES demo_rostest cloud_file_publisher fcgrasp_nodelet)
+  # The ROS example (examples/ros/grasp_client.py, rospy) against demo.launch, so that the
+  # documented client cannot rot. The normal build only: it tests the example, not the nodelet.
+  if(NOT FCGRASP_SANITIZE)
+    add_test(NAME ros_example_client
+      COMMAND bash ${PROJECT_SOURCE_DIR}/test/ros_example_client.sh ${PROJECT_BINARY_DIR})
+    set_tests_properties(ros_example_client PROPERTIES TIMEOUT 300)
+  endif()
   if(FCGRASP_SANITIZE)
     # Debian's nodelet manager and rostest's Python processes are not instrumented, yet they load
     # our instrumented nodelet: the ASan runtime has to come first in the process, so it is

@@ -25,3 +25,10 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
+# The C++ example the README and docs/cpp.md quote (examples/cpp), against the same prefix, on
+# the mug: it plans 5 grasps and proves each with the exact checker (exit 0 only then).
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/../../examples/cpp -B ${WORK_DIR}/example -G ${GENERATOR}
+    -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/example)
+run(${WORK_DIR}/example/plan_file ${SOURCE_DIR}/../../data/025_mug.ply 5)

@@ -43,6 +43,29 @@ def test_installed_module_runs_the_readme_example(tmp_path, source_dir):
     assert "force closure" in done.stdout, done.stdout
 
 
+def test_installed_module_runs_the_python_example(tmp_path, source_dir):
+    # examples/python/plan_file.py, which docs/python.md quotes, against an installed prefix.
+    build = os.environ["FCGRASP_BUILD_DIR"]
+    cmake = os.environ.get("FCGRASP_CMAKE", "cmake")
+    prefix = tmp_path / "home" / ".local"
+    done = subprocess.run([cmake, "--install", build, "--prefix", str(prefix)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PYTHONUSERBASE"] = str(prefix)
+    example = os.path.join(source_dir, "examples", "python", "plan_file.py")
+    mug = os.path.join(source_dir, "data", "025_mug.ply")
+    urdf = os.path.join(source_dir, "data", "hands", "allegro_left.urdf")
+    for args, grasps in (([mug], 5), ([mug, "--grasps", "2", "--hand", urdf], 2)):
+        done = subprocess.run([sys.executable, example, *args], cwd=tmp_path, env=env,
+                              capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0, done.stdout + done.stderr
+        assert done.stdout.count("exact: force closure") == grasps, done.stdout
+    done = subprocess.run([sys.executable, example, "missing.ply"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and "missing.ply" in done.stderr
+
+
 def test_the_ros_message_package_of_the_same_name_merges(tmp_path):
     # catkin installs the generated messages as a package `fcgrasp` (msg/, srv/, cfg/) with an
     # empty __init__.py; after the module on sys.path, its subpackages import through the module.
