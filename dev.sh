@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # fcgrasp's one entry point for set-up: installs the Debian packages that are missing, configures
 # and builds (all but docs), then runs what was asked.
-#   ./dev.sh demo   plan 4-finger grasps on a real object (the YCB mug in data/) and show them
+#   ./dev.sh demo   plan 4-finger grasps on a real object (the YCB mug in data/) and show them;
+#                   installs and builds only what the tool needs
 #   ./dev.sh test   run the whole test suite (CI runs this through .ci/run): the normal build's
 #                   tests, then the same suite in the one instrumented build (build-asan/: clang,
 #                   ASan + UBSan, libFuzzer coverage), then a short run of every fuzz target from
@@ -54,6 +55,16 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   liburdfdom-dev liborocos-kdl-dev libfcl-dev
   # The API reference (Doxyfile): ./dev.sh docs and the api_reference test.
   doxygen)
+# What the demo runs, the tool and its point-cloud plugin, needs only these (and only those
+# targets are built for it): a fresh machine's demo took 9 min 21 s with every package above and
+# every target, the tests' included. ./dev.sh test and build install and build the rest.
+demo_packages=(cmake g++ ninja-build libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
+  libqhull-dev libpcl-dev nlohmann-json3-dev libhwy-dev liburdfdom-dev liborocos-kdl-dev
+  libfcl-dev ccache)
+case "$what" in
+  demo) packages=("${demo_packages[@]}") ;;
+  docs) packages=(doxygen) ;;
+esac
 # Each stage's time, printed at the end (and when a stage fails, up to it).
 stages=()
 stage_start=$SECONDS
@@ -62,7 +73,7 @@ stage() {
   stage_start=$SECONDS
 }
 report() {
-  [ "$what" = test ] && ((${#stages[@]})) || return 0
+  [[ "$what" = test || "$what" = demo ]] && ((${#stages[@]})) || return 0
   echo "dev.sh: stage times"
   printf '  %s\n' "${stages[@]}"
   printf '  %-20s %5d s\n' total "$SECONDS"
@@ -107,11 +118,19 @@ werror=OFF
 # Debian's ROS Python is /usr/bin/python3 (a pyenv python3 on PATH lacks its modules); ROS logs
 # and caches go into the build tree.
 export ROS_HOME="$PWD/$build/ros_home"
+# The demo configures without the tests (their GoogleTest is not installed for it) and builds
+# the tool alone, which brings its plugin; the other verbs configure and build everything.
+tests=ON
+targets=()
+if [ "$what" = demo ]; then
+  tests=OFF
+  targets=(--target fcgrasp)
+fi
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFCGRASP_WERROR="$werror" \
-  "${launcher[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
-  >/dev/null
+  -DFCGRASP_BUILD_TESTS="$tests" "${launcher[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 stage configure
-cmake --build "$build" -j2
+cmake --build "$build" -j2 "${targets[@]}"
 stage build
 
 case "$what" in

@@ -362,307 +362,386 @@ struct Scratch {
   }
 };
 
-StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scratch* scratch) {
-  const auto start = Clock::now();
-  const SynthesisOptions& options = ctx.options;
-  const ObjectModel& object = ctx.object;
-  const int region_size = static_cast<int>(ctx.region.size());
-  const int first_count = ctx.first_count;
-  const int m = ctx.m;
-  // Each finger from its own points: the first n-1 drawn from theirs, the nth scanned in its own.
-  const bool per_finger = !ctx.finger_region.empty();
-  internal::Rng rng(stream_seed);
-  // Every stream starts from the same pool order, so its draws depend on its seed alone.
-  std::vector<int>& pool = scratch->pool;
-  for (int r = 0; r < region_size; ++r) pool[r] = r;
-  std::vector<int>& first = scratch->first;
-  WrenchMatrix& wrenches = scratch->wrenches;
-  Eigen::Matrix3Xd& edges = scratch->edges;
-  WrenchMatrix& tested = scratch->tested;
+// One search stream: the loop of section VI until it finds one grasp or hits a limit, as its
+// steps. Run() draws first-contact sets (step 2), checks each (steps 3-8: wrenches, best basis,
+// quality threshold, whether they already close), then scans or draws the nth finger (steps
+// 9-26) and confirms the acceptance.
+class SearchStream {
+ public:
+  SearchStream(const SearchContext& ctx, std::uint64_t stream_seed, Scratch* scratch)
+      : ctx_(ctx), options_(ctx.options), object_(ctx.object), m_(ctx.m),
+        first_count_(ctx.first_count), per_finger_(!ctx.finger_region.empty()), rng_(stream_seed),
+        scratch_(*scratch), first_(scratch->first), wrenches_(scratch->wrenches),
+        tested_(scratch->tested) {
+    // Every stream starts from the same pool order, so its draws depend on its seed alone.
+    for (size_t r = 0; r < ctx.region.size(); ++r) scratch_.pool[r] = static_cast<int>(r);
+  }
 
-  StreamResult out;
-  SynthesisStats& stats = out.stats;
-  while (!out.found) {
-    if (stats.iterations >= options.max_iterations) {
-      out.stop_reason = StopReason::kIterationLimit;
-      break;
+  StreamResult Run() {
+    const auto start = Clock::now();
+    SynthesisStats& stats = out_.stats;
+    while (!out_.found) {
+      if (stats.iterations >= options_.max_iterations) {
+        out_.stop_reason = StopReason::kIterationLimit;
+        break;
+      }
+      if (Clock::now() >= ctx_.deadline) {
+        out_.stop_reason = StopReason::kTimeLimit;
+        break;
+      }
+      ++stats.iterations;
+      if (!DrawFirstContacts() || !CheckFirstContacts()) continue;
+      ScanNthFinger();
     }
-    if (Clock::now() >= ctx.deadline) {
-      out.stop_reason = StopReason::kTimeLimit;
-      break;
+    if (out_.found && options_.measure_robustness) {
+      const GraspRobustness r = MeasureGraspRobustness(object_, out_.grasp.contacts, options_.mu,
+                                                       options_.cone_edges, true);
+      out_.grasp.min_mu = r.min_mu;
+      out_.grasp.normal_tolerance = r.normal_tolerance;
     }
-    ++stats.iterations;
+    stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    out_.grasp.search_ms = stats.elapsed_ms;
+    return std::move(out_);
+  }
 
-    // Step 2: n-1 distinct random contacts (partial Fisher-Yates on the pool), or one from each
-    // finger's own points (distinct ones below).
-    if (per_finger) {
-      for (int s = 0; s < first_count; ++s) {
-        const std::vector<int>& own = ctx.finger_region[static_cast<size_t>(s)];
-        first[s] = own[static_cast<size_t>(rng.UniformIndex(static_cast<int>(own.size())))];
+ private:
+  // What a candidate's decision leaves the scan to do.
+  enum class Next { kCandidate, kStop };
+
+  // Step 2: n-1 distinct random contacts (partial Fisher-Yates on the pool), or one from each
+  // finger's own points; false when they are too close, hold too many predicted points, or are
+  // aligned.
+  bool DrawFirstContacts() {
+    SynthesisStats& stats = out_.stats;
+    std::vector<int>& pool = scratch_.pool;
+    const int region_size = static_cast<int>(ctx_.region.size());
+    if (per_finger_) {
+      for (int s = 0; s < first_count_; ++s) {
+        const std::vector<int>& own = ctx_.finger_region[static_cast<size_t>(s)];
+        first_[s] = own[static_cast<size_t>(rng_.UniformIndex(static_cast<int>(own.size())))];
       }
     } else {
-      for (int s = 0; s < first_count; ++s) {
-        std::swap(pool[s], pool[s + rng.UniformIndex(region_size - s)]);
-        first[s] = ctx.region[pool[s]];
+      for (int s = 0; s < first_count_; ++s) {
+        std::swap(pool[s], pool[s + rng_.UniformIndex(region_size - s)]);
+        first_[s] = ctx_.region[pool[s]];
       }
     }
     bool spaced = true;
-    for (int a = 0; a < first_count && spaced; ++a)
-      for (int b = a + 1; b < first_count && spaced; ++b)
-        spaced = ctx.FarEnough(first[a], first[b]) && (!per_finger || first[a] != first[b]);
+    for (int a = 0; a < first_count_ && spaced; ++a)
+      for (int b = a + 1; b < first_count_ && spaced; ++b)
+        spaced = ctx_.FarEnough(first_[a], first_[b]) && (!per_finger_ || first_[a] != first_[b]);
     if (!spaced) {
       ++stats.rejected_spacing;
-      continue;
+      return false;
     }
     int predicted = 0;
-    if (object.predicted_points() > 0) {
-      for (int a = 0; a < first_count; ++a) predicted += object.observed()[first[a]] ? 0 : 1;
+    if (object_.predicted_points() > 0) {
+      for (int a = 0; a < first_count_; ++a) predicted += object_.observed()[first_[a]] ? 0 : 1;
     }
-    if (predicted > ctx.max_predicted) {
+    if (predicted > ctx_.max_predicted) {
       ++stats.rejected_predicted;
-      continue;
+      return false;
     }
     // With the limit reached by the first contacts, the nth must be a seen point.
-    const bool nth_must_be_seen = predicted == ctx.max_predicted;
-    if (Aligned(object, first.data(), first_count)) {
+    nth_must_be_seen_ = predicted == ctx_.max_predicted;
+    if (Aligned(object_, first_.data(), first_count_)) {
       ++stats.rejected_aligned;
-      continue;
+      return false;
     }
+    return true;
+  }
 
-    // Steps 3-8: wrenches, best basis, threshold.
-    for (int i = 0; i < first_count; ++i) scratch->ContactWrenches(ctx, first[i], &wrenches, i * m);
-    const WrenchBasis basis = FindBestBasis(wrenches, m);
-    if (!(basis.quality >= std::max(options.quality_threshold, kMinBasisQuality))) {
+  // Steps 3-8: the first contacts' cone-edge wrenches, their best basis (eq. 4) against the
+  // threshold, and the test of the nth finger built on it; false when the quality falls short
+  // or the first contacts are shown to close already (and such sets are rejected).
+  bool CheckFirstContacts() {
+    SynthesisStats& stats = out_.stats;
+    for (int i = 0; i < first_count_; ++i) scratch_.ContactWrenches(ctx_, first_[i], &wrenches_, i * m_);
+    basis_ = FindBestBasis(wrenches_, m_);
+    if (!(basis_.quality >= std::max(options_.quality_threshold, kMinBasisQuality))) {
       ++stats.rejected_quality;
-      continue;
+      return false;
     }
-    tested.leftCols(first_count * m) = wrenches;
+    tested_.leftCols(first_count_ * m_) = wrenches_;
     // Whether the first n-1 contacts already close is decided lazily, at the first accepted
     // candidate: most first-contact sets find no candidate and never need the LP. The cone tests
     // know it from their facets (none: cone(W) is all of R^6).
-    int first_closing = -1;  // unknown
-    std::optional<SufficientClosureTest> basis_test;
-    std::optional<ConeClosureTest> cone_test;
-    if (!ctx.classic) {
-      basis_test.emplace(basis);
+    first_closing_ = -1;  // unknown
+    basis_test_.reset();
+    cone_test_.reset();
+    if (!ctx_.classic) {
+      basis_test_.emplace(basis_);
       // B^-1 usually tells at once whether the first contacts close (a quarter of the random
       // sets do at m = 3, most at m = 8): those are rejected before any candidate or facet, and
       // the lazy LP is left for the sets it cannot tell.
-      if (options.reject_closing_first_contacts) {
-        const BasisCertificate certificate = basis_test->Certify(wrenches, basis.columns);
+      if (options_.reject_closing_first_contacts) {
+        const BasisCertificate certificate = basis_test_->Certify(wrenches_, basis_.columns);
         if (certificate == BasisCertificate::kCloses) {
           ++stats.rejected_closing;
-          continue;
+          return false;
         }
-        if (certificate == BasisCertificate::kDoesNotClose) first_closing = 0;
+        if (certificate == BasisCertificate::kDoesNotClose) first_closing_ = 0;
       }
     }
-    // The cone tests' facets; false when they show that the first contacts close and such sets
-    // are rejected.
-    auto build_facets = [&] {
-      cone_test.emplace(wrenches, basis.columns);
-      // No facets: the first contacts close. Facets left (or overflowed ones) do not prove the
-      // contrary within the DD's tolerance: the lazy LP below decides, as for the other tests.
-      if (cone_test->already_closes()) first_closing = 1;
-      return !(first_closing == 1 && options.reject_closing_first_contacts);
-    };
     // cone-full: candidates decided by the complete LP before the facets are enumerated.
-    int lp_candidates_left = 0;
-    if (ctx.cone_test) {
-      lp_candidates_left = options.test == ClosureTestKind::kConeFull ? ctx.lp_candidates : 0;
-      if (lp_candidates_left == 0 && !build_facets()) {
+    lp_candidates_left_ = 0;
+    if (ctx_.cone_test) {
+      lp_candidates_left_ = options_.test == ClosureTestKind::kConeFull ? ctx_.lp_candidates : 0;
+      if (lp_candidates_left_ == 0 && !BuildFacets()) {
         ++stats.rejected_closing;
-        continue;
+        return false;
       }
     }
+    return true;
+  }
 
-    // The nth finger's wrenches as the test sees them, into `tested`.
-    auto load_candidate = [&](int candidate) {
-      if (ctx.whole_cone) {
-        ctx.cone.Edges(object.normals().col(candidate), ctx.contact_mu[candidate], &edges);
-        for (int j = 0; j < m; ++j) {
-          tested.col(first_count * m + j) = object.WrenchAt(candidate, edges.col(j));
-        }
-      } else {
-        tested.col(first_count * m) = ctx.candidates.col(candidate);
-      }
-    };
+  // The cone tests' facets; false when they show that the first contacts close and such sets
+  // are rejected.
+  bool BuildFacets() {
+    cone_test_.emplace(wrenches_, basis_.columns);
+    // No facets: the first contacts close. Facets left (or overflowed ones) do not prove the
+    // contrary within the DD's tolerance: the lazy LP below decides, as for the other tests.
+    if (cone_test_->already_closes()) first_closing_ = 1;
+    return !(first_closing_ == 1 && options_.reject_closing_first_contacts);
+  }
+
+  // Steps 9-26: scan up to nbpoints candidates (x > alpha) or try a single one. Candidates are
+  // drawn kScanBlock at a time, whichever test runs and whatever the SIMD target, so a seed
+  // draws the same candidates on every machine; the block kernels then decide a block at once.
+  void ScanNthFinger() {
+    const int nth_from = per_finger_ ? 0 : first_count_;  // the pool's positions for the nth
+    const int remaining = per_finger_ ? static_cast<int>(ctx_.finger_region.back().size())
+                                      : static_cast<int>(ctx_.region.size()) - first_count_;
+    const int tries = rng_.UniformOpen() > options_.alpha ? std::min(options_.nbpoints, remaining) : 1;
     // The basis and cone tests decide a block of candidates at once (candidate_kernel.h); the
     // cone test only while it has its facets (with rank < 6 or an overflow it has none to scan).
-    const bool block_test = options.test == ClosureTestKind::kBasis ||
-                            (options.test == ClosureTestKind::kCone &&
-                             !cone_test->closes_nothing() && !cone_test->overflowed());
-    // The test's verdict on the loaded candidate, with its margin; `passed`: the block kernel
-    // already accepted it.
-    auto accepts = [&](int candidate, bool passed, double* margin) {
-      switch (options.test) {
-        case ClosureTestKind::kBasis: {
-          const Wrench gamma = ctx.candidates.col(candidate);
-          if (!passed && !basis_test->Accepts(gamma)) return false;
-          *margin = basis_test->Test(gamma).margin;
-          return true;
-        }
-        case ClosureTestKind::kCone: {
-          const Wrench gamma = ctx.candidates.col(candidate);
-          if (!passed && !cone_test->Accepts(gamma)) return false;
-          *margin = cone_test->TestForce(gamma).margin;
-          return true;
-        }
-        case ClosureTestKind::kConeFull: {
-          const ConeTestResult r = cone_test->TestCone(tested.rightCols(m));
-          *margin = r.margin;
-          return r.force_closure;
-        }
-        case ClosureTestKind::kClassic: {
-          const ClassicTestResult hull = ClassicClosureTest(tested);
-          *margin = hull.epsilon;
-          return hull.force_closure;
-        }
-      }
-      return false;
-    };
-    // The acceptance re-decided: the basis test's explicit B^-1 by a backward-stable solve; the
-    // cone tests' facets and qhull's double arithmetic by the complete LP.
-    auto confirms = [&](int candidate) {
-      if (options.test == ClosureTestKind::kBasis) {
-        return basis_test->Confirms(ctx.candidates.col(candidate));
-      }
-      return LpClosureTest(tested, true).force_closure;
-    };
-    auto record = [&](int candidate, double margin) {
-      Grasp& grasp = out.grasp;
-      grasp.contacts = first;
-      grasp.contacts.push_back(candidate);
-      for (int c : grasp.contacts) {
-        grasp.observed.push_back(object.observed()[c]);
-        grasp.edges.emplace_back(3, m);
-        ctx.cone.Edges(object.normals().col(c), ctx.contact_mu[c], &grasp.edges.back());
-      }
-      grasp.basis_quality = basis.quality;
-      grasp.basis_columns = basis.columns;
-      grasp.test_margin = margin;
-      grasp.test = options.test;
-      out.found = true;
-    };
-
-    // Steps 9-26: scan up to nbpoints candidates (x > alpha) or try a single one. Candidates are
-    // drawn kScanBlock at a time, whichever test runs and whatever the SIMD target, so a seed
-    // draws the same candidates on every machine; the block kernels then decide a block at once.
-    const std::vector<int>& nth_points = per_finger ? ctx.finger_region.back() : ctx.region;
-    const int nth_from = per_finger ? 0 : first_count;  // the pool's positions for the nth
-    const int remaining =
-        per_finger ? static_cast<int>(nth_points.size()) : region_size - first_count;
-    const int tries = rng.UniformOpen() > options.alpha ? std::min(options.nbpoints, remaining) : 1;
-    int deepest = -1;
-    double deepest_margin = -std::numeric_limits<double>::infinity();
+    block_test_ = options_.test == ClosureTestKind::kBasis ||
+                  (options_.test == ClosureTestKind::kCone && !cone_test_->closes_nothing() &&
+                   !cone_test_->overflowed());
+    deepest_ = -1;
+    deepest_margin_ = -std::numeric_limits<double>::infinity();
     bool scan_over = false;
     for (int s0 = 0; s0 < tries && !scan_over; s0 += kScanBlock) {
       const int count = std::min(kScanBlock, tries - s0);
       int block[kScanBlock];
-      std::uint32_t far_mask = 0;  // bit b: candidate b is far enough from the first contacts
-      for (int b = 0; b < count; ++b) {
-        const int slot = nth_from + s0 + b;
-        std::swap(pool[slot], pool[slot + rng.UniformIndex(remaining - s0 - b)]);
-        block[b] = nth_points[static_cast<size_t>(pool[slot])];
-        bool far = true;
-        for (int a = 0; a < first_count && far; ++a) {
-          far = ctx.FarEnough(first[a], block[b]) && (!per_finger || first[a] != block[b]);
-        }
-        if (nth_must_be_seen && !object.observed()[block[b]]) far = false;
-        far_mask |= static_cast<std::uint32_t>(far) << b;
-      }
-      // cone-full: once the facets are there, the block kernel filters out the candidates no
-      // force of whose cone can pass.
-      const bool block_filter = options.test == ClosureTestKind::kConeFull && cone_test &&
-                                !cone_test->closes_nothing() && !cone_test->overflowed();
-      std::uint64_t passed = 0;
-      if (block_test) {
-        passed = options.test == ClosureTestKind::kBasis
-                     ? SufficientAcceptsBlock(basis_test->inverse(), ctx.candidates, block, count)
-                     : ConeAcceptsBlock(cone_test->facet_normals(), ctx.candidates, block, count);
-      } else if (block_filter) {
-        passed = ConeAcceptsBlock(cone_test->facet_normals(), ctx.candidates, block, count,
-                                  ctx.whole_cone_filter);
-      }
+      const std::uint32_t far_mask = DrawCandidates(nth_from + s0, remaining - s0, count, block);
+      const std::uint64_t passed = BlockVerdicts(block, count);
       for (int b = 0; b < count; ++b) {
         // A hull per candidate (classic) can be slow enough to matter for the time limit.
-        if (ctx.classic && Clock::now() >= ctx.deadline) {
+        if (ctx_.classic && Clock::now() >= ctx_.deadline) {
           scan_over = true;
           break;
         }
         if (!(far_mask >> b & 1u)) continue;
-        ++stats.candidates_tested;
-        const int candidate = block[b];
-        if ((block_test || block_filter) && !(passed >> b & 1u)) continue;
-        if (ctx.whole_cone) load_candidate(candidate);
-        double margin = 0.0;
-        // cone-full before its facets: the complete LP decides, and is its own confirmation.
-        bool decided_by_lp = false;
-        if (options.test == ClosureTestKind::kConeFull && !cone_test) {
-          if (lp_candidates_left > 0) {
-            --lp_candidates_left;
-            const ClosureVerdict verdict = LpClosureTest(tested, true);
-            if (!verdict.force_closure) continue;
-            margin = verdict.margin;
-            decided_by_lp = true;
-          } else if (!build_facets()) {
-            ++stats.rejected_closing;
-            scan_over = true;
-            break;
-          }
+        ++out_.stats.candidates_tested;
+        if ((block_test_ || block_filter_) && !(passed >> b & 1u)) continue;
+        if (Decide(block[b]) == Next::kStop) {
+          scan_over = true;
+          break;
         }
-        if (!decided_by_lp && !accepts(candidate, block_test, &margin)) continue;
-        if (options.reject_closing_first_contacts) {
-          // The first contacts hold a basis of quality >= kMinBasisQuality: rank 6 is known.
-          if (first_closing < 0 && basis_test) {
-            const BasisCertificate c = basis_test->Certify(wrenches, basis.columns, true);
-            if (c != BasisCertificate::kUnknown) first_closing = c == BasisCertificate::kCloses;
-          }
-          if (first_closing < 0) {
-            first_closing = LpClosureTest(wrenches, true).force_closure ? 1 : 0;
-          }
-          if (first_closing == 1) {
-            ++stats.rejected_closing;
-            scan_over = true;
-            break;
-          }
-        }
-        if (options.deepest_completion) {
-          // Keep the deepest; only that one is confirmed, after the scan.
-          if (margin > deepest_margin) {
-            deepest = candidate;
-            deepest_margin = margin;
-          }
-          continue;
-        }
-        if (!ctx.whole_cone) load_candidate(candidate);
-        if (!decided_by_lp && !confirms(candidate)) {
-          ++stats.rejected_by_confirmation;
-          continue;
-        }
-        record(candidate, margin);
-        scan_over = true;
-        break;
       }
     }
-    if (deepest >= 0) {
-      load_candidate(deepest);
-      if (confirms(deepest)) {
-        record(deepest, deepest_margin);
+    // The deepest completion: only that one is confirmed, after the scan.
+    if (deepest_ >= 0) {
+      LoadCandidate(deepest_);
+      if (Confirms(deepest_)) {
+        Record(deepest_, deepest_margin_);
       } else {
-        ++stats.rejected_by_confirmation;
+        ++out_.stats.rejected_by_confirmation;
       }
     }
   }
-  if (out.found && options.measure_robustness) {
-    const GraspRobustness r =
-        MeasureGraspRobustness(object, out.grasp.contacts, options.mu, options.cone_edges, true);
-    out.grasp.min_mu = r.min_mu;
-    out.grasp.normal_tolerance = r.normal_tolerance;
+
+  // Draws `count` nth-finger candidates into `block` (pool positions from `slot`, `left` of them
+  // not yet drawn); bit b of the result: candidate b may be tried (far enough from the first
+  // contacts, and seen when it must be).
+  std::uint32_t DrawCandidates(int slot, int left, int count, int* block) {
+    std::vector<int>& pool = scratch_.pool;
+    const std::vector<int>& nth_points = per_finger_ ? ctx_.finger_region.back() : ctx_.region;
+    std::uint32_t far_mask = 0;
+    for (int b = 0; b < count; ++b) {
+      std::swap(pool[slot + b], pool[slot + b + rng_.UniformIndex(left - b)]);
+      block[b] = nth_points[static_cast<size_t>(pool[slot + b])];
+      bool far = true;
+      for (int a = 0; a < first_count_ && far; ++a) {
+        far = ctx_.FarEnough(first_[a], block[b]) && (!per_finger_ || first_[a] != block[b]);
+      }
+      if (nth_must_be_seen_ && !object_.observed()[block[b]]) far = false;
+      far_mask |= static_cast<std::uint32_t>(far) << b;
+    }
+    return far_mask;
   }
-  stats.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  out.grasp.search_ms = stats.elapsed_ms;
-  return out;
+
+  // The block kernels' verdicts on a block of candidates (bit b: candidate b passes): the basis
+  // and cone tests' own (block_test_), or cone-full's filter once its facets are there, which
+  // leaves out the candidates no force of whose cone can pass (block_filter_).
+  std::uint64_t BlockVerdicts(const int* block, int count) {
+    block_filter_ = options_.test == ClosureTestKind::kConeFull && cone_test_ &&
+                    !cone_test_->closes_nothing() && !cone_test_->overflowed();
+    if (block_test_) {
+      return options_.test == ClosureTestKind::kBasis
+                 ? SufficientAcceptsBlock(basis_test_->inverse(), ctx_.candidates, block, count)
+                 : ConeAcceptsBlock(cone_test_->facet_normals(), ctx_.candidates, block, count);
+    }
+    if (block_filter_) {
+      return ConeAcceptsBlock(cone_test_->facet_normals(), ctx_.candidates, block, count,
+                              ctx_.whole_cone_filter);
+    }
+    return 0;
+  }
+
+  // One candidate, past the block kernels: accepted by the test, the first contacts shown not
+  // to close, confirmed and recorded (or kept as the deepest so far); kStop ends the scan.
+  Next Decide(int candidate) {
+    SynthesisStats& stats = out_.stats;
+    if (ctx_.whole_cone) LoadCandidate(candidate);
+    double margin = 0.0;
+    // cone-full before its facets: the complete LP decides, and is its own confirmation.
+    bool decided_by_lp = false;
+    if (options_.test == ClosureTestKind::kConeFull && !cone_test_) {
+      if (lp_candidates_left_ > 0) {
+        --lp_candidates_left_;
+        const ClosureVerdict verdict = LpClosureTest(tested_, true);
+        if (!verdict.force_closure) return Next::kCandidate;
+        margin = verdict.margin;
+        decided_by_lp = true;
+      } else if (!BuildFacets()) {
+        ++stats.rejected_closing;
+        return Next::kStop;
+      }
+    }
+    if (!decided_by_lp && !Accepts(candidate, block_test_, &margin)) return Next::kCandidate;
+    if (options_.reject_closing_first_contacts && FirstContactsClose()) {
+      ++stats.rejected_closing;
+      return Next::kStop;
+    }
+    if (options_.deepest_completion) {
+      if (margin > deepest_margin_) {
+        deepest_ = candidate;
+        deepest_margin_ = margin;
+      }
+      return Next::kCandidate;
+    }
+    if (!ctx_.whole_cone) LoadCandidate(candidate);
+    if (!decided_by_lp && !Confirms(candidate)) {
+      ++stats.rejected_by_confirmation;
+      return Next::kCandidate;
+    }
+    Record(candidate, margin);
+    return Next::kStop;
+  }
+
+  // Whether the first n-1 contacts close without the nth, decided at the first acceptance: by
+  // the basis's certificate when it tells (their basis has quality >= kMinBasisQuality, so rank
+  // 6 is known), by the LP otherwise.
+  bool FirstContactsClose() {
+    if (first_closing_ < 0 && basis_test_) {
+      const BasisCertificate c = basis_test_->Certify(wrenches_, basis_.columns, true);
+      if (c != BasisCertificate::kUnknown) first_closing_ = c == BasisCertificate::kCloses;
+    }
+    if (first_closing_ < 0) first_closing_ = LpClosureTest(wrenches_, true).force_closure ? 1 : 0;
+    return first_closing_ == 1;
+  }
+
+  // The nth finger's wrenches as the test sees them, into `tested_`.
+  void LoadCandidate(int candidate) {
+    if (ctx_.whole_cone) {
+      Eigen::Matrix3Xd& edges = scratch_.edges;
+      ctx_.cone.Edges(object_.normals().col(candidate), ctx_.contact_mu[candidate], &edges);
+      for (int j = 0; j < m_; ++j) {
+        tested_.col(first_count_ * m_ + j) = object_.WrenchAt(candidate, edges.col(j));
+      }
+    } else {
+      tested_.col(first_count_ * m_) = ctx_.candidates.col(candidate);
+    }
+  }
+
+  // The test's verdict on the loaded candidate, with its margin; `passed`: the block kernel
+  // already accepted it.
+  bool Accepts(int candidate, bool passed, double* margin) {
+    switch (options_.test) {
+      case ClosureTestKind::kBasis: {
+        const Wrench gamma = ctx_.candidates.col(candidate);
+        if (!passed && !basis_test_->Accepts(gamma)) return false;
+        *margin = basis_test_->Test(gamma).margin;
+        return true;
+      }
+      case ClosureTestKind::kCone: {
+        const Wrench gamma = ctx_.candidates.col(candidate);
+        if (!passed && !cone_test_->Accepts(gamma)) return false;
+        *margin = cone_test_->TestForce(gamma).margin;
+        return true;
+      }
+      case ClosureTestKind::kConeFull: {
+        const ConeTestResult r = cone_test_->TestCone(tested_.rightCols(m_));
+        *margin = r.margin;
+        return r.force_closure;
+      }
+      case ClosureTestKind::kClassic: {
+        const ClassicTestResult hull = ClassicClosureTest(tested_);
+        *margin = hull.epsilon;
+        return hull.force_closure;
+      }
+    }
+    return false;
+  }
+
+  // The acceptance re-decided: the basis test's explicit B^-1 by a backward-stable solve; the
+  // cone tests' facets and qhull's double arithmetic by the complete LP.
+  bool Confirms(int candidate) {
+    if (options_.test == ClosureTestKind::kBasis) {
+      return basis_test_->Confirms(ctx_.candidates.col(candidate));
+    }
+    return LpClosureTest(tested_, true).force_closure;
+  }
+
+  void Record(int candidate, double margin) {
+    Grasp& grasp = out_.grasp;
+    grasp.contacts = first_;
+    grasp.contacts.push_back(candidate);
+    for (int c : grasp.contacts) {
+      grasp.observed.push_back(object_.observed()[c]);
+      grasp.edges.emplace_back(3, m_);
+      ctx_.cone.Edges(object_.normals().col(c), ctx_.contact_mu[c], &grasp.edges.back());
+    }
+    grasp.basis_quality = basis_.quality;
+    grasp.basis_columns = basis_.columns;
+    grasp.test_margin = margin;
+    grasp.test = options_.test;
+    out_.found = true;
+  }
+
+  const SearchContext& ctx_;
+  const SynthesisOptions& options_;
+  const ObjectModel& object_;
+  const int m_;
+  const int first_count_;
+  // Each finger from its own points: the first n-1 drawn from theirs, the nth scanned in its own.
+  const bool per_finger_;
+  internal::Rng rng_;
+  Scratch& scratch_;
+  std::vector<int>& first_;   // the first n-1 contacts (object indices)
+  WrenchMatrix& wrenches_;    // their m edge wrenches each
+  WrenchMatrix& tested_;      // those, then the nth finger's
+  StreamResult out_;
+  // The current first-contact set: its basis, the tests built on it, whether it closes (-1:
+  // not known yet), cone-full's LP decisions left, and whether the nth must be seen.
+  WrenchBasis basis_;
+  std::optional<SufficientClosureTest> basis_test_;
+  std::optional<ConeClosureTest> cone_test_;
+  int first_closing_ = -1;
+  int lp_candidates_left_ = 0;
+  bool nth_must_be_seen_ = false;
+  // The current scan: whether the block kernels decide (block_test_) or filter (block_filter_),
+  // and the deepest accepted candidate so far.
+  bool block_test_ = false;
+  bool block_filter_ = false;
+  int deepest_ = -1;
+  double deepest_margin_ = 0.0;
+};
+
+StreamResult SearchOne(const SearchContext& ctx, std::uint64_t stream_seed, Scratch* scratch) {
+  return SearchStream(ctx, stream_seed, scratch).Run();
 }
 
 void Accumulate(const SynthesisStats& s, SynthesisStats* total) {
