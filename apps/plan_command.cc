@@ -232,7 +232,8 @@ std::string PlanUsage() {
          "                       (MeshLab, CloudCompare)\n"
          "  --svg FILE           three orthographic views with the contacts and cones\n"
          "  --help               this text\n"
-         "exit status: 0 grasps found, 1 none found (or none can exist), 2 bad input or usage\n";
+         "exit status: 0 grasps found, 1 none found (or none can exist), 2 bad input or usage,\n"
+         "  3 --verify found a planned grasp the exact checker does not confirm (a bug: report it)\n";
 }
 
 void WritePlanJson(std::ostream& out, const PlanReport& r) {

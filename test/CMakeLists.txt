@@ -115,6 +115,21 @@ add_test(NAME package_xml_test
   COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/package_xml_test.py
           ${PROJECT_SOURCE_DIR}/package.xml ${PROJECT_VERSION})
 
+# The option lists of `fcgrasp VERB --help` and docs/cli.md agree (plan, check, the benches).
+add_test(NAME cli_docs_test
+  COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs_test.py
+          $<TARGET_FILE:fcgrasp> ${PROJECT_SOURCE_DIR})
+
+# Every example of README.md and docs/ runs as written: the fcgrasp command lines (a documented
+# error must be the tool's own words), the Python blocks, the C++ blocks compiled against the
+# public headers (doc_examples_test.py says which are not run and why). The normal build only.
+if(NOT FCGRASP_SANITIZE AND FCGRASP_PYTHON)
+  add_test(NAME doc_examples_test
+    COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/doc_examples_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(doc_examples_test PROPERTIES TIMEOUT 600)
+endif()
+
 # No two top-level folders include each other's headers (apps/ and bench/ once did).
 add_test(NAME layering_test
   COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py ${PROJECT_SOURCE_DIR})

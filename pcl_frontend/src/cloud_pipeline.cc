@@ -439,17 +439,11 @@ void RefuseFlat(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
   }
 }
 
-}  // namespace
 
-PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
-  const auto t0 = Clock::now();
-  Validate(o);
-  StageClock stages(o);
-  PipelineReport report;
-  const Eigen::Matrix3Xd& p = surface.points;
-  const int n = static_cast<int>(p.cols());
-  report.input_points = n;
-  if (n == 0) Fail("the input holds no points");
+// The normals' source for `surface` under `o` (kAuto resolved), after the checks of what it
+// needs: one line naming the problem otherwise.
+NormalSource ChooseNormalSource(const Surface& surface, const PipelineOptions& o) {
+  const int n = static_cast<int>(surface.points.cols());
   const bool has_normals = surface.normals.cols() > 0;
   if (has_normals && surface.normals.cols() != n) {
     Fail("the input has ", surface.normals.cols(), " normals for ", n, " points");
@@ -481,15 +475,17 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     Fail("orientation 'keep' applies to a file's normals; estimated normals need auto, viewpoint "
          "or outward");
   }
+  return source;
+}
 
-  if (o.up) report.up = o.up->normalized();
-  stages.Begin("finite", "removing invalid points");
+// The columns of `p` whose coordinates are finite, each within what single precision holds.
+std::vector<int> FinitePoints(const Eigen::Matrix3Xd& p) {
+  const int n = static_cast<int>(p.cols());
   std::vector<int> idx;
   idx.reserve(n);
   for (int i = 0; i < n; ++i) {
     if (p.col(i).allFinite()) idx.push_back(i);
   }
-  report.finite_points = static_cast<int>(idx.size());
   if (idx.empty()) Fail("all ", n, " points are NaN or infinite");
   // PCL works in single precision: a larger coordinate would become Inf (PCL's k-d tree then
   // aborts), and squared distances, summed in float for the normals' covariances, must stay
@@ -501,11 +497,208 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
            kMaxCoordinate, " the front end takes (PCL works in single precision)");
     }
   }
-  const double diag = Diagonal(p, idx);
+  return idx;
+}
 
+// What PrepareObject carries from step to step: the columns kept, their normals and
+// curvatures, and what is known of the normals.
+struct Prepared {
+  std::vector<int> idx;
   Eigen::Matrix3Xd nrm;
   Eigen::VectorXd curv;
   NormalEvidence evidence;
+};
+
+// A mesh's vertex normals from its faces, for the kept vertices that have one.
+void FaceNormals(const Surface& surface, Prepared* w, PipelineReport* report) {
+  const auto tn = Clock::now();
+  const Eigen::Matrix3Xd vn = MeshVertexNormals(surface.points, surface.triangles);
+  std::vector<int> kept;
+  for (int i : w->idx) {
+    if (vn.col(i).allFinite() && UsableNormal(vn.col(i), 0.0)) kept.push_back(i);
+  }
+  w->idx = std::move(kept);
+  w->nrm.resize(3, w->idx.size());
+  for (size_t k = 0; k < w->idx.size(); ++k) w->nrm.col(k) = vn.col(w->idx[k]).stableNormalized();
+  w->curv = Eigen::VectorXd::Zero(w->idx.size());
+  report->normals = "faces";
+  report->normals_ms = MsSince(tn);
+}
+
+// A file's stored normals, the usable ones, checked against the front end's own orientation
+// (and re-oriented where most disagree) unless `o` keeps them.
+void FileNormals(const Surface& surface, const PipelineOptions& o, Prepared* w,
+                 PipelineReport* report, StageClock& stages) {
+  const Eigen::Matrix3Xd& p = surface.points;
+  std::vector<int> kept;
+  for (int i : w->idx) {
+    const Eigen::Vector3d v = surface.normals.col(i);
+    if (v.allFinite() && UsableNormal(v, 1e-12)) kept.push_back(i);
+  }
+  w->idx = std::move(kept);
+  w->nrm.resize(3, w->idx.size());
+  for (size_t k = 0; k < w->idx.size(); ++k) {
+    w->nrm.col(k) = surface.normals.col(w->idx[k]).stableNormalized();
+  }
+  w->curv = Eigen::VectorXd::Zero(w->idx.size());
+  report->normals = "file";
+  if (o.orientation == NormalOrientation::kKeep || w->idx.empty()) return;
+  stages.Begin("orientation_check", "checking the file's normal orientation");
+  const auto tn = Clock::now();
+  Eigen::Matrix3Xd sub(3, w->idx.size());
+  for (size_t k = 0; k < w->idx.size(); ++k) sub.col(k) = p.col(w->idx[k]);
+  const internal::FileOrientation check =
+      internal::OrientLikeTheFrontEnd(sub, SensorFor(surface, o, p, w->idx), o.normal_neighbours,
+                                      &w->nrm, &w->evidence.file_disagrees);
+  report->file_normals_disagreeing = check.disagreeing;
+  report->file_normals_reoriented = check.reoriented;
+  report->file_normals_checked =
+      check.sampled > 0 ? check.sampled : static_cast<int>(w->idx.size());
+  if (report->file_normals_reoriented) report->normals = "file, re-oriented";
+  report->normals_ms = MsSince(tn);
+}
+
+// A sensor's cloud before its normals: the table plane removed, a cluster kept and the
+// outliers removed, as `o` asks. Returns the plane's inlier distance.
+double Segment(const Surface& surface, const PipelineOptions& o,
+               const std::optional<Eigen::Vector3d>& sensor, double diag, Prepared* w,
+               PipelineReport* report, StageClock& stages) {
+  const Eigen::Matrix3Xd& p = surface.points;
+  const double plane_distance = o.plane_distance > 0 ? o.plane_distance : 0.004 * diag;
+  if (o.remove_plane) {
+    stages.Begin("plane", "removing the table plane");
+    Eigen::Vector4d plane;
+    report->plane_inliers = internal::RemovePlane(p, sensor, plane_distance, &w->idx, &plane);
+    w->evidence.table = plane;
+    report->up = plane.head<3>();
+    report->table = plane;
+    if (w->idx.empty()) {
+      Fail("nothing is left once the plane is removed (distance ", plane_distance, ")");
+    }
+  }
+  if (o.cluster != ClusterChoice::kNone) {
+    stages.Begin("cluster", "clustering");
+    const double tolerance =
+        o.cluster_tolerance > 0 ? o.cluster_tolerance : 4.0 * internal::MedianSpacing(p, w->idx);
+    if (!(tolerance > 0)) Fail("cannot cluster ", w->idx.size(), " coincident points");
+    report->clusters = internal::KeepCluster(p, o, tolerance, &w->idx);
+  }
+  return plane_distance;
+}
+
+// The report's line for estimated normals: their neighbourhood, their orientation, and how many
+// points took their neighbours from the pixel grid.
+std::string EstimatedNormalsName(const PipelineOptions& o, bool towards_sensor,
+                                 int pixel_searches, size_t searched) {
+  std::ostringstream what;
+  what << "estimated (";
+  if (o.normal_radius > 0) {
+    what << "radius " << o.normal_radius;
+  } else {
+    what << "k = " << o.normal_neighbours;
+  }
+  what << (towards_sensor ? ", towards the sensor" : ", outward");
+  if (pixel_searches > 0) {
+    what << "; neighbours from the pixel grid at " << pixel_searches << " of " << searched
+         << " points";
+  }
+  what << ")";
+  return what.str();
+}
+
+// The columns `w` keeps, as a matrix of points.
+Eigen::Matrix3Xd KeptPoints(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
+  Eigen::Matrix3Xd pts(3, idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
+  return pts;
+}
+
+// A single view's unseen side, completed when `o` asks or by default: the completed object, or
+// nothing when there was no completion or the default found none to explain the view (the view
+// is then planned as seen, and the report says why).
+std::optional<PreparedObject> TryCompletion(const Eigen::Matrix3Xd& p,
+                                            const std::vector<int>& finite,
+                                            const std::optional<Eigen::Vector3d>& sensor,
+                                            const PipelineOptions& o, Prepared* w,
+                                            PipelineReport& report, Clock::time_point t0,
+                                            StageClock& stages) {
+  PipelineOptions chosen = o;
+  chosen.complete = ChooseCompletion(o, sensor.has_value(), &report.completion_reason);
+  if (chosen.complete == Completion::kNone) return std::nullopt;
+  stages.Begin("completion", "completing the unseen side");
+  Eigen::Matrix3Xd pts = KeptPoints(p, w->idx);
+  try {
+    Complete(p, finite, *sensor, chosen, &pts, &w->nrm, &w->curv, &w->idx, &w->evidence, &report);
+  } catch (const std::exception& e) {
+    // By default a view that no candidate explains is planned as it was seen, and says so.
+    if (o.complete != Completion::kDefault) throw;
+    if (!dynamic_cast<const CompletionFailed*>(&e) &&
+        !dynamic_cast<const std::invalid_argument*>(&e)) {
+      throw;
+    }
+    report.completion_reason = std::string("not completed: ") + e.what();
+    return std::nullopt;
+  }
+  return Finish(pts, w->nrm, w->curv, w->idx, o, report, t0, stages, w->evidence);
+}
+
+// Estimated normals, for a sensor's cloud or bare points: segmented (Segment), outliers removed,
+// PCA normals oriented towards the sensor or outward, the table's refusals, then the completion.
+// The completed object, or nothing when the view is planned as seen (`w` then holds it).
+std::optional<PreparedObject> EstimatedNormals(const Surface& surface, const PipelineOptions& o,
+                                               double diag, Prepared* w, PipelineReport& report,
+                                               Clock::time_point t0, StageClock& stages) {
+  const Eigen::Matrix3Xd& p = surface.points;
+  const bool asked = o.complete != Completion::kNone && o.complete != Completion::kDefault;
+  const std::optional<Eigen::Vector3d> sensor = SensorFor(surface, o, p, w->idx);
+  if (asked && !sensor) {
+    Fail("completion needs the sensor origin: the input has no VIEWPOINT outside its points "
+         "(give --viewpoint X,Y,Z)");
+  }
+  const std::vector<int> finite = w->idx;  // everything the sensor returned
+  const double plane_distance = Segment(surface, o, sensor, diag, w, &report, stages);
+  const auto tn = Clock::now();
+  if (o.remove_outliers) {
+    stages.Begin("outliers", "removing outliers");
+    report.outliers = internal::RemoveOutliers(p, o, &w->idx, surface.width, surface.height);
+  }
+  if (static_cast<int>(w->idx.size()) < 3) {
+    Fail("only ", w->idx.size(), " points are left to estimate normals from");
+  }
+  stages.Begin("normals", "estimating normals");
+  int pixel_searches = 0;
+  const size_t searched = w->idx.size();
+  internal::EstimateNormals(p, o, sensor, &w->idx, &w->nrm, &w->curv, &w->evidence.neighbourhoods,
+                            surface.width, surface.height, &pixel_searches);
+  w->evidence.estimated = true;
+  w->evidence.sensor = sensor;
+  report.normals_ms = MsSince(tn);
+  report.single_view = sensor.has_value();
+  report.normals = EstimatedNormalsName(o, sensor.has_value(), pixel_searches, searched);
+  if (w->evidence.table) {
+    RefuseFaceAsTable(p, finite, w->idx, *w->evidence.table, plane_distance);
+    RefuseFlat(p, w->idx, *w->evidence.table, o.table_clearance);
+  }
+  return TryCompletion(p, finite, sensor, o, w, report, t0, stages);
+}
+
+}  // namespace
+
+PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
+  const auto t0 = Clock::now();
+  Validate(o);
+  StageClock stages(o);
+  PipelineReport report;
+  const Eigen::Matrix3Xd& p = surface.points;
+  report.input_points = static_cast<int>(p.cols());
+  if (p.cols() == 0) Fail("the input holds no points");
+  const NormalSource source = ChooseNormalSource(surface, o);
+  if (o.up) report.up = o.up->normalized();
+  stages.Begin("finite", "removing invalid points");
+  Prepared w;
+  w.idx = FinitePoints(p);
+  report.finite_points = static_cast<int>(w.idx.size());
+  const double diag = Diagonal(p, w.idx);
   if (source == NormalSource::kFaces && o.mesh_samples > 0) {
     stages.Begin("mesh_samples", "sampling the mesh surface");
     const auto tn = Clock::now();
@@ -517,134 +710,18 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
   }
   if (source == NormalSource::kFaces) {
     stages.Begin("face_normals", "computing normals from the faces");
-    const auto tn = Clock::now();
-    const Eigen::Matrix3Xd vn = MeshVertexNormals(p, surface.triangles);
-    std::vector<int> kept;
-    for (int i : idx) {
-      if (vn.col(i).allFinite() && UsableNormal(vn.col(i), 0.0)) kept.push_back(i);
-    }
-    idx = std::move(kept);
-    nrm.resize(3, idx.size());
-    for (size_t k = 0; k < idx.size(); ++k) nrm.col(k) = vn.col(idx[k]).stableNormalized();
-    curv = Eigen::VectorXd::Zero(idx.size());
-    report.normals = "faces";
-    report.normals_ms = MsSince(tn);
+    FaceNormals(surface, &w, &report);
   } else if (source == NormalSource::kFile) {
-    std::vector<int> kept;
-    for (int i : idx) {
-      const Eigen::Vector3d v = surface.normals.col(i);
-      if (v.allFinite() && UsableNormal(v, 1e-12)) kept.push_back(i);
-    }
-    idx = std::move(kept);
-    nrm.resize(3, idx.size());
-    for (size_t k = 0; k < idx.size(); ++k) {
-      nrm.col(k) = surface.normals.col(idx[k]).stableNormalized();
-    }
-    curv = Eigen::VectorXd::Zero(idx.size());
-    report.normals = "file";
-    if (o.orientation != NormalOrientation::kKeep && !idx.empty()) {
-      stages.Begin("orientation_check", "checking the file's normal orientation");
-      const auto tn = Clock::now();
-      Eigen::Matrix3Xd sub(3, idx.size());
-      for (size_t k = 0; k < idx.size(); ++k) sub.col(k) = p.col(idx[k]);
-      const internal::FileOrientation check = internal::OrientLikeTheFrontEnd(
-          sub, SensorFor(surface, o, p, idx), o.normal_neighbours, &nrm, &evidence.file_disagrees);
-      report.file_normals_disagreeing = check.disagreeing;
-      report.file_normals_reoriented = check.reoriented;
-      report.file_normals_checked = check.sampled > 0 ? check.sampled : static_cast<int>(idx.size());
-      if (report.file_normals_reoriented) report.normals = "file, re-oriented";
-      report.normals_ms = MsSince(tn);
-    }
-  } else {
-    const std::optional<Eigen::Vector3d> sensor = SensorFor(surface, o, p, idx);
-    if (asked && !sensor) {
-      Fail("completion needs the sensor origin: the input has no VIEWPOINT outside its points "
-           "(give --viewpoint X,Y,Z)");
-    }
-    const std::vector<int> finite = idx;  // everything the sensor returned
-    const double plane_distance = o.plane_distance > 0 ? o.plane_distance : 0.004 * diag;
-    if (o.remove_plane) {
-      stages.Begin("plane", "removing the table plane");
-      Eigen::Vector4d plane;
-      report.plane_inliers = internal::RemovePlane(p, sensor, plane_distance, &idx, &plane);
-      evidence.table = plane;
-      report.up = plane.head<3>();
-      report.table = plane;
-      if (idx.empty()) {
-        Fail("nothing is left once the plane is removed (distance ", plane_distance, ")");
-      }
-    }
-    if (o.cluster != ClusterChoice::kNone) {
-      stages.Begin("cluster", "clustering");
-      const double tolerance =
-          o.cluster_tolerance > 0 ? o.cluster_tolerance : 4.0 * internal::MedianSpacing(p, idx);
-      if (!(tolerance > 0)) Fail("cannot cluster ", idx.size(), " coincident points");
-      report.clusters = internal::KeepCluster(p, o, tolerance, &idx);
-    }
-    const auto tn = Clock::now();
-    if (o.remove_outliers) {
-      stages.Begin("outliers", "removing outliers");
-      report.outliers = internal::RemoveOutliers(p, o, &idx, surface.width, surface.height);
-    }
-    if (static_cast<int>(idx.size()) < 3) {
-      Fail("only ", idx.size(), " points are left to estimate normals from");
-    }
-    stages.Begin("normals", "estimating normals");
-    int pixel_searches = 0;
-    const size_t searched = idx.size();
-    internal::EstimateNormals(p, o, sensor, &idx, &nrm, &curv, &evidence.neighbourhoods,
-                              surface.width, surface.height, &pixel_searches);
-    evidence.estimated = true;
-    evidence.sensor = sensor;
-    report.normals_ms = MsSince(tn);
-    report.single_view = sensor.has_value();
-    std::ostringstream what;
-    what << "estimated (";
-    if (o.normal_radius > 0) {
-      what << "radius " << o.normal_radius;
-    } else {
-      what << "k = " << o.normal_neighbours;
-    }
-    what << (sensor ? ", towards the sensor" : ", outward");
-    if (pixel_searches > 0) {
-      what << "; neighbours from the pixel grid at " << pixel_searches << " of "
-           << searched << " points";
-    }
-    what << ")";
-    report.normals = what.str();
-    if (evidence.table) {
-      RefuseFaceAsTable(p, finite, idx, *evidence.table, plane_distance);
-      RefuseFlat(p, idx, *evidence.table, o.table_clearance);
-    }
-    PipelineOptions chosen = o;
-    chosen.complete = ChooseCompletion(o, sensor.has_value(), &report.completion_reason);
-    if (chosen.complete != Completion::kNone) {
-      stages.Begin("completion", "completing the unseen side");
-      Eigen::Matrix3Xd pts(3, idx.size());
-      for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
-      bool completed = false;
-      try {
-        Complete(p, finite, *sensor, chosen, &pts, &nrm, &curv, &idx, &evidence, &report);
-        completed = true;
-      } catch (const std::exception& e) {
-        // By default a view that no candidate explains is planned as it was seen, and says so.
-        if (o.complete != Completion::kDefault) throw;
-        if (!dynamic_cast<const CompletionFailed*>(&e) &&
-            !dynamic_cast<const std::invalid_argument*>(&e)) {
-          throw;
-        }
-        report.completion_reason = std::string("not completed: ") + e.what();
-      }
-      if (completed) return Finish(pts, nrm, curv, idx, o, report, t0, stages, evidence);
-    }
+    FileNormals(surface, o, &w, &report, stages);
+  } else if (std::optional<PreparedObject> completed =
+                 EstimatedNormals(surface, o, diag, &w, report, t0, stages)) {
+    return std::move(*completed);
   }
   if (report.completion_reason.empty()) {
     report.completion_reason = std::string("normals from ") + SourceName(source) +
                                ": planned as given";
   }
-  Eigen::Matrix3Xd pts(3, idx.size());
-  for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
-  return Finish(pts, nrm, curv, idx, o, report, t0, stages, evidence);
+  return Finish(KeptPoints(p, w.idx), w.nrm, w.curv, w.idx, o, report, t0, stages, w.evidence);
 }
 
 PreparedObject PrepareViews(const std::vector<Surface>& views, const PipelineOptions& o) {

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""The option lists of `fcgrasp VERB --help` and of docs/cli.md agree: every option the tool
+accepts is documented, and the manual documents no option the tool lacks.
+  cli_docs_test.py FCGRASP SOURCE_DIR
+For plan and check, the manual's options are the first column of its tables under the verb's
+section and the tool's are the lines of --help that start with an option; for the benches, the
+row of docs/cli.md's bench table and the options in brackets on the usage line."""
+import re
+import subprocess
+import sys
+
+OPTION = r"--[a-z][a-z0-9-]*"
+
+
+def section(text, heading):
+    """The lines under `heading` up to the next heading of the same or a higher level."""
+    level = heading.split(" ")[0]
+    lines = text.split("\n")
+    start = lines.index(heading) + 1
+    for end in range(start, len(lines)):
+        if re.match(r"#{1,%d} " % len(level), lines[end]):
+            return lines[start:end]
+    return lines[start:]
+
+
+def help_text(tool, verb):
+    done = subprocess.run([tool, *verb.split(), "--help"], capture_output=True, text=True,
+                          timeout=60)
+    if done.returncode != 0:
+        sys.exit(f"cli_docs_test: fcgrasp {verb} --help exited {done.returncode}: {done.stderr}")
+    return done.stdout + done.stderr
+
+
+def compare(verb, tool_options, doc_options, failures):
+    missing = sorted(tool_options - doc_options)
+    extra = sorted(doc_options - tool_options)
+    if missing:
+        failures.append(f"fcgrasp {verb}: in --help but not in docs/cli.md: {', '.join(missing)}")
+    if extra:
+        failures.append(f"fcgrasp {verb}: in docs/cli.md but not in --help: {', '.join(extra)}")
+    print(f"fcgrasp {verb}: {len(tool_options)} options in --help, {len(doc_options)} in the "
+          f"manual")
+
+
+def main():
+    tool, source = sys.argv[1], sys.argv[2]
+    with open(f"{source}/docs/cli.md") as f:
+        doc = f.read()
+    failures = []
+    for verb in ("plan", "check"):
+        rows = [l for l in section(doc, f"## `fcgrasp {verb}`") if l.startswith("| `")]
+        doc_options = {o for row in rows for o in re.findall(OPTION, row.split("|")[1])}
+        listed = re.findall(r"^\s+(" + OPTION + ")", help_text(tool, verb), re.M)
+        usage = re.findall(r"\[(" + OPTION + ")", help_text(tool, verb))
+        compare(verb, set(listed) | set(usage) | {"--help"}, doc_options, failures)
+    for bench in ("paper", "frontend", "singleview", "hand"):
+        row = [l for l in section(doc, "## `fcgrasp bench`") if l.startswith(f"| `fcgrasp bench {bench}`")]
+        if len(row) != 1:
+            failures.append(f"docs/cli.md: no row for fcgrasp bench {bench} in its bench table")
+            continue
+        doc_options = set(re.findall(OPTION, row[0].split("|")[2]))
+        text = help_text(tool, f"bench {bench}")
+        usage = text.split("\n\n")[0] if bench != "paper" else text
+        tool_options = set(re.findall(r"\[(" + OPTION + ")", usage))
+        tool_options |= set(re.findall(r"^\s+(" + OPTION + ")", text, re.M))
+        compare(f"bench {bench}", tool_options - {"--help"}, doc_options, failures)
+    for failure in failures:
+        print(failure)
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
