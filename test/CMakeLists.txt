@@ -144,6 +144,10 @@ if(NOT FCGRASP_SANITIZE)
   add_test(NAME api_reference
     COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api_reference_test.py
             ${FCGRASP_DOXYGEN} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/api_reference)
+  # ... and it fails on one: a scratch copy of the headers with an undocumented function.
+  add_test(NAME api_reference_catches
+    COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api_reference_catches_test.py
+            ${FCGRASP_DOXYGEN} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/api_reference_catches)
 endif()
 
 # `fcgrasp bench paper --quick`: every output is written and the JSON has the figures the
