@@ -63,7 +63,7 @@ demo_packages=(cmake g++ ninja-build libeigen3-dev libcgal-dev libgmp-dev libmpf
   libfcl-dev ccache)
 case "$what" in
   demo) packages=("${demo_packages[@]}") ;;
-  docs) packages=(doxygen) ;;
+  docs) packages=(doxygen python3) ;;
 esac
 # Each stage's time, printed at the end (and when a stage fails, up to it).
 stages=()

@@ -11,6 +11,7 @@ the full benchmarks (minutes each; `figures_quick` runs them in their quick mode
 recorded outputs."""
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -48,6 +49,8 @@ def commands(text):
         line = re.split(r"\s+#\s", line)[0].strip()  # a trailing comment
         if re.match(r"^(build/bin/)?fcgrasp(\s+(plan|check|bench)(\s|$)|\s+--help|$)", line):
             found.append(re.sub(r"^fcgrasp(?=\s|$)", "build/bin/fcgrasp", line))
+        elif re.search(r"(&&|;|\|)\s*(build/bin/)?fcgrasp\s", line):
+            found.append(line)  # a command that prepares its input first (printf ... && fcgrasp)
     return found
 
 
@@ -96,7 +99,10 @@ def main():
             elif language in ("", "sh", "bash", "console"):
                 for command in commands(body):
                     if PLACEHOLDER.search(command):
+                        skipped.append(f"{where}: {command} (a synopsis with placeholders)")
                         continue
+                    # `; echo "exit $?"` shows the status on the page: the test checks it itself.
+                    command = re.sub(r";\s*echo\s+\"?exit \$\?\"?\s*$", "", command)
                     if " bench " in command and "--quick" not in command and "--help" not in command:
                         skipped.append(f"{where}: {command} (a full benchmark)")
                         continue
@@ -112,9 +118,10 @@ def main():
                     # A command that fails passes when its block shows what it says: the
                     # documented error, as the tool prints it.
                     said = (done.stderr.strip() or done.stdout.strip()).splitlines()[-1:]
-                    shown = said and said[0][:60].replace(scratch + "/", "build/") in body
+                    shown = bool(said) and said[0].replace(scratch + "/", "build/") in body
                     if done.returncode not in (0, 1, 2) or (done.returncode != 0 and not shown):
                         failures.append(f"{where}: `{command}` exits {done.returncode}: {said}")
+    shutil.rmtree(scratch, ignore_errors=True)
     print(f"doc examples: {ran['command']} fcgrasp command lines, {ran['python']} Python blocks, "
           f"{ran['cpp']} C++ blocks run; {len(skipped)} not run:")
     for s in skipped:

@@ -7,6 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=$(cd "${1:-build}" && pwd)
 export ROS_HOME="$build/ros_home" ROS_IP=127.0.0.1
+mkdir -p "$ROS_HOME"
 export ROS_PACKAGE_PATH="$PWD" CMAKE_PREFIX_PATH="$build/devel${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
 export PYTHONPATH="$build/devel/lib/python3/dist-packages${PYTHONPATH:+:$PYTHONPATH}"
 port=$((20000 + RANDOM % 20000))
@@ -26,10 +27,19 @@ trap stop EXIT
 roslaunch -p "$port" launch/demo.launch rviz:=false \
   time_limit:="${FCGRASP_ROSTEST_TIME_LIMIT:-2.0}" >"$ROS_HOME/ros_example_launch.log" 2>&1 &
 launch=$!
+online=0
 for _ in $(seq 60); do
-  /usr/bin/python3 -c 'import rosgraph, sys; sys.exit(not rosgraph.is_master_online())' && break
+  if /usr/bin/python3 -c 'import rosgraph, sys; sys.exit(not rosgraph.is_master_online())'; then
+    online=1
+    break
+  fi
   sleep 0.5
 done
+if [ "$online" != 1 ]; then
+  echo "ros_example_client: no master on port $port after 30 s"
+  tail -20 "$ROS_HOME/ros_example_launch.log"
+  exit 1
+fi
 out=$(/usr/bin/python3 examples/ros/grasp_client.py cloud:=/sample_cloud/output _grasps:=3 \
   _timeout:=60) || { rc=$?; echo "$out"; tail -20 "$ROS_HOME/ros_example_launch.log"; exit $rc; }
 echo "$out"

@@ -2,7 +2,8 @@
 // then proves each with the exact checker:
 //   plan_file FILE [GRASPS]
 // Exit status 0 when every grasp asked for was found and proven, 1 when fewer were found, 2 on
-// bad input (the message names the file and the problem).
+// bad input (the message names the file and the problem), 3 if a grasp failed the exact check
+// (never: the planner's grasps are force closure).
 #include <fcgrasp/exact_checker.h>
 #include <fcgrasp/frontend/cloud_pipeline.h>
 #include <fcgrasp/frontend/surface.h>
@@ -35,7 +36,17 @@ int main(int argc, char** argv) {
                                       prepared.uncertainty);
 
     fcgrasp::SynthesisOptions options;  // 4 fingers, mu 0.5, 3 cone edges, seed 1
-    options.grasps = argc == 3 ? std::stoi(argv[2]) : 5;
+    options.grasps = 5;
+    if (argc == 3) {
+      char* end = nullptr;
+      const long grasps = std::strtol(argv[2], &end, 10);
+      if (end == argv[2] || *end != '\0' || grasps < 1 || grasps > 100000) {
+        std::cerr << "plan_file: GRASPS must be an integer in [1, 100000], got '" << argv[2]
+                  << "'\n";
+        return 2;
+      }
+      options.grasps = static_cast<int>(grasps);
+    }
     const fcgrasp::SynthesisResult result = fcgrasp::PlanGrasps(object, options);
     std::cout << argv[1] << ": " << object.size() << " points, " << result.grasps.size()
               << " of " << options.grasps << " grasps ("

@@ -23,7 +23,9 @@ def main():
     args = parser.parse_args()
     try:
         # A LoadedObject: the points, their outward normals and the front end's report.
-        obj = fcgrasp.load(args.file)
+        # With a hand, the object at full resolution too: the hand keeps clear of every point
+        # of it, as the tool's --hand does, not only of the planner's downsampled ones.
+        obj = fcgrasp.load(args.file, full_object=args.hand is not None)
         # Planned as the tool plans the file: the report's torque frame and normal bounds.
         hand = fcgrasp.Hand(args.hand) if args.hand else None
         result = fcgrasp.plan(obj, grasps=args.grasps, hand=hand)

@@ -30,8 +30,12 @@ def main():
         print(f"grasp_client: {e}", file=sys.stderr)
         return 2
     plan = rospy.ServiceProxy("/planner/plan", PlanForceClosureGrasps)
-    # Zero fields keep the planner's own parameters (~fingers, ~mu, ~time_limit); seed -1 too.
-    answer = plan(cloud=cloud, fingers=0, mu=0.0, grasps=grasps, seed=-1, time_limit=0.0).result
+    try:
+        # Zero fields keep the planner's own parameters (~fingers, ~mu, ~time_limit); seed -1 too.
+        answer = plan(cloud=cloud, fingers=0, mu=0.0, grasps=grasps, seed=-1, time_limit=0.0).result
+    except rospy.ServiceException as e:
+        print(f"grasp_client: the service call failed: {e}", file=sys.stderr)
+        return 2
     print(f"{len(answer.grasps)} grasps on {answer.points} points in {answer.planning_time:.3f} s "
           f"(completion: {answer.completion}): {answer.message}")
     for g, grasp in enumerate(answer.grasps):

@@ -11,7 +11,8 @@ synthesis loop (section VI); with an exact checker (CGAL) for verdicts and epsil
     print(result.normal_tolerance_deg, result.min_mu)
     verdicts = fcgrasp.check(mug, result.contacts)
     hand = fcgrasp.Hand("data/hands/allegro_left.urdf")
-    reached = fcgrasp.plan(mug, hand=hand, grasps=2)
+    full = fcgrasp.load("025_mug.ply", full_object=True)   # the hand keeps clear of all of it
+    reached = fcgrasp.plan(full, hand=hand, grasps=2)
     print(reached.palm_pose, reached.hand_joints, reached.pre_grasp_joints)
     points, normals, report = mug           # arrays, e.g. for plan(points, normals, ...)
 """

@@ -50,8 +50,17 @@ bool IsCOrder(const py::array& a) {
   return py::detail::array_proxy(a.ptr())->flags & py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_;
 }
 
+// A dtype's byte order character ('=' native, '<' little, '>' big, '|' not applicable).
+char ByteOrder(const py::dtype& d) {
+  return py::detail::array_descriptor_proxy(d.ptr())->byteorder;
+}
+
 void RequireFloat64(const py::array& a, const char* name) {
-  if (!a.dtype().is(py::dtype::of<double>())) {
+  // By kind, size and byte order, not by identity: an unpickled array's float64 is another
+  // dtype object of the same type.
+  const py::dtype d = a.dtype();
+  const char order = ByteOrder(d);
+  if (!(d.kind() == 'f' && d.itemsize() == 8 && (order == '=' || order == '<' || order == '|'))) {
     Fail(name, "dtype " + std::string(py::str(a.dtype())) + ", expected float64: pass " + name +
                    ".astype(numpy.float64)");
   }
@@ -134,7 +143,11 @@ std::optional<Eigen::Vector3d> OptionalVector3(const py::handle& value, const ch
   if (value.is_none()) return std::nullopt;
   py::array a = AsArray(value, name);
   if (a.ndim() != 1 || a.shape(0) != 3) Fail(name, "expected 3 numbers, got shape " + Shape(a));
-  if (!a.dtype().is(py::dtype::of<double>())) {
+  // By kind, size and byte order, not by identity: an unpickled array's float64 is another
+  // dtype object of the same type.
+  const py::dtype d = a.dtype();
+  const char order = ByteOrder(d);
+  if (!(d.kind() == 'f' && d.itemsize() == 8 && (order == '=' || order == '<' || order == '|'))) {
     a = py::array_t<double, py::array::forcecast>::ensure(a);
     if (!a) Fail(name, "expected 3 numbers");
   }

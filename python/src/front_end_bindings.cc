@@ -243,7 +243,9 @@ void DefineFrontEnd(py::module_& m) {
       "What load() returns: the planner's points and normals and the front end's report. "
       "plan(obj) and check(obj, contacts) take it as it is, with the report's torque "
       "reference and scale, normal error bounds, orientation confidence and observed flags "
-      "(with hand=, also its table and full_object); a keyword passed explicitly wins. It "
+      "(with hand=, also its table, and its full_object as the obstacle when load() was given "
+      "full_object=True, as the tool's --hand plans); a keyword passed explicitly (not None) "
+      "wins. It "
       "unpacks as the tuple (points, normals, report) that load() used to return.")
       .def_readonly("points", &LoadedObject::points, "N x 3 float64: the planner's points")
       .def_readonly("normals", &LoadedObject::normals, "N x 3 float64: their outward unit normals")
@@ -283,10 +285,23 @@ void DefineFrontEnd(py::module_& m) {
                                   " (it unpacks as points, normals, report)");
           },
           py::arg("index"))
+      .def(
+          "__getitem__",
+          [](const LoadedObject& o, const py::slice& range) -> py::object {
+            return py::make_tuple(o.points, o.normals, o.report)[range];
+          },
+          py::arg("index"))
       .def("__iter__",
            [](const LoadedObject& o) {
              return py::iter(py::make_tuple(o.points, o.normals, o.report));
            })
+      // Pickled as the tuple it unpacks to (multiprocessing, caches), rebuilt as itself.
+      .def(py::pickle(
+          [](const LoadedObject& o) { return py::make_tuple(o.points, o.normals, o.report); },
+          [](const py::tuple& t) {
+            if (t.size() != 3) throw py::value_error("LoadedObject: expected (points, normals, report)");
+            return LoadedObject{t[0], t[1], t[2].cast<py::dict>()};
+          }))
       .def("__repr__", [](const LoadedObject& o) {
         return "<fcgrasp.LoadedObject: " + std::to_string(py::len(o.points)) + " points, " +
                py::str(o.Get("completion")).cast<std::string>() + " completion>";

@@ -164,3 +164,14 @@ def test_the_loaded_object_refuses_a_second_set_of_normals(mug_path):
         fcgrasp.check(obj, obj.normals, [[0, 1, 2, 3]])
     with pytest.raises(IndexError, match="points, normals, report"):
         obj[3]
+
+
+def test_the_loaded_object_slices_and_pickles_as_its_tuple(mug_path):
+    import pickle
+    obj = fcgrasp.load(mug_path)
+    points, normals = obj[:2]
+    assert points is obj.points and normals is obj.normals
+    again = pickle.loads(pickle.dumps(obj))
+    assert isinstance(again, fcgrasp.LoadedObject)
+    assert np.array_equal(again.points, obj.points) and again.torque_scale == obj.torque_scale
+    assert np.array_equal(fcgrasp.plan(again, grasps=2).contacts, fcgrasp.plan(obj, grasps=2).contacts)
