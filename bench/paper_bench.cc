@@ -376,7 +376,8 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     if (a < args.size() && args[a] == "paper")
       ++a;
     else if (!args.empty() && args[0] != "--help" && args[0] != "-h")
-      throw UsageError("unknown benchmark '" + args[0] + "' (known: paper, frontend)");
+      throw UsageError("unknown benchmark '" + args[0] +
+                       "' (known: paper, frontend, singleview, hand)");
     ArgCursor cursor(args, a);
     while (cursor.Next()) {
       const std::string& arg = cursor.arg();
@@ -398,7 +399,7 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
         throw UsageError("unknown option '" + arg + "'");
       }
     }
-    if (args.empty()) throw UsageError("which benchmark? (known: paper, frontend)");
+    if (args.empty()) throw UsageError("which benchmark? (known: paper, frontend, singleview, hand)");
     std::filesystem::create_directories(dir);
     if (!json_path.empty()) cli::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {
