@@ -17,13 +17,23 @@ def readme_example(source_dir):
     return blocks[0]
 
 
-def test_installed_module_runs_the_readme_example(tmp_path, source_dir):
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """(prefix, env): the build tree installed as a user's ~/.local, and the environment in which
+    a plain `python3` finds the module there (no PYTHONPATH)."""
     build = os.environ["FCGRASP_BUILD_DIR"]
     cmake = os.environ.get("FCGRASP_CMAKE", "cmake")
-    prefix = tmp_path / "home" / ".local"
+    prefix = tmp_path_factory.mktemp("home") / ".local"
     done = subprocess.run([cmake, "--install", build, "--prefix", str(prefix)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PYTHONUSERBASE"] = str(prefix)  # what ~/.local is to a user
+    return prefix, env
+
+
+def test_installed_module_runs_the_readme_example(tmp_path, source_dir, installed):
+    prefix, env = installed
     version = f"python{sys.version_info.major}.{sys.version_info.minor}"
     package = prefix / "lib" / version / "site-packages" / "fcgrasp"
     assert (package / "__init__.pyi").is_file() and (package / "py.typed").is_file()
@@ -32,8 +42,6 @@ def test_installed_module_runs_the_readme_example(tmp_path, source_dir):
     scratch = tmp_path / "scratch"
     (scratch / "data").mkdir(parents=True)
     os.symlink(os.path.join(source_dir, "data", "025_mug.ply"), scratch / "data" / "025_mug.ply")
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env["PYTHONUSERBASE"] = str(prefix)  # what ~/.local is to a user
     code = readme_example(source_dir) + "\nprint('FCGRASP_FROM', fcgrasp.__file__)\n"
     done = subprocess.run([sys.executable, "-c", code], cwd=scratch, env=env,
                           capture_output=True, text=True, timeout=120)
@@ -43,16 +51,9 @@ def test_installed_module_runs_the_readme_example(tmp_path, source_dir):
     assert "force closure" in done.stdout, done.stdout
 
 
-def test_installed_module_runs_the_python_example(tmp_path, source_dir):
+def test_installed_module_runs_the_python_example(tmp_path, source_dir, installed):
     # examples/python/plan_file.py, which docs/python.md quotes, against an installed prefix.
-    build = os.environ["FCGRASP_BUILD_DIR"]
-    cmake = os.environ.get("FCGRASP_CMAKE", "cmake")
-    prefix = tmp_path / "home" / ".local"
-    done = subprocess.run([cmake, "--install", build, "--prefix", str(prefix)],
-                          capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env["PYTHONUSERBASE"] = str(prefix)
+    _, env = installed
     example = os.path.join(source_dir, "examples", "python", "plan_file.py")
     mug = os.path.join(source_dir, "data", "025_mug.ply")
     urdf = os.path.join(source_dir, "data", "hands", "allegro_left.urdf")
