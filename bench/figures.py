@@ -54,10 +54,15 @@ def machine(simd):
             if line.startswith("model name"):
                 model = line.split(":", 1)[1].strip()
                 break
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                            stdout=subprocess.PIPE, text=True).stdout.strip() or "unknown"
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
-                           stdout=subprocess.PIPE, text=True).stdout.strip()
+    def git(*args):
+        # A source tree without git (an exported archive, a machine without it) has no commit.
+        try:
+            return subprocess.run(["git", *args], cwd=ROOT, stdout=subprocess.PIPE,
+                                  stderr=subprocess.DEVNULL, text=True).stdout.strip()
+        except FileNotFoundError:
+            return ""
+    commit = git("rev-parse", "--short", "HEAD") or "unknown (no git)"
+    dirty = git("status", "--porcelain", "--untracked-files=no")
     return {"cpu": model, "cores": os.cpu_count(), "simd": simd, "commit": commit,
             "dirty": bool(dirty), "kernel": platform.release(),
             "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
