@@ -456,7 +456,9 @@ class SearchStream {
   // or the first contacts are shown to close already (and such sets are rejected).
   bool CheckFirstContacts() {
     SynthesisStats& stats = out_.stats;
-    for (int i = 0; i < first_count_; ++i) scratch_.ContactWrenches(ctx_, first_[i], &wrenches_, i * m_);
+    for (int i = 0; i < first_count_; ++i) {
+      scratch_.ContactWrenches(ctx_, first_[i], &wrenches_, i * m_);
+    }
     basis_ = FindBestBasis(wrenches_, m_);
     if (!(basis_.quality >= std::max(options_.quality_threshold, kMinBasisQuality))) {
       ++stats.rejected_quality;
@@ -512,7 +514,8 @@ class SearchStream {
     const int nth_from = per_finger_ ? 0 : first_count_;  // the pool's positions for the nth
     const int remaining = per_finger_ ? static_cast<int>(ctx_.finger_region.back().size())
                                       : static_cast<int>(ctx_.region.size()) - first_count_;
-    const int tries = rng_.UniformOpen() > options_.alpha ? std::min(options_.nbpoints, remaining) : 1;
+    const int tries =
+        rng_.UniformOpen() > options_.alpha ? std::min(options_.nbpoints, remaining) : 1;
     // The basis and cone tests decide a block of candidates at once (candidate_kernel.h); the
     // cone test only while it has its facets (with rank < 6 or an overflow it has none to scan).
     block_test_ = options_.test == ClosureTestKind::kBasis ||

@@ -439,7 +439,6 @@ void RefuseFlat(const Eigen::Matrix3Xd& p, const std::vector<int>& idx,
   }
 }
 
-
 // The normals' source for `surface` under `o` (kAuto resolved), after the checks of what it
 // needs: one line naming the problem otherwise.
 NormalSource ChooseNormalSource(const Surface& surface, const PipelineOptions& o) {
@@ -606,7 +605,7 @@ std::string EstimatedNormalsName(const PipelineOptions& o, bool towards_sensor,
   return what.str();
 }
 
-// The columns `w` keeps, as a matrix of points.
+// The points of `p` at the columns `idx`, as a matrix.
 Eigen::Matrix3Xd KeptPoints(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   Eigen::Matrix3Xd pts(3, idx.size());
   for (size_t k = 0; k < idx.size(); ++k) pts.col(k) = p.col(idx[k]);
@@ -706,7 +705,8 @@ PreparedObject PrepareObject(const Surface& surface, const PipelineOptions& o) {
     report.normals = "samples";
     report.normals_ms = MsSince(tn);
     std::vector<int> src(s.points.cols(), -1);
-    return Finish(s.points, s.normals, Eigen::VectorXd::Zero(s.points.cols()), src, o, report, t0, stages);
+    return Finish(s.points, s.normals, Eigen::VectorXd::Zero(s.points.cols()), src, o, report, t0,
+                  stages);
   }
   if (source == NormalSource::kFaces) {
     stages.Begin("face_normals", "computing normals from the faces");

@@ -23,6 +23,8 @@ struct LoadedObject {
   pybind11::object points;   ///< N x 3 float64
   pybind11::object normals;  ///< N x 3 float64, outward unit normals
   pybind11::dict report;     ///< what each front-end step did (load()'s documentation)
+  /// (points, normals, report): what it unpacks, slices and pickles as.
+  pybind11::tuple Tuple() const { return pybind11::make_tuple(points, normals, report); }
   /// report[key], or None when the report has no such key.
   pybind11::object Get(const char* key) const {
     return report.contains(key) ? pybind11::object(report[key]) : pybind11::object(pybind11::none());

@@ -278,9 +278,7 @@ void DefineFrontEnd(py::module_& m) {
           "__getitem__",
           [](const LoadedObject& o, py::ssize_t i) -> py::object {
             const py::ssize_t k = i < 0 ? i + 3 : i;
-            if (k == 0) return o.points;
-            if (k == 1) return o.normals;
-            if (k == 2) return o.report;
+            if (k >= 0 && k < 3) return o.Tuple()[k];
             throw py::index_error("LoadedObject index out of range: " + std::to_string(i) +
                                   " (it unpacks as points, normals, report)");
           },
@@ -288,18 +286,20 @@ void DefineFrontEnd(py::module_& m) {
       .def(
           "__getitem__",
           [](const LoadedObject& o, const py::slice& range) -> py::object {
-            return py::make_tuple(o.points, o.normals, o.report)[range];
+            return o.Tuple()[range];
           },
           py::arg("index"))
       .def("__iter__",
            [](const LoadedObject& o) {
-             return py::iter(py::make_tuple(o.points, o.normals, o.report));
+             return py::iter(o.Tuple());
            })
       // Pickled as the tuple it unpacks to (multiprocessing, caches), rebuilt as itself.
       .def(py::pickle(
-          [](const LoadedObject& o) { return py::make_tuple(o.points, o.normals, o.report); },
+          [](const LoadedObject& o) { return o.Tuple(); },
           [](const py::tuple& t) {
-            if (t.size() != 3) throw py::value_error("LoadedObject: expected (points, normals, report)");
+            if (t.size() != 3) {
+              throw py::value_error("LoadedObject: expected (points, normals, report)");
+            }
             return LoadedObject{t[0], t[1], t[2].cast<py::dict>()};
           }))
       .def("__repr__", [](const LoadedObject& o) {
