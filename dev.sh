@@ -41,8 +41,8 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   # tf2: the nodelet's views merged in ~fixed_frame.
   libtf2-ros-dev libtf2-eigen-dev
-  # The plan and check JSON.
-  nlohmann-json3-dev
+  # The plan and check JSON, and the tool's option parser.
+  nlohmann-json3-dev libcli11-dev
   # Google Highway: the candidate kernels' run-time SIMD dispatch.
   libhwy-dev
   # The Python module, its tests and its benchmark against scipy's qhull.
@@ -59,7 +59,7 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
 # targets are built for it): a fresh machine's demo took 9 min 21 s with every package above and
 # every target, the tests' included. ./dev.sh test and build install and build the rest.
 demo_packages=(cmake g++ ninja-build libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
-  libqhull-dev libpcl-dev nlohmann-json3-dev libhwy-dev liburdfdom-dev liborocos-kdl-dev
+  libqhull-dev libpcl-dev nlohmann-json3-dev libcli11-dev libhwy-dev liburdfdom-dev liborocos-kdl-dev
   libfcl-dev ccache)
 case "$what" in
   demo) packages=("${demo_packages[@]}") ;;

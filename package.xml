@@ -40,8 +40,9 @@
   <depend>libfcl-dev</depend>
   <!-- Google Highway: the core's candidate kernels (run-time SIMD dispatch) -->
   <depend>libhwy-dev</depend>
-  <!-- the fcgrasp tool's JSON (FCGRASP_BUILD_TOOLS) -->
+  <!-- the fcgrasp tool's JSON and its option parser (FCGRASP_BUILD_TOOLS) -->
   <build_depend>nlohmann-json-dev</build_depend>
+  <build_depend>libcli11-dev</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>

@@ -1,7 +1,9 @@
 # The command-line tool's code, as a library so the tests can call it without a process.
 add_library(fcgrasp_apps STATIC
   check_command.cc
+  plan_arguments.cc
   plan_command.cc
+  plan_report.cc
   progress.cc)
 target_include_directories(fcgrasp_apps PUBLIC ${PROJECT_SOURCE_DIR})
 # fcgrasp::pcl for the file readers and the pictures, which use no PCL; the point-cloud stages,

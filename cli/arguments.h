@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <charconv>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -40,6 +41,13 @@ inline std::string NumberText(double value) {
   char buf[32];  // the longest shortest form, "-2.2250738585072014e-308", has 24
   const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), value);
   return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
+
+/// `x` with exactly `digits` digits after the point ("0.5000"), for summaries.
+inline std::string FixedText(double x, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
 }
 
 /// "[x, y, z]" with NumberText's numbers, for messages.

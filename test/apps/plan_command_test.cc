@@ -327,6 +327,32 @@ TEST(PlanCommandTest, BadUsageAndInputExitTwoNamingTheProblem) {
   }
 }
 
+// The option parser (CLI11) reads "--mu=0.3" as "--mu 0.3", and a repeated option's last value
+// wins, as the hand-written parser's did; a negative number is a value, not an option.
+TEST(PlanCommandTest, OptionsReadAsGnuToolsReadThem) {
+  const PlanRun spaced = Plan({"--mu", "0.3", "--grasps", "2", "--json", "-"});
+  const PlanRun joined = Plan({"--mu=0.3", "--grasps=2", "--json", "-"});
+  const PlanRun repeated = Plan({"--mu", "0.8", "--mu", "0.3", "--grasps", "2", "--json", "-"});
+  ASSERT_EQ(spaced.code, 0) << spaced.err;
+  ASSERT_EQ(joined.code, 0) << joined.err;
+  ASSERT_EQ(repeated.code, 0) << repeated.err;
+  auto grasps = [](const PlanRun& r) {
+    const json doc = json::parse(r.out);
+    EXPECT_EQ(doc.at("mu").get<double>(), 0.3);
+    return doc.at("grasps").dump();
+  };
+  EXPECT_EQ(grasps(joined), grasps(spaced));
+  EXPECT_EQ(grasps(repeated), grasps(spaced));
+  const PlanRun any = Plan({"--max-predicted", "-1", "--json", "-"});
+  ASSERT_EQ(any.code, 0) << any.err;
+  EXPECT_EQ(json::parse(any.out).at("max_predicted").get<int>(), -1);
+  // Every option --help lists is one the parser takes (a value is given where it needs one).
+  const std::string usage = Plan({"--help"}).out;
+  EXPECT_THAT(usage, HasSubstr("usage: fcgrasp plan"));
+  EXPECT_THAT(usage, HasSubstr("  --hand-clearance D"));
+  EXPECT_THAT(usage, HasSubstr("exit status: 0 grasps found"));
+}
+
 // Positions only: the front end estimates outward normals, and the grasps hold by their JSON.
 TEST(PlanCommandTest, PointsWithoutNormalsGetEstimatedNormals) {
   const ObjectModel s = MakeSphere(0.05, 40, 60);
