@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "cli/arguments.h"
+#include "cli/option_table.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
 #include "fcgrasp/exact_checker.h"
@@ -24,7 +25,7 @@
 namespace fcgrasp::apps {
 namespace {
 
-using cli::ArgCursor;
+using cli::OptionTable;
 using cli::NumberText;
 using cli::Require;
 using cli::RequireWritable;
@@ -80,60 +81,73 @@ struct Contact {
 
 }  // namespace
 
-std::string CheckUsage() {
-  return "usage: fcgrasp check FILE.json [options]\n"
-         "Decides force closure exactly for every grasp of a plan file (the JSON `fcgrasp plan\n"
-         "--json` writes) and reports epsilon (largest-ball quality) and the exact LP margin.\n"
-         "Contacts need position and normal; edges are used when present, else built from\n"
-         "mu and cone_edges. Without torque_reference/torque_scale in the file the centroid of\n"
-         "the contacts and their largest distance from it are used.\n"
-         "options:\n"
-         "  --mu X        friction coefficient for contacts without edges (default: the file's)\n"
-         "  --edges M     cone edges for contacts without edges (default: the file's)\n"
-         "  --json FILE   also write the verdicts as JSON ('-' for standard output)\n"
-         "  --help        this text\n"
-         "exit status: 0 all grasps force closure, 1 some are not, 2 bad input or usage\n";
-}
+namespace {
 
-int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+// check's options, acting on these.
+struct CheckArguments {
   std::string file, json_path;
   std::optional<double> mu_override;
   std::optional<int> edges_override;
+};
+
+OptionTable CheckTable(CheckArguments& a) {
+  OptionTable t(
+      "usage: fcgrasp check FILE.json [options]",
+      "Decides force closure exactly for every grasp of a plan file (the JSON `fcgrasp plan\n"
+      "--json` writes) and reports epsilon (largest-ball quality) and the exact LP margin.\n"
+      "Contacts need position and normal; edges are used when present, else built from\n"
+      "mu and cone_edges. Without torque_reference/torque_scale in the file the centroid of\n"
+      "the contacts and their largest distance from it are used.",
+      "exit status: 0 all grasps force closure, 1 some are not, 2 bad input or usage\n");
+  t.Group("options");
+  t.Positional("FILE.json", "the plan file", [&a](const std::string& f) {
+    if (!a.file.empty()) {
+      throw UsageError("more than one input file: '" + a.file + "' and '" + f + "'");
+    }
+    a.file = f;
+  });
+  t.Value("--mu", "X", "friction coefficient for contacts without edges (default: the file's)",
+          [&a](const std::string& v) {
+            a.mu_override = cli::ParseNumber<double>("--mu", v);
+            Require(*a.mu_override > 0 && *a.mu_override <= FrictionCone::kMaxMu, "--mu",
+                    "in (0, 1000]", *a.mu_override);
+          });
+  t.Value("--edges", "M", "cone edges for contacts without edges (default: the file's)",
+          [&a](const std::string& v) {
+            a.edges_override = cli::ParseNumber<int>("--edges", v);
+            Require(*a.edges_override >= 3 && *a.edges_override <= FrictionCone::kMaxConeEdges,
+                    "--edges", "in [3, " + std::to_string(FrictionCone::kMaxConeEdges) + "]",
+                    *a.edges_override);
+          });
+  t.Value("--json", "FILE", "also write the verdicts as JSON ('-' for standard output)",
+          [&a](const std::string& v) { a.json_path = v; });
+  return t;
+}
+
+}  // namespace
+
+std::string CheckUsage() {
+  CheckArguments unused;
+  return CheckTable(unused).Usage();
+}
+
+int RunCheck(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CheckArguments a;
   try {
-    ArgCursor cursor(args);
-    while (cursor.Next()) {
-      const std::string& arg = cursor.arg();
-      if (cursor.IsHelp()) {
-        out << CheckUsage();
-        return 0;
-      } else if (arg == "--mu") {
-        mu_override = cursor.Number<double>();
-      } else if (arg == "--edges") {
-        edges_override = cursor.Number<int>();
-      } else if (arg == "--json") {
-        json_path = cursor.Value();
-      } else if (!arg.empty() && arg[0] == '-') {
-        throw UsageError("unknown option '" + arg + "'");
-      } else if (file.empty()) {
-        file = arg;
-      } else {
-        throw UsageError("more than one input file: '" + file + "' and '" + arg + "'");
-      }
+    if (!CheckTable(a).Parse(args)) {
+      out << CheckUsage();
+      return 0;
     }
-    if (file.empty()) throw UsageError("no input file");
-    if (mu_override) {
-      Require(*mu_override > 0 && *mu_override <= FrictionCone::kMaxMu, "--mu", "in (0, 1000]",
-              *mu_override);
-    }
-    if (edges_override) {
-      Require(*edges_override >= 3 && *edges_override <= FrictionCone::kMaxConeEdges, "--edges",
-              "in [3, " + std::to_string(FrictionCone::kMaxConeEdges) + "]", *edges_override);
-    }
-    if (!json_path.empty()) RequireWritable("--json", json_path, true);
+    if (a.file.empty()) throw UsageError("no input file");
+    if (!a.json_path.empty()) RequireWritable("--json", a.json_path, true);
   } catch (const UsageError& e) {
     err << "fcgrasp check: " << e.what() << " (see fcgrasp check --help)\n";
     return 2;
   }
+  const std::string& file = a.file;
+  const std::string& json_path = a.json_path;
+  const std::optional<double>& mu_override = a.mu_override;
+  const std::optional<int>& edges_override = a.edges_override;
 
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::vector<Contact>> grasps;

@@ -88,6 +88,8 @@ OptionTable::OptionTable(std::string usage, std::string about, std::string foote
 }
 
 OptionTable::~OptionTable() = default;
+OptionTable::OptionTable(OptionTable&&) noexcept = default;
+OptionTable& OptionTable::operator=(OptionTable&&) noexcept = default;
 
 void OptionTable::Group(const std::string& title) { impl_->group = title; }
 

@@ -29,8 +29,8 @@ class OptionTable {
   /// text under it and `footer` the text at its end (exit statuses).
   OptionTable(std::string usage, std::string about, std::string footer);
   ~OptionTable();
-  OptionTable(const OptionTable&) = delete;
-  OptionTable& operator=(const OptionTable&) = delete;
+  OptionTable(OptionTable&&) noexcept;
+  OptionTable& operator=(OptionTable&&) noexcept;
 
   /// The following options go under this heading of --help.
   void Group(const std::string& title);
