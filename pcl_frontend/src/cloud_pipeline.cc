@@ -113,29 +113,21 @@ struct NormalEvidence {
   std::optional<Eigen::Vector3d> sensor;    // a single view's origin: its noise along the rays
 };
 
-
-// Crop, curvature filter, downsampling, the normals' confidence and the torque reference: the
-// common tail of both entry points. `pts` and `nrm` hold the full-resolution object.
-PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
-                      const Eigen::VectorXd& curv, const std::vector<int>& source,
-                      const PipelineOptions& o, PipelineReport report, Clock::time_point t0,
-                      StageClock& stages, const NormalEvidence& evidence = {}) {
-  PreparedObject out;
-  const int n = static_cast<int>(pts.cols());
-  report.object_points = n;
-  if (n == 0) Fail("no points with a valid normal are left");
+// The hand's obstacle, when the options keep it: the object's points, smoothed when they are a
+// sensor's cloud.
+void KeepObjectPoints(const Eigen::Matrix3Xd& pts, const PipelineOptions& o,
+                      const NormalEvidence& evidence, StageClock& stages, PreparedObject* out) {
   if (o.keep_object_points && evidence.estimated) {
     // A sensor's cloud: the hand meets the surface, not its noise (surface_smoothing.cc).
     stages.Begin("smoothing", "smoothing the hand's obstacle");
-    out.object_points = internal::SmoothSurface(pts, o.threads);
+    out->object_points = internal::SmoothSurface(pts, o.threads);
   } else if (o.keep_object_points) {
-    out.object_points = pts;
+    out->object_points = pts;
   }
-  out.torque_reference = pts.rowwise().mean();
-  out.torque_scale = (pts.colwise() - out.torque_reference).colwise().norm().maxCoeff();
-  if (!(out.torque_scale > 0)) Fail("all ", n, " points coincide: an object needs extent");
+}
 
-  stages.Begin("crop", "cropping the grasp region");
+// The crop indices as a mask over the source indices: empty when there are none.
+std::vector<char> WantedSources(const std::vector<int>& source, const PipelineOptions& o) {
   std::vector<char> wanted;
   if (!o.crop_indices.empty()) {
     int largest = 0;
@@ -146,6 +138,15 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
       if (i <= largest) wanted[i] = 1;
     }
   }
+  return wanted;
+}
+
+// The columns of `pts` in the grasp region: inside the crop box, sphere and indices, and clear of
+// the table (counted in report->table_clearance_excluded when not).
+std::vector<int> SelectRegion(const Eigen::Matrix3Xd& pts, const std::vector<int>& source,
+                              const std::vector<char>& wanted, const PipelineOptions& o,
+                              const NormalEvidence& evidence, PipelineReport* report) {
+  const int n = static_cast<int>(pts.cols());
   std::vector<int> region;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d& q = pts.col(i);
@@ -157,106 +158,157 @@ PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
     if (!wanted.empty() && (source[i] < 0 || !wanted[source[i]])) continue;
     if (evidence.table && o.table_clearance > 0 &&
         evidence.table->head<3>().dot(q) + (*evidence.table)(3) < o.table_clearance) {
-      ++report.table_clearance_excluded;
+      ++report->table_clearance_excluded;
       continue;
     }
     region.push_back(i);
   }
-  if (region.empty()) {
-    // Indices past the input are ignored (a list may outlive a cropped file); name one when they
-    // emptied the region.
-    for (int i : o.crop_indices) {
-      if (i >= report.input_points) {
-        Fail("the grasp region holds 0 of the object's ", n, " points: crop index ", i,
-             " is outside the input's ", report.input_points, " points");
+  return region;
+}
+
+// Fails on an empty grasp region of the object's `n` points, saying why. Indices past the input
+// are ignored (a list may outlive a cropped file); name one when they emptied the region.
+[[noreturn]] void FailEmptyRegion(const PipelineOptions& o, const PipelineReport& report, int n) {
+  for (int i : o.crop_indices) {
+    if (i >= report.input_points) {
+      Fail("the grasp region holds 0 of the object's ", n, " points: crop index ", i,
+           " is outside the input's ", report.input_points, " points");
+    }
+  }
+  if (report.table_clearance_excluded > 0) {
+    Fail("the grasp region holds 0 of the object's ", n, " points: ",
+         report.table_clearance_excluded, " lie within the table clearance ", o.table_clearance,
+         " of the table");
+  }
+  Fail("the grasp region holds 0 of the object's ", n, " points: check the crop");
+}
+
+// Keep the flattest fraction: the smallest surface variations, ties by index.
+void KeepFlattest(const Eigen::VectorXd& curv, double flat_fraction, std::vector<int>* region) {
+  const size_t keep = std::max<size_t>(
+      1, static_cast<size_t>(std::ceil(flat_fraction * static_cast<double>(region->size()))));
+  std::stable_sort(region->begin(), region->end(), [&](int a, int b) { return curv(a) < curv(b); });
+  region->resize(keep);
+  std::sort(region->begin(), region->end());
+}
+
+// The downsampled points: `picked` of the `region` columns, the first `seen` columns observed.
+void TakePicked(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
+                const Eigen::VectorXd& curv, const std::vector<int>& source,
+                const std::vector<int>& region, const std::vector<int>& picked, Eigen::Index seen,
+                PreparedObject* out) {
+  out->points.resize(3, picked.size());
+  out->normals.resize(3, picked.size());
+  out->curvature.resize(picked.size());
+  out->source_index.resize(picked.size());
+  out->observed.assign(picked.size(), true);
+  for (size_t k = 0; k < picked.size(); ++k) {
+    const int i = region[picked[k]];
+    out->points.col(k) = pts.col(i);
+    out->normals.col(k) = nrm.col(i);
+    out->curvature(k) = curv(i);
+    out->source_index[k] = source[i];
+    out->observed[k] = i < seen;
+  }
+}
+
+// The estimated normals' confidence, on the seen points alone: a predicted point takes the
+// confidence of the one it mirrors. Sets *noise to the noise used.
+void EstimateConfidence(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
+                        const std::vector<int>& region, const std::vector<int>& picked,
+                        Eigen::Index seen, const PipelineOptions& o, const NormalEvidence& evidence,
+                        PreparedObject* out, double* noise) {
+  std::vector<int> queries;
+  std::vector<int> query_of(picked.size(), -1);
+  for (size_t k = 0; k < picked.size(); ++k) {
+    const int i = region[picked[k]];
+    const int q = i < seen ? i : evidence.origin[i - seen];
+    if (q < 0) continue;
+    query_of[k] = static_cast<int>(queries.size());
+    queries.push_back(q);
+  }
+  const internal::NormalConfidence c =
+      seen == pts.cols()
+          ? internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours,
+                                               o.normal_radius, o.noise, o.threads,
+                                               &evidence.neighbourhoods, evidence.sensor)
+          : internal::EstimateNormalConfidence(
+                pts.leftCols(seen), nrm.leftCols(seen), queries, o.normal_neighbours,
+                o.normal_radius, o.noise, o.threads, &evidence.neighbourhoods, evidence.sensor);
+  for (size_t k = 0; k < picked.size(); ++k) {
+    const int i = region[picked[k]];
+    const double added = out->observed[k] ? 0.0 : evidence.predicted_error[i - seen];
+    if (query_of[k] < 0) {
+      out->uncertainty.error(k) = added;
+      continue;
+    }
+    out->uncertainty.error(k) = c.error(query_of[k]) + added;
+    out->uncertainty.orientation_confidence(k) = c.orientation(query_of[k]);
+  }
+  *noise = c.noise;
+}
+
+// The picked points' normal uncertainty: given (merged views), estimated, or from a file's
+// normals that disagree with the front end's; a predicted point's error grows by the options'.
+void SetUncertainty(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
+                    const std::vector<int>& region, const std::vector<int>& picked,
+                    Eigen::Index seen, const PipelineOptions& o, const NormalEvidence& evidence,
+                    StageClock& stages, PreparedObject* out, PipelineReport* report) {
+  out->uncertainty.error = Eigen::VectorXd::Zero(picked.size());
+  out->uncertainty.orientation_confidence = Eigen::VectorXd::Ones(picked.size());
+  if (evidence.given.error.size() == pts.cols()) {
+    for (size_t k = 0; k < picked.size(); ++k) {
+      out->uncertainty.error(k) = evidence.given.error(region[picked[k]]);
+      out->uncertainty.orientation_confidence(k) =
+          evidence.given.orientation_confidence(region[picked[k]]);
+    }
+  } else if (o.normal_confidence && evidence.estimated) {
+    stages.Begin("confidence", "estimating the normals' confidence");
+    EstimateConfidence(pts, nrm, region, picked, seen, o, evidence, out, &report->noise);
+  } else if (o.normal_confidence && !evidence.file_disagrees.empty()) {
+    // A file's normal that the front end would orient the other way: either may be wrong.
+    for (size_t k = 0; k < picked.size(); ++k) {
+      if (evidence.file_disagrees[region[picked[k]]]) {
+        out->uncertainty.orientation_confidence(k) = 0.5;
       }
     }
-    if (report.table_clearance_excluded > 0) {
-      Fail("the grasp region holds 0 of the object's ", n, " points: ",
-           report.table_clearance_excluded, " lie within the table clearance ", o.table_clearance,
-           " of the table");
-    }
-    Fail("the grasp region holds 0 of the object's ", n, " points: check the crop");
   }
-  if (o.flat_fraction < 1.0) {
-    // Keep the flattest fraction: the smallest surface variations, ties by index.
-    const size_t keep = std::max<size_t>(
-        1, static_cast<size_t>(std::ceil(o.flat_fraction * static_cast<double>(region.size()))));
-    std::stable_sort(region.begin(), region.end(),
-                     [&](int a, int b) { return curv(a) < curv(b); });
-    region.resize(keep);
-    std::sort(region.begin(), region.end());
+  for (size_t k = 0; k < picked.size(); ++k) {
+    if (!out->observed[k]) out->uncertainty.error(k) += o.predicted_normal_error;
   }
+}
+
+// Crop, curvature filter, downsampling, the normals' confidence and the torque reference: the
+// common tail of both entry points. `pts` and `nrm` hold the full-resolution object.
+PreparedObject Finish(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& nrm,
+                      const Eigen::VectorXd& curv, const std::vector<int>& source,
+                      const PipelineOptions& o, PipelineReport report, Clock::time_point t0,
+                      StageClock& stages, const NormalEvidence& evidence = {}) {
+  PreparedObject out;
+  const int n = static_cast<int>(pts.cols());
+  report.object_points = n;
+  if (n == 0) Fail("no points with a valid normal are left");
+  KeepObjectPoints(pts, o, evidence, stages, &out);
+  out.torque_reference = pts.rowwise().mean();
+  out.torque_scale = (pts.colwise() - out.torque_reference).colwise().norm().maxCoeff();
+  if (!(out.torque_scale > 0)) Fail("all ", n, " points coincide: an object needs extent");
+
+  stages.Begin("crop", "cropping the grasp region");
+  const std::vector<char> wanted = WantedSources(source, o);
+  std::vector<int> region = SelectRegion(pts, source, wanted, o, evidence, &report);
+  if (region.empty()) FailEmptyRegion(o, report, n);
+  if (o.flat_fraction < 1.0) KeepFlattest(curv, o.flat_fraction, &region);
   report.region_points = static_cast<int>(region.size());
   Eigen::Matrix3Xd rp(3, region.size());
   for (size_t k = 0; k < region.size(); ++k) rp.col(k) = pts.col(region[k]);
 
   stages.Begin("downsampling", "downsampling");
-  const std::vector<int> picked = internal::Downsample(rp, o.target_points, &report.downsample_leaf);
-  out.points.resize(3, picked.size());
-  out.normals.resize(3, picked.size());
-  out.curvature.resize(picked.size());
-  out.source_index.resize(picked.size());
-  out.observed.assign(picked.size(), true);
+  const std::vector<int> picked =
+      internal::Downsample(rp, o.target_points, &report.downsample_leaf);
   const Eigen::Index seen = evidence.seen < 0 ? pts.cols() : evidence.seen;
-  for (size_t k = 0; k < picked.size(); ++k) {
-    const int i = region[picked[k]];
-    out.points.col(k) = pts.col(i);
-    out.normals.col(k) = nrm.col(i);
-    out.curvature(k) = curv(i);
-    out.source_index[k] = source[i];
-    out.observed[k] = i < seen;
-  }
+  TakePicked(pts, nrm, curv, source, region, picked, seen, &out);
   report.output_points = static_cast<int>(picked.size());
-  out.uncertainty.error = Eigen::VectorXd::Zero(picked.size());
-  out.uncertainty.orientation_confidence = Eigen::VectorXd::Ones(picked.size());
-  if (evidence.given.error.size() == pts.cols()) {
-    for (size_t k = 0; k < picked.size(); ++k) {
-      out.uncertainty.error(k) = evidence.given.error(region[picked[k]]);
-      out.uncertainty.orientation_confidence(k) =
-          evidence.given.orientation_confidence(region[picked[k]]);
-    }
-  } else if (o.normal_confidence && evidence.estimated) {
-    stages.Begin("confidence", "estimating the normals' confidence");
-    // On the seen points alone: a predicted point takes the confidence of the one it mirrors.
-    std::vector<int> queries;
-    std::vector<int> query_of(picked.size(), -1);
-    for (size_t k = 0; k < picked.size(); ++k) {
-      const int i = region[picked[k]];
-      const int q = i < seen ? i : evidence.origin[i - seen];
-      if (q < 0) continue;
-      query_of[k] = static_cast<int>(queries.size());
-      queries.push_back(q);
-    }
-    const internal::NormalConfidence c =
-        seen == pts.cols()
-            ? internal::EstimateNormalConfidence(pts, nrm, queries, o.normal_neighbours,
-                                                 o.normal_radius, o.noise, o.threads,
-                                                 &evidence.neighbourhoods, evidence.sensor)
-            : internal::EstimateNormalConfidence(pts.leftCols(seen), nrm.leftCols(seen), queries,
-                                                 o.normal_neighbours, o.normal_radius, o.noise,
-                                                 o.threads, &evidence.neighbourhoods,
-                                                 evidence.sensor);
-    for (size_t k = 0; k < picked.size(); ++k) {
-      const int i = region[picked[k]];
-      const double added = out.observed[k] ? 0.0 : evidence.predicted_error[i - seen];
-      if (query_of[k] < 0) {
-        out.uncertainty.error(k) = added;
-        continue;
-      }
-      out.uncertainty.error(k) = c.error(query_of[k]) + added;
-      out.uncertainty.orientation_confidence(k) = c.orientation(query_of[k]);
-    }
-    report.noise = c.noise;
-  } else if (o.normal_confidence && !evidence.file_disagrees.empty()) {
-    // A file's normal that the front end would orient the other way: either may be wrong.
-    for (size_t k = 0; k < picked.size(); ++k) {
-      if (evidence.file_disagrees[region[picked[k]]]) out.uncertainty.orientation_confidence(k) = 0.5;
-    }
-  }
-  for (size_t k = 0; k < picked.size(); ++k) {
-    if (!out.observed[k]) out.uncertainty.error(k) += o.predicted_normal_error;
-  }
+  SetUncertainty(pts, nrm, region, picked, seen, o, evidence, stages, &out, &report);
   AddStages(stages.Stages(), &report.stages);
   report.total_ms = MsSince(t0);
   out.report = report;

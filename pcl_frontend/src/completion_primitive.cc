@@ -256,86 +256,99 @@ Eigen::Vector3d PlaneAlong(const Cloud::Ptr& cloud, const Eigen::Vector3d& axis,
   return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
 }
 
-CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
-  CompletedShape out;
-  out.name = "box";
+constexpr double kDegree = kPi / 180.0;
+
+// A side: the largest plane along the up direction, its unit normal in *a1 and its inliers
+// (indices into `sub`) in *first; false when there is none. A table's up is exact, so the side
+// is made exactly vertical; a given --up is a user's estimate, and the side keeps its own tilt.
+bool FitSideFace(const ViewToComplete& v, const std::vector<int>& sub, int min_inliers,
+                 Eigen::Vector3d* a1, pcl::PointIndices* first) {
   const Eigen::Vector3d& up = v.support.up;
-  constexpr double kDegree = kPi / 180.0;
-  // A side: the largest plane along the up direction. A table's up is exact, so the side is
-  // made exactly vertical; a given --up is a user's estimate, and the side keeps its own tilt.
   const Cloud::Ptr cloud = ToCloud(v.points, sub);
-  pcl::PointIndices first;
-  const int min_inliers = std::max(10, static_cast<int>(sub.size() / 10));
-  Eigen::Vector3d a1 = PlaneAlong(cloud, up, 15 * kDegree, v.tolerance, min_inliers, &first);
-  if (v.support.table) a1 -= up * up.dot(a1);
-  if (!(a1.norm() > 1e-6)) {
-    out.failure = "no side face found";
-    return out;
-  }
-  a1.normalize();
-  // A second face, perpendicular to the first (another side, or the top), among the rest.
+  *a1 = PlaneAlong(cloud, up, 15 * kDegree, v.tolerance, min_inliers, first);
+  if (v.support.table) *a1 -= up * up.dot(*a1);
+  if (!(a1->norm() > 1e-6)) return false;
+  a1->normalize();
+  return true;
+}
+
+// A second face, perpendicular to the first (another side, or the top), among the rest: its unit
+// normal, and its inliers in *second (indices into *rest, the columns of `sub` not in `first`;
+// empty when none was fitted). With one face seen, the up direction decides.
+Eigen::Vector3d FitSecondFace(const ViewToComplete& v, const std::vector<int>& sub,
+                              const Eigen::Vector3d& a1, const pcl::PointIndices& first,
+                              int min_inliers, std::vector<int>* rest, pcl::PointIndices* second) {
   std::vector<char> used(sub.size(), 0);
   for (int i : first.indices) used[static_cast<size_t>(i)] = 1;
-  std::vector<int> rest;
   for (size_t k = 0; k < sub.size(); ++k) {
-    if (!used[k]) rest.push_back(sub[k]);
+    if (!used[k]) rest->push_back(sub[k]);
   }
   Eigen::Vector3d a2 = Eigen::Vector3d::Zero();
-  pcl::PointIndices second;
-  if (static_cast<int>(rest.size()) >= min_inliers) {
-    a2 = PlaneAlong(ToCloud(v.points, rest), a1, 10 * kDegree, v.tolerance, min_inliers, &second);
+  if (static_cast<int>(rest->size()) >= min_inliers) {
+    a2 = PlaneAlong(ToCloud(v.points, *rest), a1, 10 * kDegree, v.tolerance, min_inliers, second);
   }
   a2 -= a1 * a1.dot(a2);
-  if (!(a2.norm() > 1e-6)) a2 = up.cross(a1);  // one face seen: the up direction decides
+  if (!(a2.norm() > 1e-6)) a2 = v.support.up.cross(a1);  // one face seen: the up direction decides
   a2.normalize();
+  return a2;
+}
+
+// The box's axes (rows) from its two faces' normals. The axis nearest the up direction is the
+// height (*vertical), pointing up.
+Eigen::Matrix3d BoxAxes(const Eigen::Vector3d& a1, const Eigen::Vector3d& a2,
+                        const Eigen::Vector3d& up, int* vertical) {
   Eigen::Matrix3d axes;  // rows: the box's axes
   axes.row(0) = a1;
   axes.row(1) = a2;
   axes.row(2) = a1.cross(a2);
-  // The axis nearest the up direction is the height, pointing up.
-  int vertical = 0;
+  *vertical = 0;
   for (int k = 1; k < 3; ++k) {
-    if (std::abs(axes.row(k).dot(up)) > std::abs(axes.row(vertical).dot(up))) vertical = k;
+    if (std::abs(axes.row(k).dot(up)) > std::abs(axes.row(*vertical).dot(up))) *vertical = k;
   }
-  if (axes.row(vertical).dot(up) < 0) axes.row(vertical) *= -1.0;
-  // The extent along each axis: the 0.2th to 99.8th percentile of the seen points, so that the
-  // stray points the outlier filter leaves do not inflate the box (a hidden side lies at a seen
-  // face's far edge, a few hundred points); a side that is a fitted face is that face's plane.
-  Eigen::Vector3d lo, hi;
-  {
-    std::vector<double> coordinate(static_cast<size_t>(v.points.cols()));
-    for (int k = 0; k < 3; ++k) {
-      for (Eigen::Index i = 0; i < v.points.cols(); ++i) {
-        coordinate[static_cast<size_t>(i)] = axes.row(k).dot(v.points.col(i));
-      }
-      const size_t n = coordinate.size();
-      const size_t a = n / 500, b = n - 1 - n / 500;
-      std::nth_element(coordinate.begin(), coordinate.begin() + static_cast<long>(a), coordinate.end());
-      lo(k) = coordinate[a];
-      std::nth_element(coordinate.begin(), coordinate.begin() + static_cast<long>(b), coordinate.end());
-      hi(k) = coordinate[b];
+  if (axes.row(*vertical).dot(up) < 0) axes.row(*vertical) *= -1.0;
+  return axes;
+}
+
+// The extent along each axis: the 0.2th to 99.8th percentile of the seen points, so that the
+// stray points the outlier filter leaves do not inflate the box (a hidden side lies at a seen
+// face's far edge, a few hundred points); a side that is a fitted face is that face's plane
+// (SnapToFace).
+void PercentileExtent(const ViewToComplete& v, const Eigen::Matrix3d& axes, Eigen::Vector3d* lo,
+                      Eigen::Vector3d* hi) {
+  std::vector<double> coordinate(static_cast<size_t>(v.points.cols()));
+  for (int k = 0; k < 3; ++k) {
+    for (Eigen::Index i = 0; i < v.points.cols(); ++i) {
+      coordinate[static_cast<size_t>(i)] = axes.row(k).dot(v.points.col(i));
     }
+    const size_t n = coordinate.size();
+    const size_t a = n / 500, b = n - 1 - n / 500;
+    std::nth_element(coordinate.begin(), coordinate.begin() + static_cast<long>(a),
+                     coordinate.end());
+    (*lo)(k) = coordinate[a];
+    std::nth_element(coordinate.begin(), coordinate.begin() + static_cast<long>(b),
+                     coordinate.end());
+    (*hi)(k) = coordinate[b];
   }
-  // The fitted faces' planes: the mean coordinate of their inliers, on the nearer side.
-  auto snap = [&](const pcl::PointIndices& face, const std::vector<int>& columns, int axis) {
-    if (face.indices.empty()) return;
-    double sum = 0.0;
-    for (int i : face.indices) sum += axes.row(axis).dot(v.points.col(columns[static_cast<size_t>(i)]));
-    const double at = sum / static_cast<double>(face.indices.size());
-    (std::abs(at - lo(axis)) < std::abs(at - hi(axis)) ? lo(axis) : hi(axis)) = at;
-  };
-  snap(first, sub, 0);
-  if (!second.indices.empty()) snap(second, rest, 1);
-  // Down to the table (height up . x + offset = 0), along the vertical axis.
-  if (v.support.table) {
-    const Eigen::Vector3d a = axes.row(vertical).transpose();
-    lo(vertical) = -v.support.offset / up.dot(a);
+}
+
+// A fitted face's plane: the mean coordinate along `axis` of its inliers (indices into
+// `columns`), on the nearer side of the extent; nothing when it has none.
+void SnapToFace(const ViewToComplete& v, const Eigen::Matrix3d& axes, const pcl::PointIndices& face,
+                const std::vector<int>& columns, int axis, Eigen::Vector3d* lo,
+                Eigen::Vector3d* hi) {
+  if (face.indices.empty()) return;
+  double sum = 0.0;
+  for (int i : face.indices) {
+    sum += axes.row(axis).dot(v.points.col(columns[static_cast<size_t>(i)]));
   }
-  const Eigen::Vector3d size = hi - lo;
-  if (!((size.array() > 2.0 * v.spacing).all())) {
-    out.failure = "the box has no depth";
-    return out;
-  }
+  const double at = sum / static_cast<double>(face.indices.size());
+  (std::abs(at - (*lo)(axis)) < std::abs(at - (*hi)(axis)) ? (*lo)(axis) : (*hi)(axis)) = at;
+}
+
+// How well the box explains the view (out->fit) and its normals' error bound
+// (out->normal_error), from the fitted points within the tolerance of its surface.
+void ScoreBoxFit(const ViewToComplete& v, const std::vector<int>& sub, const Eigen::Matrix3d& axes,
+                 const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, CompletedShape* out) {
   std::vector<double> angles;
   int explained = 0;
   for (int i : sub) {
@@ -357,13 +370,28 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
     const Eigen::Vector3d n = (nearest % 2 ? 1.0 : -1.0) * axes.row(nearest / 2).transpose();
     angles.push_back(Angle(v.normals.col(i), n));
   }
-  out.fit = static_cast<double>(explained) / static_cast<double>(sub.size());
-  out.normal_error = NormalBound(std::move(angles));
+  out->fit = static_cast<double>(explained) / static_cast<double>(sub.size());
+  out->normal_error = NormalBound(std::move(angles));
+}
+
+// Points sampled on the box's surface, their outward normals and each one's distance to its
+// face's nearest edge.
+struct BoxSamples {
+  Eigen::Matrix3Xd points, normals;
+  std::vector<double> edge;
+};
+
+// The box's faces sampled at the scan's spacing (a coarser grid past kMaxSamples), but the
+// bottom on the table.
+BoxSamples SampleBoxSurface(const ViewToComplete& v, const Eigen::Matrix3d& axes, int vertical,
+                            const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                            const Eigen::Vector3d& size) {
   double h = v.spacing;
   const double area = 2 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
   if (area / (h * h) > kMaxSamples) h = std::sqrt(area / kMaxSamples);
   std::vector<Eigen::Vector3d> pts, nrm;
-  std::vector<double> edge;  // to the face's nearest edge
+  BoxSamples out;
+  std::vector<double>& edge = out.edge;  // to the face's nearest edge
   for (int k = 0; k < 3; ++k) {
     const int a = (k + 1) % 3, b = (k + 2) % 3;
     const int na = std::max(1, static_cast<int>(std::ceil(size(a) / h)));
@@ -384,12 +412,48 @@ CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
       }
     }
   }
-  Eigen::Matrix3Xd samples(3, pts.size()), normals(3, pts.size());
+  out.points.resize(3, pts.size());
+  out.normals.resize(3, pts.size());
   for (size_t k = 0; k < pts.size(); ++k) {
-    samples.col(k) = pts[k];
-    normals.col(k) = nrm[k];
+    out.points.col(k) = pts[k];
+    out.normals.col(k) = nrm[k];
   }
-  KeepUnseen(v, samples, normals, edge, &out);
+  return out;
+}
+
+CompletedShape FitBox(const ViewToComplete& v, const std::vector<int>& sub) {
+  CompletedShape out;
+  out.name = "box";
+  const Eigen::Vector3d& up = v.support.up;
+  const int min_inliers = std::max(10, static_cast<int>(sub.size() / 10));
+  Eigen::Vector3d a1;
+  pcl::PointIndices first;
+  if (!FitSideFace(v, sub, min_inliers, &a1, &first)) {
+    out.failure = "no side face found";
+    return out;
+  }
+  std::vector<int> rest;
+  pcl::PointIndices second;
+  const Eigen::Vector3d a2 = FitSecondFace(v, sub, a1, first, min_inliers, &rest, &second);
+  int vertical = 0;
+  const Eigen::Matrix3d axes = BoxAxes(a1, a2, up, &vertical);
+  Eigen::Vector3d lo, hi;
+  PercentileExtent(v, axes, &lo, &hi);
+  SnapToFace(v, axes, first, sub, 0, &lo, &hi);
+  if (!second.indices.empty()) SnapToFace(v, axes, second, rest, 1, &lo, &hi);
+  // Down to the table (height up . x + offset = 0), along the vertical axis.
+  if (v.support.table) {
+    const Eigen::Vector3d a = axes.row(vertical).transpose();
+    lo(vertical) = -v.support.offset / up.dot(a);
+  }
+  const Eigen::Vector3d size = hi - lo;
+  if (!((size.array() > 2.0 * v.spacing).all())) {
+    out.failure = "the box has no depth";
+    return out;
+  }
+  ScoreBoxFit(v, sub, axes, lo, hi, &out);
+  const BoxSamples samples = SampleBoxSurface(v, axes, vertical, lo, hi, size);
+  KeepUnseen(v, samples.points, samples.normals, samples.edge, &out);
   return out;
 }
 

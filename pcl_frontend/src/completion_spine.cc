@@ -232,6 +232,155 @@ double LateralShift(const ViewToComplete& v, const Eigen::Matrix3Xd& across,
   return best;
 }
 
+// The footprint on the support and its main axis.
+struct Footprint {
+  Eigen::Vector3d e1, e2;    // the support's horizontal axes
+  Eigen::Vector2d mean;      // of the points' coordinates on them
+  Eigen::Matrix2Xd centred;  // the points' coordinates about the mean
+  Eigen::Vector2d l;         // the coordinates' covariance's eigenvalues, ascending
+  Eigen::Vector2d a, b;      // the main axis and the direction across it
+};
+
+// The view's footprint on the support and its main axis; nullopt when it has none to follow.
+std::optional<Footprint> MainAxis(const ViewToComplete& v) {
+  const Eigen::Index n = v.points.cols();
+  const Eigen::Vector3d& up = v.support.up;
+  Footprint f;
+  f.e1 = up.unitOrthogonal();
+  f.e2 = up.cross(f.e1);
+  Eigen::Matrix2Xd x(2, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    x.col(i) << f.e1.dot(v.points.col(i)), f.e2.dot(v.points.col(i));
+  }
+  f.mean = x.rowwise().mean();
+  f.centred = x.colwise() - f.mean;
+  const Eigen::Matrix2Xd& centred = f.centred;
+  const Eigen::Matrix2d cov = centred * centred.transpose() / static_cast<double>(n);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  f.l = eig.eigenvalues().cwiseMax(0.0);  // ascending
+  if (!(f.l(1) > kMinElongation * kMinElongation * f.l(0))) return std::nullopt;
+  f.a = eig.eigenvectors().col(1);
+  f.b = eig.eigenvectors().col(0);
+  return f;
+}
+
+// Each point's place: s along the main axis, w across it (both on the footprint) and h its
+// height above the support.
+struct AxisCoordinates {
+  std::vector<double> s, w, h;
+};
+
+AxisCoordinates AlongAxis(const ViewToComplete& v, const Footprint& f) {
+  const Eigen::Index n = v.points.cols();
+  AxisCoordinates c;
+  c.s.resize(static_cast<size_t>(n));
+  c.w.resize(static_cast<size_t>(n));
+  c.h.resize(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    c.s[i] = f.a.dot(f.centred.col(i));
+    c.w[i] = f.b.dot(f.centred.col(i));
+    c.h[i] = v.support.Height(v.points.col(i));
+  }
+  return c;
+}
+
+// Point i's plane is across_i . x = offset_i (across_i is horizontal, so its offset on the
+// footprint is its offset in space), with its error.
+struct SpinePlanes {
+  Eigen::Matrix3Xd across;
+  Eigen::VectorXd offset, error;
+  // q mirrored about point i's plane; a direction (a normal) turns about it without the offset.
+  Eigen::Vector3d Reflect(Eigen::Index i, const Eigen::Vector3d& q, bool direction) const {
+    const Eigen::Vector3d m = across.col(i);
+    const double side = direction ? m.dot(q) : m.dot(q) - offset(i);
+    return Eigen::Vector3d(q - 2.0 * side * m);
+  }
+};
+
+// Each point's plane: vertical, through the ridge at its place along the axis, across the
+// ridge's direction there; its error twice the direction's (three standard errors of the
+// slope). A point's horizontal image lies above or below it: it takes the same plane.
+SpinePlanes PointPlanes(const ViewToComplete& v, const Footprint& f, const std::vector<double>& s,
+                        const RidgeCurve& curve) {
+  const Eigen::Index n = v.points.cols();
+  SpinePlanes planes;
+  planes.across.resize(3, n);
+  planes.offset.resize(n);
+  planes.error.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double slope = 0.0, slope_error = 0.0;
+    const double r = curve.At(s[i], &slope, &slope_error);
+    planes.error(i) = 2.0 * std::atan(kNoiseSigmas * slope_error);
+    const Eigen::Vector2d m = (f.b - slope * f.a).normalized();
+    planes.across.col(i) = m(0) * f.e1 + m(1) * f.e2;
+    planes.offset(i) = m.dot(f.mean + s[i] * f.a + r * f.b);
+  }
+  return planes;
+}
+
+// Only the slices on the curve are mirrored: the points of the others (a hammer's head) are
+// their own images, on the seen surface, which add nothing. Per point: its slice is on it.
+std::vector<char> OnCurve(const std::vector<double>& s, double s0, double slice, int slices,
+                          const RidgeCurve& curve) {
+  std::vector<char> on_curve(s.size());
+  for (size_t i = 0; i < s.size(); ++i) {
+    const int k = std::clamp(static_cast<int>((s[i] - s0) / slice), 0, slices - 1);
+    on_curve[i] = curve.on[static_cast<size_t>(k)];
+  }
+  return on_curve;
+}
+
+// The view's image about the spine's planes: the points on the curve mirrored, the others as
+// they are.
+struct MirroredView {
+  Eigen::Matrix3Xd points, normals;
+};
+
+MirroredView MirrorOnCurve(const ViewToComplete& v, const SpinePlanes& planes,
+                           const std::vector<char>& on_curve) {
+  const Eigen::Index n = v.points.cols();
+  MirroredView mirrored;
+  mirrored.points.resize(3, n);
+  mirrored.normals.resize(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const bool on = on_curve[static_cast<size_t>(i)];
+    mirrored.points.col(i) = on ? planes.Reflect(i, v.points.col(i), false) : v.points.col(i);
+    mirrored.normals.col(i) = on ? planes.Reflect(i, v.normals.col(i), true) : v.normals.col(i);
+  }
+  return mirrored;
+}
+
+// With the horizontal plane: each image alone and one after the other, kept where the sensor
+// does not contradict it; each image's points take its mirror's error (the spine's at least
+// `spine_error`), the composition's both.
+CompletedShape KeepWithHorizontal(const ViewToComplete& v, const MirrorPlane& horizontal,
+                                  const SpinePlanes& planes, const std::vector<char>& on_curve,
+                                  const MirroredView& mirrored, double spine_error,
+                                  CompletedShape out) {
+  const Eigen::Index n = v.points.cols();
+  const Eigen::Vector3d& d = horizontal.d;
+  Eigen::Matrix3Xd images(3, 3 * n), image_normals(3, 3 * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d ph = v.points.col(i) - 2.0 * (d.dot(v.points.col(i)) - horizontal.t) * d;
+    const Eigen::Vector3d mh = v.normals.col(i) - 2.0 * d.dot(v.normals.col(i)) * d;
+    images.col(i) = mirrored.points.col(i);
+    image_normals.col(i) = mirrored.normals.col(i);
+    images.col(n + i) = ph;
+    image_normals.col(n + i) = mh;
+    const bool on = on_curve[static_cast<size_t>(i)];
+    images.col(2 * n + i) = on ? planes.Reflect(i, ph, false) : v.points.col(i);
+    image_normals.col(2 * n + i) = on ? planes.Reflect(i, mh, true) : v.normals.col(i);
+  }
+  out.normal_error = spine_error + horizontal.error;
+  return KeepImages(
+      v, images, image_normals,
+      [&](int i, int image) {
+        const double spine = std::max(spine_error, planes.error(i));
+        return image == 0 ? spine : image == 1 ? horizontal.error : spine + horizontal.error;
+      },
+      std::move(out));
+}
+
 }  // namespace
 
 CompletedShape MirrorAboutSpine(const ViewToComplete& v,
@@ -239,38 +388,23 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
   CompletedShape out;
   out.name = "spine symmetry";
   const Eigen::Index n = v.points.cols();
-  const Eigen::Vector3d& up = v.support.up;
-  const Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
-  // The footprint on the support and its main axis.
-  Eigen::Matrix2Xd x(2, n);
-  for (Eigen::Index i = 0; i < n; ++i) x.col(i) << e1.dot(v.points.col(i)), e2.dot(v.points.col(i));
-  const Eigen::Vector2d mean = x.rowwise().mean();
-  const Eigen::Matrix2Xd centred = x.colwise() - mean;
-  const Eigen::Matrix2d cov = centred * centred.transpose() / static_cast<double>(n);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-  const Eigen::Vector2d l = eig.eigenvalues().cwiseMax(0.0);  // ascending
-  if (!(l(1) > kMinElongation * kMinElongation * l(0))) {
+  const std::optional<Footprint> footprint = MainAxis(v);
+  if (!footprint) {
     out.failure = "its footprint has no main axis to follow";
     return out;
   }
-  const Eigen::Vector2d a = eig.eigenvectors().col(1), b = eig.eigenvectors().col(0);
-  std::vector<double> s(static_cast<size_t>(n)), w(static_cast<size_t>(n)),
-      h(static_cast<size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    s[i] = a.dot(centred.col(i));
-    w[i] = b.dot(centred.col(i));
-    h[i] = v.support.Height(v.points.col(i));
-  }
+  const AxisCoordinates c = AlongAxis(v, *footprint);
+  const std::vector<double>& s = c.s;
   const double s0 = *std::min_element(s.begin(), s.end());
   const double length = *std::max_element(s.begin(), s.end()) - s0;
-  const double height = *std::max_element(h.begin(), h.end());
+  const double height = *std::max_element(c.h.begin(), c.h.end());
   if (!(height < kMaxStanding * length)) {
     out.failure = "it stands taller than half its length";
     return out;
   }
   const double slice = std::max(kSliceSpacings * v.spacing, length / kMaxSlices);
   const int slices = std::max(1, static_cast<int>(std::ceil(length / slice)));
-  const std::vector<double> raw = RawRidge(s, w, h, s0, slice, slices, 4.0 * v.tolerance);
+  const std::vector<double> raw = RawRidge(s, c.w, c.h, s0, slice, slices, 4.0 * v.tolerance);
   const std::optional<RidgeCurve> curve = FitRidge(raw, s0, slice, length);
   if (!curve) {
     out.failure = "no ridge found";
@@ -284,47 +418,19 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
                   " mm rms off a cubic)";
     return out;
   }
-  // Each point's plane: vertical, through the ridge at its place along the axis, across the
-  // ridge's direction there; its error twice the direction's (three standard errors of the
-  // slope). A point's horizontal image lies above or below it: it takes the same plane.
-  Eigen::Matrix3Xd across(3, n);
-  Eigen::VectorXd offset(n), error(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double slope = 0.0, slope_error = 0.0;
-    const double r = curve->At(s[i], &slope, &slope_error);
-    error(i) = 2.0 * std::atan(kNoiseSigmas * slope_error);
-    const Eigen::Vector2d m = (b - slope * a).normalized();
-    across.col(i) = m(0) * e1 + m(1) * e2;
-    offset(i) = m.dot(mean + s[i] * a + r * b);
-  }
-  const double plane_error = Median(std::vector<double>(error.data(), error.data() + n));
-  // Point i's plane is across_i . x = offset_i (across_i is horizontal, so its offset on the
-  // footprint is its offset in space); a direction (a normal) turns about it without the offset.
-  const auto reflect = [&](Eigen::Index i, const Eigen::Vector3d& q, bool direction) {
-    const Eigen::Vector3d m = across.col(i);
-    const double side = direction ? m.dot(q) : m.dot(q) - offset(i);
-    return Eigen::Vector3d(q - 2.0 * side * m);
-  };
-  // Only the slices on the curve are mirrored: the points of the others (a hammer's head) are
-  // their own images, on the seen surface, which add nothing.
-  std::vector<char> on_curve(static_cast<size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const int k = std::clamp(static_cast<int>((s[i] - s0) / slice), 0, slices - 1);
-    on_curve[static_cast<size_t>(i)] = curve->on[static_cast<size_t>(k)];
-  }
+  SpinePlanes planes = PointPlanes(v, *footprint, s, *curve);
+  const double plane_error =
+      Median(std::vector<double>(planes.error.data(), planes.error.data() + n));
+  const std::vector<char> on_curve = OnCurve(s, s0, slice, slices, *curve);
   // The crests place the planes; the free space moves them across, at most by the footprint's
   // standard deviation across its axis.
-  offset.array() += LateralShift(v, across, offset, on_curve, std::sqrt(l(0)), 0.5 * v.spacing);
-  Eigen::Matrix3Xd mirrored(3, n), mirrored_normals(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const bool on = on_curve[static_cast<size_t>(i)];
-    mirrored.col(i) = on ? reflect(i, v.points.col(i), false) : v.points.col(i);
-    mirrored_normals.col(i) = on ? reflect(i, v.normals.col(i), true) : v.normals.col(i);
-  }
-  CompletedShape alone = KeepMirrorImage(v, mirrored, mirrored_normals, plane_error, out);
+  planes.offset.array() += LateralShift(v, planes.across, planes.offset, on_curve,
+                                        std::sqrt(footprint->l(0)), 0.5 * v.spacing);
+  const MirroredView mirrored = MirrorOnCurve(v, planes, on_curve);
+  CompletedShape alone = KeepMirrorImage(v, mirrored.points, mirrored.normals, plane_error, out);
   alone.point_error.resize(alone.origin.size());
   for (size_t k = 0; k < alone.origin.size(); ++k) {
-    alone.point_error[k] = std::max(alone.normal_error, error(alone.origin[k]));
+    alone.point_error[k] = std::max(alone.normal_error, planes.error(alone.origin[k]));
   }
   if (!alone.failure.empty() || !horizontal) return alone;
   if (alone.free_space > kMaxFreeSpace) {
@@ -333,29 +439,8 @@ CompletedShape MirrorAboutSpine(const ViewToComplete& v,
                     "% of its points where the sensor saw empty space";
     return alone;
   }
-  // With the horizontal plane: each image alone and one after the other, kept where the sensor
-  // does not contradict it; each image's points take its mirror's error, the composition's both.
-  const Eigen::Vector3d& d = horizontal->d;
-  Eigen::Matrix3Xd images(3, 3 * n), image_normals(3, 3 * n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Vector3d ph = v.points.col(i) - 2.0 * (d.dot(v.points.col(i)) - horizontal->t) * d;
-    const Eigen::Vector3d mh = v.normals.col(i) - 2.0 * d.dot(v.normals.col(i)) * d;
-    images.col(i) = mirrored.col(i);
-    image_normals.col(i) = mirrored_normals.col(i);
-    images.col(n + i) = ph;
-    image_normals.col(n + i) = mh;
-    const bool on = on_curve[static_cast<size_t>(i)];
-    images.col(2 * n + i) = on ? reflect(i, ph, false) : v.points.col(i);
-    image_normals.col(2 * n + i) = on ? reflect(i, mh, true) : v.normals.col(i);
-  }
-  out.normal_error = alone.normal_error + horizontal->error;
-  return KeepImages(
-      v, images, image_normals,
-      [&](int i, int image) {
-        const double spine = std::max(alone.normal_error, error(i));
-        return image == 0 ? spine : image == 1 ? horizontal->error : spine + horizontal->error;
-      },
-      std::move(out));
+  return KeepWithHorizontal(v, *horizontal, planes, on_curve, mirrored, alone.normal_error,
+                            std::move(out));
 }
 
 }  // namespace fcgrasp::frontend::internal

@@ -189,6 +189,227 @@ std::string EscapeXml(const std::string& s) {
   return out;
 }
 
+// The hands the SVG draws: those of the first kDrawnHands grasps.
+std::vector<Wireframe> DrawnHands(const std::vector<HandShapes>& hands) {
+  std::vector<Wireframe> drawn_hands;
+  for (size_t g = 0; g < hands.size() && g < kDrawnHands; ++g) {
+    drawn_hands.push_back(HandWireframe(hands[g]));
+  }
+  return drawn_hands;
+}
+
+// The SVG's pixel layout: three square drawing areas of kInner px in panels of kPanel px.
+constexpr double kWidth = 1200, kPanel = 400, kInner = 360, kTop = 95, kLegendTop = 490,
+                 kLegendLine = 20;
+
+struct SvgView {
+  const char* name;
+  int u, v;  // object axes drawn right and up
+};
+constexpr std::array<SvgView, 3> kInputViews = {{{"front (x right, z up)", 0, 2},
+                                                 {"side (y right, z up)", 1, 2},
+                                                 {"top (x right, y up)", 0, 1}}};
+constexpr std::array<SvgView, 3> kTableViews = {{{"front (the table's up is up)", 0, 2},
+                                                 {"side (the table's up is up)", 1, 2},
+                                                 {"top (looking down on the table)", 0, 1}}};
+
+// The drawing's frame: the input's, or the table's (rows x, y, z with z up); `*table` tells
+// which (the table's when `up` is finite and non-zero).
+Eigen::Matrix3d DrawingFrame(const Eigen::Vector3d& up, bool* table) {
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+  *table = up.allFinite() && up.norm() > 0;
+  if (*table) {
+    const Eigen::Vector3d z = up.normalized();
+    Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
+    if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - z.y() * z;
+    x.normalize();
+    frame.row(0) = x;
+    frame.row(1) = z.cross(x);
+    frame.row(2) = z;
+  }
+  return frame;
+}
+
+// The extent of everything drawn, in the drawing's frame: the object's points, its grasps' cone
+// segments and the drawn hands.
+void DrawnExtent(const ObjectModel& object, const std::vector<Grasp>& grasps,
+                 const std::vector<Wireframe>& drawn_hands, const Eigen::Matrix3d& frame,
+                 double length, Eigen::Vector3d* lo_out, Eigen::Vector3d* hi_out) {
+  const Eigen::Matrix3Xd drawn = frame * object.points();
+  Eigen::Vector3d lo = drawn.rowwise().minCoeff();
+  Eigen::Vector3d hi = drawn.rowwise().maxCoeff();
+  for (const Grasp& grasp : grasps) {
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
+        Eigen::Vector3d d;
+        if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
+        const Eigen::Vector3d tip = drawn.col(grasp.contacts[c]) + length * frame * d;
+        lo = lo.cwiseMin(tip);
+        hi = hi.cwiseMax(tip);
+      }
+    }
+  }
+  for (const Wireframe& w : drawn_hands) {
+    for (const Eigen::Vector3d& p : w.points) {
+      if (!p.allFinite()) continue;
+      lo = lo.cwiseMin(frame * p);
+      hi = hi.cwiseMax(frame * p);
+    }
+  }
+  *lo_out = lo;
+  *hi_out = hi;
+}
+
+// Where the three views draw a point: the drawing's frame, the views' axes and one scale for
+// the three views, about the middle of everything drawn.
+struct Projection {
+  Eigen::Matrix3d frame;
+  const std::array<SvgView, 3>* views;
+  Eigen::Vector3d mid;
+  double scale;  // px per object unit
+
+  // Pixel position of p (input frame) in view k; false when not finite.
+  bool Project(int k, const Eigen::Vector3d& input, double* x, double* y) const {
+    const Eigen::Vector3d p = frame * input;
+    const SvgView& view = (*views)[k];
+    *x = k * kPanel + kPanel / 2 + (p(view.u) - mid(view.u)) * scale;
+    *y = kTop + kInner / 2 - (p(view.v) - mid(view.v)) * scale;
+    return std::isfinite(*x) && std::isfinite(*y);
+  }
+};
+
+// One scale for the three views, from the extent of everything drawn.
+Projection FitProjection(const ObjectModel& object, const std::vector<Grasp>& grasps,
+                         const std::vector<Wireframe>& drawn_hands, const Eigen::Vector3d& up,
+                         double length) {
+  Projection projection;
+  bool table = false;
+  projection.frame = DrawingFrame(up, &table);
+  Eigen::Vector3d lo, hi;
+  DrawnExtent(object, grasps, drawn_hands, projection.frame, length, &lo, &hi);
+  projection.mid = (lo + hi) / 2.0;
+  const double extent = (hi - lo).maxCoeff();
+  projection.scale = extent > 0.0 ? kInner / extent : 1.0;
+  projection.views = table ? &kTableViews : &kInputViews;
+  return projection;
+}
+
+// The SVG's opening: its size, white background, title and the scale's note.
+void WriteSvgHeader(std::ostream& out, const std::string& title, double height, double scale) {
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << kWidth << ' ' << height << "\">\n"
+      << "<rect x=\"0\" y=\"0\" width=\"" << kWidth << "\" height=\"" << height
+      << "\" fill=\"white\"/>\n"
+      << "<text x=\"" << kWidth / 2 << "\" y=\"28\" text-anchor=\"middle\" "
+      << "font-family=\"sans-serif\" font-size=\"18\">" << EscapeXml(title) << "</text>\n";
+  std::ostringstream note;
+  note.imbue(std::locale::classic());
+  note.precision(4);
+  note << "same scale in all views: 100 px = " << 100.0 / scale << " object units";
+  out << "<text x=\"" << kWidth / 2 << "\" y=\"50\" text-anchor=\"middle\" "
+      << "font-family=\"sans-serif\" font-size=\"12\" fill=\"#555555\">" << note.str()
+      << "</text>\n";
+}
+
+// The object's points in view k, at most kMaxSvgPoints of them.
+void WriteSvgPoints(std::ostream& out, int k, const Projection& projection,
+                    const ObjectModel& object) {
+  const Eigen::Index n = object.size();
+  const Eigen::Index shown = std::min(n, kMaxSvgPoints);
+  double x, y;
+  for (Eigen::Index s = 0; s < shown; ++s) {
+    // Evenly spaced indices, the same every time.
+    const Eigen::Index i = shown == n ? s : static_cast<Eigen::Index>((s * n) / shown);
+    if (!projection.Project(k, object.points().col(i), &x, &y)) continue;
+    out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"1.2\" fill=\""
+        << Hex(object.observed()[i] ? kObjectGrey : kPredictedBlue) << "\"/>\n";
+  }
+}
+
+// The drawn hands' wireframes in view k, in their grasps' colours.
+void WriteSvgHands(std::ostream& out, int k, const Projection& projection,
+                   const std::vector<Wireframe>& drawn_hands) {
+  double x, y;
+  for (size_t g = 0; g < drawn_hands.size(); ++g) {
+    const std::string colour = Hex(GraspColour(g));
+    for (const auto& [a, b] : drawn_hands[g].segments) {
+      double x2, y2;
+      if (!projection.Project(k, drawn_hands[g].points[static_cast<size_t>(a)], &x, &y)) continue;
+      if (!projection.Project(k, drawn_hands[g].points[static_cast<size_t>(b)], &x2, &y2)) {
+        continue;
+      }
+      out << "<line class=\"hand\" x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << x2 << "\" y2=\""
+          << y2 << "\" stroke=\"" << colour << "\" stroke-width=\"0.8\" stroke-opacity=\"0.6\"/>\n";
+    }
+  }
+}
+
+// The grasps' contacts in view k: each contact's cone segments and a disc on it.
+void WriteSvgGrasps(std::ostream& out, int k, const Projection& projection,
+                    const ObjectModel& object, const std::vector<Grasp>& grasps, double length) {
+  double x, y;
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    const Grasp& grasp = grasps[g];
+    const std::string colour = Hex(GraspColour(g));
+    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
+      const Eigen::Vector3d p = object.points().col(grasp.contacts[c]);
+      if (!projection.Project(k, p, &x, &y)) continue;
+      for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
+        Eigen::Vector3d d;
+        double x2, y2;
+        if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
+        if (!projection.Project(k, p + length * d, &x2, &y2)) continue;
+        out << "<line x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << x2 << "\" y2=\"" << y2
+            << "\" stroke=\"" << colour << "\" stroke-width=\"1.5\"/>\n";
+      }
+      // A contact on a predicted point has a dashed ring.
+      const bool seen = object.observed()[grasp.contacts[c]];
+      out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << colour
+          << (seen ? "\" stroke=\"black\" stroke-width=\"0.8\"/>\n"
+                   : "\" stroke=\"black\" stroke-width=\"1.2\" stroke-dasharray=\"2,1.5\"/>\n");
+    }
+  }
+}
+
+// View k's panel: its frame and name, the object's points, the drawn hands and the grasps.
+void WriteSvgPanel(std::ostream& out, int k, const Projection& projection,
+                   const ObjectModel& object, const std::vector<Grasp>& grasps,
+                   const std::vector<Wireframe>& drawn_hands, double length) {
+  const double left = k * kPanel;
+  out << "<g>\n<rect x=\"" << left + (kPanel - kInner) / 2 - 10 << "\" y=\"" << kTop - 10
+      << "\" width=\"" << kInner + 20 << "\" height=\"" << kInner + 20
+      << "\" fill=\"none\" stroke=\"#cccccc\"/>\n"
+      << "<text x=\"" << left + kPanel / 2 << "\" y=\"" << kTop - 18
+      << "\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"14\">"
+      << (*projection.views)[k].name << "</text>\n";
+  WriteSvgPoints(out, k, projection, object);
+  WriteSvgHands(out, k, projection, drawn_hands);
+  WriteSvgGrasps(out, k, projection, object, grasps, length);
+  out << "</g>\n";
+}
+
+// The legend under the panels: a line per grasp, and one for the predicted points if any.
+void WriteSvgLegend(std::ostream& out, const ObjectModel& object, const std::vector<Grasp>& grasps,
+                    size_t drawn_hands) {
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    const double y = kLegendTop + kLegendLine * static_cast<double>(g);
+    out << "<rect x=\"20\" y=\"" << y - 11 << "\" width=\"12\" height=\"12\" fill=\""
+        << Hex(GraspColour(g)) << "\"/>\n"
+        << "<text x=\"40\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">grasp "
+        << g + 1 << ": basis quality " << FormatQuality(grasps[g].basis_quality) << ", test "
+        << ToString(grasps[g].test) << (g < drawn_hands ? ", its hand drawn" : "") << "</text>\n";
+  }
+  if (object.predicted_points() > 0) {
+    const double y = kLegendTop + kLegendLine * static_cast<double>(grasps.size());
+    out << "<circle cx=\"26\" cy=\"" << y - 5 << "\" r=\"4\" fill=\"" << Hex(kObjectGrey)
+        << "\"/>\n<circle cx=\"40\" cy=\"" << y - 5 << "\" r=\"4\" fill=\"" << Hex(kPredictedBlue)
+        << "\"/>\n<text x=\"52\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">"
+        << "grey: seen points; blue: " << object.predicted_points()
+        << " points predicted by the completion (a dashed ring: a contact on one)</text>\n";
+  }
+}
+
 }  // namespace
 
 void WriteGraspPly(const std::string& path, const ObjectModel& object,
@@ -297,166 +518,23 @@ void WriteGraspSvg(const std::string& path, const ObjectModel& object,
                    const Eigen::Vector3d& up, const std::vector<HandShapes>& hands) {
   CheckGrasps(object, grasps);
   CheckHands(grasps, hands);
-  std::vector<Wireframe> drawn_hands;
-  for (size_t g = 0; g < hands.size() && g < kDrawnHands; ++g) {
-    drawn_hands.push_back(HandWireframe(hands[g]));
-  }
+  const std::vector<Wireframe> drawn_hands = DrawnHands(hands);
   const double length = DefaultEdgeLength(object);
-  // The drawing's frame: the input's, or the table's (rows x, y, z with z up).
-  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
-  const bool table = up.allFinite() && up.norm() > 0;
-  if (table) {
-    const Eigen::Vector3d z = up.normalized();
-    Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
-    if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - z.y() * z;
-    x.normalize();
-    frame.row(0) = x;
-    frame.row(1) = z.cross(x);
-    frame.row(2) = z;
-  }
-  const Eigen::Matrix3Xd drawn = frame * object.points();
-
-  // Pixel layout: three square drawing areas of kInner px in panels of kPanel px.
-  constexpr double kWidth = 1200, kPanel = 400, kInner = 360, kTop = 95, kLegendTop = 490,
-                   kLegendLine = 20;
-  const double height = kLegendTop + kLegendLine * static_cast<double>(grasps.size() + (object.predicted_points() > 0 ? 1 : 0)) + 10;
-
-  // One scale for the three views, from the extent of everything drawn.
-  Eigen::Vector3d lo = drawn.rowwise().minCoeff();
-  Eigen::Vector3d hi = drawn.rowwise().maxCoeff();
-  for (const Grasp& grasp : grasps) {
-    for (size_t c = 0; c < grasp.contacts.size(); ++c) {
-      for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
-        Eigen::Vector3d d;
-        if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
-        const Eigen::Vector3d tip = drawn.col(grasp.contacts[c]) + length * frame * d;
-        lo = lo.cwiseMin(tip);
-        hi = hi.cwiseMax(tip);
-      }
-    }
-  }
-  for (const Wireframe& w : drawn_hands) {
-    for (const Eigen::Vector3d& p : w.points) {
-      if (!p.allFinite()) continue;
-      lo = lo.cwiseMin(frame * p);
-      hi = hi.cwiseMax(frame * p);
-    }
-  }
-  const Eigen::Vector3d mid = (lo + hi) / 2.0;
-  const double extent = (hi - lo).maxCoeff();
-  const double scale = extent > 0.0 ? kInner / extent : 1.0;  // px per object unit
-
-  struct View {
-    const char* name;
-    int u, v;  // object axes drawn right and up
-  };
-  constexpr std::array<View, 3> kInput = {{{"front (x right, z up)", 0, 2},
-                                           {"side (y right, z up)", 1, 2},
-                                           {"top (x right, y up)", 0, 1}}};
-  constexpr std::array<View, 3> kTable = {{{"front (the table's up is up)", 0, 2},
-                                           {"side (the table's up is up)", 1, 2},
-                                           {"top (looking down on the table)", 0, 1}}};
-  const std::array<View, 3>& views = table ? kTable : kInput;
-  // Pixel position of p (input frame) in view k; false when not finite.
-  auto project = [&](int k, const Eigen::Vector3d& input, double* x, double* y) {
-    const Eigen::Vector3d p = frame * input;
-    const View& view = views[k];
-    *x = k * kPanel + kPanel / 2 + (p(view.u) - mid(view.u)) * scale;
-    *y = kTop + kInner / 2 - (p(view.v) - mid(view.v)) * scale;
-    return std::isfinite(*x) && std::isfinite(*y);
-  };
+  const double height =
+      kLegendTop +
+      kLegendLine * static_cast<double>(grasps.size() + (object.predicted_points() > 0 ? 1 : 0)) +
+      10;
+  const Projection projection = FitProjection(object, grasps, drawn_hands, up, length);
 
   std::ofstream out;
   OpenForWriting(out, path);
   out.setf(std::ios::fixed);
   out.precision(2);
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << height
-      << "\" viewBox=\"0 0 " << kWidth << ' ' << height << "\">\n"
-      << "<rect x=\"0\" y=\"0\" width=\"" << kWidth << "\" height=\"" << height
-      << "\" fill=\"white\"/>\n"
-      << "<text x=\"" << kWidth / 2 << "\" y=\"28\" text-anchor=\"middle\" "
-      << "font-family=\"sans-serif\" font-size=\"18\">" << EscapeXml(title) << "</text>\n";
-  {
-    std::ostringstream note;
-    note.imbue(std::locale::classic());
-    note.precision(4);
-    note << "same scale in all views: 100 px = " << 100.0 / scale << " object units";
-    out << "<text x=\"" << kWidth / 2 << "\" y=\"50\" text-anchor=\"middle\" "
-        << "font-family=\"sans-serif\" font-size=\"12\" fill=\"#555555\">" << note.str()
-        << "</text>\n";
-  }
-
-  const Eigen::Index n = object.size();
-  const Eigen::Index shown = std::min(n, kMaxSvgPoints);
+  WriteSvgHeader(out, title, height, projection.scale);
   for (int k = 0; k < 3; ++k) {
-    const double left = k * kPanel;
-    out << "<g>\n<rect x=\"" << left + (kPanel - kInner) / 2 - 10 << "\" y=\"" << kTop - 10
-        << "\" width=\"" << kInner + 20 << "\" height=\"" << kInner + 20
-        << "\" fill=\"none\" stroke=\"#cccccc\"/>\n"
-        << "<text x=\"" << left + kPanel / 2 << "\" y=\"" << kTop - 18
-        << "\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"14\">"
-        << views[k].name << "</text>\n";
-    double x, y;
-    for (Eigen::Index s = 0; s < shown; ++s) {
-      // Evenly spaced indices, the same every time.
-      const Eigen::Index i = shown == n ? s : static_cast<Eigen::Index>((s * n) / shown);
-      if (!project(k, object.points().col(i), &x, &y)) continue;
-      out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"1.2\" fill=\""
-          << Hex(object.observed()[i] ? kObjectGrey : kPredictedBlue) << "\"/>\n";
-    }
-    for (size_t g = 0; g < drawn_hands.size(); ++g) {
-      const std::string colour = Hex(GraspColour(g));
-      for (const auto& [a, b] : drawn_hands[g].segments) {
-        double x2, y2;
-        if (!project(k, drawn_hands[g].points[static_cast<size_t>(a)], &x, &y)) continue;
-        if (!project(k, drawn_hands[g].points[static_cast<size_t>(b)], &x2, &y2)) continue;
-        out << "<line class=\"hand\" x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << x2
-            << "\" y2=\"" << y2 << "\" stroke=\"" << colour
-            << "\" stroke-width=\"0.8\" stroke-opacity=\"0.6\"/>\n";
-      }
-    }
-    for (size_t g = 0; g < grasps.size(); ++g) {
-      const Grasp& grasp = grasps[g];
-      const std::string colour = Hex(GraspColour(g));
-      for (size_t c = 0; c < grasp.contacts.size(); ++c) {
-        const Eigen::Vector3d p = object.points().col(grasp.contacts[c]);
-        if (!project(k, p, &x, &y)) continue;
-        for (Eigen::Index j = 0; j < grasp.edges[c].cols(); ++j) {
-          Eigen::Vector3d d;
-          double x2, y2;
-          if (!SegmentDirection(grasp.edges[c].col(j), &d)) continue;
-          if (!project(k, p + length * d, &x2, &y2)) continue;
-          out << "<line x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << x2 << "\" y2=\"" << y2
-              << "\" stroke=\"" << colour << "\" stroke-width=\"1.5\"/>\n";
-        }
-        // A contact on a predicted point has a dashed ring.
-        const bool seen = object.observed()[grasp.contacts[c]];
-        out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << colour
-            << (seen ? "\" stroke=\"black\" stroke-width=\"0.8\"/>\n"
-                     : "\" stroke=\"black\" stroke-width=\"1.2\" stroke-dasharray=\"2,1.5\"/>\n");
-      }
-    }
-    out << "</g>\n";
+    WriteSvgPanel(out, k, projection, object, grasps, drawn_hands, length);
   }
-
-  for (size_t g = 0; g < grasps.size(); ++g) {
-    const double y = kLegendTop + kLegendLine * static_cast<double>(g);
-    out << "<rect x=\"20\" y=\"" << y - 11 << "\" width=\"12\" height=\"12\" fill=\""
-        << Hex(GraspColour(g)) << "\"/>\n"
-        << "<text x=\"40\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">grasp "
-        << g + 1 << ": basis quality " << FormatQuality(grasps[g].basis_quality) << ", test "
-        << ToString(grasps[g].test) << (g < drawn_hands.size() ? ", its hand drawn" : "")
-        << "</text>\n";
-  }
-  if (object.predicted_points() > 0) {
-    const double y = kLegendTop + kLegendLine * static_cast<double>(grasps.size());
-    out << "<circle cx=\"26\" cy=\"" << y - 5 << "\" r=\"4\" fill=\"" << Hex(kObjectGrey)
-        << "\"/>\n<circle cx=\"40\" cy=\"" << y - 5 << "\" r=\"4\" fill=\"" << Hex(kPredictedBlue)
-        << "\"/>\n<text x=\"52\" y=\"" << y << "\" font-family=\"sans-serif\" font-size=\"13\">"
-        << "grey: seen points; blue: " << object.predicted_points()
-        << " points predicted by the completion (a dashed ring: a contact on one)</text>\n";
-  }
+  WriteSvgLegend(out, object, grasps, drawn_hands.size());
   out << "</svg>\n";
   FinishWriting(out, path);
 }

@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "format.h"
 #include "random.h"
@@ -65,12 +67,11 @@ Eigen::Vector3d Centroid(const Eigen::Matrix3Xd& p, const Eigen::Vector3i& t) {
   return (p.col(v[0]) + p.col(v[1]) + p.col(v[2])) / 3.0;
 }
 
-OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
-                        const std::vector<Eigen::Vector3i>& triangles, MeshNormalsReport& report) {
-  CheckIndices(points, triangles);
-  report = MeshNormalsReport{};
-
-  // Step 1: bounding box of the finite used vertices, then the degenerate triangles.
+// Step 1: bounding box of the finite used vertices, then the degenerate triangles. Returns the
+// kept triangles in their input winding, with their input indices (and no area vectors yet).
+OrientedMesh DropDegenerateTriangles(const Eigen::Matrix3Xd& points,
+                                     const std::vector<Eigen::Vector3i>& triangles,
+                                     MeshNormalsReport& report) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
   for (const Eigen::Vector3i& t : triangles) {
@@ -98,13 +99,30 @@ OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
     mesh.triangles.push_back(t);
     mesh.input_index.push_back(static_cast<int>(f));
   }
-  const int faces = static_cast<int>(mesh.triangles.size());
+  return mesh;
+}
 
-  // Step 2: manifold adjacency from the sorted edge uses (sorting makes it deterministic).
+// An edge shared by exactly two triangles, `same_direction` as in Neighbour.
+struct ManifoldEdge {
+  int f, g;
+  bool same_direction;
+};
+
+// The triangles' adjacency across manifold edges.
+struct Adjacency {
+  std::vector<std::vector<Neighbour>> neighbours;
+  std::vector<char> open_edge;  // the triangle has a boundary or non-manifold edge
+  std::vector<ManifoldEdge> manifold;
+};
+
+// Step 2: manifold adjacency from the sorted edge uses (sorting makes it deterministic).
+Adjacency FindManifoldAdjacency(const std::vector<Eigen::Vector3i>& triangles,
+                                MeshNormalsReport& report) {
+  const int faces = static_cast<int>(triangles.size());
   std::vector<EdgeUse> uses;
   uses.reserve(3 * faces);
   for (int f = 0; f < faces; ++f) {
-    const Eigen::Vector3i& t = mesh.triangles[f];
+    const Eigen::Vector3i& t = triangles[f];
     for (int k = 0; k < 3; ++k) {
       const int a = t(k), b = t((k + 1) % 3);
       const auto lo_v = static_cast<std::uint64_t>(std::min(a, b));
@@ -113,13 +131,11 @@ OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
     }
   }
   std::sort(uses.begin(), uses.end());
-  std::vector<std::vector<Neighbour>> neighbours(faces);
-  std::vector<char> open_edge(faces, 0);  // the triangle has a boundary or non-manifold edge
-  struct ManifoldEdge {
-    int f, g;
-    bool same_direction;
-  };
-  std::vector<ManifoldEdge> manifold;
+  Adjacency adjacency;
+  std::vector<std::vector<Neighbour>>& neighbours = adjacency.neighbours;
+  std::vector<char>& open_edge = adjacency.open_edge;
+  neighbours.resize(faces);
+  open_edge.assign(faces, 0);
   for (size_t i = 0; i < uses.size();) {
     size_t j = i;
     while (j < uses.size() && uses[j].key == uses[i].key) ++j;
@@ -128,14 +144,28 @@ OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
       const bool same = u.forward == w.forward;
       neighbours[u.face].push_back({w.face, same});
       neighbours[w.face].push_back({u.face, same});
-      manifold.push_back({u.face, w.face, same});
+      adjacency.manifold.push_back({u.face, w.face, same});
     } else {
       if (j - i > 2) ++report.nonmanifold_edges;
       for (size_t k = i; k < j; ++k) open_edge[uses[k].face] = 1;
     }
     i = j;
   }
+  return adjacency;
+}
 
+// The connected components over manifold edges, and the flips that make their windings
+// consistent.
+struct ConsistentWindings {
+  std::vector<char> flip;
+  std::vector<int> component;  // of each triangle
+  int components = 0;
+};
+
+// Step 2 (continued): each component's windings made consistent by a breadth-first search from
+// its first triangle.
+ConsistentWindings MakeWindingsConsistent(const std::vector<std::vector<Neighbour>>& neighbours) {
+  const int faces = static_cast<int>(neighbours.size());
   std::vector<char> flip(faces, 0);
   std::vector<int> component(faces, -1);
   std::vector<int> queue;
@@ -157,30 +187,49 @@ OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
     }
     ++components;
   }
-  report.components = components;
+  return {std::move(flip), std::move(component), components};
+}
 
-  std::vector<char> closed(components, 1);
+// Step 2 (continued): which components are closed, i.e. have no boundary or non-manifold edge
+// and no manifold edge left inconsistent by the flips (such edges are counted).
+std::vector<char> FindClosedComponents(const Adjacency& adjacency,
+                                       const ConsistentWindings& windings,
+                                       MeshNormalsReport& report) {
+  const std::vector<char>& flip = windings.flip;
+  const std::vector<int>& component = windings.component;
+  const int faces = static_cast<int>(component.size());
+  std::vector<char> closed(windings.components, 1);
   for (int f = 0; f < faces; ++f) {
-    if (open_edge[f]) closed[component[f]] = 0;
+    if (adjacency.open_edge[f]) closed[component[f]] = 0;
   }
-  for (const ManifoldEdge& e : manifold) {
+  for (const ManifoldEdge& e : adjacency.manifold) {
     if ((flip[e.f] ^ flip[e.g]) != static_cast<char>(e.same_direction)) {
       ++report.inconsistent_edges;
       closed[component[e.f]] = 0;
     }
   }
+  return closed;
+}
 
-  // Step 3: one orientation per component.
-  mesh.area_vectors.resize(faces);
+// Step 3: one orientation per component. Applies the flips and the components' inversions to
+// `mesh`'s windings and sets its area vectors.
+void OrientComponents(const Eigen::Matrix3Xd& points, const ConsistentWindings& windings,
+                      const std::vector<char>& closed, OrientedMesh* mesh,
+                      MeshNormalsReport& report) {
+  const std::vector<char>& flip = windings.flip;
+  const std::vector<int>& component = windings.component;
+  const int components = windings.components;
+  const int faces = static_cast<int>(mesh->triangles.size());
+  mesh->area_vectors.resize(faces);
   std::vector<double> comp_area(components, 0.0);
   std::vector<Eigen::Vector3d> comp_centroid(components, Eigen::Vector3d::Zero());
   double total_area = 0.0;
   Eigen::Vector3d mesh_centroid = Eigen::Vector3d::Zero();
   for (int f = 0; f < faces; ++f) {
-    if (flip[f]) std::swap(mesh.triangles[f](1), mesh.triangles[f](2));
-    mesh.area_vectors[f] = AreaVector(points, mesh.triangles[f]);
-    const double area = mesh.area_vectors[f].norm();
-    const Eigen::Vector3d c = Centroid(points, mesh.triangles[f]);
+    if (flip[f]) std::swap(mesh->triangles[f](1), mesh->triangles[f](2));
+    mesh->area_vectors[f] = AreaVector(points, mesh->triangles[f]);
+    const double area = mesh->area_vectors[f].norm();
+    const Eigen::Vector3d c = Centroid(points, mesh->triangles[f]);
     comp_area[component[f]] += area;
     comp_centroid[component[f]] += area * c;
     total_area += area;
@@ -191,12 +240,12 @@ OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
   for (int k = 0; k < components; ++k) comp_centroid[k] /= comp_area[k];
   for (int f = 0; f < faces; ++f) {
     const int k = component[f];
-    const Eigen::Vector3i& t = mesh.triangles[f];
+    const Eigen::Vector3i& t = mesh->triangles[f];
     const Eigen::Vector3d& c = comp_centroid[k];
     // Divergence theorem: the tetrahedra (c, a, b, d) of a closed surface sum to its volume.
     volume[k] +=
         (points.col(t(0)) - c).dot((points.col(t(1)) - c).cross(points.col(t(2)) - c)) / 6.0;
-    alignment[k] += mesh.area_vectors[f].dot(Centroid(points, t) - mesh_centroid);
+    alignment[k] += mesh->area_vectors[f].dot(Centroid(points, t) - mesh_centroid);
   }
   std::vector<char> invert(components, 0);
   for (int k = 0; k < components; ++k) {
@@ -207,11 +256,23 @@ OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
   }
   for (int f = 0; f < faces; ++f) {
     if (invert[component[f]]) {
-      std::swap(mesh.triangles[f](1), mesh.triangles[f](2));
-      mesh.area_vectors[f] = -mesh.area_vectors[f];
+      std::swap(mesh->triangles[f](1), mesh->triangles[f](2));
+      mesh->area_vectors[f] = -mesh->area_vectors[f];
     }
     report.flipped_faces += flip[f] != invert[component[f]];
   }
+}
+
+OrientedMesh OrientMesh(const Eigen::Matrix3Xd& points,
+                        const std::vector<Eigen::Vector3i>& triangles, MeshNormalsReport& report) {
+  CheckIndices(points, triangles);
+  report = MeshNormalsReport{};
+  OrientedMesh mesh = DropDegenerateTriangles(points, triangles, report);
+  const Adjacency adjacency = FindManifoldAdjacency(mesh.triangles, report);
+  const ConsistentWindings windings = MakeWindingsConsistent(adjacency.neighbours);
+  report.components = windings.components;
+  const std::vector<char> closed = FindClosedComponents(adjacency, windings, report);
+  OrientComponents(points, windings, closed, &mesh, report);
   report.oriented_triangles = mesh.triangles;
   report.kept_faces = mesh.input_index;
   return mesh;

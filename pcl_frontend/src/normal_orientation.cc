@@ -12,6 +12,7 @@
 #include <numeric>
 #include <queue>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "fcgrasp/frontend/point_grid.h"
@@ -57,69 +58,88 @@ bool SeenFromBothSides(double pos, double neg) {
   return std::min(pos, neg) > kBothSides * std::max(pos, neg);
 }
 
-}  // namespace
+// The k-nearest-neighbour graph joins each point to its kGraph nearest.
+constexpr int kGraph = 10;
 
-// Outward orientation of a complete object's normals, in two stages.
-// 1. Visibility votes: the points are looked at from kViews directions spread over the sphere
-//    (orthographic views). In each view a point is visible when it is within one cell of the
-//    front-most point of its image cell; a visible point's outward normal must face the viewer,
-//    so it collects the vote n . v. This orients thin walls and cavities (the inside of a mug is
-//    seen through its opening, the inner sheet of a bowl from above, the outer from below),
-//    where propagation over neighbours flips whole sheets.
-// 2. Points no view saw (or with tied votes) get their sign by propagation from the voted ones
-//    along a maximum spanning tree of the k-nearest-neighbour graph weighted by |n_i . n_j|
-//    (Hoppe et al. 1992).
-void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
-                   Eigen::Matrix3Xd* normals, bool accurate_axes) {
-  const int n = static_cast<int>(points.cols());
-  if (n == 0) return;
-  const Cloud::Ptr cloud = ToCloud(points);
+// A k-d tree over the points (in single precision) and the buffers its searches fill, reused
+// from one search to the next.
+struct NeighbourSearch {
+  Cloud::Ptr cloud;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
-  constexpr int kGraph = 10;
-  const int k = std::min(kGraph + 1, n);
-  std::vector<std::vector<int>> adj(n);
   pcl::Indices nb;
   std::vector<float> d2;
+};
+
+// The k-nearest-neighbour graph, each edge in both directions, and the distance from each point
+// to the second result of its search (its nearest other point).
+struct NeighbourGraph {
+  std::vector<std::vector<int>> adj;
   std::vector<double> spacing;
+};
+
+NeighbourGraph BuildNeighbourGraph(NeighbourSearch* search) {
+  const Cloud& cloud = *search->cloud;
+  const int n = static_cast<int>(cloud.size());
+  const int k = std::min(kGraph + 1, n);
+  NeighbourGraph graph;
+  graph.adj.resize(n);
+  pcl::Indices& nb = search->nb;
+  std::vector<float>& d2 = search->d2;
   for (int i = 0; i < n; ++i) {
-    tree.nearestKSearch((*cloud)[i], k, nb, d2);
+    search->tree.nearestKSearch(cloud[i], k, nb, d2);
     for (size_t m = 0; m < nb.size(); ++m) {
       const int j = static_cast<int>(nb[m]);
       if (j == i) continue;
-      adj[i].push_back(j);
-      adj[j].push_back(i);
+      graph.adj[i].push_back(j);
+      graph.adj[j].push_back(i);
     }
-    if (d2.size() > 1) spacing.push_back(std::sqrt(d2[1]));
+    if (d2.size() > 1) graph.spacing.push_back(std::sqrt(d2[1]));
   }
-  // Image cells of a few point spacings leave no holes in a projected surface (a hole would let
-  // the sheet behind vote); the depth tolerance of one spacing keeps a sheet behind a thin wall
-  // out of the vote.
+  return graph;
+}
+
+// The point spacing (`gap`) and the image cell of the views.
+struct ImageScale {
+  double gap;
+  double cell;
+};
+
+// Image cells of a few point spacings leave no holes in a projected surface (a hole would let
+// the sheet behind vote); the depth tolerance of one spacing keeps a sheet behind a thin wall
+// out of the vote. The spacing is the median of `spacing`, or a thousandth of the diagonal of
+// the points' bounding box when that gives no positive cell.
+ImageScale ImageCell(std::vector<double> spacing, const Eigen::Matrix3Xd& pts) {
   double gap = 1.0;
   if (!spacing.empty()) {
     std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
     gap = spacing[spacing.size() / 2];
   }
   double cell = 6.0 * gap;
-  Eigen::Matrix3Xd pts(3, n);
-  for (int i = 0; i < n; ++i) pts.col(i) = (*cloud)[i].getVector3fMap().cast<double>();
   if (!(cell > 0)) {
     gap = std::max(1e-12, (pts.rowwise().maxCoeff() - pts.rowwise().minCoeff()).norm() * 1e-3);
     cell = 6.0 * gap;
   }
-  // A point that lies this far behind the front-most of its image cell is hidden. Estimated
-  // normals come from noisy points: three spacings. Accurate axes (a file's) say how far the
-  // points stray from their surface, sigma from the neighbours' offsets along the normal (median
-  // absolute offset / 0.6745): three sigmas, at least half a spacing. On clean samples of the
-  // bowl (a 1.1 mm wall, 1.15 mm spacing) the three spacings let the inner sheet vote with the
-  // outer one and 7.6% of the points were oriented inward.
+  return {gap, cell};
+}
+
+// A point that lies this far behind the front-most of its image cell is hidden. Estimated
+// normals come from noisy points: three spacings. Accurate axes (a file's) say how far the
+// points stray from their surface, sigma from the neighbours' offsets along the normal (median
+// absolute offset / 0.6745): three sigmas, at least half a spacing. On clean samples of the
+// bowl (a 1.1 mm wall, 1.15 mm spacing) the three spacings let the inner sheet vote with the
+// outer one and 7.6% of the points were oriented inward.
+double HiddenDepth(double gap, bool accurate_axes, const Eigen::Matrix3Xd& pts,
+                   const std::vector<std::vector<int>>& adj, const Eigen::Matrix3Xd& normals) {
+  const int n = static_cast<int>(pts.cols());
   double hidden = 3.0 * gap;
   if (accurate_axes) {
     std::vector<double> offsets;
     offsets.reserve(static_cast<size_t>(n) * kGraph);
     for (int i = 0; i < n; ++i) {
-      if (!normals->col(i).allFinite()) continue;
-      for (int j : adj[i]) offsets.push_back(std::abs(normals->col(i).dot(pts.col(j) - pts.col(i))));
+      if (!normals.col(i).allFinite()) continue;
+      for (int j : adj[i]) {
+        offsets.push_back(std::abs(normals.col(i).dot(pts.col(j) - pts.col(i))));
+      }
     }
     double sigma = 0.0;
     if (!offsets.empty()) {
@@ -128,10 +148,21 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
     }
     hidden = std::max(0.5 * gap, 3.0 * sigma);
   }
+  return hidden;
+}
 
-  // Stage 1: votes from kViews orthographic views (a Fibonacci lattice of directions).
+// Each point's visibility votes: for the side its normal is on, and against it.
+struct Votes {
+  std::vector<double> vote;
+  std::vector<double> against;  // the smaller side's votes, for ambiguity
+};
+
+// Stage 1: votes from kViews orthographic views (a Fibonacci lattice of directions).
+Votes CollectVotes(const Eigen::Matrix3Xd& pts, const Eigen::Matrix3Xd& normals, double cell,
+                   double hidden) {
+  const int n = static_cast<int>(pts.cols());
   std::vector<double> vote(n, 0.0);
-  std::vector<double> against(n, 0.0);  // the smaller side's votes, for ambiguity
+  std::vector<double> against(n, 0.0);
   std::vector<std::pair<std::uint64_t, int>> keys(n);
   std::vector<double> depth(n);
   const Eigen::Vector3d lo = pts.rowwise().minCoeff();
@@ -150,18 +181,33 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
     for (int s = 0; s < n;) {
       int e = s;
       double front = -std::numeric_limits<double>::infinity();
-      while (e < n && keys[e].first == keys[s].first) front = std::max(front, depth[keys[e++].second]);
+      while (e < n && keys[e].first == keys[s].first) {
+        front = std::max(front, depth[keys[e++].second]);
+      }
       for (int t = s; t < e; ++t) {
         const int i = keys[t].second;
         if (depth[i] < front - hidden) continue;
-        Vote(normals->col(i).dot(view), &vote[i], &against[i]);
+        Vote(normals.col(i).dot(view), &vote[i], &against[i]);
       }
       s = e;
     }
   }
-  // Seen from both sides: a wall thinner than the depth tolerance. Its neighbourhood then holds
-  // both of the wall's sheets, and a point's own sheet is the side of the neighbourhood's
-  // centroid it lies on: its outward normal points away from that centroid.
+  return {std::move(vote), std::move(against)};
+}
+
+// Orients each point by its votes and returns which points are done: decided by the votes, or
+// by their neighbourhood's centroid, or without a normal. Seen from both sides: a wall thinner
+// than the depth tolerance. Its neighbourhood then holds both of the wall's sheets, and a
+// point's own sheet is the side of the neighbourhood's centroid it lies on: its outward normal
+// points away from that centroid.
+std::vector<char> OrientByVotes(const Votes& votes, const Eigen::Matrix3Xd& pts, double gap,
+                                int local_neighbours, NeighbourSearch* search,
+                                Eigen::Matrix3Xd* normals) {
+  const int n = static_cast<int>(pts.cols());
+  const std::vector<double>& vote = votes.vote;
+  const std::vector<double>& against = votes.against;
+  pcl::Indices& nb = search->nb;
+  std::vector<float>& d2 = search->d2;
   std::vector<char> done(n, 0);
   const int kl = std::min(std::max(local_neighbours, 3), n);
   for (int i = 0; i < n; ++i) {
@@ -173,7 +219,7 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
     }
     const double pos = vote[i], neg = -against[i];
     if (SeenFromBothSides(pos, neg)) {
-      tree.nearestKSearch((*cloud)[i], kl, nb, d2);
+      search->tree.nearestKSearch((*search->cloud)[i], kl, nb, d2);
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (auto j : nb) c += pts.col(j);
       c /= static_cast<double>(nb.size());
@@ -187,10 +233,49 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
     if (pos + against[i] < 0) normals->col(i) *= -1.0;
     if (std::abs(pos + against[i]) >= kDecisive) done[i] = 1;
   }
+  return done;
+}
 
-  // Stage 2: propagation from the voted points (Prim's algorithm, largest |n_i . n_j| first). A
-  // component nobody voted in is seeded at its point farthest from its centroid, whose outward
-  // normal points away from the centroid.
+// Seeds the component of `start` among the points not done (marked 2 while it is collected,
+// then not done again): a component nobody voted in is seeded at its point farthest from its
+// centroid, whose outward normal points away from the centroid. Returns the seed, now done.
+int SeedComponent(int start, const std::vector<std::vector<int>>& adj, const Eigen::Matrix3Xd& pts,
+                  std::vector<char>* done, Eigen::Matrix3Xd* normals) {
+  std::vector<int> component;
+  component.push_back(start);
+  (*done)[start] = 2;
+  for (size_t h = 0; h < component.size(); ++h) {
+    for (int j : adj[component[h]]) {
+      if (!(*done)[j]) {
+        (*done)[j] = 2;
+        component.push_back(j);
+      }
+    }
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i : component) centroid += pts.col(i);
+  centroid /= static_cast<double>(component.size());
+  int seed = component[0];
+  double far = -1.0;
+  for (int i : component) {
+    const double d = (pts.col(i) - centroid).squaredNorm();
+    if (d > far) {
+      far = d;
+      seed = i;
+    }
+  }
+  for (int i : component) (*done)[i] = 0;
+  if (normals->col(seed).dot(pts.col(seed) - centroid) < 0) normals->col(seed) *= -1.0;
+  (*done)[seed] = 1;
+  return seed;
+}
+
+// Stage 2: propagation from the voted points (Prim's algorithm, largest |n_i . n_j| first) to
+// the points not `done`, then from a seed (SeedComponent) in each component nobody voted in.
+void PropagateSigns(const std::vector<std::vector<int>>& adj, const Eigen::Matrix3Xd& pts,
+                    double hidden, bool accurate_axes, std::vector<char> done,
+                    Eigen::Matrix3Xd* normals) {
+  const int n = static_cast<int>(pts.cols());
   using Edge = std::pair<double, std::pair<int, int>>;
   std::priority_queue<Edge> heap;
   // With accurate axes an edge that leaves the tangent plane by more than the hidden depth
@@ -220,40 +305,43 @@ void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
     if (done[i]) push(i);
   }
   grow();
-  std::vector<int> component;
   for (int start = 0; start < n; ++start) {
     if (done[start]) continue;
-    component.clear();
-    component.push_back(start);
-    done[start] = 2;
-    for (size_t h = 0; h < component.size(); ++h) {
-      for (int j : adj[component[h]]) {
-        if (!done[j]) {
-          done[j] = 2;
-          component.push_back(j);
-        }
-      }
-    }
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (int i : component) centroid += pts.col(i);
-    centroid /= static_cast<double>(component.size());
-    int seed = component[0];
-    double far = -1.0;
-    for (int i : component) {
-      const double d = (pts.col(i) - centroid).squaredNorm();
-      if (d > far) {
-        far = d;
-        seed = i;
-      }
-    }
-    for (int i : component) done[i] = 0;
-    if (normals->col(seed).dot(pts.col(seed) - centroid) < 0) normals->col(seed) *= -1.0;
-    done[seed] = 1;
-    push(seed);
+    push(SeedComponent(start, adj, pts, &done, normals));
     grow();
   }
 }
 
+}  // namespace
+
+// Outward orientation of a complete object's normals, in two stages.
+// 1. Visibility votes: the points are looked at from kViews directions spread over the sphere
+//    (orthographic views). In each view a point is visible when it is within one cell of the
+//    front-most point of its image cell; a visible point's outward normal must face the viewer,
+//    so it collects the vote n . v. This orients thin walls and cavities (the inside of a mug is
+//    seen through its opening, the inner sheet of a bowl from above, the outer from below),
+//    where propagation over neighbours flips whole sheets.
+// 2. Points no view saw (or with tied votes) get their sign by propagation from the voted ones
+//    along a maximum spanning tree of the k-nearest-neighbour graph weighted by |n_i . n_j|
+//    (Hoppe et al. 1992).
+void OrientOutward(const Eigen::Matrix3Xd& points, int local_neighbours,
+                   Eigen::Matrix3Xd* normals, bool accurate_axes) {
+  const int n = static_cast<int>(points.cols());
+  if (n == 0) return;
+  NeighbourSearch search;
+  search.cloud = ToCloud(points);
+  search.tree.setInputCloud(search.cloud);
+  NeighbourGraph graph = BuildNeighbourGraph(&search);
+  // The points as the tree holds them, in single precision.
+  Eigen::Matrix3Xd pts(3, n);
+  for (int i = 0; i < n; ++i) pts.col(i) = (*search.cloud)[i].getVector3fMap().cast<double>();
+  const ImageScale scale = ImageCell(std::move(graph.spacing), pts);
+  const double hidden = HiddenDepth(scale.gap, accurate_axes, pts, graph.adj, *normals);
+  const Votes votes = CollectVotes(pts, *normals, scale.cell, hidden);
+  std::vector<char> done =
+      OrientByVotes(votes, pts, scale.gap, local_neighbours, &search, normals);
+  PropagateSigns(graph.adj, pts, hidden, accurate_axes, std::move(done), normals);
+}
 
 namespace {
 

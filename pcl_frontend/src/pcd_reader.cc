@@ -105,18 +105,21 @@ std::string Bytes(uint64_t count, uint64_t point_bytes) {
          std::to_string(count) + " points x " + std::to_string(point_bytes) + " bytes)";
 }
 
-}  // namespace
-
-Surface ReadPcd(const std::string& path, std::string_view data) {
-  const Header header = SplitHeader(path, data, "DATA", "no DATA line ending the header");
+// The header's values, each keyword's as its line gives them, not yet checked against each other.
+struct PcdHeader {
   std::vector<std::string_view> names, sizes, types;
   std::optional<std::vector<std::string_view>> counts;
   std::optional<uint64_t> width, height, points;
   std::string encoding;
-  Surface out;
   // A PCD without VIEWPOINT (v0.6) has PCL's default one.
-  out.viewpoint = Eigen::Vector3d::Zero();
-  out.viewpoint_is_default = true;
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();
+  bool viewpoint_is_default = true;
+};
+
+// Reads the header's lines; VIEWPOINT, WIDTH, HEIGHT, POINTS and DATA are parsed and checked
+// here, the field lines (FIELDS, SIZE, TYPE, COUNT) by ParseFields.
+PcdHeader ParseHeaderLines(const std::string& path, const Header& header) {
+  PcdHeader pcd;
   std::vector<std::string_view> tokens;
   for (size_t i = 0; i < header.lines.size(); ++i) {
     const std::string where = Line(i + 1) + ": ";
@@ -126,35 +129,37 @@ Surface ReadPcd(const std::string& path, std::string_view data) {
     const std::vector<std::string_view> args(tokens.begin() + 1, tokens.end());
     if (key == "VERSION") continue;
     if (key == "FIELDS" || key == "COLUMNS") {
-      names = args;
+      pcd.names = args;
     } else if (key == "SIZE") {
-      sizes = args;
+      pcd.sizes = args;
     } else if (key == "TYPE") {
-      types = args;
+      pcd.types = args;
     } else if (key == "COUNT") {
-      counts = args;
+      pcd.counts = args;
     } else if (key == "VIEWPOINT") {
-      out.viewpoint = ParseViewpoint(path, where, args, &out.viewpoint_is_default);
+      pcd.viewpoint = ParseViewpoint(path, where, args, &pcd.viewpoint_is_default);
     } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       uint64_t value = 0;
       if (args.size() != 1 || !ParseUint(args[0], &value)) {
         Fail(path, where + "bad " + std::string(key) + " value" +
                        (args.empty() ? std::string() : " " + Quote(args[0])));
       }
-      (key == "WIDTH" ? width : (key == "HEIGHT" ? height : points)) = value;
+      (key == "WIDTH" ? pcd.width : (key == "HEIGHT" ? pcd.height : pcd.points)) = value;
     } else if (key == "DATA") {
       if (args.size() != 1) Fail(path, where + "malformed DATA line");
-      encoding = args[0];
+      pcd.encoding = args[0];
     } else {
       Fail(path, where + "unknown header keyword " + Quote(key));
     }
   }
-  std::vector<Field> fields = ParseFields(path, names, sizes, types, counts);
-  if (encoding != "ascii" && encoding != "binary" && encoding != "binary_compressed") {
-    Fail(path, "unknown DATA encoding " + Quote(encoding) +
-                   " (expected ascii, binary or binary_compressed)");
-  }
+  return pcd;
+}
 
+// The number of points: WIDTH * HEIGHT (HEIGHT 1 when absent), which POINTS must match, or
+// POINTS alone. An organised cloud's (HEIGHT > 1) width and height go to `out`.
+uint64_t CountPoints(const std::string& path, const std::optional<uint64_t>& width,
+                     const std::optional<uint64_t>& height, const std::optional<uint64_t>& points,
+                     Surface* out) {
   uint64_t count = 0;
   if (width) {
     const uint64_t rows = height.value_or(1);
@@ -172,8 +177,8 @@ Surface ReadPcd(const std::string& path, std::string_view data) {
         Fail(path, "WIDTH " + std::to_string(*width) + " or HEIGHT " + std::to_string(rows) +
                        " too large");
       }
-      out.width = static_cast<int>(*width);
-      out.height = static_cast<int>(rows);
+      out->width = static_cast<int>(*width);
+      out->height = static_cast<int>(rows);
     }
   } else if (points) {
     count = *points;
@@ -181,17 +186,39 @@ Surface ReadPcd(const std::string& path, std::string_view data) {
     Fail(path, "header has neither WIDTH nor POINTS");
   }
   if (count == 0) Fail(path, "zero points");
+  return count;
+}
 
-  // Offsets within a binary point and indices within an ascii row; a binary_compressed file
-  // stores each field as one block of count * size * COUNT bytes instead, so its offsets are
-  // the blocks' (the sum below cannot overflow once the data size is checked against it).
+// The sizes of a binary point and of an ascii row.
+struct Layout {
+  uint64_t point_bytes = 0;
+  uint64_t row_values = 0;
+};
+
+// Offsets within a binary point and indices within an ascii row; a binary_compressed file
+// stores each field as one block of count * size * COUNT bytes instead, so its offsets are
+// the blocks' (set by DecompressBlocks, whose sum cannot overflow once the data size is checked
+// against it).
+Layout LayOutFields(std::vector<Field>* fields) {
   uint64_t point_bytes = 0, row_values = 0;
-  for (Field& field : fields) {
+  for (Field& field : *fields) {
     field.offset = point_bytes;
     field.index = row_values;
     point_bytes += field.type.size * field.count;
     row_values += field.count;
   }
+  return {point_bytes, row_values};
+}
+
+// The fields read, in the order of kNames: positions, then normals when the file has all three.
+struct Wanted {
+  std::array<const Field*, 6> field;  // into the fields searched; null when absent
+  bool has_normals;
+  int columns;  // of `field` that are read: 6 with normals, else 3
+};
+
+// Finds the fields of kNames; fails when a position or only some of the normals are missing.
+Wanted FindWantedFields(const std::string& path, const std::vector<Field>& fields) {
   std::array<const Field*, 6> wanted{};
   for (int c = 0; c < 6; ++c) {
     for (const Field& field : fields) {
@@ -208,96 +235,140 @@ Surface ReadPcd(const std::string& path, std::string_view data) {
     Fail(path, "incomplete normals (fields" + missing[1] + " missing)");
   }
   const int columns = has_normals ? 6 : 3;
-  const auto store = [&](int c, Eigen::Index i, double value) {
-    (c < 3 ? out.points : out.normals)(c % 3, i) = value;
-  };
-  const auto allocate = [&](Eigen::Index n) {
-    out.points.resize(3, n);
-    if (has_normals) out.normals.resize(3, n);
-  };
+  return {wanted, has_normals, columns};
+}
 
-  const std::string_view body = data.substr(header.body);
-  if (encoding == "ascii") {
-    // A row of n values takes at least 2n - 1 bytes, which caps what a lying POINTS allocates.
-    const auto allocated =
-        static_cast<Eigen::Index>(std::min<uint64_t>(count, (body.size() + 1) / (2 * row_values)));
-    allocate(allocated);
-    size_t pos = 0;
-    size_t line_number = header.lines.size();
-    uint64_t parsed = 0;
-    std::string_view line;
-    while (NextLine(body, &pos, &line)) {
-      ++line_number;
-      Split(line, kWhitespace, &tokens);
-      if (tokens.empty()) continue;
-      if (parsed == count) {
-        Fail(path, Line(line_number) + ": more data than the " + std::to_string(count) +
-                       " points the header declares");
-      }
-      if (tokens.size() != row_values || static_cast<Eigen::Index>(parsed) >= allocated) {
-        Fail(path, Line(line_number) + " has " + std::to_string(tokens.size()) +
-                       " values, expected " + std::to_string(row_values));
-      }
-      for (int c = 0; c < columns; ++c) {
-        double value = 0;
-        const std::string_view token = tokens[wanted[c]->index];
-        if (!ParseDouble(token, &value)) {
-          Fail(path, Line(line_number) + ": " + Quote(token) + " is not a number (field " +
-                         std::string(kNames[c]) + ")");
-        }
-        store(c, static_cast<Eigen::Index>(parsed), value);
-      }
-      ++parsed;
+// Stores the value of wanted column `c` (kNames[c]) of point `i`.
+void Store(int c, Eigen::Index i, double value, Surface* out) {
+  (c < 3 ? out->points : out->normals)(c % 3, i) = value;
+}
+
+void Allocate(Eigen::Index n, bool has_normals, Surface* out) {
+  out->points.resize(3, n);
+  if (has_normals) out->normals.resize(3, n);
+}
+
+// Reads an ascii body, one point a row; the body starts after line `header_lines` of the file.
+void ReadAscii(const std::string& path, std::string_view body, size_t header_lines, uint64_t count,
+               uint64_t row_values, const Wanted& wanted, Surface* out) {
+  // A row of n values takes at least 2n - 1 bytes, which caps what a lying POINTS allocates.
+  const auto allocated =
+      static_cast<Eigen::Index>(std::min<uint64_t>(count, (body.size() + 1) / (2 * row_values)));
+  Allocate(allocated, wanted.has_normals, out);
+  size_t pos = 0;
+  size_t line_number = header_lines;
+  uint64_t parsed = 0;
+  std::string_view line;
+  std::vector<std::string_view> tokens;
+  while (NextLine(body, &pos, &line)) {
+    ++line_number;
+    Split(line, kWhitespace, &tokens);
+    if (tokens.empty()) continue;
+    if (parsed == count) {
+      Fail(path, Line(line_number) + ": more data than the " + std::to_string(count) +
+                     " points the header declares");
     }
-    if (parsed < count) {
-      Fail(path, "truncated: only " + std::to_string(parsed) + " of " + std::to_string(count) +
-                     " points present");
+    if (tokens.size() != row_values || static_cast<Eigen::Index>(parsed) >= allocated) {
+      Fail(path, Line(line_number) + " has " + std::to_string(tokens.size()) +
+                     " values, expected " + std::to_string(row_values));
     }
-    return out;
+    for (int c = 0; c < wanted.columns; ++c) {
+      double value = 0;
+      const std::string_view token = tokens[wanted.field[c]->index];
+      if (!ParseDouble(token, &value)) {
+        Fail(path, Line(line_number) + ": " + Quote(token) + " is not a number (field " +
+                       std::string(kNames[c]) + ")");
+      }
+      Store(c, static_cast<Eigen::Index>(parsed), value, out);
+    }
+    ++parsed;
   }
+  if (parsed < count) {
+    Fail(path, "truncated: only " + std::to_string(parsed) + " of " + std::to_string(count) +
+                   " points present");
+  }
+}
 
-  // PCL writes binary data in the host's order, little-endian on every machine it supports. Bytes
-  // after the data are ignored as PCL does: its files carry them (milk.pcd has 3913).
+// Decompresses a binary_compressed body (its compressed and uncompressed sizes, 4 bytes each,
+// then the LZF data) and sets the fields' offsets to their blocks'.
+std::string DecompressBlocks(const std::string& path, std::string_view body, uint64_t count,
+                             uint64_t point_bytes, bool swap, std::vector<Field>* fields) {
+  if (body.size() < 8) {
+    Fail(path, "truncated: binary_compressed data needs 8 bytes of sizes, " +
+                   std::to_string(body.size()) + " present");
+  }
+  const auto size_at = [&](size_t at) {
+    return static_cast<uint64_t>(Decode(body.data() + at, {'u', 4}, swap));
+  };
+  const uint64_t compressed_size = size_at(0), uncompressed_size = size_at(4);
+  if (compressed_size > body.size() - 8) {
+    Fail(path, "compressed size " + std::to_string(compressed_size) + " is larger than the " +
+                   std::to_string(body.size() - 8) + " bytes present after the sizes");
+  }
+  if (count > uncompressed_size / point_bytes || uncompressed_size != count * point_bytes) {
+    Fail(path, "uncompressed size " + std::to_string(uncompressed_size) + " does not match " +
+                   Bytes(count, point_bytes));
+  }
+  std::string decompressed =
+      LzfDecompress(path, body.substr(8, compressed_size), uncompressed_size);
+  // Structure of arrays: the block of field f holds all points' values of f.
+  uint64_t block = 0;
+  for (Field& field : *fields) {
+    field.offset = block;
+    block += count * field.type.size * field.count;
+  }
+  return decompressed;
+}
+
+// Reads a binary or binary_compressed body. PCL writes binary data in the host's order,
+// little-endian on every machine it supports. Bytes after the data are ignored as PCL does: its
+// files carry them (milk.pcd has 3913).
+void ReadBinary(const std::string& path, std::string_view body, const std::string& encoding,
+                uint64_t count, uint64_t point_bytes, const Wanted& wanted,
+                std::vector<Field>* fields, Surface* out) {
   const bool swap = HostIsBigEndian();
   std::string decompressed;
   std::string_view values = body;
   if (encoding == "binary_compressed") {
-    if (body.size() < 8) {
-      Fail(path, "truncated: binary_compressed data needs 8 bytes of sizes, " +
-                     std::to_string(body.size()) + " present");
-    }
-    const auto size_at = [&](size_t at) {
-      return static_cast<uint64_t>(Decode(body.data() + at, {'u', 4}, swap));
-    };
-    const uint64_t compressed_size = size_at(0), uncompressed_size = size_at(4);
-    if (compressed_size > body.size() - 8) {
-      Fail(path, "compressed size " + std::to_string(compressed_size) + " is larger than the " +
-                     std::to_string(body.size() - 8) + " bytes present after the sizes");
-    }
-    if (count > uncompressed_size / point_bytes || uncompressed_size != count * point_bytes) {
-      Fail(path, "uncompressed size " + std::to_string(uncompressed_size) + " does not match " +
-                     Bytes(count, point_bytes));
-    }
-    decompressed = LzfDecompress(path, body.substr(8, compressed_size), uncompressed_size);
+    decompressed = DecompressBlocks(path, body, count, point_bytes, swap, fields);
     values = decompressed;
-    // Structure of arrays: the block of field f holds all points' values of f.
-    uint64_t block = 0;
-    for (Field& field : fields) {
-      field.offset = block;
-      block += count * field.type.size * field.count;
-    }
   } else if (count > body.size() / point_bytes) {
     Fail(path, "binary data has " + std::to_string(body.size()) + " bytes, expected " +
                    Bytes(count, point_bytes));
   }
-  allocate(static_cast<Eigen::Index>(count));
-  for (int c = 0; c < columns; ++c) {
-    const Field& field = *wanted[c];
+  Allocate(static_cast<Eigen::Index>(count), wanted.has_normals, out);
+  for (int c = 0; c < wanted.columns; ++c) {
+    const Field& field = *wanted.field[c];
     const uint64_t stride = encoding == "binary" ? point_bytes : field.type.size;
     const char* first = values.data() + field.offset;
     for (uint64_t i = 0; i < count; ++i) {
-      store(c, static_cast<Eigen::Index>(i), Decode(first + i * stride, field.type, swap));
+      Store(c, static_cast<Eigen::Index>(i), Decode(first + i * stride, field.type, swap), out);
     }
+  }
+}
+
+}  // namespace
+
+Surface ReadPcd(const std::string& path, std::string_view data) {
+  const Header header = SplitHeader(path, data, "DATA", "no DATA line ending the header");
+  const PcdHeader pcd = ParseHeaderLines(path, header);
+  std::vector<Field> fields = ParseFields(path, pcd.names, pcd.sizes, pcd.types, pcd.counts);
+  if (pcd.encoding != "ascii" && pcd.encoding != "binary" && pcd.encoding != "binary_compressed") {
+    Fail(path, "unknown DATA encoding " + Quote(pcd.encoding) +
+                   " (expected ascii, binary or binary_compressed)");
+  }
+  Surface out;
+  out.viewpoint = pcd.viewpoint;
+  out.viewpoint_is_default = pcd.viewpoint_is_default;
+  const uint64_t count = CountPoints(path, pcd.width, pcd.height, pcd.points, &out);
+  const Layout layout = LayOutFields(&fields);
+  const Wanted wanted = FindWantedFields(path, fields);
+
+  const std::string_view body = data.substr(header.body);
+  if (pcd.encoding == "ascii") {
+    ReadAscii(path, body, header.lines.size(), count, layout.row_values, wanted, &out);
+  } else {
+    ReadBinary(path, body, pcd.encoding, count, layout.point_bytes, wanted, &fields, &out);
   }
   return out;
 }
