@@ -16,6 +16,7 @@
 #include "bench/figures.h"
 #include "bench/wall_thickness.h"
 #include "cli/arguments.h"
+#include "cli/option_table.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
 #include "fcgrasp/exact_checker.h"
@@ -30,7 +31,6 @@
 namespace fcgrasp::bench {
 namespace {
 
-using cli::ArgCursor;
 using cli::UsageError;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
@@ -240,29 +240,25 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
   std::uint64_t seed = 1;
   int normal_k = frontend::PipelineOptions{}.normal_neighbours;
   try {
-    ArgCursor cursor(args, 1);
-    while (cursor.Next()) {
-      const std::string& arg = cursor.arg();
-      if (cursor.IsHelp()) {
-        out << "usage: fcgrasp bench frontend [--data DIR] [--json FILE] [--quick] [--seed S]\n"
-               "                              [--normal-k K]\n"
-               "Normal accuracy, grasp robustness and end-to-end speed of the PCL front end\n"
-               "over the shared data set (default ../shared/data).\n";
-        return 0;
-      } else if (arg == "--data") {
-        data = cursor.Value();
-      } else if (arg == "--json") {
-        json_path = cursor.Value();
-      } else if (arg == "--quick") {
-        quick = true;
-      } else if (arg == "--seed") {
-        seed = cursor.Number<std::uint64_t>();
-      } else if (arg == "--normal-k") {
-        normal_k = cursor.Number<int>();
-        cli::Require(normal_k >= 3, arg, ">= 3", normal_k);
-      } else {
-        throw UsageError("unknown option '" + arg + "'");
-      }
+    cli::OptionTable t(
+        "usage: fcgrasp bench frontend [options]",
+        "Normal accuracy, grasp robustness and end-to-end speed of the PCL front end\n"
+        "over the shared data set (default ../shared/data).",
+        "");
+    t.Group("options");
+    t.Value("--data", "DIR", "the shared data set: ycb/, scans/, meshes/ (default ../shared/data)",
+            [&data](const std::string& v) { data = v; });
+    t.Value("--json", "FILE", "the figures as JSON", [&json_path](const std::string& v) {
+      json_path = v;
+    });
+    t.Flag("--quick", "three meshes, fewer samples (seconds, for tests); figures are then rough",
+           [&quick] { quick = true; });
+    t.Number("--seed", "S", "seed of the samples and the planner (default 1)", &seed);
+    t.Number("--normal-k", "K", "neighbours for normal estimation (default 100)", &normal_k,
+             cli::Range<int>{[](int k) { return k >= 3; }, ">= 3"});
+    if (!t.Parse(std::vector<std::string>(args.begin() + 1, args.end()))) {
+      out << t.Usage();
+      return 0;
     }
     if (!json_path.empty()) cli::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {

@@ -15,6 +15,7 @@
 #include "bench/depth_camera.h"
 #include "bench/figures.h"
 #include "cli/arguments.h"
+#include "cli/option_table.h"
 #include "cli/output_file.h"
 #include "fcgrasp/exact_checker.h"
 #include "fcgrasp/frontend/cloud_pipeline.h"
@@ -228,41 +229,35 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
   std::uint64_t seed = SynthesisOptions{}.seed;
   bool quick = false, verbose = false;
   try {
-    cli::ArgCursor cursor(args, 1);
-    while (cursor.Next()) {
-      const std::string& arg = cursor.arg();
-      if (cursor.IsHelp()) {
-        out << "usage: fcgrasp bench hand [--data DIR] [--hand URDF] [--seconds S] [--quick]\n"
-               "                          [--json FILE] [--only NAME] [--verbose] [--seed N]\n"
-               "The reference hand (default data/hands/allegro_left.urdf) on the YCB meshes of\n"
-               "DIR/ycb, free-floating and on a table, S seconds per object (default 1), one\n"
-               "thread; each placed grasp checked apart from the search (forward kinematics,\n"
-               "limits, exact force closure, collisions with the mesh's vertices; the pre-grasp's\n"
-               "tips 2 cm back, its limits and collisions).\n"
-               "  --only NAME   only the meshes whose names hold NAME\n"
-               "  --verbose     under each object's row, what the search tried and missed\n"
-               "  --seed N      the planner's seed (default 1; the views are the same)\n";
-        return 0;
-      } else if (arg == "--data") {
-        data = cursor.Value();
-      } else if (arg == "--hand") {
-        hand_path = cursor.Value();
-      } else if (arg == "--seconds") {
-        seconds = cursor.Number<double>();
-        cli::Require(seconds > 0 && std::isfinite(seconds), arg, "finite and > 0", seconds);
-      } else if (arg == "--quick") {
-        quick = true;
-      } else if (arg == "--only") {
-        only = cursor.Value();
-      } else if (arg == "--verbose") {
-        verbose = true;
-      } else if (arg == "--seed") {
-        seed = cursor.Number<std::uint64_t>();
-      } else if (arg == "--json") {
-        json_path = cursor.Value();
-      } else {
-        throw UsageError("unknown option '" + arg + "'");
-      }
+    cli::OptionTable t(
+        "usage: fcgrasp bench hand [options]",
+        "The reference hand (default data/hands/allegro_left.urdf) on the YCB meshes of\n"
+        "DIR/ycb, free-floating and on a table, S seconds per object (default 1), one\n"
+        "thread; each placed grasp checked apart from the search (forward kinematics,\n"
+        "limits, exact force closure, collisions with the mesh's vertices; the pre-grasp's\n"
+        "tips 2 cm back, its limits and collisions).",
+        "");
+    t.Group("options");
+    t.Value("--data", "DIR", "the shared data set (default ../shared/data)",
+            [&data](const std::string& v) { data = v; });
+    t.Value("--hand", "URDF", "the hand (default data/hands/allegro_left.urdf)",
+            [&hand_path](const std::string& v) { hand_path = v; });
+    t.Number("--seconds", "S", "the search's time per object (default 1)", &seconds,
+             cli::Range<double>{[](double s) { return s > 0 && std::isfinite(s); },
+                                "finite and > 0"});
+    t.Flag("--quick", "fewer objects (seconds, for tests); figures are then rough",
+           [&quick] { quick = true; });
+    t.Value("--json", "FILE", "the figures as JSON", [&json_path](const std::string& v) {
+      json_path = v;
+    });
+    t.Value("--only", "NAME", "only the meshes whose names hold NAME",
+            [&only](const std::string& v) { only = v; });
+    t.Flag("--verbose", "under each object's row, what the search tried and missed",
+           [&verbose] { verbose = true; });
+    t.Number("--seed", "N", "the planner's seed (default 1; the views are the same)", &seed);
+    if (!t.Parse(std::vector<std::string>(args.begin() + 1, args.end()))) {
+      out << t.Usage();
+      return 0;
     }
     if (!json_path.empty()) cli::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {

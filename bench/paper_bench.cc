@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cli/arguments.h"
+#include "cli/option_table.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
 #include "fcgrasp/builtin_objects.h"
@@ -29,7 +30,6 @@
 namespace fcgrasp::bench {
 namespace {
 
-using cli::ArgCursor;
 using cli::UsageError;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
@@ -354,15 +354,40 @@ bool Plot(const std::filesystem::path& dir, const std::string& name, const std::
 
 }  // namespace
 
+namespace {
+
+// The paper bench's options, acting on these.
+cli::OptionTable PaperTable(std::filesystem::path* dir, std::string* json_path, bool* quick,
+                            std::uint64_t* seed, int* threads) {
+  cli::OptionTable t(
+      "usage: fcgrasp bench paper [options]",
+      "Reproduces the paper's Tables I-III and Figures 3-4 on the 762-point sphere (mu 0.5,\n"
+      "m 3), ours and the classic qhull method in the same run, and measures the speed\n"
+      "targets. Writes CSV, PNG plots and report.md to DIR (default bench_paper).\n"
+      "The other benches: fcgrasp bench frontend|singleview|hand --help.",
+      "");
+  t.Group("options");
+  t.Value("--out", "DIR", "where report.md, table1-3.csv and the figures go (default bench_paper)",
+          [dir](const std::string& v) { *dir = v; });
+  t.Value("--json", "FILE", "headline figures as JSON",
+          [json_path](const std::string& v) { *json_path = v; });
+  t.Flag("--quick", "small sample sizes (seconds, for tests); figures are then rough",
+         [quick] { *quick = true; });
+  t.Number("--seed", "S", "seed of every random draw (default 1)", seed);
+  t.Number("--threads", "N", "threads for the speed-up measurement (default: all cores)", threads,
+           cli::Range<int>{[](int n) { return n >= 0; }, ">= 0"});
+  return t;
+}
+
+}  // namespace
+
 std::string BenchUsage() {
-  return "usage: fcgrasp bench paper [--out DIR] [--json FILE] [--quick] [--seed S] [--threads N]\n"
-         "Reproduces the paper's Tables I-III and Figures 3-4 on the 762-point sphere (mu 0.5,\n"
-         "m 3), ours and the classic qhull method in the same run, and measures the speed\n"
-         "targets. Writes CSV, PNG plots and report.md to DIR (default bench_paper).\n"
-         "  --json FILE   headline figures as JSON\n"
-         "  --quick       small sample sizes (seconds, for tests); figures are then rough\n"
-         "  --seed S      seed of every random draw (default 1)\n"
-         "  --threads N   threads for the speed-up measurement (default: all cores)\n";
+  std::filesystem::path dir;
+  std::string json_path;
+  bool quick = false;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  return PaperTable(&dir, &json_path, &quick, &seed, &threads).Usage();
 }
 
 int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -378,26 +403,10 @@ int RunBenchPaper(const std::vector<std::string>& args, std::ostream& out, std::
     else if (!args.empty() && args[0] != "--help" && args[0] != "-h")
       throw UsageError("unknown benchmark '" + args[0] +
                        "' (known: paper, frontend, singleview, hand)");
-    ArgCursor cursor(args, a);
-    while (cursor.Next()) {
-      const std::string& arg = cursor.arg();
-      if (cursor.IsHelp()) {
-        out << BenchUsage();
-        return 0;
-      } else if (arg == "--out") {
-        dir = cursor.Value();
-      } else if (arg == "--json") {
-        json_path = cursor.Value();
-      } else if (arg == "--quick") {
-        quick = true;
-      } else if (arg == "--seed") {
-        seed = cursor.Number<std::uint64_t>();
-      } else if (arg == "--threads") {
-        threads = cursor.Number<int>();
-        if (threads < 0) throw UsageError("--threads must be >= 0, got " + std::to_string(threads));
-      } else {
-        throw UsageError("unknown option '" + arg + "'");
-      }
+    if (!PaperTable(&dir, &json_path, &quick, &seed, &threads)
+             .Parse(std::vector<std::string>(args.begin() + a, args.end()))) {
+      out << BenchUsage();
+      return 0;
     }
     if (args.empty()) throw UsageError("which benchmark? (known: paper, frontend, singleview, hand)");
     std::filesystem::create_directories(dir);

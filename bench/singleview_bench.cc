@@ -22,6 +22,7 @@
 #include "bench/primitive_meshes.h"
 #include "bench/wall_thickness.h"
 #include "cli/arguments.h"
+#include "cli/option_table.h"
 #include "cli/json.h"
 #include "cli/output_file.h"
 #include "fcgrasp/exact_checker.h"
@@ -34,7 +35,6 @@
 namespace fcgrasp::bench {
 namespace {
 
-using cli::ArgCursor;
 using cli::UsageError;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
@@ -393,50 +393,42 @@ int RunBenchSingleView(const std::vector<std::string>& args, std::ostream& out, 
   so.grasps = 10;
   so.time_limit_s = 5;
   try {
-    ArgCursor cursor(args, 1);
-    while (cursor.Next()) {
-      const std::string& arg = cursor.arg();
-      if (cursor.IsHelp()) {
-        out << "usage: fcgrasp bench singleview [--data DIR] [--json FILE] [--quick] [--seed S]\n"
-               "                                [--grasps K] [--max-predicted K]\n"
-               "                                [--verbose] [--save-views DIR] [--only NAME]\n"
-               "                                [--table-clearance D] [--time-limit S]\n"
-               "Single depth views of the YCB meshes on a table (640 x 480, 1 mm noise, CGAL's\n"
-               "AABB tree), planned with --remove-plane --cluster largest (completed by default), each\n"
-               "grasp judged on the true mesh; the mug scan and milk.pcd from file to grasps.\n"
-               "--time-limit: seconds per view from its depth image (default 5, the target's\n"
-               "maximum); a larger one lets a slow build's views end as the seed decides.\n";
-        return 0;
-      } else if (arg == "--data") {
-        data = cursor.Value();
-      } else if (arg == "--json") {
-        json_path = cursor.Value();
-      } else if (arg == "--quick") {
-        quick = true;
-      } else if (arg == "--verbose") {
-        verbose = true;
-      } else if (arg == "--table-clearance") {
-        g_table_clearance = cursor.Number<double>();
-        cli::Require(g_table_clearance >= 0, arg, ">= 0", g_table_clearance);
-      } else if (arg == "--time-limit") {
-        so.time_limit_s = cursor.Number<double>();
-        cli::Require(so.time_limit_s > 0, arg, "> 0 seconds", so.time_limit_s);
-      } else if (arg == "--only") {
-        only = cursor.Value();
-      } else if (arg == "--save-views") {
-        save_views = cursor.Value();
-      } else if (arg == "--seed") {
-        seed = cursor.Number<std::uint64_t>();
-      } else if (arg == "--grasps") {
-        so.grasps = cursor.Number<int>();
-        cli::Require(so.grasps >= 1, arg, ">= 1", so.grasps);
-      } else if (arg == "--max-predicted") {
-        so.max_predicted = cursor.Number<int>();
-        cli::Require(so.max_predicted <= so.fingers, arg, "at most the fingers, or -1",
-                     so.max_predicted);
-      } else {
-        throw UsageError("unknown option '" + arg + "'");
-      }
+    cli::OptionTable t(
+        "usage: fcgrasp bench singleview [options]",
+        "Single depth views of the YCB meshes on a table (640 x 480, 1 mm noise, CGAL's\n"
+        "AABB tree), planned with --remove-plane --cluster largest (completed by default),\n"
+        "each grasp judged on the true mesh; the mug scan and milk.pcd from file to grasps.",
+        "");
+    t.Group("options");
+    t.Value("--data", "DIR", "the shared data set (default ../shared/data)",
+            [&data](const std::string& v) { data = v; });
+    t.Value("--json", "FILE", "the figures as JSON", [&json_path](const std::string& v) {
+      json_path = v;
+    });
+    t.Flag("--quick", "fewer objects and views (seconds, for tests); figures are then rough",
+           [&quick] { quick = true; });
+    t.Number("--seed", "S", "seed of the views' noise and the planner (default 1)", &seed);
+    t.Number("--grasps", "K", "grasps per view (default 10)", &so.grasps,
+             cli::Range<int>{[](int k) { return k >= 1; }, ">= 1"});
+    t.Number("--max-predicted", "K",
+             "at most K contacts of a grasp on predicted points, -1 = any (default 2)",
+             &so.max_predicted,
+             cli::Range<int>{[&so](int k) { return k <= so.fingers; }, "at most the fingers, or -1"});
+    t.Flag("--verbose", "under each object's row, what each view's completion said",
+           [&verbose] { verbose = true; });
+    t.Value("--save-views", "DIR", "write each view as a PCD file into DIR",
+            [&save_views](const std::string& v) { save_views = v; });
+    t.Value("--only", "NAME", "only the meshes whose names hold NAME",
+            [&only](const std::string& v) { only = v; });
+    t.Number("--table-clearance", "D", "the planner's --table-clearance (default 0.01)",
+             &g_table_clearance, cli::Range<double>{[](double d) { return d >= 0; }, ">= 0"});
+    t.Number("--time-limit", "S",
+             "seconds per view from its depth image (default 5, the target's maximum); a "
+             "larger one lets a slow build's views end as the seed decides",
+             &so.time_limit_s, cli::Range<double>{[](double s) { return s > 0; }, "> 0 seconds"});
+    if (!t.Parse(std::vector<std::string>(args.begin() + 1, args.end()))) {
+      out << t.Usage();
+      return 0;
     }
     if (!json_path.empty()) cli::RequireWritable("--json", json_path);
   } catch (const UsageError& e) {

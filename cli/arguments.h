@@ -1,6 +1,7 @@
 #pragma once
 
-// Command-line arguments: walking them, reading numbers, and the usage errors they raise.
+// Command-line arguments: reading numbers, the usage errors they raise, and numbers as messages
+// show them. The options themselves are declared in option_table.h.
 
 #include <Eigen/Core>
 #include <charconv>
@@ -63,34 +64,5 @@ void Require(bool ok, const std::string& flag, const std::string& what, T value)
   s << flag << " must be " << what << ", got " << value;
   throw UsageError(s.str());
 }
-
-/// Walks a verb's arguments: `while (cursor.Next())`, then `cursor.arg()`, and for options that
-/// take a value `cursor.Value()` or `cursor.Number<T>()` (UsageErrors name the flag).
-class ArgCursor {
- public:
-  explicit ArgCursor(const std::vector<std::string>& args, size_t first = 0)
-      : args_(args), next_(first) {}
-  bool Next() {
-    if (next_ >= args_.size()) return false;
-    current_ = next_++;
-    return true;
-  }
-  const std::string& arg() const { return args_[current_]; }
-  bool IsHelp() const { return arg() == "--help" || arg() == "-h"; }
-  const std::string& Value() {
-    if (next_ >= args_.size()) throw UsageError(arg() + " needs a value");
-    return args_[next_++];
-  }
-  template <typename T>
-  T Number() {
-    const std::string& flag = arg();
-    return ParseNumber<T>(flag, Value());
-  }
-
- private:
-  const std::vector<std::string>& args_;
-  size_t next_;
-  size_t current_ = 0;
-};
 
 }  // namespace fcgrasp::cli

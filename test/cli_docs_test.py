@@ -2,9 +2,10 @@
 """The option lists of `fcgrasp VERB --help` and of docs/cli.md agree: every option the tool
 accepts is documented, and the manual documents no option the tool lacks.
   cli_docs_test.py FCGRASP SOURCE_DIR
-For plan and check, the manual's options are the first column of its tables under the verb's
-section and the tool's are the lines of --help that start with an option; for the benches, the
-row of docs/cli.md's bench table and the options in brackets on the usage line."""
+The tool's options are the lines of --help that start with one (each verb's --help lists its
+options' declarations, cli/option_table.h). The manual's are, for plan and check, the first
+column of its tables under the verb's section; for the benches, their row of docs/cli.md's bench
+table."""
 import re
 import subprocess
 import sys
@@ -31,6 +32,12 @@ def help_text(tool, verb):
     return done.stdout + done.stderr
 
 
+def listed_options(text):
+    """The options of --help: its lines that start with one after two spaces ("  --mu X ...",
+    "  -h,--help"); a description's wrapped lines are indented further."""
+    return set(re.findall(r"^  (?:-[a-z],)?(" + OPTION + ")", text, re.M))
+
+
 def compare(verb, tool_options, doc_options, failures):
     missing = sorted(tool_options - doc_options)
     extra = sorted(doc_options - tool_options)
@@ -50,19 +57,14 @@ def main():
     for verb in ("plan", "check"):
         rows = [l for l in section(doc, f"## `fcgrasp {verb}`") if l.startswith("| `")]
         doc_options = {o for row in rows for o in re.findall(OPTION, row.split("|")[1])}
-        listed = re.findall(r"^\s+(" + OPTION + ")", help_text(tool, verb), re.M)
-        usage = re.findall(r"\[(" + OPTION + ")", help_text(tool, verb))
-        compare(verb, set(listed) | set(usage) | {"--help"}, doc_options, failures)
+        compare(verb, listed_options(help_text(tool, verb)), doc_options, failures)
     for bench in ("paper", "frontend", "singleview", "hand"):
         row = [l for l in section(doc, "## `fcgrasp bench`") if l.startswith(f"| `fcgrasp bench {bench}`")]
         if len(row) != 1:
             failures.append(f"docs/cli.md: no row for fcgrasp bench {bench} in its bench table")
             continue
         doc_options = set(re.findall(OPTION, row[0].split("|")[2]))
-        text = help_text(tool, f"bench {bench}")
-        usage = text.split("\n\n")[0] if bench != "paper" else text
-        tool_options = set(re.findall(r"\[(" + OPTION + ")", usage))
-        tool_options |= set(re.findall(r"^\s+(" + OPTION + ")", text, re.M))
+        tool_options = listed_options(help_text(tool, f"bench {bench}"))
         compare(f"bench {bench}", tool_options - {"--help"}, doc_options, failures)
     for failure in failures:
         print(failure)
