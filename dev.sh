@@ -55,12 +55,12 @@ packages=(cmake g++ ninja-build libeigen3-dev libgtest-dev libgmock-dev python3-
   liburdfdom-dev liborocos-kdl-dev libfcl-dev
   # The API reference (Doxyfile): ./dev.sh docs and the api_reference test.
   doxygen)
-# What the demo runs, the tool and its point-cloud plugin, needs only these (and only those
-# targets are built for it): a fresh machine's demo took 9 min 21 s with every package above and
-# every target, the tests' included. ./dev.sh test and build install and build the rest.
+# What the demo runs, the tool and its point-cloud plugin without the hand library and the
+# benchmarks, needs only these (and only those targets are built for it): a fresh machine's demo
+# took 9 min 21 s with every package above and every target, the tests' included. ./dev.sh test
+# and build install and build the rest.
 demo_packages=(cmake g++ ninja-build libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
-  libqhull-dev libpcl-dev nlohmann-json3-dev libcli11-dev libhwy-dev liburdfdom-dev liborocos-kdl-dev
-  libfcl-dev ccache)
+  libqhull-dev libpcl-dev nlohmann-json3-dev libcli11-dev libhwy-dev ccache)
 case "$what" in
   demo) packages=("${demo_packages[@]}") ;;
   docs) packages=(doxygen python3) ;;
@@ -118,8 +118,9 @@ werror=OFF
 # Debian's ROS Python is /usr/bin/python3 (a pyenv python3 on PATH lacks its modules); ROS logs
 # and caches go into the build tree.
 export ROS_HOME="$PWD/$build/ros_home"
-# The demo configures without the tests (their GoogleTest is not installed for it) and builds
-# the tool alone, which brings its plugin; the other verbs configure and build everything.
+# The demo configures without the tests (their GoogleTest is not installed for it), the hand
+# library and the benchmarks, and builds the tool alone, which brings its plugin; the other verbs
+# configure and build everything.
 tests=ON
 targets=()
 if [ "$what" = demo ]; then
@@ -127,7 +128,8 @@ if [ "$what" = demo ]; then
   targets=(--target fcgrasp)
 fi
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFCGRASP_WERROR="$werror" \
-  -DFCGRASP_BUILD_TESTS="$tests" "${launcher[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DFCGRASP_BUILD_TESTS="$tests" -DFCGRASP_BUILD_HAND="$tests" -DFCGRASP_BUILD_BENCH="$tests" \
+  "${launcher[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 stage configure
 cmake --build "$build" -j2 "${targets[@]}"

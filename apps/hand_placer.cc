@@ -1,5 +1,5 @@
 // The tool's hand (hand_placer.h) over fcgrasp::hand, in the plugin; a build without the hand
-// library (a catkin workspace's) says so.
+// library (FCGRASP_BUILD_HAND=OFF, as ./dev.sh demo configures) says so.
 #include "apps/hand_placer.h"
 
 #include <algorithm>
@@ -85,9 +85,7 @@ std::unique_ptr<HandPlacer> LoadHandPlacer(const std::string& path,
 }
 #else
 std::unique_ptr<HandPlacer> LoadHandPlacer(const std::string&, const std::vector<std::string>&) {
-  throw std::runtime_error(
-      "this build of fcgrasp has no hand library (hand/ is built with the project's own "
-      "build, ./dev.sh build, not in a catkin workspace)");
+  throw std::runtime_error(kNoHandLibrary);
 }
 #endif
 

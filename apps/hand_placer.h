@@ -78,6 +78,11 @@ class HandPlacer {
                             double clearance) const = 0;
 };
 
+/// What a build without the hand library (FCGRASP_BUILD_HAND=OFF) says to `plan --hand`.
+inline constexpr const char* kNoHandLibrary =
+    "this build of fcgrasp has no hand library (configured with -DFCGRASP_BUILD_HAND=OFF, as "
+    "./dev.sh demo does; ./dev.sh build builds it)";
+
 /// The hand of the URDF at `path`, with these tip links (empty: its leaf links). Throws
 /// std::invalid_argument with the file and the reason when it cannot be read or is no hand
 /// (hand_model.h), and std::runtime_error when this build has no hand library.

@@ -7,7 +7,9 @@
 #include "apps/check_command.h"
 #include "apps/pipeline.h"
 #include "apps/plan_command.h"
+#ifdef FCGRASP_WITH_BENCH
 #include "bench/paper_bench.h"
+#endif
 #include "fcgrasp/process_memory.h"
 
 namespace {
@@ -52,7 +54,12 @@ int main(int argc, char** argv) {
       if (!args.empty() && args[0] == "hand") {
         return fcgrasp::apps::Pipeline().run_bench_hand(args, std::cout, std::cerr);
       }
+#ifdef FCGRASP_WITH_BENCH
       return fcgrasp::bench::RunBenchPaper(args, std::cout, std::cerr);
+#else
+      std::cerr << fcgrasp::apps::kNoBenchmarks;
+      return 2;
+#endif
     }
   } catch (const std::exception& e) {
     // Bad input is reported by the verbs themselves; this is for what no check foresaw.

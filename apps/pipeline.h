@@ -34,6 +34,11 @@ struct PipelineFunctions {
                                            const std::vector<std::string>& tips);
 };
 
+/// What `fcgrasp bench` says in a build without the benchmarks (FCGRASP_BUILD_BENCH=OFF).
+inline constexpr const char* kNoBenchmarks =
+    "fcgrasp bench: this build of fcgrasp has no benchmarks (configured with "
+    "-DFCGRASP_BUILD_BENCH=OFF, as ./dev.sh demo does; ./dev.sh build builds them)\n";
+
 /// The functions, from the plugin or linked in, whichever this program was built with. Throws
 /// std::runtime_error naming the plugin's path and the loader's reason when it cannot be
 /// loaded.

@@ -130,6 +130,15 @@ if(NOT FCGRASP_SANITIZE AND FCGRASP_PYTHON)
   set_tests_properties(doc_examples_test PROPERTIES TIMEOUT 600)
 endif()
 
+# ./dev.sh demo's configuration (no tests, hand library or benchmarks) builds only what the demo
+# runs, and the code that depends on those options compiles there. The normal build only.
+if(NOT FCGRASP_SANITIZE)
+  add_test(NAME demo_build_test
+    COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/demo_build_test.py
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/demo_build ${CMAKE_CXX_COMPILER})
+  set_tests_properties(demo_build_test PROPERTIES LABELS slow)
+endif()
+
 # No two top-level folders include each other's headers (apps/ and bench/ once did).
 add_test(NAME layering_test
   COMMAND ${FCGRASP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py ${PROJECT_SOURCE_DIR})

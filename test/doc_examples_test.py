@@ -5,10 +5,11 @@ code block (from the repository root, `build/bin/fcgrasp` for `fcgrasp`), each P
   doc_examples_test.py BUILD_DIR SOURCE_DIR CXX
 A command line exits 0, or exits 1 or 2 with the line its block shows (the documented refusal or
 error, word for word); a usage synopsis (a line with placeholders such as FILE or [--mu X]) is
-not a command. Not run, and listed as such:
-the full benchmarks (minutes each; `figures_quick` runs them in their quick mode), commands on
-../shared/data when it is absent, and docs/figures.md and docs/measurements.md, whose blocks are
-recorded outputs."""
+not a command. A whole benchmark (`fcgrasp bench NAME` over all its objects: 1-5 minutes each,
+which `./dev.sh bench` runs) runs as written with `--quick` added, its sizes cut to seconds: its
+options, data and output files are the page's; one limited by `--only` runs as written. Not run,
+and listed as such: commands on ../shared/data when it is absent, and docs/figures.md and
+docs/measurements.md, whose blocks are recorded outputs."""
 import os
 import re
 import shutil
@@ -62,7 +63,7 @@ def main():
     shared = os.path.isdir(os.path.join(source, "..", "shared", "data"))
     env = dict(os.environ, PYTHONPATH=os.path.join(build, "python"))
     tool = os.path.join(build, "bin", "fcgrasp")
-    failures, ran, skipped = [], {"command": 0, "python": 0, "cpp": 0}, []
+    failures, ran, skipped, quickened = [], {"command": 0, "python": 0, "cpp": 0}, [], []
     scratch = tempfile.mkdtemp(prefix="fcgrasp_doc_")
     for page in pages:
         name = os.path.relpath(page, source)
@@ -103,15 +104,17 @@ def main():
                         continue
                     # `; echo "exit $?"` shows the status on the page: the test checks it itself.
                     command = re.sub(r";\s*echo\s+\"?exit \$\?\"?\s*$", "", command)
-                    if " bench " in command and "--quick" not in command and "--help" not in command:
-                        skipped.append(f"{where}: {command} (a full benchmark)")
-                        continue
+                    whole_bench = (" bench " in command and
+                                   not re.search(r"--(quick|help|only)\b", command))
                     if "shared/data" in command and not shared:
                         skipped.append(f"{where}: {command} (needs ../shared/data)")
                         continue
                     # Output files the page names under build/ go to the scratch folder instead.
                     argv = command.replace("build/bin/fcgrasp", tool, 1)
                     argv = re.sub(r"(?<=\s)build/(?!bin/)", scratch + "/", argv)
+                    if whole_bench:
+                        argv += " --quick"
+                        quickened.append(f"{where}: {command}")
                     done = subprocess.run(argv, shell=True, cwd=source, env=env,
                                           capture_output=True, text=True, timeout=300)
                     ran["command"] += 1
@@ -126,6 +129,9 @@ def main():
           f"{ran['cpp']} C++ blocks run; {len(skipped)} not run:")
     for s in skipped:
         print(f"  not run: {s}")
+    print(f"{len(quickened)} whole benchmarks ran with --quick added:")
+    for q in quickened:
+        print(f"  with --quick: {q}")
     for f in failures:
         print(f"FAILED {f}")
     sys.exit(1 if failures else 0)

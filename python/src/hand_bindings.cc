@@ -142,8 +142,8 @@ SynthesisResult PlanWithHand(const py::object& hand_object, const ObjectModel& o
   (void)table;
   (void)obstacles;
   (void)arrays;
-  throw std::runtime_error("this build of fcgrasp has no hand library (hand/ is built with the "
-                           "project's own build, not in a catkin workspace)");
+  throw std::runtime_error("this build of fcgrasp has no hand library (configured with "
+                           "-DFCGRASP_BUILD_HAND=OFF)");
 #endif
 }
 
@@ -203,8 +203,8 @@ not a leaf, a continuous or mimic joint, fewer than 4 fingers).)doc")
       });
 #else
   m.def("Hand", [](const py::args&, const py::kwargs&) {
-    throw std::runtime_error("this build of fcgrasp has no hand library (hand/ is built with the "
-                             "project's own build, not in a catkin workspace)");
+    throw std::runtime_error("this build of fcgrasp has no hand library (configured with "
+                             "-DFCGRASP_BUILD_HAND=OFF)");
   });
 #endif
 }
