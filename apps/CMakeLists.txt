@@ -26,6 +26,7 @@ set(FCGRASP_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/fcgrasp)
 add_library(fcgrasp_pipeline MODULE pipeline_plugin_entry.cc pipeline_linked.cc hand_placer.cc)
 set_target_properties(fcgrasp_pipeline PROPERTIES
   PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FCGRASP_PLUGIN_DIR})
+target_include_directories(fcgrasp_pipeline PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fcgrasp_pipeline PRIVATE fcgrasp::pcl fcgrasp::core)
 fcgrasp_warnings(fcgrasp_pipeline)
 install(TARGETS fcgrasp_pipeline LIBRARY DESTINATION ${FCGRASP_PLUGIN_DIR})

@@ -3,10 +3,10 @@
   demo_build_test.py SOURCE_DIR SCRATCH_DIR CXX_COMPILER
 It configures SOURCE_DIR in SCRATCH_DIR as dev.sh's demo does (no tests, no hand library, no
 benchmarks), then checks that the target `fcgrasp` compiles no file of hand/, bench/, ros/,
-python/ or test/, and that the files whose code depends on those options (the tool's main, the
-linked pipeline, the hand placer) compile in that configuration (syntax only: a full build of the
-demo's 55 files takes minutes on a cold CI machine; every other file compiles the same as in the
-normal build)."""
+python/ or test/, and that the tool's own files (apps/: its main, the plugin's entry, the linked pipeline, the hand
+placer, whose code depends on those options) compile in that configuration, in every target that
+compiles them (syntax only: a full build of the demo's 50 files takes minutes on a cold CI
+machine; every other file compiles the same as in the normal build)."""
 import json
 import os
 import re
@@ -51,15 +51,23 @@ def main():
             sys.exit(f"demo_build_test: the demo's build does not compile {needed}")
     with open(os.path.join(scratch, "compile_commands.json")) as f:
         entries = json.load(f)
-    for rel in OPTION_DEPENDENT:
-        entry = next(e for e in entries if os.path.relpath(e["file"], source) == rel)
+    # Every target's compilation of the tool's own files (the plugin compiles some of them too).
+    checked = 0
+    for entry in entries:
+        rel = os.path.relpath(entry["file"], source)
+        if not rel.startswith("apps/"):
+            continue
         args = shlex.split(entry["command"])
         out = args.index("-o")
         del args[out:out + 2]
         if args[0].endswith("ccache"):
             del args[0]
         run(args + ["-fsyntax-only"], cwd=entry["directory"])
-        print(f"demo_build_test: {rel} compiles without the hand and the benchmarks")
+        checked += 1
+    print(f"demo_build_test: the {checked} compilations of apps/ files compile without the hand "
+          "and the benchmarks")
+    if checked < len(OPTION_DEPENDENT):
+        sys.exit(f"demo_build_test: only {checked} compilations of apps/ files")
 
 
 if __name__ == "__main__":
