@@ -106,7 +106,10 @@ def main():
                     command = re.sub(r";\s*echo\s+\"?exit \$\?\"?\s*$", "", command)
                     whole_bench = (" bench " in command and
                                    not re.search(r"--(quick|help|only)\b", command))
-                    if "shared/data" in command and not shared:
+                    # The benches but the paper's read ../shared/data by default.
+                    reads_data = "shared/data" in command or re.search(
+                        r" bench (frontend|singleview|hand)\b(?!.*--help)", command)
+                    if reads_data and not shared:
                         skipped.append(f"{where}: {command} (needs ../shared/data)")
                         continue
                     # Output files the page names under build/ go to the scratch folder instead.
