@@ -135,9 +135,8 @@ bool OptionTable::Parse(const std::vector<std::string>& args) {
   } catch (const CLI::ParseError& e) {
     throw UsageError(e.what());
   }
-  for (const std::string& extra : app.remaining()) {
-    throw UsageError("unknown option '" + extra + "'");
-  }
+  const std::vector<std::string> unknown = app.remaining();
+  if (!unknown.empty()) throw UsageError("unknown option '" + unknown.front() + "'");
   return true;
 }
 
