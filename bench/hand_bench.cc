@@ -33,6 +33,7 @@ using nlohmann::ordered_json;
 // The tests' clearance less 0.5 mm: a re-check that the search's own 2 mm cannot have rounded.
 constexpr double kCheckClearance = 0.0015;
 constexpr double kTipTolerance = 1e-3;  // metres: a tip centre from p + r n
+constexpr double kPi = 3.14159265358979323846;
 
 // A mesh standing at the origin, as the singleview bench stands it (z up, lowest point at 0),
 // and the model the planner works on (the front end's defaults: face normals, 3000 points).
@@ -160,6 +161,21 @@ struct ViewRun {
   std::string first_failure, why;
 };
 
+// What --verbose says of a view's completion: its kind and the median normal error bound of
+// the seen and of the predicted points (a mirror's uncertainty widens every predicted bound,
+// and a contact whose bound nears the friction angle can hold little).
+std::string BoundsBySource(const frontend::PreparedObject& prepared) {
+  std::vector<double> seen, predicted;
+  for (Eigen::Index k = 0; k < prepared.uncertainty.error.size(); ++k) {
+    const bool observed = prepared.observed.empty() || prepared.observed[static_cast<size_t>(k)];
+    (observed ? seen : predicted).push_back(prepared.uncertainty.error(k) * 180 / kPi);
+  }
+  std::string out = "completion " + prepared.report.completion + ", median bound: seen " +
+                    (seen.empty() ? std::string("-") : F(Median(seen), 1) + " deg");
+  if (!predicted.empty()) out += ", predicted " + F(Median(predicted), 1) + " deg";
+  return out;
+}
+
 // One view of `scene`: the contact grasps, then the hand's, each hand grasp checked on the model
 // it was planned on (its points at full resolution, completed ones included, and the removed
 // table) and, apart, against the true mesh's vertices.
@@ -203,7 +219,7 @@ ViewRun PlaceOnView(const hand::HandModel& hand, const Scene& scene, double azim
   r.why = SearchSummary(found, grasps, seconds) + ", " + std::to_string(model.size()) + " points (" +
           std::to_string(found.result.stats.excluded_normal_error +
                          found.result.stats.excluded_orientation) +
-          " not contacts)";
+          " not contacts); " + BoundsBySource(prepared);
   hand::CollisionOptions truth;
   truth.clearance = kCheckClearance;
   for (size_t g = 0; g < found.placements.size(); ++g) {

@@ -24,6 +24,10 @@ list(LENGTH searches searched)
 if(searched LESS 4)
   message(FATAL_ERROR "bench hand --verbose gave ${searched} searches, expected at least 4")
 endif()
+# and for each view that gave contact grasps, the completion it took and its points' bounds.
+if(NOT out MATCHES "points \\([0-9]+ not contacts\\); completion [a-z ]+, median bound: seen [0-9.]+ deg")
+  message(FATAL_ERROR "bench hand --verbose names no view's completion and bounds:\n${out}")
+endif()
 # --only: the meshes whose names hold NAME; none is an error naming the folder.
 execute_process(COMMAND ${FCGRASP} bench hand --only no_such_mesh --data ${DATA} --hand ${HAND}
                 RESULT_VARIABLE only_rc OUTPUT_VARIABLE only_out ERROR_VARIABLE only_err)
