@@ -268,7 +268,9 @@ int RunBenchHand(const std::vector<std::string>& args, std::ostream& out, std::o
     });
     t.Value("--only", "NAME", "only the meshes whose names hold NAME",
             [&only](const std::string& v) { only = v; });
-    t.Flag("--verbose", "under each object's row, what the search tried and missed",
+    t.Flag("--verbose",
+           "under each object's row, what the search tried and missed; under each view's, also "
+           "the completion it took and its points' median normal error bounds",
            [&verbose] { verbose = true; });
     t.Number("--seed", "N", "the planner's seed (default 1; the views are the same)", &seed);
     if (!t.Parse(std::vector<std::string>(args.begin() + 1, args.end()))) {
