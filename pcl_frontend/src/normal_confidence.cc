@@ -18,7 +18,13 @@
 //   true error at only 50-87% of the points of `fcgrasp bench frontend` (the YCB meshes' facets
 //   turn by 2-3 degrees from one to the next, below what 1 mm of noise lets any fit resolve);
 //   with it, 93-99% on the objects without thin walls (the power drill, whose facets are the
-//   roughest, 76%).
+//   roughest, 76%). Most of the term is noise, not turning: on a flat plane with 0.8 mm of
+//   noise (100 x 100 mm at 1.5 mm spacing, k = 100, 300 centres; a numpy model of this fit) it
+//   is 3.5 degrees (median) where the PCA normal errs by 1.5, from the quadric field's own error
+//   towards the neighbourhood's rim (its curvature coefficients' error times the distance) and
+//   the neighbours' own noise. There the bound is 4.8 times the median error at 100% coverage,
+//   and 2.45 standard errors alone would be 2.0 times at 91%. The YCB facets' turning is what
+//   this noise-sized term happens to cover.
 // Where a quadric does not explain the neighbourhood (a box's edge, two sheets of a thin wall,
 // stray points), its residual exceeds the noise (a chi-square test against the object's median
 // residual, or in a single view against the depth noise times the cosine of the point's

@@ -36,7 +36,11 @@ struct HandPlacement {
 /// What a placement must keep clear of (hand_collision.h).
 struct CollisionOptions {
   double clearance = 0.002;    ///< palm and proximal links from the object (input units)
-  double penetration = 0.001;  ///< deepest an object point may lie inside a tip sphere
+  /// Deepest an object point may lie inside a tip sphere. (3 mm, with the distal boxes allowed
+  /// as much, gave hand grasps on 55 single views of `fcgrasp bench hand` over seeds 1-3
+  /// against 53: within what its time budget varies; the front end already moves a sensor's
+  /// points onto their local planes, PreparedObject::object_points.)
+  double penetration = 0.001;
   /// A table n . x + d = 0 (n unit, the object above it): nothing of the hand below it.
   std::optional<Eigen::Vector4d> table;
 };
