@@ -22,9 +22,10 @@
 //   noise (100 x 100 mm at 1.5 mm spacing, k = 100, 300 centres; a numpy model of this fit) it
 //   is 3.5 degrees (median) where the PCA normal errs by 1.5, from the quadric field's own error
 //   towards the neighbourhood's rim (its curvature coefficients' error times the distance) and
-//   the neighbours' own noise. There the bound is 4.8 times the median error at 100% coverage,
-//   and 2.45 standard errors alone would be 2.0 times at 91%. The YCB facets' turning is what
-//   this noise-sized term happens to cover.
+//   the neighbours' own noise. There the bound is 4.8 times the median error at 100% coverage;
+//   the tilt and three standard errors alone would be 2.6 times at 98.7%, which meets the
+//   targets of `fcgrasp bench frontend` on that plane but covers only 50-87% on the YCB meshes.
+//   The YCB facets' turning is what this noise-sized term happens to cover.
 // Where a quadric does not explain the neighbourhood (a box's edge, two sheets of a thin wall,
 // stray points), its residual exceeds the noise (a chi-square test against the object's median
 // residual, or in a single view against the depth noise times the cosine of the point's
