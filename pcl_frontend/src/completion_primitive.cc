@@ -84,8 +84,8 @@ constexpr double kEdgeBound = kPi / 2;
 
 // Measured and not taken: judging and keeping only the samples turned away from the sensor
 // (a convex primitive's side turned to it is what the view saw; judged, that side tests the
-// faces' flatness: a YCB cracker box's big face bows by -4.5 to +5.2 mm, and the box put 12% and
-// 33% of its points "in empty space" at azimuths 100 and 280, most on its seen sides). It made
+// faces' flatness: a YCB cracker box's big face bows by -4.5 to +5.2 mm, and the box put 13% and
+// 32% of its points "in empty space" at azimuths 100 and 280, most on its seen sides). It made
 // the box 1% and 4%, and `fcgrasp bench singleview` took the box on 13 of the cracker box's 16
 // views instead of 5, but a sphere on 15 of the apple's instead of symmetry, whose predicted
 // normals were then within their bound at 41% of the points instead of 96%; `fcgrasp bench
