@@ -33,7 +33,6 @@ using nlohmann::ordered_json;
 // The tests' clearance less 0.5 mm: a re-check that the search's own 2 mm cannot have rounded.
 constexpr double kCheckClearance = 0.0015;
 constexpr double kTipTolerance = 1e-3;  // metres: a tip centre from p + r n
-constexpr double kPi = 3.14159265358979323846;
 
 // A mesh standing at the origin, as the singleview bench stands it (z up, lowest point at 0),
 // and the model the planner works on (the front end's defaults: face normals, 3000 points).
@@ -168,7 +167,7 @@ std::string BoundsBySource(const frontend::PreparedObject& prepared) {
   std::vector<double> seen, predicted;
   for (Eigen::Index k = 0; k < prepared.uncertainty.error.size(); ++k) {
     const bool observed = prepared.observed.empty() || prepared.observed[static_cast<size_t>(k)];
-    (observed ? seen : predicted).push_back(prepared.uncertainty.error(k) * 180 / kPi);
+    (observed ? seen : predicted).push_back(Degrees(prepared.uncertainty.error(k)));
   }
   std::string out = "completion " + prepared.report.completion + ", median bound: seen " +
                     (seen.empty() ? std::string("-") : F(Median(seen), 1) + " deg");
