@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "bench/figures.h"
+#include "bench/ideal_bounds.h"
 #include "bench/wall_thickness.h"
 #include "cli/arguments.h"
 #include "cli/option_table.h"
@@ -99,6 +100,8 @@ struct Tally {
   // resolve (ResolvedNormal), and each face normal's angle to it (the facets' roughness).
   long covered_resolved = 0;
   std::vector<double> resolved_error_deg, roughness_deg;
+  // What an ideal estimator would reach on this object (ideal_bounds.h); one object's only.
+  IdealBounds ideal;
   double seconds = 0.0;           // prepare + plan, wall
   std::vector<double> tolerance_deg;
   void Add(const Tally& t) {
@@ -214,6 +217,10 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
     const bool excluded = obj.uncertainty.orientation_confidence(k) < so.min_orientation_confidence ||
                           !(NarrowedMu(so.mu, bound + so.normal_margin) > 0);
     t.false_excluded += excluded && angle < usable ? 1 : 0;
+  }
+  if (s.confidence) {
+    t.ideal = IdealEstimatorBounds(obj.points, t.resolved_error_deg, t.error_deg, t.roughness_deg,
+                                   Degrees(usable));
   }
   const FrictionCone cone(so.mu, so.cone_edges);
   const FrictionCone fine(so.mu, 32);
@@ -413,7 +420,12 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
          {"roughness_median_deg", Median(t.roughness_deg)},
          {"roughness_p90_deg", Quantile(t.roughness_deg, 0.9)},
          {"resolved_coverage", t.ResolvedCoverage()},
-         {"resolved_tightness", t.ResolvedTightness()}});
+         {"resolved_tightness", t.ResolvedTightness()},
+         {"ideal_coverage", t.ideal.coverage},
+         {"ideal_tightness", t.ideal.tightness},
+         {"ideal_false_exclusions", t.ideal.false_exclusions},
+         {"ideal_least_false_exclusions", t.ideal.least_false_exclusions},
+         {"ideal_least_loose", t.ideal.least_loose}});
   }
   {
     // The bounds' targets, object by object: coverage >= 95 %, tightness <= 3, false
@@ -436,21 +448,43 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     out << "\nthe faces' roughness (each face normal's angle to the mean normal of the samples"
            " on its side within "
         << F(3 * kBenchNoise * 1000, 0)
-        << " mm, the finest scale the noise resolves), and the bounds against that mean normal\n"
-        << "object                  roughness median / 90th pct   bound covers  tightness\n";
+        << " mm, the finest scale the noise resolves), the bounds against that mean normal, and"
+           " the face normals' bounds of an ideal estimator (ideal_bounds.h)\n"
+        << "object                  roughness median / 90th pct   bound covers  tightness"
+           "   ideal: covers  tightness  false excl.   least false excl. / loose\n";
     double worst_resolved = 1.0, worst_resolved_tightness = 0.0;
+    std::vector<std::string> beyond_ideal, unsettled;
     for (const auto& [name, t] : per_object) {
       out << std::left << std::setw(22) << name << std::right << std::setw(14)
           << F(Median(t.roughness_deg), 1) << " / " << std::setw(5)
           << F(Quantile(t.roughness_deg, 0.9), 1) << " deg" << std::setw(12)
           << F(100.0 * t.ResolvedCoverage(), 1) << " %" << std::setw(11)
-          << F(t.ResolvedTightness(), 2) << "\n";
+          << F(t.ResolvedTightness(), 2) << std::setw(13) << F(100.0 * t.ideal.coverage, 1)
+          << " %" << std::setw(11) << F(t.ideal.tightness, 2) << std::setw(11)
+          << F(100.0 * t.ideal.false_exclusions, 1) << " %" << std::setw(14)
+          << F(100.0 * t.ideal.least_false_exclusions, 1) << " % / " << std::setw(5)
+          << F(100.0 * t.ideal.least_loose, 1) << " %\n";
       worst_resolved = std::min(worst_resolved, t.ResolvedCoverage());
+      if (t.ideal.Unreachable()) beyond_ideal.push_back(name);
+      if (!t.ideal.Unreachable() && !t.ideal.Met()) unsettled.push_back(name);
       worst_resolved_tightness = std::max(worst_resolved_tightness, t.ResolvedTightness());
     }
     out << "against the resolved normal, worst object: coverage " << F(100 * worst_resolved, 1)
         << " %, tightness " << F(worst_resolved_tightness, 2)
-        << " (reported; the targets above are against the face normals)\n";
+        << " (reported; the targets above are against the face normals)\n"
+        << "(ideal: an estimator that knew its own error against that mean normal exactly, and"
+           " the faces' mean roughness within 6 mm of each point, not each face's own turn; its"
+           " bound is that error plus an allowance per 20 groups of like roughness, chosen to"
+           " cover 95 % and come nearest tightness 3 and false exclusions 10 %; least: the exact"
+           " floors of any such allowances at 95 % coverage, of the false exclusions and of the"
+           " share of bounds above 3 times the median error, which tightness 3 allows at 50 %)\n"
+        << "objects where the bound targets are out of the ideal estimator's reach (a floor"
+           " misses them): ";
+    for (const std::string& name : beyond_ideal) out << name << " ";
+    out << (beyond_ideal.empty() ? "none" : "") << "; not settled (no allowances found that meet"
+        << " both, no floor rules them out): ";
+    for (const std::string& name : unsettled) out << name << " ";
+    out << (unsettled.empty() ? "none\n" : "\n");
     resolved_figures = {worst_resolved, worst_resolved_tightness};
     json["bound_targets"] = {{"worst_coverage", worst_coverage},
                              {"worst_tightness", worst_tightness},

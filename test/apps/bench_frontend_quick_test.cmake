@@ -18,6 +18,7 @@ foreach(path "robustness defaults rate" "robustness defaults median_tolerance_de
         "robustness_targets pooled_rate" "robustness_targets speed_ratio"
         "robustness_objects 0 bound_coverage" "robustness_objects 0 excluded_normal_error"
         "robustness_objects 0 roughness_median_deg" "robustness_objects 0 resolved_coverage"
+        "robustness_objects 0 ideal_false_exclusions"
         "bound_targets worst_resolved_coverage"
         "unoriented_files success_oriented" "unoriented_files success_unoriented")
   separate_arguments(keys UNIX_COMMAND "${path}")
@@ -40,3 +41,8 @@ if(NOT a STREQUAL b OR limit)
   message(FATAL_ERROR "unoriented files: ${b} against ${a} oriented, time limit ${limit}")
 endif()
 message(STATUS "defaults: ${now} / ${now_n} hold, before: ${before} / ${before_n}")
+# The ideal estimator's allowances cover 95% of the first object's points (0 when none did).
+string(JSON ideal GET "${json}" robustness_objects 0 ideal_coverage)
+if(ideal LESS 0.95)
+  message(FATAL_ERROR "the ideal estimator covers ${ideal} of the first object's points")
+endif()

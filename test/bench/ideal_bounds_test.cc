@@ -1,0 +1,64 @@
+// What the frontend bench's ideal estimator can reach: where the faces' roughness spreads
+// usable and unusable errors over one region, covering 95% must leave out the usable ones there.
+#include "bench/ideal_bounds.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+namespace fcgrasp::bench {
+namespace {
+
+// 40 x 40 points 2 mm apart: x < 0 is smooth (no roughness), x >= 0 is rough. Every estimate errs
+// by 2 degrees against the resolved normal; the true error adds the point's roughness.
+struct Surface {
+  Eigen::Matrix3Xd points{3, 1600};
+  std::vector<double> resolved_error, error, roughness;
+  // A rough point's roughness is `low` or `high` degrees, a coin toss (a pattern would let its
+  // neighbours' mean tell the two apart).
+  Surface(double low, double high) {
+    std::mt19937 random(7);
+    std::bernoulli_distribution toss(0.5);
+    for (int i = 0; i < 40; ++i) {
+      for (int j = 0; j < 40; ++j) {
+        const int k = 40 * i + j;
+        points.col(k) << 0.002 * (i - 20), 0.002 * j, 0.0;
+        const double r = i < 20 ? 0.0 : (toss(random) ? high : low);
+        roughness.push_back(r);
+        resolved_error.push_back(2.0);
+        error.push_back(2.0 + r);
+      }
+    }
+  }
+};
+
+TEST(IdealBounds, RoughnessBelowTheFrictionAngleIsCoveredWithoutExclusions) {
+  const Surface s(5.0, 15.0);
+  const IdealBounds ideal = IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness,
+                                                 20.0);
+  EXPECT_GE(ideal.coverage, 0.95);
+  EXPECT_EQ(ideal.false_exclusions, 0.0);
+}
+
+TEST(IdealBounds, CoveringRoughnessPastTheFrictionAngleLeavesOutTheUsablePointsBesideIt) {
+  // Half the rough region errs by 27 degrees, past the usable 20. 95% coverage leaves at most 80
+  // of the 1,600 points uncovered, the 27-degree halves of two of its 20 groups: the other eight
+  // groups of the rough region must cover their 27 degrees and so leave out their 7-degree half
+  // too, about 320 points.
+  const Surface s(5.0, 25.0);
+  const IdealBounds ideal = IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness,
+                                                 20.0);
+  EXPECT_GE(ideal.coverage, 0.95);
+  EXPECT_NEAR(ideal.false_exclusions, 0.20, 0.03);
+}
+
+TEST(IdealBounds, TooFewPointsGiveNoFigures) {
+  const Surface s(5.0, 15.0);
+  const std::vector<double> two(10, 2.0), none(10, 0.0);
+  const IdealBounds ideal = IdealEstimatorBounds(s.points.leftCols(10), two, two, none, 20.0);
+  EXPECT_EQ(ideal.coverage, 0.0);
+}
+
+}  // namespace
+}  // namespace fcgrasp::bench
