@@ -66,13 +66,12 @@ NoisySamples Sample(const frontend::Surface& mesh, int count, double noise, std:
 // normal puts the point past the mid-plane between the two sheets with probability
 // Phi(-t / (2 sigma)), and no method can tell it from a point of the other sheet. The mean of
 // Phi(t_i / (2 sigma)) over the clean samples bounds the outward rate from above.
-double OrientationCeiling(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& n, double sigma) {
-  // Farther sheets are separable: Phi(5) = 1 - 3e-7.
+// `other_side`: each clean sample's distance to the other side (OtherSideDistance, up to
+// 10 sigma: farther sheets are separable, Phi(5) = 1 - 3e-7).
+double OrientationCeiling(const std::vector<double>& other_side, double sigma) {
   double sum = 0.0;
-  for (double t : OtherSideDistance(p, n, 10 * sigma)) {
-    sum += 0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0));
-  }
-  return sum / static_cast<double>(p.cols());
+  for (double t : other_side) sum += 0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0));
+  return other_side.empty() ? 0.0 : sum / static_cast<double>(other_side.size());
 }
 
 // One way of planning on estimated normals.
@@ -102,6 +101,7 @@ struct Tally {
   std::vector<double> resolved_error_deg, roughness_deg;
   // What an ideal estimator would reach on this object (ideal_bounds.h); one object's only.
   IdealBounds ideal;
+  double usable_share = 0.0;  // of the points on their own side, those below the usable angle
   double seconds = 0.0;           // prepare + plan, wall
   std::vector<double> tolerance_deg;
   void Add(const Tally& t) {
@@ -219,6 +219,12 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
     t.false_excluded += excluded && angle < usable ? 1 : 0;
   }
   if (s.confidence) {
+    long on_side = 0, usable_on_side = 0;
+    for (double e : t.error_deg) {
+      on_side += e < 90 ? 1 : 0;
+      usable_on_side += e < Degrees(usable) ? 1 : 0;
+    }
+    t.usable_share = on_side ? static_cast<double>(usable_on_side) / on_side : 0.0;
     t.ideal = IdealEstimatorBounds(obj.points, t.resolved_error_deg, t.error_deg, t.roughness_deg,
                                    Degrees(usable));
   }
@@ -327,9 +333,10 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     all_angles.insert(all_angles.end(), angles.begin(), angles.end());
     oriented += good;
     total += static_cast<long>(angles.size());
-    const double ceiling = OrientationCeiling(
-        frontend::SampleSurface(mesh.points, mesh.triangles, samples, seed).points, ns.true_normals,
-        noise);
+    const Eigen::Matrix3Xd clean =
+        frontend::SampleSurface(mesh.points, mesh.triangles, samples, seed).points;
+    const std::vector<double> other_side = OtherSideDistance(clean, ns.true_normals, 10 * noise);
+    const double ceiling = OrientationCeiling(other_side, noise);
     const bool is_thin = ceiling < 0.995;
     if (is_thin) {
       thin.push_back(path.stem().string());
@@ -365,7 +372,11 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
       }
       robust[s.name].Add(t);
       if (!is_thin) robust_open[s.name].Add(t);
-      if (&s == &settings[0]) per_object.emplace_back(path.stem().string(), t);
+      if (&s == &settings[0]) {
+        t.ideal.orientation_floor =
+            OrientationFalseExclusionFloor(other_side, noise, 0.95, t.usable_share);
+        per_object.emplace_back(path.stem().string(), t);
+      }
     }
   }
   const double pooled_rate = static_cast<double>(oriented) / static_cast<double>(total);
@@ -425,7 +436,8 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
          {"ideal_tightness", t.ideal.tightness},
          {"ideal_false_exclusions", t.ideal.false_exclusions},
          {"ideal_least_false_exclusions", t.ideal.least_false_exclusions},
-         {"ideal_least_loose", t.ideal.least_loose}});
+         {"ideal_least_loose", t.ideal.least_loose},
+         {"orientation_false_exclusion_floor", t.ideal.orientation_floor}});
   }
   {
     // The bounds' targets, object by object: coverage >= 95 %, tightness <= 3, false
@@ -443,6 +455,20 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         << F(100 * worst_false, 1) << " % (target <= 10: " << Met(worst_false <= 0.10) << ")\n"
         << "(tightness: the median bound over the median true error; false exclusions: points"
            " left out as contacts whose true error is below the friction angle)\n";
+    // The same on the objects whose targets the ideal estimator can reach.
+    double reach_coverage = 1.0, reach_tightness = 0.0, reach_false = 0.0;
+    int within_reach = 0;
+    for (const auto& [name, t] : per_object) {
+      if (t.ideal.Unreachable()) continue;
+      ++within_reach;
+      reach_coverage = std::min(reach_coverage, t.Coverage());
+      reach_tightness = std::max(reach_tightness, t.Tightness());
+      reach_false = std::max(reach_false, t.FalseExclusions());
+    }
+    out << "bounds, worst of the " << within_reach
+        << " objects within an ideal estimator's reach (below): coverage "
+        << F(100 * reach_coverage, 1) << " %, tightness " << F(reach_tightness, 2)
+        << ", false exclusions " << F(100 * reach_false, 1) << " %\n";
     // What the faces' own roughness leaves to any bound: the true error against the face
     // normal includes the facets' turning below the noise's resolution.
     out << "\nthe faces' roughness (each face normal's angle to the mean normal of the samples"
@@ -451,7 +477,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         << " mm, the finest scale the noise resolves), the bounds against that mean normal, and"
            " the face normals' bounds of an ideal estimator (ideal_bounds.h)\n"
         << "object                  roughness median / 90th pct   bound covers  tightness"
-           "   ideal: covers  tightness  false excl.   least false excl. / loose\n";
+           "   ideal: covers  tightness  false excl.   least false excl. / loose   orientation\n";
     double worst_resolved = 1.0, worst_resolved_tightness = 0.0;
     std::vector<std::string> beyond_ideal, unsettled;
     for (const auto& [name, t] : per_object) {
@@ -463,7 +489,8 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
           << " %" << std::setw(11) << F(t.ideal.tightness, 2) << std::setw(11)
           << F(100.0 * t.ideal.false_exclusions, 1) << " %" << std::setw(14)
           << F(100.0 * t.ideal.least_false_exclusions, 1) << " % / " << std::setw(5)
-          << F(100.0 * t.ideal.least_loose, 1) << " %\n";
+          << F(100.0 * t.ideal.least_loose, 1) << " %" << std::setw(12)
+          << F(100.0 * t.ideal.orientation_floor, 1) << " %\n";
       worst_resolved = std::min(worst_resolved, t.ResolvedCoverage());
       if (t.ideal.Unreachable()) beyond_ideal.push_back(name);
       if (!t.ideal.Unreachable() && !t.ideal.Met()) unsettled.push_back(name);
@@ -477,7 +504,9 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
            " bound is that error plus an allowance per 20 groups of like roughness, chosen to"
            " cover 95 % and come nearest tightness 3 and false exclusions 10 %; least: the exact"
            " floors of any such allowances at 95 % coverage, of the false exclusions and of the"
-           " share of bounds above 3 times the median error, which tightness 3 allows at 50 %)\n"
+           " share of bounds above 3 times the median error, which tightness 3 allows at 50 %;"
+           " orientation: the least false exclusions that covering 95 % costs any estimator"
+           " that cannot tell a thin wall's sides apart, expected, ideal_bounds.h)\n"
         << "objects where the bound targets are out of the ideal estimator's reach (a floor"
            " misses them): ";
     for (const std::string& name : beyond_ideal) out << name << " ";
@@ -486,7 +515,11 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     for (const std::string& name : unsettled) out << name << " ";
     out << (unsettled.empty() ? "none\n" : "\n");
     resolved_figures = {worst_resolved, worst_resolved_tightness};
-    json["bound_targets"] = {{"worst_coverage", worst_coverage},
+    json["bound_targets"] = {{"within_reach", within_reach},
+                             {"worst_coverage_within_reach", reach_coverage},
+                             {"worst_tightness_within_reach", reach_tightness},
+                             {"worst_false_exclusions_within_reach", reach_false},
+                             {"worst_coverage", worst_coverage},
                              {"worst_tightness", worst_tightness},
                              {"worst_false_exclusions", worst_false},
                              {"worst_resolved_coverage", resolved_figures.first},

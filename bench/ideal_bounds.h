@@ -36,9 +36,14 @@ struct IdealBounds {
   // at most half).
   double least_false_exclusions = 0.0;
   double least_loose = 1.0;
+  // What orientation alone costs any estimator, which the ideal one is spared by knowing its
+  // side (OrientationFalseExclusionFloor).
+  double orientation_floor = 0.0;
   /// Whether the targets are out of its reach (a floor misses them) or met by the allowances
   /// found; neither when the search found none that meets both and no floor rules them out.
-  bool Unreachable() const { return least_false_exclusions > 0.10 || least_loose > 0.5; }
+  bool Unreachable() const {
+    return least_false_exclusions > 0.10 || least_loose > 0.5 || orientation_floor > 0.10;
+  }
   bool Met() const { return coverage >= 0.95 && tightness <= 3 && false_exclusions <= 0.10; }
 };
 
@@ -211,6 +216,35 @@ inline IdealBounds IdealEstimatorBounds(const Eigen::Matrix3Xd& p,
     }
   }
   return best;
+}
+
+/// What orientation alone leaves to any estimator, given each point's distance to the surface's
+/// other side `other_side` and the noise `sigma`: a point lies on its own side of the wall's
+/// mid-plane with probability p = Phi(t / 2 sigma), and no estimator can tell it from a point of
+/// the other sheet (wall_thickness.h). A point oriented the wrong way errs by nearly 180
+/// degrees, so a bound that covers `coverage` of the points must reach 180 degrees, and so leave
+/// the point out, on points whose chances of being wrong add up to all but 1 - coverage of the
+/// points; each of them is right, and left out unduly, with its probability p. The least
+/// expected share left out unduly takes the least likely first (p / (1 - p) grows with p: a
+/// fractional knapsack), counting each as usable when on its side with `usable_share`.
+inline double OrientationFalseExclusionFloor(const std::vector<double>& other_side, double sigma,
+                                             double coverage, double usable_share) {
+  if (other_side.empty() || !(sigma > 0)) return 0.0;
+  std::vector<double> right;
+  for (double t : other_side) right.push_back(0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0)));
+  std::sort(right.begin(), right.end());
+  const double n = static_cast<double>(right.size());
+  double wrong = 0.0;
+  for (double p : right) wrong += 1.0 - p;
+  double unduly = 0.0;
+  for (double p : right) {
+    const double excess = wrong - (1.0 - coverage) * n;  // wrong ones still to cover
+    if (excess <= 0) break;
+    const double part = std::min(1.0, excess / std::max(1.0 - p, 1e-12));
+    unduly += part * p;
+    wrong -= part * (1.0 - p);
+  }
+  return usable_share * unduly / n;
 }
 
 }  // namespace fcgrasp::bench

@@ -60,5 +60,15 @@ TEST(IdealBounds, TooFewPointsGiveNoFigures) {
   EXPECT_EQ(ideal.coverage, 0.0);
 }
 
+TEST(IdealBounds, AWallThinnerThanTheNoiseCostsAnyEstimatorHalfThePointsItLeavesOut) {
+  // Every point has its other side at 0: each is on its side with probability 1/2, so covering
+  // 95% leaves out 90% of the points, half of them rightly oriented (and 80% of those usable).
+  EXPECT_NEAR(OrientationFalseExclusionFloor(std::vector<double>(1000, 0.0), 0.001, 0.95, 0.8),
+              0.9 * 0.5 * 0.8, 1e-9);
+  // Sheets 10 noise widths apart are told apart (Phi(5)): nothing need be left out.
+  EXPECT_NEAR(OrientationFalseExclusionFloor(std::vector<double>(1000, 0.01), 0.001, 0.95, 1.0),
+              0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace fcgrasp::bench
