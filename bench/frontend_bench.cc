@@ -217,6 +217,7 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
     const bool excluded = obj.uncertainty.orientation_confidence(k) < so.min_orientation_confidence ||
                           !(NarrowedMu(so.mu, bound + so.normal_margin) > 0);
     t.false_excluded += excluded && angle < usable ? 1 : 0;
+    if (getenv("FCG_DBG") && excluded && angle < usable) fprintf(stderr, "FX %.2f %.2f %.3f\n", bound * 180 / kPi, angle * 180 / kPi, obj.uncertainty.orientation_confidence(k));
   }
   if (s.confidence) {
     long on_side = 0, usable_on_side = 0;
@@ -501,7 +502,8 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
         << " (reported; the targets above are against the face normals)\n"
         << "(ideal: an estimator that knew its own error against that mean normal exactly, and"
            " the faces' mean roughness within 6 mm of each point, not each face's own turn; its"
-           " bound is that error plus an allowance per 20 groups of like roughness, chosen to"
+           " bound is that error plus an allowance per 100 cells of like roughness and like own"
+           " error, chosen to"
            " cover 95 % and come nearest tightness 3 and false exclusions 10 %; least: the exact"
            " floors of any such allowances at 95 % coverage, of the false exclusions and of the"
            " share of bounds above 3 times the median error, which tightness 3 allows at 50 %;"

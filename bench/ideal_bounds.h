@@ -9,10 +9,14 @@
 // resolved normal, exactly (its normal's side included), and how rough the faces are around each
 // point (the mean roughness of the other points within kRegion). It does not know each face's
 // own turn.
-// Its bound is that error plus an allowance per group of points of like regional roughness
-// (kGroups groups of equal size), the allowances chosen to cover kCoverage of all points and
-// come nearest the bench's other two targets (tightness 3, false exclusions 10%). Where even it
-// misses them, no estimator from these points meets the targets on that mesh.
+// Its bound is that error plus an allowance per cell: kGroups groups of equal size of like
+// regional roughness, each split into kErrorBins of like own error. The allowances are chosen to
+// cover kCoverage of all points and come nearest the bench's other two targets (tightness 3,
+// false exclusions 10%). Where even it misses them, no estimator from these points meets the
+// targets on that mesh. The floors depend on what it is told: with allowances per roughness
+// group alone (no error bins), the power drill's least false exclusions were 23.1% and the
+// spoon's 21.9%; with the error bins, 9.8% and 10.0%. Only the floor that orientation sets on a
+// thin wall (OrientationFalseExclusionFloor) holds for every estimator.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -50,7 +54,9 @@ struct IdealBounds {
 namespace ideal_bounds_internal {
 
 constexpr double kRegion = 0.006;  // metres: twice the scale the bench's 1 mm noise resolves
-constexpr int kGroups = 20;
+constexpr int kGroups = 20;       // of like regional roughness
+constexpr int kErrorBins = 5;     // within each, of like own error
+constexpr int kCells = kGroups * kErrorBins;
 constexpr int kAllowances = 101;   // candidate allowances per group: its needs' percentiles
 constexpr double kCoverage = 0.95;
 
@@ -80,16 +86,16 @@ struct Choice {
   long covered = 0, false_excluded = 0, above = 0;
 };
 
-// Per group of `order` (kGroups of equal size), its candidate allowances: the percentiles of what
+// Per cell of `order` (kCells of equal size), its candidate allowances: the percentiles of what
 // its points need (true error less the error against the resolved normal).
 inline std::vector<std::vector<Choice>> GroupChoices(const std::vector<size_t>& order,
                                                      const std::vector<double>& resolved_error,
                                                      const std::vector<double>& error,
                                                      double usable, double loose) {
   const size_t n = order.size();
-  std::vector<std::vector<Choice>> choices(kGroups);
-  for (int g = 0; g < kGroups; ++g) {
-    const size_t begin = n * g / kGroups, end = n * (g + 1) / kGroups;
+  std::vector<std::vector<Choice>> choices(kCells);
+  for (int g = 0; g < kCells; ++g) {
+    const size_t begin = n * g / kCells, end = n * (g + 1) / kCells;
     std::vector<double> need;
     for (size_t k = begin; k < end; ++k) need.push_back(error[order[k]] - resolved_error[order[k]]);
     for (int c = 0; c < kAllowances; ++c) {
@@ -173,11 +179,16 @@ inline IdealBounds IdealEstimatorBounds(const Eigen::Matrix3Xd& p,
                                         const std::vector<double>& roughness, double usable) {
   using namespace ideal_bounds_internal;
   const size_t n = error.size();
-  if (n < static_cast<size_t>(kGroups)) return {};
+  if (n < static_cast<size_t>(kCells)) return {};
   const std::vector<double> region = RegionalRoughness(p, roughness);
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return region[a] < region[b]; });
+  for (int g = 0; g < kGroups; ++g) {  // each group's cells: its points by their own error
+    std::sort(order.begin() + static_cast<long>(n * g / kGroups),
+              order.begin() + static_cast<long>(n * (g + 1) / kGroups),
+              [&](size_t a, size_t b) { return resolved_error[a] < resolved_error[b]; });
+  }
   const double median_error = std::max(Median(error), 1e-12);
   const double loose = 3 * median_error;  // a bound past it counts against tightness 3
   const std::vector<std::vector<Choice>> choices =
@@ -193,11 +204,11 @@ inline IdealBounds IdealEstimatorBounds(const Eigen::Matrix3Xd& p,
     if (pick.empty()) continue;
     long false_excluded = 0, above = 0;
     std::vector<double> bounds(n);
-    for (int g = 0; g < kGroups; ++g) {
+    for (int g = 0; g < kCells; ++g) {
       const Choice& ch = choices[g][pick[g]];
       false_excluded += ch.false_excluded;
       above += ch.above;
-      for (size_t k = n * g / kGroups; k < n * (g + 1) / kGroups; ++k) {
+      for (size_t k = n * g / kCells; k < n * (g + 1) / kCells; ++k) {
         bounds[order[k]] = resolved_error[order[k]] + ch.allowance;
       }
     }

@@ -42,15 +42,35 @@ TEST(IdealBounds, RoughnessBelowTheFrictionAngleIsCoveredWithoutExclusions) {
 }
 
 TEST(IdealBounds, CoveringRoughnessPastTheFrictionAngleLeavesOutTheUsablePointsBesideIt) {
-  // Half the rough region errs by 27 degrees, past the usable 20. 95% coverage leaves at most 80
-  // of the 1,600 points uncovered, the 27-degree halves of two of its 20 groups: the other eight
-  // groups of the rough region must cover their 27 degrees and so leave out their 7-degree half
-  // too, about 320 points.
+  // Half the rough region, about 400 points, errs by 27 degrees, past the usable 20. 95% coverage
+  // leaves at most 80 of the 1,600 points uncovered, so at least 320 of the 27-degree points are
+  // covered and left out, and with them the 7-degree points of their cells, which nothing tells
+  // apart: per group of 80, the 7-degree half of 8 of the 10 rough groups, 20% of the points;
+  // per cell of 16, the cells the coin tosses gave the fewest 27-degree points are left
+  // uncovered and spare a few more, but not half of them.
   const Surface s(5.0, 25.0);
   const IdealBounds ideal = IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness,
                                                  20.0);
   EXPECT_GE(ideal.coverage, 0.95);
-  EXPECT_NEAR(ideal.false_exclusions, 0.20, 0.03);
+  EXPECT_GE(ideal.false_exclusions, 0.10);
+  EXPECT_LE(ideal.false_exclusions, 0.20 + 1e-9);
+}
+
+TEST(IdealBounds, AnErrorTheEstimatorKnowsSetsItsOwnAllowance) {
+  // The same, but the 27-degree points' estimates err by 6 degrees against the resolved normal
+  // and the others' by 2: the cells of like own error keep them apart, and the 7-degree points
+  // keep small bounds.
+  Surface s(5.0, 25.0);
+  for (size_t j = 0; j < s.error.size(); ++j) {
+    if (s.roughness[j] > 20) {
+      s.resolved_error[j] = 6.0;
+      s.error[j] = 6.0 + s.roughness[j];
+    }
+  }
+  const IdealBounds ideal = IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness,
+                                                 20.0);
+  EXPECT_GE(ideal.coverage, 0.95);
+  EXPECT_LE(ideal.false_exclusions, 0.02);
 }
 
 TEST(IdealBounds, TooFewPointsGiveNoFigures) {
