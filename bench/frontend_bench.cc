@@ -217,7 +217,6 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
     const bool excluded = obj.uncertainty.orientation_confidence(k) < so.min_orientation_confidence ||
                           !(NarrowedMu(so.mu, bound + so.normal_margin) > 0);
     t.false_excluded += excluded && angle < usable ? 1 : 0;
-    if (getenv("FCG_DBG") && excluded && angle < usable) fprintf(stderr, "FX %.2f %.2f %.3f\n", bound * 180 / kPi, angle * 180 / kPi, obj.uncertainty.orientation_confidence(k));
   }
   if (s.confidence) {
     long on_side = 0, usable_on_side = 0;

@@ -53,6 +53,11 @@
 //   88.1%, but coverage 1.5-3.7 points lower, and the grown sheet held 93-100% of the
 //   neighbourhood (median): at the YCB objects' rounded edges it does not separate the faces,
 //   it only fits the quadric's normal without the turning test.
+// - For the points left out, the largest angle to the neighbours on the point's own side of a
+//   two-means split of their normals instead of to all of them: false exclusions fell (the
+//   cracker box 23.3 -> 12.2%, the hammer 18.5 -> 15.1%, the banana 12.4 -> 5.3%), but coverage
+//   0.4-2.3 points (the drill 76.7 -> 74.4%), 177 of 180 held, and a drill grasp failed even
+//   with 32-edge cones: near an edge the neighbours' own normals lean with the point's.
 //
 // The orientation confidence is the chance that the normal points to its own side, Phi(t / 2
 // sigma): t is the distance to the nearest neighbour whose normal points the other way (the
