@@ -33,10 +33,14 @@ struct Surface {
   }
 };
 
+// The ideal estimator on `s`, points usable below 20 degrees.
+IdealBounds Ideal(const Surface& s) {
+  return IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness, 20.0);
+}
+
 TEST(IdealBounds, RoughnessBelowTheFrictionAngleIsCoveredWithoutExclusions) {
   const Surface s(5.0, 15.0);
-  const IdealBounds ideal = IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness,
-                                                 20.0);
+  const IdealBounds ideal = Ideal(s);
   EXPECT_GE(ideal.coverage, 0.95);
   EXPECT_EQ(ideal.false_exclusions, 0.0);
 }
@@ -49,8 +53,7 @@ TEST(IdealBounds, CoveringRoughnessPastTheFrictionAngleLeavesOutTheUsablePointsB
   // per cell of 16, the cells the coin tosses gave the fewest 27-degree points are left
   // uncovered and spare a few more, but not half of them.
   const Surface s(5.0, 25.0);
-  const IdealBounds ideal = IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness,
-                                                 20.0);
+  const IdealBounds ideal = Ideal(s);
   EXPECT_GE(ideal.coverage, 0.95);
   EXPECT_GE(ideal.false_exclusions, 0.10);
   EXPECT_LE(ideal.false_exclusions, 0.20 + 1e-9);
@@ -67,8 +70,7 @@ TEST(IdealBounds, AnErrorTheEstimatorKnowsSetsItsOwnAllowance) {
       s.error[j] = 6.0 + s.roughness[j];
     }
   }
-  const IdealBounds ideal = IdealEstimatorBounds(s.points, s.resolved_error, s.error, s.roughness,
-                                                 20.0);
+  const IdealBounds ideal = Ideal(s);
   EXPECT_GE(ideal.coverage, 0.95);
   EXPECT_LE(ideal.false_exclusions, 0.02);
 }
