@@ -150,6 +150,12 @@ Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double 
 
 // Single views: the singleview bench's camera (depth_camera.h) at 4 of its 16 views, planned as
 // a user would (--remove-plane --cluster largest, completed by default).
+// What limits the hand there is not the normals' bounds nor the completed points as obstacles
+// (measured on the 31 views with contact grasps at seed 1, 18 with a hand grasp): without any
+// bound (normal confidence off) 21 of 36 views with contact grasps, 58.3%; without the mirror
+// planes' uncertainty in the predicted bounds, 16 of 31; with only the seen points as the hand's
+// obstacle, 17 of 31. The failing views spend their second on palms whose fingers' reach
+// offers no force-closure set (the drill lying on its side: 279 palms, 5 sets tried).
 constexpr double kViewAzimuths[] = {10, 100, 190, 280};
 constexpr double kViewElevation = 30;
 
