@@ -10,7 +10,7 @@
 
 namespace fcgrasp::bench {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = EIGEN_PI;
 }  // namespace
 
 Scene SceneFrom(const std::string& name, const Eigen::Matrix3Xd& vertices,

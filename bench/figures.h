@@ -32,6 +32,9 @@ inline double Median(std::vector<double> v) { return Quantile(std::move(v), 0.5)
 /// An angle in radians, in degrees (the benches print angles in degrees).
 inline double Degrees(double radians) { return radians * 180 / 3.14159265358979323846; }
 
+/// An angle in degrees, in radians.
+inline double Radians(double degrees) { return degrees * 3.14159265358979323846 / 180; }
+
 /// `x` with `digits` decimals.
 inline std::string F(double x, int digits) {
   std::ostringstream s;

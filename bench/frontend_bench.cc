@@ -35,7 +35,6 @@ namespace {
 using cli::UsageError;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-constexpr double kPi = 3.14159265358979323846;
 
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -187,7 +186,7 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
   so.grasps = grasps;
   so.seed = seed;
   so.time_limit_s = 20;
-  so.normal_margin = s.normal_error_deg * kPi / 180;
+  so.normal_margin = Radians(s.normal_error_deg);
   const SynthesisResult r = PlanGrasps(planned, so);
   t.seconds = MsSince(t0) / 1000;
   t.points = static_cast<int>(obj.points.cols());
@@ -206,14 +205,14 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
                        resolution);
     const double resolved_angle = angle_between(obj.normals.col(k), resolved);
     t.covered_resolved += resolved_angle <= obj.uncertainty.error(k) ? 1 : 0;
-    t.resolved_error_deg.push_back(resolved_angle * 180 / kPi);
-    t.roughness_deg.push_back(angle_between(truth.col(k), resolved) * 180 / kPi);
+    t.resolved_error_deg.push_back(Degrees(resolved_angle));
+    t.roughness_deg.push_back(Degrees(angle_between(truth.col(k), resolved)));
     const double angle = angle_between(obj.normals.col(k), truth.col(k));
     const double bound = obj.uncertainty.error(k);
     t.covered += angle <= bound ? 1 : 0;
     ++t.bounded;
-    t.bound_deg.push_back(bound * 180 / kPi);
-    t.error_deg.push_back(angle * 180 / kPi);
+    t.bound_deg.push_back(Degrees(bound));
+    t.error_deg.push_back(Degrees(angle));
     const bool excluded = obj.uncertainty.orientation_confidence(k) < so.min_orientation_confidence ||
                           !(NarrowedMu(so.mu, bound + so.normal_margin) > 0);
     t.false_excluded += excluded && angle < usable ? 1 : 0;
@@ -233,7 +232,7 @@ Tally PlanAndJudge(const frontend::Surface& cloud, const Eigen::Matrix3Xd& true_
   for (const Grasp& g : r.grasps) {
     t.closing += checker.Check(RebuiltWrenches(real, g, cone)).force_closure;
     t.closing_fine += LpClosureTest(RebuiltWrenches(real, g, fine)).force_closure;
-    t.tolerance_deg.push_back(g.normal_tolerance * 180 / kPi);
+    t.tolerance_deg.push_back(Degrees(g.normal_tolerance));
   }
   t.planned = static_cast<int>(r.grasps.size());
   return t;
@@ -327,7 +326,7 @@ int RunBenchFrontend(const std::vector<std::string>& args, std::ostream& out, st
     long good = 0;
     for (Eigen::Index k = 0; k < full.points.cols(); ++k) {
       const double c = full.normals.col(k).dot(ns.true_normals.col(full.source_index[k]));
-      angles.push_back(std::acos(std::min(1.0, std::abs(c))) * 180 / kPi);
+      angles.push_back(Degrees(std::acos(std::min(1.0, std::abs(c)))));
       good += c > 0 ? 1 : 0;
     }
     all_angles.insert(all_angles.end(), angles.begin(), angles.end());

@@ -8,7 +8,7 @@
 namespace fcgrasp::bench {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = EIGEN_PI;
 
 // Vertices are gathered, then moved into the mesh at once; a vertex met again (a box's edge,
 // shared by two faces) is the same vertex, so the mesh is closed.

@@ -38,7 +38,6 @@ namespace {
 using cli::UsageError;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-constexpr double kPi = 3.14159265358979323846;
 
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -192,7 +191,7 @@ void PlanView(const Scene& s, const frontend::Surface& view,
     const Eigen::Vector3d q = s.object->Closest(obj.points.col(k), &tri);
     t->predicted_distance_mm.push_back(1000 * (q - obj.points.col(k)).norm());
     const double error = std::acos(std::clamp(obj.normals.col(k).dot(s.face_normals.col(tri)), -1.0, 1.0));
-    t->predicted_normal_deg.push_back(error * 180 / kPi);
+    t->predicted_normal_deg.push_back(Degrees(error));
     ++t->predicted_points;
     t->predicted_covered += error <= obj.uncertainty.error(k) ? 1 : 0;
   }
@@ -266,8 +265,8 @@ void PlanView(const Scene& s, const frontend::Surface& view,
       const double truth =
           std::acos(std::clamp(planned.normals().col(i).dot(normals.col(c)), -1.0, 1.0));
       t->notes.back() += std::string(c ? " " : "") + (g.observed[c] ? "s" : "p") +
-                         F(planned.normal_error()(i) * 180 / kPi, 0) + "/" +
-                         F(truth * 180 / kPi, 0) + "@" +
+                         F(Degrees(planned.normal_error()(i)), 0) + "/" +
+                         F(Degrees(truth), 0) + "@" +
                          F(1000 * (q.col(c) - planned.points().col(i)).norm(), 1);
     }
     t->notes.back() += "]";
