@@ -155,7 +155,11 @@ Run PlaceOn(const hand::HandModel& hand, const Object& o, bool on_table, double 
 // bound (normal confidence off) 21 of 36 views with contact grasps, 58.3%; without the mirror
 // planes' uncertainty in the predicted bounds, 16 of 31; with only the seen points as the hand's
 // obstacle, 17 of 31. The failing views spend their second on palms whose fingers' reach
-// offers no force-closure set (the drill lying on its side: 279 palms, 5 sets tried).
+// offers no force-closure set (the drill lying on its side: 279 palms, 5 sets tried). On the
+// cracker box at azimuth 100, of 448 palms 245 left a finger nothing to reach and none of the
+// other 203 planned a grasp: 143 reached cones all in one half-space, 60 fewer seen points than
+// the planner's max_predicted allows for; on the true mesh on a table, 6 of 130 palms planned
+// one (71 one-sided). max_predicted 3 or 4 instead of 2 changed no view's outcome.
 constexpr double kViewAzimuths[] = {10, 100, 190, 280};
 constexpr double kViewElevation = 30;
 
