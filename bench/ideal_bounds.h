@@ -54,10 +54,10 @@ struct IdealBounds {
 namespace ideal_bounds_internal {
 
 constexpr double kRegion = 0.006;  // metres: twice the scale the bench's 1 mm noise resolves
-constexpr int kGroups = 20;       // of like regional roughness
-constexpr int kErrorBins = 5;     // within each, of like own error
+constexpr int kGroups = 20;     // of like regional roughness
+constexpr int kErrorBins = 5;   // within each, of like own error
 constexpr int kCells = kGroups * kErrorBins;
-constexpr int kAllowances = 101;   // candidate allowances per group: its needs' percentiles
+constexpr int kAllowances = 101;  // candidate allowances per cell: its needs' percentiles
 constexpr double kCoverage = 0.95;
 
 // Each point's regional roughness: the mean over the other points of `p` within kRegion (its own
