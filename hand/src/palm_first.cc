@@ -86,6 +86,9 @@ std::vector<Eigen::Isometry3d> PalmPoses(const HandModel& hand, const Eigen::Mat
     }
     return true;
   };
+  // The points' mean, though a single view's seen side is denser than its predicted one: the
+  // centre of their bounding box (single views 14 of 31 with a hand grasp against 18) or of
+  // their occupied 5 mm or 10 mm cells (17, 14) did worse in `fcgrasp bench hand`.
   const Eigen::Vector3d centre = obstacle.rowwise().mean();
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   for (int k = 0; k < kDirections; ++k) {
