@@ -12,7 +12,7 @@
 // Its bound is that error plus an allowance per cell: kGroups groups of equal size of like
 // regional roughness, each split into kErrorBins of like own error. The allowances are chosen to
 // cover kCoverage of all points and come nearest the bench's other two targets (tightness 3,
-// false exclusions 10%). Where even it misses them, no estimator from these points meets the
+// false exclusions 10%). Where even it misses them, no estimator that knows no more meets the
 // targets on that mesh. The floors depend on what it is told: with allowances per roughness
 // group alone (no error bins), the power drill's least false exclusions were 23.1% and the
 // spoon's 21.9%; with the error bins, 9.8% and 10.0%. Only the floor that orientation sets on a
