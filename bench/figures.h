@@ -29,11 +29,13 @@ inline double Quantile(std::vector<double> v, double q) {
 
 inline double Median(std::vector<double> v) { return Quantile(std::move(v), 0.5); }
 
+inline constexpr double kPi = 3.14159265358979323846;
+
 /// An angle in radians, in degrees (the benches print angles in degrees).
-inline double Degrees(double radians) { return radians * 180 / 3.14159265358979323846; }
+inline double Degrees(double radians) { return radians * 180 / kPi; }
 
 /// An angle in degrees, in radians.
-inline double Radians(double degrees) { return degrees * 3.14159265358979323846 / 180; }
+inline double Radians(double degrees) { return degrees * kPi / 180; }
 
 /// `x` with `digits` decimals.
 inline std::string F(double x, int digits) {

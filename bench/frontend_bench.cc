@@ -69,7 +69,7 @@ NoisySamples Sample(const frontend::Surface& mesh, int count, double noise, std:
 // 10 sigma: farther sheets are separable, Phi(5) = 1 - 3e-7).
 double OrientationCeiling(const std::vector<double>& other_side, double sigma) {
   double sum = 0.0;
-  for (double t : other_side) sum += 0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0));
+  for (double t : other_side) sum += OwnSideChance(t, sigma);
   return other_side.empty() ? 0.0 : sum / static_cast<double>(other_side.size());
 }
 

@@ -23,9 +23,11 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "bench/figures.h"
+#include "bench/wall_thickness.h"
 #include "fcgrasp/frontend/point_grid.h"
 
 namespace fcgrasp::bench {
@@ -60,6 +62,11 @@ constexpr int kCells = kGroups * kErrorBins;
 constexpr int kAllowances = 101;  // candidate allowances per cell: its needs' percentiles
 constexpr double kCoverage = 0.95;
 
+// The half-open range of `order` that part `g` of `parts` equal parts of `n` points holds.
+inline std::pair<size_t, size_t> Part(size_t n, int g, int parts) {
+  return {n * static_cast<size_t>(g) / parts, n * static_cast<size_t>(g + 1) / parts};
+}
+
 // Each point's regional roughness: the mean over the other points of `p` within kRegion (its own
 // is what the ideal estimator does not know).
 inline std::vector<double> RegionalRoughness(const Eigen::Matrix3Xd& p,
@@ -79,7 +86,7 @@ inline std::vector<double> RegionalRoughness(const Eigen::Matrix3Xd& p,
   return out;
 }
 
-// One group's candidate allowance: the points it covers, those it leaves out although usable,
+// One cell's candidate allowance: the points it covers, those it leaves out although usable,
 // and the bounds it puts past `loose`.
 struct Choice {
   double allowance = 0.0;
@@ -95,7 +102,7 @@ inline std::vector<std::vector<Choice>> GroupChoices(const std::vector<size_t>& 
   const size_t n = order.size();
   std::vector<std::vector<Choice>> choices(kCells);
   for (int g = 0; g < kCells; ++g) {
-    const size_t begin = n * g / kCells, end = n * (g + 1) / kCells;
+    const auto [begin, end] = Part(n, g, kCells);
     std::vector<double> need;
     for (size_t k = begin; k < end; ++k) need.push_back(error[order[k]] - resolved_error[order[k]]);
     for (int c = 0; c < kAllowances; ++c) {
@@ -185,8 +192,8 @@ inline IdealBounds IdealEstimatorBounds(const Eigen::Matrix3Xd& p,
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return region[a] < region[b]; });
   for (int g = 0; g < kGroups; ++g) {  // each group's cells: its points by their own error
-    std::sort(order.begin() + static_cast<long>(n * g / kGroups),
-              order.begin() + static_cast<long>(n * (g + 1) / kGroups),
+    const auto [begin, end] = Part(n, g, kGroups);
+    std::sort(order.begin() + static_cast<long>(begin), order.begin() + static_cast<long>(end),
               [&](size_t a, size_t b) { return resolved_error[a] < resolved_error[b]; });
   }
   const double median_error = std::max(Median(error), 1e-12);
@@ -202,18 +209,16 @@ inline IdealBounds IdealEstimatorBounds(const Eigen::Matrix3Xd& p,
   for (double w : weights) {
     const std::vector<int> pick = CheapestCover(choices, needed, w);
     if (pick.empty()) continue;
-    long false_excluded = 0, above = 0;
+    long covered = 0, false_excluded = 0, above = 0;
     std::vector<double> bounds(n);
     for (int g = 0; g < kCells; ++g) {
       const Choice& ch = choices[g][pick[g]];
+      covered += ch.covered;
       false_excluded += ch.false_excluded;
       above += ch.above;
-      for (size_t k = n * g / kCells; k < n * (g + 1) / kCells; ++k) {
-        bounds[order[k]] = resolved_error[order[k]] + ch.allowance;
-      }
+      const auto [begin, end] = Part(n, g, kCells);
+      for (size_t k = begin; k < end; ++k) bounds[order[k]] = resolved_error[order[k]] + ch.allowance;
     }
-    long covered = 0;
-    for (size_t j = 0; j < n; ++j) covered += error[j] <= bounds[j] ? 1 : 0;
     const double share = static_cast<double>(false_excluded) / n;
     const double tightness = Median(bounds) / median_error;
     if (w == 0.0) best.least_false_exclusions = share;
@@ -232,7 +237,7 @@ inline IdealBounds IdealEstimatorBounds(const Eigen::Matrix3Xd& p,
 /// What orientation alone leaves to any estimator, given each point's distance to the surface's
 /// other side `other_side` and the noise `sigma`: a point lies on its own side of the wall's
 /// mid-plane with probability p = Phi(t / 2 sigma), and no estimator can tell it from a point of
-/// the other sheet (wall_thickness.h). A point oriented the wrong way errs by nearly 180
+/// the other sheet (OwnSideChance). A point oriented the wrong way errs by nearly 180
 /// degrees, so a bound that covers `coverage` of the points must reach 180 degrees, and so leave
 /// the point out, on points whose chances of being wrong add up to all but 1 - coverage of the
 /// points; each of them is right, and left out unduly, with its probability p. The least
@@ -242,7 +247,7 @@ inline double OrientationFalseExclusionFloor(const std::vector<double>& other_si
                                              double coverage, double usable_share) {
   if (other_side.empty() || !(sigma > 0)) return 0.0;
   std::vector<double> right;
-  for (double t : other_side) right.push_back(0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0)));
+  for (double t : other_side) right.push_back(OwnSideChance(t, sigma));
   std::sort(right.begin(), right.end());
   const double n = static_cast<double>(right.size());
   double wrong = 0.0;

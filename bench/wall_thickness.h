@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "fcgrasp/frontend/point_grid.h"
@@ -26,6 +27,13 @@ inline std::vector<double> OtherSideDistance(const Eigen::Matrix3Xd& p, const Ei
     });
   }
   return out;
+}
+
+/// The chance that Gaussian noise of `sigma` along the normal leaves a point on its own side of
+/// the mid-plane of a wall `t` thick, Phi(t / 2 sigma): beyond it no estimator can tell the point
+/// from one of the other sheet.
+inline double OwnSideChance(double t, double sigma) {
+  return 0.5 * std::erfc(-t / (2 * sigma) / std::sqrt(2.0));
 }
 
 }  // namespace fcgrasp::bench
